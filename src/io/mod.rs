@@ -1,0 +1,2 @@
+//! Table input and output.
+pub mod parquet;

@@ -1,0 +1,18 @@
+//! fibernet — a reproducible pipeline for the elasticity of sub-isostatic athermal fiber
+//! networks (Licup, Sharma, MacKintosh, PRE 93, 012407 (2016)).
+//!
+//! Rooms: `network` (generation), `mechanics` (energy, stresses, linear response),
+//! `linalg` (sparse factorizations), `minimize` (solvers), `sweep` (quasi-static protocols),
+//! `pipeline` (config, tasks, store, executors), `analysis` (extraction, fits, claims),
+//! `plot` (figures), `io` (Parquet). See `docs/architecture.md`.
+
+pub mod analysis;
+pub mod cli;
+pub mod io;
+pub mod linalg;
+pub mod mechanics;
+pub mod minimize;
+pub mod network;
+pub mod pipeline;
+pub mod plot;
+pub mod sweep;

@@ -1,0 +1,44 @@
+//! What a solve reports: how it ended and what it cost.
+
+use serde::{Deserialize, Serialize};
+
+/// How a minimization ended. Only `Converged` means the criterion was met.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Status {
+    Converged,
+    MaxIterations,
+    /// No further decrease possible (line search / trust region failed) above tolerance.
+    Stalled,
+    /// A NaN or infinity appeared in the energy or gradient.
+    NonFinite,
+}
+
+impl Status {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Converged => "converged",
+            Status::MaxIterations => "max_iterations",
+            Status::Stalled => "stalled",
+            Status::NonFinite => "non_finite",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        [Status::Converged, Status::MaxIterations, Status::Stalled, Status::NonFinite]
+            .into_iter()
+            .find(|st| st.as_str() == s)
+    }
+}
+
+/// The outcome and cost of one minimization.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Report {
+    pub status: Status,
+    pub iterations: usize,
+    pub grad_evals: usize,
+    pub hessian_evals: usize,
+    pub linear_solves: usize,
+    /// Final residual as defined by `Criterion::residual`.
+    pub residual: f64,
+    pub energy: f64,
+}

@@ -1,0 +1,2 @@
+//! See docs/architecture.md.
+pub mod graph;
