@@ -1,0 +1,113 @@
+//! What to generate: the architecture, its size and the target that fixes p or the density.
+
+use super::error::NetworkError;
+
+/// The three architectures of the paper's Sec. II A.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Architecture {
+    /// 2D phantom triangular lattice of W × W vertices (W even, ≥ 4), spacing ℓ₀ = 1.
+    Triangular { w: usize },
+    /// 3D phantom FCC lattice of n × n × n conventional cells (n ≥ 2), ℓ₀ = 1.
+    Fcc { n: usize },
+    /// 2D Mikado rods of length L = 1 in a periodic W × W box (1 ≤ W ≤ 1000).
+    Mikado { w: f64 },
+}
+
+impl Architecture {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Architecture::Triangular { .. } => "triangular",
+            Architecture::Fcc { .. } => "fcc",
+            Architecture::Mikado { .. } => "mikado",
+        }
+    }
+
+    pub fn is_lattice(&self) -> bool {
+        !matches!(self, Architecture::Mikado { .. })
+    }
+}
+
+/// The quantity that fixes the bond probability p (lattices) or the rod density nL² (Mikado).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// Bond occupation probability p = 1 − q ∈ (0, 1] (lattices only).
+    P(f64),
+    /// Mean connectivity z of the cross-links (see docs/model.md).
+    Z(f64),
+    /// Cross-linking density L/l_c (see docs/model.md).
+    LOverLc(f64),
+    /// Rod density ρ̃_M = nL² ∈ (0, 100] (Mikado only).
+    Density(f64),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NetworkSpec {
+    pub arch: Architecture,
+    pub target: Target,
+}
+
+/// Largest Mikado density nL² considered, also the search bound for z and L/l_c targets.
+pub const MAX_DENSITY: f64 = 100.0;
+
+impl NetworkSpec {
+    /// Check every parameter against its allowed range.
+    pub fn validate(&self) -> Result<(), NetworkError> {
+        match self.arch {
+            Architecture::Triangular { w } => {
+                if w < 4 || w % 2 != 0 || w > 4096 {
+                    return Err(NetworkError::range("W", w, "an even integer in [4, 4096] (triangular lattice)"));
+                }
+            }
+            Architecture::Fcc { n } => {
+                if !(2..=256).contains(&n) {
+                    return Err(NetworkError::range("n", n, "an integer in [2, 256] (FCC cells per side)"));
+                }
+            }
+            Architecture::Mikado { w } => {
+                if !(w.is_finite() && (1.0..=1000.0).contains(&w)) {
+                    return Err(NetworkError::range("W", w, "a box side in [1, 1000] rod lengths (Mikado)"));
+                }
+            }
+        }
+        let lattice = self.arch.is_lattice();
+        match self.target {
+            Target::P(p) if !lattice => Err(NetworkError::range("p", p, "p is for lattices only; use density for Mikado")),
+            Target::P(p) if !(p > 0.0 && p <= 1.0) => Err(NetworkError::range("p", p, "a bond probability in (0, 1]")),
+            Target::Density(d) if lattice => Err(NetworkError::range("density", d, "density is for Mikado only; use p for lattices")),
+            Target::Density(d) if !(d > 0.0 && d <= MAX_DENSITY) => {
+                Err(NetworkError::range("density", d, "a rod density nL^2 in (0, 100]"))
+            }
+            Target::Z(z) if !(z > 2.0 && z < 4.0) => Err(NetworkError::range("z", z, "a mean connectivity in (2, 4)")),
+            Target::LOverLc(x) if !(x > 1.0 && x <= 1000.0) => {
+                Err(NetworkError::range("L/l_c", x, "a cross-linking density in (1, 1000]"))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(arch: Architecture, target: Target) -> String {
+        NetworkSpec { arch, target }.validate().unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_input_names_parameter_and_range() {
+        let tri = Architecture::Triangular { w: 16 };
+        assert!(err(tri, Target::P(0.0)).contains("p = 0") && err(tri, Target::P(0.0)).contains("(0, 1]"));
+        assert!(err(tri, Target::P(1.5)).contains("(0, 1]"));
+        assert!(err(tri, Target::P(f64::NAN)).contains("p = NaN"));
+        assert!(err(Architecture::Triangular { w: 15 }, Target::P(0.8)).contains("W = 15"));
+        assert!(err(Architecture::Triangular { w: 0 }, Target::P(0.8)).contains("even integer"));
+        assert!(err(Architecture::Fcc { n: 0 }, Target::P(0.8)).contains("n = 0"));
+        assert!(err(Architecture::Mikado { w: -2.0 }, Target::Density(5.0)).contains("W = -2"));
+        assert!(err(Architecture::Mikado { w: 8.0 }, Target::Density(0.0)).contains("density = 0"));
+        assert!(err(Architecture::Mikado { w: 8.0 }, Target::P(0.5)).contains("lattices only"));
+        assert!(err(tri, Target::Density(5.0)).contains("Mikado only"));
+        assert!(err(tri, Target::Z(4.5)).contains("(2, 4)"));
+        assert!(NetworkSpec { arch: tri, target: Target::P(1.0) }.validate().is_ok());
+    }
+}
