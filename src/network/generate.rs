@@ -124,3 +124,91 @@ fn solve(
     }
     at(above)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::network::stats::g_aff;
+
+    /// The full lattice (no cut, no dilution) with midpoints, for exact lattice sums.
+    fn full(lat: &Lattice) -> Network {
+        let q = Quenched::draw(lat, &mut ChaCha8Rng::seed_from_u64(0), |_, s| s.fill(0));
+        let d = lattice::draft(lat, &q, 1.0, false);
+        topology::build_network(&d, &pruning::lattice_kinds(&d))
+    }
+
+    #[test]
+    fn full_triangular_lattice_g_aff_is_mu_rho_over_8() {
+        let net = full(&triangular::lattice(8));
+        let rho = 6.0 / 3f64.sqrt();
+        assert!((g_aff(&net) - rho / 8.0).abs() < 1e-12, "{} vs {}", g_aff(&net), rho / 8.0);
+        assert!((g_aff(&net) - 3f64.sqrt() / 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn full_fcc_lattice_g_aff_in_a_cube_face() {
+        let net = full(&fcc::lattice(3));
+        assert!((g_aff(&net) - 1.0 / 2f64.sqrt()).abs() < 1e-12, "{}", g_aff(&net));
+    }
+
+    #[test]
+    fn dilution_keeps_a_fraction_p_of_bonds() {
+        let lat = triangular::lattice(64);
+        let q = triangular::quench(&lat, &mut ChaCha8Rng::seed_from_u64(11));
+        let p = 0.8;
+        let kept: usize = lattice::draft(&lat, &q, p, false).chains.iter().map(|c| c.n_bonds()).sum();
+        let n = lat.n_bonds() as f64;
+        let sigma = (p * (1.0 - p) / n).sqrt();
+        assert!((kept as f64 / n - p).abs() < 4.0 * sigma, "{} vs {p} ± {sigma}", kept as f64 / n);
+    }
+
+    #[test]
+    fn rho_tilde_matches_the_appendix_formulas() {
+        let spec = NetworkSpec { arch: Architecture::Triangular { w: 32 }, target: Target::P(0.85) };
+        let s = generate(&spec, 1).unwrap().stats;
+        assert!((s.rho_tilde - 6.0 * s.p / 3f64.sqrt()).abs() < 1e-9, "{} vs {}", s.rho_tilde, 6.0 * s.p / 3f64.sqrt());
+        let spec = NetworkSpec { arch: Architecture::Fcc { n: 4 }, target: Target::P(0.85) };
+        let s = generate(&spec, 1).unwrap().stats;
+        assert!((s.rho_tilde - 12.0 * s.p / 2f64.sqrt()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn phantomized_full_lattice_has_z_4_and_l_c_three_halves() {
+        let lat = triangular::lattice(8);
+        let q = triangular::quench(&lat, &mut ChaCha8Rng::seed_from_u64(4));
+        let d = lattice::draft(&lat, &q, 1.0, false);
+        let net = topology::build_network(&d, &pruning::lattice_kinds(&d));
+        let s = measure(&net, Some(3 * 64), None);
+        assert_eq!(s.z, 4.0);
+        assert_eq!(s.n_crosslinks, 64);
+        assert_eq!(s.n_phantoms, 64);
+        let per_fiber: f64 = crate::network::stats::fiber_totals(&net).iter().map(|f| f.1 as f64).sum();
+        assert!((s.fiber_length * s.n_fibers as f64 / per_fiber - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mikado_l_c_agrees_with_head() {
+        for (d, seed) in [(10.0, 1), (20.0, 2)] {
+            let spec = NetworkSpec { arch: Architecture::Mikado { w: 20.0 }, target: Target::Density(d) };
+            let s = generate(&spec, seed).unwrap().stats;
+            let head = std::f64::consts::PI / (2.0 * d);
+            assert!((s.l_c / head - 1.0).abs() < 0.05, "nL^2 = {d}: l_c = {} vs Head {head}", s.l_c);
+        }
+    }
+
+    #[test]
+    fn targets_are_solved_and_unreachable_ones_named() {
+        let spec = NetworkSpec { arch: Architecture::Triangular { w: 32 }, target: Target::Z(3.3) };
+        let g = generate(&spec, 3).unwrap();
+        assert!(g.stats.z >= 3.3 && g.stats.z < 3.35, "z = {}", g.stats.z);
+        let spec = NetworkSpec { arch: Architecture::Mikado { w: 8.0 }, target: Target::LOverLc(8.0) };
+        let g = generate(&spec, 3).unwrap();
+        assert!(g.stats.l_over_lc >= 8.0 && g.stats.l_over_lc < 8.3, "L/l_c = {}", g.stats.l_over_lc);
+        let spec = NetworkSpec { arch: Architecture::Triangular { w: 8 }, target: Target::Z(3.999) };
+        let e = generate(&spec, 3).unwrap_err().to_string();
+        assert!(e.contains("target z = 3.999") && e.contains("up to z ="), "{e}");
+        let spec = NetworkSpec { arch: Architecture::Mikado { w: 3.0 }, target: Target::LOverLc(900.0) };
+        let e = generate(&spec, 3).unwrap_err().to_string();
+        assert!(e.contains("L/l_c") && e.contains("nL^2 = 100"), "{e}");
+    }
+}

@@ -18,10 +18,14 @@ pub struct NetworkStats {
     pub density: f64,
     /// Mean number of strands (bonds) meeting at a cross-link; phantoms and midpoints excluded.
     pub z: f64,
-    /// Mean fiber contour length L (total length / number of fibers).
+    /// Mean fiber length L: lattices the mean contour length of the final fibers; Mikado the
+    /// rod length L = 1.
     pub fiber_length: f64,
-    /// Mean distance between consecutive cross-links along a fiber.
+    /// Mean distance between cross-links along a fiber. Lattices: mean strand length (total
+    /// length / number of cross-link-to-cross-link strands). Mikado: L / (cross-links per rod),
+    /// which is Head et al.'s π/(2nL).
     pub l_c: f64,
+    /// Cross-linking density L/l_c (lattices ≈ strands per fiber; Mikado cross-links per rod).
     pub l_over_lc: f64,
     /// Line density ρ: total fiber length per volume of the final network.
     pub rho: f64,
@@ -59,6 +63,9 @@ pub fn g_aff(net: &Network) -> f64 {
     sum / net.volume()
 }
 
+/// Mikado rod length L (the unit of length of Mikado networks).
+pub const ROD_LENGTH: f64 = 1.0;
+
 /// Measure everything; `lattice_bonds` (lattices) or `density` (Mikado) give p and ρ̃.
 pub fn measure(net: &Network, lattice_bonds: Option<usize>, density: Option<f64>) -> NetworkStats {
     let count = |k| net.kinds.iter().filter(|&&x| x == k).count();
@@ -71,9 +78,16 @@ pub fn measure(net: &Network, lattice_bonds: Option<usize>, density: Option<f64>
     let strands: usize = (0..net.n_nodes()).filter(|&v| net.kinds[v] == NodeKind::Crosslink).map(|v| degree[v]).sum();
     let fibers = fiber_totals(net);
     let total_length: f64 = fibers.iter().map(|f| f.0).sum();
-    let n_strands: usize = fibers.iter().map(|f| f.1.saturating_sub(1)).sum();
-    let fiber_length = total_length / fibers.len() as f64;
-    let l_c = total_length / n_strands as f64;
+    let (fiber_length, l_c) = match density {
+        None => {
+            let n_strands: usize = fibers.iter().map(|f| f.1.saturating_sub(1)).sum();
+            (total_length / fibers.len() as f64, total_length / n_strands as f64)
+        }
+        Some(_) => {
+            let per_rod = fibers.iter().map(|f| f.1).sum::<usize>() as f64 / fibers.len() as f64;
+            (ROD_LENGTH, ROD_LENGTH / per_rod)
+        }
+    };
     let rho = total_length / net.volume();
     let midpoint_bonds = net.segments.len() / 2;
     NetworkStats {

@@ -1,0 +1,37 @@
+#!/usr/bin/env python3
+"""Read a fibernet network directory back as a user would (pandas + pyarrow).
+
+Prints one JSON object: table sizes, node kinds, the fibernet.* metadata of nodes.parquet and
+the largest |rest_length - |r_b - r_a + s.L|| over segments (0 for a consistent file).
+Usage: read_network.py DIR
+"""
+import json
+import sys
+
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+
+
+def main(d):
+    nodes = pd.read_parquet(f"{d}/nodes.parquet")
+    segs = pd.read_parquet(f"{d}/segments.parquet")
+    hinges = pd.read_parquet(f"{d}/hinges.parquet")
+    meta = {k.decode(): v.decode() for k, v in pq.read_schema(f"{d}/nodes.parquet").metadata.items()
+            if k.decode().startswith("fibernet.")}
+    dim = int(meta["fibernet.dim"])
+    box = np.array([float(x) for x in meta["fibernet.box"].split(",")])
+    axes, shifts = ["x", "y", "z"][:dim], ["sx", "sy", "sz"][:dim]
+    pos = nodes[axes].to_numpy()
+    vec = pos[segs["node_b"]] - pos[segs["node_a"]] + segs[shifts].to_numpy() * box
+    err = np.abs(np.linalg.norm(vec, axis=1) - segs["rest_length"].to_numpy()).max()
+    print(json.dumps({
+        "n_nodes": len(nodes), "n_segments": len(segs), "n_hinges": len(hinges),
+        "kinds": {k: int(v) for k, v in nodes["kind"].value_counts().items()},
+        "dtypes": {"id": str(nodes["id"].dtype), "sx": str(segs["sx"].dtype)},
+        "max_rest_length_error": float(err), "meta": meta,
+    }))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
