@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Read a fibernet network directory back as a user would (pandas + pyarrow).
 
-Prints one JSON object: table sizes, node kinds, the fibernet.* metadata of nodes.parquet and
+Prints one JSON object per directory (one line each): table sizes, node kinds, the fibernet.* metadata of nodes.parquet and
 the largest |rest_length - |r_b - r_a + s.L|| over segments (0 for a consistent file).
-Usage: read_network.py DIR
+Usage: read_network.py DIR [DIR ...]
 """
 import json
 import sys
@@ -17,7 +17,7 @@ def main(d):
     nodes = pd.read_parquet(f"{d}/nodes.parquet")
     segs = pd.read_parquet(f"{d}/segments.parquet")
     hinges = pd.read_parquet(f"{d}/hinges.parquet")
-    meta = {k.decode(): v.decode() for k, v in pq.read_schema(f"{d}/nodes.parquet").metadata.items()
+    meta = {k.decode(): v.decode() for k, v in pq.ParquetFile(f"{d}/nodes.parquet").metadata.metadata.items()
             if k.decode().startswith("fibernet.")}
     dim = int(meta["fibernet.dim"])
     box = np.array([float(x) for x in meta["fibernet.box"].split(",")])
@@ -34,4 +34,5 @@ def main(d):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    for d in sys.argv[1:]:
+        main(d)

@@ -29,22 +29,22 @@ pub struct GenerateArgs {
     pub arch: ArchName,
     /// Box side W: triangular = vertices per side (even integer in [4, 4096], spacing ℓ₀ = 1);
     /// mikado = side in rod lengths L (real in [1, 1000]).
-    #[arg(long = "W", value_name = "W")]
+    #[arg(long = "W", value_name = "W", allow_negative_numbers = true)]
     pub w: Option<f64>,
     /// FCC conventional cells per side (integer in [2, 256]; box side n·√2 ℓ₀).
     #[arg(long)]
     pub n: Option<usize>,
     /// Lattices: bond probability p = 1 − q, dimensionless in (0, 1].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub p: Option<f64>,
     /// Mikado: rod density nL² (rods per area times L²), dimensionless in (0, 100].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub density: Option<f64>,
     /// Target mean cross-link connectivity z, dimensionless in (2, 4); solves for p or nL².
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub z: Option<f64>,
     /// Target cross-linking density L/l_c, dimensionless in (1, 1000]; solves for p or nL².
-    #[arg(long = "l-over-lc", value_name = "L_OVER_LC")]
+    #[arg(long = "l-over-lc", value_name = "L_OVER_LC", allow_negative_numbers = true)]
     pub l_over_lc: Option<f64>,
     /// Random seed (any u64); the same flags and seed give byte-identical files.
     #[arg(long, default_value_t = 0)]
