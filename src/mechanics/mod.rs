@@ -1,1 +1,33 @@
-//! See docs/architecture.md.
+//! The mechanics of one network (issue 3): deformation, energy, forces, Hessian, stresses and
+//! the exact linear response. Conventions: docs/model.md.
+
+pub mod assembly;
+pub mod deformation;
+pub mod energy;
+pub mod fixtures;
+pub mod pattern;
+pub mod problem;
+pub mod response;
+pub mod stress;
+
+pub use deformation::{Deformation, Material, Strain};
+pub use problem::FiberProblem;
+
+
+
+/// Bad input to the mechanics: names the parameter and the allowed range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MechanicsError {
+    #[error("invalid {name} = {value}: must be {allowed}")]
+    Param { name: &'static str, value: f64, allowed: &'static str },
+    #[error("invalid network: {0}")]
+    Network(String),
+    #[error("x has {got} entries, expected n_dof = {expected}")]
+    DofCount { got: usize, expected: usize },
+}
+
+impl MechanicsError {
+    pub fn param(name: &'static str, value: f64, allowed: &'static str) -> Self {
+        MechanicsError::Param { name, value, allowed }
+    }
+}

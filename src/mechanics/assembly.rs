@@ -1,0 +1,255 @@
+//! Assembly of the per-term kernels (`energy.rs`) over a whole network, in bond space.
+//!
+//! The bond force G_j = ∂E/∂d_j collects the stretching force of segment j and the bending
+//! forces of the hinges it belongs to; the node gradient is Bᵀ G (g_b += G_j, g_a −= G_j), and
+//! the virial stresses are Σ_j G_j · ∂d_j/∂strain. The bond-space Hessian H_bond (one block per
+//! segment, 2×2 blocks per hinge) gives the node Hessian Bᵀ H_bond B, Hessian-vector products,
+//! and the strain derivatives used by the linear response.
+
+use super::energy::{bend, bend_hessian, dot, stretch, stretch_hessian, Block};
+use super::pattern::for_each_upper;
+use super::problem::{term_slices, FiberProblem};
+
+/// Energy parts and the squared force scale of one state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sums {
+    pub e_stretch: f64,
+    pub e_bend: f64,
+    /// Σ over segment terms |∂E/∂d|² plus Σ over hinge terms (|∂E/∂d₁|² + |∂E/∂d₂|²).
+    pub force_sq: f64,
+}
+
+#[inline(always)]
+fn load<const D: usize>(v: &[f64], j: usize) -> [f64; D] {
+    v[j * D..j * D + D].try_into().unwrap()
+}
+
+#[inline(always)]
+fn add<const D: usize>(v: &mut [f64], j: usize, x: &[f64; D]) {
+    for (o, a) in v[j * D..j * D + D].iter_mut().zip(x) {
+        *o += a;
+    }
+}
+
+/// Dispatches a const-generic method on the runtime dimension.
+macro_rules! by_dim {
+    ($self:ident . $f:ident ( $($a:expr),* )) => {
+        match $self.dim { 2 => $self.$f::<2>($($a),*), _ => $self.$f::<3>($($a),*) }
+    };
+}
+
+impl FiberProblem<'_> {
+    /// Displacements of all nodes (u₀ = 0 first), stride D.
+    fn full_u(&self, x: &[f64]) -> Vec<f64> {
+        let mut u = vec![0.0; x.len() + self.dim];
+        u[self.dim..].copy_from_slice(x);
+        u
+    }
+
+    /// e = (F − I)D⁰ + u_b − u_a of segment j.
+    #[inline(always)]
+    fn increment<const D: usize>(&self, u: &[f64], j: usize) -> [f64; D] {
+        let [a, b] = self.seg_nodes[j];
+        let (ua, ub): ([f64; D], [f64; D]) = (load(u, a as usize), load(u, b as usize));
+        let mut e: [f64; D] = load(&self.e_aff, j);
+        for k in 0..D {
+            e[k] += ub[k] - ua[k];
+        }
+        e
+    }
+
+    /// Energy pass; with `F` also writes the bond forces into `bond` (zeroed here).
+    fn pass<const D: usize, const F: bool>(&self, x: &[f64], bond: &mut [f64]) -> Sums {
+        let u = self.full_u(x);
+        let nseg = self.seg_nodes.len();
+        let mut tr = vec![0.0; nseg * (D + 1)];
+        let mu = self.mat.mu;
+        let mut s = Sums::default();
+        for j in 0..nseg {
+            let st = stretch::<D>(&load(&self.d0, j), &self.increment::<D>(&u, j), self.l0[j], self.rest[j], mu);
+            s.e_stretch += st.energy;
+            s.force_sq += dot(&st.force, &st.force);
+            let o = &mut tr[j * (D + 1)..(j + 1) * (D + 1)];
+            o[..D].copy_from_slice(&st.t);
+            o[D] = st.r;
+            if F {
+                bond[j * D..j * D + D].copy_from_slice(&st.force);
+            }
+        }
+        let kappa = self.mat.kappa;
+        if kappa > 0.0 {
+            for (h, &[i, o]) in self.hinge_segs.iter().enumerate() {
+                let (i, o) = (i as usize, o as usize);
+                let (a, b) = (&tr[i * (D + 1)..(i + 1) * (D + 1)], &tr[o * (D + 1)..(o + 1) * (D + 1)]);
+                let (t1, t2): ([f64; D], [f64; D]) = (a[..D].try_into().unwrap(), b[..D].try_into().unwrap());
+                let bd = bend(&t1, a[D], &t2, b[D], kappa * self.hinge_inv_l[h]);
+                s.e_bend += bd.energy;
+                s.force_sq += dot(&bd.force_in, &bd.force_in) + dot(&bd.force_out, &bd.force_out);
+                if F {
+                    add(bond, i, &bd.force_in);
+                    add(bond, o, &bd.force_out);
+                }
+            }
+        }
+        s
+    }
+
+    pub fn sums(&self, x: &[f64]) -> Sums {
+        by_dim!(self.pass_energy(x))
+    }
+
+    fn pass_energy<const D: usize>(&self, x: &[f64]) -> Sums {
+        self.pass::<D, false>(x, &mut [])
+    }
+
+    fn pass_forces<const D: usize>(&self, x: &[f64], bond: &mut [f64]) -> Sums {
+        self.pass::<D, true>(x, bond)
+    }
+
+    /// Energy parts and force scale; writes the bond forces ∂E/∂d_j (stride dim) into `bond`.
+    pub fn sums_with_bond_forces(&self, x: &[f64], bond: &mut [f64]) -> Sums {
+        by_dim!(self.pass_forces(x, bond))
+    }
+
+    /// Node gradient Bᵀ y of a bond-space vector y, into `out` (length n_dof).
+    pub fn scatter(&self, y: &[f64], out: &mut [f64]) {
+        let d = self.dim;
+        let mut full = vec![0.0; out.len() + d];
+        for (j, [a, b]) in self.seg_nodes.iter().enumerate() {
+            let (a, b) = (*a as usize * d, *b as usize * d);
+            for k in 0..d {
+                full[b + k] += y[j * d + k];
+                full[a + k] -= y[j * d + k];
+            }
+        }
+        out.copy_from_slice(&full[d..]);
+    }
+
+    /// Bond-space image B w of node displacements w: (B w)_j = w_b − w_a.
+    pub fn gather(&self, w: &[f64]) -> Vec<f64> {
+        let d = self.dim;
+        let u = self.full_u(w);
+        let mut v = Vec::with_capacity(self.d0.len());
+        for [a, b] in &self.seg_nodes {
+            let (a, b) = (*a as usize * d, *b as usize * d);
+            v.extend((0..d).map(|k| u[b + k] - u[a + k]));
+        }
+        v
+    }
+
+    /// The bond-space Hessian blocks at `x`: per segment the stretching block, per hinge
+    /// (H₁₁, H₁₂, H₂₂), handed to `f` as they are computed.
+    fn bond_blocks<const D: usize>(&self, x: &[f64], mut seg: impl FnMut(usize, &Block<D>), mut hinge: impl FnMut(usize, usize, &[Block<D>; 3])) {
+        let u = self.full_u(x);
+        let nseg = self.seg_nodes.len();
+        let mu = self.mat.mu;
+        let mut tr = vec![0.0; nseg * (D + 1)];
+        for j in 0..nseg {
+            let st = stretch::<D>(&load(&self.d0, j), &self.increment::<D>(&u, j), self.l0[j], self.rest[j], mu);
+            tr[j * (D + 1)..j * (D + 1) + D].copy_from_slice(&st.t);
+            tr[j * (D + 1) + D] = st.r;
+            seg(j, &stretch_hessian(&st, self.rest[j], mu));
+        }
+        let kappa = self.mat.kappa;
+        if kappa > 0.0 {
+            for (h, &[i, o]) in self.hinge_segs.iter().enumerate() {
+                let (i, o) = (i as usize, o as usize);
+                let a = &tr[i * (D + 1)..(i + 1) * (D + 1)];
+                let b = &tr[o * (D + 1)..(o + 1) * (D + 1)];
+                let t1: [f64; D] = a[..D].try_into().unwrap();
+                let t2: [f64; D] = b[..D].try_into().unwrap();
+                hinge(i, o, &bend_hessian(&t1, a[D], &t2, b[D], kappa * self.hinge_inv_l[h]));
+            }
+        }
+    }
+
+    fn apply_bond_hessian<const D: usize>(&self, x: &[f64], v: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; v.len()];
+        let mv = |h: &Block<D>, x: &[f64; D], t: bool| -> [f64; D] {
+            let mut r = [0.0; D];
+            for i in 0..D {
+                for j in 0..D {
+                    r[i] += if t { h[j][i] } else { h[i][j] } * x[j];
+                }
+            }
+            r
+        };
+        let mut yh = vec![0.0; v.len()];
+        self.bond_blocks::<D>(
+            x,
+            |j, h| {
+                let r = mv(h, &load(v, j), false);
+                y[j * D..j * D + D].copy_from_slice(&r);
+            },
+            |i, o, [h11, h12, h22]| {
+                let (vi, vo): ([f64; D], [f64; D]) = (load(v, i), load(v, o));
+                let (a, b) = (mv(h11, &vi, false), mv(h12, &vo, false));
+                let (c, d) = (mv(h12, &vi, true), mv(h22, &vo, false));
+                for k in 0..D {
+                    yh[i * D + k] += a[k] + b[k];
+                    yh[o * D + k] += c[k] + d[k];
+                }
+            },
+        );
+        for (a, b) in y.iter_mut().zip(&yh) {
+            *a += b;
+        }
+        y
+    }
+
+    /// H_bond · v for a bond-space vector v (stride dim) at state `x`.
+    pub fn bond_hessian_apply(&self, x: &[f64], v: &[f64]) -> Vec<f64> {
+        by_dim!(self.apply_bond_hessian(x, v))
+    }
+
+    /// Node-space Hessian-vector product H w = Bᵀ H_bond B w.
+    pub fn hessian_vector(&self, x: &[f64], w: &[f64]) -> Vec<f64> {
+        let y = self.bond_hessian_apply(x, &self.gather(w));
+        let mut out = vec![0.0; w.len()];
+        self.scatter(&y, &mut out);
+        out
+    }
+
+    fn fill_hessian<const D: usize>(&self, x: &[f64]) -> Vec<f64> {
+        let nseg = self.seg_nodes.len();
+        // Per-term local node-space matrices are accumulated through the slot map, in the
+        // order `HessianPattern::new` used.
+        let mut seg_blocks: Vec<Block<D>> = vec![[[0.0; D]; D]; nseg];
+        let mut hinge_blocks: Vec<[Block<D>; 3]> = Vec::with_capacity(self.hinge_segs.len());
+        self.bond_blocks::<D>(x, |j, h| seg_blocks[j] = *h, |_, _, hb| hinge_blocks.push(*hb));
+        let mut vals = vec![0.0; self.pattern.nnz()];
+        let slots = &self.pattern.slots;
+        let mut k = 0;
+        for (t, nodes) in term_slices(&self.term_nodes, nseg).enumerate() {
+            // Node-to-bond incidence: segment d = u_b − u_a; hinge d₁ = u_n − u_p, d₂ = u_q − u_n.
+            const SEG: [[f64; 2]; 3] = [[-1.0, 0.0], [1.0, 0.0], [0.0, 0.0]];
+            const HIN: [[f64; 2]; 3] = [[-1.0, 0.0], [1.0, -1.0], [0.0, 1.0]];
+            let entry = |li: usize, lj: usize| -> f64 {
+                let (ni, al, nj, be) = (li / D, li % D, lj / D, lj % D);
+                if t < nseg {
+                    SEG[ni][0] * SEG[nj][0] * seg_blocks[t][al][be]
+                } else {
+                    let [h11, h12, h22] = &hinge_blocks[t - nseg];
+                    let (ci, cj) = (HIN[ni], HIN[nj]);
+                    ci[0] * cj[0] * h11[al][be]
+                        + ci[0] * cj[1] * h12[al][be]
+                        + ci[1] * cj[0] * h12[be][al]
+                        + ci[1] * cj[1] * h22[al][be]
+                }
+            };
+            if t >= nseg && hinge_blocks.is_empty() {
+                break;
+            }
+            for_each_upper(nodes, D, |_, _, li, lj| {
+                vals[slots[k]] += entry(li, lj);
+                k += 1;
+            });
+        }
+        vals
+    }
+
+    /// Values of the upper-triangular Hessian in the order of the cached pattern.
+    pub fn hessian_values(&self, x: &[f64]) -> Vec<f64> {
+        by_dim!(self.fill_hessian(x))
+    }
+}
