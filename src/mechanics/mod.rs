@@ -12,6 +12,8 @@ pub mod stress;
 
 pub use deformation::{Deformation, Material, Strain};
 pub use problem::FiberProblem;
+pub use response::{linear_response, Response, ResponseSolver, ResponseStatus};
+pub use stress::{affine_modulus, Observables};
 
 
 

@@ -2,6 +2,7 @@
 //! from the solver, and every solver returns an honest `Report`.
 
 pub mod criterion;
+pub mod newton;
 pub mod problem;
 pub mod status;
 

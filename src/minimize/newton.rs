@@ -1,0 +1,185 @@
+//! Damped Newton with a Levenberg–Marquardt shift, on the sparse Cholesky of `linalg`.
+//!
+//! Each iteration factorizes H + λI (λ = 0 when H is positive definite; otherwise raised
+//! ×10 from λ_min = 1e-12·mean|diag H| until the Cholesky succeeds, so compressed, buckling
+//! states with indefinite H get a descent direction) and takes p = −(H + λI)⁻¹ g with a
+//! backtracking line search. A step is accepted on the Armijo condition, or — where energy
+//! differences are below rounding (ΔE ≤ 1e-13 |E|) — when it does not raise E beyond that and
+//! lowers |g|. A failed line search raises λ (a shorter, more gradient-like step). λ is
+//! divided by 10 after every full step. All thresholds are relative, so the iteration is
+//! invariant under μ, κ → cμ, cκ. The run stops with `Stalled` when λ exceeds 1e8·mean|diag H|,
+//! never reporting an unconverged state as converged.
+
+use super::{Criterion, Minimizer, Problem, Report, Status};
+use crate::linalg::{mean_abs_diag, CholeskyError, SparseCholesky};
+use faer::sparse::SparseColMatRef;
+
+/// Newton–LM minimizer; keeps the symbolic factorization between calls on one pattern.
+#[derive(Default)]
+pub struct Newton {
+    chol: Option<SparseCholesky>,
+}
+
+const ARMIJO: f64 = 1e-4;
+const MAX_HALVINGS: usize = 30;
+const LAMBDA_MIN_REL: f64 = 1e-12;
+const LAMBDA_MAX_REL: f64 = 1e8;
+const ROUNDING_REL: f64 = 1e-13;
+
+impl Newton {
+    pub fn new() -> Self {
+        Newton::default()
+    }
+
+    /// Factorizes h + λI, rebuilding the symbolic analysis if the pattern changed.
+    fn factorize(&mut self, h: SparseColMatRef<'_, usize, f64>, lambda: f64) -> Result<(), CholeskyError> {
+        if let Some(c) = &mut self.chol {
+            match c.factorize(h, lambda) {
+                Err(CholeskyError::PatternMismatch(_)) => {}
+                r => return r,
+            }
+        }
+        let mut c = SparseCholesky::new(h.symbolic())?;
+        let r = c.factorize(h, lambda);
+        self.chol = Some(c);
+        r
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+impl Minimizer for Newton {
+    fn name(&self) -> &'static str {
+        "newton"
+    }
+
+    fn minimize(&mut self, p: &dyn Problem, x: &mut [f64], c: &Criterion) -> Report {
+        let n = p.n_dof();
+        let mut g = vec![0.0; n];
+        let mut e = p.energy_gradient(x, &mut g);
+        let mut rep = Report { status: Status::MaxIterations, iterations: 0, grad_evals: 1, hessian_evals: 0, linear_solves: 0, residual: f64::NAN, energy: e };
+        let mut lambda_rel = 0.0f64;
+        let (mut trial, mut g_trial, mut step) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        loop {
+            let gn = norm(&g);
+            rep.energy = e;
+            rep.residual = c.residual(gn, p.force_scale(x));
+            if !(e.is_finite() && gn.is_finite()) {
+                rep.status = Status::NonFinite;
+                return rep;
+            }
+            if rep.residual <= c.tol {
+                rep.status = Status::Converged;
+                return rep;
+            }
+            if rep.iterations >= c.max_iter {
+                rep.status = Status::MaxIterations;
+                return rep;
+            }
+            rep.iterations += 1;
+            let h = p.hessian(x);
+            rep.hessian_evals += 1;
+            let scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
+            let mut accepted = false;
+            while !accepted {
+                // Find the smallest admissible shift, then try the step it gives.
+                loop {
+                    if lambda_rel > LAMBDA_MAX_REL {
+                        rep.status = Status::Stalled;
+                        return rep;
+                    }
+                    match self.factorize(h.as_ref(), lambda_rel * scale) {
+                        Ok(()) => break,
+                        Err(CholeskyError::NotPositiveDefinite { .. }) => {
+                            lambda_rel = (lambda_rel * 10.0).max(LAMBDA_MIN_REL);
+                        }
+                        Err(_) => {
+                            rep.status = Status::Stalled;
+                            return rep;
+                        }
+                    }
+                }
+                step.iter_mut().zip(&g).for_each(|(s, gi)| *s = -gi);
+                self.chol.as_ref().expect("factorized above").solve_in_place(&mut step);
+                rep.linear_solves += 1;
+                let slope: f64 = step.iter().zip(&g).map(|(s, gi)| s * gi).sum();
+                let mut alpha = 1.0;
+                for _ in 0..MAX_HALVINGS {
+                    trial.iter_mut().zip(x.iter()).zip(&step).for_each(|((t, xi), s)| *t = xi + alpha * s);
+                    let et = p.energy_gradient(&trial, &mut g_trial);
+                    rep.grad_evals += 1;
+                    let armijo = et <= e + ARMIJO * alpha * slope;
+                    let flat = et - e <= ROUNDING_REL * e.abs() && norm(&g_trial) < gn;
+                    if et.is_finite() && (armijo || flat) {
+                        x.copy_from_slice(&trial);
+                        std::mem::swap(&mut g, &mut g_trial);
+                        e = et;
+                        accepted = true;
+                        break;
+                    }
+                    alpha *= 0.5;
+                }
+                if !accepted {
+                    lambda_rel = (lambda_rel * 10.0).max(LAMBDA_MIN_REL);
+                } else if alpha == 1.0 {
+                    lambda_rel = if lambda_rel <= LAMBDA_MIN_REL { 0.0 } else { lambda_rel / 10.0 };
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::{SparseColMat, Triplet};
+
+    /// Rosenbrock-like 2D problem: indefinite Hessian away from the minimum at (1, 1).
+    struct Rosen;
+    impl Problem for Rosen {
+        fn n_dof(&self) -> usize {
+            2
+        }
+        fn energy(&self, x: &[f64]) -> f64 {
+            (1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2)
+        }
+        fn energy_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+            g[0] = -2.0 * (1.0 - x[0]) - 400.0 * x[0] * (x[1] - x[0] * x[0]);
+            g[1] = 200.0 * (x[1] - x[0] * x[0]);
+            self.energy(x)
+        }
+        fn hessian(&self, x: &[f64]) -> SparseColMat<usize, f64> {
+            let t = [
+                Triplet::new(0, 0, 2.0 - 400.0 * (x[1] - 3.0 * x[0] * x[0])),
+                Triplet::new(0, 1, -400.0 * x[0]),
+                Triplet::new(1, 1, 200.0),
+            ];
+            SparseColMat::try_new_from_triplets(2, 2, &t).unwrap()
+        }
+        fn force_scale(&self, _: &[f64]) -> f64 {
+            1.0
+        }
+    }
+
+    #[test]
+    fn converges_through_indefinite_region() {
+        let mut x = [-1.2, 1.0];
+        let c = Criterion { tol: 1e-12, abs_floor: 1e-14, max_iter: 200 };
+        let r = Newton::new().minimize(&Rosen, &mut x, &c);
+        assert_eq!(r.status, Status::Converged, "{r:?}");
+        assert!((x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8, "{x:?}");
+        assert!(r.iterations < 100 && r.linear_solves >= r.iterations);
+    }
+
+    #[test]
+    fn max_iterations_is_reported_honestly() {
+        let mut x = [-1.2, 1.0];
+        let c = Criterion { tol: 1e-12, abs_floor: 1e-14, max_iter: 2 };
+        let r = Newton::new().minimize(&Rosen, &mut x, &c);
+        assert_eq!(r.status, Status::MaxIterations);
+        assert_eq!(r.iterations, 2);
+        assert!(r.residual > c.tol);
+    }
+}
