@@ -2,6 +2,8 @@
 //! from the solver, and every solver returns an honest `Report`.
 
 pub mod criterion;
+pub mod fire;
+pub mod lbfgs;
 pub mod problem;
 pub mod status;
 
