@@ -1,1 +1,10 @@
-//! See docs/architecture.md.
+//! Quasi-static shear sweeps: a network is sheared step by step along a strain grid, each
+//! step warm-started from the previous relaxed state plus the linear-response tangent, and
+//! relaxed under one of three boundary modes. The `fibernet sweep` command and the pipeline's
+//! sweep stage both call `run_sweep`.
+
+pub mod protocol;
+pub mod row;
+
+pub use protocol::{BoundaryMode, ProtocolError, SolverKind, SweepProtocol, log_grid};
+pub use row::{LinearRow, SweepRow, finite_difference_k, rows_to_dataframe};
