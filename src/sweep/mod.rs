@@ -3,6 +3,7 @@
 //! relaxed under one of three boundary modes. The `fibernet sweep` command and the pipeline's
 //! sweep stage both call `run_sweep`.
 
+pub mod affine;
 pub mod protocol;
 pub mod row;
 
