@@ -1,27 +1,20 @@
-//! Moduli of the affine deformation of the reference network, from the segment directions.
+//! The normal modulus of the affine deformation, the first guess of −dτ/dε when the free
+//! normal boundaries are solved for τ = 0.
 
 use crate::network::graph::Network;
 
-/// Affine moduli per unit reference volume with μ = `mu`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AffineModuli {
-    /// Shear modulus G_aff = (μ/V) Σ_j ℓ_j n_x² n_y² (docs/model.md).
-    pub shear: f64,
-    /// Normal modulus C_yyyy = (1/V) ∂²E/∂ε² = (μ/V) Σ_j ℓ_j n_y⁴.
-    pub normal: f64,
-}
-
-pub fn affine_moduli(net: &Network, mu: f64) -> AffineModuli {
-    let (mut shear, mut normal) = (0.0, 0.0);
-    for s in &net.segments {
-        let d = net.reference_vector(s);
-        let len2: f64 = d.iter().map(|v| v * v).sum();
-        let (nx2, ny2) = (d[0] * d[0] / len2, d[1] * d[1] / len2);
-        shear += s.rest_length * nx2 * ny2;
-        normal += s.rest_length * ny2 * ny2;
-    }
-    let v = net.volume();
-    AffineModuli { shear: mu * shear / v, normal: mu * normal / v }
+/// C_yyyy = (1/V) ∂²E/∂ε² of the affine deformation = (μ/V) Σ_j ℓ_j n_y⁴, with n the
+/// reference segment direction.
+pub fn affine_normal_modulus(net: &Network, mu: f64) -> f64 {
+    let sum: f64 = net
+        .segments
+        .iter()
+        .map(|s| {
+            let d = net.reference_vector(s);
+            d[1].powi(4) / s.rest_length.powi(3)
+        })
+        .sum();
+    mu * sum / net.volume()
 }
 
 #[cfg(test)]
@@ -44,16 +37,17 @@ mod tests {
     }
 
     #[test]
-    fn triangular_lattice_has_the_analytic_affine_moduli() {
+    fn triangular_lattice_has_the_analytic_affine_normal_modulus() {
         let net = triangular_cell();
         for s in &net.segments {
             let d = net.reference_vector(s);
             assert!(((d[0] * d[0] + d[1] * d[1]).sqrt() - 1.0).abs() < 1e-15);
         }
-        let m = affine_moduli(&net, 1.0);
-        // G_aff = (√3/4) μ/ℓ₀ and C_yyyy = (3√3/4) μ/ℓ₀ for the triangular lattice.
-        assert!((m.shear - 3f64.sqrt() / 4.0).abs() < 1e-15, "{}", m.shear);
-        assert!((m.normal - 3.0 * 3f64.sqrt() / 4.0).abs() < 1e-15, "{}", m.normal);
-        assert_eq!(affine_moduli(&net, 2.5).shear, 2.5 * m.shear);
+        // C_yyyy = (3√3/4) μ/ℓ₀ for the triangular lattice (four bonds at ±60° per cell).
+        let c = affine_normal_modulus(&net, 1.0);
+        assert!((c - 3.0 * 3f64.sqrt() / 4.0).abs() < 1e-15, "{c}");
+        assert_eq!(affine_normal_modulus(&net, 2.5), 2.5 * c);
+        // The same cell gives the analytic G_aff = (√3/4) μ/ℓ₀ in network::stats.
+        assert!((crate::network::stats::g_aff(&net) - 3f64.sqrt() / 4.0).abs() < 1e-15);
     }
 }
