@@ -1,1 +1,20 @@
-//! See docs/architecture.md.
+//! Extraction of observables from sweep curves, fits over ensembles, and the claims scorecard
+//! (issue 5). Pure functions on slices and small structs: no I/O and no physics solves; the
+//! pipeline stages feed them tables (`docs/tables.md`) through the adapters in `frames`.
+//! Conventions are written down in `docs/model.md`, section "Sweeps, ensembles and extraction".
+
+pub mod bootstrap;
+pub mod claims;
+pub mod collapse;
+pub mod critical;
+pub mod ensemble;
+pub mod error;
+pub mod exponents;
+pub mod frames;
+pub mod linear;
+pub mod onset;
+pub mod onset_fit;
+pub mod regression;
+pub mod susceptibility;
+
+pub use error::AnalysisError;

@@ -1,0 +1,114 @@
+//! Power laws of the paper, all as log–log least squares with standard errors:
+//! the stiffening exponent α (K ∼ σ^α in regime II, Fig. 2b), the large-strain K ∼ σ^{1/2},
+//! the small-strain σ ∼ γ and −τ ∼ γ² (Fig. 2a), G ∼ κ̃ → κ̃⁰ (Fig. 1a inset), and the
+//! energy split U_b ∼ κ̃, U_s ∼ κ̃² in the linear regime (Fig. 5c inset, Eqs. 14–15).
+
+use super::error::{AnalysisError, same_len};
+use super::regression::{LineFit, power_law};
+
+/// Fit y ∼ x^slope over the steps whose strain lies in [lo, hi].
+fn windowed(name: &'static str, gamma: &[f64], x: &[f64], y: &[f64], lo: f64, hi: f64) -> Result<LineFit, AnalysisError> {
+    same_len(name, x.len(), gamma.len())?;
+    same_len(name, y.len(), gamma.len())?;
+    let idx: Vec<usize> = (0..gamma.len()).filter(|&i| gamma[i] >= lo && gamma[i] <= hi).collect();
+    let xs: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
+    let ys: Vec<f64> = idx.iter().map(|&i| y[i]).collect();
+    power_law(name, &xs, &ys)
+}
+
+/// α of K ∼ σ^α over γ₀ ≤ γ ≤ γ_c (regime II).
+pub fn stiffening_exponent(gamma: &[f64], sigma: &[f64], k: &[f64], gamma_0: f64, gamma_c: f64) -> Result<LineFit, AnalysisError> {
+    windowed("alpha (K vs sigma, gamma_0..gamma_c)", gamma, sigma, k, gamma_0, gamma_c)
+}
+
+/// The exponent of K ∼ σ^e for γ ≥ `gamma_min` (the paper: 1/2 for γ ≫ γ_c; fibernet uses
+/// `gamma_min` = 3 γ_c, see docs/model.md).
+pub fn large_strain_exponent(gamma: &[f64], sigma: &[f64], k: &[f64], gamma_min: f64) -> Result<LineFit, AnalysisError> {
+    windowed("K vs sigma, gamma >= gamma_min", gamma, sigma, k, gamma_min, f64::INFINITY)
+}
+
+/// Slopes of σ ∼ γ and −τ ∼ γ² over γ ≤ `gamma_max` (steps with −τ ≤ 0 are left out of the
+/// second fit and show up as a smaller `n`).
+pub fn small_strain_slopes(gamma: &[f64], sigma: &[f64], tau: &[f64], gamma_max: f64) -> Result<(LineFit, LineFit), AnalysisError> {
+    let minus_tau: Vec<f64> = tau.iter().map(|t| -t).collect();
+    Ok((
+        windowed("sigma vs gamma", gamma, gamma, sigma, 0.0, gamma_max)?,
+        windowed("-tau vs gamma", gamma, gamma, &minus_tau, 0.0, gamma_max)?,
+    ))
+}
+
+/// Slopes of G ∼ κ̃^s on the bend branch (G ≤ `bend_below` · max G) and on the stretch branch
+/// (G ≥ `stretch_above` · max G). fibernet uses 0.05 and 0.8.
+pub fn modulus_kappa_slopes(
+    kappa_tilde: &[f64],
+    g: &[f64],
+    bend_below: f64,
+    stretch_above: f64,
+) -> Result<(LineFit, LineFit), AnalysisError> {
+    same_len("g", g.len(), kappa_tilde.len())?;
+    if !(bend_below > 0.0 && bend_below < stretch_above && stretch_above <= 1.0) {
+        return Err(AnalysisError::Range { name: "bend_below", value: bend_below, allowed: "0 < bend_below < stretch_above <= 1" });
+    }
+    let g_max = g.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let branch = |keep: &dyn Fn(f64) -> bool| -> (Vec<f64>, Vec<f64>) {
+        kappa_tilde.iter().zip(g).filter(|(_, v)| keep(**v)).map(|(k, v)| (*k, *v)).unzip()
+    };
+    let (kb, gb) = branch(&|v| v <= bend_below * g_max);
+    let (ks, gs) = branch(&|v| v >= stretch_above * g_max);
+    Ok((power_law("G vs kappa_tilde (bend branch)", &kb, &gb)?, power_law("G vs kappa_tilde (stretch branch)", &ks, &gs)?))
+}
+
+/// Fraction U_b / (U_b + U_s) of the energy stored in bending; `None` when no energy is stored.
+pub fn bend_fraction(u_bend: f64, u_stretch: f64) -> Option<f64> {
+    let total = u_bend + u_stretch;
+    (total > 0.0 && total.is_finite()).then(|| u_bend / total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gm() -> Vec<f64> {
+        (0..50).map(|i| 1e-3 * 10f64.powf(i as f64 / 12.0)).collect()
+    }
+
+    #[test]
+    fn regime_exponents_of_a_piecewise_power_law() {
+        let g = gm();
+        // σ ∝ γ^4 in regime II (0.05..0.3) with K ∝ σ^0.75 ⇔ K ∝ γ^3.
+        let sigma: Vec<f64> = g.iter().map(|x| x.powi(4)).collect();
+        let k: Vec<f64> = g.iter().map(|x| 4.0 * x.powi(3)).collect();
+        let a = stiffening_exponent(&g, &sigma, &k, 0.05, 0.3).unwrap();
+        assert!((a.slope - 0.75).abs() < 1e-10);
+        let s2: Vec<f64> = g.iter().map(|x| x * x).collect();
+        let k2: Vec<f64> = g.iter().map(|x| 2.0 * x).collect();
+        assert!((large_strain_exponent(&g, &s2, &k2, 1.0).unwrap().slope - 0.5).abs() < 1e-10);
+    }
+
+    #[test]
+    fn small_strain_slopes_ignore_wrong_sign_steps() {
+        let g = gm();
+        let sigma: Vec<f64> = g.iter().map(|x| 0.1 * x).collect();
+        let mut tau: Vec<f64> = g.iter().map(|x| -0.3 * x * x).collect();
+        tau[0] = 1e-9;
+        let (s, t) = small_strain_slopes(&g, &sigma, &tau, 1e-2).unwrap();
+        assert!((s.slope - 1.0).abs() < 1e-10 && (t.slope - 2.0).abs() < 1e-10);
+        assert_eq!(s.n, t.n + 1);
+    }
+
+    #[test]
+    fn modulus_crossover_slopes() {
+        let kt: Vec<f64> = (0..25).map(|i| 1e-7 * 10f64.powf(i as f64 / 4.0)).collect();
+        let g: Vec<f64> = kt.iter().map(|k| 1.0 / (1.0 + 1e-3 / k)).collect();
+        let (b, s) = modulus_kappa_slopes(&kt, &g, 0.05, 0.8).unwrap();
+        assert!((b.slope - 1.0).abs() < 0.05, "bend slope {}", b.slope);
+        assert!(s.slope.abs() < 0.1, "stretch slope {}", s.slope);
+        assert!(modulus_kappa_slopes(&kt, &vec![1.0; 25], 0.05, 0.8).is_err(), "flat G has no bend branch");
+    }
+
+    #[test]
+    fn bend_fraction_is_defined_only_with_energy() {
+        assert_eq!(bend_fraction(3.0, 1.0), Some(0.75));
+        assert_eq!(bend_fraction(0.0, 0.0), None);
+    }
+}
