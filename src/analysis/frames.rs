@@ -1,1 +1,240 @@
-//! (in progress)
+//! Adapters between the analysis structs and the polars tables of `docs/tables.md`:
+//! sweeps → per-realization `Series`, curves ↔ `CurvePoint`, and the observables, fits and
+//! claims tables. Column names are exactly those of `docs/tables.md`.
+
+use std::collections::BTreeMap;
+
+use anyhow::{Context, Result};
+use polars::prelude::{Column, DataFrame, DataType};
+
+use super::claims::ClaimRow;
+use super::ensemble::{CurvePoint, Series};
+
+/// The keys of one ensemble curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveKey {
+    pub set: String,
+    pub arch: String,
+    pub kappa_tilde: f64,
+    pub mode: String,
+}
+
+type MapKey = (String, String, u64, String);
+
+fn map_key(k: &CurveKey) -> MapKey {
+    (k.set.clone(), k.arch.clone(), k.kappa_tilde.to_bits(), k.mode.clone())
+}
+
+fn f64s(df: &DataFrame, name: &str) -> Result<Vec<f64>> {
+    let col = df.column(name).with_context(|| format!("column `{name}` is missing"))?;
+    let cast = col.cast(&DataType::Float64).with_context(|| format!("column `{name}` is not numeric"))?;
+    Ok(cast.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
+fn strs(df: &DataFrame, name: &str) -> Result<Vec<String>> {
+    let col = df.column(name).with_context(|| format!("column `{name}` is missing"))?;
+    let s = col.str().with_context(|| format!("column `{name}` is not a string column"))?;
+    Ok(s.iter().map(|v| v.unwrap_or("").to_string()).collect())
+}
+
+/// Group `results/sweeps.parquet` rows into one `Series` per curve key, realization and
+/// direction, steps ordered by `step`.
+pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>> {
+    let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
+    let [kt, real, dir, step, gamma, sigma, tau, k, us, ub, ex] =
+        ["kappa_tilde", "realization", "direction", "step", "gamma", "sigma", "tau", "k", "u_stretch", "u_bend", "excess_length"]
+            .map(|c| f64s(df, c));
+    let (kt, real, dir, step) = (kt?, real?, dir?, step?);
+    let (gamma, sigma, tau, k, us, ub, ex) = (gamma?, sigma?, tau?, k?, us?, ub?, ex?);
+    let mut rows: BTreeMap<(MapKey, i64, i64), Vec<usize>> = BTreeMap::new();
+    let mut keys: BTreeMap<MapKey, CurveKey> = BTreeMap::new();
+    for i in 0..df.height() {
+        let key = CurveKey { set: set[i].clone(), arch: arch[i].clone(), kappa_tilde: kt[i], mode: mode[i].clone() };
+        let mk = map_key(&key);
+        keys.entry(mk.clone()).or_insert(key);
+        rows.entry((mk, real[i] as i64, dir[i] as i64)).or_default().push(i);
+    }
+    let mut out: BTreeMap<MapKey, Vec<Series>> = BTreeMap::new();
+    for ((mk, r, d), mut idx) in rows {
+        idx.sort_by(|a, b| step[*a].total_cmp(&step[*b]));
+        let pick = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        out.entry(mk).or_default().push(Series {
+            realization: r,
+            direction: d as f64,
+            gamma: pick(&gamma),
+            sigma: pick(&sigma),
+            tau: pick(&tau),
+            k: pick(&k),
+            u_stretch: pick(&us),
+            u_bend: pick(&ub),
+            excess_length: pick(&ex),
+        });
+    }
+    Ok(out.into_iter().map(|(mk, s)| (keys[&mk].clone(), s)).collect())
+}
+
+/// `results/curves.parquet` from ensemble curves.
+pub fn curves_frame(curves: &[(CurveKey, Vec<CurvePoint>)]) -> Result<DataFrame> {
+    let rows: Vec<(&CurveKey, &CurvePoint)> = curves.iter().flat_map(|(k, ps)| ps.iter().map(move |p| (k, p))).collect();
+    let s = |f: fn(&CurveKey) -> &str| rows.iter().map(|(k, _)| f(k).to_string()).collect::<Vec<String>>();
+    let v = |f: fn(&CurvePoint) -> f64| rows.iter().map(|(_, p)| f(p)).collect::<Vec<f64>>();
+    let cols = vec![
+        Column::new("set".into(), s(|k| &k.set)),
+        Column::new("arch".into(), s(|k| &k.arch)),
+        Column::new("kappa_tilde".into(), rows.iter().map(|(k, _)| k.kappa_tilde).collect::<Vec<f64>>()),
+        Column::new("mode".into(), s(|k| &k.mode)),
+        Column::new("gamma".into(), v(|p| p.gamma)),
+        Column::new("n".into(), rows.iter().map(|(_, p)| p.n as u32).collect::<Vec<u32>>()),
+        Column::new("sigma".into(), v(|p| p.sigma)),
+        Column::new("sigma_sem".into(), v(|p| p.sigma_sem)),
+        Column::new("tau".into(), v(|p| p.tau)),
+        Column::new("tau_sem".into(), v(|p| p.tau_sem)),
+        Column::new("k".into(), v(|p| p.k)),
+        Column::new("k_sem".into(), v(|p| p.k_sem)),
+        Column::new("u_stretch".into(), v(|p| p.u_stretch)),
+        Column::new("u_bend".into(), v(|p| p.u_bend)),
+        Column::new("bend_fraction".into(), rows.iter().map(|(_, p)| p.bend_fraction).collect::<Vec<Option<f64>>>()),
+        Column::new("excess_length".into(), v(|p| p.excess_length)),
+        Column::new("excess_length_sem".into(), v(|p| p.excess_length_sem)),
+    ];
+    Ok(DataFrame::new(rows.len(), cols)?)
+}
+
+/// Ensemble curves back from `results/curves.parquet`, rows in table order within a key.
+pub fn curves_from_frame(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<CurvePoint>)>> {
+    let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
+    let names = ["kappa_tilde", "gamma", "n", "sigma", "sigma_sem", "tau", "tau_sem", "k", "k_sem", "u_stretch", "u_bend", "bend_fraction", "excess_length", "excess_length_sem"];
+    let c: Vec<Vec<f64>> = names.iter().map(|n| f64s(df, n)).collect::<Result<_>>()?;
+    let mut out: BTreeMap<MapKey, (CurveKey, Vec<CurvePoint>)> = BTreeMap::new();
+    for i in 0..df.height() {
+        let key = CurveKey { set: set[i].clone(), arch: arch[i].clone(), kappa_tilde: c[0][i], mode: mode[i].clone() };
+        let bf = c[11][i];
+        let p = CurvePoint {
+            gamma: c[1][i],
+            n: c[2][i] as usize,
+            sigma: c[3][i],
+            sigma_sem: c[4][i],
+            tau: c[5][i],
+            tau_sem: c[6][i],
+            k: c[7][i],
+            k_sem: c[8][i],
+            u_stretch: c[9][i],
+            u_bend: c[10][i],
+            bend_fraction: bf.is_finite().then_some(bf),
+            excess_length: c[12][i],
+            excess_length_sem: c[13][i],
+        };
+        out.entry(map_key(&key)).or_insert_with(|| (key, Vec::new())).1.push(p);
+    }
+    Ok(out.into_values().collect())
+}
+
+/// One row of `results/observables.parquet`; `None` is written as null (not measured).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ObservableRow {
+    pub set: String,
+    pub arch: String,
+    pub kappa_tilde: f64,
+    pub mode: String,
+    /// −1 for the ensemble curve.
+    pub realization: i64,
+    pub z: f64,
+    pub l_over_lc: f64,
+    pub l_c: f64,
+    pub rho_tilde: f64,
+    pub g: Option<f64>,
+    pub g_aff: f64,
+    pub gamma_0: Option<f64>,
+    pub gamma_0_rule: String,
+    pub sigma_0: Option<f64>,
+    pub tau_0: Option<f64>,
+    pub k_0: Option<f64>,
+    pub gamma_c: Option<f64>,
+    pub gamma_c_alt: Option<f64>,
+    pub chi: Option<f64>,
+    pub alpha: Option<f64>,
+    pub k_sigma_exponent: Option<f64>,
+    pub u_b_linear: Option<f64>,
+    pub u_s_linear: Option<f64>,
+}
+
+/// `results/observables.parquet`.
+pub fn observables_frame(rows: &[ObservableRow]) -> Result<DataFrame> {
+    let s = |f: fn(&ObservableRow) -> &str| rows.iter().map(|r| f(r).to_string()).collect::<Vec<String>>();
+    let v = |f: fn(&ObservableRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    let o = |f: fn(&ObservableRow) -> Option<f64>| rows.iter().map(f).collect::<Vec<Option<f64>>>();
+    let cols = vec![
+        Column::new("set".into(), s(|r| &r.set)),
+        Column::new("arch".into(), s(|r| &r.arch)),
+        Column::new("kappa_tilde".into(), v(|r| r.kappa_tilde)),
+        Column::new("mode".into(), s(|r| &r.mode)),
+        Column::new("realization".into(), rows.iter().map(|r| r.realization).collect::<Vec<i64>>()),
+        Column::new("z".into(), v(|r| r.z)),
+        Column::new("l_over_lc".into(), v(|r| r.l_over_lc)),
+        Column::new("l_c".into(), v(|r| r.l_c)),
+        Column::new("rho_tilde".into(), v(|r| r.rho_tilde)),
+        Column::new("g".into(), o(|r| r.g)),
+        Column::new("g_aff".into(), v(|r| r.g_aff)),
+        Column::new("gamma_0".into(), o(|r| r.gamma_0)),
+        Column::new("gamma_0_rule".into(), s(|r| &r.gamma_0_rule)),
+        Column::new("sigma_0".into(), o(|r| r.sigma_0)),
+        Column::new("tau_0".into(), o(|r| r.tau_0)),
+        Column::new("k_0".into(), o(|r| r.k_0)),
+        Column::new("gamma_c".into(), o(|r| r.gamma_c)),
+        Column::new("gamma_c_alt".into(), o(|r| r.gamma_c_alt)),
+        Column::new("chi".into(), o(|r| r.chi)),
+        Column::new("alpha".into(), o(|r| r.alpha)),
+        Column::new("k_sigma_exponent".into(), o(|r| r.k_sigma_exponent)),
+        Column::new("u_b_linear".into(), o(|r| r.u_b_linear)),
+        Column::new("u_s_linear".into(), o(|r| r.u_s_linear)),
+    ];
+    Ok(DataFrame::new(rows.len(), cols)?)
+}
+
+/// One row of `results/fits.parquet`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitRow {
+    pub quantity: String,
+    pub scope: String,
+    pub value: f64,
+    pub stderr: f64,
+    pub ci_low: f64,
+    pub ci_high: f64,
+    pub n: usize,
+    pub method: String,
+}
+
+/// `results/fits.parquet`.
+pub fn fits_frame(rows: &[FitRow]) -> Result<DataFrame> {
+    let s = |f: fn(&FitRow) -> &str| rows.iter().map(|r| f(r).to_string()).collect::<Vec<String>>();
+    let v = |f: fn(&FitRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    let cols = vec![
+        Column::new("quantity".into(), s(|r| &r.quantity)),
+        Column::new("scope".into(), s(|r| &r.scope)),
+        Column::new("value".into(), v(|r| r.value)),
+        Column::new("stderr".into(), v(|r| r.stderr)),
+        Column::new("ci_low".into(), v(|r| r.ci_low)),
+        Column::new("ci_high".into(), v(|r| r.ci_high)),
+        Column::new("n".into(), rows.iter().map(|r| r.n as u32).collect::<Vec<u32>>()),
+        Column::new("method".into(), s(|r| &r.method)),
+    ];
+    Ok(DataFrame::new(rows.len(), cols)?)
+}
+
+/// `results/claims.parquet`; measured and error are null when not measured.
+pub fn claims_frame(rows: &[ClaimRow]) -> Result<DataFrame> {
+    let s = |f: fn(&ClaimRow) -> &str| rows.iter().map(|r| f(r).to_string()).collect::<Vec<String>>();
+    let cols = vec![
+        Column::new("claim".into(), s(|r| r.claim)),
+        Column::new("reference".into(), s(|r| r.reference)),
+        Column::new("paper_value".into(), s(|r| r.paper_value)),
+        Column::new("measured".into(), rows.iter().map(|r| r.measured).collect::<Vec<Option<f64>>>()),
+        Column::new("error".into(), rows.iter().map(|r| r.error).collect::<Vec<Option<f64>>>()),
+        Column::new("tolerance".into(), s(|r| &r.tolerance)),
+        Column::new("ci_tolerance".into(), s(|r| &r.ci_tolerance)),
+        Column::new("status".into(), s(|r| r.status.as_str())),
+        Column::new("profile".into(), s(|r| &r.profile)),
+        Column::new("note".into(), s(|r| &r.note)),
+    ];
+    Ok(DataFrame::new(rows.len(), cols)?)
+}
