@@ -27,7 +27,8 @@ fn sweeps() -> DataFrame {
                 ] {
                     cols.entry(c).or_default().push(v);
                 }
-                for (c, v) in [("set", "lat"), ("arch", "triangular"), ("mode", "fixed")] {
+                let status = if real == 1 && step == 3 && dir < 0.0 { "max_iterations" } else { "converged" };
+                for (c, v) in [("set", "lat"), ("arch", "triangular"), ("mode", "fixed"), ("status", status)] {
                     strs.entry(c).or_default().push(v.to_string());
                 }
             }
@@ -44,7 +45,7 @@ fn sweeps_to_curves_and_back() {
     assert_eq!(grouped.len(), 1);
     assert_eq!(grouped[0].1.len(), 4, "two realizations × two directions");
     let curve = ensemble_curve(&grouped[0].1).unwrap();
-    assert_eq!(curve.len(), 4);
+    assert_eq!(curve.len(), 3, "the strain with an unconverged step is left out");
     assert!(curve.iter().all(|p| (p.tau + p.gamma * p.gamma).abs() < 1e-15), "±γ removes the odd part of τ");
     let table = vec![(grouped[0].0.clone(), curve)];
     let df = curves_frame(&table).unwrap();

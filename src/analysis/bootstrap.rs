@@ -31,35 +31,50 @@ pub fn bootstrap<F>(n_groups: usize, resamples: usize, seed: u64, stat: F) -> Re
 where
     F: Fn(&[usize]) -> Option<f64>,
 {
+    let mut e = bootstrap_many(n_groups, resamples, seed, 1, |idx| stat(idx).map(|v| vec![v]))?;
+    Ok(e.remove(0))
+}
+
+/// As `bootstrap`, for `k` statistics computed together on each draw (one fit, several
+/// parameters); a draw counts only where all `k` are defined and finite.
+pub fn bootstrap_many<F>(n_groups: usize, resamples: usize, seed: u64, k: usize, stat: F) -> Result<Vec<Estimate>, AnalysisError>
+where
+    F: Fn(&[usize]) -> Option<Vec<f64>>,
+{
     if n_groups == 0 {
         return Err(AnalysisError::TooFew { name: "realizations", have: 0, need: 1 });
     }
     if resamples < 2 {
         return Err(AnalysisError::Range { name: "resamples", value: resamples as f64, allowed: ">= 2" });
     }
+    let defined = |v: Option<Vec<f64>>| v.filter(|v| v.len() == k && v.iter().all(|x| x.is_finite()));
     let all: Vec<usize> = (0..n_groups).collect();
-    let value = stat(&all)
-        .filter(|v| v.is_finite())
-        .ok_or(AnalysisError::Degenerate { name: "statistic", why: "not defined on the full sample" })?;
+    let values = defined(stat(&all)).ok_or(AnalysisError::Degenerate { name: "statistic", why: "not defined on the full sample" })?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut draws = Vec::with_capacity(resamples);
+    let mut draws: Vec<Vec<f64>> = vec![Vec::with_capacity(resamples); k];
     let mut pick = vec![0usize; n_groups];
     for _ in 0..resamples {
         for p in pick.iter_mut() {
             *p = rng.random_range(0..n_groups);
         }
         pick.sort_unstable();
-        if let Some(v) = stat(&pick).filter(|v| v.is_finite()) {
-            draws.push(v);
+        if let Some(v) = defined(stat(&pick)) {
+            draws.iter_mut().zip(v).for_each(|(d, x)| d.push(x));
         }
     }
-    if draws.len() < 2 {
-        return Err(AnalysisError::TooFew { name: "defined bootstrap resamples", have: draws.len(), need: 2 });
+    if draws[0].len() < 2 {
+        return Err(AnalysisError::TooFew { name: "defined bootstrap resamples", have: draws[0].len(), need: 2 });
     }
-    let m = draws.iter().sum::<f64>() / draws.len() as f64;
-    let stderr = (draws.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (draws.len() - 1) as f64).sqrt();
-    draws.sort_by(f64::total_cmp);
-    Ok(Estimate { value, stderr, ci_low: quantile(&draws, 0.025), ci_high: quantile(&draws, 0.975), n_resamples: draws.len(), n_groups })
+    Ok(values
+        .into_iter()
+        .zip(draws)
+        .map(|(value, mut d)| {
+            let m = d.iter().sum::<f64>() / d.len() as f64;
+            let stderr = (d.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (d.len() - 1) as f64).sqrt();
+            d.sort_by(f64::total_cmp);
+            Estimate { value, stderr, ci_low: quantile(&d, 0.025), ci_high: quantile(&d, 0.975), n_resamples: d.len(), n_groups }
+        })
+        .collect())
 }
 
 /// Linear-interpolated quantile of sorted data.
@@ -101,5 +116,6 @@ mod tests {
         assert!(bootstrap(0, 100, 1, |_| Some(1.0)).is_err());
         assert!(bootstrap(3, 1, 1, |_| Some(1.0)).is_err());
         assert!(bootstrap(3, 100, 1, |_| None).is_err());
+        assert!(bootstrap_many(3, 100, 1, 2, |_| Some(vec![1.0])).is_err(), "a statistic of the wrong arity is undefined");
     }
 }

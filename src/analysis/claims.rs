@@ -64,7 +64,8 @@ const fn c(id: &'static str, claim: &'static str, reference: &'static str, paper
     ClaimSpec { id, claim, reference, paper_value, measure, tolerance }
 }
 
-/// Every claim of issue 5 item 5 with its paper-profile tolerance, in scorecard order.
+/// Every claim of issue 5 item 5 with its paper-profile tolerance, in scorecard order, plus the
+/// energy scalings of Fig. 5c (tolerances chosen in fibernet; issue 5 gives none).
 pub const CLAIMS: &[ClaimSpec] = &[
     c("g_kappa_bend", "G ∼ κ̃ (bend regime)", "Fig. 1a inset", "slope 1", "slope of ln G vs ln κ̃, bend branch", around(1.0, 0.05)),
     c("g_kappa_stretch", "G ∼ κ̃⁰ (stretch regime)", "Fig. 1a inset", "slope 0", "slope of ln G vs ln κ̃, stretch branch", around(0.0, 0.1)),
@@ -87,6 +88,8 @@ pub const CLAIMS: &[ClaimSpec] = &[
     c("free_normal", "no stiffening below γ_c with free normal boundaries", "Fig. 10 / Sec. IV", "K ≈ G", "max K/G for γ < γ_c", Tolerance::AtMost(2.0)),
     c("softening_dip", "softening dip at z = 3.8", "Fig. 10", "K dips below G", "1 − min K/G before stiffening", Tolerance::AtLeast(0.01)),
     c("softening_undulated", "no softening with undulations (z = 3.8)", "Fig. 10", "no dip", "1 − min K/G before stiffening", Tolerance::AtMost(0.005)),
+    c("u_b_kappa", "U_b ∼ κ̃ in the linear regime (floppy networks)", "Eq. 15, Fig. 5c inset", "slope 1", "slope of ln U_b vs ln κ̃ at small strain", around(1.0, 0.1)),
+    c("u_s_kappa", "U_s ∼ κ̃² in the linear regime (floppy networks)", "Eq. 14, Fig. 5c inset", "slope 2", "slope of ln U_s vs ln κ̃ at small strain", around(2.0, 0.3)),
     c("zeta_mikado", "ζ ≈ 2/5 for Mikado", "Sec. III", "0.4", "ζ of the Mikado collapse", around(0.4, 0.15)),
 ];
 
@@ -275,7 +278,7 @@ mod tests {
     fn markdown_has_a_row_per_claim_and_counts() {
         let rows = scorecard(&BTreeMap::from([("sigma_gamma".to_string(), m(1.0))]), &BTreeMap::new(), "paper");
         let md = render_markdown(&rows);
-        assert!(md.contains("1 reproduced, 0 not reproduced, 21 not measured, of 22"));
+        assert!(md.contains("1 reproduced, 0 not reproduced, 23 not measured, of 24"));
         assert_eq!(md.lines().filter(|l| l.starts_with("| ")).count(), CLAIMS.len() + 1);
         assert!(md.contains("| σ ∼ γ at small strain | Fig. 2a | slope 1 | 1.00 ± 0.0100 | 1.00 ± 0.0300 |"));
     }

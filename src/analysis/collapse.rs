@@ -10,7 +10,7 @@
 
 use std::collections::BTreeMap;
 
-use super::bootstrap::{Estimate, bootstrap};
+use super::bootstrap::{Estimate, bootstrap_many};
 use super::error::AnalysisError;
 use super::regression::ols;
 
@@ -74,7 +74,7 @@ pub fn fit_collapse(points: &[CollapsePoint], fit_l_r: bool) -> Result<CollapseF
     let spread = |l_r: f64| profile(l_r).map_or(f64::INFINITY, |f| f.spread);
     let fit = if fit_l_r {
         let hi = distinct[0] * (1.0 - 1e-6);
-        let steps = 400;
+        let steps = 100;
         let grid: Vec<f64> = (0..=steps).map(|i| hi * i as f64 / steps as f64).collect();
         let best = (0..grid.len()).min_by(|a, b| spread(grid[*a]).total_cmp(&spread(grid[*b]))).expect("grid is not empty");
         let (mut a, mut b) = (grid[best.saturating_sub(1)], grid[(best + 1).min(steps)]);
@@ -107,9 +107,9 @@ pub fn bootstrap_collapse(
         fit_collapse(&pts, fit_l_r).ok()
     };
     fit_collapse(points, fit_l_r)?;
-    let zeta = bootstrap(groups.len(), resamples, seed, |idx| fit_on(idx).map(|f| f.zeta))?;
-    let l_r = bootstrap(groups.len(), resamples, seed, |idx| fit_on(idx).map(|f| f.l_r))?;
-    Ok((zeta, l_r))
+    let mut e = bootstrap_many(groups.len(), resamples, seed, 2, |idx| fit_on(idx).map(|f| vec![f.zeta, f.l_r]))?;
+    let l_r = e.pop().expect("two statistics");
+    Ok((e.pop().expect("two statistics"), l_r))
 }
 
 #[cfg(test)]

@@ -58,6 +58,12 @@ pub fn modulus_kappa_slopes(
     Ok((power_law("G vs kappa_tilde (bend branch)", &kb, &gb)?, power_law("G vs kappa_tilde (stretch branch)", &ks, &gs)?))
 }
 
+/// Slopes of U_b ∼ κ̃^s and U_s ∼ κ̃^s at one small strain over bend-dominated networks
+/// (Eqs. 14–15: 1 and 2).
+pub fn energy_kappa_slopes(kappa_tilde: &[f64], u_bend: &[f64], u_stretch: &[f64]) -> Result<(LineFit, LineFit), AnalysisError> {
+    Ok((power_law("U_b vs kappa_tilde", kappa_tilde, u_bend)?, power_law("U_s vs kappa_tilde", kappa_tilde, u_stretch)?))
+}
+
 /// Fraction U_b / (U_b + U_s) of the energy stored in bending; `None` when no energy is stored.
 pub fn bend_fraction(u_bend: f64, u_stretch: f64) -> Option<f64> {
     let total = u_bend + u_stretch;
@@ -104,6 +110,16 @@ mod tests {
         assert!((b.slope - 1.0).abs() < 0.05, "bend slope {}", b.slope);
         assert!(s.slope.abs() < 0.1, "stretch slope {}", s.slope);
         assert!(modulus_kappa_slopes(&kt, &vec![1.0; 25], 0.05, 0.8).is_err(), "flat G has no bend branch");
+    }
+
+    #[test]
+    fn energy_slopes_of_the_floppy_limit() {
+        let kt = [1e-6, 1e-5, 1e-4];
+        let ub: Vec<f64> = kt.iter().map(|k| 3.0 * k).collect();
+        let us: Vec<f64> = kt.iter().map(|k| 50.0 * k * k).collect();
+        let (b, s) = energy_kappa_slopes(&kt, &ub, &us).unwrap();
+        assert!((b.slope - 1.0).abs() < 1e-12 && (s.slope - 2.0).abs() < 1e-12);
+        assert!(energy_kappa_slopes(&kt, &ub, &[0.0; 3]).is_err(), "no stretching energy: no slope");
     }
 
     #[test]

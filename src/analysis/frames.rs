@@ -38,17 +38,19 @@ fn strs(df: &DataFrame, name: &str) -> Result<Vec<String>> {
 }
 
 /// Group `results/sweeps.parquet` rows into one `Series` per curve key, realization and
-/// direction, steps ordered by `step`.
+/// direction, steps ordered by `step`. Steps whose `status` is not "converged" are left out
+/// (they then drop out of the ensemble curve at that strain, see `ensemble_curve`).
 pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>> {
     let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
     let [kt, real, dir, step, gamma, sigma, tau, k, us, ub, ex] =
         ["kappa_tilde", "realization", "direction", "step", "gamma", "sigma", "tau", "k", "u_stretch", "u_bend", "excess_length"]
             .map(|c| f64s(df, c));
     let (kt, real, dir, step) = (kt?, real?, dir?, step?);
+    let status = strs(df, "status")?;
     let (gamma, sigma, tau, k, us, ub, ex) = (gamma?, sigma?, tau?, k?, us?, ub?, ex?);
     let mut rows: BTreeMap<(MapKey, i64, i64), Vec<usize>> = BTreeMap::new();
     let mut keys: BTreeMap<MapKey, CurveKey> = BTreeMap::new();
-    for i in 0..df.height() {
+    for i in (0..df.height()).filter(|&i| status[i] == "converged") {
         let key = CurveKey { set: set[i].clone(), arch: arch[i].clone(), kappa_tilde: kt[i], mode: mode[i].clone() };
         let mk = map_key(&key);
         keys.entry(mk.clone()).or_insert(key);
