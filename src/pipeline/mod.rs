@@ -1,1 +1,21 @@
-//! See docs/architecture.md.
+//! The pipeline engine: a declarative `pipeline.toml`, tasks keyed by content hash, a
+//! verified Parquet store, a lock, a planner that builds the DAG from what figures need,
+//! and a local parallel executor. See docs/architecture.md and README "Running the pipeline".
+//!
+//! The engine is generic: a [`stage::Stage`] is any pure function from its parameters and
+//! its inputs' tables to one table. Science stages register themselves in a
+//! [`stage::Registry`]; the engine never knows what they compute.
+
+pub mod config;
+pub mod dag;
+pub mod executor;
+pub mod key;
+pub mod location;
+pub mod lock;
+pub mod planner;
+pub mod progress;
+pub mod stage;
+pub mod status;
+pub mod store;
+pub mod tidy;
+pub mod validate;

@@ -1,0 +1,251 @@
+//! The `pipeline.toml` format. Raw (span-carrying) types mirror the file; [`validate`]
+//! turns them into the checked types below, so every error can name FILE:LINE and the key.
+//!
+//! ```toml
+//! [profile.ci.networks.tri]          # one network family: arch, size, one target, seeds
+//! arch = "triangular"                # triangular | fcc | mikado
+//! size = 16                          # lattice: cells per side (integer ≥ 4); mikado: box width W/L
+//! p = 0.6                            # exactly one of p (lattices) | z | l_over_lc | density (mikado)
+//! realizations = 2
+//! seed = 1                           # realization r uses seed + r
+//!
+//! [profile.ci.protocols.fixed]       # one strain protocol
+//! gamma_min = 1e-3                   # 0 < gamma_min < gamma_max
+//! gamma_max = 1.0
+//! per_decade = 5                     # log-spaced steps per decade (≥ 1)
+//! kappa_tilde = [1e-3, 1e-4]         # κ̃ (Eq. 2), each > 0: one sweep task per value
+//! mode = "fixed"                     # fixed | free | prestrain (then eps0 is required)
+//! directions = [1, -1]               # shear directions, each ±1
+//! solver = "newton"                  # newton | lbfgs | fire
+//! tol = 1e-10
+//!
+//! [profile.ci.figures.fig2a]         # what a figure needs decides which tasks exist
+//! needs = [{ network = "tri", protocol = "fixed" },          # sweeps → extract → fit
+//!          { network = "tri", linear = [1e-3, 1e-2] }]       # G at γ = 0 only
+//! plot = { xscale = "log" }          # free-form plot settings: change one, rerun one figure
+//! ```
+//!
+//! [`validate`]: super::validate
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::key::Params;
+
+/// Network architecture (see docs/architecture.md, network).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Arch {
+    Triangular,
+    Fcc,
+    Mikado,
+}
+
+/// Boundary mode of a sweep: fixed volume, free normal strain, or a prestrain ε₀.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    Fixed,
+    Free,
+    Prestrain,
+}
+
+/// Minimizer of a sweep step.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    Newton,
+    Lbfgs,
+    Fire,
+}
+
+macro_rules! lowercase_name {
+    ($($t:ty),*) => {$(
+        impl $t {
+            /// The name as written in pipeline.toml.
+            pub fn as_str(&self) -> String {
+                format!("{self:?}").to_lowercase()
+            }
+        }
+    )*};
+}
+lowercase_name!(Arch, Mode, Solver);
+
+/// The whole file, as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFile {
+    pub profile: BTreeMap<String, Spanned<RawProfile>>,
+}
+
+/// One `[profile.NAME]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawProfile {
+    #[serde(default)]
+    pub networks: BTreeMap<String, Spanned<RawNetwork>>,
+    #[serde(default)]
+    pub protocols: BTreeMap<String, Spanned<RawProtocol>>,
+    pub extract: Option<RawExtract>,
+    pub fit: Option<RawFit>,
+    #[serde(default)]
+    pub figures: BTreeMap<String, Spanned<RawFigure>>,
+    pub bench: Option<Spanned<RawBench>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawNetwork {
+    pub arch: Spanned<Arch>,
+    pub size: Spanned<f64>,
+    pub p: Option<Spanned<f64>>,
+    pub z: Option<Spanned<f64>>,
+    pub l_over_lc: Option<Spanned<f64>>,
+    pub density: Option<Spanned<f64>>,
+    pub realizations: Spanned<i64>,
+    pub seed: Spanned<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawProtocol {
+    pub gamma_min: Spanned<f64>,
+    pub gamma_max: Spanned<f64>,
+    pub per_decade: Spanned<i64>,
+    pub kappa_tilde: Spanned<Vec<Spanned<f64>>>,
+    pub mode: Spanned<Mode>,
+    pub eps0: Option<Spanned<f64>>,
+    pub directions: Option<Spanned<Vec<Spanned<i64>>>>,
+    pub solver: Spanned<Solver>,
+    pub tol: Spanned<f64>,
+    pub max_iter: Option<Spanned<i64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawExtract {
+    pub gamma_0_ratio: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFit {
+    pub kappa_tilde_max: Option<Spanned<f64>>,
+    pub bootstrap: Option<Spanned<i64>>,
+    pub seed: Option<Spanned<i64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFigure {
+    pub stem: Option<Spanned<String>>,
+    pub needs: Spanned<Vec<Spanned<RawNeed>>>,
+    pub plot: Option<Params>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawNeed {
+    pub network: Spanned<String>,
+    pub protocol: Option<Spanned<String>>,
+    pub linear: Option<Spanned<Vec<Spanned<f64>>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBench {
+    pub networks: Spanned<Vec<Spanned<String>>>,
+    pub protocol: Spanned<String>,
+    pub samples: Spanned<i64>,
+}
+
+/// The network target: the quantity that fixes the dilution / density.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// Bond occupation probability, lattices only, 0 < p ≤ 1.
+    P(f64),
+    /// Average connectivity z.
+    Z(f64),
+    /// L/l_c, fiber length over mean cross-link spacing.
+    LOverLc(f64),
+    /// Mikado density n L² (rods per area in units of the rod length).
+    Density(f64),
+}
+
+impl Target {
+    /// (parameter name, value).
+    pub fn parts(&self) -> (&'static str, f64) {
+        match *self {
+            Target::P(v) => ("p", v),
+            Target::Z(v) => ("z", v),
+            Target::LOverLc(v) => ("l_over_lc", v),
+            Target::Density(v) => ("density", v),
+        }
+    }
+}
+
+/// A checked network family.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Network {
+    pub arch: Arch,
+    pub size: f64,
+    pub target: Target,
+    pub realizations: u32,
+    pub seed: u64,
+}
+
+/// A checked strain protocol.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Protocol {
+    pub gamma_min: f64,
+    pub gamma_max: f64,
+    pub per_decade: u32,
+    pub kappa_tilde: Vec<f64>,
+    pub mode: Mode,
+    pub eps0: f64,
+    pub directions: Vec<i64>,
+    pub solver: Solver,
+    pub tol: f64,
+    pub max_iter: u64,
+}
+
+/// What a figure needs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Need {
+    /// Strain sweeps of `network` under `protocol` (at all its κ̃), extraction and fit.
+    Sweep { network: String, protocol: String },
+    /// Linear modulus G of `network` at these κ̃ only (no sweep).
+    Linear { network: String, kappa_tilde: Vec<f64> },
+}
+
+/// A checked figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    pub stem: String,
+    pub needs: Vec<Need>,
+    pub plot: Params,
+}
+
+/// Benchmark cases: sweeps of these networks' first realizations under `protocol`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bench {
+    pub networks: Vec<String>,
+    pub protocol: String,
+    pub samples: u32,
+}
+
+/// One checked profile of pipeline.toml.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    pub profile: String,
+    pub networks: BTreeMap<String, Network>,
+    pub protocols: BTreeMap<String, Protocol>,
+    /// Extraction settings (`gamma_0_ratio`), passed to every extract task.
+    pub extract: Params,
+    /// Fit settings (`kappa_tilde_max`, `bootstrap`, `seed`), passed to every fit task.
+    pub fit: Params,
+    pub figures: BTreeMap<String, Figure>,
+    pub bench: Option<Bench>,
+}

@@ -1,0 +1,113 @@
+//! The local executor: runs the stale tasks of a selection on a rayon pool of `jobs`
+//! threads, wave by wave (a wave holds tasks whose stale inputs all ran in earlier waves).
+//! Results do not depend on `jobs`: each task is a pure function of its key.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow};
+use rayon::prelude::*;
+
+use super::dag::{Dag, Node};
+use super::progress::Progress;
+use super::stage::{Registry, TaskCtx};
+use super::status::{Reason, State, state_of};
+use super::store::Store;
+use super::tidy;
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Worker threads (≥ 1).
+    pub jobs: usize,
+    /// Rerun selected tasks even if cached.
+    pub force: bool,
+    /// Log lines instead of progress bars.
+    pub quiet: bool,
+}
+
+/// What a run did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunSummary {
+    /// Names of the tasks executed, in plan order.
+    pub executed: Vec<String>,
+    /// Number of selected tasks found in the store.
+    pub cached: usize,
+}
+
+/// The selected tasks that would run, with their reasons, in plan order.
+pub fn stale(dag: &Dag, store: &Store, selected: &[bool], force: bool) -> Vec<(usize, Reason)> {
+    (0..dag.nodes.len())
+        .filter(|&i| selected[i])
+        .filter_map(|i| match (force, state_of(store, &dag.nodes[i])) {
+            (_, State::Stale(r)) => Some((i, r)),
+            (true, State::Cached) => Some((i, Reason::Forced)),
+            (false, State::Cached) => None,
+        })
+        .collect()
+}
+
+/// Run the stale tasks among `selected`, then publish the tidy tables.
+pub fn run(dag: &Dag, registry: &Registry, store: &Store, selected: &[bool], opts: &RunOptions) -> Result<RunSummary> {
+    let todo = stale(dag, store, selected, opts.force);
+    let mut wave_of = vec![None::<usize>; dag.nodes.len()];
+    let mut waves: Vec<Vec<usize>> = Vec::new();
+    for &(i, _) in &todo {
+        let w = dag.nodes[i].inputs.iter().filter_map(|&j| wave_of[j].map(|w| w + 1)).max().unwrap_or(0);
+        wave_of[i] = Some(w);
+        if waves.len() <= w {
+            waves.resize(w + 1, Vec::new());
+        }
+        waves[w].push(i);
+    }
+    let mut per_stage: Vec<(String, u64)> = Vec::new();
+    for &(i, _) in &todo {
+        let stage = &dag.nodes[i].task.stage;
+        match per_stage.iter_mut().find(|(s, _)| s == stage) {
+            Some((_, n)) => *n += 1,
+            None => per_stage.push((stage.clone(), 1)),
+        }
+    }
+    let progress = Progress::new(&per_stage, opts.quiet);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.max(1)).build()?;
+    for wave in &waves {
+        let results: Vec<Result<()>> = pool.install(|| {
+            wave.par_iter()
+                .map(|&i| {
+                    let node = &dag.nodes[i];
+                    let t0 = Instant::now();
+                    run_one(dag, registry, store, node)?;
+                    progress.done(&node.task.stage, &node.task.name, t0.elapsed());
+                    Ok(())
+                })
+                .collect()
+        });
+        if let Some(err) = results.into_iter().find_map(Result::err) {
+            progress.finish();
+            return Err(err);
+        }
+    }
+    progress.finish();
+    tidy::publish(dag, registry, store)?;
+    let executed = todo.iter().map(|&(i, _)| dag.nodes[i].task.name.clone()).collect();
+    let cached = selected.iter().filter(|&&s| s).count() - todo.len();
+    Ok(RunSummary { executed, cached })
+}
+
+/// Run one task whose inputs are in the store, and store its output.
+pub fn run_one(dag: &Dag, registry: &Registry, store: &Store, node: &Node) -> Result<()> {
+    let name = &node.task.name;
+    let inputs = node
+        .inputs
+        .iter()
+        .map(|&j| {
+            let n = &dag.nodes[j];
+            store.load(&n.task.stage, &n.key).with_context(|| format!("input `{}` of `{name}`", n.task.name))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let ctx = TaskCtx { name, key: &node.key, params: &node.task.params, results: store.results() };
+    let mut df = registry
+        .get(&node.task.stage)?
+        .run(&ctx, &inputs)
+        .map_err(|e| anyhow!("task `{name}` failed: {e:#}"))?;
+    store.save(node, &mut df).with_context(|| format!("storing `{name}`"))
+}

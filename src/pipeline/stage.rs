@@ -1,0 +1,72 @@
+//! The stage abstraction: what a science stage implements, and the registry of stages.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use anyhow::{Result, bail};
+use polars::prelude::DataFrame;
+
+use super::key::Params;
+
+/// What a running task knows about itself.
+pub struct TaskCtx<'a> {
+    /// Task name, e.g. `sweep/tri/r0/fixed/k0.001/+1` (stable across parameter changes).
+    pub name: &'a str,
+    /// Task key (sha256, see [`super::key::task_key`]).
+    pub key: &'a str,
+    /// Canonical parameters; the task must depend on nothing else but its inputs.
+    pub params: &'a Params,
+    /// The results directory (`results/`): figures and other non-table files go below it.
+    pub results: &'a Path,
+}
+
+/// One kind of task. `run` must be a pure function of `ctx.params` and `inputs` (seed any
+/// randomness from the parameters), so that any process may run any task.
+pub trait Stage: Send + Sync {
+    /// Stage name, as used in task names, the store layout and `--stage`.
+    fn name(&self) -> &str;
+    /// Code version: bump it whenever the stage's results for the same inputs would change.
+    fn version(&self) -> u32;
+    /// Name of the tidy table (`results/<name>.parquet`) that concatenates the outputs of all
+    /// tasks of this stage, in plan order; `None` for none.
+    fn tidy_table(&self) -> Option<&str> {
+        None
+    }
+    /// Compute the task's table from its inputs' tables (in the order of the task's inputs).
+    fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame>;
+}
+
+/// The stages a build knows, by name.
+#[derive(Default)]
+pub struct Registry {
+    stages: BTreeMap<String, Box<dyn Stage>>,
+}
+
+impl Registry {
+    /// An empty registry.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Add a stage; a second stage of the same name replaces the first.
+    pub fn register(&mut self, stage: Box<dyn Stage>) -> &mut Self {
+        self.stages.insert(stage.name().to_string(), stage);
+        self
+    }
+
+    /// The stage called `name`, or an error saying this build lacks it.
+    pub fn get(&self, name: &str) -> Result<&dyn Stage> {
+        match self.stages.get(name) {
+            Some(s) => Ok(s.as_ref()),
+            None => bail!(
+                "stage `{name}` is not available in this build (registered: {})",
+                self.names().join(", ")
+            ),
+        }
+    }
+
+    /// Names of the registered stages, sorted.
+    pub fn names(&self) -> Vec<&str> {
+        self.stages.keys().map(String::as_str).collect()
+    }
+}

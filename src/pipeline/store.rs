@@ -1,0 +1,228 @@
+//! The content-addressed store: `results/store/<stage>/<key>.parquet`, a sidecar
+//! `<key>.toml` with the file's sha256, parameters and provenance, and a `names` index that
+//! remembers what each task name last ran with (so `status` can say why a task is stale).
+//!
+//! Every write is a temp file + rename, and a sidecar is written only after its table, so a
+//! killed writer leaves either nothing the store trusts or a complete entry. Writes of one
+//! task touch only that task's files: many processes may write at once without a lock.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{Context, Result, bail};
+use polars::prelude::DataFrame;
+use serde::{Deserialize, Serialize};
+
+use super::dag::Node;
+use super::key::sha256_hex;
+use crate::io::parquet::{self, Metadata};
+
+/// What the store holds for a key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Entry {
+    /// Table and sidecar present, content hash matches.
+    Valid,
+    /// No table or no sidecar.
+    Missing,
+    /// Table present but its sha256 differs from the sidecar's (truncated, bit-flipped, …).
+    Corrupt,
+}
+
+/// The sidecar of one stored table.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Sidecar {
+    pub key: String,
+    pub stage: String,
+    pub name: String,
+    pub sha256: String,
+    pub version: u32,
+    pub params: String,
+    pub inputs: Vec<String>,
+    pub crate_version: String,
+    pub git: Option<String>,
+}
+
+/// What a task name last ran with.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct NameRecord {
+    pub name: String,
+    pub key: String,
+    pub version: u32,
+    pub params: String,
+    pub inputs: Vec<String>,
+}
+
+/// A store rooted at a results directory.
+#[derive(Clone, Debug)]
+pub struct Store {
+    results: PathBuf,
+    git: Option<String>,
+}
+
+impl Store {
+    /// The store below `results` (usually `results/`); nothing is created until a write.
+    pub fn new(results: &Path) -> Store {
+        Store { results: results.to_path_buf(), git: git_revision() }
+    }
+
+    /// The results directory.
+    pub fn results(&self) -> &Path {
+        &self.results
+    }
+
+    /// `results/store`.
+    pub fn root(&self) -> PathBuf {
+        self.results.join("store")
+    }
+
+    /// Path of a task's table.
+    pub fn table_path(&self, stage: &str, key: &str) -> PathBuf {
+        self.root().join(stage).join(format!("{key}.parquet"))
+    }
+
+    fn sidecar_path(&self, stage: &str, key: &str) -> PathBuf {
+        self.root().join(stage).join(format!("{key}.toml"))
+    }
+
+    fn name_path(&self, name: &str) -> PathBuf {
+        self.root().join("names").join(format!("{}.toml", &sha256_hex(name.as_bytes())[..24]))
+    }
+
+    /// Check a stored entry by hashing the table's bytes.
+    pub fn check(&self, stage: &str, key: &str) -> Entry {
+        let (Ok(bytes), Ok(side)) = (fs::read(self.table_path(stage, key)), self.sidecar(stage, key)) else {
+            return Entry::Missing;
+        };
+        if sha256_hex(&bytes) == side.sha256 && side.key == key { Entry::Valid } else { Entry::Corrupt }
+    }
+
+    fn sidecar(&self, stage: &str, key: &str) -> Result<Sidecar> {
+        read_toml(&self.sidecar_path(stage, key))
+    }
+
+    /// Load a task's table, refusing one whose content does not match its recorded hash.
+    pub fn load(&self, stage: &str, key: &str) -> Result<DataFrame> {
+        let path = self.table_path(stage, key);
+        match self.check(stage, key) {
+            Entry::Valid => Ok(parquet::read(&path)?.0),
+            Entry::Missing => bail!("{} is not in the store", path.display()),
+            Entry::Corrupt => bail!("{} does not match its recorded sha256 (corrupt)", path.display()),
+        }
+    }
+
+    /// Store a task's output: table (with key, params and provenance as Parquet metadata),
+    /// then sidecar, then the `names` record.
+    pub fn save(&self, node: &Node, df: &mut DataFrame) -> Result<()> {
+        let (stage, key) = (node.task.stage.as_str(), node.key.as_str());
+        let path = self.table_path(stage, key);
+        parquet::write_atomic(&path, df, &self.metadata(&node.key, &node.params_text()))?;
+        let bytes = fs::read(&path).with_context(|| format!("reading back {}", path.display()))?;
+        let side = Sidecar {
+            key: key.into(),
+            stage: stage.into(),
+            name: node.task.name.clone(),
+            sha256: sha256_hex(&bytes),
+            version: node.version,
+            params: node.params_text(),
+            inputs: node.input_keys.clone(),
+            crate_version: env!("CARGO_PKG_VERSION").into(),
+            git: self.git.clone(),
+        };
+        write_toml(&self.sidecar_path(stage, key), &side)?;
+        self.remember(node)
+    }
+
+    /// Record that `node`'s name now stands for its key.
+    pub fn remember(&self, node: &Node) -> Result<()> {
+        let rec = NameRecord {
+            name: node.task.name.clone(),
+            key: node.key.clone(),
+            version: node.version,
+            params: node.params_text(),
+            inputs: node.input_keys.clone(),
+        };
+        write_toml(&self.name_path(&node.task.name), &rec)
+    }
+
+    /// What this task name last ran with, if anything.
+    pub fn last_run(&self, name: &str) -> Option<NameRecord> {
+        read_toml(&self.name_path(name)).ok().filter(|r: &NameRecord| r.name == name)
+    }
+
+    /// Parquet metadata for a file the pipeline writes (see docs/tables.md).
+    pub fn metadata(&self, key: &str, params: &str) -> Metadata {
+        let mut m = Metadata::new();
+        m.insert("fibernet.key".into(), key.into());
+        m.insert("fibernet.params".into(), params.into());
+        m.insert("fibernet.version".into(), env!("CARGO_PKG_VERSION").into());
+        if let Some(g) = &self.git {
+            m.insert("fibernet.git".into(), g.clone());
+        }
+        m
+    }
+
+    /// Remove the whole store (tidy tables and figures beside it are kept).
+    pub fn clean(&self) -> Result<()> {
+        match fs::remove_dir_all(self.root()) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e).context("removing the store"),
+            _ => Ok(()),
+        }
+    }
+}
+
+fn git_revision() -> Option<String> {
+    let out = Command::new("git").args(["rev-parse", "HEAD"]).output().ok()?;
+    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
+    let text = fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))
+}
+
+/// Write a small TOML file atomically (temp file in the same directory + rename).
+pub fn write_toml<T: Serialize>(path: &Path, value: &T) -> Result<()> {
+    let dir = path.parent().expect("store paths have a parent");
+    fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.{:?}.tmp",
+        path.file_name().and_then(|n| n.to_str()).unwrap_or("file"),
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    fs::write(&tmp, toml::to_string(value)?).with_context(|| format!("writing {}", tmp.display()))?;
+    fs::File::open(&tmp)?.sync_all()?;
+    fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::dag::Task;
+    use crate::pipeline::key::Params;
+    use polars::df;
+
+    fn node() -> Node {
+        let task = Task { name: "make/a".into(), stage: "make".into(), params: Params::new(), inputs: vec![] };
+        Node { task, version: 1, key: "k".repeat(64), inputs: vec![], input_keys: vec![] }
+    }
+
+    #[test]
+    fn saved_entry_is_valid_and_flipped_byte_is_corrupt() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::new(dir.path());
+        let n = node();
+        assert_eq!(store.check("make", &n.key), Entry::Missing);
+        store.save(&n, &mut df!("x" => [1.0f64, 2.0]).unwrap()).unwrap();
+        assert_eq!(store.check("make", &n.key), Entry::Valid);
+        assert_eq!(store.last_run("make/a").unwrap().key, n.key);
+        let path = store.table_path("make", &n.key);
+        let mut bytes = fs::read(&path).unwrap();
+        let mid = bytes.len() / 2;
+        bytes[mid] ^= 1;
+        fs::write(&path, &bytes).unwrap();
+        assert_eq!(store.check("make", &n.key), Entry::Corrupt);
+        assert!(store.load("make", &n.key).unwrap_err().to_string().contains("corrupt"));
+    }
+}

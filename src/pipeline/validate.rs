@@ -1,0 +1,261 @@
+//! Strict checking of pipeline.toml: every error names FILE:LINE:COLUMN, the dotted key and
+//! the allowed range.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::ops::Range;
+use std::path::Path;
+
+use toml::Spanned;
+
+use super::config::*;
+use super::key::Params;
+use super::location::{key_at, line_col};
+
+/// A configuration error at a place in a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConfigError {
+    pub file: String,
+    pub line: usize,
+    pub col: usize,
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{}:{}:{}: key `{}`: {}", self.file, self.line, self.col, self.key, self.message)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+/// Read and check profile `profile` of the file at `path`.
+pub fn load(path: &Path, profile: &str) -> Result<Config, ConfigError> {
+    let file = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| ConfigError {
+        file: file.clone(),
+        line: 0,
+        col: 0,
+        key: String::new(),
+        message: format!("cannot read the config: {e}"),
+    })?;
+    parse(&file, &src, profile)
+}
+
+/// Check profile `profile` of `src` (the text of `file`).
+pub fn parse(file: &str, src: &str, profile: &str) -> Result<Config, ConfigError> {
+    let at = At { file, src };
+    let raw: RawFile = toml::from_str(src).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        at.err(span.clone(), key_at(src, span.start), e.message().trim().to_string())
+    })?;
+    let Some(p) = raw.profile.get(profile) else {
+        let known: Vec<_> = raw.profile.keys().map(String::as_str).collect();
+        return Err(at.err(0..0, "profile".into(), format!("no profile `{profile}`; the file defines: {}", known.join(", "))));
+    };
+    at.profile(profile, p)
+}
+
+struct At<'a> {
+    file: &'a str,
+    src: &'a str,
+}
+
+type R<T> = Result<T, ConfigError>;
+
+impl At<'_> {
+    fn err(&self, span: Range<usize>, key: String, message: String) -> ConfigError {
+        let (line, col) = line_col(self.src, span.start);
+        ConfigError { file: self.file.into(), line, col, key, message }
+    }
+
+    /// `v` must satisfy `ok`; otherwise an error saying `allowed`.
+    fn check<T: Copy + fmt::Display>(&self, v: &Spanned<T>, key: &str, ok: impl Fn(T) -> bool, allowed: &str) -> R<T> {
+        let x = *v.get_ref();
+        if ok(x) { Ok(x) } else { Err(self.err(v.span(), key.into(), format!("{x} is out of range; allowed: {allowed}"))) }
+    }
+
+    fn profile(&self, name: &str, p: &Spanned<RawProfile>) -> R<Config> {
+        let pre = format!("profile.{name}");
+        let raw = p.get_ref();
+        let mut networks = BTreeMap::new();
+        for (n, v) in &raw.networks {
+            networks.insert(n.clone(), self.network(&format!("{pre}.networks.{n}"), v)?);
+        }
+        let mut protocols = BTreeMap::new();
+        for (n, v) in &raw.protocols {
+            protocols.insert(n.clone(), self.protocol(&format!("{pre}.protocols.{n}"), v)?);
+        }
+        let mut extract = Params::new();
+        if let Some(r) = raw.extract.as_ref().and_then(|e| e.gamma_0_ratio.as_ref()) {
+            let v = self.check(r, &format!("{pre}.extract.gamma_0_ratio"), |x| x > 1.0 && x.is_finite(), "> 1 (γ0 is where K/G first exceeds it)")?;
+            extract.insert("gamma_0_ratio".into(), v.into());
+        }
+        let mut fit = Params::new();
+        if let Some(f) = &raw.fit {
+            if let Some(r) = &f.kappa_tilde_max {
+                let v = self.check(r, &format!("{pre}.fit.kappa_tilde_max"), |x| x > 0.0 && x.is_finite(), "> 0")?;
+                fit.insert("kappa_tilde_max".into(), v.into());
+            }
+            if let Some(r) = &f.bootstrap {
+                let v = self.check(r, &format!("{pre}.fit.bootstrap"), |x| (0..=100_000).contains(&x), "0 ..= 100000")?;
+                fit.insert("bootstrap".into(), v.into());
+            }
+            if let Some(r) = &f.seed {
+                let v = self.check(r, &format!("{pre}.fit.seed"), |x| x >= 0, "≥ 0")?;
+                fit.insert("seed".into(), v.into());
+            }
+        }
+        let mut figures = BTreeMap::new();
+        for (n, v) in &raw.figures {
+            figures.insert(n.clone(), self.figure(&format!("{pre}.figures.{n}"), n, v, &networks, &protocols)?);
+        }
+        let bench = match &raw.bench {
+            None => None,
+            Some(b) => Some(self.bench(&format!("{pre}.bench"), b.get_ref(), &networks, &protocols)?),
+        };
+        Ok(Config { profile: name.into(), networks, protocols, extract, fit, figures, bench })
+    }
+
+    fn network(&self, pre: &str, v: &Spanned<RawNetwork>) -> R<Network> {
+        let n = v.get_ref();
+        let arch = *n.arch.get_ref();
+        let size = if arch == Arch::Mikado {
+            self.check(&n.size, &format!("{pre}.size"), |x| x > 0.0 && x <= 1e4, "0 < size ≤ 10000 (box width in rod lengths)")?
+        } else {
+            self.check(&n.size, &format!("{pre}.size"), |x| x.fract() == 0.0 && (4.0..=4096.0).contains(&x), "an integer 4 ..= 4096 (cells per side)")?
+        };
+        let given: Vec<(&str, &Spanned<f64>)> =
+            [("p", &n.p), ("z", &n.z), ("l_over_lc", &n.l_over_lc), ("density", &n.density)]
+                .into_iter()
+                .filter_map(|(k, x)| x.as_ref().map(|x| (k, x)))
+                .collect();
+        let [(kind, x)] = given[..] else {
+            let span = given.get(1).map_or(v.span(), |g| g.1.span());
+            return Err(self.err(span, pre.into(), "give exactly one of p | z | l_over_lc | density".into()));
+        };
+        let key = format!("{pre}.{kind}");
+        let z_max = if arch == Arch::Fcc { 12.0 } else if arch == Arch::Triangular { 6.0 } else { 4.0 };
+        let target = match kind {
+            "p" if arch == Arch::Mikado => return Err(self.err(x.span(), key, "p is for lattices; use density or l_over_lc for mikado".into())),
+            "density" if arch != Arch::Mikado => return Err(self.err(x.span(), key, "density is for mikado; use p, z or l_over_lc for lattices".into())),
+            "p" => Target::P(self.check(x, &key, |p| p > 0.0 && p <= 1.0, "0 < p ≤ 1")?),
+            "z" => Target::Z(self.check(x, &key, |z| z > 2.0 && z <= z_max, &format!("2 < z ≤ {z_max} for {}", arch.as_str()))?),
+            "l_over_lc" => Target::LOverLc(self.check(x, &key, |l| l > 1.0 && l.is_finite(), "> 1")?),
+            _ => Target::Density(self.check(x, &key, |d| d > 0.0 && d.is_finite(), "> 0 (n L²)")?),
+        };
+        let realizations = self.check(&n.realizations, &format!("{pre}.realizations"), |r| (1..=10_000).contains(&r), "1 ..= 10000")?;
+        let seed = self.check(&n.seed, &format!("{pre}.seed"), |s| s >= 0, "≥ 0")?;
+        Ok(Network { arch, size, target, realizations: realizations as u32, seed: seed as u64 })
+    }
+
+    fn protocol(&self, pre: &str, v: &Spanned<RawProtocol>) -> R<Protocol> {
+        let p = v.get_ref();
+        let gamma_min = self.check(&p.gamma_min, &format!("{pre}.gamma_min"), |g| g > 0.0 && g.is_finite(), "> 0 (steps are log-spaced)")?;
+        let gamma_max = self.check(&p.gamma_max, &format!("{pre}.gamma_max"), |g| g > gamma_min && g <= 1e3, &format!("gamma_min ({gamma_min}) < gamma_max ≤ 1000"))?;
+        let per_decade = self.check(&p.per_decade, &format!("{pre}.per_decade"), |n| (1..=1000).contains(&n), "1 ..= 1000")?;
+        let key = format!("{pre}.kappa_tilde");
+        if p.kappa_tilde.get_ref().is_empty() {
+            return Err(self.err(p.kappa_tilde.span(), key, "empty list; give at least one κ̃ > 0".into()));
+        }
+        let mut kappa_tilde = Vec::new();
+        for k in p.kappa_tilde.get_ref() {
+            let x = self.check(k, &key, |x| x > 0.0 && x.is_finite(), "κ̃ > 0")?;
+            if kappa_tilde.contains(&x) {
+                return Err(self.err(k.span(), key, format!("{x} is listed twice")));
+            }
+            kappa_tilde.push(x);
+        }
+        let mode = *p.mode.get_ref();
+        let eps0 = match (&p.eps0, mode) {
+            (Some(e), Mode::Prestrain) => self.check(e, &format!("{pre}.eps0"), |x| x > -1.0 && x < 1.0 && x != 0.0, "-1 < eps0 < 1, eps0 ≠ 0")?,
+            (None, Mode::Prestrain) => return Err(self.err(p.mode.span(), format!("{pre}.eps0"), "mode = \"prestrain\" needs eps0 (-1 < eps0 < 1)".into())),
+            (Some(e), _) => return Err(self.err(e.span(), format!("{pre}.eps0"), "eps0 is only allowed with mode = \"prestrain\"".into())),
+            (None, _) => 0.0,
+        };
+        let mut directions = Vec::new();
+        if let Some(d) = &p.directions {
+            if d.get_ref().is_empty() {
+                return Err(self.err(d.span(), format!("{pre}.directions"), "empty list; allowed: [1], [-1] or [1, -1]".into()));
+            }
+            for x in d.get_ref() {
+                let s = self.check(x, &format!("{pre}.directions"), |s| s == 1 || s == -1, "1 or -1")?;
+                if directions.contains(&s) {
+                    return Err(self.err(x.span(), format!("{pre}.directions"), format!("{s} is listed twice")));
+                }
+                directions.push(s);
+            }
+        } else {
+            directions.push(1);
+        }
+        let tol = self.check(&p.tol, &format!("{pre}.tol"), |t| t > 0.0 && t <= 1e-2, "0 < tol ≤ 1e-2")?;
+        let max_iter = match &p.max_iter {
+            Some(m) => self.check(m, &format!("{pre}.max_iter"), |m| (1..=100_000_000).contains(&m), "1 ..= 100000000")? as u64,
+            None => 100_000,
+        };
+        Ok(Protocol { gamma_min, gamma_max, per_decade: per_decade as u32, kappa_tilde, mode, eps0, directions, solver: *p.solver.get_ref(), tol, max_iter })
+    }
+
+    fn figure(&self, pre: &str, name: &str, v: &Spanned<RawFigure>, nets: &BTreeMap<String, Network>, protos: &BTreeMap<String, Protocol>) -> R<Figure> {
+        let f = v.get_ref();
+        let stem = match &f.stem {
+            Some(s) if s.get_ref().is_empty() || !s.get_ref().chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') => {
+                return Err(self.err(s.span(), format!("{pre}.stem"), "allowed: a non-empty file stem of letters, digits, _ and -".into()));
+            }
+            Some(s) => s.get_ref().clone(),
+            None => name.to_string(),
+        };
+        let key = format!("{pre}.needs");
+        if f.needs.get_ref().is_empty() {
+            return Err(self.err(f.needs.span(), key, "empty list; a figure needs at least one { network, protocol | linear }".into()));
+        }
+        let mut needs = Vec::new();
+        for n in f.needs.get_ref() {
+            let r = n.get_ref();
+            let net = r.network.get_ref();
+            if !nets.contains_key(net) {
+                return Err(self.err(r.network.span(), format!("{key}.network"), format!("undefined network `{net}`; defined: {}", names(nets))));
+            }
+            needs.push(match (&r.protocol, &r.linear) {
+                (Some(p), None) => {
+                    if !protos.contains_key(p.get_ref()) {
+                        return Err(self.err(p.span(), format!("{key}.protocol"), format!("undefined protocol `{}`; defined: {}", p.get_ref(), names(protos))));
+                    }
+                    Need::Sweep { network: net.clone(), protocol: p.get_ref().clone() }
+                }
+                (None, Some(l)) => {
+                    if l.get_ref().is_empty() {
+                        return Err(self.err(l.span(), format!("{key}.linear"), "empty list; give at least one κ̃ > 0".into()));
+                    }
+                    let mut ks = Vec::new();
+                    for k in l.get_ref() {
+                        ks.push(self.check(k, &format!("{key}.linear"), |x| x > 0.0 && x.is_finite(), "κ̃ > 0")?);
+                    }
+                    Need::Linear { network: net.clone(), kappa_tilde: ks }
+                }
+                _ => return Err(self.err(n.span(), key.clone(), "each need has exactly one of protocol = \"…\" | linear = [κ̃, …]".into())),
+            });
+        }
+        Ok(Figure { stem, needs, plot: f.plot.clone().unwrap_or_default() })
+    }
+
+    fn bench(&self, pre: &str, b: &RawBench, nets: &BTreeMap<String, Network>, protos: &BTreeMap<String, Protocol>) -> R<Bench> {
+        let mut networks = Vec::new();
+        for n in b.networks.get_ref() {
+            if !nets.contains_key(n.get_ref()) {
+                return Err(self.err(n.span(), format!("{pre}.networks"), format!("undefined network `{}`; defined: {}", n.get_ref(), names(nets))));
+            }
+            networks.push(n.get_ref().clone());
+        }
+        if !protos.contains_key(b.protocol.get_ref()) {
+            return Err(self.err(b.protocol.span(), format!("{pre}.protocol"), format!("undefined protocol `{}`; defined: {}", b.protocol.get_ref(), names(protos))));
+        }
+        let samples = self.check(&b.samples, &format!("{pre}.samples"), |s| (10..=10_000).contains(&s), "10 ..= 10000 (criterion's minimum is 10)")?;
+        Ok(Bench { networks, protocol: b.protocol.get_ref().clone(), samples: samples as u32 })
+    }
+}
+
+fn names<T>(m: &BTreeMap<String, T>) -> String {
+    if m.is_empty() { "none".into() } else { m.keys().map(String::as_str).collect::<Vec<_>>().join(", ") }
+}
