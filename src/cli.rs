@@ -1,6 +1,182 @@
-//! Command-line interface.
+//! Command-line interface: `run`, `status`, `dag`, `clean`, `run-task` (and, wired by the
+//! lead, the ad hoc `generate` and `sweep`).
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use clap::{Args, Parser, Subcommand};
+
+use crate::pipeline::dag::Dag;
+use crate::pipeline::executor::{self, RunOptions};
+use crate::pipeline::stage::Registry;
+use crate::pipeline::status::{State, state_of};
+use crate::pipeline::store::Store;
+use crate::pipeline::{lock, planner, validate};
+
+#[derive(Parser, Debug)]
+#[command(name = "fibernet", version, about = "Reproducible pipeline for sub-isostatic athermal fiber networks")]
+struct Cli {
+    /// Results directory: the store, the tidy tables and the figures live below it.
+    #[arg(long, global = true, default_value = "results")]
+    results: PathBuf,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run the pipeline: every stale task the selection needs.
+    Run(RunArgs),
+    /// Show every task of the plan: cached, or stale and why.
+    Status(PlanArgs),
+    /// Print the task graph as text.
+    Dag(PlanArgs),
+    /// Remove the store (results/store); tidy tables and figures are kept.
+    Clean,
+    /// Run exactly one task of the plan, by key (its inputs must be stored). Takes no lock.
+    RunTask(RunTaskArgs),
+    // LEAD: wire `Generate(crate::network::GenerateArgs)` here (ad hoc: one network from flags).
+    // LEAD: wire `Sweep(crate::sweep::SweepArgs)` here (ad hoc: one sweep from flags).
+}
+
+#[derive(Args, Debug)]
+struct PlanArgs {
+    /// Pipeline configuration.
+    #[arg(long, default_value = "pipeline.toml")]
+    config: PathBuf,
+    /// Profile of the configuration (`paper` or `ci`).
+    #[arg(long, default_value = "paper")]
+    profile: String,
+}
+
+#[derive(Args, Debug)]
+struct RunArgs {
+    #[command(flatten)]
+    plan: PlanArgs,
+    /// Run only up to this stage (its tasks and what they need).
+    #[arg(long)]
+    stage: Option<String>,
+    /// Run only what this figure needs.
+    #[arg(long)]
+    only: Option<String>,
+    /// Rerun the selected tasks even if they are cached.
+    #[arg(long)]
+    force: bool,
+    /// Worker threads (≥ 1); results are identical for any value.
+    #[arg(short = 'j', long = "jobs", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    jobs: u16,
+    /// Print every task that would run and why; run nothing.
+    #[arg(long)]
+    dry_run: bool,
+    /// Log lines instead of progress bars.
+    #[arg(long)]
+    quiet: bool,
+    /// Fail instead of waiting when another run holds results/.lock.
+    #[arg(long)]
+    no_wait: bool,
+}
+
+#[derive(Args, Debug)]
+struct RunTaskArgs {
+    #[command(flatten)]
+    plan: PlanArgs,
+    /// Task key (sha256, as printed by `fibernet dag` or in a Slurm manifest; a unique prefix works).
+    #[arg(long)]
+    key: String,
+}
+
+/// The science stages of this build.
+fn science_stages() -> Registry {
+    // LEAD: register generate, linear, sweep, extract, fit, claims, plot, bench here.
+    Registry::new()
+}
 
 /// Entry point of the `fibernet` binary.
-pub fn main() -> anyhow::Result<()> {
+pub fn main() -> Result<()> {
+    main_with(&science_stages(), std::env::args_os())
+}
+
+/// Run the CLI with `args` (argv, program name first) over the stages of `registry`.
+pub fn main_with<I, T>(registry: &Registry, args: I) -> Result<()>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).unwrap_or_else(|e| e.exit());
+    let store = Store::new(&cli.results);
+    match cli.command {
+        Command::Run(a) => run(registry, &store, &a),
+        Command::Status(p) => {
+            let dag = load_dag(registry, &p)?;
+            for n in &dag.nodes {
+                match state_of(&store, n) {
+                    State::Cached => println!("cached  {}", n.task.name),
+                    State::Stale(r) => println!("stale   {}  ({r})", n.task.name),
+                }
+            }
+            Ok(())
+        }
+        Command::Dag(p) => {
+            print!("{}", load_dag(registry, &p)?.render());
+            Ok(())
+        }
+        Command::Clean => {
+            let _lock = lock::acquire(&cli.results, true)?;
+            store.clean()?;
+            println!("removed {}", store.root().display());
+            Ok(())
+        }
+        Command::RunTask(a) => {
+            let dag = load_dag(registry, &a.plan)?;
+            let matches: Vec<usize> = (0..dag.nodes.len()).filter(|&i| dag.nodes[i].key.starts_with(&a.key)).collect();
+            let &[i] = &matches[..] else {
+                bail!("--key {}: {} tasks of the plan match; give a unique key prefix (see `fibernet dag`)", a.key, matches.len());
+            };
+            executor::run_one(&dag, registry, &store, &dag.nodes[i])?;
+            println!("ran {}", dag.nodes[i].task.name);
+            Ok(())
+        }
+    }
+}
+
+fn load_dag(registry: &Registry, p: &PlanArgs) -> Result<Dag> {
+    let cfg = validate::load(&p.config, &p.profile)?;
+    Dag::new(planner::plan(&cfg), registry)
+}
+
+fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
+    let dag = load_dag(registry, &a.plan)?;
+    let selected = match (&a.stage, &a.only) {
+        (Some(_), Some(_)) => bail!("give at most one of --stage and --only"),
+        (Some(s), None) => {
+            if !dag.nodes.iter().any(|n| &n.task.stage == s) {
+                let mut stages: Vec<&str> = dag.nodes.iter().map(|n| n.task.stage.as_str()).collect();
+                stages.dedup();
+                bail!("--stage {s}: the plan has no task of that stage; stages: {}", stages.join(", "));
+            }
+            dag.closure(|n| &n.task.stage == s)
+        }
+        (None, Some(f)) => {
+            let name = format!("plot/{f}");
+            if !dag.nodes.iter().any(|n| n.task.name == name) {
+                bail!("--only {f}: no such figure in profile `{}`", a.plan.profile);
+            }
+            dag.closure(|n| n.task.name == name)
+        }
+        (None, None) => dag.closure(|n| n.task.stage != "bench"),
+    };
+    if a.dry_run {
+        let todo = executor::stale(&dag, store, &selected, a.force);
+        for &(i, reason) in &todo {
+            println!("would run  {}  ({reason})", dag.nodes[i].task.name);
+        }
+        let total = selected.iter().filter(|&&s| s).count();
+        println!("{} tasks would run, {} cached", todo.len(), total - todo.len());
+        return Ok(());
+    }
+    let _lock = lock::acquire(store.results(), !a.no_wait)?;
+    let opts = RunOptions { jobs: usize::from(a.jobs), force: a.force, quiet: a.quiet };
+    let summary = executor::run(&dag, registry, store, &selected, &opts)?;
+    println!("ran {} tasks, {} cached", summary.executed.len(), summary.cached);
     Ok(())
 }

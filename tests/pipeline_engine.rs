@@ -1,0 +1,158 @@
+//! Caching and invalidation of the engine, through the library API on synthetic stages.
+
+mod pipeline_support;
+
+use std::fs;
+use std::path::Path;
+
+use fibernet::pipeline::dag::Dag;
+use fibernet::pipeline::executor::{self, RunOptions, RunSummary};
+use fibernet::pipeline::status::Reason;
+use fibernet::pipeline::store::Store;
+use fibernet::pipeline::{planner, validate};
+use pipeline_support::{TINY, TINY_TASKS, registry};
+
+fn dag(text: &str, sweep_version: u32) -> Dag {
+    let cfg = validate::parse("tiny.toml", text, "tiny").unwrap();
+    Dag::new(planner::plan(&cfg), &registry(sweep_version)).unwrap()
+}
+
+fn run_with(results: &Path, text: &str, sweep_version: u32, jobs: usize) -> RunSummary {
+    let d = dag(text, sweep_version);
+    let all = vec![true; d.nodes.len()];
+    let opts = RunOptions { jobs, force: false, quiet: true };
+    executor::run(&d, &registry(sweep_version), &Store::new(results), &all, &opts).unwrap()
+}
+
+fn run(results: &Path, text: &str) -> RunSummary {
+    run_with(results, text, 1, 2)
+}
+
+fn reasons(results: &Path, text: &str, sweep_version: u32) -> Vec<(String, Reason)> {
+    let d = dag(text, sweep_version);
+    let all = vec![true; d.nodes.len()];
+    executor::stale(&d, &Store::new(results), &all, false).into_iter().map(|(i, r)| (d.nodes[i].task.name.clone(), r)).collect()
+}
+
+fn sorted(mut v: Vec<String>) -> Vec<String> {
+    v.sort();
+    v
+}
+
+#[test]
+fn first_run_does_everything_second_run_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = run(dir.path(), TINY);
+    assert_eq!(first.executed.len(), TINY_TASKS);
+    let second = run(dir.path(), TINY);
+    assert_eq!(second, RunSummary { executed: vec![], cached: TINY_TASKS });
+    for t in ["sweeps", "observables", "fits", "linear", "claims"] {
+        assert!(dir.path().join(format!("{t}.parquet")).exists(), "{t}");
+    }
+    assert!(dir.path().join("figures/sweepfig.txt").exists());
+}
+
+#[test]
+fn changing_one_kappa_reruns_only_its_sweeps_and_dependants() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), TINY);
+    let changed = TINY.replace("kappa_tilde = [0.001, 0.01]", "kappa_tilde = [0.001, 0.02]");
+    let why = reasons(dir.path(), &changed, 1);
+    // A κ̃ is part of the sweep's name: the sweeps at the new value are new tasks.
+    assert!(why.iter().filter(|(n, _)| n.starts_with("sweep/")).all(|(_, r)| *r == Reason::New));
+    assert!(why.iter().any(|(n, r)| n == "fit/tri/fixed" && *r == Reason::InputChanged));
+    let ran = sorted(run(dir.path(), &changed).executed);
+    let expect = sorted(vec![
+        "sweep/tri/r0/fixed/k0.02/+1".into(),
+        "sweep/tri/r0/fixed/k0.02/-1".into(),
+        "sweep/tri/r1/fixed/k0.02/+1".into(),
+        "sweep/tri/r1/fixed/k0.02/-1".into(),
+        "extract/tri/fixed/k0.02".into(),
+        "fit/tri/fixed".into(),
+        "claims".into(),
+        "plot/sweepfig".into(),
+    ]);
+    assert_eq!(ran, expect);
+}
+
+#[test]
+fn changing_a_plot_setting_reruns_only_that_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), TINY);
+    let changed = TINY.replace("plot = { xscale = \"linear\" }", "plot = { xscale = \"log\" }");
+    assert_eq!(reasons(dir.path(), &changed, 1), [("plot/linfig".to_string(), Reason::ParamsChanged)]);
+    assert_eq!(run(dir.path(), &changed).executed, ["plot/linfig"]);
+}
+
+#[test]
+fn code_version_bump_reruns_stage_and_dependants_with_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), TINY);
+    let why = reasons(dir.path(), TINY, 2);
+    assert_eq!(why.iter().filter(|(_, r)| *r == Reason::VersionChanged).count(), 8);
+    assert!(why.iter().filter(|(n, _)| !n.starts_with("sweep/")).all(|(_, r)| *r == Reason::InputChanged));
+    assert_eq!(why.len(), 8 + 2 + 1 + 1 + 1, "sweeps, extracts, fit, claims, sweep figure");
+}
+
+#[test]
+fn deleted_result_recomputes_only_it() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), TINY);
+    let d = dag(TINY, 1);
+    let node = d.nodes.iter().find(|n| n.task.name == "sweep/tri/r1/fixed/k0.001/-1").unwrap();
+    let store = Store::new(dir.path());
+    fs::remove_file(store.table_path("sweep", &node.key)).unwrap();
+    assert_eq!(reasons(dir.path(), TINY, 1), [(node.task.name.clone(), Reason::Missing)]);
+    assert_eq!(run(dir.path(), TINY).executed, [node.task.name.clone()]);
+}
+
+#[test]
+fn truncated_and_bit_flipped_tables_are_detected_and_recomputed() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), TINY);
+    let before = fs::read(dir.path().join("sweeps.parquet")).unwrap();
+    let d = dag(TINY, 1);
+    let store = Store::new(dir.path());
+    let (a, b) = (&d.nodes[0], d.nodes.iter().find(|n| n.task.stage == "sweep").unwrap());
+    let pa = store.table_path(&a.task.stage, &a.key);
+    let bytes = fs::read(&pa).unwrap();
+    fs::write(&pa, &bytes[..bytes.len() / 2]).unwrap();
+    let pb = store.table_path(&b.task.stage, &b.key);
+    let mut bytes = fs::read(&pb).unwrap();
+    let at = bytes.len() / 3;
+    bytes[at] ^= 0x10;
+    fs::write(&pb, &bytes).unwrap();
+    let why = reasons(dir.path(), TINY, 1);
+    assert_eq!(why, [(a.task.name.clone(), Reason::Corrupt), (b.task.name.clone(), Reason::Corrupt)]);
+    assert_eq!(run(dir.path(), TINY).executed.len(), 2);
+    assert!(reasons(dir.path(), TINY, 1).is_empty());
+    fs::remove_file(dir.path().join("sweeps.parquet")).unwrap();
+    run(dir.path(), TINY);
+    assert_eq!(fs::read(dir.path().join("sweeps.parquet")).unwrap(), before, "recomputed results are identical");
+}
+
+#[test]
+fn one_and_two_threads_give_identical_tables_and_store() {
+    let (d1, d2) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    run_with(d1.path(), TINY, 1, 1);
+    run_with(d2.path(), TINY, 1, 2);
+    for t in ["sweeps", "observables", "fits", "linear", "claims"] {
+        let f = format!("{t}.parquet");
+        assert_eq!(fs::read(d1.path().join(&f)).unwrap(), fs::read(d2.path().join(&f)).unwrap(), "{t}");
+    }
+    let d = dag(TINY, 1);
+    let store = Store::new(d1.path());
+    for n in &d.nodes {
+        let p = store.table_path(&n.task.stage, &n.key);
+        let q = Store::new(d2.path()).table_path(&n.task.stage, &n.key);
+        assert_eq!(fs::read(p).unwrap(), fs::read(q).unwrap(), "{}", n.task.name);
+    }
+}
+
+#[test]
+fn figures_decide_which_tasks_exist() {
+    let only_linear = TINY.replace("[profile.tiny.figures.sweepfig]\nneeds = [{ network = \"tri\", protocol = \"fixed\" }]\nplot = { xscale = \"log\" }\n", "");
+    let d = dag(&only_linear, 1);
+    let stages: Vec<&str> = d.nodes.iter().map(|n| n.task.stage.as_str()).collect();
+    assert_eq!(stages, ["generate", "linear", "generate", "linear", "claims", "plot"]);
+}

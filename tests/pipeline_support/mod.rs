@@ -1,0 +1,156 @@
+//! Synthetic stages and a tiny profile for the pipeline tests. The stages stand in for the
+//! science (which is not on this branch) with the same graph shape and deterministic,
+//! seed-driven numbers.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::time::Duration;
+
+use anyhow::Result;
+use fibernet::pipeline::key::Params;
+use fibernet::pipeline::planner::strain_steps;
+use fibernet::pipeline::stage::{Registry, Stage, TaskCtx};
+use polars::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+type RunFn = fn(&TaskCtx, &[DataFrame]) -> Result<DataFrame>;
+
+pub struct Synth {
+    pub name: &'static str,
+    pub version: u32,
+    pub tidy: Option<&'static str>,
+    pub f: RunFn,
+}
+
+impl Stage for Synth {
+    fn name(&self) -> &str {
+        self.name
+    }
+    fn version(&self) -> u32 {
+        self.version
+    }
+    fn tidy_table(&self) -> Option<&str> {
+        self.tidy
+    }
+    fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+        (self.f)(ctx, inputs)
+    }
+}
+
+fn f64_param(p: &Params, k: &str) -> f64 {
+    p[k].as_float().or_else(|| p[k].as_integer().map(|i| i as f64)).unwrap()
+}
+
+fn col_sum(df: &DataFrame, c: &str) -> f64 {
+    df.column(c).unwrap().f64().unwrap().into_no_null_iter().sum()
+}
+
+fn generate(ctx: &TaskCtx, _: &[DataFrame]) -> Result<DataFrame> {
+    let mut rng = ChaCha8Rng::seed_from_u64(ctx.params["seed"].as_integer().unwrap() as u64);
+    let x: Vec<f64> = (0..8).map(|_| rng.random::<f64>()).collect();
+    Ok(df!("x" => x)?)
+}
+
+fn linear(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let g = col_sum(&inputs[0], "x") * f64_param(ctx.params, "kappa_tilde");
+    Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "g" => [g])?)
+}
+
+/// Sleeps FIBERNET_TEST_SLOW_MS per task when set (for the kill and lock tests).
+fn sweep(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    if let Some(ms) = std::env::var("FIBERNET_TEST_SLOW_MS").ok().and_then(|s| s.parse().ok()) {
+        std::thread::sleep(Duration::from_millis(ms));
+    }
+    let p = ctx.params;
+    let gammas = strain_steps(f64_param(p, "gamma_min"), f64_param(p, "gamma_max"), f64_param(p, "per_decade") as u32);
+    let (k, d, s) = (f64_param(p, "kappa_tilde"), f64_param(p, "direction"), col_sum(&inputs[0], "x"));
+    let sigma: Vec<f64> = gammas.iter().map(|g| d * s * (k + g * g)).collect();
+    let n = gammas.len();
+    Ok(df!(
+        "set" => vec![p["set"].as_str().unwrap(); n],
+        "realization" => vec![p["realization"].as_integer().unwrap(); n],
+        "kappa_tilde" => vec![k; n],
+        "direction" => vec![d; n],
+        "gamma" => gammas,
+        "sigma" => sigma
+    )?)
+}
+
+fn extract(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let total: f64 = inputs.iter().map(|d| col_sum(d, "sigma").abs()).sum();
+    Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "mean_abs_sigma" => [total / inputs.len() as f64])?)
+}
+
+fn fit(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let v: f64 = inputs.iter().map(|d| col_sum(d, "mean_abs_sigma")).sum();
+    Ok(df!("quantity" => ["sum"], "value" => [v])?)
+}
+
+fn claims(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    Ok(df!("profile" => [ctx.params["profile"].as_str().unwrap()], "n_inputs" => [inputs.len() as i64])?)
+}
+
+/// "Plots" as text: writes results/figures/<stem>.txt.
+fn plot(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let stem = ctx.params["stem"].as_str().unwrap();
+    let dir = ctx.results.join("figures");
+    std::fs::create_dir_all(&dir)?;
+    let text: String = inputs.iter().map(|d| format!("{d}\n")).collect();
+    std::fs::write(dir.join(format!("{stem}.txt")), format!("{}\n{text}", ctx.params))?;
+    Ok(df!("file" => [format!("figures/{stem}.txt")])?)
+}
+
+/// The synthetic registry; `sweep_version` lets a test bump a stage's code version.
+pub fn registry(sweep_version: u32) -> Registry {
+    let mut r = Registry::new();
+    for s in [
+        Synth { name: "generate", version: 1, tidy: None, f: generate },
+        Synth { name: "linear", version: 1, tidy: Some("linear"), f: linear },
+        Synth { name: "sweep", version: sweep_version, tidy: Some("sweeps"), f: sweep },
+        Synth { name: "extract", version: 1, tidy: Some("observables"), f: extract },
+        Synth { name: "fit", version: 1, tidy: Some("fits"), f: fit },
+        Synth { name: "claims", version: 1, tidy: Some("claims"), f: claims },
+        Synth { name: "plot", version: 1, tidy: None, f: plot },
+    ] {
+        r.register(Box::new(s));
+    }
+    r
+}
+
+/// A tiny profile: 2 realizations, 2 κ̃ × 2 directions of sweeps, one linear figure.
+/// 18 tasks: generate 2, sweep 8, extract 2, fit 1, linear 2, claims 1, plot 2.
+pub const TINY: &str = r#"
+[profile.tiny.networks.tri]
+arch = "triangular"
+size = 8
+p = 0.6
+realizations = 2
+seed = 11
+
+[profile.tiny.protocols.fixed]
+gamma_min = 0.01
+gamma_max = 1.0
+per_decade = 2
+kappa_tilde = [0.001, 0.01]
+mode = "fixed"
+directions = [1, -1]
+solver = "newton"
+tol = 1e-8
+
+[profile.tiny.figures.sweepfig]
+needs = [{ network = "tri", protocol = "fixed" }]
+plot = { xscale = "log" }
+
+[profile.tiny.figures.linfig]
+needs = [{ network = "tri", linear = [0.01] }]
+plot = { xscale = "linear" }
+"#;
+
+pub const TINY_TASKS: usize = 18;
+
+pub fn write_config(dir: &Path, text: &str) -> std::path::PathBuf {
+    let p = dir.join("pipeline.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
