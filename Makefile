@@ -1,0 +1,42 @@
+# fibernet — `make` reproduces the paper's figures; `make test` runs the tests and the CI checks.
+# Every target drives the same binary; tasks are cached in results/store, so reruns are cheap.
+
+CARGO        ?= cargo
+TARGET_DIR   := $(or $(CARGO_TARGET_DIR),target)
+FIBERNET     := $(TARGET_DIR)/release/fibernet
+JOBS         ?= $(shell nproc 2>/dev/null || echo 1)
+PROFILE      ?= paper
+RUN          := $(FIBERNET) run --profile $(PROFILE) -j $(JOBS)
+STAGES       := generate linear sweep extract fit claims plot
+
+.PHONY: figures check test bench speed-report clean deps build $(STAGES)
+
+figures: build                 ## all figures of the paper profile (default)
+	$(RUN)
+
+check: build                   ## ci profile, including the fitted-exponent checks (non-zero exit on failure)
+	$(FIBERNET) run --profile ci -j $(JOBS) --quiet
+
+test:                          ## unit + integration tests, then the ci checks
+	$(CARGO) test --release
+	$(MAKE) check
+
+bench:                         ## criterion benchmarks
+	$(CARGO) bench
+
+speed-report: build            ## benchmark cases of pipeline.toml's [bench] as a table
+	$(RUN) --stage bench
+
+$(STAGES): build               ## one stage and what it needs, e.g. `make sweep PROFILE=ci`
+	$(RUN) --stage $@
+
+build:
+	$(CARGO) build --release
+
+clean: build                   ## remove the task store (committed tables and figures stay)
+	$(FIBERNET) clean
+
+deps:                          ## what a fresh Debian machine needs (Rust toolchain assumed present)
+	command -v $(CARGO) >/dev/null || { echo "error: cargo not found; install Rust (rustup or Debian's cargo)"; exit 1; }
+	if command -v apt-get >/dev/null; then apt-get update -qq && apt-get install -y -qq build-essential pkg-config python3-pip; fi
+	python3 -m pip install --quiet pyarrow pandas 2>/dev/null || python3 -m pip install --quiet --break-system-packages pyarrow pandas
