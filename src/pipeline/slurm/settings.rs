@@ -1,0 +1,201 @@
+//! `[slurm]` settings of pipeline.toml and their validation.
+
+use serde::Deserialize;
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// How the Slurm executor submits array jobs. Every field has a default, so `[slurm]` may name
+/// only what a site needs (usually `partition`, `time`, `mem`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SlurmSettings {
+    /// `--partition`; `None` uses the cluster's default partition.
+    pub partition: Option<String>,
+    /// `--time` of one array element (all tasks packed into it), in a Slurm time format:
+    /// `M`, `M:S`, `H:M:S`, `D-H`, `D-H:M`, `D-H:M:S`.
+    pub time: String,
+    /// `--mem` of one array element: an integer with optional unit K, M, G or T.
+    pub mem: String,
+    /// Array throttle `%K`: at most K elements run at once; `None` for no limit.
+    pub throttle: Option<usize>,
+    /// Further sbatch flags, passed as given (e.g. `["--account=abc", "--qos=short"]`).
+    pub extra_flags: Vec<String>,
+    /// At most this many tasks are packed into one array element.
+    pub tasks_per_element: usize,
+    /// Tasks are packed into one element while their summed estimate stays within this many
+    /// seconds; a task estimated longer runs alone.
+    pub pack_seconds: f64,
+    /// Seconds between two `squeue` polls.
+    pub poll_seconds: f64,
+    /// Give up waiting after this many seconds (the job keeps running; the next run resumes
+    /// waiting for it); `None` waits as long as the job lasts.
+    pub wait_limit_seconds: Option<f64>,
+    /// Most elements one array job may have (the cluster's `MaxArraySize` minus one).
+    pub max_array_size: usize,
+    /// Directory for manifests, job scripts and logs. Must be on a file system shared with the
+    /// compute nodes.
+    pub log_dir: PathBuf,
+}
+
+impl Default for SlurmSettings {
+    fn default() -> Self {
+        SlurmSettings {
+            partition: None,
+            time: "01:00:00".into(),
+            mem: "2G".into(),
+            throttle: None,
+            extra_flags: Vec::new(),
+            tasks_per_element: 16,
+            pack_seconds: 300.0,
+            poll_seconds: 5.0,
+            wait_limit_seconds: None,
+            max_array_size: 1000,
+            log_dir: PathBuf::from("results/slurm"),
+        }
+    }
+}
+
+/// A `[slurm]` setting outside its allowed range.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("slurm.{name} = {value} is invalid: {allowed}")]
+pub struct SettingsError {
+    pub name: &'static str,
+    pub value: String,
+    pub allowed: &'static str,
+}
+
+/// sbatch flags the executor sets itself; `extra_flags` may not override them.
+const RESERVED_FLAGS: &[&str] = &[
+    "--array", "-a", "--output", "-o", "--error", "-e", "--parsable", "--wait", "-W", "--wrap",
+];
+
+impl SlurmSettings {
+    /// Checks every field; the error names the field and its allowed range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let bad = |name, value: String, allowed| Err(SettingsError { name, value, allowed });
+        if let Some(p) = &self.partition {
+            if p.is_empty() || p.chars().any(|c| c.is_whitespace() || c == ',') {
+                return bad("partition", format!("{p:?}"), "a single partition name without spaces or commas");
+            }
+        }
+        let Some(time_s) = parse_time_seconds(&self.time) else {
+            return bad("time", format!("{:?}", self.time), "a positive Slurm time: M, M:S, H:M:S, D-H, D-H:M or D-H:M:S");
+        };
+        if !is_memory(&self.mem) {
+            return bad("mem", format!("{:?}", self.mem), "a positive integer with optional unit K, M, G or T (e.g. \"2G\")");
+        }
+        if self.throttle == Some(0) {
+            return bad("throttle", "0".into(), "an integer >= 1, or absent for no limit");
+        }
+        for f in &self.extra_flags {
+            let name = f.split('=').next().unwrap_or(f);
+            if !f.starts_with('-') || RESERVED_FLAGS.contains(&name) {
+                return bad("extra_flags", format!("{f:?}"), "sbatch flags starting with '-', other than --array, --output, --error, --parsable, --wait, --wrap");
+            }
+        }
+        if self.tasks_per_element == 0 {
+            return bad("tasks_per_element", "0".into(), "an integer >= 1");
+        }
+        if !(self.pack_seconds.is_finite() && self.pack_seconds >= 0.0 && self.pack_seconds <= time_s as f64) {
+            return bad("pack_seconds", self.pack_seconds.to_string(), "a number of seconds in [0, slurm.time]");
+        }
+        if !(self.poll_seconds.is_finite() && self.poll_seconds > 0.0 && self.poll_seconds <= 3600.0) {
+            return bad("poll_seconds", self.poll_seconds.to_string(), "a number of seconds in (0, 3600]");
+        }
+        if let Some(w) = self.wait_limit_seconds {
+            if !(w.is_finite() && w > 0.0) {
+                return bad("wait_limit_seconds", w.to_string(), "a positive number of seconds, or absent to wait without limit");
+            }
+        }
+        if self.max_array_size == 0 {
+            return bad("max_array_size", "0".into(), "an integer >= 1 (the cluster's MaxArraySize - 1)");
+        }
+        if self.log_dir.as_os_str().is_empty() {
+            return bad("log_dir", "\"\"".into(), "a directory path shared with the compute nodes");
+        }
+        Ok(())
+    }
+}
+
+/// Seconds of a Slurm time string, `None` if malformed or zero.
+fn parse_time_seconds(t: &str) -> Option<u64> {
+    let num = |s: &str| -> Option<u64> {
+        (!s.is_empty() && s.bytes().all(|b| b.is_ascii_digit())).then(|| s.parse().ok()).flatten()
+    };
+    let (days, rest) = match t.split_once('-') {
+        Some((d, r)) => (Some(num(d)?), r),
+        None => (None, t),
+    };
+    let parts: Vec<u64> = rest.split(':').map(num).collect::<Option<_>>()?;
+    let secs = match (days, parts.as_slice()) {
+        (None, [m]) => m * 60,
+        (None, [m, s]) => m * 60 + s,
+        (None, [h, m, s]) | (Some(_), [h, m, s]) => h * 3600 + m * 60 + s,
+        (Some(_), [h]) => h * 3600,
+        (Some(_), [h, m]) => h * 3600 + m * 60,
+        _ => return None,
+    } + days.unwrap_or(0) * 86400;
+    (secs > 0).then_some(secs)
+}
+
+fn is_memory(m: &str) -> bool {
+    let digits = m.strip_suffix(['K', 'M', 'G', 'T']).unwrap_or(m);
+    !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) && digits.bytes().any(|b| b != b'0')
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slurm_time_formats_parse_to_seconds() {
+        assert_eq!(parse_time_seconds("30"), Some(1800));
+        assert_eq!(parse_time_seconds("5:30"), Some(330));
+        assert_eq!(parse_time_seconds("01:00:00"), Some(3600));
+        assert_eq!(parse_time_seconds("2-0"), Some(172800));
+        assert_eq!(parse_time_seconds("1-02:03"), Some(86400 + 7200 + 180));
+        assert_eq!(parse_time_seconds("1-00:00:10"), Some(86410));
+        for bad in ["", "0", "1:2:3:4", "a", "1-", "-1", "1h", "1-2:3:4:5", "1:-2"] {
+            assert_eq!(parse_time_seconds(bad), None, "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn defaults_are_valid_and_toml_overrides_fields() {
+        SlurmSettings::default().validate().unwrap();
+        let s: SlurmSettings =
+            toml::from_str("partition = \"short\"\ntime = \"0:10:00\"\nthrottle = 8\nextra_flags = [\"--qos=x\"]")
+                .unwrap();
+        s.validate().unwrap();
+        assert_eq!(s.partition.as_deref(), Some("short"));
+        assert_eq!(s.throttle, Some(8));
+        assert_eq!(s.mem, "2G");
+        assert!(toml::from_str::<SlurmSettings>("partiton = \"x\"").is_err(), "unknown keys are rejected");
+    }
+
+    #[test]
+    fn invalid_settings_name_the_field() {
+        let cases: Vec<(&str, Box<dyn Fn(&mut SlurmSettings)>)> = vec![
+            ("partition", Box::new(|s| s.partition = Some("a b".into()))),
+            ("time", Box::new(|s| s.time = "1 hour".into())),
+            ("mem", Box::new(|s| s.mem = "2GB".into())),
+            ("mem", Box::new(|s| s.mem = "0".into())),
+            ("throttle", Box::new(|s| s.throttle = Some(0))),
+            ("extra_flags", Box::new(|s| s.extra_flags = vec!["--array=0-3".into()])),
+            ("extra_flags", Box::new(|s| s.extra_flags = vec!["account=x".into()])),
+            ("tasks_per_element", Box::new(|s| s.tasks_per_element = 0)),
+            ("pack_seconds", Box::new(|s| s.pack_seconds = 7200.0)),
+            ("pack_seconds", Box::new(|s| s.pack_seconds = f64::NAN)),
+            ("poll_seconds", Box::new(|s| s.poll_seconds = 0.0)),
+            ("wait_limit_seconds", Box::new(|s| s.wait_limit_seconds = Some(-1.0))),
+            ("max_array_size", Box::new(|s| s.max_array_size = 0)),
+        ];
+        for (name, edit) in cases {
+            let mut s = SlurmSettings::default();
+            edit(&mut s);
+            let e = s.validate().unwrap_err();
+            assert_eq!(e.name, name);
+            assert!(e.to_string().starts_with(&format!("slurm.{name} = ")), "{e}");
+        }
+    }
+}
