@@ -11,8 +11,8 @@
 //! `TaskCommand::fibernet_run_task(binary, config, store)` instead of `runner_command`.
 
 use fibernet::pipeline::slurm::{
-    ArrayOutcome, PlannedTask, SlurmClient, SlurmSettings, Submission, TaskCommand, element_keys, plan_array,
-    submit_and_wait,
+    ArrayOutcome, PlannedTask, SlurmClient, SlurmSettings, Submission, TaskCommand, element_keys,
+    plan_array, submit_and_wait,
 };
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -29,7 +29,9 @@ fn enabled() -> bool {
 }
 
 fn script(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scripts/slurm")
+        .join(name)
 }
 
 /// A running test cluster; stopped on drop.
@@ -39,8 +41,14 @@ struct Cluster {
 
 impl Cluster {
     fn start() -> Cluster {
-        let c = Cluster { dir: tempfile::tempdir().unwrap() };
-        let out = Command::new("sh").arg(script("start.sh")).arg(c.dir.path()).output().unwrap();
+        let c = Cluster {
+            dir: tempfile::tempdir().unwrap(),
+        };
+        let out = Command::new("sh")
+            .arg(script("start.sh"))
+            .arg(c.dir.path())
+            .output()
+            .unwrap();
         assert!(
             out.status.success(),
             "start.sh failed: {}{}",
@@ -51,13 +59,19 @@ impl Cluster {
     }
 
     fn client(&self) -> SlurmClient {
-        SlurmClient { slurm_conf: Some(self.dir.path().join("slurm.conf")), ..Default::default() }
+        SlurmClient {
+            slurm_conf: Some(self.dir.path().join("slurm.conf")),
+            ..Default::default()
+        }
     }
 }
 
 impl Drop for Cluster {
     fn drop(&mut self) {
-        let status = Command::new("sh").arg(script("stop.sh")).arg(self.dir.path()).status();
+        let status = Command::new("sh")
+            .arg(script("stop.sh"))
+            .arg(self.dir.path())
+            .status();
         if !matches!(status, Ok(s) if s.success()) {
             eprintln!("stop.sh {}: {status:?}", self.dir.path().display());
         }
@@ -71,7 +85,9 @@ struct Workspace {
 
 impl Workspace {
     fn new() -> Workspace {
-        let w = Workspace { root: tempfile::tempdir().unwrap() };
+        let w = Workspace {
+            root: tempfile::tempdir().unwrap(),
+        };
         for d in ["store", "local-store", "control/runs"] {
             std::fs::create_dir_all(w.path(d)).unwrap();
         }
@@ -97,7 +113,10 @@ mv "$store/.$key.tmp" "$store/$key"
 
     fn runner_command(&self, store: &str) -> TaskCommand {
         let s = |p: &str| self.path(p).display().to_string();
-        TaskCommand { program: "/bin/sh".into(), args: vec![s("runner.sh"), s(store), s("control"), "{key}".into()] }
+        TaskCommand {
+            program: "/bin/sh".into(),
+            args: vec![s("runner.sh"), s(store), s("control"), "{key}".into()],
+        }
     }
 
     fn settings(&self) -> SlurmSettings {
@@ -119,20 +138,32 @@ mv "$store/.$key.tmp" "$store/$key"
     }
 
     fn runs(&self, key: &str) -> usize {
-        std::fs::read_to_string(self.path("control/runs").join(key)).map_or(0, |s| s.lines().count())
+        std::fs::read_to_string(self.path("control/runs").join(key))
+            .map_or(0, |s| s.lines().count())
     }
 
     fn submit(&self, tasks: &[PlannedTask], cluster: &Cluster) -> (Submission, ArrayOutcome) {
         let s = self.settings();
         s.validate().unwrap();
-        let sub = Submission::new(&plan_array(tasks, &s).unwrap(), &s, &self.runner_command("store")).unwrap();
+        let sub = Submission::new(
+            &plan_array(tasks, &s).unwrap(),
+            &s,
+            &self.runner_command("store"),
+        )
+        .unwrap();
         let outcome = submit_and_wait(&sub, &s, &cluster.client(), &|k| self.in_store(k)).unwrap();
         (sub, outcome)
     }
 }
 
 fn tasks(n: usize) -> Vec<PlannedTask> {
-    (0..n).map(|i| PlannedTask { key: format!("key{i:02}"), name: format!("tiny task {i}"), est_seconds: 1.0 }).collect()
+    (0..n)
+        .map(|i| PlannedTask {
+            key: format!("key{i:02}"),
+            name: format!("tiny task {i}"),
+            est_seconds: 1.0,
+        })
+        .collect()
 }
 
 #[test]
@@ -147,20 +178,47 @@ fn slurm_array_job_matches_a_local_run() {
 
     let (sub, outcome) = w.submit(&tasks, &cluster);
     assert!(outcome.failed.is_empty(), "failures: {:?}", outcome.failed);
-    assert_eq!(outcome.done, tasks.iter().map(|t| t.key.clone()).collect::<Vec<_>>());
+    assert_eq!(
+        outcome.done,
+        tasks.iter().map(|t| t.key.clone()).collect::<Vec<_>>()
+    );
     assert_eq!(sub.n_elements, 3, "5 tasks packed 2 per element");
     assert_eq!(element_keys(&sub.manifest, 2).unwrap(), ["key04"]);
     for i in 0..3 {
-        assert!(sub.element_log(i).exists(), "Slurm wrote no output for element {i}");
+        assert!(
+            sub.element_log(i).exists(),
+            "Slurm wrote no output for element {i}"
+        );
     }
 
     // The same task command run locally, one task after another, gives identical bytes.
     let local = w.runner_command("local-store");
     for t in &tasks {
-        let args: Vec<_> = local.args.iter().map(|a| if a == "{key}" { t.key.clone() } else { a.clone() }).collect();
-        assert!(Command::new(&local.program).args(&args).status().unwrap().success());
+        let args: Vec<_> = local
+            .args
+            .iter()
+            .map(|a| {
+                if a == "{key}" {
+                    t.key.clone()
+                } else {
+                    a.clone()
+                }
+            })
+            .collect();
+        assert!(
+            Command::new(&local.program)
+                .args(&args)
+                .status()
+                .unwrap()
+                .success()
+        );
         let slurm = std::fs::read(w.path("store").join(&t.key)).unwrap();
-        assert_eq!(slurm, std::fs::read(w.path("local-store").join(&t.key)).unwrap(), "{}", t.key);
+        assert_eq!(
+            slurm,
+            std::fs::read(w.path("local-store").join(&t.key)).unwrap(),
+            "{}",
+            t.key
+        );
     }
 }
 
@@ -183,19 +241,34 @@ fn slurm_failed_task_is_reported_and_alone_resubmitted() {
     assert_eq!(f.log, sub.task_log("key02"));
     let log = std::fs::read_to_string(&f.log).unwrap();
     assert!(log.contains("injected failure for key02"), "log: {log}");
-    assert!(!w.in_store("key02"), "a failed task must leave nothing in the store");
+    assert!(
+        !w.in_store("key02"),
+        "a failed task must leave nothing in the store"
+    );
     eprintln!("reported: {f}");
 
     // Second run: only the still-stale task is planned and submitted.
     std::fs::remove_file(w.path("control/fail-key02")).unwrap();
-    let stale: Vec<_> = tasks.iter().filter(|t| !w.in_store(&t.key)).cloned().collect();
+    let stale: Vec<_> = tasks
+        .iter()
+        .filter(|t| !w.in_store(&t.key))
+        .cloned()
+        .collect();
     let (sub2, outcome2) = w.submit(&stale, &cluster);
     assert_eq!(sub2.n_elements, 1);
     assert_eq!(element_keys(&sub2.manifest, 0).unwrap(), ["key02"]);
-    assert_eq!((outcome2.done, outcome2.failed), (vec!["key02".to_string()], vec![]));
+    assert_eq!(
+        (outcome2.done, outcome2.failed),
+        (vec!["key02".to_string()], vec![])
+    );
     assert_ne!(outcome2.job_id, outcome.job_id);
     for t in &tasks {
-        assert_eq!(w.runs(&t.key), if t.key == "key02" { 2 } else { 1 }, "{}", t.key);
+        assert_eq!(
+            w.runs(&t.key),
+            if t.key == "key02" { 2 } else { 1 },
+            "{}",
+            t.key
+        );
         assert!(w.in_store(&t.key));
     }
 }

@@ -20,7 +20,11 @@ pub struct SlurmClient {
 
 impl Default for SlurmClient {
     fn default() -> Self {
-        SlurmClient { sbatch: "sbatch".into(), squeue: "squeue".into(), slurm_conf: None }
+        SlurmClient {
+            sbatch: "sbatch".into(),
+            squeue: "squeue".into(),
+            slurm_conf: None,
+        }
     }
 }
 
@@ -31,13 +35,23 @@ impl SlurmClient {
         if let Some(conf) = &self.slurm_conf {
             c.env("SLURM_CONF", conf);
         }
-        c.output().with_context(|| format!("could not run {}", program.display()))
+        c.output()
+            .with_context(|| format!("could not run {}", program.display()))
     }
 
     /// Whether job `id` is still pending or running. A job Slurm no longer knows (purged after
     /// `MinJobAge`) has finished.
     fn job_active(&self, id: &str) -> anyhow::Result<bool> {
-        let out = self.run(&self.squeue, &["-h".into(), "-j".into(), id.into(), "-o".into(), "%T".into()])?;
+        let out = self.run(
+            &self.squeue,
+            &[
+                "-h".into(),
+                "-j".into(),
+                id.into(),
+                "-o".into(),
+                "%T".into(),
+            ],
+        )?;
         let stderr = String::from_utf8_lossy(&out.stderr);
         if out.status.success() {
             Ok(!String::from_utf8_lossy(&out.stdout).trim().is_empty())
@@ -65,10 +79,23 @@ pub struct FailedTask {
 impl fmt::Display for FailedTask {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.exit_code {
-            Some(c) => write!(f, "task {} ({}) failed with exit code {c}", self.key, self.name)?,
-            None => write!(f, "task {} ({}) was killed or never started", self.key, self.name)?,
+            Some(c) => write!(
+                f,
+                "task {} ({}) failed with exit code {c}",
+                self.key, self.name
+            )?,
+            None => write!(
+                f,
+                "task {} ({}) was killed or never started",
+                self.key, self.name
+            )?,
         }
-        write!(f, "; log: {}, element log: {}", self.log.display(), self.element_log.display())
+        write!(
+            f,
+            "; log: {}, element log: {}",
+            self.log.display(),
+            self.element_log.display()
+        )
     }
 }
 
@@ -104,7 +131,9 @@ pub fn submit_and_wait(
             done.push(t.key.clone());
             continue;
         }
-        let exit_code = std::fs::read_to_string(sub.task_exit_file(&t.key)).ok().and_then(|c| c.trim().parse().ok());
+        let exit_code = std::fs::read_to_string(sub.task_exit_file(&t.key))
+            .ok()
+            .and_then(|c| c.trim().parse().ok());
         failed.push(FailedTask {
             key: t.key.clone(),
             name: t.name.clone(),
@@ -113,12 +142,18 @@ pub fn submit_and_wait(
             exit_code,
         });
     }
-    Ok(ArrayOutcome { job_id, done, failed })
+    Ok(ArrayOutcome {
+        job_id,
+        done,
+        failed,
+    })
 }
 
 /// The job id recorded for `sub` if that job is still in the queue.
 fn running_job_of(sub: &Submission, client: &SlurmClient) -> anyhow::Result<Option<String>> {
-    let Ok(id) = std::fs::read_to_string(sub.job_id_file()) else { return Ok(None) };
+    let Ok(id) = std::fs::read_to_string(sub.job_id_file()) else {
+        return Ok(None);
+    };
     let id = id.trim().to_string();
     Ok(client.job_active(&id)?.then_some(id))
 }
@@ -156,13 +191,13 @@ fn wait_for(job_id: &str, s: &SlurmSettings, client: &SlurmClient) -> anyhow::Re
             Err(e) if failures + 1 >= MAX_SQUEUE_FAILURES => return Err(e),
             Err(_) => failures += 1,
         }
-        if let Some(limit) = s.wait_limit_seconds {
-            if start.elapsed().as_secs_f64() > limit {
-                bail!(
-                    "job {job_id} still in the queue after slurm.wait_limit_seconds = {limit}; it keeps \
-                     running, and the next run waits for it again"
-                );
-            }
+        if let Some(limit) = s.wait_limit_seconds
+            && start.elapsed().as_secs_f64() > limit
+        {
+            bail!(
+                "job {job_id} still in the queue after slurm.wait_limit_seconds = {limit}; it keeps \
+                 running, and the next run waits for it again"
+            );
         }
         std::thread::sleep(Duration::from_secs_f64(s.poll_seconds));
     }
@@ -175,10 +210,24 @@ mod tests {
     use crate::pipeline::slurm::script::TaskCommand;
 
     fn setup(dir: &std::path::Path) -> (Submission, SlurmSettings) {
-        let s = SlurmSettings { log_dir: dir.join("slurm"), poll_seconds: 0.01, ..Default::default() };
-        let tasks = vec![PlannedTask { key: "k0".into(), name: "zero".into(), est_seconds: 1.0 }];
-        let cmd = TaskCommand { program: "true".into(), args: vec![] };
-        (Submission::new(&plan_array(&tasks, &s).unwrap(), &s, &cmd).unwrap(), s)
+        let s = SlurmSettings {
+            log_dir: dir.join("slurm"),
+            poll_seconds: 0.01,
+            ..Default::default()
+        };
+        let tasks = vec![PlannedTask {
+            key: "k0".into(),
+            name: "zero".into(),
+            est_seconds: 1.0,
+        }];
+        let cmd = TaskCommand {
+            program: "true".into(),
+            args: vec![],
+        };
+        (
+            Submission::new(&plan_array(&tasks, &s).unwrap(), &s, &cmd).unwrap(),
+            s,
+        )
     }
 
     /// A fake client program: a shell script with the given body.
@@ -194,12 +243,21 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let (sub, s) = setup(tmp.path());
         let client = SlurmClient {
-            sbatch: fake(tmp.path(), "sbatch", "echo 'sbatch: error: invalid partition specified' >&2; exit 1"),
+            sbatch: fake(
+                tmp.path(),
+                "sbatch",
+                "echo 'sbatch: error: invalid partition specified' >&2; exit 1",
+            ),
             squeue: fake(tmp.path(), "squeue", "exit 0"),
             slurm_conf: None,
         };
-        let e = submit_and_wait(&sub, &s, &client, &|_| true).unwrap_err().to_string();
-        assert!(e.contains("sbatch failed") && e.contains("invalid partition"), "{e}");
+        let e = submit_and_wait(&sub, &s, &client, &|_| true)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("sbatch failed") && e.contains("invalid partition"),
+            "{e}"
+        );
         assert!(!sub.job_id_file().exists());
     }
 
@@ -211,11 +269,15 @@ mod tests {
         let client = SlurmClient {
             sbatch: fake(tmp.path(), "sbatch", "echo '42;cluster'"),
             // Two polls see the job running, then Slurm has forgotten it.
-            squeue: fake(tmp.path(), "squeue", &format!(
-                "echo x >> {p}; [ $(wc -l < {p}) -le 2 ] && echo RUNNING && exit 0; \
+            squeue: fake(
+                tmp.path(),
+                "squeue",
+                &format!(
+                    "echo x >> {p}; [ $(wc -l < {p}) -le 2 ] && echo RUNNING && exit 0; \
                  echo 'slurm_load_jobs error: Invalid job id specified' >&2; exit 1",
-                p = polls.display()
-            )),
+                    p = polls.display()
+                ),
+            ),
             slurm_conf: None,
         };
         let out = submit_and_wait(&sub, &s, &client, &|_| false).unwrap();
@@ -241,11 +303,27 @@ mod tests {
         sub.write().unwrap();
         std::fs::write(sub.job_id_file(), "7\n").unwrap();
         let client = SlurmClient {
-            sbatch: fake(tmp.path(), "sbatch", "echo 'must not be called' >&2; exit 1"),
-            squeue: fake(tmp.path(), "squeue", &format!("[ -e {0} ] && exit 0; touch {0}; echo PENDING", tmp.path().join("seen").display())),
+            sbatch: fake(
+                tmp.path(),
+                "sbatch",
+                "echo 'must not be called' >&2; exit 1",
+            ),
+            squeue: fake(
+                tmp.path(),
+                "squeue",
+                &format!(
+                    "[ -e {0} ] && exit 0; touch {0}; echo PENDING",
+                    tmp.path().join("seen").display()
+                ),
+            ),
             slurm_conf: None,
         };
-        assert_eq!(submit_and_wait(&sub, &s, &client, &|_| true).unwrap().job_id, "7");
+        assert_eq!(
+            submit_and_wait(&sub, &s, &client, &|_| true)
+                .unwrap()
+                .job_id,
+            "7"
+        );
     }
 
     #[test]
@@ -254,10 +332,16 @@ mod tests {
         let (sub, s) = setup(tmp.path());
         let client = SlurmClient {
             sbatch: fake(tmp.path(), "sbatch", "echo 9"),
-            squeue: fake(tmp.path(), "squeue", "echo 'squeue: error: Unable to contact slurm controller' >&2; exit 1"),
+            squeue: fake(
+                tmp.path(),
+                "squeue",
+                "echo 'squeue: error: Unable to contact slurm controller' >&2; exit 1",
+            ),
             slurm_conf: None,
         };
-        let e = submit_and_wait(&sub, &s, &client, &|_| true).unwrap_err().to_string();
+        let e = submit_and_wait(&sub, &s, &client, &|_| true)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("Unable to contact"), "{e}");
     }
 
@@ -271,7 +355,9 @@ mod tests {
             squeue: fake(tmp.path(), "squeue", "echo PENDING"),
             slurm_conf: None,
         };
-        let e = submit_and_wait(&sub, &s, &client, &|_| true).unwrap_err().to_string();
+        let e = submit_and_wait(&sub, &s, &client, &|_| true)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("slurm.wait_limit_seconds"), "{e}");
     }
 }

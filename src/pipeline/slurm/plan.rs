@@ -58,17 +58,28 @@ pub enum PlanError {
 pub fn plan_array(tasks: &[PlannedTask], s: &SlurmSettings) -> Result<ArrayPlan, PlanError> {
     let mut seen = HashSet::new();
     for t in tasks {
-        if t.key.is_empty() || !t.key.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_') {
+        if t.key.is_empty()
+            || !t
+                .key
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
+        {
             return Err(PlanError::BadKey(t.key.clone()));
         }
         if !seen.insert(t.key.as_str()) {
             return Err(PlanError::DuplicateKey(t.key.clone()));
         }
         if t.name.contains(['\t', '\n', '\r']) {
-            return Err(PlanError::BadName { key: t.key.clone(), name: t.name.clone() });
+            return Err(PlanError::BadName {
+                key: t.key.clone(),
+                name: t.name.clone(),
+            });
         }
         if !(t.est_seconds.is_finite() && t.est_seconds >= 0.0) {
-            return Err(PlanError::BadEstimate { key: t.key.clone(), est: t.est_seconds });
+            return Err(PlanError::BadEstimate {
+                key: t.key.clone(),
+                est: t.est_seconds,
+            });
         }
     }
     let mut elements: Vec<Vec<PlannedTask>> = Vec::new();
@@ -86,7 +97,10 @@ pub fn plan_array(tasks: &[PlannedTask], s: &SlurmSettings) -> Result<ArrayPlan,
         }
     }
     if elements.len() > s.max_array_size {
-        return Err(PlanError::TooManyElements { elements: elements.len(), max: s.max_array_size });
+        return Err(PlanError::TooManyElements {
+            elements: elements.len(),
+            max: s.max_array_size,
+        });
     }
     Ok(ArrayPlan { elements })
 }
@@ -96,15 +110,26 @@ mod tests {
     use super::*;
 
     fn task(i: usize, est: f64) -> PlannedTask {
-        PlannedTask { key: format!("k{i}"), name: format!("task {i}"), est_seconds: est }
+        PlannedTask {
+            key: format!("k{i}"),
+            name: format!("task {i}"),
+            est_seconds: est,
+        }
     }
 
     fn settings(per: usize, pack: f64) -> SlurmSettings {
-        SlurmSettings { tasks_per_element: per, pack_seconds: pack, ..Default::default() }
+        SlurmSettings {
+            tasks_per_element: per,
+            pack_seconds: pack,
+            ..Default::default()
+        }
     }
 
     fn keys(p: &ArrayPlan) -> Vec<Vec<&str>> {
-        p.elements.iter().map(|e| e.iter().map(|t| t.key.as_str()).collect()).collect()
+        p.elements
+            .iter()
+            .map(|e| e.iter().map(|t| t.key.as_str()).collect())
+            .collect()
     }
 
     #[test]
@@ -117,9 +142,18 @@ mod tests {
 
     #[test]
     fn packing_respects_the_time_budget_and_long_tasks_run_alone() {
-        let tasks = vec![task(0, 40.0), task(1, 50.0), task(2, 20.0), task(3, 500.0), task(4, 1.0)];
+        let tasks = vec![
+            task(0, 40.0),
+            task(1, 50.0),
+            task(2, 20.0),
+            task(3, 500.0),
+            task(4, 1.0),
+        ];
         let p = plan_array(&tasks, &settings(10, 100.0)).unwrap();
-        assert_eq!(keys(&p), [vec!["k0", "k1"], vec!["k2"], vec!["k3"], vec!["k4"]]);
+        assert_eq!(
+            keys(&p),
+            [vec!["k0", "k1"], vec!["k2"], vec!["k3"], vec!["k4"]]
+        );
     }
 
     #[test]
@@ -133,7 +167,12 @@ mod tests {
             let load: f64 = e.iter().map(|t| t.est_seconds).sum();
             assert!(e.len() == 1 || load <= 60.0, "element over budget: {load}");
         }
-        assert!(plan_array(&[], &settings(4, 60.0)).unwrap().elements.is_empty());
+        assert!(
+            plan_array(&[], &settings(4, 60.0))
+                .unwrap()
+                .elements
+                .is_empty()
+        );
     }
 
     #[test]
@@ -141,16 +180,37 @@ mod tests {
         let s = settings(1, 10.0);
         let mut bad_key = task(0, 1.0);
         bad_key.key = "a b".into();
-        assert_eq!(plan_array(&[bad_key], &s), Err(PlanError::BadKey("a b".into())));
-        assert!(matches!(plan_array(&[task(0, 1.0), task(0, 2.0)], &s), Err(PlanError::DuplicateKey(_))));
+        assert_eq!(
+            plan_array(&[bad_key], &s),
+            Err(PlanError::BadKey("a b".into()))
+        );
+        assert!(matches!(
+            plan_array(&[task(0, 1.0), task(0, 2.0)], &s),
+            Err(PlanError::DuplicateKey(_))
+        ));
         let mut bad_name = task(0, 1.0);
         bad_name.name = "a\tb".into();
-        assert!(matches!(plan_array(&[bad_name], &s), Err(PlanError::BadName { .. })));
-        assert!(matches!(plan_array(&[task(0, f64::INFINITY)], &s), Err(PlanError::BadEstimate { .. })));
+        assert!(matches!(
+            plan_array(&[bad_name], &s),
+            Err(PlanError::BadName { .. })
+        ));
+        assert!(matches!(
+            plan_array(&[task(0, f64::INFINITY)], &s),
+            Err(PlanError::BadEstimate { .. })
+        ));
         let many: Vec<_> = (0..3).map(|i| task(i, 1.0)).collect();
-        let s = SlurmSettings { max_array_size: 2, ..s };
+        let s = SlurmSettings {
+            max_array_size: 2,
+            ..s
+        };
         let e = plan_array(&many, &s).unwrap_err();
-        assert_eq!(e, PlanError::TooManyElements { elements: 3, max: 2 });
+        assert_eq!(
+            e,
+            PlanError::TooManyElements {
+                elements: 3,
+                max: 2
+            }
+        );
         assert!(e.to_string().contains("slurm.max_array_size"));
     }
 }

@@ -49,7 +49,11 @@ pub struct DryRun {
 
 impl DryRun {
     pub fn new(sub: &Submission, s: &SlurmSettings) -> Self {
-        DryRun { command: sbatch_command(sub, s), elements: sub.n_elements, tasks: sub.tasks.len() }
+        DryRun {
+            command: sbatch_command(sub, s),
+            elements: sub.n_elements,
+            tasks: sub.tasks.len(),
+        }
     }
 }
 
@@ -57,7 +61,11 @@ impl fmt::Display for DryRun {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let words: Vec<String> = self.command.iter().map(|w| shell_quote(w)).collect();
         writeln!(f, "{}", words.join(" "))?;
-        write!(f, "array size: {} elements running {} tasks", self.elements, self.tasks)
+        write!(
+            f,
+            "array size: {} elements running {} tasks",
+            self.elements, self.tasks
+        )
     }
 }
 
@@ -68,9 +76,17 @@ mod tests {
     use crate::pipeline::slurm::script::TaskCommand;
 
     fn submission(n: usize, s: &SlurmSettings) -> Submission {
-        let tasks: Vec<_> =
-            (0..n).map(|i| PlannedTask { key: format!("k{i}"), name: String::new(), est_seconds: 1.0 }).collect();
-        let cmd = TaskCommand { program: "true".into(), args: vec![] };
+        let tasks: Vec<_> = (0..n)
+            .map(|i| PlannedTask {
+                key: format!("k{i}"),
+                name: String::new(),
+                est_seconds: 1.0,
+            })
+            .collect();
+        let cmd = TaskCommand {
+            program: "true".into(),
+            args: vec![],
+        };
         Submission::new(&plan_array(&tasks, s).unwrap(), s, &cmd).unwrap()
     }
 
@@ -86,14 +102,36 @@ mod tests {
         };
         let sub = submission(5, &s);
         let cmd = sbatch_command(&sub, &s);
-        assert_eq!(&cmd[..4], ["sbatch", "--parsable", "--job-name=fibernet", "--array=0-2%4"]);
-        for flag in ["--time=01:00:00", "--mem=2G", "--partition=short", "--account=lab"] {
-            assert!(cmd.contains(&flag.to_string()), "{flag} missing from {cmd:?}");
+        assert_eq!(
+            &cmd[..4],
+            [
+                "sbatch",
+                "--parsable",
+                "--job-name=fibernet",
+                "--array=0-2%4"
+            ]
+        );
+        for flag in [
+            "--time=01:00:00",
+            "--mem=2G",
+            "--partition=short",
+            "--account=lab",
+        ] {
+            assert!(
+                cmd.contains(&flag.to_string()),
+                "{flag} missing from {cmd:?}"
+            );
         }
-        assert!(cmd.contains(&format!("--output={}/logs/element-%a.out", sub.dir.display())));
+        assert!(cmd.contains(&format!(
+            "--output={}/logs/element-%a.out",
+            sub.dir.display()
+        )));
         assert_eq!(cmd.last().unwrap(), &sub.script.display().to_string());
         let shown = DryRun::new(&sub, &s).to_string();
-        assert!(shown.ends_with("array size: 3 elements running 5 tasks"), "{shown}");
+        assert!(
+            shown.ends_with("array size: 3 elements running 5 tasks"),
+            "{shown}"
+        );
     }
 
     #[test]

@@ -35,7 +35,11 @@ impl TaskCommand {
     fn shell_words(&self) -> String {
         let mut words = vec![shell_quote(&self.program.display().to_string())];
         words.extend(self.args.iter().map(|a| {
-            if a == KEY_PLACEHOLDER { "\"$key\"".to_string() } else { shell_quote(a) }
+            if a == KEY_PLACEHOLDER {
+                "\"$key\"".to_string()
+            } else {
+                shell_quote(a)
+            }
         }));
         words.join(" ")
     }
@@ -44,8 +48,13 @@ impl TaskCommand {
 /// Quotes `s` as one POSIX shell word.
 pub fn shell_quote(s: &str) -> String {
     let plain = !s.is_empty()
-        && s.bytes().all(|b| b.is_ascii_alphanumeric() || b"-_./=:,+@%".contains(&b));
-    if plain { s.to_string() } else { format!("'{}'", s.replace('\'', "'\\''")) }
+        && s.bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b"-_./=:,+@%".contains(&b));
+    if plain {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
 }
 
 /// The batch script: runs, in order, every task of element `$SLURM_ARRAY_TASK_ID` of the
@@ -83,16 +92,35 @@ mod tests {
 
     #[test]
     fn shell_quote_survives_the_shell() {
-        for s in ["plain", "with space", "it's", "", "$HOME", "a\"b", "semi;colon"] {
-            let out = Command::new("sh").arg("-c").arg(format!("printf %s {}", shell_quote(s))).output().unwrap();
+        for s in [
+            "plain",
+            "with space",
+            "it's",
+            "",
+            "$HOME",
+            "a\"b",
+            "semi;colon",
+        ] {
+            let out = Command::new("sh")
+                .arg("-c")
+                .arg(format!("printf %s {}", shell_quote(s)))
+                .output()
+                .unwrap();
             assert_eq!(String::from_utf8(out.stdout).unwrap(), s);
         }
     }
 
     #[test]
     fn fibernet_command_substitutes_the_key() {
-        let c = TaskCommand::fibernet_run_task(Path::new("/opt/fibernet"), Path::new("/p/pipeline.toml"), Path::new("/p/results/store"));
-        assert_eq!(c.shell_words(), "/opt/fibernet run-task --config /p/pipeline.toml --store /p/results/store --key \"$key\"");
+        let c = TaskCommand::fibernet_run_task(
+            Path::new("/opt/fibernet"),
+            Path::new("/p/pipeline.toml"),
+            Path::new("/p/results/store"),
+        );
+        assert_eq!(
+            c.shell_words(),
+            "/opt/fibernet run-task --config /p/pipeline.toml --store /p/results/store --key \"$key\""
+        );
     }
 
     /// Runs the script outside Slurm, as element 1, with a task command that fails for key `b`.
@@ -101,19 +129,37 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (manifest, logs) = (dir.path().join("manifest.tsv"), dir.path().join("my logs"));
         std::fs::create_dir(&logs).unwrap();
-        std::fs::write(&manifest, "# header\n0\tz\tzero\n1\ta\tfirst task\n1\tb\tsecond\n1\tc\tthird\n").unwrap();
+        std::fs::write(
+            &manifest,
+            "# header\n0\tz\tzero\n1\ta\tfirst task\n1\tb\tsecond\n1\tc\tthird\n",
+        )
+        .unwrap();
         let cmd = TaskCommand {
             program: "sh".into(),
-            args: vec!["-c".into(), "echo running $0; [ $0 != b ]".into(), KEY_PLACEHOLDER.into()],
+            args: vec![
+                "-c".into(),
+                "echo running $0; [ $0 != b ]".into(),
+                KEY_PLACEHOLDER.into(),
+            ],
         };
         let script = dir.path().join("job.sh");
         std::fs::write(&script, job_script(&manifest, &logs, &cmd)).unwrap();
-        let status = Command::new("sh").arg(&script).env("SLURM_ARRAY_TASK_ID", "1").status().unwrap();
+        let status = Command::new("sh")
+            .arg(&script)
+            .env("SLURM_ARRAY_TASK_ID", "1")
+            .status()
+            .unwrap();
         assert_eq!(status.code(), Some(1));
         let read = |f: &str| std::fs::read_to_string(logs.join(f)).unwrap();
-        assert_eq!((read("a.exit"), read("b.exit"), read("c.exit")), ("0\n".into(), "1\n".into(), "0\n".into()));
+        assert_eq!(
+            (read("a.exit"), read("b.exit"), read("c.exit")),
+            ("0\n".into(), "1\n".into(), "0\n".into())
+        );
         assert!(read("c.log").contains("running c"));
         assert!(read("a.log").contains("(first task)"));
-        assert!(!logs.join("z.log").exists(), "element 0 must not run in element 1");
+        assert!(
+            !logs.join("z.log").exists(),
+            "element 0 must not run in element 1"
+        );
     }
 }

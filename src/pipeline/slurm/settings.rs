@@ -66,52 +66,113 @@ pub struct SettingsError {
 
 /// sbatch flags the executor sets itself; `extra_flags` may not override them.
 const RESERVED_FLAGS: &[&str] = &[
-    "--array", "-a", "--output", "-o", "--error", "-e", "--parsable", "--wait", "-W", "--wrap",
+    "--array",
+    "-a",
+    "--output",
+    "-o",
+    "--error",
+    "-e",
+    "--parsable",
+    "--wait",
+    "-W",
+    "--wrap",
 ];
 
 impl SlurmSettings {
     /// Checks every field; the error names the field and its allowed range.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        let bad = |name, value: String, allowed| Err(SettingsError { name, value, allowed });
-        if let Some(p) = &self.partition {
-            if p.is_empty() || p.chars().any(|c| c.is_whitespace() || c == ',') {
-                return bad("partition", format!("{p:?}"), "a single partition name without spaces or commas");
-            }
+        let bad = |name, value: String, allowed| {
+            Err(SettingsError {
+                name,
+                value,
+                allowed,
+            })
+        };
+        if let Some(p) = &self.partition
+            && (p.is_empty() || p.chars().any(|c| c.is_whitespace() || c == ','))
+        {
+            return bad(
+                "partition",
+                format!("{p:?}"),
+                "a single partition name without spaces or commas",
+            );
         }
         let Some(time_s) = parse_time_seconds(&self.time) else {
-            return bad("time", format!("{:?}", self.time), "a positive Slurm time: M, M:S, H:M:S, D-H, D-H:M or D-H:M:S");
+            return bad(
+                "time",
+                format!("{:?}", self.time),
+                "a positive Slurm time: M, M:S, H:M:S, D-H, D-H:M or D-H:M:S",
+            );
         };
         if !is_memory(&self.mem) {
-            return bad("mem", format!("{:?}", self.mem), "a positive integer with optional unit K, M, G or T (e.g. \"2G\")");
+            return bad(
+                "mem",
+                format!("{:?}", self.mem),
+                "a positive integer with optional unit K, M, G or T (e.g. \"2G\")",
+            );
         }
         if self.throttle == Some(0) {
-            return bad("throttle", "0".into(), "an integer >= 1, or absent for no limit");
+            return bad(
+                "throttle",
+                "0".into(),
+                "an integer >= 1, or absent for no limit",
+            );
         }
         for f in &self.extra_flags {
             let name = f.split('=').next().unwrap_or(f);
             if !f.starts_with('-') || RESERVED_FLAGS.contains(&name) {
-                return bad("extra_flags", format!("{f:?}"), "sbatch flags starting with '-', other than --array, --output, --error, --parsable, --wait, --wrap");
+                return bad(
+                    "extra_flags",
+                    format!("{f:?}"),
+                    "sbatch flags starting with '-', other than --array, --output, --error, --parsable, --wait, --wrap",
+                );
             }
         }
         if self.tasks_per_element == 0 {
             return bad("tasks_per_element", "0".into(), "an integer >= 1");
         }
-        if !(self.pack_seconds.is_finite() && self.pack_seconds >= 0.0 && self.pack_seconds <= time_s as f64) {
-            return bad("pack_seconds", self.pack_seconds.to_string(), "a number of seconds in [0, slurm.time]");
+        if !(self.pack_seconds.is_finite()
+            && self.pack_seconds >= 0.0
+            && self.pack_seconds <= time_s as f64)
+        {
+            return bad(
+                "pack_seconds",
+                self.pack_seconds.to_string(),
+                "a number of seconds in [0, slurm.time]",
+            );
         }
-        if !(self.poll_seconds.is_finite() && self.poll_seconds > 0.0 && self.poll_seconds <= 3600.0) {
-            return bad("poll_seconds", self.poll_seconds.to_string(), "a number of seconds in (0, 3600]");
+        if !(self.poll_seconds.is_finite()
+            && self.poll_seconds > 0.0
+            && self.poll_seconds <= 3600.0)
+        {
+            return bad(
+                "poll_seconds",
+                self.poll_seconds.to_string(),
+                "a number of seconds in (0, 3600]",
+            );
         }
-        if let Some(w) = self.wait_limit_seconds {
-            if !(w.is_finite() && w > 0.0) {
-                return bad("wait_limit_seconds", w.to_string(), "a positive number of seconds, or absent to wait without limit");
-            }
+        if let Some(w) = self.wait_limit_seconds
+            && !(w.is_finite() && w > 0.0)
+        {
+            return bad(
+                "wait_limit_seconds",
+                w.to_string(),
+                "a positive number of seconds, or absent to wait without limit",
+            );
         }
         if self.max_array_size == 0 {
-            return bad("max_array_size", "0".into(), "an integer >= 1 (the cluster's MaxArraySize - 1)");
+            return bad(
+                "max_array_size",
+                "0".into(),
+                "an integer >= 1 (the cluster's MaxArraySize - 1)",
+            );
         }
         if self.log_dir.as_os_str().is_empty() {
-            return bad("log_dir", "\"\"".into(), "a directory path shared with the compute nodes");
+            return bad(
+                "log_dir",
+                "\"\"".into(),
+                "a directory path shared with the compute nodes",
+            );
         }
         Ok(())
     }
@@ -120,7 +181,9 @@ impl SlurmSettings {
 /// Seconds of a Slurm time string, `None` if malformed or zero.
 fn parse_time_seconds(t: &str) -> Option<u64> {
     let num = |s: &str| -> Option<u64> {
-        (!s.is_empty() && s.bytes().all(|b| b.is_ascii_digit())).then(|| s.parse().ok()).flatten()
+        (!s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()))
+            .then(|| s.parse().ok())
+            .flatten()
     };
     let (days, rest) = match t.split_once('-') {
         Some((d, r)) => (Some(num(d)?), r),
@@ -140,7 +203,9 @@ fn parse_time_seconds(t: &str) -> Option<u64> {
 
 fn is_memory(m: &str) -> bool {
     let digits = m.strip_suffix(['K', 'M', 'G', 'T']).unwrap_or(m);
-    !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) && digits.bytes().any(|b| b != b'0')
+    !digits.is_empty()
+        && digits.bytes().all(|b| b.is_ascii_digit())
+        && digits.bytes().any(|b| b != b'0')
 }
 
 #[cfg(test)]
@@ -155,7 +220,17 @@ mod tests {
         assert_eq!(parse_time_seconds("2-0"), Some(172800));
         assert_eq!(parse_time_seconds("1-02:03"), Some(86400 + 7200 + 180));
         assert_eq!(parse_time_seconds("1-00:00:10"), Some(86410));
-        for bad in ["", "0", "1:2:3:4", "a", "1-", "-1", "1h", "1-2:3:4:5", "1:-2"] {
+        for bad in [
+            "",
+            "0",
+            "1:2:3:4",
+            "a",
+            "1-",
+            "-1",
+            "1h",
+            "1-2:3:4:5",
+            "1:-2",
+        ] {
             assert_eq!(parse_time_seconds(bad), None, "{bad:?}");
         }
     }
@@ -163,31 +238,45 @@ mod tests {
     #[test]
     fn defaults_are_valid_and_toml_overrides_fields() {
         SlurmSettings::default().validate().unwrap();
-        let s: SlurmSettings =
-            toml::from_str("partition = \"short\"\ntime = \"0:10:00\"\nthrottle = 8\nextra_flags = [\"--qos=x\"]")
-                .unwrap();
+        let s: SlurmSettings = toml::from_str(
+            "partition = \"short\"\ntime = \"0:10:00\"\nthrottle = 8\nextra_flags = [\"--qos=x\"]",
+        )
+        .unwrap();
         s.validate().unwrap();
         assert_eq!(s.partition.as_deref(), Some("short"));
         assert_eq!(s.throttle, Some(8));
         assert_eq!(s.mem, "2G");
-        assert!(toml::from_str::<SlurmSettings>("partiton = \"x\"").is_err(), "unknown keys are rejected");
+        assert!(
+            toml::from_str::<SlurmSettings>("partiton = \"x\"").is_err(),
+            "unknown keys are rejected"
+        );
     }
 
     #[test]
     fn invalid_settings_name_the_field() {
-        let cases: Vec<(&str, Box<dyn Fn(&mut SlurmSettings)>)> = vec![
+        type Edit = Box<dyn Fn(&mut SlurmSettings)>;
+        let cases: Vec<(&str, Edit)> = vec![
             ("partition", Box::new(|s| s.partition = Some("a b".into()))),
             ("time", Box::new(|s| s.time = "1 hour".into())),
             ("mem", Box::new(|s| s.mem = "2GB".into())),
             ("mem", Box::new(|s| s.mem = "0".into())),
             ("throttle", Box::new(|s| s.throttle = Some(0))),
-            ("extra_flags", Box::new(|s| s.extra_flags = vec!["--array=0-3".into()])),
-            ("extra_flags", Box::new(|s| s.extra_flags = vec!["account=x".into()])),
+            (
+                "extra_flags",
+                Box::new(|s| s.extra_flags = vec!["--array=0-3".into()]),
+            ),
+            (
+                "extra_flags",
+                Box::new(|s| s.extra_flags = vec!["account=x".into()]),
+            ),
             ("tasks_per_element", Box::new(|s| s.tasks_per_element = 0)),
             ("pack_seconds", Box::new(|s| s.pack_seconds = 7200.0)),
             ("pack_seconds", Box::new(|s| s.pack_seconds = f64::NAN)),
             ("poll_seconds", Box::new(|s| s.poll_seconds = 0.0)),
-            ("wait_limit_seconds", Box::new(|s| s.wait_limit_seconds = Some(-1.0))),
+            (
+                "wait_limit_seconds",
+                Box::new(|s| s.wait_limit_seconds = Some(-1.0)),
+            ),
             ("max_array_size", Box::new(|s| s.max_array_size = 0)),
         ];
         for (name, edit) in cases {
@@ -195,7 +284,10 @@ mod tests {
             edit(&mut s);
             let e = s.validate().unwrap_err();
             assert_eq!(e.name, name);
-            assert!(e.to_string().starts_with(&format!("slurm.{name} = ")), "{e}");
+            assert!(
+                e.to_string().starts_with(&format!("slurm.{name} = ")),
+                "{e}"
+            );
         }
     }
 }

@@ -34,11 +34,18 @@ impl Submission {
         let mut h = Sha256::new();
         h.update(manifest_text.as_bytes());
         h.update(format!("{cmd:?}").as_bytes());
-        let id: String = h.finalize()[..8].iter().map(|b| format!("{b:02x}")).collect();
+        let id: String = h.finalize()[..8]
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
         let root = std::path::absolute(&s.log_dir)
             .with_context(|| format!("slurm.log_dir = {}", s.log_dir.display()))?;
         let dir = root.join(id);
-        let (manifest, script, logs) = (dir.join("manifest.tsv"), dir.join("job.sh"), dir.join("logs"));
+        let (manifest, script, logs) = (
+            dir.join("manifest.tsv"),
+            dir.join("job.sh"),
+            dir.join("logs"),
+        );
         let script_text = job_script(&manifest, &logs, cmd);
         let tasks = plan
             .elements
@@ -46,12 +53,22 @@ impl Submission {
             .enumerate()
             .flat_map(|(i, e)| e.iter().map(move |t| (i, t.clone())))
             .collect();
-        Ok(Submission { dir, manifest, script, logs, tasks, n_elements: plan.elements.len(), manifest_text, script_text })
+        Ok(Submission {
+            dir,
+            manifest,
+            script,
+            logs,
+            tasks,
+            n_elements: plan.elements.len(),
+            manifest_text,
+            script_text,
+        })
     }
 
     /// Creates the directories and writes manifest and script (each atomically).
     pub fn write(&self) -> anyhow::Result<()> {
-        std::fs::create_dir_all(&self.logs).with_context(|| format!("creating {}", self.logs.display()))?;
+        std::fs::create_dir_all(&self.logs)
+            .with_context(|| format!("creating {}", self.logs.display()))?;
         write_atomic(&self.manifest, &self.manifest_text)?;
         write_atomic(&self.script, &self.script_text)
     }
@@ -85,7 +102,8 @@ impl Submission {
 pub(crate) fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
     let tmp = path.with_extension(format!("tmp.{}", std::process::id()));
     std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
 }
 
 #[cfg(test)]
@@ -93,25 +111,60 @@ mod tests {
     use super::*;
 
     fn plan(keys: &[&str]) -> ArrayPlan {
-        let t = |k: &&str| PlannedTask { key: k.to_string(), name: k.to_string(), est_seconds: 1.0 };
-        ArrayPlan { elements: keys.iter().map(|k| vec![t(k)]).collect() }
+        let t = |k: &&str| PlannedTask {
+            key: k.to_string(),
+            name: k.to_string(),
+            est_seconds: 1.0,
+        };
+        ArrayPlan {
+            elements: keys.iter().map(|k| vec![t(k)]).collect(),
+        }
     }
 
     #[test]
     fn the_directory_is_addressed_by_tasks_and_command() {
         let tmp = tempfile::tempdir().unwrap();
-        let s = SlurmSettings { log_dir: tmp.path().into(), ..Default::default() };
-        let cmd = TaskCommand { program: "true".into(), args: vec![] };
-        let other = TaskCommand { program: "false".into(), args: vec![] };
+        let s = SlurmSettings {
+            log_dir: tmp.path().into(),
+            ..Default::default()
+        };
+        let cmd = TaskCommand {
+            program: "true".into(),
+            args: vec![],
+        };
+        let other = TaskCommand {
+            program: "false".into(),
+            args: vec![],
+        };
         let a = Submission::new(&plan(&["a", "b"]), &s, &cmd).unwrap();
-        assert_eq!(a.dir, Submission::new(&plan(&["a", "b"]), &s, &cmd).unwrap().dir);
+        assert_eq!(
+            a.dir,
+            Submission::new(&plan(&["a", "b"]), &s, &cmd).unwrap().dir
+        );
         assert_ne!(a.dir, Submission::new(&plan(&["a"]), &s, &cmd).unwrap().dir);
-        assert_ne!(a.dir, Submission::new(&plan(&["a", "b"]), &s, &other).unwrap().dir);
-        assert_eq!(a.tasks.iter().map(|(i, t)| (*i, t.key.as_str())).collect::<Vec<_>>(), [(0, "a"), (1, "b")]);
+        assert_ne!(
+            a.dir,
+            Submission::new(&plan(&["a", "b"]), &s, &other).unwrap().dir
+        );
+        assert_eq!(
+            a.tasks
+                .iter()
+                .map(|(i, t)| (*i, t.key.as_str()))
+                .collect::<Vec<_>>(),
+            [(0, "a"), (1, "b")]
+        );
         assert!(!a.dir.exists(), "new() writes nothing");
         a.write().unwrap();
-        assert!(std::fs::read_to_string(&a.manifest).unwrap().contains("1\tb\tb\n"));
-        assert!(std::fs::read_to_string(&a.script).unwrap().starts_with("#!/bin/sh"));
+        assert!(
+            std::fs::read_to_string(&a.manifest)
+                .unwrap()
+                .contains("1\tb\tb\n")
+        );
+        assert!(
+            std::fs::read_to_string(&a.script)
+                .unwrap()
+                .starts_with("#!/bin/sh")
+        );
         assert!(a.logs.is_dir());
     }
 }
