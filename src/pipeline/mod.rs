@@ -14,6 +14,7 @@ pub mod location;
 pub mod lock;
 pub mod planner;
 pub mod progress;
+pub mod slurm;
 pub mod stage;
 pub mod status;
 pub mod store;
