@@ -1,53 +1,53 @@
-//! Prints the measured (p, z, L/l_c, ρ̃) table of docs/networks.md. Not a check: run with
-//! `cargo test --release --test network_table -- --ignored --nocapture` (about a minute).
+//! Prints the tables of docs/networks.md (measured p, z, L/l_c, ρ̃ for the paper's parameter
+//! sets). Not a check: `cargo test --release --test network_table -- --ignored --nocapture`.
 
-use fibernet::network::stats::fiber_totals;
 use fibernet::network::{generate, Architecture, NetworkSpec, Target};
 
-fn row(arch: Architecture, target: Target, seeds: u64) {
-    let mut zb = 0.0;
-    let (mut z, mut lolc, mut rt, mut xpf, mut l, mut lc, mut used) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    for seed in 0..seeds {
+const SEEDS: u64 = 4;
+
+/// Mean and standard deviation over seeds of (p or nL² used, z, L/l_c, l_c, ρ̃).
+fn row(label: &str, arch: Architecture, target: Target) {
+    let mut v: Vec<[f64; 5]> = Vec::new();
+    for seed in 0..SEEDS {
         let g = generate(&NetworkSpec { arch, target }, seed).unwrap();
-        let f = fiber_totals(&g.network);
-        let mut deg = vec![0usize; g.network.n_nodes()];
-        for s in &g.network.segments {
-            deg[s.a as usize] += 1;
-            deg[s.b as usize] += 1;
-        }
-        let junctions: Vec<usize> = deg.iter().copied().filter(|&d| d >= 3).collect();
-        zb += junctions.iter().sum::<usize>() as f64 / junctions.len() as f64;
-        xpf += f.iter().map(|x| x.1 as f64).sum::<f64>() / f.len() as f64;
-        z += g.stats.z;
-        lolc += g.stats.l_over_lc;
-        rt += g.stats.rho_tilde;
-        l += g.stats.fiber_length;
-        lc += g.stats.l_c;
-        used += g.p_used;
+        v.push([g.p_used, g.stats.z, g.stats.l_over_lc, g.stats.l_c, g.stats.rho_tilde]);
     }
-    let n = seeds as f64;
-    println!(
-        "| {} | {:?} | {:.4} | {:.3} | {:.3} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} |",
-        arch.name(), target, used / n, z / n, zb / n, lolc / n, xpf / n, l / n, lc / n, rt / n
-    );
+    let n = v.len() as f64;
+    let cells: Vec<String> = (0..5)
+        .map(|k| {
+            let m = v.iter().map(|r| r[k]).sum::<f64>() / n;
+            let sd = (v.iter().map(|r| (r[k] - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            format!("{m:.4} ± {sd:.4}")
+        })
+        .collect();
+    println!("| {label} | {} | {target:?} | {} |", arch.name(), cells.join(" | "));
 }
 
 #[test]
 #[ignore]
 fn network_table() {
-    println!("| arch | target | p or nL² | z | L/l_c | cross-links/fiber | L | l_c | ρ̃ |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| set | arch | target | p or nL² | z | L/l_c | l_c | ρ̃ |");
+    println!("|---|---|---|---|---|---|---|---|");
     let tri = Architecture::Triangular { w: 64 };
-    for p in [0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.93, 0.95] {
-        row(tri, Target::P(p), 3);
+    for z in [3.2, 3.6, 3.8] {
+        row(&format!("2D z = {z}"), tri, Target::Z(z));
+    }
+    for x in [3.0, 6.0, 9.0, 15.0] {
+        row(&format!("2D L/l_c = {x}"), tri, Target::LOverLc(x));
     }
     let fcc = Architecture::Fcc { n: 8 };
-    for p in [0.5, 0.6, 0.7, 0.8] {
-        row(fcc, Target::P(p), 2);
-    }
+    row("3D z = 3.2", fcc, Target::Z(3.2));
+    row("3D L/l_c = 3", fcc, Target::LOverLc(3.0));
     let mik = Architecture::Mikado { w: 20.0 };
-    for d in [6.0, 8.0, 10.0, 15.0, 20.0, 30.0] {
-        row(mik, Target::Density(d), 2);
-        println!("  Head l_c = pi/(2 n L) = {:.4}", std::f64::consts::PI / (2.0 * d));
+    row("Mikado z = 3.6", mik, Target::Z(3.6));
+    row("Mikado L/l_c = 11", mik, Target::LOverLc(11.0));
+    println!();
+    println!("| set | arch | target | p or nL² | z | L/l_c | l_c | ρ̃ |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for p in [0.5, 0.55, 0.58, 0.62, 0.65, 0.68, 0.72, 0.76, 0.80, 0.85, 0.90, 0.94, 0.97, 0.985, 0.99] {
+        row("2D collapse", tri, Target::P(p));
+    }
+    for d in [6.0, 10.0, 15.0, 20.0, 30.0] {
+        row("Mikado density", mik, Target::Density(d));
     }
 }

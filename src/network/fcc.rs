@@ -6,7 +6,7 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use super::lattice::{Lattice, Quenched};
+use super::lattice::Lattice;
 
 const DIRS: [[i64; 3]; 6] = [[1, 1, 0], [1, -1, 0], [1, 0, 1], [1, 0, -1], [0, 1, 1], [0, 1, -1]];
 
@@ -46,10 +46,6 @@ pub(crate) fn phantomize(rng: &mut ChaCha8Rng, slots: &mut [u8]) {
     for (k, &dir) in order.iter().enumerate() {
         slots[dir] = (k / 2) as u8;
     }
-}
-
-pub(crate) fn quench(lat: &Lattice, rng: &mut ChaCha8Rng) -> Quenched {
-    Quenched::draw(lat, rng, phantomize)
 }
 
 #[cfg(test)]

@@ -30,12 +30,12 @@ pub fn generate(spec: &NetworkSpec, seed: u64) -> Result<Generated, NetworkError
     match spec.arch {
         Architecture::Triangular { w } => {
             let lat = triangular::lattice(w);
-            let q = triangular::quench(&lat, &mut rng);
+            let q = Quenched::draw(&lat, &mut rng, triangular::phantomize);
             solve_lattice(&lat, &q, spec)
         }
         Architecture::Fcc { n } => {
             let lat = fcc::lattice(n);
-            let q = fcc::quench(&lat, &mut rng);
+            let q = Quenched::draw(&lat, &mut rng, fcc::phantomize);
             solve_lattice(&lat, &q, spec)
         }
         Architecture::Mikado { w } => {
@@ -154,7 +154,7 @@ mod tests {
     #[test]
     fn dilution_keeps_a_fraction_p_of_bonds() {
         let lat = triangular::lattice(64);
-        let q = triangular::quench(&lat, &mut ChaCha8Rng::seed_from_u64(11));
+        let q = Quenched::draw(&lat, &mut ChaCha8Rng::seed_from_u64(11), triangular::phantomize);
         let p = 0.8;
         let kept: usize = lattice::draft(&lat, &q, p, false).chains.iter().map(|c| c.n_bonds()).sum();
         let n = lat.n_bonds() as f64;
@@ -175,7 +175,7 @@ mod tests {
     #[test]
     fn phantomized_full_lattice_has_z_4_and_l_c_three_halves() {
         let lat = triangular::lattice(8);
-        let q = triangular::quench(&lat, &mut ChaCha8Rng::seed_from_u64(4));
+        let q = Quenched::draw(&lat, &mut ChaCha8Rng::seed_from_u64(4), triangular::phantomize);
         let d = lattice::draft(&lat, &q, 1.0, false);
         let net = topology::build_network(&d, &pruning::lattice_kinds(&d));
         let s = measure(&net, Some(3 * 64), None);
@@ -184,6 +184,22 @@ mod tests {
         assert_eq!(s.n_phantoms, 64);
         let per_fiber: f64 = crate::network::stats::fiber_totals(&net).iter().map(|f| f.1 as f64).sum();
         assert!((s.fiber_length * s.n_fibers as f64 / per_fiber - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn z_and_l_over_lc_obey_the_binary_cross_link_identity() {
+        // Fiber ends sit on binary cross-links: z = 4 − 2 n_f/N_c, so L/l_c = z/(4 − z) on
+        // lattices (strands per fiber) and 4/(4 − z) for Mikado (cross-links per rod).
+        for (arch, target) in [
+            (Architecture::Triangular { w: 32 }, Target::P(0.8)),
+            (Architecture::Fcc { n: 4 }, Target::P(0.75)),
+        ] {
+            let s = generate(&NetworkSpec { arch, target }, 5).unwrap().stats;
+            assert!((s.l_over_lc - s.z / (4.0 - s.z)).abs() < 1e-9, "{}: {} vs z = {}", arch.name(), s.l_over_lc, s.z);
+        }
+        let spec = NetworkSpec { arch: Architecture::Mikado { w: 10.0 }, target: Target::Density(12.0) };
+        let s = generate(&spec, 5).unwrap().stats;
+        assert!((s.l_over_lc - 4.0 / (4.0 - s.z)).abs() < 1e-9, "{} vs z = {}", s.l_over_lc, s.z);
     }
 
     #[test]

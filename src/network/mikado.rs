@@ -10,6 +10,7 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
+use super::pruning::find;
 use super::topology::{image_shift, wrap, Chain, Draft};
 
 /// Crossings closer than this along a rod (in units of L) are merged into one node.
@@ -111,14 +112,6 @@ fn all_crossings(rods: &[Rod], w: f64) -> Vec<Crossing> {
         }
     }
     out
-}
-
-fn find(parent: &mut [u32], mut v: u32) -> u32 {
-    while parent[v as usize] != v {
-        parent[v as usize] = parent[parent[v as usize] as usize];
-        v = parent[v as usize];
-    }
-    v
 }
 
 /// The draft network of a deposit: one node per crossing (coincident ones merged), one chain

@@ -66,7 +66,8 @@ pub(crate) fn prune_dangling(d: &mut Draft) {
         .collect();
 }
 
-fn find(parent: &mut [u32], mut v: u32) -> u32 {
+/// Union-find root of `v` (with path halving).
+pub(crate) fn find(parent: &mut [u32], mut v: u32) -> u32 {
     while parent[v as usize] != v {
         parent[v as usize] = parent[parent[v as usize] as usize];
         v = parent[v as usize];

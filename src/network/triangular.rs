@@ -6,7 +6,7 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use super::lattice::{Lattice, Quenched};
+use super::lattice::Lattice;
 
 const H: f64 = 0.866_025_403_784_438_6; // √3/2
 
@@ -32,10 +32,6 @@ pub(crate) fn lattice(w: usize) -> Lattice {
 pub(crate) fn phantomize(rng: &mut ChaCha8Rng, slots: &mut [u8]) {
     slots.fill(0);
     slots[rng.random_range(0..3)] = 1;
-}
-
-pub(crate) fn quench(lat: &Lattice, rng: &mut ChaCha8Rng) -> Quenched {
-    Quenched::draw(lat, rng, phantomize)
 }
 
 #[cfg(test)]
