@@ -47,7 +47,8 @@ pub fn generate(spec: &NetworkSpec, seed: u64) -> Result<Generated, NetworkError
             let rods = mikado::deposit(w, max_rods, &mut rng);
             let at = |n: u64| mikado_network(&rods[..n as usize], w);
             let label = |n: u64| format!("nL^2 = {}", n as f64 / (w * w));
-            solve(spec.target, spec.arch.name(), 1, max_rods as u64, (w * w).ceil() as u64, at, label)
+            let range = (1, max_rods as u64, (w * w).ceil() as u64);
+            solve(Goal::of(spec.target)?, spec.arch.name(), range, at, label)
         }
     }
 }
@@ -82,47 +83,67 @@ fn mikado_network(rods: &[mikado::Rod], w: f64) -> Result<Generated, NetworkErro
 
 fn solve_lattice(lat: &Lattice, q: &Quenched, spec: &NetworkSpec) -> Result<Generated, NetworkError> {
     let at = |k: u64| lattice_network(lat, q, k as f64 / P_STEPS as f64);
-    match spec.target {
-        Target::P(p) => lattice_network(lat, q, p),
-        t => solve(t, spec.arch.name(), 1, P_STEPS, P_STEPS / 2, at, |k| format!("p = {}", k as f64 / P_STEPS as f64)),
+    if let Target::P(p) = spec.target {
+        return lattice_network(lat, q, p);
+    }
+    let label = |k: u64| format!("p = {}", k as f64 / P_STEPS as f64);
+    solve(Goal::of(spec.target)?, spec.arch.name(), (1, P_STEPS, P_STEPS / 2), at, label)
+}
+
+/// A solved-for target: its name, value, and how to read it off the stats.
+struct Goal {
+    name: &'static str,
+    value: f64,
+    of: fn(&NetworkStats) -> f64,
+}
+
+impl Goal {
+    /// z and L/l_c are solved for; p and density (used directly) are not goals.
+    fn of(t: Target) -> Result<Goal, NetworkError> {
+        match t {
+            Target::Z(z) => Ok(Goal { name: "z", value: z, of: |s| s.z }),
+            Target::LOverLc(x) => Ok(Goal { name: "L/l_c", value: x, of: |s| s.l_over_lc }),
+            Target::P(p) => Err(NetworkError::range("p", p, "p is for lattices only; use density for Mikado")),
+            Target::Density(d) => Err(NetworkError::range("density", d, "density is for Mikado only; use p for lattices")),
+        }
     }
 }
 
-/// The smallest k in [lo, hi] whose network reaches the target (z or L/l_c), by doubling from
-/// `start` and then bisection; both grow with k (p or the rod count) on a fixed random stream.
+/// The smallest k in [lo, hi] whose network reaches the goal, by doubling from `start` and
+/// then bisection; z and L/l_c grow with k (p or the rod count) on the fixed random stream.
+/// A goal above the value at `hi`, or below that of the first non-empty network, is unreachable.
 fn solve(
-    target: Target,
+    goal: Goal,
     arch: &'static str,
-    lo: u64,
-    hi: u64,
-    start: u64,
+    (lo, hi, start): (u64, u64, u64),
     at: impl Fn(u64) -> Result<Generated, NetworkError>,
     label: impl Fn(u64) -> String,
 ) -> Result<Generated, NetworkError> {
-    let (name, goal, value): (&'static str, f64, fn(&NetworkStats) -> f64) = match target {
-        Target::Z(z) => ("z", z, |s| s.z),
-        Target::LOverLc(x) => ("L/l_c", x, |s| s.l_over_lc),
-        Target::P(_) | Target::Density(_) => unreachable!("p and density are not solved for"),
-    };
-    let reached = |k: u64| at(k).map(|g| value(&g.stats)).unwrap_or(f64::NEG_INFINITY);
+    let name = goal.name;
+    let unreachable = |reachable: String| NetworkError::Unreachable { target: name, value: goal.value, arch, reachable };
+    let reached = |k: u64| at(k).map(|g| (goal.of)(&g.stats)).unwrap_or(f64::NEG_INFINITY);
     let (mut below, mut above) = (lo - 1, start.clamp(lo, hi));
     loop {
         let v = reached(above);
-        if v >= goal {
+        if v >= goal.value {
             break;
         }
         if above == hi {
-            let reachable = format!("up to {name} = {v:.4} at {}", label(hi));
-            return Err(NetworkError::Unreachable { target: name, value: goal, arch, reachable });
+            return Err(unreachable(format!("up to {name} = {v:.4} at {}", label(hi))));
         }
         below = above;
         above = (above * 2).min(hi);
     }
     while above - below > 1 {
         let mid = below + (above - below) / 2;
-        if reached(mid) >= goal { above = mid } else { below = mid }
+        if reached(mid) >= goal.value { above = mid } else { below = mid }
     }
-    at(above)
+    let g = at(above)?;
+    if below < lo || at(below).is_err() {
+        let v = (goal.of)(&g.stats);
+        return Err(unreachable(format!("from {name} = {v:.4} (first non-empty network, {})", label(above))));
+    }
+    Ok(g)
 }
 
 #[cfg(test)]
@@ -226,5 +247,16 @@ mod tests {
         let spec = NetworkSpec { arch: Architecture::Mikado { w: 3.0 }, target: Target::LOverLc(900.0) };
         let e = generate(&spec, 3).unwrap_err().to_string();
         assert!(e.contains("L/l_c") && e.contains("nL^2 = 100"), "{e}");
+    }
+
+    #[test]
+    fn a_target_below_the_first_non_empty_network_is_unreachable() {
+        // Empty below k = 40, then the same z ≈ 3.3 network: z = 2.5 is never met from above.
+        let spec = NetworkSpec { arch: Architecture::Triangular { w: 8 }, target: Target::P(0.9) };
+        let net = generate(&spec, 1).unwrap();
+        let at = |k: u64| if k < 40 { Err(NetworkError::Empty { context: String::new() }) } else { Ok(net.clone()) };
+        let e = solve(Goal::of(Target::Z(2.5)).unwrap(), "test", (1, 100, 50), at, |k| format!("k = {k}"));
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("target z = 2.5") && e.contains("first non-empty network, k = 40"), "{e}");
     }
 }
