@@ -45,6 +45,16 @@ fn read_back_gives_the_same_network() {
 }
 
 #[test]
+fn a_corrupted_table_is_an_error_not_a_panic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut g = make(Architecture::Triangular { w: 8 }, Target::P(0.9), 1);
+    g.network.hinges[0].seg_out = g.network.hinges[0].seg_in;
+    write_network(tmp.path(), &g, &[]).unwrap();
+    let e = format!("{:#}", read_network(tmp.path()).unwrap_err());
+    assert!(e.contains("hinge 0 does not join"), "{e}");
+}
+
+#[test]
 fn pandas_reads_the_tables_as_a_user_would() {
     let tmp = tempfile::tempdir().unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/read_network.py");

@@ -1,6 +1,8 @@
 //! `generate(spec, seed)`: one architecture, one seed, one network; targets z and L/l_c are
 //! solved for p or the rod count deterministically on the same random stream.
 
+use std::cell::RefCell;
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -9,7 +11,8 @@ use super::graph::Network;
 use super::lattice::{self, Lattice, Quenched};
 use super::spec::{Architecture, NetworkSpec, Target, MAX_DENSITY};
 use super::stats::{measure, NetworkStats};
-use super::{fcc, mikado, pruning, topology, triangular};
+use super::mikado::{self, Deposit};
+use super::{fcc, pruning, topology, triangular};
 
 /// A generated network with its measured statistics.
 #[derive(Clone, Debug)]
@@ -40,12 +43,12 @@ pub fn generate(spec: &NetworkSpec, seed: u64) -> Result<Generated, NetworkError
         }
         Architecture::Mikado { w } => {
             if let Target::Density(d) = spec.target {
-                let rods = mikado::deposit(w, ((d * w * w).round() as usize).max(1), &mut rng);
-                return mikado_network(&rods, w);
+                let n = ((d * w * w).round() as usize).max(1);
+                return mikado_network(Deposit::new(w, rng).first(n), w);
             }
             let max_rods = (MAX_DENSITY * w * w).round() as usize;
-            let rods = mikado::deposit(w, max_rods, &mut rng);
-            let at = |n: u64| mikado_network(&rods[..n as usize], w);
+            let deposit = RefCell::new(Deposit::new(w, rng));
+            let at = |n: u64| mikado_network(deposit.borrow_mut().first(n as usize), w);
             let label = |n: u64| format!("nL^2 = {}", n as f64 / (w * w));
             let range = (1, max_rods as u64, (w * w).ceil() as u64);
             solve(Goal::of(spec.target)?, spec.arch.name(), range, at, label)

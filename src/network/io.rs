@@ -28,29 +28,26 @@ pub fn metadata(g: &Generated, extra: &[(String, String)]) -> Metadata {
     put("dim", net.dim.to_string());
     put("box", boxl.join(","));
     put("p_used", format!("{:?}", g.p_used));
+    let (int, real) = (|v: usize| v.to_string(), |v: f64| format!("{v:?}"));
     for (k, v) in [
-        ("n_nodes", s.n_nodes),
-        ("n_crosslinks", s.n_crosslinks),
-        ("n_phantoms", s.n_phantoms),
-        ("n_midpoints", s.n_midpoints),
-        ("n_segments", s.n_segments),
-        ("n_hinges", s.n_hinges),
-        ("n_fibers", s.n_fibers),
+        ("n_nodes", int(s.n_nodes)),
+        ("n_crosslinks", int(s.n_crosslinks)),
+        ("n_phantoms", int(s.n_phantoms)),
+        ("n_midpoints", int(s.n_midpoints)),
+        ("n_segments", int(s.n_segments)),
+        ("n_hinges", int(s.n_hinges)),
+        ("n_fibers", int(s.n_fibers)),
+        ("p", real(s.p)),
+        ("density", real(s.density)),
+        ("z", real(s.z)),
+        ("fiber_length", real(s.fiber_length)),
+        ("l_c", real(s.l_c)),
+        ("l_over_lc", real(s.l_over_lc)),
+        ("rho", real(s.rho)),
+        ("rho_tilde", real(s.rho_tilde)),
+        ("g_aff", real(s.g_aff)),
     ] {
-        put(&format!("stats.{k}"), v.to_string());
-    }
-    for (k, v) in [
-        ("p", s.p),
-        ("density", s.density),
-        ("z", s.z),
-        ("fiber_length", s.fiber_length),
-        ("l_c", s.l_c),
-        ("l_over_lc", s.l_over_lc),
-        ("rho", s.rho),
-        ("rho_tilde", s.rho_tilde),
-        ("g_aff", s.g_aff),
-    ] {
-        put(&format!("stats.{k}"), format!("{v:?}"));
+        put(&format!("stats.{k}"), v);
     }
     for (k, v) in extra {
         m.insert(k.clone(), v.clone());
@@ -135,5 +132,27 @@ pub fn read_network(dir: &Path) -> Result<Network> {
         .collect();
     let (hn, hi, ho) = (u32s(&hinges, "node")?, u32s(&hinges, "segment_in")?, u32s(&hinges, "segment_out")?);
     let hinges = (0..hn.len()).map(|i| Hinge { node: hn[i], seg_in: hi[i], seg_out: ho[i] }).collect();
-    Ok(Network { dim, box_lengths, positions, kinds, segments, hinges })
+    let net = Network { dim, box_lengths, positions, kinds, segments, hinges };
+    check_indices(&net).with_context(|| format!("reading network {}", dir.display()))?;
+    Ok(net)
+}
+
+/// Every node and segment index in range and every hinge at the joint of its two segments,
+/// so that later stages can index without checks.
+fn check_indices(net: &Network) -> Result<()> {
+    let n = net.n_nodes() as u32;
+    if let Some(s) = net.segments.iter().position(|s| s.a >= n || s.b >= n) {
+        bail!("segment {s} refers to a node beyond the {n} nodes");
+    }
+    let m = net.segments.len() as u32;
+    for (k, h) in net.hinges.iter().enumerate() {
+        if h.seg_in >= m || h.seg_out >= m {
+            bail!("hinge {k} refers to a segment beyond the {m} segments");
+        }
+        let (i, o) = (net.segments[h.seg_in as usize], net.segments[h.seg_out as usize]);
+        if i.b != h.node || o.a != h.node || i.fiber != o.fiber {
+            bail!("hinge {k} does not join two consecutive segments of one fiber at node {}", h.node);
+        }
+    }
+    Ok(())
 }

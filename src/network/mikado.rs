@@ -24,16 +24,28 @@ pub struct Rod {
     pub dir: [f64; 2],
 }
 
-/// Deposit `n` rods in a fixed order: rod k takes the k-th triple (x, y, θ) of the stream,
+/// Rods drawn lazily from one stream in a fixed order: rod k takes the k-th triple (x, y, θ),
 /// so the first n rods of a larger deposit are the deposit of n rods.
-pub fn deposit(w: f64, n: usize, rng: &mut ChaCha8Rng) -> Vec<Rod> {
-    (0..n)
-        .map(|_| {
-            let (x, y) = (w * rng.random::<f64>(), w * rng.random::<f64>());
-            let th = std::f64::consts::PI * rng.random::<f64>();
-            Rod { center: [x, y], dir: [th.cos(), th.sin()] }
-        })
-        .collect()
+pub struct Deposit {
+    w: f64,
+    rng: ChaCha8Rng,
+    rods: Vec<Rod>,
+}
+
+impl Deposit {
+    pub fn new(w: f64, rng: ChaCha8Rng) -> Self {
+        Deposit { w, rng, rods: Vec::new() }
+    }
+
+    /// The first `n` rods, drawing more from the stream if needed.
+    pub fn first(&mut self, n: usize) -> &[Rod] {
+        while self.rods.len() < n {
+            let (x, y) = (self.w * self.rng.random::<f64>(), self.w * self.rng.random::<f64>());
+            let th = std::f64::consts::PI * self.rng.random::<f64>();
+            self.rods.push(Rod { center: [x, y], dir: [th.cos(), th.sin()] });
+        }
+        &self.rods[..n]
+    }
 }
 
 fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -174,7 +186,7 @@ mod tests {
     #[test]
     fn cell_list_finds_the_same_crossings_as_all_pairs() {
         let w = 7.0;
-        let rods = deposit(w, 300, &mut ChaCha8Rng::seed_from_u64(5));
+        let rods = Deposit::new(w, ChaCha8Rng::seed_from_u64(5)).first(300).to_vec();
         let key = |xs: Vec<Crossing>| {
             let mut k: Vec<(usize, usize, i32, i32)> = xs.iter().map(|c| (c.rods[0], c.rods[1], c.image[0], c.image[1])).collect();
             k.sort();
