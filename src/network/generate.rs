@@ -227,6 +227,14 @@ mod tests {
     }
 
     #[test]
+    fn isotropic_mikado_g_aff_is_rho_over_8() {
+        // ⟨n_x² n_y²⟩ = 1/8 for isotropic rods; ~8000 segments give a 0.8% standard error.
+        let spec = NetworkSpec { arch: Architecture::Mikado { w: 20.0 }, target: Target::Density(20.0) };
+        let s = generate(&spec, 7).unwrap().stats;
+        assert!((s.g_aff / (s.rho / 8.0) - 1.0).abs() < 0.03, "G_aff = {} vs rho/8 = {}", s.g_aff, s.rho / 8.0);
+    }
+
+    #[test]
     fn mikado_l_c_agrees_with_head() {
         for (d, seed) in [(10.0, 1), (20.0, 2)] {
             let spec = NetworkSpec { arch: Architecture::Mikado { w: 20.0 }, target: Target::Density(d) };
