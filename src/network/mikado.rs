@@ -63,7 +63,8 @@ struct Crossing {
 }
 
 /// Crossings of rod i with the images of rod j that reach it. The in-segment tests compare
-/// orientation numerators with the denominator (no division), so they are exact in sign.
+/// orientation numerators with the denominator (no division), so the decision carries no
+/// rounding from a quotient; the numerators are ordinary floating-point cross products.
 fn crossings_of(rods: &[Rod], i: usize, j: usize, w: f64, out: &mut Vec<Crossing>) {
     let (a, b) = (rods[i], rods[j]);
     let den = cross(a.dir, b.dir);
