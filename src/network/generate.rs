@@ -1,6 +1,8 @@
 //! `generate(spec, seed)`: one architecture, one seed, one network; targets z and L/l_c are
 //! solved for p or the rod count deterministically on the same random stream.
 
+use std::cell::RefCell;
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -9,7 +11,8 @@ use super::graph::Network;
 use super::lattice::{self, Lattice, Quenched};
 use super::spec::{Architecture, NetworkSpec, Target, MAX_DENSITY};
 use super::stats::{measure, NetworkStats};
-use super::{fcc, mikado, pruning, topology, triangular};
+use super::mikado::{self, Deposit};
+use super::{fcc, pruning, topology, triangular};
 
 /// A generated network with its measured statistics.
 #[derive(Clone, Debug)]
@@ -30,24 +33,25 @@ pub fn generate(spec: &NetworkSpec, seed: u64) -> Result<Generated, NetworkError
     match spec.arch {
         Architecture::Triangular { w } => {
             let lat = triangular::lattice(w);
-            let q = triangular::quench(&lat, &mut rng);
+            let q = Quenched::draw(&lat, &mut rng, triangular::phantomize);
             solve_lattice(&lat, &q, spec)
         }
         Architecture::Fcc { n } => {
             let lat = fcc::lattice(n);
-            let q = fcc::quench(&lat, &mut rng);
+            let q = Quenched::draw(&lat, &mut rng, fcc::phantomize);
             solve_lattice(&lat, &q, spec)
         }
         Architecture::Mikado { w } => {
             if let Target::Density(d) = spec.target {
-                let rods = mikado::deposit(w, ((d * w * w).round() as usize).max(1), &mut rng);
-                return mikado_network(&rods, w);
+                let n = ((d * w * w).round() as usize).max(1);
+                return mikado_network(Deposit::new(w, rng).first(n), w);
             }
             let max_rods = (MAX_DENSITY * w * w).round() as usize;
-            let rods = mikado::deposit(w, max_rods, &mut rng);
-            let at = |n: u64| mikado_network(&rods[..n as usize], w);
+            let deposit = RefCell::new(Deposit::new(w, rng));
+            let at = |n: u64| mikado_network(deposit.borrow_mut().first(n as usize), w);
             let label = |n: u64| format!("nL^2 = {}", n as f64 / (w * w));
-            solve(spec.target, spec.arch.name(), 1, max_rods as u64, (w * w).ceil() as u64, at, label)
+            let range = (1, max_rods as u64, (w * w).ceil() as u64);
+            solve(Goal::of(spec.target)?, spec.arch.name(), range, at, label)
         }
     }
 }
@@ -82,47 +86,67 @@ fn mikado_network(rods: &[mikado::Rod], w: f64) -> Result<Generated, NetworkErro
 
 fn solve_lattice(lat: &Lattice, q: &Quenched, spec: &NetworkSpec) -> Result<Generated, NetworkError> {
     let at = |k: u64| lattice_network(lat, q, k as f64 / P_STEPS as f64);
-    match spec.target {
-        Target::P(p) => lattice_network(lat, q, p),
-        t => solve(t, spec.arch.name(), 1, P_STEPS, P_STEPS / 2, at, |k| format!("p = {}", k as f64 / P_STEPS as f64)),
+    if let Target::P(p) = spec.target {
+        return lattice_network(lat, q, p);
+    }
+    let label = |k: u64| format!("p = {}", k as f64 / P_STEPS as f64);
+    solve(Goal::of(spec.target)?, spec.arch.name(), (1, P_STEPS, P_STEPS / 2), at, label)
+}
+
+/// A solved-for target: its name, value, and how to read it off the stats.
+struct Goal {
+    name: &'static str,
+    value: f64,
+    of: fn(&NetworkStats) -> f64,
+}
+
+impl Goal {
+    /// z and L/l_c are solved for; p and density (used directly) are not goals.
+    fn of(t: Target) -> Result<Goal, NetworkError> {
+        match t {
+            Target::Z(z) => Ok(Goal { name: "z", value: z, of: |s| s.z }),
+            Target::LOverLc(x) => Ok(Goal { name: "L/l_c", value: x, of: |s| s.l_over_lc }),
+            Target::P(p) => Err(NetworkError::range("p", p, "p is for lattices only; use density for Mikado")),
+            Target::Density(d) => Err(NetworkError::range("density", d, "density is for Mikado only; use p for lattices")),
+        }
     }
 }
 
-/// The smallest k in [lo, hi] whose network reaches the target (z or L/l_c), by doubling from
-/// `start` and then bisection; both grow with k (p or the rod count) on a fixed random stream.
+/// The smallest k in [lo, hi] whose network reaches the goal, by doubling from `start` and
+/// then bisection; z and L/l_c grow with k (p or the rod count) on the fixed random stream.
+/// A goal above the value at `hi`, or below that of the first non-empty network, is unreachable.
 fn solve(
-    target: Target,
+    goal: Goal,
     arch: &'static str,
-    lo: u64,
-    hi: u64,
-    start: u64,
+    (lo, hi, start): (u64, u64, u64),
     at: impl Fn(u64) -> Result<Generated, NetworkError>,
     label: impl Fn(u64) -> String,
 ) -> Result<Generated, NetworkError> {
-    let (name, goal, value): (&'static str, f64, fn(&NetworkStats) -> f64) = match target {
-        Target::Z(z) => ("z", z, |s| s.z),
-        Target::LOverLc(x) => ("L/l_c", x, |s| s.l_over_lc),
-        Target::P(_) | Target::Density(_) => unreachable!("p and density are not solved for"),
-    };
-    let reached = |k: u64| at(k).map(|g| value(&g.stats)).unwrap_or(f64::NEG_INFINITY);
+    let name = goal.name;
+    let unreachable = |reachable: String| NetworkError::Unreachable { target: name, value: goal.value, arch, reachable };
+    let reached = |k: u64| at(k).map(|g| (goal.of)(&g.stats)).unwrap_or(f64::NEG_INFINITY);
     let (mut below, mut above) = (lo - 1, start.clamp(lo, hi));
     loop {
         let v = reached(above);
-        if v >= goal {
+        if v >= goal.value {
             break;
         }
         if above == hi {
-            let reachable = format!("up to {name} = {v:.4} at {}", label(hi));
-            return Err(NetworkError::Unreachable { target: name, value: goal, arch, reachable });
+            return Err(unreachable(format!("up to {name} = {v:.4} at {}", label(hi))));
         }
         below = above;
         above = (above * 2).min(hi);
     }
     while above - below > 1 {
         let mid = below + (above - below) / 2;
-        if reached(mid) >= goal { above = mid } else { below = mid }
+        if reached(mid) >= goal.value { above = mid } else { below = mid }
     }
-    at(above)
+    let g = at(above)?;
+    if below < lo || at(below).is_err() {
+        let v = (goal.of)(&g.stats);
+        return Err(unreachable(format!("from {name} = {v:.4} (first non-empty network, {})", label(above))));
+    }
+    Ok(g)
 }
 
 #[cfg(test)]
@@ -154,7 +178,7 @@ mod tests {
     #[test]
     fn dilution_keeps_a_fraction_p_of_bonds() {
         let lat = triangular::lattice(64);
-        let q = triangular::quench(&lat, &mut ChaCha8Rng::seed_from_u64(11));
+        let q = Quenched::draw(&lat, &mut ChaCha8Rng::seed_from_u64(11), triangular::phantomize);
         let p = 0.8;
         let kept: usize = lattice::draft(&lat, &q, p, false).chains.iter().map(|c| c.n_bonds()).sum();
         let n = lat.n_bonds() as f64;
@@ -175,7 +199,7 @@ mod tests {
     #[test]
     fn phantomized_full_lattice_has_z_4_and_l_c_three_halves() {
         let lat = triangular::lattice(8);
-        let q = triangular::quench(&lat, &mut ChaCha8Rng::seed_from_u64(4));
+        let q = Quenched::draw(&lat, &mut ChaCha8Rng::seed_from_u64(4), triangular::phantomize);
         let d = lattice::draft(&lat, &q, 1.0, false);
         let net = topology::build_network(&d, &pruning::lattice_kinds(&d));
         let s = measure(&net, Some(3 * 64), None);
@@ -184,6 +208,30 @@ mod tests {
         assert_eq!(s.n_phantoms, 64);
         let per_fiber: f64 = crate::network::stats::fiber_totals(&net).iter().map(|f| f.1 as f64).sum();
         assert!((s.fiber_length * s.n_fibers as f64 / per_fiber - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn z_and_l_over_lc_obey_the_binary_cross_link_identity() {
+        // Fiber ends sit on binary cross-links: z = 4 − 2 n_f/N_c, so L/l_c = z/(4 − z) on
+        // lattices (strands per fiber) and 4/(4 − z) for Mikado (cross-links per rod).
+        for (arch, target) in [
+            (Architecture::Triangular { w: 32 }, Target::P(0.8)),
+            (Architecture::Fcc { n: 4 }, Target::P(0.75)),
+        ] {
+            let s = generate(&NetworkSpec { arch, target }, 5).unwrap().stats;
+            assert!((s.l_over_lc - s.z / (4.0 - s.z)).abs() < 1e-9, "{}: {} vs z = {}", arch.name(), s.l_over_lc, s.z);
+        }
+        let spec = NetworkSpec { arch: Architecture::Mikado { w: 10.0 }, target: Target::Density(12.0) };
+        let s = generate(&spec, 5).unwrap().stats;
+        assert!((s.l_over_lc - 4.0 / (4.0 - s.z)).abs() < 1e-9, "{} vs z = {}", s.l_over_lc, s.z);
+    }
+
+    #[test]
+    fn isotropic_mikado_g_aff_is_rho_over_8() {
+        // ⟨n_x² n_y²⟩ = 1/8 for isotropic rods; ~8000 segments give a 0.8% standard error.
+        let spec = NetworkSpec { arch: Architecture::Mikado { w: 20.0 }, target: Target::Density(20.0) };
+        let s = generate(&spec, 7).unwrap().stats;
+        assert!((s.g_aff / (s.rho / 8.0) - 1.0).abs() < 0.03, "G_aff = {} vs rho/8 = {}", s.g_aff, s.rho / 8.0);
     }
 
     #[test]
@@ -210,5 +258,16 @@ mod tests {
         let spec = NetworkSpec { arch: Architecture::Mikado { w: 3.0 }, target: Target::LOverLc(900.0) };
         let e = generate(&spec, 3).unwrap_err().to_string();
         assert!(e.contains("L/l_c") && e.contains("nL^2 = 100"), "{e}");
+    }
+
+    #[test]
+    fn a_target_below_the_first_non_empty_network_is_unreachable() {
+        // Empty below k = 40, then the same z ≈ 3.3 network: z = 2.5 is never met from above.
+        let spec = NetworkSpec { arch: Architecture::Triangular { w: 8 }, target: Target::P(0.9) };
+        let net = generate(&spec, 1).unwrap();
+        let at = |k: u64| if k < 40 { Err(NetworkError::Empty { context: String::new() }) } else { Ok(net.clone()) };
+        let e = solve(Goal::of(Target::Z(2.5)).unwrap(), "test", (1, 100, 50), at, |k| format!("k = {k}"));
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("target z = 2.5") && e.contains("first non-empty network, k = 40"), "{e}");
     }
 }
