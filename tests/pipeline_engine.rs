@@ -103,7 +103,7 @@ fn deleted_result_recomputes_only_it() {
     let store = Store::new(dir.path());
     fs::remove_file(store.table_path("sweep", &node.key)).unwrap();
     assert_eq!(reasons(dir.path(), TINY, 1), [(node.task.name.clone(), Reason::Missing)]);
-    assert_eq!(run(dir.path(), TINY).executed, [node.task.name.clone()]);
+    assert_eq!(run(dir.path(), TINY).executed, std::slice::from_ref(&node.task.name));
 }
 
 #[test]
@@ -155,4 +155,18 @@ fn figures_decide_which_tasks_exist() {
     let d = dag(&only_linear, 1);
     let stages: Vec<&str> = d.nodes.iter().map(|n| n.task.stage.as_str()).collect();
     assert_eq!(stages, ["generate", "linear", "generate", "linear", "claims", "plot"]);
+}
+
+#[test]
+fn changed_extra_file_of_a_task_is_corrupt_and_recomputed() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), TINY);
+    let d = dag(TINY, 1);
+    let g = &d.nodes[0];
+    let file = Store::new(dir.path()).files_dir("generate", &g.key).join("network.txt");
+    let good = fs::read(&file).unwrap();
+    fs::write(&file, b"[0.5]").unwrap();
+    assert_eq!(reasons(dir.path(), TINY, 1), [(g.task.name.clone(), Reason::Corrupt)]);
+    assert_eq!(run(dir.path(), TINY).executed, std::slice::from_ref(&g.task.name));
+    assert_eq!(fs::read(&file).unwrap(), good);
 }

@@ -2,6 +2,7 @@
 //! threads, wave by wave (a wave holds tasks whose stale inputs all ran in earlier waves).
 //! Results do not depend on `jobs`: each task is a pure function of its key.
 
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
@@ -104,10 +105,12 @@ pub fn run_one(dag: &Dag, registry: &Registry, store: &Store, node: &Node) -> Re
             store.load(&n.task.stage, &n.key).with_context(|| format!("input `{}` of `{name}`", n.task.name))
         })
         .collect::<Result<Vec<_>>>()?;
-    let ctx = TaskCtx { name, key: &node.key, params: &node.task.params, results: store.results() };
+    let input_files: Vec<PathBuf> = node.inputs.iter().map(|&j| store.files_dir(&dag.nodes[j].task.stage, &dag.nodes[j].key)).collect();
+    let staging = store.staging_dir(node)?;
+    let ctx = TaskCtx { name, key: &node.key, params: &node.task.params, results: store.results(), files: &staging, input_files: &input_files };
     let mut df = registry
         .get(&node.task.stage)?
         .run(&ctx, &inputs)
         .map_err(|e| anyhow!("task `{name}` failed: {e:#}"))?;
-    store.save(node, &mut df).with_context(|| format!("storing `{name}`"))
+    store.save(node, &mut df, &staging).with_context(|| format!("storing `{name}`"))
 }

@@ -125,13 +125,13 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                 }
             }
         }
-        fig_inputs.dedup();
+        let mut seen = HashSet::new();
+        fig_inputs.retain(|n| seen.insert(n.clone()));
         let p = params(vec![("figure", fig_name.as_str().into()), ("stem", fig.stem.as_str().into()), ("plot", toml::Value::Table(fig.plot.clone()))]);
         plots.push((format!("plot/{fig_name}"), p, fig_inputs));
     }
-    let mut claim_inputs: Vec<String> = fits.iter().chain(&linears).cloned().collect();
     let mut seen = HashSet::new();
-    claim_inputs.retain(|n| seen.insert(n.clone()));
+    let claim_inputs: Vec<String> = fits.iter().chain(&linears).filter(|n| seen.insert(n.to_string())).cloned().collect();
     if !claim_inputs.is_empty() {
         b.add("claims".into(), "claims", params(vec![("profile", cfg.profile.as_str().into())]), claim_inputs);
     }

@@ -1,7 +1,7 @@
 //! The stage abstraction: what a science stage implements, and the registry of stages.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use polars::prelude::DataFrame;
@@ -16,8 +16,14 @@ pub struct TaskCtx<'a> {
     pub key: &'a str,
     /// Canonical parameters; the task must depend on nothing else but its inputs.
     pub params: &'a Params,
-    /// The results directory (`results/`): figures and other non-table files go below it.
+    /// The results directory (`results/`): human-facing files (figures) go below it.
     pub results: &'a Path,
+    /// A private, empty directory for files the task makes besides its table (e.g. a
+    /// network's nodes/segments/hinges). They are moved into the store and hashed with it.
+    pub files: &'a Path,
+    /// The stored file directories of the inputs, in input order (may not exist if an input
+    /// wrote no files).
+    pub input_files: &'a [PathBuf],
 }
 
 /// One kind of task. `run` must be a pure function of `ctx.params` and `inputs` (seed any

@@ -6,6 +6,7 @@
 //! killed writer leaves either nothing the store trusts or a complete entry. Writes of one
 //! task touch only that task's files: many processes may write at once without a lock.
 
+use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -41,6 +42,9 @@ pub struct Sidecar {
     pub inputs: Vec<String>,
     pub crate_version: String,
     pub git: Option<String>,
+    /// sha256 of every file in the task's file directory, by relative path.
+    #[serde(default)]
+    pub files: BTreeMap<String, String>,
 }
 
 /// What a task name last ran with.
@@ -85,6 +89,27 @@ impl Store {
         self.root().join(stage).join(format!("{key}.toml"))
     }
 
+    /// The stored directory of a task's extra files (`<key>.files`).
+    pub fn files_dir(&self, stage: &str, key: &str) -> PathBuf {
+        self.root().join(stage).join(format!("{key}.files"))
+    }
+
+    /// A fresh, empty directory where a running task puts its extra files; private to this
+    /// process and thread.
+    pub fn staging_dir(&self, node: &Node) -> Result<PathBuf> {
+        let dir = self.root().join(&node.task.stage).join(format!(
+            ".{}.files.{}.{:?}.tmp",
+            node.key,
+            std::process::id(),
+            std::thread::current().id()
+        ));
+        if dir.exists() {
+            fs::remove_dir_all(&dir).with_context(|| format!("removing {}", dir.display()))?;
+        }
+        fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        Ok(dir)
+    }
+
     fn name_path(&self, name: &str) -> PathBuf {
         self.root().join("names").join(format!("{}.toml", &sha256_hex(name.as_bytes())[..24]))
     }
@@ -94,7 +119,9 @@ impl Store {
         let (Ok(bytes), Ok(side)) = (fs::read(self.table_path(stage, key)), self.sidecar(stage, key)) else {
             return Entry::Missing;
         };
-        if sha256_hex(&bytes) == side.sha256 && side.key == key { Entry::Valid } else { Entry::Corrupt }
+        let files = self.files_dir(stage, key);
+        let files_ok = side.files.iter().all(|(rel, h)| fs::read(files.join(rel)).is_ok_and(|b| &sha256_hex(&b) == h));
+        if sha256_hex(&bytes) == side.sha256 && side.key == key && files_ok { Entry::Valid } else { Entry::Corrupt }
     }
 
     fn sidecar(&self, stage: &str, key: &str) -> Result<Sidecar> {
@@ -111,11 +138,23 @@ impl Store {
         }
     }
 
-    /// Store a task's output: table (with key, params and provenance as Parquet metadata),
-    /// then sidecar, then the `names` record.
-    pub fn save(&self, node: &Node, df: &mut DataFrame) -> Result<()> {
+    /// Store a task's output: its extra files (moved from `staging`, removed if empty), the
+    /// table (key, params and provenance as Parquet metadata), then the sidecar that makes the
+    /// entry valid, then the `names` record.
+    pub fn save(&self, node: &Node, df: &mut DataFrame, staging: &Path) -> Result<()> {
         let (stage, key) = (node.task.stage.as_str(), node.key.as_str());
         let path = self.table_path(stage, key);
+        let files = self.files_dir(stage, key);
+        if files.exists() {
+            fs::remove_dir_all(&files).with_context(|| format!("removing {}", files.display()))?;
+        }
+        let mut hashes = BTreeMap::new();
+        hash_tree(staging, staging, &mut hashes)?;
+        if hashes.is_empty() {
+            fs::remove_dir_all(staging).with_context(|| format!("removing {}", staging.display()))?;
+        } else {
+            fs::rename(staging, &files).with_context(|| format!("moving files into {}", files.display()))?;
+        }
         parquet::write_atomic(&path, df, &self.metadata(&node.key, &node.params_text()))?;
         let bytes = fs::read(&path).with_context(|| format!("reading back {}", path.display()))?;
         let side = Sidecar {
@@ -128,6 +167,7 @@ impl Store {
             inputs: node.input_keys.clone(),
             crate_version: env!("CARGO_PKG_VERSION").into(),
             git: self.git.clone(),
+            files: hashes,
         };
         write_toml(&self.sidecar_path(stage, key), &side)?;
         self.remember(node)
@@ -169,6 +209,20 @@ impl Store {
             _ => Ok(()),
         }
     }
+}
+
+/// sha256 of every file below `dir`, keyed by its path relative to `base` ('/'-separated).
+fn hash_tree(base: &Path, dir: &Path, out: &mut BTreeMap<String, String>) -> Result<()> {
+    for entry in fs::read_dir(dir).with_context(|| format!("listing {}", dir.display()))? {
+        let path = entry?.path();
+        if path.is_dir() {
+            hash_tree(base, &path, out)?;
+        } else {
+            let rel = path.strip_prefix(base).expect("below base").to_string_lossy().replace('\\', "/");
+            out.insert(rel, sha256_hex(&fs::read(&path).with_context(|| format!("reading {}", path.display()))?));
+        }
+    }
+    Ok(())
 }
 
 fn git_revision() -> Option<String> {
@@ -214,9 +268,16 @@ mod tests {
         let store = Store::new(dir.path());
         let n = node();
         assert_eq!(store.check("make", &n.key), Entry::Missing);
-        store.save(&n, &mut df!("x" => [1.0f64, 2.0]).unwrap()).unwrap();
+        let staging = store.staging_dir(&n).unwrap();
+        fs::write(staging.join("extra.txt"), "network").unwrap();
+        store.save(&n, &mut df!("x" => [1.0f64, 2.0]).unwrap(), &staging).unwrap();
         assert_eq!(store.check("make", &n.key), Entry::Valid);
         assert_eq!(store.last_run("make/a").unwrap().key, n.key);
+        let extra = store.files_dir("make", &n.key).join("extra.txt");
+        fs::write(&extra, "netwark").unwrap();
+        assert_eq!(store.check("make", &n.key), Entry::Corrupt, "extra files are verified too");
+        fs::write(&extra, "network").unwrap();
+        assert_eq!(store.check("make", &n.key), Entry::Valid);
         let path = store.table_path("make", &n.key);
         let mut bytes = fs::read(&path).unwrap();
         let mid = bytes.len() / 2;

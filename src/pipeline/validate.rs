@@ -259,3 +259,19 @@ impl At<'_> {
 fn names<T>(m: &BTreeMap<String, T>) -> String {
     if m.is_empty() { "none".into() } else { m.keys().map(String::as_str).collect::<Vec<_>>().join(", ") }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const NET: &str = "[profile.x.networks.m]\narch = \"mikado\"\nsize = 10\ndensity = 7.0\nrealizations = 1\nseed = 0\n";
+
+    #[test]
+    fn valid_network_parses_and_wrong_target_names_place() {
+        let cfg = parse("f.toml", NET, "x").unwrap();
+        assert_eq!(cfg.networks["m"].target, Target::Density(7.0));
+        let err = parse("f.toml", &NET.replace("density = 7.0", "p = 0.5"), "x").unwrap_err();
+        assert_eq!((err.line, err.key.as_str()), (4, "profile.x.networks.m.p"));
+        assert!(err.to_string().starts_with("f.toml:4:5: key `profile.x.networks.m.p`: p is for lattices"), "{err}");
+    }
+}

@@ -49,10 +49,14 @@ fn col_sum(df: &DataFrame, c: &str) -> f64 {
 fn generate(ctx: &TaskCtx, _: &[DataFrame]) -> Result<DataFrame> {
     let mut rng = ChaCha8Rng::seed_from_u64(ctx.params["seed"].as_integer().unwrap() as u64);
     let x: Vec<f64> = (0..8).map(|_| rng.random::<f64>()).collect();
+    std::fs::write(ctx.files.join("network.txt"), format!("{x:?}"))?;
     Ok(df!("x" => x)?)
 }
 
+/// Reads the network file its generate input stored, to exercise task file directories.
 fn linear(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let text = std::fs::read_to_string(ctx.input_files[0].join("network.txt"))?;
+    anyhow::ensure!(text == format!("{:?}", inputs[0].column("x")?.f64()?.into_no_null_iter().collect::<Vec<_>>()));
     let g = col_sum(&inputs[0], "x") * f64_param(ctx.params, "kappa_tilde");
     Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "g" => [g])?)
 }
