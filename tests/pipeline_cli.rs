@@ -32,7 +32,8 @@ fn child(dir: &Path, args: &[&str], slow_ms: Option<u64>) -> Command {
     c.args(["--ignored", "--exact", "child_entry", "--nocapture", "--test-threads=1"])
         .current_dir(dir)
         .env("FIBERNET_CHILD_ARGS", args.join(&SEP.to_string()))
-        .env_remove("FIBERNET_TEST_SLOW_MS");
+        .env_remove("FIBERNET_TEST_SLOW_MS")
+        .env_remove("FIBERNET_TEST_FAIL_CLAIMS");
     if let Some(ms) = slow_ms {
         c.env("FIBERNET_TEST_SLOW_MS", ms.to_string());
     }
@@ -176,4 +177,17 @@ fn clean_removes_the_store_and_keeps_tidy_tables() {
     assert!(!dir.path().join("results/store").exists());
     assert!(dir.path().join("results/sweeps.parquet").exists());
     assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS, 0));
+}
+
+#[test]
+fn failing_check_exits_non_zero_naming_the_task_and_stores_nothing_for_it() {
+    let dir = tempfile::tempdir().unwrap();
+    write_config(dir.path(), TINY);
+    let out = child(dir.path(), RUN, None).env("FIBERNET_TEST_FAIL_CLAIMS", "1").output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("error: task `claims` failed: check `zeta` failed"), "{err}");
+    let dry = stdout(&fibernet(dir.path(), &["run", "--profile", "tiny", "--dry-run"]));
+    assert!(dry.contains("would run  claims  (new)"), "{dry}");
+    assert_eq!(counts(&fibernet(dir.path(), RUN)), (1, TINY_TASKS - 1), "only claims is left to run");
 }

@@ -91,7 +91,9 @@ fn fit(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     Ok(df!("quantity" => ["sum"], "value" => [v])?)
 }
 
+/// Fails when FIBERNET_TEST_FAIL_CLAIMS is set, standing in for a failed exponent check.
 fn claims(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    anyhow::ensure!(std::env::var_os("FIBERNET_TEST_FAIL_CLAIMS").is_none(), "check `zeta` failed: measured 0.9, allowed 0.75 ± 0.05");
     Ok(df!("profile" => [ctx.params["profile"].as_str().unwrap()], "n_inputs" => [inputs.len() as i64])?)
 }
 
