@@ -15,4 +15,5 @@ pub mod minimize;
 pub mod network;
 pub mod pipeline;
 pub mod plot;
+pub mod stages;
 pub mod sweep;

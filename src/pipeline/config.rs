@@ -93,6 +93,8 @@ pub struct RawProfile {
     #[serde(default)]
     pub figures: BTreeMap<String, Spanned<RawFigure>>,
     pub bench: Option<Spanned<RawBench>>,
+    /// CI tolerances of the claims scorecard: claim id = { min = …, max = … } (see analysis::claims).
+    pub claims: Option<Params>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -143,6 +145,8 @@ pub struct RawFigure {
     pub stem: Option<Spanned<String>>,
     pub needs: Spanned<Vec<Spanned<RawNeed>>>,
     pub plot: Option<Params>,
+    /// The figure also needs the global fits (ζ, L_r, A, B, χ across networks).
+    pub global: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -226,6 +230,8 @@ pub struct Figure {
     pub stem: String,
     pub needs: Vec<Need>,
     pub plot: Params,
+    /// Needs the `fit/global` task too.
+    pub global: bool,
 }
 
 /// Benchmark cases: sweeps of these networks' first realizations under `protocol`.
@@ -248,4 +254,6 @@ pub struct Config {
     pub fit: Params,
     pub figures: BTreeMap<String, Figure>,
     pub bench: Option<Bench>,
+    /// CI tolerances per claim id, passed to the claims task (checked there against the claim list).
+    pub claims: Params,
 }

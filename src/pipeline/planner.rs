@@ -6,10 +6,12 @@
 //! generate/{net}/r{r}                      one network realization
 //! linear/{net}/r{r}/k{κ̃}                  G at γ = 0 (only for `linear` needs)   <- generate
 //! sweep/{net}/r{r}/{protocol}/k{κ̃}/{±1}   one quasi-static sweep                 <- generate
-//! extract/{net}/{protocol}/k{κ̃}           observables over realizations          <- sweeps
-//! fit/{net}/{protocol}                     fits over κ̃                            <- extracts
-//! claims                                   the claims table                        <- fits, linears
-//! plot/{figure}                            one figure                              <- its needs
+//! curves/{net}/{protocol}/k{κ̃}            ensemble-mean curves (±γ symmetrized)  <- sweeps
+//! extract/{net}/{protocol}/k{κ̃}           observables per realization + ensemble <- curves, κ=0 curves, sweeps
+//! fit/{net}/{protocol}                     fits over κ̃ of one network family     <- extracts, curves
+//! fit/global                               fits across families (ζ, L_r, A, B, χ) <- fits, extracts, linears
+//! claims                                   the claims scorecard                    <- fit/global, fits
+//! plot/{figure}                            one figure                              <- its needs (+ fit/global)
 //! bench/{net}/{protocol}                   one benchmark case (only with --stage bench) <- generate r0
 //! ```
 
@@ -46,6 +48,13 @@ fn params(pairs: Vec<(&str, toml::Value)>) -> Params {
     pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
 }
 
+/// Names of the tasks one `Need::Sweep` brings in, per κ̃ (in protocol order).
+struct SweepFamily {
+    curves: Vec<String>,
+    extracts: Vec<String>,
+    fit: String,
+}
+
 /// The tasks of a profile, in a deterministic order.
 pub fn plan(cfg: &Config) -> Vec<Task> {
     let mut b = Builder { tasks: Vec::new(), seen: HashSet::new() };
@@ -62,8 +71,66 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         ]);
         b.add(format!("generate/{net}/r{r}"), "generate", p, vec![])
     };
+    let sweep_family = |b: &mut Builder, network: &str, protocol: &str| -> SweepFamily {
+        let pr = &cfg.protocols[protocol];
+        let mut sweeps_by_k = Vec::new();
+        for &k in &pr.kappa_tilde {
+            let mut sweeps = Vec::new();
+            for r in 0..cfg.networks[network].realizations {
+                let g = generate(b, network, r);
+                for &d in &pr.directions {
+                    let p = params(vec![
+                        ("set", network.into()),
+                        ("realization", i64::from(r).into()),
+                        ("protocol", protocol.into()),
+                        ("gamma_min", pr.gamma_min.into()),
+                        ("gamma_max", pr.gamma_max.into()),
+                        ("per_decade", i64::from(pr.per_decade).into()),
+                        ("kappa_tilde", k.into()),
+                        ("mode", pr.mode.as_str().into()),
+                        ("eps0", pr.eps0.into()),
+                        ("direction", d.into()),
+                        ("solver", pr.solver.as_str().into()),
+                        ("tol", pr.tol.into()),
+                        ("max_iter", (pr.max_iter as i64).into()),
+                    ]);
+                    let sign = if d > 0 { "+1" } else { "-1" };
+                    sweeps.push(b.add(format!("sweep/{network}/r{r}/{protocol}/k{k}/{sign}"), "sweep", p, vec![g.clone()]));
+                }
+            }
+            sweeps_by_k.push((k, sweeps));
+        }
+        let curve_params = |k: f64| {
+            params(vec![
+                ("set", network.into()),
+                ("protocol", protocol.into()),
+                ("kappa_tilde", k.into()),
+                ("mode", pr.mode.as_str().into()),
+            ])
+        };
+        let curves: Vec<String> = sweeps_by_k
+            .iter()
+            .map(|(k, sweeps)| b.add(format!("curves/{network}/{protocol}/k{k}"), "curves", curve_params(*k), sweeps.clone()))
+            .collect();
+        // The κ = 0 curve, when the protocol has one, gives γ_c to every finite-κ̃ extraction.
+        let floppy = pr.kappa_tilde.iter().position(|&k| k == 0.0).map(|i| curves[i].clone());
+        let mut extracts = Vec::new();
+        for ((k, sweeps), c) in sweeps_by_k.iter().zip(&curves) {
+            let mut p = cfg.extract.clone();
+            p.extend(curve_params(*k));
+            let mut inputs = vec![c.clone()];
+            inputs.extend(floppy.iter().filter(|f| *f != c).cloned());
+            inputs.extend(sweeps.iter().cloned());
+            p.insert("has_floppy".into(), (inputs.len() > sweeps.len() + 1).into());
+            extracts.push(b.add(format!("extract/{network}/{protocol}/k{k}"), "extract", p, inputs));
+        }
+        let mut p = cfg.fit.clone();
+        p.extend(params(vec![("set", network.into()), ("protocol", protocol.into()), ("mode", pr.mode.as_str().into())]));
+        let fit = b.add(format!("fit/{network}/{protocol}"), "fit", p, extracts.iter().chain(&curves).cloned().collect());
+        SweepFamily { curves, extracts, fit }
+    };
     let mut fits = Vec::new();
-    let mut linears = Vec::new();
+    let mut global_inputs = Vec::new();
     let mut plots = Vec::new();
     for (fig_name, fig) in &cfg.figures {
         let mut fig_inputs = Vec::new();
@@ -72,71 +139,49 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                 Need::Linear { network, kappa_tilde } => {
                     for r in 0..cfg.networks[network].realizations {
                         let g = generate(&mut b, network, r);
+                        fig_inputs.push(g.clone());
                         for &k in kappa_tilde {
                             let p = params(vec![("set", network.as_str().into()), ("realization", i64::from(r).into()), ("kappa_tilde", k.into())]);
                             let t = b.add(format!("linear/{network}/r{r}/k{k}"), "linear", p, vec![g.clone()]);
                             fig_inputs.push(t.clone());
-                            linears.push(t);
+                            global_inputs.push(t);
                         }
                     }
                 }
                 Need::Sweep { network, protocol } => {
-                    let pr = &cfg.protocols[protocol];
-                    let mut extracts = Vec::new();
-                    for &k in &pr.kappa_tilde {
-                        let mut sweeps = Vec::new();
-                        for r in 0..cfg.networks[network].realizations {
-                            let g = generate(&mut b, network, r);
-                            for &d in &pr.directions {
-                                let p = params(vec![
-                                    ("set", network.as_str().into()),
-                                    ("realization", i64::from(r).into()),
-                                    ("protocol", protocol.as_str().into()),
-                                    ("gamma_min", pr.gamma_min.into()),
-                                    ("gamma_max", pr.gamma_max.into()),
-                                    ("per_decade", i64::from(pr.per_decade).into()),
-                                    ("kappa_tilde", k.into()),
-                                    ("mode", pr.mode.as_str().into()),
-                                    ("eps0", pr.eps0.into()),
-                                    ("direction", d.into()),
-                                    ("solver", pr.solver.as_str().into()),
-                                    ("tol", pr.tol.into()),
-                                    ("max_iter", (pr.max_iter as i64).into()),
-                                ]);
-                                let sign = if d > 0 { "+1" } else { "-1" };
-                                sweeps.push(b.add(format!("sweep/{network}/r{r}/{protocol}/k{k}/{sign}"), "sweep", p, vec![g.clone()]));
-                            }
-                        }
-                        let mut p = cfg.extract.clone();
-                        p.extend(params(vec![
-                            ("set", network.as_str().into()),
-                            ("protocol", protocol.as_str().into()),
-                            ("kappa_tilde", k.into()),
-                            ("mode", pr.mode.as_str().into()),
-                        ]));
-                        extracts.push(b.add(format!("extract/{network}/{protocol}/k{k}"), "extract", p, sweeps));
-                    }
-                    let mut p = cfg.fit.clone();
-                    p.extend(params(vec![("set", network.as_str().into()), ("protocol", protocol.as_str().into())]));
-                    fig_inputs.extend(extracts.iter().cloned());
-                    let f = b.add(format!("fit/{network}/{protocol}"), "fit", p, extracts);
-                    fig_inputs.push(f.clone());
-                    fits.push(f);
+                    fig_inputs.push(generate(&mut b, network, 0));
+                    let fam = sweep_family(&mut b, network, protocol);
+                    fig_inputs.extend(fam.curves.iter().chain(&fam.extracts).cloned());
+                    fig_inputs.push(fam.fit.clone());
+                    global_inputs.extend(fam.extracts);
+                    fits.push(fam.fit);
                 }
             }
         }
-        let mut seen = HashSet::new();
-        fig_inputs.retain(|n| seen.insert(n.clone()));
-        let p = params(vec![("figure", fig_name.as_str().into()), ("stem", fig.stem.as_str().into()), ("plot", toml::Value::Table(fig.plot.clone()))]);
-        plots.push((format!("plot/{fig_name}"), p, fig_inputs));
+        plots.push((fig_name, fig, fig_inputs));
     }
     let mut seen = HashSet::new();
-    let claim_inputs: Vec<String> = fits.iter().chain(&linears).filter(|n| seen.insert(n.to_string())).cloned().collect();
-    if !claim_inputs.is_empty() {
-        b.add("claims".into(), "claims", params(vec![("profile", cfg.profile.as_str().into())]), claim_inputs);
+    fits.retain(|n| seen.insert(n.clone()));
+    global_inputs.retain(|n| seen.insert(n.clone()));
+    let has_global = !fits.is_empty() || !global_inputs.is_empty();
+    if has_global {
+        let mut p = cfg.fit.clone();
+        p.insert("profile".into(), cfg.profile.as_str().into());
+        let inputs = fits.iter().chain(&global_inputs).cloned().collect();
+        let global = b.add("fit/global".into(), "globalfit", p, inputs);
+        let mut claim_inputs = vec![global];
+        claim_inputs.extend(fits.iter().cloned());
+        let p = params(vec![("profile", cfg.profile.as_str().into()), ("ci", toml::Value::Table(cfg.claims.clone()))]);
+        b.add("claims".into(), "claims", p, claim_inputs);
     }
-    for (name, p, inputs) in plots {
-        b.add(name, "plot", p, inputs);
+    for (fig_name, fig, mut inputs) in plots {
+        if fig.global && has_global {
+            inputs.push("fit/global".into());
+        }
+        let mut seen = HashSet::new();
+        inputs.retain(|n| seen.insert(n.clone()));
+        let p = params(vec![("figure", fig_name.as_str().into()), ("stem", fig.stem.as_str().into()), ("plot", toml::Value::Table(fig.plot.clone()))]);
+        b.add(format!("plot/{fig_name}"), "plot", p, inputs);
     }
     if let Some(bench) = &cfg.bench {
         let pr = &cfg.protocols[&bench.protocol];

@@ -115,7 +115,8 @@ impl At<'_> {
             None => None,
             Some(b) => Some(self.bench(&format!("{pre}.bench"), b.get_ref(), &networks, &protocols)?),
         };
-        Ok(Config { profile: name.into(), networks, protocols, extract, fit, figures, bench })
+        let claims = raw.claims.clone().unwrap_or_default();
+        Ok(Config { profile: name.into(), networks, protocols, extract, fit, figures, bench, claims })
     }
 
     fn network(&self, pre: &str, v: &Spanned<RawNetwork>) -> R<Network> {
@@ -157,11 +158,11 @@ impl At<'_> {
         let per_decade = self.check(&p.per_decade, &format!("{pre}.per_decade"), |n| (1..=1000).contains(&n), "1 ..= 1000")?;
         let key = format!("{pre}.kappa_tilde");
         if p.kappa_tilde.get_ref().is_empty() {
-            return Err(self.err(p.kappa_tilde.span(), key, "empty list; give at least one κ̃ > 0".into()));
+            return Err(self.err(p.kappa_tilde.span(), key, "empty list; give at least one κ̃ ≥ 0".into()));
         }
         let mut kappa_tilde = Vec::new();
         for k in p.kappa_tilde.get_ref() {
-            let x = self.check(k, &key, |x| x > 0.0 && x.is_finite(), "κ̃ > 0")?;
+            let x = self.check(k, &key, |x| x >= 0.0 && x.is_finite(), "κ̃ ≥ 0 (0 is the stretching-only limit κ = 0)")?;
             if kappa_tilde.contains(&x) {
                 return Err(self.err(k.span(), key, format!("{x} is listed twice")));
             }
@@ -237,7 +238,8 @@ impl At<'_> {
                 _ => return Err(self.err(n.span(), key.clone(), "each need has exactly one of protocol = \"…\" | linear = [κ̃, …]".into())),
             });
         }
-        Ok(Figure { stem, needs, plot: f.plot.clone().unwrap_or_default() })
+        let global = f.global.as_ref().is_some_and(|g| *g.get_ref());
+        Ok(Figure { stem, needs, plot: f.plot.clone().unwrap_or_default(), global })
     }
 
     fn bench(&self, pre: &str, b: &RawBench, nets: &BTreeMap<String, Network>, protos: &BTreeMap<String, Protocol>) -> R<Bench> {

@@ -1,0 +1,22 @@
+//! Reading task parameters (a `toml::Table`) with errors that name the key.
+
+use anyhow::{Context, Result, bail};
+
+use crate::pipeline::key::Params;
+
+pub fn f64_of(p: &Params, key: &str) -> Result<f64> {
+    match p.get(key) {
+        Some(toml::Value::Float(x)) => Ok(*x),
+        Some(toml::Value::Integer(i)) => Ok(*i as f64),
+        Some(v) => bail!("task parameter `{key}` = {v}: expected a number"),
+        None => bail!("task parameter `{key}` is missing"),
+    }
+}
+
+pub fn i64_of(p: &Params, key: &str) -> Result<i64> {
+    p.get(key).and_then(toml::Value::as_integer).with_context(|| format!("task parameter `{key}`: expected an integer"))
+}
+
+pub fn str_of<'a>(p: &'a Params, key: &str) -> Result<&'a str> {
+    p.get(key).and_then(toml::Value::as_str).with_context(|| format!("task parameter `{key}`: expected a string"))
+}
