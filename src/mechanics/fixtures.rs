@@ -203,9 +203,38 @@ pub fn crossing_lines(l: f64, ys: &[f64], xs: &[f64], cs: &[f64]) -> Network {
     b.net
 }
 
-/// A `crossing_lines` network whose shortest and longest segments differ by about 10³.
+/// A `crossing_lines` network whose shortest and longest segments differ by about 10³, with
+/// the longest segment of each horizontal and vertical line cut out, so the lines become
+/// finite fibers and the response is non-affine (a network of uncut straight lines deforms
+/// affinely).
 pub fn mikado_like() -> Network {
-    crossing_lines(3.0, &[0.31, 1.17, 2.05], &[0.2, 1.3, 1.3012, 2.4], &[0.55, 1.9])
+    let net = crossing_lines(3.0, &[0.31, 1.17, 2.05], &[0.2, 1.3, 1.3012, 2.4], &[0.55, 1.9]);
+    let cut: Vec<usize> = (0..7u32)
+        .filter_map(|f| {
+            let on_fiber = net.segments.iter().enumerate().filter(|(_, s)| s.fiber == f);
+            on_fiber.max_by(|a, b| a.1.rest_length.total_cmp(&b.1.rest_length)).map(|(j, _)| j)
+        })
+        .collect();
+    without_segments(&net, &cut)
+}
+
+/// `net` with the segments `cut` and every hinge using them removed.
+pub fn without_segments(net: &Network, cut: &[usize]) -> Network {
+    let mut new_index = vec![u32::MAX; net.segments.len()];
+    let mut out = Network { segments: vec![], hinges: vec![], ..net.clone() };
+    for (j, s) in net.segments.iter().enumerate() {
+        if !cut.contains(&j) {
+            new_index[j] = out.segments.len() as u32;
+            out.segments.push(*s);
+        }
+    }
+    for h in &net.hinges {
+        let (i, o) = (new_index[h.seg_in as usize], new_index[h.seg_out as usize]);
+        if i != u32::MAX && o != u32::MAX {
+            out.hinges.push(Hinge { node: h.node, seg_in: i, seg_out: o });
+        }
+    }
+    out
 }
 
 #[cfg(test)]
