@@ -88,8 +88,8 @@ impl ResponseSolver {
         p.scatter(&ye, &mut xe);
         let (egg, ege, eee) = (dot(&vg, &yg), dot(&vg, &ye), dot(&ve, &ye));
         let status = self.factorize(h.as_ref());
-        let (zg, rg) = self.refined_solve(h.as_ref(), &xg, status);
-        let (ze, re) = self.refined_solve(h.as_ref(), &xe, status);
+        let (zg, rg) = self.refined_solve(h.as_ref(), &xg, norm(&yg), status);
+        let (ze, re) = self.refined_solve(h.as_ref(), &xe, norm(&ye), status);
         let residual = rg.max(re);
         let status = if status == ResponseStatus::Failed || !(residual <= RESIDUAL_OK) { ResponseStatus::Failed } else { status };
         let obs = p.observables(u);
@@ -124,9 +124,11 @@ impl ResponseSolver {
     }
 
     /// z ≈ H⁺ b by the (shifted) factorization plus iterative refinement; returns z and
-    /// |H z − b|/|b|.
-    fn refined_solve(&self, h: SparseColMatRef<'_, usize, f64>, b: &[f64], status: ResponseStatus) -> (Vec<f64>, f64) {
-        let bn = dot(b, b).sqrt();
+    /// |H z − b| / max(|b|, 1e-5 |y|), where y is the bond-space vector b was summed from
+    /// (b = Bᵀy): in an affine state b = 0 up to the rounding of that sum (~1e-16 |y|), whose
+    /// zero-mode part no z can cancel; the floor keeps that rounding from reading as failure.
+    fn refined_solve(&self, h: SparseColMatRef<'_, usize, f64>, b: &[f64], y_norm: f64, status: ResponseStatus) -> (Vec<f64>, f64) {
+        let bn = norm(b).max(1e-5 * y_norm);
         if status == ResponseStatus::Failed {
             return (vec![f64::NAN; b.len()], f64::NAN);
         }
@@ -137,7 +139,7 @@ impl ResponseSolver {
         self.chol.solve_in_place(&mut z);
         let mut r = residual(h, &z, b);
         for _ in 0..REFINE_STEPS {
-            if dot(&r, &r).sqrt() <= 1e-14 * bn {
+            if norm(&r) <= 1e-14 * bn {
                 break;
             }
             self.chol.solve_in_place(&mut r);
@@ -146,7 +148,7 @@ impl ResponseSolver {
             }
             r = residual(h, &z, b);
         }
-        let rel = dot(&r, &r).sqrt() / bn;
+        let rel = norm(&r) / bn;
         (z, rel)
     }
 }
@@ -158,6 +160,10 @@ pub fn linear_response(p: &FiberProblem, u: &[f64]) -> Response {
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
 }
 
 /// b − H z for H stored as its upper triangle.

@@ -7,8 +7,9 @@
 //! differences are below rounding (ΔE ≤ 1e-13 |E|) — when it does not raise E beyond that and
 //! lowers |g|. A failed line search raises λ (a shorter, more gradient-like step). λ is
 //! divided by 10 after every full step. All thresholds are relative, so the iteration is
-//! invariant under μ, κ → cμ, cκ. The run stops with `Stalled` when λ exceeds 1e8·mean|diag H|,
-//! never reporting an unconverged state as converged.
+//! invariant under μ, κ → cμ, cκ. The run stops with `Stalled` when λ exceeds 1e8·mean|diag H|
+//! or when the residual has stopped improving (a rounding floor above the tolerance), never
+//! reporting an unconverged state as converged.
 
 use super::{Criterion, Minimizer, Problem, Report, Status};
 use crate::linalg::{mean_abs_diag, CholeskyError, SparseCholesky};
@@ -25,6 +26,9 @@ const MAX_HALVINGS: usize = 30;
 const LAMBDA_MIN_REL: f64 = 1e-12;
 const LAMBDA_MAX_REL: f64 = 1e8;
 const ROUNDING_REL: f64 = 1e-13;
+/// Stalled after this many iterations without progress (neither the residual dropped by 10%
+/// nor the energy beyond rounding): the rounding floor of the gradient has been reached.
+const STAGNATION_ITERS: usize = 20;
 
 impl Newton {
     pub fn new() -> Self {
@@ -61,6 +65,7 @@ impl Minimizer for Newton {
         let mut e = p.energy_gradient(x, &mut g);
         let mut rep = Report { status: Status::MaxIterations, iterations: 0, grad_evals: 1, hessian_evals: 0, linear_solves: 0, residual: f64::NAN, energy: e };
         let mut lambda_rel = 0.0f64;
+        let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
         let (mut trial, mut g_trial, mut step) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         loop {
             let gn = norm(&g);
@@ -72,6 +77,15 @@ impl Minimizer for Newton {
             }
             if rep.residual <= c.tol {
                 rep.status = Status::Converged;
+                return rep;
+            }
+            // Progress is a 10% lower residual or a lower energy beyond rounding.
+            let progress = rep.residual < 0.9 * best || e < best_e - ROUNDING_REL * best_e.abs();
+            best = best.min(rep.residual);
+            best_e = best_e.min(e);
+            since_best = if progress { 0 } else { since_best + 1 };
+            if since_best >= STAGNATION_ITERS {
+                rep.status = Status::Stalled;
                 return rep;
             }
             if rep.iterations >= c.max_iter {
