@@ -31,6 +31,10 @@ fn add<const D: usize>(v: &mut [f64], j: usize, x: &[f64; D]) {
     }
 }
 
+const NONE: u8 = 0;
+const BOND: u8 = 1;
+const NODE: u8 = 2;
+
 /// Dispatches a const-generic method on the runtime dimension.
 macro_rules! by_dim {
     ($self:ident . $f:ident ( $($a:expr),* )) => {
@@ -58,36 +62,63 @@ impl FiberProblem<'_> {
         e
     }
 
-    /// Energy pass; with `F` also writes the bond forces into `bond` (zeroed here).
-    fn pass<const D: usize, const F: bool>(&self, x: &[f64], bond: &mut [f64]) -> Sums {
+    /// Energy pass. `OUT` selects what else is written into `out` (which it overwrites):
+    /// `NONE`, `BOND` (∂E/∂d_j, stride D) or `NODE` (∂E/∂u of all nodes, node 0 included).
+    fn pass<const D: usize, const OUT: u8>(&self, x: &[f64], out: &mut [f64]) -> Sums {
         let u = self.full_u(x);
         let nseg = self.seg_nodes.len();
         let mut tr = vec![0.0; nseg * (D + 1)];
-        let mu = self.mat.mu;
+        out.fill(0.0);
         let mut s = Sums::default();
-        for j in 0..nseg {
-            let st = stretch::<D>(&load(&self.d0, j), &self.increment::<D>(&u, j), self.l0[j], self.rest[j], mu);
+        let segs = self.seg_nodes.iter().zip(self.d0.chunks_exact(D)).zip(self.e_aff.chunks_exact(D));
+        let lens = self.l0.iter().zip(&self.rest).zip(&self.k_stretch);
+        for (j, ((((&[a, b], d0), ea), ((&l0, &rest), &ks)), o)) in segs.zip(lens).zip(tr.chunks_exact_mut(D + 1)).enumerate() {
+            let (a, b) = (a as usize * D, b as usize * D);
+            let (ua, ub) = (&u[a..a + D], &u[b..b + D]);
+            let mut e = [0.0; D];
+            for k in 0..D {
+                e[k] = ea[k] + ub[k] - ua[k];
+            }
+            let st = stretch::<D>(d0.try_into().unwrap(), &e, l0, rest, ks);
             s.e_stretch += st.energy;
             s.force_sq += dot(&st.force, &st.force);
-            let o = &mut tr[j * (D + 1)..(j + 1) * (D + 1)];
             o[..D].copy_from_slice(&st.t);
-            o[D] = st.r;
-            if F {
-                bond[j * D..j * D + D].copy_from_slice(&st.force);
+            o[D] = st.inv_r;
+            match OUT {
+                BOND => out[j * D..j * D + D].copy_from_slice(&st.force),
+                NODE => {
+                    for k in 0..D {
+                        out[b + k] += st.force[k];
+                        out[a + k] -= st.force[k];
+                    }
+                }
+                _ => {}
             }
         }
         let kappa = self.mat.kappa;
         if kappa > 0.0 {
-            for (h, &[i, o]) in self.hinge_segs.iter().enumerate() {
+            let hinge_nodes = self.term_nodes[2 * nseg..].chunks_exact(3);
+            for ((&[i, o], &inv_l), nodes) in self.hinge_segs.iter().zip(&self.hinge_inv_l).zip(hinge_nodes) {
                 let (i, o) = (i as usize, o as usize);
-                let (a, b) = (&tr[i * (D + 1)..(i + 1) * (D + 1)], &tr[o * (D + 1)..(o + 1) * (D + 1)]);
-                let (t1, t2): ([f64; D], [f64; D]) = (a[..D].try_into().unwrap(), b[..D].try_into().unwrap());
-                let bd = bend(&t1, a[D], &t2, b[D], kappa * self.hinge_inv_l[h]);
+                let (ta, tb) = (&tr[i * (D + 1)..(i + 1) * (D + 1)], &tr[o * (D + 1)..(o + 1) * (D + 1)]);
+                let bd = bend::<D>(ta[..D].try_into().unwrap(), ta[D], tb[..D].try_into().unwrap(), tb[D], kappa * inv_l);
                 s.e_bend += bd.energy;
                 s.force_sq += dot(&bd.force_in, &bd.force_in) + dot(&bd.force_out, &bd.force_out);
-                if F {
-                    add(bond, i, &bd.force_in);
-                    add(bond, o, &bd.force_out);
+                match OUT {
+                    BOND => {
+                        add(out, i, &bd.force_in);
+                        add(out, o, &bd.force_out);
+                    }
+                    NODE => {
+                        // d₁ = u_n − u_p, d₂ = u_q − u_n.
+                        let (p, n, q) = (nodes[0] as usize * D, nodes[1] as usize * D, nodes[2] as usize * D);
+                        for k in 0..D {
+                            out[p + k] -= bd.force_in[k];
+                            out[n + k] += bd.force_in[k] - bd.force_out[k];
+                            out[q + k] += bd.force_out[k];
+                        }
+                    }
+                    _ => {}
                 }
             }
         }
@@ -99,16 +130,28 @@ impl FiberProblem<'_> {
     }
 
     fn pass_energy<const D: usize>(&self, x: &[f64]) -> Sums {
-        self.pass::<D, false>(x, &mut [])
+        self.pass::<D, NONE>(x, &mut [])
     }
 
-    fn pass_forces<const D: usize>(&self, x: &[f64], bond: &mut [f64]) -> Sums {
-        self.pass::<D, true>(x, bond)
+    fn pass_bond<const D: usize>(&self, x: &[f64], bond: &mut [f64]) -> Sums {
+        self.pass::<D, BOND>(x, bond)
+    }
+
+    fn pass_node<const D: usize>(&self, x: &[f64], full: &mut [f64]) -> Sums {
+        self.pass::<D, NODE>(x, full)
+    }
+
+    /// Energy parts and force scale; writes ∂E/∂u (the gradient, length n_dof) into `grad`.
+    pub fn sums_with_gradient(&self, x: &[f64], grad: &mut [f64]) -> Sums {
+        let mut full = vec![0.0; x.len() + self.dim];
+        let s = by_dim!(self.pass_node(x, &mut full));
+        grad.copy_from_slice(&full[self.dim..]);
+        s
     }
 
     /// Energy parts and force scale; writes the bond forces ∂E/∂d_j (stride dim) into `bond`.
     pub fn sums_with_bond_forces(&self, x: &[f64], bond: &mut [f64]) -> Sums {
-        by_dim!(self.pass_forces(x, bond))
+        by_dim!(self.pass_bond(x, bond))
     }
 
     /// Node gradient Bᵀ y of a bond-space vector y, into `out` (length n_dof).
@@ -142,13 +185,13 @@ impl FiberProblem<'_> {
     fn bond_blocks<const D: usize>(&self, x: &[f64], mut seg: impl FnMut(usize, &Block<D>), mut hinge: impl FnMut(usize, usize, &[Block<D>; 3])) {
         let u = self.full_u(x);
         let nseg = self.seg_nodes.len();
-        let mu = self.mat.mu;
         let mut tr = vec![0.0; nseg * (D + 1)];
         for j in 0..nseg {
-            let st = stretch::<D>(&load(&self.d0, j), &self.increment::<D>(&u, j), self.l0[j], self.rest[j], mu);
+            let ks = self.k_stretch[j];
+            let st = stretch::<D>(&load(&self.d0, j), &self.increment::<D>(&u, j), self.l0[j], self.rest[j], ks);
             tr[j * (D + 1)..j * (D + 1) + D].copy_from_slice(&st.t);
-            tr[j * (D + 1) + D] = st.r;
-            seg(j, &stretch_hessian(&st, self.rest[j], mu));
+            tr[j * (D + 1) + D] = st.inv_r;
+            seg(j, &stretch_hessian(&st, ks));
         }
         let kappa = self.mat.kappa;
         if kappa > 0.0 {

@@ -19,28 +19,28 @@ pub fn dot<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
     s
 }
 
-/// One stretched segment: energy, ∂E/∂d, unit tangent t̂ and length |d|.
+/// One stretched segment: energy, ∂E/∂d, unit tangent t̂ and inverse length 1/|d|.
 #[derive(Clone, Copy, Debug)]
 pub struct Stretch<const D: usize> {
     pub energy: f64,
     pub force: [f64; D],
     pub t: [f64; D],
-    pub r: f64,
+    /// 1/|d|.
+    pub inv_r: f64,
     /// δ = |d| − ℓ.
     pub delta: f64,
 }
 
 /// Stretching term of a segment with reference vector `d0` (|d0| = `l0`), rest length
-/// `rest`, current vector d = d0 + e.
+/// `rest`, stiffness `k` = μ/ℓ, current vector d = d0 + e.
 #[inline(always)]
-pub fn stretch<const D: usize>(d0: &[f64; D], e: &[f64; D], l0: f64, rest: f64, mu: f64) -> Stretch<D> {
+pub fn stretch<const D: usize>(d0: &[f64; D], e: &[f64; D], l0: f64, rest: f64, k: f64) -> Stretch<D> {
     let mut d = [0.0; D];
     for k in 0..D {
         d[k] = d0[k] + e[k];
     }
     let r = dot(&d, &d).sqrt();
     let delta = (2.0 * dot(d0, e) + dot(e, e)) / (r + l0) + (l0 - rest);
-    let k = mu / rest;
     let inv_r = 1.0 / r;
     let mut t = [0.0; D];
     let mut force = [0.0; D];
@@ -48,14 +48,13 @@ pub fn stretch<const D: usize>(d0: &[f64; D], e: &[f64; D], l0: f64, rest: f64, 
         t[i] = d[i] * inv_r;
         force[i] = k * delta * t[i];
     }
-    Stretch { energy: 0.5 * k * delta * delta, force, t, r, delta }
+    Stretch { energy: 0.5 * k * delta * delta, force, t, inv_r, delta }
 }
 
-/// ∂²E/∂d² of a stretched segment: (μ/ℓ)[t̂t̂ᵀ + (δ/|d|)(I − t̂t̂ᵀ)].
+/// ∂²E/∂d² of a stretched segment with k = μ/ℓ: k[t̂t̂ᵀ + (δ/|d|)(I − t̂t̂ᵀ)].
 #[inline(always)]
-pub fn stretch_hessian<const D: usize>(s: &Stretch<D>, rest: f64, mu: f64) -> Block<D> {
-    let k = mu / rest;
-    let q = s.delta / s.r;
+pub fn stretch_hessian<const D: usize>(s: &Stretch<D>, k: f64) -> Block<D> {
+    let q = s.delta * s.inv_r;
     let mut h = [[0.0; D]; D];
     for i in 0..D {
         for j in 0..D {
@@ -74,14 +73,14 @@ pub struct Bend<const D: usize> {
     pub force_out: [f64; D],
 }
 
-/// Bending term with stiffness `k` = κ/l for tangents t1, t2 of lengths r1, r2.
+/// Bending term with stiffness `k` = κ/l for tangents t1, t2 of inverse lengths q1, q2.
 #[inline(always)]
-pub fn bend<const D: usize>(t1: &[f64; D], r1: f64, t2: &[f64; D], r2: f64, k: f64) -> Bend<D> {
+pub fn bend<const D: usize>(t1: &[f64; D], q1: f64, t2: &[f64; D], q2: f64, k: f64) -> Bend<D> {
     let c = dot(t1, t2);
     let mut diff2 = 0.0;
     let mut f1 = [0.0; D];
     let mut f2 = [0.0; D];
-    let (k1, k2) = (-k / r1, -k / r2);
+    let (k1, k2) = (-k * q1, -k * q2);
     for i in 0..D {
         let dt = t2[i] - t1[i];
         diff2 += dt * dt;
@@ -91,14 +90,14 @@ pub fn bend<const D: usize>(t1: &[f64; D], r1: f64, t2: &[f64; D], r2: f64, k: f
     Bend { energy: 0.5 * k * diff2, force_in: f1, force_out: f2 }
 }
 
-/// Bond-space Hessian blocks (H₁₁, H₁₂, H₂₂) of a hinge; H₂₁ = H₁₂ᵀ.
+/// Bond-space Hessian blocks (H₁₁, H₁₂, H₂₂) of a hinge (arguments as in `bend`); H₂₁ = H₁₂ᵀ.
 #[inline(always)]
-pub fn bend_hessian<const D: usize>(t1: &[f64; D], r1: f64, t2: &[f64; D], r2: f64, k: f64) -> [Block<D>; 3] {
+pub fn bend_hessian<const D: usize>(t1: &[f64; D], q1: f64, t2: &[f64; D], q2: f64, k: f64) -> [Block<D>; 3] {
     let c = dot(t1, t2);
     let mut h11 = [[0.0; D]; D];
     let mut h12 = [[0.0; D]; D];
     let mut h22 = [[0.0; D]; D];
-    let (s11, s22, s12) = (-k / (r1 * r1), -k / (r2 * r2), -k / (r1 * r2));
+    let (s11, s22, s12) = (-k * q1 * q1, -k * q2 * q2, -k * q1 * q2);
     for i in 0..D {
         for j in 0..D {
             let id = (i == j) as u8 as f64;
@@ -118,7 +117,7 @@ mod tests {
 
     fn unit(d: &[f64; 3]) -> ([f64; 3], f64) {
         let r = dot(d, d).sqrt();
-        ([d[0] / r, d[1] / r, d[2] / r], r)
+        ([d[0] / r, d[1] / r, d[2] / r], 1.0 / r)
     }
 
     fn bend_of(d1: &[f64; 3], d2: &[f64; 3], k: f64) -> Bend<3> {
@@ -143,14 +142,14 @@ mod tests {
         let l0 = dot(&d0, &d0).sqrt();
         let e = [0.11, 0.05, -0.07];
         let (mu, rest) = (1.7, 0.8 * l0);
-        let s = stretch(&d0, &e, l0, rest, mu);
-        let h = stretch_hessian(&s, rest, mu);
+        let s = stretch(&d0, &e, l0, rest, mu / rest);
+        let h = stretch_hessian(&s, mu / rest);
         let step = 1e-6;
         for k in 0..3 {
             let (mut ep, mut em) = (e, e);
             ep[k] += step;
             em[k] -= step;
-            let (sp, sm) = (stretch(&d0, &ep, l0, rest, mu), stretch(&d0, &em, l0, rest, mu));
+            let (sp, sm) = (stretch(&d0, &ep, l0, rest, mu / rest), stretch(&d0, &em, l0, rest, mu / rest));
             let fd = (sp.energy - sm.energy) / (2.0 * step);
             assert!((fd - s.force[k]).abs() < 1e-8 * s.force[k].abs().max(1.0));
             for i in 0..3 {

@@ -84,15 +84,12 @@ fn lattice(
             bonds[v][k] = Some((s1, s2));
         }
     }
-    for v in 0..nv {
+    // The bond arriving at v along k starts at w with neighbor(w, k) = v.
+    for w in 0..nv {
         for k in 0..dirs.len() {
-            if let Some((s1, _)) = bonds[v][k] {
-                // The bond arriving at v along k starts at the vertex w with neighbor(w, k) = v.
-                if let Some(w) = (0..nv).find(|&w| neighbor(w, k) == v) {
-                    if let Some((_, s2)) = bonds[w][k] {
-                        b.hinge(s2, s1);
-                    }
-                }
+            let v = neighbor(w, k);
+            if let (Some((_, s2)), Some((s1, _))) = (bonds[w][k], bonds[v][k]) {
+                b.hinge(s2, s1);
             }
         }
     }

@@ -23,6 +23,8 @@ pub struct FiberProblem<'a> {
     pub(crate) d0: Vec<f64>,
     pub(crate) l0: Vec<f64>,
     pub(crate) rest: Vec<f64>,
+    /// Stretch stiffness μ/ℓ_j per segment.
+    pub(crate) k_stretch: Vec<f64>,
     /// Affine increments (F − I)·D⁰, stride `dim`.
     pub(crate) e_aff: Vec<f64>,
     pub(crate) hinge_segs: Vec<[u32; 2]>,
@@ -67,10 +69,11 @@ impl<'a> FiberProblem<'a> {
         let terms = term_slices(&term_nodes, nseg);
         let pattern = HessianPattern::new(n_dof, dim, terms);
         let mut p = FiberProblem {
-            net, dim, mat, def, seg_nodes, d0, l0, rest, e_aff: Vec::new(),
+            net, dim, mat, def, seg_nodes, d0, l0, rest, k_stretch: Vec::new(), e_aff: Vec::new(),
             hinge_segs, hinge_inv_l, term_nodes, pattern,
         };
         p.set_deformation(def)?;
+        p.set_material(mat)?;
         Ok(p)
     }
 
@@ -91,6 +94,7 @@ impl<'a> FiberProblem<'a> {
     pub fn set_material(&mut self, mat: Material) -> Result<(), MechanicsError> {
         mat.validate()?;
         self.mat = mat;
+        self.k_stretch = self.rest.iter().map(|l| mat.mu / l).collect();
         Ok(())
     }
 
@@ -190,9 +194,7 @@ impl Problem for FiberProblem<'_> {
     }
 
     fn energy_gradient(&self, x: &[f64], grad: &mut [f64]) -> f64 {
-        let mut bond = vec![0.0; self.d0.len()];
-        let s = self.sums_with_bond_forces(x, &mut bond);
-        self.scatter(&bond, grad);
+        let s = self.sums_with_gradient(x, grad);
         s.e_stretch + s.e_bend
     }
 
