@@ -206,3 +206,43 @@ impl Problem for FiberProblem<'_> {
         self.sums(x).force_sq.sqrt()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::fixtures::triangular;
+
+    fn err(net: &Network) -> String {
+        FiberProblem::new(net, Material { mu: 1.0, kappa: 0.1 }, Deformation::default()).err().expect("must fail").to_string()
+    }
+
+    #[test]
+    fn bad_networks_are_rejected_with_a_reason() {
+        let good = triangular(2, 2, 1.0, 0);
+        let mut n = good.clone();
+        n.dim = 4;
+        assert!(err(&n).contains("dim = 4 must be 2 or 3"));
+        let mut n = good.clone();
+        n.segments[3].rest_length = 0.0;
+        assert!(err(&n).contains("segment 3 rest_length = 0 must be finite and > 0"));
+        let mut n = good.clone();
+        n.segments[0].b = 999;
+        assert!(err(&n).contains("segment 0 references a node"));
+        let mut n = good.clone();
+        n.hinges[0].node = n.segments[n.hinges[0].seg_in as usize].a;
+        assert!(err(&n).contains("hinge 0"));
+        let mut n = good;
+        n.box_lengths[1] = f64::NAN;
+        assert!(err(&n).contains("box_lengths"));
+    }
+
+    #[test]
+    fn bad_material_deformation_and_dofs_name_the_parameter() {
+        let net = triangular(2, 2, 1.0, 0);
+        let e = FiberProblem::new(&net, Material { mu: 1.0, kappa: f64::INFINITY }, Deformation::default()).err().unwrap();
+        assert!(e.to_string().contains("kappa"));
+        let mut p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.0 }, Deformation::default()).unwrap();
+        assert!(p.set_deformation(Deformation { gamma: 0.0, eps: -2.0 }).unwrap_err().to_string().contains("eps"));
+        assert!(p.check_dofs(&[0.0; 3]).unwrap_err().to_string().contains("n_dof"));
+    }
+}
