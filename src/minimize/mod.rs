@@ -4,6 +4,7 @@
 pub mod criterion;
 pub mod fire;
 pub mod lbfgs;
+pub mod newton;
 pub mod problem;
 pub mod status;
 
