@@ -4,8 +4,15 @@
 //! sweep stage both call `run_sweep`.
 
 pub mod affine;
+pub mod cli;
+pub mod driver;
+pub mod linear;
 pub mod protocol;
+pub mod relax;
 pub mod row;
 
+pub use cli::{SweepArgs, run_sweep_cmd};
+pub use driver::run_sweep;
+pub use linear::linear_modulus;
 pub use protocol::{BoundaryMode, ProtocolError, SolverKind, SweepProtocol, log_grid};
 pub use row::{LinearRow, SweepRow, finite_difference_k, rows_to_dataframe};

@@ -1,0 +1,202 @@
+//! The quasi-static sweep: from the relaxed reference state, step along the strain grid.
+//!
+//! Each step starts from the previous relaxed u plus the linear-response tangent × δγ
+//! (with free normal boundaries, the tangent and ε along the τ = 0 path), relaxes, and checks
+//! the step (see `needs_refinement`). A step that fails the check is replaced by two half
+//! steps (geometric midpoint in |γ|), recursively up to `MAX_DEPTH` levels; the discarded
+//! attempt's work is still counted. Only the requested grid is recorded.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::affine::affine_normal_modulus;
+use super::protocol::{BoundaryMode, SweepProtocol};
+use super::relax::{Cost, Relaxer, State, worse};
+use super::row::{SweepRow, finite_difference_k};
+use crate::mechanics::{Deformation, FiberProblem, Material};
+use crate::minimize::{Problem, Status};
+use crate::network::graph::Network;
+
+/// Refine when the relaxed u misses the linear-response prediction by more than this
+/// fraction of the step's displacement |u − u_prev|.
+pub const MISS_TOL: f64 = 0.3;
+/// Refine when dσ/dγ changes by more than this factor in one step…
+pub const K_FACTOR: f64 = 2.0;
+/// …unless both |K| are below this floor (units of μ; a floppy network has K ≈ 0).
+pub const K_FLOOR: f64 = 1e-9;
+/// At most 2^MAX_DEPTH substeps per grid interval.
+pub const MAX_DEPTH: usize = 5;
+/// Free normal boundaries: τ = 0 is met when |τ| ≤ TAU_TOL · max(|σ|, TAU_FLOOR).
+pub const TAU_TOL: f64 = 1e-6;
+pub const TAU_FLOOR: f64 = 1e-12;
+/// Newton steps on ε are clipped to ±MAX_EPS_STEP; the iteration gives up (`stalled`) rather
+/// than compress the box below ε = MIN_EPS.
+pub const MAX_EPS_STEP: f64 = 0.05;
+pub const MIN_EPS: f64 = -0.5;
+/// Newton iterations on ε per step.
+pub const MAX_EPS_ITER: usize = 30;
+/// Amplitude (units of ℓ₀) of the random displacement that lets a prestrained network buckle.
+pub const BUCKLING_SEED_AMPLITUDE: f64 = 1e-3;
+
+fn norm(v: impl Iterator<Item = f64>) -> f64 {
+    v.map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Runs `p` on `net`; `on_step(done, total)` after every recorded strain.
+pub fn run_sweep(net: &Network, p: &SweepProtocol, on_step: &mut dyn FnMut(usize, usize)) -> Result<Vec<SweepRow>> {
+    p.validate()?;
+    let eps_start = -p.mode.eps0();
+    let problem = FiberProblem::new(net, Material::new(1.0, p.kappa)?, Deformation { gamma: 0.0, eps: eps_start })?;
+    let mut u0 = vec![0.0; problem.n_dof()];
+    if let BoundaryMode::Prestrain { .. } = p.mode {
+        let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+        u0.iter_mut().for_each(|x| *x = BUCKLING_SEED_AMPLITUDE * (2.0 * rng.random::<f64>() - 1.0));
+    }
+    let mut sweep = Sweep { rx: Relaxer::new(problem, p), p, normal_modulus: affine_normal_modulus(net, 1.0) };
+    let mut cost = Cost::default();
+    // Unprestrained, the reference state is the exact minimum (u = 0, every segment at rest).
+    let start = match p.mode {
+        BoundaryMode::Prestrain { .. } => sweep.settle(0.0, eps_start, u0, &mut cost)?,
+        _ => sweep.rx.measure(0.0, 0.0, u0, Status::Converged, 0.0, &mut cost)?,
+    };
+    let mut rows = Vec::with_capacity(p.gammas.len());
+    let mut current = start.clone();
+    for (i, &g) in p.gammas.iter().enumerate() {
+        let clock = Instant::now();
+        let mut cost = Cost::default();
+        let next = sweep.advance(&current, p.direction * g, 0, &mut cost)?;
+        rows.push(row(&next, sweep.path_k(&next), cost, clock.elapsed().as_secs_f64()));
+        current = next;
+        on_step(i + 1, p.gammas.len());
+    }
+    let points: Vec<_> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
+    for (r, k) in rows.iter_mut().zip(finite_difference_k((start.gamma, start.obs.sigma), &points)) {
+        r.k_fd = k;
+    }
+    Ok(rows)
+}
+
+fn row(s: &State, k: f64, c: Cost, wall_time_s: f64) -> SweepRow {
+    SweepRow {
+        gamma: s.gamma,
+        eps: s.eps,
+        energy_density: s.obs.energy_density,
+        u_stretch: s.obs.u_stretch,
+        u_bend: s.obs.u_bend,
+        sigma: s.obs.sigma,
+        tau: s.obs.tau,
+        k,
+        k_fd: f64::NAN,
+        excess_length: s.obs.excess_length,
+        status: s.status,
+        residual: s.residual,
+        iterations: c.iterations,
+        grad_evals: c.grad_evals,
+        linear_solves: c.linear_solves,
+        wall_time_s,
+    }
+}
+
+struct Sweep<'a> {
+    rx: Relaxer<'a>,
+    p: &'a SweepProtocol,
+    /// Affine C_yyyy: −dτ/dε where the linear response gives none.
+    normal_modulus: f64,
+}
+
+impl Sweep<'_> {
+    fn free(&self) -> bool {
+        self.p.mode == BoundaryMode::FreeNormal
+    }
+
+    /// dε/dγ along the path: −(dτ/dγ)/(dτ/dε) on the τ = 0 path of free boundaries, else 0.
+    fn eps_rate(&self, s: &State) -> f64 {
+        let r = &s.response;
+        let rate = -r.dtau_dgamma / r.dtau_deps;
+        if self.free() && rate.is_finite() { rate } else { 0.0 }
+    }
+
+    /// du/dγ along the path (zero where the linear response failed).
+    fn path_tangent(&self, s: &State) -> Vec<f64> {
+        let rate = self.eps_rate(s);
+        let r = &s.response;
+        let t: Vec<f64> = r.tangent.iter().zip(&r.tangent_eps).map(|(g, e)| g + e * rate).collect();
+        if t.iter().all(|x| x.is_finite()) { t } else { vec![0.0; t.len()] }
+    }
+
+    /// dσ/dγ along the path: K at fixed ε, plus (dσ/dε)(dε/dγ) with free boundaries.
+    fn path_k(&self, s: &State) -> f64 {
+        let r = &s.response;
+        if self.free() { r.k + r.dsigma_deps * self.eps_rate(s) } else { r.k }
+    }
+
+    /// Steps from `from` to the applied shear `target`, refining if the step fails its check.
+    fn advance(&mut self, from: &State, target: f64, depth: usize, cost: &mut Cost) -> Result<State> {
+        let dg = target - from.gamma;
+        let predicted: Vec<f64> = from.u.iter().zip(self.path_tangent(from)).map(|(u, t)| u + t * dg).collect();
+        let eps_guess = from.eps + (self.eps_rate(from) * dg).clamp(-MAX_EPS_STEP, MAX_EPS_STEP);
+        let s = self.settle(target, eps_guess, predicted.clone(), cost)?;
+        if !self.p.refine || depth >= MAX_DEPTH || !self.needs_refinement(from, &predicted, &s) {
+            return Ok(s);
+        }
+        let mid = if from.gamma == 0.0 { 0.5 * target } else { target.signum() * (from.gamma * target).abs().sqrt() };
+        let m = self.advance(from, mid, depth + 1, cost)?;
+        self.advance(&m, target, depth + 1, cost)
+    }
+
+    /// Relaxes at shear `gamma`: at the protocol's fixed ε, or with ε found so that τ = 0.
+    fn settle(&mut self, gamma: f64, eps: f64, u: Vec<f64>, cost: &mut Cost) -> Result<State> {
+        if !self.free() {
+            return self.rx.relax(gamma, -self.p.mode.eps0(), u, cost);
+        }
+        self.relax_free(gamma, eps, u, cost)
+    }
+
+    /// Free normal boundaries: Newton iteration on τ(ε) = 0 with the exact dτ/dε of the
+    /// linear response (the affine −C_yyyy where that is unavailable), each τ from a full
+    /// relaxation warm-started with du/dε · δε. An outer iteration rather than ε as an extra
+    /// degree of freedom, so that it works unchanged with every solver and the mechanics'
+    /// Hessian, and converges quadratically: typically 1–3 relaxations per step.
+    fn relax_free(&mut self, gamma: f64, eps: f64, u: Vec<f64>, cost: &mut Cost) -> Result<State> {
+        let done = |s: &State| s.obs.tau.abs() <= TAU_TOL * s.obs.sigma.abs().max(TAU_FLOOR);
+        let mut s = self.rx.relax(gamma, eps, u, cost)?;
+        let mut status = s.status;
+        for _ in 0..MAX_EPS_ITER {
+            if done(&s) {
+                return Ok(State { status, ..s });
+            }
+            let r = &s.response;
+            let slope = if r.dtau_deps < 0.0 { r.dtau_deps } else { -self.normal_modulus };
+            let de = (-s.obs.tau / slope).clamp(-MAX_EPS_STEP, MAX_EPS_STEP);
+            if s.eps + de <= MIN_EPS {
+                break;
+            }
+            let u: Vec<f64> = if r.tangent_eps.iter().all(|x| x.is_finite()) {
+                s.u.iter().zip(&r.tangent_eps).map(|(u, t)| u + t * de).collect()
+            } else {
+                s.u.clone()
+            };
+            s = self.rx.relax(gamma, s.eps + de, u, cost)?;
+            status = worse(status, s.status);
+        }
+        let status = if done(&s) { status } else { worse(status, Status::Stalled) };
+        Ok(State { status, ..s })
+    }
+
+    /// A step is refined when its relaxation did not converge, when the relaxed u misses the
+    /// linear-response prediction by more than `MISS_TOL` of the step, or when dσ/dγ jumps by
+    /// more than `K_FACTOR` (above `K_FLOOR`).
+    fn needs_refinement(&self, from: &State, predicted: &[f64], s: &State) -> bool {
+        if s.status != Status::Converged {
+            return true;
+        }
+        let miss = norm(s.u.iter().zip(predicted).map(|(a, b)| a - b));
+        let step = norm(s.u.iter().zip(&from.u).map(|(a, b)| a - b));
+        let floor = 1e-12 * (s.u.len() as f64).sqrt();
+        let (k0, k1) = (self.path_k(from).abs(), self.path_k(s).abs());
+        miss > MISS_TOL * step.max(floor) || !(k0.max(k1) <= K_FACTOR * k0.min(k1).max(K_FLOOR))
+    }
+}
