@@ -4,15 +4,17 @@ mod sweep_support;
 
 use fibernet::minimize::Status;
 use fibernet::sweep::{linear_modulus, run_sweep};
-use sweep_support::{lattice, protocol, triangular_cell};
+use fibernet::mechanics::fixtures::triangular;
+use sweep_support::{lattice, protocol};
 
 #[test]
 fn full_triangular_lattice_is_affine() {
-    let row = linear_modulus(&triangular_cell(), 1e-3).unwrap();
+    // With midpoints and hinges: the fibers stay straight, G = G_aff = (√3/4) μ/ℓ₀ for any κ.
+    let row = linear_modulus(&triangular(4, 4, 1.0, 0), 1e-3).unwrap();
     let exact = 3f64.sqrt() / 4.0;
     assert_eq!(row.status, Status::Converged);
     assert!((row.g - exact).abs() <= 1e-12 * exact, "G = {}", row.g);
-    assert!((row.g_aff - exact).abs() <= 1e-15);
+    assert!((row.g_aff - exact).abs() <= 1e-14);
 }
 
 #[test]

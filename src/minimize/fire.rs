@@ -60,6 +60,35 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// A gradient-only solver's report (no Hessians, no linear solves).
+pub(crate) fn gradient_report(status: Status, iterations: usize, grad_evals: usize, residual: f64, energy: f64) -> Report {
+    Report { status, iterations, grad_evals, hessian_evals: 0, linear_solves: 0, residual, energy }
+}
+
+/// The test at the top of every iteration of FIRE and L-BFGS: `Err` with the final report
+/// (non-finite, converged, or out of iterations), else `Ok` with the residual.
+pub(crate) fn stopping_test(
+    p: &dyn Problem,
+    x: &[f64],
+    c: &Criterion,
+    energy: f64,
+    g_norm: f64,
+    it: usize,
+    grad_evals: usize,
+) -> Result<f64, Report> {
+    if !energy.is_finite() || !g_norm.is_finite() {
+        return Err(gradient_report(Status::NonFinite, it, grad_evals, f64::NAN, energy));
+    }
+    let residual = c.residual(g_norm, p.force_scale(x));
+    if residual <= c.tol {
+        return Err(gradient_report(Status::Converged, it, grad_evals, residual, energy));
+    }
+    if it == c.max_iter {
+        return Err(gradient_report(Status::MaxIterations, it, grad_evals, residual, energy));
+    }
+    Ok(residual)
+}
+
 impl Minimizer for Fire {
     fn name(&self) -> &'static str {
         "fire"
@@ -73,28 +102,13 @@ impl Minimizer for Fire {
         let mut grad_evals = 1;
         let (mut dt, mut alpha) = (self.dt, self.alpha0);
         let (mut n_pos, mut n_neg) = (0usize, 0usize);
-        let report = |status, iterations, grad_evals, residual, energy| Report {
-            status,
-            iterations,
-            grad_evals,
-            hessian_evals: 0,
-            linear_solves: 0,
-            residual,
-            energy,
-        };
         let mut it = 0;
         loop {
             let g_norm = dot(&g, &g).sqrt();
-            if !energy.is_finite() || !g_norm.is_finite() {
-                return report(Status::NonFinite, it, grad_evals, f64::NAN, energy);
-            }
-            let residual = c.residual(g_norm, p.force_scale(x));
-            if residual <= c.tol {
-                return report(Status::Converged, it, grad_evals, residual, energy);
-            }
-            if it == c.max_iter {
-                return report(Status::MaxIterations, it, grad_evals, residual, energy);
-            }
+            let residual = match stopping_test(p, x, c, energy, g_norm, it, grad_evals) {
+                Ok(r) => r,
+                Err(done) => return done,
+            };
             // The force is −g, so the power F·v is −g·v.
             let power = -dot(&g, &v);
             if power > 0.0 {
@@ -108,7 +122,7 @@ impl Minimizer for Fire {
                 n_pos = 0;
                 n_neg += 1;
                 if n_neg > self.n_neg_max {
-                    return report(Status::Stalled, it, grad_evals, residual, energy);
+                    return gradient_report(Status::Stalled, it, grad_evals, residual, energy);
                 }
                 if !(self.initial_delay && it < self.n_delay) {
                     if dt * self.f_dec >= self.dt_min {

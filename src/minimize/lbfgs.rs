@@ -10,6 +10,7 @@
 
 use std::collections::VecDeque;
 
+use super::fire::{gradient_report, stopping_test};
 use super::{Criterion, Minimizer, Problem, Report, Status};
 
 /// L-BFGS parameters.
@@ -169,28 +170,13 @@ impl Minimizer for Lbfgs {
         let mut energy = p.energy_gradient(x, &mut g);
         let mut grad_evals = 1;
         let mut pairs: VecDeque<(Vec<f64>, Vec<f64>, f64)> = VecDeque::with_capacity(self.memory);
-        let report = |status, iterations, grad_evals, residual, energy| Report {
-            status,
-            iterations,
-            grad_evals,
-            hessian_evals: 0,
-            linear_solves: 0,
-            residual,
-            energy,
-        };
         let mut it = 0;
         loop {
             let g_norm = dot(&g, &g).sqrt();
-            if !energy.is_finite() || !g_norm.is_finite() {
-                return report(Status::NonFinite, it, grad_evals, f64::NAN, energy);
-            }
-            let residual = c.residual(g_norm, p.force_scale(x));
-            if residual <= c.tol {
-                return report(Status::Converged, it, grad_evals, residual, energy);
-            }
-            if it == c.max_iter {
-                return report(Status::MaxIterations, it, grad_evals, residual, energy);
-            }
+            let residual = match stopping_test(p, x, c, energy, g_norm, it, grad_evals) {
+                Ok(r) => r,
+                Err(done) => return done,
+            };
             two_loop(&g, &pairs, &mut d);
             let mut slope = dot(&g, &d);
             if slope >= 0.0 || !slope.is_finite() {
@@ -206,7 +192,7 @@ impl Minimizer for Lbfgs {
             grad_evals += line.evals;
             let Some(t) = accepted else {
                 if pairs.is_empty() {
-                    return report(Status::Stalled, it, grad_evals, residual, energy);
+                    return gradient_report(Status::Stalled, it, grad_evals, residual, energy);
                 }
                 // Retry from steepest descent with the memory discarded.
                 pairs.clear();
