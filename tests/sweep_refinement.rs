@@ -29,3 +29,21 @@ fn recorded_grid_is_the_requested_grid() {
     assert_eq!(rows.iter().map(|r| r.gamma).collect::<Vec<_>>(), p.gammas);
     assert_eq!(calls, (1..=p.gammas.len()).map(|i| (i, p.gammas.len())).collect::<Vec<_>>());
 }
+
+#[test]
+fn newton_lbfgs_and_fire_follow_the_same_path() {
+    use fibernet::sweep::SolverKind;
+    let net = lattice(8, 3.4, 13);
+    let mut p = protocol(1e-2, 1e-2, 0.3, 2);
+    let newton = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
+    for solver in [SolverKind::Lbfgs, SolverKind::Fire] {
+        p.solver = solver;
+        p.max_iter = 200_000;
+        let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
+        for (a, b) in newton.iter().zip(&rows) {
+            assert_eq!(b.status, Status::Converged, "{solver} at γ = {}", b.gamma);
+            assert!((a.sigma - b.sigma).abs() <= 1e-6 * a.sigma, "{solver} γ = {}: σ {} vs {}", a.gamma, b.sigma, a.sigma);
+            assert!(b.linear_solves >= 1 && b.grad_evals >= b.iterations);
+        }
+    }
+}
