@@ -1,5 +1,5 @@
-//! Command-line interface: `run`, `status`, `dag`, `clean`, `run-task` (and, wired by the
-//! lead, the ad hoc `generate` and `sweep`).
+//! Command-line interface: the pipeline (`run`, `status`, `dag`, `clean`, `run-task`,
+//! `check`) and the ad hoc commands for one network (`generate`) and one sweep (`sweep`).
 
 use std::path::PathBuf;
 
@@ -35,8 +35,10 @@ enum Command {
     Clean,
     /// Run exactly one task of the plan, by key (its inputs must be stored). Takes no lock.
     RunTask(RunTaskArgs),
-    // LEAD: wire `Generate(crate::network::GenerateArgs)` here (ad hoc: one network from flags).
-    // LEAD: wire `Sweep(crate::sweep::SweepArgs)` here (ad hoc: one sweep from flags).
+    /// Generate one network from flags and write its nodes/segments/hinges Parquet tables.
+    Generate(crate::network::GenerateArgs),
+    /// Run one quasi-static shear sweep of a network written by `generate`.
+    Sweep(crate::sweep::SweepArgs),
 }
 
 #[derive(Args, Debug)]
@@ -85,15 +87,9 @@ struct RunTaskArgs {
     key: String,
 }
 
-/// The science stages of this build.
-fn science_stages() -> Registry {
-    // LEAD: register generate, linear, sweep, extract, fit, claims, plot, bench here.
-    Registry::new()
-}
-
 /// Entry point of the `fibernet` binary.
 pub fn main() -> Result<()> {
-    main_with(&science_stages(), std::env::args_os())
+    main_with(&crate::stages::registry(), std::env::args_os())
 }
 
 /// Run the CLI with `args` (argv, program name first) over the stages of `registry`.
@@ -126,6 +122,8 @@ where
             println!("removed {}", store.root().display());
             Ok(())
         }
+        Command::Generate(a) => crate::network::run_generate(&a),
+        Command::Sweep(a) => crate::sweep::run_sweep_cmd(&a),
         Command::RunTask(a) => {
             let dag = load_dag(registry, &a.plan)?;
             let matches: Vec<usize> = (0..dag.nodes.len()).filter(|&i| dag.nodes[i].key.starts_with(&a.key)).collect();

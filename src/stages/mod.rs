@@ -2,13 +2,19 @@
 //! sweep, analysis, plot) to the engine's `Stage` trait. The task shapes and their inputs are
 //! laid out in `pipeline::planner`.
 
+mod generate;
+mod linear;
 mod network_task;
 mod params;
+mod sweep;
 
 use crate::pipeline::stage::Registry;
 
 /// Every science stage, registered under its name.
 pub fn registry() -> Registry {
-    let r = Registry::new();
+    let mut r = Registry::new();
+    r.register(Box::new(generate::Generate));
+    r.register(Box::new(linear::Linear));
+    r.register(Box::new(sweep::Sweep));
     r
 }
