@@ -161,61 +161,32 @@ mod tests {
     use super::*;
     use crate::minimize::lbfgs::test_problems::*;
 
-    fn crit(tol: f64, max_iter: usize) -> Criterion {
-        Criterion { tol, abs_floor: 1e-14, max_iter }
-    }
-
     #[test]
     fn converges_on_a_quadratic_with_condition_number_1e8() {
-        let p = Quadratic::new(50, 1e8);
-        let mut x = vec![0.0; 50];
-        let r = Fire::for_max_curvature(1.0).minimize(&p, &mut x, &crit(1e-10, 2_000_000));
-        assert_eq!(r.status, Status::Converged, "{r:?}");
-        assert!(grad_norm(&p, &x) <= 1e-10);
-        assert_eq!(r.energy, p.energy(&x));
-        assert!((x[0] - 1.0).abs() <= 1e-10);
+        let r = check_ill_conditioned_quadratic(&mut Fire::for_max_curvature(1.0), 2_000_000);
         assert_eq!(r.grad_evals, r.iterations + 1);
         eprintln!("fire quadratic 1e8: {r:?}");
     }
 
     #[test]
     fn finds_the_rosenbrock_minimum() {
-        let mut x = vec![-1.2, 1.0];
         // λ_max of the Rosenbrock Hessian near the valley is about 1000.
-        let r = Fire::for_max_curvature(1e3).minimize(&Rosenbrock, &mut x, &crit(1e-10, 1_000_000));
-        assert_eq!(r.status, Status::Converged, "{r:?}");
-        assert!((x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8, "{x:?}");
-        eprintln!("fire rosenbrock: {r:?}");
+        eprintln!("fire rosenbrock: {:?}", check_rosenbrock(&mut Fire::for_max_curvature(1e3), 1_000_000));
     }
 
     #[test]
     fn zero_mode_is_left_untouched() {
-        let p = Chain::new(30);
-        let mut x = vec![0.0; 31];
-        let r = Fire::for_max_curvature(400.0).minimize(&p, &mut x, &crit(1e-12, 1_000_000));
-        assert_eq!(r.status, Status::Converged, "{r:?}");
-        // Forces sum to zero, so velocities and displacements do too: the mean stays put.
-        let mean = x.iter().sum::<f64>() / x.len() as f64;
-        assert!(mean.abs() < 1e-12, "mean drifted to {mean}");
-        for i in 0..30 {
-            assert!(p.extension(&x, i).abs() < 1e-12);
-        }
+        check_zero_mode(&mut Fire::for_max_curvature(400.0), 1_000_000);
     }
 
     #[test]
     fn reports_max_iterations_honestly() {
-        let mut x = vec![-1.2, 1.0];
-        let r = Fire::for_max_curvature(1e3).minimize(&Rosenbrock, &mut x, &crit(1e-10, 5));
-        assert_eq!(r.status, Status::MaxIterations);
-        assert_eq!(r.iterations, 5);
-        assert_eq!(r.residual, grad_norm(&Rosenbrock, &x));
+        check_max_iterations(&mut Fire::for_max_curvature(1e3), 5);
     }
 
     #[test]
     fn reports_non_finite() {
-        let mut x = vec![0.0];
-        let r = Fire::new(0.1).minimize(&NotFinite, &mut x, &crit(1e-10, 10));
-        assert_eq!(r.status, Status::NonFinite);
+        check_non_finite(&mut Fire::new(0.1));
     }
 
     #[test]
@@ -223,7 +194,8 @@ mod tests {
         // Δt three times the stability limit 2/√λ_max: P < 0 halves Δt until motion is stable.
         let p = Quadratic::new(10, 1e2);
         let mut x = vec![0.0; 10];
-        let r = Fire::new(6.0).minimize(&p, &mut x, &crit(1e-10, 100_000));
+        let c = Criterion { tol: 1e-10, abs_floor: 1e-14, max_iter: 100_000 };
+        let r = Fire::new(6.0).minimize(&p, &mut x, &c);
         assert_eq!(r.status, Status::Converged, "{r:?}");
     }
 }

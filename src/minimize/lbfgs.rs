@@ -222,7 +222,7 @@ impl Minimizer for Lbfgs {
 pub(crate) mod test_problems {
     use faer::sparse::{SparseColMat, Triplet};
 
-    use crate::minimize::Problem;
+    use crate::minimize::{Criterion, Minimizer, Problem, Report, Status};
 
     fn diagonal(d: &[f64]) -> SparseColMat<usize, f64> {
         let t: Vec<_> = d.iter().enumerate().map(|(i, &v)| Triplet::new(i, i, v)).collect();
@@ -365,47 +365,41 @@ pub(crate) mod test_problems {
         p.energy_gradient(x, &mut g);
         g.iter().map(|v| v * v).sum::<f64>().sqrt()
     }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::test_problems::*;
-    use super::*;
 
     fn crit(tol: f64, max_iter: usize) -> Criterion {
         Criterion { tol, abs_floor: 1e-14, max_iter }
     }
 
-    #[test]
-    fn converges_on_a_quadratic_with_condition_number_1e8() {
+    /// The quadratic with condition number 1e8 is solved to |g| ≤ 1e-10, honestly reported.
+    pub fn check_ill_conditioned_quadratic(m: &mut dyn Minimizer, max_iter: usize) -> Report {
         let p = Quadratic::new(50, 1e8);
         let mut x = vec![0.0; 50];
-        let r = Lbfgs::default().minimize(&p, &mut x, &crit(1e-10, 100_000));
+        let r = m.minimize(&p, &mut x, &crit(1e-10, max_iter));
         assert_eq!(r.status, Status::Converged, "{r:?}");
         assert!(grad_norm(&p, &x) <= 1e-10);
         assert_eq!(r.energy, p.energy(&x));
         // The stiffest direction is resolved to |g_i|/λ_i ≤ 1e-10.
         assert!((x[0] - 1.0).abs() <= 1e-10);
-        assert!(r.grad_evals >= r.iterations);
-        eprintln!("lbfgs quadratic 1e8: {r:?}");
+        assert!(r.grad_evals > r.iterations);
+        r
     }
 
-    #[test]
-    fn finds_the_rosenbrock_minimum() {
+    /// The Rosenbrock minimum (1, 1) from the classic start (−1.2, 1).
+    pub fn check_rosenbrock(m: &mut dyn Minimizer, max_iter: usize) -> Report {
         let mut x = vec![-1.2, 1.0];
-        let r = Lbfgs::default().minimize(&Rosenbrock, &mut x, &crit(1e-10, 10_000));
+        let r = m.minimize(&Rosenbrock, &mut x, &crit(1e-10, max_iter));
         assert_eq!(r.status, Status::Converged, "{r:?}");
         assert!((x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8, "{x:?}");
-        eprintln!("lbfgs rosenbrock: {r:?}");
+        r
     }
 
-    #[test]
-    fn zero_mode_is_left_untouched() {
+    /// On the spring chain the zero mode (the mean of x) is untouched: the forces sum to zero,
+    /// and so does every step built from them.
+    pub fn check_zero_mode(m: &mut dyn Minimizer, max_iter: usize) {
         let p = Chain::new(30);
         let mut x = vec![0.0; 31];
-        let r = Lbfgs::default().minimize(&p, &mut x, &crit(1e-12, 100_000));
+        let r = m.minimize(&p, &mut x, &crit(1e-12, max_iter));
         assert_eq!(r.status, Status::Converged, "{r:?}");
-        // Every step lies in the span of gradients, which sum to zero: the mean stays put.
         let mean = x.iter().sum::<f64>() / x.len() as f64;
         assert!(mean.abs() < 1e-12, "mean drifted to {mean}");
         for i in 0..30 {
@@ -413,20 +407,50 @@ mod tests {
         }
     }
 
-    #[test]
-    fn reports_max_iterations_honestly() {
+    /// Out of iterations: `MaxIterations` with the true residual.
+    pub fn check_max_iterations(m: &mut dyn Minimizer, max_iter: usize) {
         let mut x = vec![-1.2, 1.0];
-        let r = Lbfgs::default().minimize(&Rosenbrock, &mut x, &crit(1e-10, 3));
+        let r = m.minimize(&Rosenbrock, &mut x, &crit(1e-10, max_iter));
         assert_eq!(r.status, Status::MaxIterations);
-        assert_eq!(r.iterations, 3);
+        assert_eq!(r.iterations, max_iter);
         assert!(r.residual > 1e-10);
         assert_eq!(r.residual, grad_norm(&Rosenbrock, &x));
     }
 
+    /// A NaN energy is `NonFinite`.
+    pub fn check_non_finite(m: &mut dyn Minimizer) {
+        let mut x = vec![0.0];
+        assert_eq!(m.minimize(&NotFinite, &mut x, &crit(1e-10, 10)).status, Status::NonFinite);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_problems::*;
+    use super::*;
+
+    #[test]
+    fn converges_on_a_quadratic_with_condition_number_1e8() {
+        eprintln!("lbfgs quadratic 1e8: {:?}", check_ill_conditioned_quadratic(&mut Lbfgs::default(), 100_000));
+    }
+
+    #[test]
+    fn finds_the_rosenbrock_minimum() {
+        eprintln!("lbfgs rosenbrock: {:?}", check_rosenbrock(&mut Lbfgs::default(), 10_000));
+    }
+
+    #[test]
+    fn zero_mode_is_left_untouched() {
+        check_zero_mode(&mut Lbfgs::default(), 100_000);
+    }
+
+    #[test]
+    fn reports_max_iterations_honestly() {
+        check_max_iterations(&mut Lbfgs::default(), 3);
+    }
+
     #[test]
     fn reports_non_finite() {
-        let mut x = vec![0.0];
-        let r = Lbfgs::default().minimize(&NotFinite, &mut x, &crit(1e-10, 10));
-        assert_eq!(r.status, Status::NonFinite);
+        check_non_finite(&mut Lbfgs::default());
     }
 }
