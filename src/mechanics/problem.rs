@@ -23,6 +23,8 @@ pub struct FiberProblem<'a> {
     pub(crate) d0: Vec<f64>,
     pub(crate) l0: Vec<f64>,
     pub(crate) rest: Vec<f64>,
+    /// Stretch stiffness μ/ℓ_j per segment.
+    pub(crate) k_stretch: Vec<f64>,
     /// Affine increments (F − I)·D⁰, stride `dim`.
     pub(crate) e_aff: Vec<f64>,
     pub(crate) hinge_segs: Vec<[u32; 2]>,
@@ -67,10 +69,11 @@ impl<'a> FiberProblem<'a> {
         let terms = term_slices(&term_nodes, nseg);
         let pattern = HessianPattern::new(n_dof, dim, terms);
         let mut p = FiberProblem {
-            net, dim, mat, def, seg_nodes, d0, l0, rest, e_aff: Vec::new(),
+            net, dim, mat, def, seg_nodes, d0, l0, rest, k_stretch: Vec::new(), e_aff: Vec::new(),
             hinge_segs, hinge_inv_l, term_nodes, pattern,
         };
         p.set_deformation(def)?;
+        p.set_material(mat)?;
         Ok(p)
     }
 
@@ -91,6 +94,7 @@ impl<'a> FiberProblem<'a> {
     pub fn set_material(&mut self, mat: Material) -> Result<(), MechanicsError> {
         mat.validate()?;
         self.mat = mat;
+        self.k_stretch = self.rest.iter().map(|l| mat.mu / l).collect();
         Ok(())
     }
 
@@ -190,9 +194,7 @@ impl Problem for FiberProblem<'_> {
     }
 
     fn energy_gradient(&self, x: &[f64], grad: &mut [f64]) -> f64 {
-        let mut bond = vec![0.0; self.d0.len()];
-        let s = self.sums_with_bond_forces(x, &mut bond);
-        self.scatter(&bond, grad);
+        let s = self.sums_with_gradient(x, grad);
         s.e_stretch + s.e_bend
     }
 
@@ -202,5 +204,45 @@ impl Problem for FiberProblem<'_> {
 
     fn force_scale(&self, x: &[f64]) -> f64 {
         self.sums(x).force_sq.sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::fixtures::triangular;
+
+    fn err(net: &Network) -> String {
+        FiberProblem::new(net, Material { mu: 1.0, kappa: 0.1 }, Deformation::default()).err().expect("must fail").to_string()
+    }
+
+    #[test]
+    fn bad_networks_are_rejected_with_a_reason() {
+        let good = triangular(2, 2, 1.0, 0);
+        let mut n = good.clone();
+        n.dim = 4;
+        assert!(err(&n).contains("dim = 4 must be 2 or 3"));
+        let mut n = good.clone();
+        n.segments[3].rest_length = 0.0;
+        assert!(err(&n).contains("segment 3 rest_length = 0 must be finite and > 0"));
+        let mut n = good.clone();
+        n.segments[0].b = 999;
+        assert!(err(&n).contains("segment 0 references a node"));
+        let mut n = good.clone();
+        n.hinges[0].node = n.segments[n.hinges[0].seg_in as usize].a;
+        assert!(err(&n).contains("hinge 0"));
+        let mut n = good;
+        n.box_lengths[1] = f64::NAN;
+        assert!(err(&n).contains("box_lengths"));
+    }
+
+    #[test]
+    fn bad_material_deformation_and_dofs_name_the_parameter() {
+        let net = triangular(2, 2, 1.0, 0);
+        let e = FiberProblem::new(&net, Material { mu: 1.0, kappa: f64::INFINITY }, Deformation::default()).err().unwrap();
+        assert!(e.to_string().contains("kappa"));
+        let mut p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.0 }, Deformation::default()).unwrap();
+        assert!(p.set_deformation(Deformation { gamma: 0.0, eps: -2.0 }).unwrap_err().to_string().contains("eps"));
+        assert!(p.check_dofs(&[0.0; 3]).unwrap_err().to_string().contains("n_dof"));
     }
 }
