@@ -59,3 +59,23 @@ fn shearing_by_minus_gamma_records_the_signed_strain() {
         assert!((a.k - b.k).abs() <= 0.05 * a.k);
     }
 }
+
+#[test]
+fn prestrain_relaxes_into_undulations_below_the_straight_compressed_state() {
+    use fibernet::mechanics::{Deformation, FiberProblem, Material};
+    use fibernet::minimize::Problem;
+    use fibernet::sweep::relax::{Cost, Relaxer};
+    let net = lattice(8, 3.4, 3);
+    let mut p = fibernet::sweep::SweepProtocol::new(1e-4, vec![1e-3]);
+    p.mode = BoundaryMode::Prestrain { eps0: 0.005 };
+    let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
+    let problem = FiberProblem::new(&net, Material { mu: 1.0, kappa: p.kappa }, Deformation::default()).unwrap();
+    let mut rx = Relaxer::new(problem, &p);
+    let n = rx.problem.n_dof();
+    let straight = rx.measure(1e-3, -0.005, vec![0.0; n], Status::Converged, 0.0, &mut Cost::default()).unwrap();
+    eprintln!("prestrained U {:.4e} (bend {:.3e}) vs straight {:.4e}", rows[0].energy_density, rows[0].u_bend, straight.obs.energy_density);
+    // Euler buckling: at κ̃ = 1e-4 a 0.5% compression exceeds the threshold ~π²κ̃ of unit segments.
+    assert_eq!(rows[0].status, Status::Converged);
+    assert!(rows[0].u_bend > 0.0);
+    assert!(rows[0].energy_density < 0.5 * straight.obs.energy_density);
+}
