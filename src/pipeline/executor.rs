@@ -106,8 +106,17 @@ pub fn run_one(dag: &Dag, registry: &Registry, store: &Store, node: &Node) -> Re
         })
         .collect::<Result<Vec<_>>>()?;
     let input_files: Vec<PathBuf> = node.inputs.iter().map(|&j| store.files_dir(&dag.nodes[j].task.stage, &dag.nodes[j].key)).collect();
+    let input_stages: Vec<&str> = node.inputs.iter().map(|&j| dag.nodes[j].task.stage.as_str()).collect();
     let staging = store.staging_dir(node)?;
-    let ctx = TaskCtx { name, key: &node.key, params: &node.task.params, results: store.results(), files: &staging, input_files: &input_files };
+    let ctx = TaskCtx {
+        name,
+        key: &node.key,
+        params: &node.task.params,
+        results: store.results(),
+        files: &staging,
+        input_files: &input_files,
+        input_stages: &input_stages,
+    };
     let mut df = registry
         .get(&node.task.stage)?
         .run(&ctx, &inputs)

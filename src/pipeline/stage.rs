@@ -24,6 +24,8 @@ pub struct TaskCtx<'a> {
     /// The stored file directories of the inputs, in input order (may not exist if an input
     /// wrote no files).
     pub input_files: &'a [PathBuf],
+    /// The stage of each input, in input order.
+    pub input_stages: &'a [&'a str],
 }
 
 /// One kind of task. `run` must be a pure function of `ctx.params` and `inputs` (seed any

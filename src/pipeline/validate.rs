@@ -124,8 +124,10 @@ impl At<'_> {
         let arch = *n.arch.get_ref();
         let size = if arch == Arch::Mikado {
             self.check(&n.size, &format!("{pre}.size"), |x| x > 0.0 && x <= 1e4, "0 < size ≤ 10000 (box width in rod lengths)")?
+        } else if arch == Arch::Fcc {
+            self.check(&n.size, &format!("{pre}.size"), |x| x.fract() == 0.0 && (2.0..=256.0).contains(&x), "an integer 2 ..= 256 (conventional cells per side)")?
         } else {
-            self.check(&n.size, &format!("{pre}.size"), |x| x.fract() == 0.0 && (4.0..=4096.0).contains(&x), "an integer 4 ..= 4096 (cells per side)")?
+            self.check(&n.size, &format!("{pre}.size"), |x| x.fract() == 0.0 && x % 2.0 == 0.0 && (4.0..=4096.0).contains(&x), "an even integer 4 ..= 4096 (vertices per side)")?
         };
         let given: Vec<(&str, &Spanned<f64>)> =
             [("p", &n.p), ("z", &n.z), ("l_over_lc", &n.l_over_lc), ("density", &n.density)]
