@@ -45,7 +45,10 @@ fn sym_upper_mul(h: &SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
 
 #[test]
 fn gradient_matches_central_differences() {
-    let mat = Material { mu: 1.0, kappa: 0.01 };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 0.01,
+    };
     for (name, net) in networks() {
         for gamma in [0.0, 0.3, 5.0] {
             let p = FiberProblem::new(&net, mat, Deformation { gamma, eps: 0.02 }).unwrap();
@@ -72,7 +75,10 @@ fn gradient_matches_central_differences() {
 
 #[test]
 fn hessian_vector_products_match_gradient_differences() {
-    let mat = Material { mu: 1.0, kappa: 0.05 };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 0.05,
+    };
     for (name, net) in networks() {
         for gamma in [0.0, 0.3, 5.0] {
             let p = FiberProblem::new(&net, mat, Deformation { gamma, eps: -0.01 }).unwrap();
@@ -87,7 +93,11 @@ fn hessian_vector_products_match_gradient_differences() {
             let xm: Vec<f64> = x.iter().zip(&w).map(|(a, b)| a - h * b).collect();
             p.energy_gradient(&xp, &mut gp);
             p.energy_gradient(&xm, &mut gm);
-            let fd: Vec<f64> = gp.iter().zip(&gm).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+            let fd: Vec<f64> = gp
+                .iter()
+                .zip(&gm)
+                .map(|(a, b)| (a - b) / (2.0 * h))
+                .collect();
             for (what, v) in [("sparse", &hw), ("bond-space", &hw_bond)] {
                 let err: Vec<f64> = v.iter().zip(&fd).map(|(a, b)| a - b).collect();
                 let rel = norm(&err) / norm(&fd);
@@ -100,7 +110,15 @@ fn hessian_vector_products_match_gradient_differences() {
 #[test]
 fn undeformed_network_has_zero_energy_and_force() {
     for (name, net) in networks() {
-        let p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.1 }, Deformation::default()).unwrap();
+        let p = FiberProblem::new(
+            &net,
+            Material {
+                mu: 1.0,
+                kappa: 0.1,
+            },
+            Deformation::default(),
+        )
+        .unwrap();
         let x = vec![0.0; p.n_dof()];
         let mut g = vec![1.0; p.n_dof()];
         let e = p.energy_gradient(&x, &mut g);
@@ -116,21 +134,47 @@ fn undeformed_network_has_zero_energy_and_force() {
 
 #[test]
 fn rigid_translation_changes_nothing() {
-    let mat = Material { mu: 1.0, kappa: 0.02 };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 0.02,
+    };
     for (name, net) in networks() {
-        let p = FiberProblem::new(&net, mat, Deformation { gamma: 0.3, eps: 0.01 }).unwrap();
+        let p = FiberProblem::new(
+            &net,
+            mat,
+            Deformation {
+                gamma: 0.3,
+                eps: 0.01,
+            },
+        )
+        .unwrap();
         let mut moved = net.clone();
         for x in &mut moved.positions {
             for (k, t) in [0.37, -0.21, 0.11].iter().enumerate().take(net.dim) {
                 x[k] += t;
             }
         }
-        let q = FiberProblem::new(&moved, mat, Deformation { gamma: 0.3, eps: 0.01 }).unwrap();
+        let q = FiberProblem::new(
+            &moved,
+            mat,
+            Deformation {
+                gamma: 0.3,
+                eps: 0.01,
+            },
+        )
+        .unwrap();
         let x = random_dofs(p.n_dof(), 0.1, 9);
         let (mut g, mut gq) = (vec![0.0; p.n_dof()], vec![0.0; p.n_dof()]);
-        let (e, eq) = (p.energy_gradient(&x, &mut g), q.energy_gradient(&x, &mut gq));
+        let (e, eq) = (
+            p.energy_gradient(&x, &mut g),
+            q.energy_gradient(&x, &mut gq),
+        );
         assert!((e - eq).abs() <= 1e-12 * e, "{name}: E {e} vs {eq}");
         let err: Vec<f64> = g.iter().zip(&gq).map(|(a, b)| a - b).collect();
-        assert!(norm(&err) <= 1e-10 * norm(&g), "{name}: gradient changed by {:e}", norm(&err));
+        assert!(
+            norm(&err) <= 1e-10 * norm(&g),
+            "{name}: gradient changed by {:e}",
+            norm(&err)
+        );
     }
 }

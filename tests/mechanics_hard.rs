@@ -2,7 +2,9 @@
 //! lengths differing by 10³, and a singular Hessian in the linear-response solve.
 
 use fibernet::mechanics::fixtures::{mikado_like, triangular};
-use fibernet::mechanics::{affine_modulus, linear_response, Deformation, FiberProblem, Material, ResponseStatus};
+use fibernet::mechanics::{
+    Deformation, FiberProblem, Material, ResponseStatus, affine_modulus, linear_response,
+};
 use fibernet::minimize::newton::Newton;
 use fibernet::minimize::{Criterion, Minimizer, Problem, Report, Status};
 use fibernet::network::graph::Network;
@@ -24,7 +26,10 @@ fn floppy_lattice() -> Network {
 #[test]
 fn tiny_kappa_converges_and_k_matches_fd() {
     let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 1e-8 };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 1e-8,
+    };
     let c = Criterion::default();
     let gamma = 1e-3;
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
@@ -35,34 +40,71 @@ fn tiny_kappa_converges_and_k_matches_fd() {
     assert_ne!(resp.status, ResponseStatus::Failed);
     let h = 1e-5;
     let sigma_at = |g: f64| {
-        let mut x: Vec<f64> = u.iter().zip(&resp.tangent).map(|(a, t)| a + (g - gamma) * t).collect();
+        let mut x: Vec<f64> = u
+            .iter()
+            .zip(&resp.tangent)
+            .map(|(a, t)| a + (g - gamma) * t)
+            .collect();
         let r = solve(&net, mat, g, &mut x, &c);
         assert_eq!(r.status, Status::Converged, "{r:?}");
-        FiberProblem::new(&net, mat, Deformation { gamma: g, eps: 0.0 }).unwrap().observables(&x).sigma
+        FiberProblem::new(&net, mat, Deformation { gamma: g, eps: 0.0 })
+            .unwrap()
+            .observables(&x)
+            .sigma
     };
     let k_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
-    assert!(resp.k > 0.0 && resp.k < 1e-3 * affine_modulus(&net, 1.0), "bending-dominated K = {}", resp.k);
-    assert!(rel(resp.k, k_fd) <= 1e-4, "K = {} vs FD {k_fd} (rel {:e})", resp.k, rel(resp.k, k_fd));
+    assert!(
+        resp.k > 0.0 && resp.k < 1e-3 * affine_modulus(&net, 1.0),
+        "bending-dominated K = {}",
+        resp.k
+    );
+    assert!(
+        rel(resp.k, k_fd) <= 1e-4,
+        "K = {} vs FD {k_fd} (rel {:e})",
+        resp.k,
+        rel(resp.k, k_fd)
+    );
 }
 
 #[test]
 fn large_strain_gamma_10_is_exact_and_converges() {
     let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 1e-3 };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 1e-3,
+    };
     let c = Criterion::default();
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let mut prev = 0.0;
     for gamma in [0.3, 1.0, 2.0, 4.0, 7.0, 10.0] {
-        let p = FiberProblem::new(&net, mat, Deformation { gamma: prev, eps: 0.0 }).unwrap();
+        let p = FiberProblem::new(
+            &net,
+            mat,
+            Deformation {
+                gamma: prev,
+                eps: 0.0,
+            },
+        )
+        .unwrap();
         if prev > 0.0 {
             let t = linear_response(&p, &u).tangent;
-            u.iter_mut().zip(&t).for_each(|(a, t)| *a += (gamma - prev) * t);
+            u.iter_mut()
+                .zip(&t)
+                .for_each(|(a, t)| *a += (gamma - prev) * t);
         }
         let r = solve(&net, mat, gamma, &mut u, &c);
         assert_eq!(r.status, Status::Converged, "γ = {gamma}: {r:?}");
         prev = gamma;
     }
-    let p = FiberProblem::new(&net, mat, Deformation { gamma: 10.0, eps: 0.0 }).unwrap();
+    let p = FiberProblem::new(
+        &net,
+        mat,
+        Deformation {
+            gamma: 10.0,
+            eps: 0.0,
+        },
+    )
+    .unwrap();
     let o = p.observables(&u);
     assert!(o.sigma.is_finite() && o.sigma > 0.0 && o.tau < 0.0, "{o:?}");
 }
@@ -70,15 +112,25 @@ fn large_strain_gamma_10_is_exact_and_converges() {
 #[test]
 fn zero_kappa_floppy_network_relaxes_to_zero_energy_honestly() {
     let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 0.0 };
-    let c = Criterion { max_iter: 300, ..Criterion::default() };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 0.0,
+    };
+    let c = Criterion {
+        max_iter: 300,
+        ..Criterion::default()
+    };
     let gamma = 0.05;
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let p = FiberProblem::new(&net, mat, Deformation { gamma, eps: 0.0 }).unwrap();
     let e_affine = p.energy(&u);
     let r = Newton::new().minimize(&p, &mut u, &c);
     assert!(u.iter().all(|x| x.is_finite()) && r.energy.is_finite());
-    assert!(r.energy <= 1e-12 * e_affine, "E = {:e} of affine {e_affine:e}", r.energy);
+    assert!(
+        r.energy <= 1e-12 * e_affine,
+        "E = {:e} of affine {e_affine:e}",
+        r.energy
+    );
     // The force scale vanishes, so the criterion falls back to |g| ≤ tol·abs_floor, which may
     // lie below the rounding floor of |g|: then the honest outcome is Stalled, early.
     match r.status {
@@ -91,14 +143,23 @@ fn zero_kappa_floppy_network_relaxes_to_zero_energy_honestly() {
 #[test]
 fn strain_steps_across_gamma_c_at_zero_kappa() {
     let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 0.0 };
-    let c = Criterion { max_iter: 300, ..Criterion::default() };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 0.0,
+    };
+    let c = Criterion {
+        max_iter: 300,
+        ..Criterion::default()
+    };
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let mut densities = Vec::new();
     for gamma in [0.05, 0.1, 0.2, 0.4, 0.8, 1.6] {
         let r = solve(&net, mat, gamma, &mut u, &c);
         assert!(r.energy.is_finite());
-        assert!(r.status == Status::Converged || r.status == Status::Stalled, "γ = {gamma}: {r:?}");
+        assert!(
+            r.status == Status::Converged || r.status == Status::Stalled,
+            "γ = {gamma}: {r:?}"
+        );
         if r.status == Status::Stalled {
             // Only the exactly floppy (zero-force-scale) steps may stall at the rounding floor.
             assert!(r.energy < 1e-25, "γ = {gamma}: {r:?}");
@@ -115,13 +176,25 @@ fn strain_steps_across_gamma_c_at_zero_kappa() {
 fn segment_lengths_differing_by_1e3_relax_and_respond() {
     let net = mikado_like();
     let ls: Vec<f64> = net.segments.iter().map(|s| s.rest_length).collect();
-    let ratio = ls.iter().cloned().fold(0.0, f64::max) / ls.iter().cloned().fold(f64::INFINITY, f64::min);
+    let ratio =
+        ls.iter().cloned().fold(0.0, f64::max) / ls.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(ratio > 500.0);
-    let mat = Material { mu: 1.0, kappa: 1e-4 };
+    let mat = Material {
+        mu: 1.0,
+        kappa: 1e-4,
+    };
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let r = solve(&net, mat, 0.3, &mut u, &Criterion::default());
     assert_eq!(r.status, Status::Converged, "{r:?}");
-    let p = FiberProblem::new(&net, mat, Deformation { gamma: 0.3, eps: 0.0 }).unwrap();
+    let p = FiberProblem::new(
+        &net,
+        mat,
+        Deformation {
+            gamma: 0.3,
+            eps: 0.0,
+        },
+    )
+    .unwrap();
     let resp = linear_response(&p, &u);
     assert_ne!(resp.status, ResponseStatus::Failed);
     assert!(resp.k.is_finite() && resp.k > 0.0);
@@ -132,12 +205,30 @@ fn singular_hessian_in_linear_response_is_regularized_not_garbage() {
     // κ = 0: the transverse motion of every midpoint is a zero mode of H. The full lattice
     // still deforms affinely, so K = G_aff = √3/4 exactly.
     let net = triangular(6, 6, 1.0, 0);
-    let p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.0 }, Deformation::default()).unwrap();
+    let p = FiberProblem::new(
+        &net,
+        Material {
+            mu: 1.0,
+            kappa: 0.0,
+        },
+        Deformation::default(),
+    )
+    .unwrap();
     let u = vec![0.0; p.n_dof()];
     let r = linear_response(&p, &u);
-    assert!(matches!(r.status, ResponseStatus::Regularized { .. }), "{:?} residual {:e}", r.status, r.residual);
+    assert!(
+        matches!(r.status, ResponseStatus::Regularized { .. }),
+        "{:?} residual {:e}",
+        r.status,
+        r.residual
+    );
     assert!(r.residual <= 1e-8);
-    assert!(rel(r.k, 3f64.sqrt() / 4.0) <= 1e-8, "K = {} (rel {:e})", r.k, rel(r.k, 3f64.sqrt() / 4.0));
+    assert!(
+        rel(r.k, 3f64.sqrt() / 4.0) <= 1e-8,
+        "K = {} (rel {:e})",
+        r.k,
+        rel(r.k, 3f64.sqrt() / 4.0)
+    );
     // The tangent is unique only up to zero modes; rounding noise in Ξ (~1e-16) along them is
     // amplified by 1/shift, so only finiteness and the solve residual are asserted.
     assert!(r.tangent.iter().all(|t| t.is_finite()));

@@ -9,9 +9,7 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky,
-};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -20,7 +18,9 @@ pub const DEFAULT_PIVOT_TOL: f64 = 1e-13;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CholeskyError {
-    #[error("matrix is not positive definite (pivot {index} of {n} is non-positive or below the singularity threshold)")]
+    #[error(
+        "matrix is not positive definite (pivot {index} of {n} is non-positive or below the singularity threshold)"
+    )]
     NotPositiveDefinite { index: usize, n: usize },
     #[error("the matrix pattern does not match the analysed pattern ({0})")]
     PatternMismatch(&'static str),
@@ -50,9 +50,13 @@ impl SparseCholesky {
         if pattern.ncols() != n {
             return Err(CholeskyError::PatternMismatch("matrix is not square"));
         }
-        let symbolic =
-            factorize_symbolic_cholesky(pattern, Side::Upper, Default::default(), Default::default())
-                .map_err(|e| CholeskyError::Analysis(format!("{e:?}")))?;
+        let symbolic = factorize_symbolic_cholesky(
+            pattern,
+            Side::Upper,
+            Default::default(),
+            Default::default(),
+        )
+        .map_err(|e| CholeskyError::Analysis(format!("{e:?}")))?;
         let (col_ptr, row_idx) = (pattern.col_ptr().to_vec(), pattern.row_idx().to_vec());
         let diag = (0..n)
             .map(|j| (col_ptr[j]..col_ptr[j + 1]).find(|&k| row_idx[k] == j))
@@ -78,11 +82,17 @@ impl SparseCholesky {
 
     /// Numeric factorization of `h + shift·I` (`h` must have the analysed pattern; a
     /// positive `shift` needs every diagonal entry present in the pattern).
-    pub fn factorize(&mut self, h: SparseColMatRef<'_, usize, f64>, shift: f64) -> Result<(), CholeskyError> {
+    pub fn factorize(
+        &mut self,
+        h: SparseColMatRef<'_, usize, f64>,
+        shift: f64,
+    ) -> Result<(), CholeskyError> {
         self.factored = false;
         let sym = h.symbolic();
         if sym.nrows() != self.n || sym.col_ptr() != self.col_ptr || sym.row_idx() != self.row_idx {
-            return Err(CholeskyError::PatternMismatch("values do not use the analysed pattern"));
+            return Err(CholeskyError::PatternMismatch(
+                "values do not use the analysed pattern",
+            ));
         }
         self.shifted.copy_from_slice(h.val());
         let mut max_diag = 0.0f64;
@@ -93,7 +103,9 @@ impl SparseCholesky {
                     max_diag = max_diag.max(self.shifted[*k].abs());
                 }
                 None if shift != 0.0 => {
-                    return Err(CholeskyError::PatternMismatch("a diagonal entry is missing"));
+                    return Err(CholeskyError::PatternMismatch(
+                        "a diagonal entry is missing",
+                    ));
                 }
                 None => {}
             }
@@ -101,16 +113,36 @@ impl SparseCholesky {
         let eps = self.pivot_tol * max_diag;
         let a = SparseColMatRef::new(sym, &self.shifted);
         // Pivots with |d| ≤ eps are replaced by MARK; sqrt(MARK) in L flags them below.
-        let reg = LltRegularization { dynamic_regularization_delta: MARK, dynamic_regularization_epsilon: eps };
+        let reg = LltRegularization {
+            dynamic_regularization_delta: MARK,
+            dynamic_regularization_epsilon: eps,
+        };
         let par = Par::Seq;
-        let mut buf = MemBuffer::new(self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+        let mut buf = MemBuffer::new(
+            self.symbolic
+                .factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+        );
         let n = self.n;
         self.symbolic
-            .factorize_numeric_llt(&mut self.l_values, a, Side::Upper, reg, par, MemStack::new(&mut buf), Default::default())
+            .factorize_numeric_llt(
+                &mut self.l_values,
+                a,
+                Side::Upper,
+                reg,
+                par,
+                MemStack::new(&mut buf),
+                Default::default(),
+            )
             .map_err(|e| match e {
-                LltError::NonPositivePivot { index } => CholeskyError::NotPositiveDefinite { index, n },
+                LltError::NonPositivePivot { index } => {
+                    CholeskyError::NotPositiveDefinite { index, n }
+                }
             })?;
-        if let Some(index) = self.l_values.iter().position(|v| v.abs() >= MARK_SQRT || !v.is_finite()) {
+        if let Some(index) = self
+            .l_values
+            .iter()
+            .position(|v| v.abs() >= MARK_SQRT || !v.is_finite())
+        {
             return Err(CholeskyError::NotPositiveDefinite { index, n });
         }
         self.factored = true;
@@ -120,7 +152,10 @@ impl SparseCholesky {
     /// Solves `(h + shift·I) x = rhs` in place with the last successful factorization.
     /// Panics if the last `factorize` failed (a programming error, not user input).
     pub fn solve_in_place(&self, rhs: &mut [f64]) {
-        assert!(self.factored && rhs.len() == self.n, "solve without a valid factorization");
+        assert!(
+            self.factored && rhs.len() == self.n,
+            "solve without a valid factorization"
+        );
         let llt = LltRef::new(&self.symbolic, &self.l_values);
         let par = Par::Seq;
         let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, par));
@@ -139,7 +174,10 @@ mod tests {
     use faer::sparse::{SparseColMat, Triplet};
 
     fn upper(n: usize, entries: &[(usize, usize, f64)]) -> SparseColMat<usize, f64> {
-        let t: Vec<_> = entries.iter().map(|&(i, j, v)| Triplet::new(i, j, v)).collect();
+        let t: Vec<_> = entries
+            .iter()
+            .map(|&(i, j, v)| Triplet::new(i, j, v))
+            .collect();
         SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
     }
 
@@ -166,8 +204,12 @@ mod tests {
             let mut b = vec![0.0; n];
             for i in 0..n {
                 b[i] = (2.0 + shift) * x_true[i];
-                if i > 0 { b[i] -= x_true[i - 1]; }
-                if i + 1 < n { b[i] -= x_true[i + 1]; }
+                if i > 0 {
+                    b[i] -= x_true[i - 1];
+                }
+                if i + 1 < n {
+                    b[i] -= x_true[i + 1];
+                }
             }
             c.solve_in_place(&mut b);
             for i in 0..n {
@@ -180,7 +222,10 @@ mod tests {
     fn indefinite_matrix_is_rejected() {
         let h = upper(2, &[(0, 0, 1.0), (0, 1, 2.0), (1, 1, 1.0)]);
         let mut c = SparseCholesky::new(h.symbolic()).unwrap();
-        assert!(matches!(c.factorize(h.as_ref(), 0.0), Err(CholeskyError::NotPositiveDefinite { .. })));
+        assert!(matches!(
+            c.factorize(h.as_ref(), 0.0),
+            Err(CholeskyError::NotPositiveDefinite { .. })
+        ));
         c.factorize(h.as_ref(), 1.5).unwrap();
     }
 
@@ -192,11 +237,16 @@ mod tests {
         for i in 0..n {
             let deg = if i == 0 || i + 1 == n { 1.0 } else { 2.0 };
             e.push((i, i, deg));
-            if i + 1 < n { e.push((i, i + 1, -1.0)); }
+            if i + 1 < n {
+                e.push((i, i + 1, -1.0));
+            }
         }
         let h = upper(n, &e);
         let mut c = SparseCholesky::new(h.symbolic()).unwrap();
-        assert!(matches!(c.factorize(h.as_ref(), 0.0), Err(CholeskyError::NotPositiveDefinite { .. })));
+        assert!(matches!(
+            c.factorize(h.as_ref(), 0.0),
+            Err(CholeskyError::NotPositiveDefinite { .. })
+        ));
         c.factorize(h.as_ref(), 1e-6).unwrap();
     }
 
@@ -204,7 +254,19 @@ mod tests {
     fn wrong_pattern_is_an_error() {
         let c0 = chain(5, 0.0);
         let mut c = SparseCholesky::new(c0.symbolic()).unwrap();
-        let other = upper(5, &[(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0), (3, 3, 1.0), (4, 4, 1.0)]);
-        assert!(matches!(c.factorize(other.as_ref(), 0.0), Err(CholeskyError::PatternMismatch(_))));
+        let other = upper(
+            5,
+            &[
+                (0, 0, 1.0),
+                (1, 1, 1.0),
+                (2, 2, 1.0),
+                (3, 3, 1.0),
+                (4, 4, 1.0),
+            ],
+        );
+        assert!(matches!(
+            c.factorize(other.as_ref(), 0.0),
+            Err(CholeskyError::PatternMismatch(_))
+        ));
     }
 }

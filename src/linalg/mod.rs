@@ -26,7 +26,11 @@ pub fn sym_upper_mul_sub(h: SparseColMatRef<'_, usize, f64>, z: &[f64], out: &mu
 pub fn mean_abs_diag(h: SparseColMatRef<'_, usize, f64>) -> f64 {
     let (s, v) = (h.symbolic(), h.val());
     let sum: f64 = (0..s.ncols())
-        .filter_map(|c| (s.col_ptr()[c]..s.col_ptr()[c + 1]).find(|&k| s.row_idx()[k] == c).map(|k| v[k].abs()))
+        .filter_map(|c| {
+            (s.col_ptr()[c]..s.col_ptr()[c + 1])
+                .find(|&k| s.row_idx()[k] == c)
+                .map(|k| v[k].abs())
+        })
         .sum();
     sum / s.ncols().max(1) as f64
 }

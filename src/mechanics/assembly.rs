@@ -6,9 +6,9 @@
 //! segment, 2×2 blocks per hinge) gives the node Hessian Bᵀ H_bond B, Hessian-vector products,
 //! and the strain derivatives used by the linear response.
 
-use super::energy::{bend, bend_hessian, dot, stretch, stretch_hessian, Block};
+use super::energy::{Block, bend, bend_hessian, dot, stretch, stretch_hessian};
 use super::pattern::for_each_upper;
-use super::problem::{term_slices, FiberProblem};
+use super::problem::{FiberProblem, term_slices};
 
 /// Energy parts and the squared force scale of one state.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -70,9 +70,15 @@ impl FiberProblem<'_> {
         let mut tr = vec![0.0; nseg * (D + 1)];
         out.fill(0.0);
         let mut s = Sums::default();
-        let segs = self.seg_nodes.iter().zip(self.d0.chunks_exact(D)).zip(self.e_aff.chunks_exact(D));
+        let segs = self
+            .seg_nodes
+            .iter()
+            .zip(self.d0.chunks_exact(D))
+            .zip(self.e_aff.chunks_exact(D));
         let lens = self.l0.iter().zip(&self.rest).zip(&self.k_stretch);
-        for (j, ((((&[a, b], d0), ea), ((&l0, &rest), &ks)), o)) in segs.zip(lens).zip(tr.chunks_exact_mut(D + 1)).enumerate() {
+        for (j, ((((&[a, b], d0), ea), ((&l0, &rest), &ks)), o)) in
+            segs.zip(lens).zip(tr.chunks_exact_mut(D + 1)).enumerate()
+        {
             let (a, b) = (a as usize * D, b as usize * D);
             let (ua, ub) = (&u[a..a + D], &u[b..b + D]);
             let mut e = [0.0; D];
@@ -98,10 +104,24 @@ impl FiberProblem<'_> {
         let kappa = self.mat.kappa;
         if kappa > 0.0 {
             let hinge_nodes = self.term_nodes[2 * nseg..].chunks_exact(3);
-            for ((&[i, o], &inv_l), nodes) in self.hinge_segs.iter().zip(&self.hinge_inv_l).zip(hinge_nodes) {
+            for ((&[i, o], &inv_l), nodes) in self
+                .hinge_segs
+                .iter()
+                .zip(&self.hinge_inv_l)
+                .zip(hinge_nodes)
+            {
                 let (i, o) = (i as usize, o as usize);
-                let (ta, tb) = (&tr[i * (D + 1)..(i + 1) * (D + 1)], &tr[o * (D + 1)..(o + 1) * (D + 1)]);
-                let bd = bend::<D>(ta[..D].try_into().unwrap(), ta[D], tb[..D].try_into().unwrap(), tb[D], kappa * inv_l);
+                let (ta, tb) = (
+                    &tr[i * (D + 1)..(i + 1) * (D + 1)],
+                    &tr[o * (D + 1)..(o + 1) * (D + 1)],
+                );
+                let bd = bend::<D>(
+                    ta[..D].try_into().unwrap(),
+                    ta[D],
+                    tb[..D].try_into().unwrap(),
+                    tb[D],
+                    kappa * inv_l,
+                );
                 s.e_bend += bd.energy;
                 s.force_sq += dot(&bd.force_in, &bd.force_in) + dot(&bd.force_out, &bd.force_out);
                 match OUT {
@@ -111,7 +131,11 @@ impl FiberProblem<'_> {
                     }
                     NODE => {
                         // d₁ = u_n − u_p, d₂ = u_q − u_n.
-                        let (p, n, q) = (nodes[0] as usize * D, nodes[1] as usize * D, nodes[2] as usize * D);
+                        let (p, n, q) = (
+                            nodes[0] as usize * D,
+                            nodes[1] as usize * D,
+                            nodes[2] as usize * D,
+                        );
                         for k in 0..D {
                             out[p + k] -= bd.force_in[k];
                             out[n + k] += bd.force_in[k] - bd.force_out[k];
@@ -182,13 +206,24 @@ impl FiberProblem<'_> {
 
     /// The bond-space Hessian blocks at `x`: per segment the stretching block, per hinge
     /// (H₁₁, H₁₂, H₂₂), handed to `f` as they are computed.
-    fn bond_blocks<const D: usize>(&self, x: &[f64], mut seg: impl FnMut(usize, &Block<D>), mut hinge: impl FnMut(usize, usize, &[Block<D>; 3])) {
+    fn bond_blocks<const D: usize>(
+        &self,
+        x: &[f64],
+        mut seg: impl FnMut(usize, &Block<D>),
+        mut hinge: impl FnMut(usize, usize, &[Block<D>; 3]),
+    ) {
         let u = self.full_u(x);
         let nseg = self.seg_nodes.len();
         let mut tr = vec![0.0; nseg * (D + 1)];
         for j in 0..nseg {
             let ks = self.k_stretch[j];
-            let st = stretch::<D>(&load(&self.d0, j), &self.increment::<D>(&u, j), self.l0[j], self.rest[j], ks);
+            let st = stretch::<D>(
+                &load(&self.d0, j),
+                &self.increment::<D>(&u, j),
+                self.l0[j],
+                self.rest[j],
+                ks,
+            );
             tr[j * (D + 1)..j * (D + 1) + D].copy_from_slice(&st.t);
             tr[j * (D + 1) + D] = st.inv_r;
             seg(j, &stretch_hessian(&st, ks));
@@ -201,7 +236,11 @@ impl FiberProblem<'_> {
                 let b = &tr[o * (D + 1)..(o + 1) * (D + 1)];
                 let t1: [f64; D] = a[..D].try_into().unwrap();
                 let t2: [f64; D] = b[..D].try_into().unwrap();
-                hinge(i, o, &bend_hessian(&t1, a[D], &t2, b[D], kappa * self.hinge_inv_l[h]));
+                hinge(
+                    i,
+                    o,
+                    &bend_hessian(&t1, a[D], &t2, b[D], kappa * self.hinge_inv_l[h]),
+                );
             }
         }
     }
@@ -259,7 +298,11 @@ impl FiberProblem<'_> {
         // order `HessianPattern::new` used.
         let mut seg_blocks: Vec<Block<D>> = vec![[[0.0; D]; D]; nseg];
         let mut hinge_blocks: Vec<[Block<D>; 3]> = Vec::with_capacity(self.hinge_segs.len());
-        self.bond_blocks::<D>(x, |j, h| seg_blocks[j] = *h, |_, _, hb| hinge_blocks.push(*hb));
+        self.bond_blocks::<D>(
+            x,
+            |j, h| seg_blocks[j] = *h,
+            |_, _, hb| hinge_blocks.push(*hb),
+        );
         let mut vals = vec![0.0; self.pattern.nnz()];
         let slots = &self.pattern.slots;
         let mut k = 0;

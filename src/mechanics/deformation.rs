@@ -87,7 +87,11 @@ impl Material {
             return Err(MechanicsError::param("mu", self.mu, "finite and > 0"));
         }
         if !(self.kappa.is_finite() && self.kappa >= 0.0) {
-            return Err(MechanicsError::param("kappa", self.kappa, "finite and >= 0"));
+            return Err(MechanicsError::param(
+                "kappa",
+                self.kappa,
+                "finite and >= 0",
+            ));
         }
         Ok(())
     }
@@ -108,7 +112,10 @@ mod tests {
     fn direction_is_the_strain_derivative() {
         let v = [0.3, -1.7, 0.4];
         let h = 1e-6;
-        for (s, dp) in [(Strain::Gamma, Deformation { gamma: h, eps: 0.0 }), (Strain::Eps, Deformation { gamma: 0.0, eps: h })] {
+        for (s, dp) in [
+            (Strain::Gamma, Deformation { gamma: h, eps: 0.0 }),
+            (Strain::Eps, Deformation { gamma: 0.0, eps: h }),
+        ] {
             let fd = dp.apply(v);
             let dir = s.direction(v);
             for k in 0..3 {
@@ -119,9 +126,29 @@ mod tests {
 
     #[test]
     fn bad_input_names_the_parameter() {
-        assert!(Deformation::new(f64::NAN, 0.0).unwrap_err().to_string().contains("gamma"));
-        assert!(Deformation::new(0.0, -1.0).unwrap_err().to_string().contains("eps"));
-        assert!(Material::new(0.0, 1.0).unwrap_err().to_string().contains("mu"));
-        assert!(Material::new(1.0, -1e-3).unwrap_err().to_string().contains("kappa"));
+        assert!(
+            Deformation::new(f64::NAN, 0.0)
+                .unwrap_err()
+                .to_string()
+                .contains("gamma")
+        );
+        assert!(
+            Deformation::new(0.0, -1.0)
+                .unwrap_err()
+                .to_string()
+                .contains("eps")
+        );
+        assert!(
+            Material::new(0.0, 1.0)
+                .unwrap_err()
+                .to_string()
+                .contains("mu")
+        );
+        assert!(
+            Material::new(1.0, -1e-3)
+                .unwrap_err()
+                .to_string()
+                .contains("kappa")
+        );
     }
 }

@@ -34,7 +34,13 @@ pub struct Stretch<const D: usize> {
 /// Stretching term of a segment with reference vector `d0` (|d0| = `l0`), rest length
 /// `rest`, stiffness `k` = μ/ℓ, current vector d = d0 + e.
 #[inline(always)]
-pub fn stretch<const D: usize>(d0: &[f64; D], e: &[f64; D], l0: f64, rest: f64, k: f64) -> Stretch<D> {
+pub fn stretch<const D: usize>(
+    d0: &[f64; D],
+    e: &[f64; D],
+    l0: f64,
+    rest: f64,
+    k: f64,
+) -> Stretch<D> {
     let mut d = [0.0; D];
     for k in 0..D {
         d[k] = d0[k] + e[k];
@@ -48,7 +54,13 @@ pub fn stretch<const D: usize>(d0: &[f64; D], e: &[f64; D], l0: f64, rest: f64, 
         t[i] = d[i] * inv_r;
         force[i] = k * delta * t[i];
     }
-    Stretch { energy: 0.5 * k * delta * delta, force, t, inv_r, delta }
+    Stretch {
+        energy: 0.5 * k * delta * delta,
+        force,
+        t,
+        inv_r,
+        delta,
+    }
 }
 
 /// ∂²E/∂d² of a stretched segment with k = μ/ℓ: k[t̂t̂ᵀ + (δ/|d|)(I − t̂t̂ᵀ)].
@@ -87,12 +99,22 @@ pub fn bend<const D: usize>(t1: &[f64; D], q1: f64, t2: &[f64; D], q2: f64, k: f
         f1[i] = k1 * (t2[i] - c * t1[i]);
         f2[i] = k2 * (t1[i] - c * t2[i]);
     }
-    Bend { energy: 0.5 * k * diff2, force_in: f1, force_out: f2 }
+    Bend {
+        energy: 0.5 * k * diff2,
+        force_in: f1,
+        force_out: f2,
+    }
 }
 
 /// Bond-space Hessian blocks (H₁₁, H₁₂, H₂₂) of a hinge (arguments as in `bend`); H₂₁ = H₁₂ᵀ.
 #[inline(always)]
-pub fn bend_hessian<const D: usize>(t1: &[f64; D], q1: f64, t2: &[f64; D], q2: f64, k: f64) -> [Block<D>; 3] {
+pub fn bend_hessian<const D: usize>(
+    t1: &[f64; D],
+    q1: f64,
+    t2: &[f64; D],
+    q2: f64,
+    k: f64,
+) -> [Block<D>; 3] {
     let c = dot(t1, t2);
     let mut h11 = [[0.0; D]; D];
     let mut h12 = [[0.0; D]; D];
@@ -133,7 +155,12 @@ mod tests {
         let s = stretch(&d0, &e, 1.0, 1.0, 1.0);
         // First order: δ ≈ t̂·e.
         let expect = 0.6 * 1e-12 - 0.8 * 3e-13;
-        assert!((s.delta - expect).abs() < 1e-12 * 1e-12, "{} vs {}", s.delta, expect);
+        assert!(
+            (s.delta - expect).abs() < 1e-12 * 1e-12,
+            "{} vs {}",
+            s.delta,
+            expect
+        );
     }
 
     #[test]
@@ -149,12 +176,19 @@ mod tests {
             let (mut ep, mut em) = (e, e);
             ep[k] += step;
             em[k] -= step;
-            let (sp, sm) = (stretch(&d0, &ep, l0, rest, mu / rest), stretch(&d0, &em, l0, rest, mu / rest));
+            let (sp, sm) = (
+                stretch(&d0, &ep, l0, rest, mu / rest),
+                stretch(&d0, &em, l0, rest, mu / rest),
+            );
             let fd = (sp.energy - sm.energy) / (2.0 * step);
             assert!((fd - s.force[k]).abs() < 1e-8 * s.force[k].abs().max(1.0));
             for i in 0..3 {
                 let fdh = (sp.force[i] - sm.force[i]) / (2.0 * step);
-                assert!((fdh - h[i][k]).abs() < 1e-7, "H[{i}][{k}] {fdh} vs {}", h[i][k]);
+                assert!(
+                    (fdh - h[i][k]).abs() < 1e-7,
+                    "H[{i}][{k}] {fdh} vs {}",
+                    h[i][k]
+                );
             }
         }
     }
@@ -181,14 +215,28 @@ mod tests {
                 }
                 let (bp, bm) = (bend_of(&p1, &p2, k), bend_of(&m1, &m2, k));
                 let fd = (bp.energy - bm.energy) / (2.0 * step);
-                let g = if which == 0 { b.force_in[c] } else { b.force_out[c] };
+                let g = if which == 0 {
+                    b.force_in[c]
+                } else {
+                    b.force_out[c]
+                };
                 assert!((fd - g).abs() < 1e-8, "grad {which} {c}: {fd} vs {g}");
                 for i in 0..3 {
                     let fd1 = (bp.force_in[i] - bm.force_in[i]) / (2.0 * step);
                     let fd2 = (bp.force_out[i] - bm.force_out[i]) / (2.0 * step);
-                    let (a1, a2) = if which == 0 { (h11[i][c], h12[c][i]) } else { (h12[i][c], h22[i][c]) };
-                    assert!((fd1 - a1).abs() < 1e-7, "H1{which} [{i}][{c}] {fd1} vs {a1}");
-                    assert!((fd2 - a2).abs() < 1e-7, "H2{which} [{i}][{c}] {fd2} vs {a2}");
+                    let (a1, a2) = if which == 0 {
+                        (h11[i][c], h12[c][i])
+                    } else {
+                        (h12[i][c], h22[i][c])
+                    };
+                    assert!(
+                        (fd1 - a1).abs() < 1e-7,
+                        "H1{which} [{i}][{c}] {fd1} vs {a1}"
+                    );
+                    assert!(
+                        (fd2 - a2).abs() < 1e-7,
+                        "H2{which} [{i}][{c}] {fd2} vs {a2}"
+                    );
                 }
             }
         }

@@ -18,7 +18,16 @@ struct Builder {
 
 impl Builder {
     fn new(dim: usize, box_lengths: [f64; 3]) -> Self {
-        Builder { net: Network { dim, box_lengths, positions: vec![], kinds: vec![], segments: vec![], hinges: vec![] } }
+        Builder {
+            net: Network {
+                dim,
+                box_lengths,
+                positions: vec![],
+                kinds: vec![],
+                segments: vec![],
+                hinges: vec![],
+            },
+        }
     }
 
     fn node(&mut self, x: [f64; 3], kind: NodeKind) -> u32 {
@@ -29,13 +38,22 @@ impl Builder {
 
     /// Segment a → b whose reference vector is `vector` (up to the periodic images).
     fn segment(&mut self, fiber: u32, a: u32, b: u32, vector: [f64; 3]) -> u32 {
-        let (xa, xb) = (self.net.positions[a as usize], self.net.positions[b as usize]);
+        let (xa, xb) = (
+            self.net.positions[a as usize],
+            self.net.positions[b as usize],
+        );
         let mut shift = [0i32; 3];
         for k in 0..self.net.dim {
             let l = self.net.box_lengths[k];
             shift[k] = ((xa[k] + vector[k] - xb[k]) / l).round() as i32;
         }
-        let mut seg = Segment { fiber, a, b, shift, rest_length: 0.0 };
+        let mut seg = Segment {
+            fiber,
+            a,
+            b,
+            shift,
+            rest_length: 0.0,
+        };
         let d = self.net.reference_vector(&seg);
         seg.rest_length = d.iter().map(|v| v * v).sum::<f64>().sqrt();
         self.net.segments.push(seg);
@@ -44,7 +62,11 @@ impl Builder {
 
     fn hinge(&mut self, seg_in: u32, seg_out: u32) {
         let node = self.net.segments[seg_in as usize].b;
-        self.net.hinges.push(Hinge { node, seg_in, seg_out });
+        self.net.hinges.push(Hinge {
+            node,
+            seg_in,
+            seg_out,
+        });
     }
 }
 
@@ -76,7 +98,10 @@ fn lattice(
             }
             let half = [e[0] / 2.0, e[1] / 2.0, e[2] / 2.0];
             let x = vertices[v];
-            let m = b.node([x[0] + half[0], x[1] + half[1], x[2] + half[2]], NodeKind::Midpoint);
+            let m = b.node(
+                [x[0] + half[0], x[1] + half[1], x[2] + half[2]],
+                NodeKind::Midpoint,
+            );
             let fiber = k as u32;
             let s1 = b.segment(fiber, v as u32, m, half);
             let s2 = b.segment(fiber, m, neighbor(v, k) as u32, half);
@@ -99,11 +124,15 @@ fn lattice(
 /// Periodic triangular lattice, `w` × `h` vertices (h even), spacing ℓ₀ = 1, with midpoints;
 /// bonds kept with probability `p` (p = 1: the full lattice). Vertex 0 is at the origin.
 pub fn triangular(w: usize, h: usize, p: f64, seed: u64) -> Network {
-    assert!(h % 2 == 0 && w >= 2 && h >= 2, "fixture needs even h >= 2 and w >= 2");
+    assert!(
+        h % 2 == 0 && w >= 2 && h >= 2,
+        "fixture needs even h >= 2 and w >= 2"
+    );
     let s3 = 3f64.sqrt() / 2.0;
     let idx = |i: usize, j: usize| j * w + i;
-    let vertices: Vec<[f64; 3]> =
-        (0..h).flat_map(|j| (0..w).map(move |i| [i as f64 + 0.5 * (j % 2) as f64, j as f64 * s3, 0.0])).collect();
+    let vertices: Vec<[f64; 3]> = (0..h)
+        .flat_map(|j| (0..w).map(move |i| [i as f64 + 0.5 * (j % 2) as f64, j as f64 * s3, 0.0]))
+        .collect();
     let dirs = [[1.0, 0.0, 0.0], [0.5, s3, 0.0], [-0.5, s3, 0.0]];
     let neighbor = |v: usize, k: usize| {
         let (i, j) = (v % w, v / w);
@@ -113,9 +142,20 @@ pub fn triangular(w: usize, h: usize, p: f64, seed: u64) -> Network {
             1 => (odd as isize, 1),
             _ => (odd as isize - 1, 1),
         };
-        idx((i as isize + di).rem_euclid(w as isize) as usize, (j + dj) % h)
+        idx(
+            (i as isize + di).rem_euclid(w as isize) as usize,
+            (j + dj) % h,
+        )
     };
-    lattice(2, [w as f64, h as f64 * s3, 1.0], &vertices, &dirs, neighbor, p, seed)
+    lattice(
+        2,
+        [w as f64, h as f64 * s3, 1.0],
+        &vertices,
+        &dirs,
+        neighbor,
+        p,
+        seed,
+    )
 }
 
 /// Periodic simple-cubic lattice n³ with fibers along x, y, z and the face diagonals
@@ -130,8 +170,18 @@ pub fn cubic_3d(n: usize, p: f64, seed: u64) -> Network {
             }
         }
     }
-    let steps = [[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [0, 1, 1], [1, 0, 1]];
-    let dirs: Vec<[f64; 3]> = steps.iter().map(|s| [s[0] as f64, s[1] as f64, s[2] as f64]).collect();
+    let steps = [
+        [1, 0, 0],
+        [0, 1, 0],
+        [0, 0, 1],
+        [1, 1, 0],
+        [0, 1, 1],
+        [1, 0, 1],
+    ];
+    let dirs: Vec<[f64; 3]> = steps
+        .iter()
+        .map(|s| [s[0] as f64, s[1] as f64, s[2] as f64])
+        .collect();
     let neighbor = |v: usize, d: usize| {
         let (i, j, k) = (v % n, (v / n) % n, v / (n * n));
         let s = steps[d];
@@ -205,11 +255,22 @@ pub fn crossing_lines(l: f64, ys: &[f64], xs: &[f64], cs: &[f64]) -> Network {
 /// finite fibers and the response is non-affine (a network of uncut straight lines deforms
 /// affinely).
 pub fn mikado_like() -> Network {
-    let net = crossing_lines(3.0, &[0.31, 1.17, 2.05], &[0.2, 1.3, 1.3012, 2.4], &[0.55, 1.9]);
+    let net = crossing_lines(
+        3.0,
+        &[0.31, 1.17, 2.05],
+        &[0.2, 1.3, 1.3012, 2.4],
+        &[0.55, 1.9],
+    );
     let cut: Vec<usize> = (0..7u32)
         .filter_map(|f| {
-            let on_fiber = net.segments.iter().enumerate().filter(|(_, s)| s.fiber == f);
-            on_fiber.max_by(|a, b| a.1.rest_length.total_cmp(&b.1.rest_length)).map(|(j, _)| j)
+            let on_fiber = net
+                .segments
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.fiber == f);
+            on_fiber
+                .max_by(|a, b| a.1.rest_length.total_cmp(&b.1.rest_length))
+                .map(|(j, _)| j)
         })
         .collect();
     without_segments(&net, &cut)
@@ -218,7 +279,11 @@ pub fn mikado_like() -> Network {
 /// `net` with the segments `cut` and every hinge using them removed.
 pub fn without_segments(net: &Network, cut: &[usize]) -> Network {
     let mut new_index = vec![u32::MAX; net.segments.len()];
-    let mut out = Network { segments: vec![], hinges: vec![], ..net.clone() };
+    let mut out = Network {
+        segments: vec![],
+        hinges: vec![],
+        ..net.clone()
+    };
     for (j, s) in net.segments.iter().enumerate() {
         if !cut.contains(&j) {
             new_index[j] = out.segments.len() as u32;
@@ -228,7 +293,11 @@ pub fn without_segments(net: &Network, cut: &[usize]) -> Network {
     for h in &net.hinges {
         let (i, o) = (new_index[h.seg_in as usize], new_index[h.seg_out as usize]);
         if i != u32::MAX && o != u32::MAX {
-            out.hinges.push(Hinge { node: h.node, seg_in: i, seg_out: o });
+            out.hinges.push(Hinge {
+                node: h.node,
+                seg_in: i,
+                seg_out: o,
+            });
         }
     }
     out
@@ -246,7 +315,10 @@ mod tests {
         for s in &net.segments {
             let d = net.reference_vector(s);
             let l = d.iter().map(|v| v * v).sum::<f64>().sqrt();
-            assert!((l - s.rest_length).abs() < 1e-12, "shift/rest length mismatch");
+            assert!(
+                (l - s.rest_length).abs() < 1e-12,
+                "shift/rest length mismatch"
+            );
         }
     }
 
@@ -265,7 +337,8 @@ mod tests {
         let m = mikado_like();
         check_hinges(&m);
         let ls: Vec<f64> = m.segments.iter().map(|s| s.rest_length).collect();
-        let ratio = ls.iter().cloned().fold(0.0, f64::max) / ls.iter().cloned().fold(f64::INFINITY, f64::min);
+        let ratio = ls.iter().cloned().fold(0.0, f64::max)
+            / ls.iter().cloned().fold(f64::INFINITY, f64::min);
         assert!(ratio > 500.0, "length ratio {ratio}");
     }
 }

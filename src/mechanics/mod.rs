@@ -12,16 +12,18 @@ pub mod stress;
 
 pub use deformation::{Deformation, Material, Strain};
 pub use problem::FiberProblem;
-pub use response::{linear_response, Response, ResponseSolver, ResponseStatus};
-pub use stress::{affine_modulus, Observables};
-
-
+pub use response::{Response, ResponseSolver, ResponseStatus, linear_response};
+pub use stress::{Observables, affine_modulus};
 
 /// Bad input to the mechanics: names the parameter and the allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MechanicsError {
     #[error("invalid {name} = {value}: must be {allowed}")]
-    Param { name: &'static str, value: f64, allowed: &'static str },
+    Param {
+        name: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
     #[error("invalid network: {0}")]
     Network(String),
     #[error("x has {got} entries, expected n_dof = {expected}")]
@@ -30,6 +32,10 @@ pub enum MechanicsError {
 
 impl MechanicsError {
     pub fn param(name: &'static str, value: f64, allowed: &'static str) -> Self {
-        MechanicsError::Param { name, value, allowed }
+        MechanicsError::Param {
+            name,
+            value,
+            allowed,
+        }
     }
 }

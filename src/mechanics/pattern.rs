@@ -41,7 +41,11 @@ pub struct HessianPattern {
 impl HessianPattern {
     /// `terms` yields the node list of every term, in the order the fill will use. Every
     /// diagonal entry is included so that a diagonal shift is always possible.
-    pub fn new<'t>(n_dof: usize, dim: usize, terms: impl Iterator<Item = &'t [u32]> + Clone) -> Self {
+    pub fn new<'t>(
+        n_dof: usize,
+        dim: usize,
+        terms: impl Iterator<Item = &'t [u32]> + Clone,
+    ) -> Self {
         let mut pairs: Vec<Pair<usize, usize>> = (0..n_dof).map(|i| Pair::new(i, i)).collect();
         for nodes in terms.clone() {
             for_each_upper(nodes, dim, |r, c, _, _| pairs.push(Pair::new(r, c)));
@@ -75,7 +79,10 @@ mod tests {
         let mut hits = Vec::new();
         for_each_upper(&[0, 2, 2], 2, |r, c, _, _| hits.push((r, c)));
         assert_eq!(hits.len(), 12);
-        assert!(hits.iter().all(|&(r, c)| r <= c && (2..4).contains(&r) && (2..4).contains(&c)));
+        assert!(
+            hits.iter()
+                .all(|&(r, c)| r <= c && (2..4).contains(&r) && (2..4).contains(&c))
+        );
         let terms: Vec<Vec<u32>> = vec![vec![0, 1], vec![1, 2, 0]];
         let p = HessianPattern::new(4, 2, terms.iter().map(|t| t.as_slice()));
         // Full upper triangle of 4 DOFs: 10 entries.

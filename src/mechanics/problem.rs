@@ -7,9 +7,9 @@
 
 use faer::sparse::SparseColMat;
 
+use super::MechanicsError;
 use super::deformation::{Deformation, Material, Strain};
 use super::pattern::HessianPattern;
-use super::MechanicsError;
 use crate::minimize::Problem;
 use crate::network::graph::Network;
 
@@ -69,8 +69,20 @@ impl<'a> FiberProblem<'a> {
         let terms = term_slices(&term_nodes, nseg);
         let pattern = HessianPattern::new(n_dof, dim, terms);
         let mut p = FiberProblem {
-            net, dim, mat, def, seg_nodes, d0, l0, rest, k_stretch: Vec::new(), e_aff: Vec::new(),
-            hinge_segs, hinge_inv_l, term_nodes, pattern,
+            net,
+            dim,
+            mat,
+            def,
+            seg_nodes,
+            d0,
+            l0,
+            rest,
+            k_stretch: Vec::new(),
+            e_aff: Vec::new(),
+            hinge_segs,
+            hinge_inv_l,
+            term_nodes,
+            pattern,
         };
         p.set_deformation(def)?;
         p.set_material(mat)?;
@@ -85,7 +97,8 @@ impl<'a> FiberProblem<'a> {
         self.e_aff.clear();
         for d in self.d0.chunks_exact(dim) {
             let v = [d[0], d[1], if dim == 3 { d[2] } else { 0.0 }];
-            self.e_aff.extend_from_slice(&def.affine_increment(v)[..dim]);
+            self.e_aff
+                .extend_from_slice(&def.affine_increment(v)[..dim]);
         }
         Ok(())
     }
@@ -124,7 +137,10 @@ impl<'a> FiberProblem<'a> {
     /// Checks a DOF vector's length (for callers handing in user data).
     pub fn check_dofs(&self, x: &[f64]) -> Result<(), MechanicsError> {
         if x.len() != self.n_dof() {
-            return Err(MechanicsError::DofCount { got: x.len(), expected: self.n_dof() });
+            return Err(MechanicsError::DofCount {
+                got: x.len(),
+                expected: self.n_dof(),
+            });
         }
         Ok(())
     }
@@ -155,15 +171,24 @@ fn validate_network(net: &Network) -> Result<(), MechanicsError> {
     if n < 2 {
         return bad(format!("n_nodes = {n} must be >= 2"));
     }
-    if net.box_lengths[..net.dim].iter().any(|l| !(l.is_finite() && *l > 0.0)) {
-        return bad(format!("box_lengths = {:?} must be finite and > 0", net.box_lengths));
+    if net.box_lengths[..net.dim]
+        .iter()
+        .any(|l| !(l.is_finite() && *l > 0.0))
+    {
+        return bad(format!(
+            "box_lengths = {:?} must be finite and > 0",
+            net.box_lengths
+        ));
     }
     for (j, s) in net.segments.iter().enumerate() {
         if s.a as usize >= n || s.b as usize >= n {
             return bad(format!("segment {j} references a node >= n_nodes = {n}"));
         }
         if !(s.rest_length.is_finite() && s.rest_length > 0.0) {
-            return bad(format!("segment {j} rest_length = {} must be finite and > 0", s.rest_length));
+            return bad(format!(
+                "segment {j} rest_length = {} must be finite and > 0",
+                s.rest_length
+            ));
         }
         let v = net.reference_vector(s);
         if v.iter().all(|x| *x == 0.0) {
@@ -173,11 +198,19 @@ fn validate_network(net: &Network) -> Result<(), MechanicsError> {
     let ns = net.segments.len();
     for (k, h) in net.hinges.iter().enumerate() {
         if h.seg_in as usize >= ns || h.seg_out as usize >= ns {
-            return bad(format!("hinge {k} references a segment >= n_segments = {ns}"));
+            return bad(format!(
+                "hinge {k} references a segment >= n_segments = {ns}"
+            ));
         }
-        let (si, so) = (net.segments[h.seg_in as usize], net.segments[h.seg_out as usize]);
+        let (si, so) = (
+            net.segments[h.seg_in as usize],
+            net.segments[h.seg_out as usize],
+        );
         if si.b != h.node || so.a != h.node {
-            return bad(format!("hinge {k}: segment_in must end and segment_out start at node {}", h.node));
+            return bad(format!(
+                "hinge {k}: segment_in must end and segment_out start at node {}",
+                h.node
+            ));
         }
     }
     Ok(())
@@ -213,7 +246,17 @@ mod tests {
     use crate::mechanics::fixtures::triangular;
 
     fn err(net: &Network) -> String {
-        FiberProblem::new(net, Material { mu: 1.0, kappa: 0.1 }, Deformation::default()).err().expect("must fail").to_string()
+        FiberProblem::new(
+            net,
+            Material {
+                mu: 1.0,
+                kappa: 0.1,
+            },
+            Deformation::default(),
+        )
+        .err()
+        .expect("must fail")
+        .to_string()
     }
 
     #[test]
@@ -239,10 +282,40 @@ mod tests {
     #[test]
     fn bad_material_deformation_and_dofs_name_the_parameter() {
         let net = triangular(2, 2, 1.0, 0);
-        let e = FiberProblem::new(&net, Material { mu: 1.0, kappa: f64::INFINITY }, Deformation::default()).err().unwrap();
+        let e = FiberProblem::new(
+            &net,
+            Material {
+                mu: 1.0,
+                kappa: f64::INFINITY,
+            },
+            Deformation::default(),
+        )
+        .err()
+        .unwrap();
         assert!(e.to_string().contains("kappa"));
-        let mut p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.0 }, Deformation::default()).unwrap();
-        assert!(p.set_deformation(Deformation { gamma: 0.0, eps: -2.0 }).unwrap_err().to_string().contains("eps"));
-        assert!(p.check_dofs(&[0.0; 3]).unwrap_err().to_string().contains("n_dof"));
+        let mut p = FiberProblem::new(
+            &net,
+            Material {
+                mu: 1.0,
+                kappa: 0.0,
+            },
+            Deformation::default(),
+        )
+        .unwrap();
+        assert!(
+            p.set_deformation(Deformation {
+                gamma: 0.0,
+                eps: -2.0
+            })
+            .unwrap_err()
+            .to_string()
+            .contains("eps")
+        );
+        assert!(
+            p.check_dofs(&[0.0; 3])
+                .unwrap_err()
+                .to_string()
+                .contains("n_dof")
+        );
     }
 }

@@ -19,7 +19,7 @@ use faer::sparse::SparseColMatRef;
 
 use super::deformation::Strain;
 use super::problem::FiberProblem;
-use crate::linalg::{mean_abs_diag, sym_upper_mul_sub, SparseCholesky};
+use crate::linalg::{SparseCholesky, mean_abs_diag, sym_upper_mul_sub};
 use crate::minimize::Problem;
 
 /// How the linear-response solve went.
@@ -73,14 +73,18 @@ const RESIDUAL_OK: f64 = 1e-8;
 
 impl ResponseSolver {
     pub fn new(p: &FiberProblem) -> Self {
-        let chol = SparseCholesky::new(p.pattern.symbolic.as_ref()).expect("the Hessian pattern is square");
+        let chol = SparseCholesky::new(p.pattern.symbolic.as_ref())
+            .expect("the Hessian pattern is square");
         ResponseSolver { chol }
     }
 
     /// Linear response of `p` at DOFs `u` (meant to be a relaxed state).
     pub fn solve(&mut self, p: &FiberProblem, u: &[f64]) -> Response {
         let h = p.hessian(u);
-        let (vg, ve) = (p.strain_direction(Strain::Gamma), p.strain_direction(Strain::Eps));
+        let (vg, ve) = (
+            p.strain_direction(Strain::Gamma),
+            p.strain_direction(Strain::Eps),
+        );
         let (yg, ye) = (p.bond_hessian_apply(u, &vg), p.bond_hessian_apply(u, &ve));
         let n = p.n_dof();
         let (mut xg, mut xe) = (vec![0.0; n], vec![0.0; n]);
@@ -91,11 +95,21 @@ impl ResponseSolver {
         let (zg, rg) = self.refined_solve(h.as_ref(), &xg, norm(&yg), status);
         let (ze, re) = self.refined_solve(h.as_ref(), &xe, norm(&ye), status);
         let residual = rg.max(re);
-        let status = if status == ResponseStatus::Failed || !(residual <= RESIDUAL_OK) { ResponseStatus::Failed } else { status };
+        let status = if status == ResponseStatus::Failed || !(residual <= RESIDUAL_OK) {
+            ResponseStatus::Failed
+        } else {
+            status
+        };
         let obs = p.observables(u);
         let (v, eps) = (p.volume(), p.deformation().eps);
         let mge = ege - dot(&xg, &ze);
-        let nan_if_failed = |x: f64| if status == ResponseStatus::Failed { f64::NAN } else { x };
+        let nan_if_failed = |x: f64| {
+            if status == ResponseStatus::Failed {
+                f64::NAN
+            } else {
+                x
+            }
+        };
         Response {
             k: nan_if_failed((egg - dot(&xg, &zg)) / v),
             dsigma_deps: nan_if_failed(-obs.sigma / (1.0 + eps) + mge / v),
@@ -127,7 +141,13 @@ impl ResponseSolver {
     /// |H z − b| / max(|b|, 1e-5 |y|), where y is the bond-space vector b was summed from
     /// (b = Bᵀy): in an affine state b = 0 up to the rounding of that sum (~1e-16 |y|), whose
     /// zero-mode part no z can cancel; the floor keeps that rounding from reading as failure.
-    fn refined_solve(&self, h: SparseColMatRef<'_, usize, f64>, b: &[f64], y_norm: f64, status: ResponseStatus) -> (Vec<f64>, f64) {
+    fn refined_solve(
+        &self,
+        h: SparseColMatRef<'_, usize, f64>,
+        b: &[f64],
+        y_norm: f64,
+        status: ResponseStatus,
+    ) -> (Vec<f64>, f64) {
         let bn = norm(b).max(1e-5 * y_norm);
         if status == ResponseStatus::Failed {
             return (vec![f64::NAN; b.len()], f64::NAN);

@@ -148,7 +148,15 @@ mod tests {
         let st = strands(&net);
         assert_eq!(st.len(), 48);
         assert!(st.iter().all(|s| s.len() == 2));
-        let p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.1 }, Deformation::default()).unwrap();
+        let p = FiberProblem::new(
+            &net,
+            Material {
+                mu: 1.0,
+                kappa: 0.1,
+            },
+            Deformation::default(),
+        )
+        .unwrap();
         // Zero up to the rounding of the midpoint positions.
         assert!(p.excess_length(&vec![0.0; 2 * (net.n_nodes() - 1)]) < 1e-15);
     }
@@ -158,11 +166,23 @@ mod tests {
         // Uniform compression ε < 0 of the lattice: vertical-ish bonds shorten by ~|ε| n_y² ℓ.
         let net = triangular(4, 4, 1.0, 0);
         let eps = -1e-3;
-        let p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.1 }, Deformation { gamma: 0.0, eps }).unwrap();
+        let p = FiberProblem::new(
+            &net,
+            Material {
+                mu: 1.0,
+                kappa: 0.1,
+            },
+            Deformation { gamma: 0.0, eps },
+        )
+        .unwrap();
         let x = vec![0.0; 2 * (net.n_nodes() - 1)];
         // Two of three bond directions have n_y² = 3/4 and shorten by 1 − |(½, (√3/2)(1+ε))|.
         let shortened = 1.0 - (0.25 + 0.75 * (1.0 + eps) * (1.0 + eps)).sqrt();
         let expect = 2.0 / 3.0 * shortened;
-        assert!((p.excess_length(&x) - expect).abs() < 1e-15, "{} vs {expect}", p.excess_length(&x));
+        assert!(
+            (p.excess_length(&x) - expect).abs() < 1e-15,
+            "{} vs {expect}",
+            p.excess_length(&x)
+        );
     }
 }

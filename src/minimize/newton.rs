@@ -12,7 +12,7 @@
 //! reporting an unconverged state as converged.
 
 use super::{Criterion, Minimizer, Problem, Report, Status};
-use crate::linalg::{mean_abs_diag, CholeskyError, SparseCholesky};
+use crate::linalg::{CholeskyError, SparseCholesky, mean_abs_diag};
 use faer::sparse::SparseColMatRef;
 
 /// Newton–LM minimizer; keeps the symbolic factorization between calls on one pattern.
@@ -36,7 +36,11 @@ impl Newton {
     }
 
     /// Factorizes h + λI, rebuilding the symbolic analysis if the pattern changed.
-    fn factorize(&mut self, h: SparseColMatRef<'_, usize, f64>, lambda: f64) -> Result<(), CholeskyError> {
+    fn factorize(
+        &mut self,
+        h: SparseColMatRef<'_, usize, f64>,
+        lambda: f64,
+    ) -> Result<(), CholeskyError> {
         if let Some(c) = &mut self.chol {
             match c.factorize(h, lambda) {
                 Err(CholeskyError::PatternMismatch(_)) => {}
@@ -63,7 +67,15 @@ impl Minimizer for Newton {
         let n = p.n_dof();
         let mut g = vec![0.0; n];
         let mut e = p.energy_gradient(x, &mut g);
-        let mut rep = Report { status: Status::MaxIterations, iterations: 0, grad_evals: 1, hessian_evals: 0, linear_solves: 0, residual: f64::NAN, energy: e };
+        let mut rep = Report {
+            status: Status::MaxIterations,
+            iterations: 0,
+            grad_evals: 1,
+            hessian_evals: 0,
+            linear_solves: 0,
+            residual: f64::NAN,
+            energy: e,
+        };
         let mut lambda_rel = 0.0f64;
         let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
         let (mut trial, mut g_trial, mut step) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -116,12 +128,19 @@ impl Minimizer for Newton {
                     }
                 }
                 step.iter_mut().zip(&g).for_each(|(s, gi)| *s = -gi);
-                self.chol.as_ref().expect("factorized above").solve_in_place(&mut step);
+                self.chol
+                    .as_ref()
+                    .expect("factorized above")
+                    .solve_in_place(&mut step);
                 rep.linear_solves += 1;
                 let slope: f64 = step.iter().zip(&g).map(|(s, gi)| s * gi).sum();
                 let mut alpha = 1.0;
                 for _ in 0..MAX_HALVINGS {
-                    trial.iter_mut().zip(x.iter()).zip(&step).for_each(|((t, xi), s)| *t = xi + alpha * s);
+                    trial
+                        .iter_mut()
+                        .zip(x.iter())
+                        .zip(&step)
+                        .for_each(|((t, xi), s)| *t = xi + alpha * s);
                     let et = p.energy_gradient(&trial, &mut g_trial);
                     rep.grad_evals += 1;
                     let armijo = et <= e + ARMIJO * alpha * slope;
@@ -138,7 +157,11 @@ impl Minimizer for Newton {
                 if !accepted {
                     lambda_rel = (lambda_rel * 10.0).max(LAMBDA_MIN_REL);
                 } else if alpha == 1.0 {
-                    lambda_rel = if lambda_rel <= LAMBDA_MIN_REL { 0.0 } else { lambda_rel / 10.0 };
+                    lambda_rel = if lambda_rel <= LAMBDA_MIN_REL {
+                        0.0
+                    } else {
+                        lambda_rel / 10.0
+                    };
                 }
             }
         }
@@ -180,17 +203,28 @@ mod tests {
     #[test]
     fn converges_through_indefinite_region() {
         let mut x = [-1.2, 1.0];
-        let c = Criterion { tol: 1e-12, abs_floor: 1e-14, max_iter: 200 };
+        let c = Criterion {
+            tol: 1e-12,
+            abs_floor: 1e-14,
+            max_iter: 200,
+        };
         let r = Newton::new().minimize(&Rosen, &mut x, &c);
         assert_eq!(r.status, Status::Converged, "{r:?}");
-        assert!((x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8, "{x:?}");
+        assert!(
+            (x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8,
+            "{x:?}"
+        );
         assert!(r.iterations < 100 && r.linear_solves >= r.iterations);
     }
 
     #[test]
     fn max_iterations_is_reported_honestly() {
         let mut x = [-1.2, 1.0];
-        let c = Criterion { tol: 1e-12, abs_floor: 1e-14, max_iter: 2 };
+        let c = Criterion {
+            tol: 1e-12,
+            abs_floor: 1e-14,
+            max_iter: 2,
+        };
         let r = Newton::new().minimize(&Rosen, &mut x, &c);
         assert_eq!(r.status, Status::MaxIterations);
         assert_eq!(r.iterations, 2);
