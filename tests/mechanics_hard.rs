@@ -203,33 +203,21 @@ fn segment_lengths_differing_by_1e3_relax_and_respond() {
 #[test]
 fn singular_hessian_in_linear_response_is_regularized_not_garbage() {
     // κ = 0: the transverse motion of every midpoint is a zero mode of H. The full lattice
-    // still deforms affinely, so K = G_aff = √3/4 exactly.
-    let net = triangular(6, 6, 1.0, 0);
-    let p = FiberProblem::new(
-        &net,
-        Material {
-            mu: 1.0,
-            kappa: 0.0,
-        },
-        Deformation::default(),
-    )
-    .unwrap();
-    let u = vec![0.0; p.n_dof()];
-    let r = linear_response(&p, &u);
-    assert!(
-        matches!(r.status, ResponseStatus::Regularized { .. }),
-        "{:?} residual {:e}",
-        r.status,
-        r.residual
-    );
-    assert!(r.residual <= 1e-8);
-    assert!(
-        rel(r.k, 3f64.sqrt() / 4.0) <= 1e-8,
-        "K = {} (rel {:e})",
-        r.k,
-        rel(r.k, 3f64.sqrt() / 4.0)
-    );
-    // The tangent is unique only up to zero modes; rounding noise in Ξ (~1e-16) along them is
-    // amplified by 1/shift, so only finiteness and the solve residual are asserted.
-    assert!(r.tangent.iter().all(|t| t.is_finite()));
+    // still deforms affinely, so K = G_aff = √3/4 exactly. The W = 24 case is large enough
+    // for faer's supernodal factorization, whose singular-pivot detection must also hold.
+    for w in [6, 24] {
+        let net = triangular(w, w, 1.0, 0);
+        let mat = Material { mu: 1.0, kappa: 0.0 };
+        let p = FiberProblem::new(&net, mat, Deformation::default()).unwrap();
+        let u = vec![0.0; p.n_dof()];
+        let r = linear_response(&p, &u);
+        let status = r.status;
+        assert!(matches!(status, ResponseStatus::Regularized { .. }), "W={w}: {status:?}");
+        assert!(r.residual <= 1e-8, "W={w}: residual {:e}", r.residual);
+        let err = rel(r.k, 3f64.sqrt() / 4.0);
+        assert!(err <= 1e-8, "W={w}: K = {} (rel {err:e})", r.k);
+        // The tangent is unique only up to zero modes; rounding noise in Ξ (~1e-16) along
+        // them is amplified by 1/shift, so only finiteness and the residual are asserted.
+        assert!(r.tangent.iter().all(|t| t.is_finite()));
+    }
 }

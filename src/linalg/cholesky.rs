@@ -3,18 +3,19 @@
 //! The symbolic analysis (fill-reducing ordering, elimination tree, supernodal or
 //! simplicial structure, chosen by faer's flop-ratio rule) is done once per sparsity
 //! pattern in [`SparseCholesky::new`] and reused by every [`SparseCholesky::factorize`].
-//! A factorization fails with [`CholeskyError::NotPositiveDefinite`] when a pivot is
-//! negative, or smaller than `pivot_tol · max|diag|` (numerically singular): the caller
-//! decides how to regularize, nothing is patched silently.
+//! A factorization fails with [`CholeskyError::NotPositiveDefinite`] when a pivot is not
+//! positive: the caller decides how to regularize, nothing is patched silently. faer's
+//! dynamic regularization is deliberately not used: in its supernodal (dense) kernel it
+//! replaces *negative* pivots too, which would hide an indefinite matrix. A numerically
+//! singular positive semi-definite matrix can therefore factorize with a rounding-level
+//! pivot; callers check their solves (the linear response checks |Hz − Ξ|, Newton's line
+//! search rejects wild steps).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
-use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
+use faer::sparse::linalg::cholesky::{SymbolicCholeskyRaw, LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
-
-/// Default relative pivot threshold: pivots below `1e-13 · max|diag|` count as zero.
-pub const DEFAULT_PIVOT_TOL: f64 = 1e-13;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CholeskyError {
@@ -39,8 +40,6 @@ pub struct SparseCholesky {
     l_values: Vec<f64>,
     shifted: Vec<f64>,
     factored: bool,
-    /// Relative pivot threshold (see the module doc).
-    pub pivot_tol: f64,
 }
 
 impl SparseCholesky {
@@ -72,12 +71,16 @@ impl SparseCholesky {
             l_values,
             shifted,
             factored: false,
-            pivot_tol: DEFAULT_PIVOT_TOL,
         })
     }
 
     pub fn dim(&self) -> usize {
         self.n
+    }
+
+    /// Whether faer chose the supernodal (rather than simplicial) factorization.
+    pub fn is_supernodal(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))
     }
 
     /// Numeric factorization of `h + shift·I` (`h` must have the analysed pattern; a
@@ -95,32 +98,19 @@ impl SparseCholesky {
             ));
         }
         self.shifted.copy_from_slice(h.val());
-        let mut max_diag = 0.0f64;
         for d in &self.diag {
             match d {
-                Some(k) => {
-                    self.shifted[*k] += shift;
-                    max_diag = max_diag.max(self.shifted[*k].abs());
-                }
+                Some(k) => self.shifted[*k] += shift,
                 None if shift != 0.0 => {
-                    return Err(CholeskyError::PatternMismatch(
-                        "a diagonal entry is missing",
-                    ));
+                    return Err(CholeskyError::PatternMismatch("a diagonal entry is missing"));
                 }
                 None => {}
             }
         }
-        let eps = self.pivot_tol * max_diag;
         let a = SparseColMatRef::new(sym, &self.shifted);
-        // Pivots with |d| ≤ eps are replaced by MARK; sqrt(MARK) in L flags them below.
-        let reg = LltRegularization {
-            dynamic_regularization_delta: MARK,
-            dynamic_regularization_epsilon: eps,
-        };
         let par = Par::Seq;
         let mut buf = MemBuffer::new(
-            self.symbolic
-                .factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+            self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
         );
         let n = self.n;
         self.symbolic
@@ -128,7 +118,7 @@ impl SparseCholesky {
                 &mut self.l_values,
                 a,
                 Side::Upper,
-                reg,
+                LltRegularization::default(),
                 par,
                 MemStack::new(&mut buf),
                 Default::default(),
@@ -138,13 +128,6 @@ impl SparseCholesky {
                     CholeskyError::NotPositiveDefinite { index, n }
                 }
             })?;
-        if let Some(index) = self
-            .l_values
-            .iter()
-            .position(|v| v.abs() >= MARK_SQRT || !v.is_finite())
-        {
-            return Err(CholeskyError::NotPositiveDefinite { index, n });
-        }
         self.factored = true;
         Ok(())
     }
@@ -163,10 +146,6 @@ impl SparseCholesky {
         llt.solve_in_place_with_conj(Conj::No, rhs, par, MemStack::new(&mut buf));
     }
 }
-
-/// Stand-in pivot for a numerically zero one; its square root in L is unmistakable.
-const MARK: f64 = 1e200;
-const MARK_SQRT: f64 = 1e99;
 
 #[cfg(test)]
 mod tests {
@@ -230,27 +209,6 @@ mod tests {
     }
 
     #[test]
-    fn singular_psd_matrix_is_rejected() {
-        // Periodic-free chain Laplacian without diagonal shift: constant vector in the kernel.
-        let n = 20;
-        let mut e = Vec::new();
-        for i in 0..n {
-            let deg = if i == 0 || i + 1 == n { 1.0 } else { 2.0 };
-            e.push((i, i, deg));
-            if i + 1 < n {
-                e.push((i, i + 1, -1.0));
-            }
-        }
-        let h = upper(n, &e);
-        let mut c = SparseCholesky::new(h.symbolic()).unwrap();
-        assert!(matches!(
-            c.factorize(h.as_ref(), 0.0),
-            Err(CholeskyError::NotPositiveDefinite { .. })
-        ));
-        c.factorize(h.as_ref(), 1e-6).unwrap();
-    }
-
-    #[test]
     fn wrong_pattern_is_an_error() {
         let c0 = chain(5, 0.0);
         let mut c = SparseCholesky::new(c0.symbolic()).unwrap();
@@ -268,5 +226,51 @@ mod tests {
             c.factorize(other.as_ref(), 0.0),
             Err(CholeskyError::PatternMismatch(_))
         ));
+    }
+
+    /// Neumann Laplacian of an m × m grid (+ `d` on the diagonal): singular for d = 0.
+    fn grid(m: usize, d: f64) -> SparseColMat<usize, f64> {
+        let id = |i: usize, j: usize| i * m + j;
+        let mut e = Vec::new();
+        for i in 0..m {
+            for j in 0..m {
+                let mut deg = d;
+                for (a, b) in [(i + 1, j), (i, j + 1)] {
+                    if a < m && b < m {
+                        e.push((id(i, j), id(a, b), -1.0));
+                    }
+                }
+                for (a, b) in [(i.wrapping_sub(1), j), (i + 1, j), (i, j.wrapping_sub(1)), (i, j + 1)] {
+                    if a < m && b < m {
+                        deg += 1.0;
+                    }
+                }
+                e.push((id(i, j), id(i, j), deg));
+            }
+        }
+        upper(m * m, &e)
+    }
+
+    #[test]
+    fn supernodal_path_solves_and_rejects_indefinite() {
+        // Laplacian − 1e-3·I: the constant mode has eigenvalue −1e-3.
+        let m = 150;
+        let h = grid(m, -1e-3);
+        let mut c = SparseCholesky::new(h.symbolic()).unwrap();
+        assert!(c.is_supernodal());
+        assert!(matches!(
+            c.factorize(h.as_ref(), 0.0),
+            Err(CholeskyError::NotPositiveDefinite { .. })
+        ));
+        c.factorize(h.as_ref(), 2e-3).unwrap();
+        let shifted = grid(m, 1e-3);
+        c.factorize(shifted.as_ref(), 0.0).unwrap();
+        let x_true: Vec<f64> = (0..m * m).map(|i| (i as f64 * 0.01).cos()).collect();
+        let mut b = vec![0.0; m * m];
+        crate::linalg::sym_upper_mul_sub(shifted.as_ref(), &x_true, &mut b);
+        b.iter_mut().for_each(|v| *v = -*v);
+        c.solve_in_place(&mut b);
+        let err = b.iter().zip(&x_true).map(|(a, t)| (a - t).abs()).fold(0.0, f64::max);
+        assert!(err < 1e-9, "max error {err:e}");
     }
 }
