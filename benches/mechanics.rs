@@ -12,14 +12,8 @@ fn bench(c: &mut Criterion) {
     let net = triangular(64, 64, 1.0, 0);
     let p = FiberProblem::new(
         &net,
-        Material {
-            mu: 1.0,
-            kappa: 1e-3,
-        },
-        Deformation {
-            gamma: 0.1,
-            eps: 0.0,
-        },
+        Material::new(1.0, 1e-3).unwrap(),
+        Deformation::shear(0.1),
     )
     .unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(1);

@@ -45,10 +45,7 @@ fn sym_upper_mul(h: &SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
 
 #[test]
 fn gradient_matches_central_differences() {
-    let mat = Material {
-        mu: 1.0,
-        kappa: 0.01,
-    };
+    let mat = Material::new(1.0, 0.01).unwrap();
     for (name, net) in networks() {
         for gamma in [0.0, 0.3, 5.0] {
             let p = FiberProblem::new(&net, mat, Deformation { gamma, eps: 0.02 }).unwrap();
@@ -75,10 +72,7 @@ fn gradient_matches_central_differences() {
 
 #[test]
 fn hessian_vector_products_match_gradient_differences() {
-    let mat = Material {
-        mu: 1.0,
-        kappa: 0.05,
-    };
+    let mat = Material::new(1.0, 0.05).unwrap();
     for (name, net) in networks() {
         for gamma in [0.0, 0.3, 5.0] {
             let p = FiberProblem::new(&net, mat, Deformation { gamma, eps: -0.01 }).unwrap();
@@ -112,10 +106,7 @@ fn undeformed_network_has_zero_energy_and_force() {
     for (name, net) in networks() {
         let p = FiberProblem::new(
             &net,
-            Material {
-                mu: 1.0,
-                kappa: 0.1,
-            },
+            Material::new(1.0, 0.1).unwrap(),
             Deformation::default(),
         )
         .unwrap();
@@ -134,10 +125,7 @@ fn undeformed_network_has_zero_energy_and_force() {
 
 #[test]
 fn rigid_translation_changes_nothing() {
-    let mat = Material {
-        mu: 1.0,
-        kappa: 0.02,
-    };
+    let mat = Material::new(1.0, 0.02).unwrap();
     for (name, net) in networks() {
         let p = FiberProblem::new(
             &net,

@@ -35,10 +35,7 @@ fn norm(v: &[f64]) -> f64 {
 #[test]
 fn gradient_and_reference_state_on_generated_networks() {
     for (name, net) in networks() {
-        let mat = Material {
-            mu: 1.0,
-            kappa: 1e-2,
-        };
+        let mat = Material::new(1.0, 1e-2).unwrap();
         let p0 = FiberProblem::new(&net, mat, Deformation::default()).unwrap();
         let zero = vec![0.0; p0.n_dof()];
         let mut g = vec![0.0; p0.n_dof()];
@@ -47,15 +44,7 @@ fn gradient_and_reference_state_on_generated_networks() {
         // intersection points, so hinges carry reference angles up to ~1e-12 rad; with 5e-4
         // segments that leaves |g| ≈ 4e-8 at κ = 1e-2 (measured, seed 3), 1e-5 of the forces
         // at γ = 1e-3. The lattices are exact to ~1e-16.
-        let pa = FiberProblem::new(
-            &net,
-            mat,
-            Deformation {
-                gamma: 1e-3,
-                eps: 0.0,
-            },
-        )
-        .unwrap();
+        let pa = FiberProblem::new(&net, mat, Deformation::shear(1e-3)).unwrap();
         let (ea, fa) = (pa.energy(&zero), pa.force_scale(&zero));
         assert!(
             e0 <= 1e-16 * ea,
@@ -66,15 +55,7 @@ fn gradient_and_reference_state_on_generated_networks() {
             "{name}: undeformed |g| = {:e} vs force scale {fa:e}",
             norm(&g)
         );
-        let p = FiberProblem::new(
-            &net,
-            mat,
-            Deformation {
-                gamma: 0.3,
-                eps: 0.0,
-            },
-        )
-        .unwrap();
+        let p = FiberProblem::new(&net, mat, Deformation::shear(0.3)).unwrap();
         let x: Vec<f64> = (0..p.n_dof())
             .map(|i| 0.01 * ((i * 7919 % 101) as f64 / 101.0 - 0.5))
             .collect();
@@ -103,13 +84,10 @@ fn gradient_and_reference_state_on_generated_networks() {
 fn exact_k_matches_fd_on_generated_networks() {
     let c = Criterion::default();
     for (name, net) in networks() {
-        let mat = Material {
-            mu: 1.0,
-            kappa: 1e-2,
-        };
+        let mat = Material::new(1.0, 1e-2).unwrap();
         let gamma = 0.05;
         let relax = |g: f64, x: &mut Vec<f64>| {
-            let p = FiberProblem::new(&net, mat, Deformation { gamma: g, eps: 0.0 }).unwrap();
+            let p = FiberProblem::new(&net, mat, Deformation::shear(g)).unwrap();
             let r = Newton::new().minimize(&p, x, &c);
             assert_eq!(r.status, Status::Converged, "{name} γ={g}: {r:?}");
             p.observables(x).sigma

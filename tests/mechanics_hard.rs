@@ -23,13 +23,19 @@ fn floppy_lattice() -> Network {
     triangular(8, 8, 0.6, 3)
 }
 
+/// The floppy lattice at κ = 0 with a bounded iteration budget.
+fn zero_kappa_case() -> (Network, Material, Criterion) {
+    let c = Criterion {
+        max_iter: 300,
+        ..Criterion::default()
+    };
+    (floppy_lattice(), Material::new(1.0, 0.0).unwrap(), c)
+}
+
 #[test]
 fn tiny_kappa_converges_and_k_matches_fd() {
     let net = floppy_lattice();
-    let mat = Material {
-        mu: 1.0,
-        kappa: 1e-8,
-    };
+    let mat = Material::new(1.0, 1e-8).unwrap();
     let c = Criterion::default();
     let gamma = 1e-3;
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
@@ -47,7 +53,7 @@ fn tiny_kappa_converges_and_k_matches_fd() {
             .collect();
         let r = solve(&net, mat, g, &mut x, &c);
         assert_eq!(r.status, Status::Converged, "{r:?}");
-        FiberProblem::new(&net, mat, Deformation { gamma: g, eps: 0.0 })
+        FiberProblem::new(&net, mat, Deformation::shear(g))
             .unwrap()
             .observables(&x)
             .sigma
@@ -69,23 +75,12 @@ fn tiny_kappa_converges_and_k_matches_fd() {
 #[test]
 fn large_strain_gamma_10_is_exact_and_converges() {
     let net = floppy_lattice();
-    let mat = Material {
-        mu: 1.0,
-        kappa: 1e-3,
-    };
+    let mat = Material::new(1.0, 1e-3).unwrap();
     let c = Criterion::default();
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let mut prev = 0.0;
     for gamma in [0.3, 1.0, 2.0, 4.0, 7.0, 10.0] {
-        let p = FiberProblem::new(
-            &net,
-            mat,
-            Deformation {
-                gamma: prev,
-                eps: 0.0,
-            },
-        )
-        .unwrap();
+        let p = FiberProblem::new(&net, mat, Deformation::shear(prev)).unwrap();
         if prev > 0.0 {
             let t = linear_response(&p, &u).tangent;
             u.iter_mut()
@@ -96,30 +91,14 @@ fn large_strain_gamma_10_is_exact_and_converges() {
         assert_eq!(r.status, Status::Converged, "γ = {gamma}: {r:?}");
         prev = gamma;
     }
-    let p = FiberProblem::new(
-        &net,
-        mat,
-        Deformation {
-            gamma: 10.0,
-            eps: 0.0,
-        },
-    )
-    .unwrap();
+    let p = FiberProblem::new(&net, mat, Deformation::shear(10.0)).unwrap();
     let o = p.observables(&u);
     assert!(o.sigma.is_finite() && o.sigma > 0.0 && o.tau < 0.0, "{o:?}");
 }
 
 #[test]
 fn zero_kappa_floppy_network_relaxes_to_zero_energy_honestly() {
-    let net = floppy_lattice();
-    let mat = Material {
-        mu: 1.0,
-        kappa: 0.0,
-    };
-    let c = Criterion {
-        max_iter: 300,
-        ..Criterion::default()
-    };
+    let (net, mat, c) = zero_kappa_case();
     let gamma = 0.05;
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let p = FiberProblem::new(&net, mat, Deformation { gamma, eps: 0.0 }).unwrap();
@@ -142,15 +121,7 @@ fn zero_kappa_floppy_network_relaxes_to_zero_energy_honestly() {
 
 #[test]
 fn strain_steps_across_gamma_c_at_zero_kappa() {
-    let net = floppy_lattice();
-    let mat = Material {
-        mu: 1.0,
-        kappa: 0.0,
-    };
-    let c = Criterion {
-        max_iter: 300,
-        ..Criterion::default()
-    };
+    let (net, mat, c) = zero_kappa_case();
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let mut densities = Vec::new();
     for gamma in [0.05, 0.1, 0.2, 0.4, 0.8, 1.6] {
@@ -179,22 +150,11 @@ fn segment_lengths_differing_by_1e3_relax_and_respond() {
     let ratio =
         ls.iter().cloned().fold(0.0, f64::max) / ls.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(ratio > 500.0);
-    let mat = Material {
-        mu: 1.0,
-        kappa: 1e-4,
-    };
+    let mat = Material::new(1.0, 1e-4).unwrap();
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let r = solve(&net, mat, 0.3, &mut u, &Criterion::default());
     assert_eq!(r.status, Status::Converged, "{r:?}");
-    let p = FiberProblem::new(
-        &net,
-        mat,
-        Deformation {
-            gamma: 0.3,
-            eps: 0.0,
-        },
-    )
-    .unwrap();
+    let p = FiberProblem::new(&net, mat, Deformation::shear(0.3)).unwrap();
     let resp = linear_response(&p, &u);
     assert_ne!(resp.status, ResponseStatus::Failed);
     assert!(resp.k.is_finite() && resp.k > 0.0);
@@ -207,12 +167,15 @@ fn singular_hessian_in_linear_response_is_regularized_not_garbage() {
     // for faer's supernodal factorization, whose singular-pivot detection must also hold.
     for w in [6, 24] {
         let net = triangular(w, w, 1.0, 0);
-        let mat = Material { mu: 1.0, kappa: 0.0 };
+        let mat = Material::new(1.0, 0.0).unwrap();
         let p = FiberProblem::new(&net, mat, Deformation::default()).unwrap();
         let u = vec![0.0; p.n_dof()];
         let r = linear_response(&p, &u);
         let status = r.status;
-        assert!(matches!(status, ResponseStatus::Regularized { .. }), "W={w}: {status:?}");
+        assert!(
+            matches!(status, ResponseStatus::Regularized { .. }),
+            "W={w}: {status:?}"
+        );
         assert!(r.residual <= 1e-8, "W={w}: residual {:e}", r.residual);
         let err = rel(r.k, 3f64.sqrt() / 4.0);
         assert!(err <= 1e-8, "W={w}: K = {} (rel {err:e})", r.k);

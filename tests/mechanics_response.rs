@@ -32,10 +32,7 @@ fn rel(a: f64, b: f64) -> f64 {
 #[test]
 fn full_triangular_lattice_is_affine_with_g_sqrt3_over_4() {
     let net = triangular(6, 6, 1.0, 0);
-    let mat = Material {
-        mu: 1.0,
-        kappa: 0.01,
-    };
+    let mat = Material::new(1.0, 0.01).unwrap();
     let p = FiberProblem::new(&net, mat, Deformation::default()).unwrap();
     let u = vec![0.0; p.n_dof()];
     let r = linear_response(&p, &u);
@@ -51,10 +48,7 @@ fn full_triangular_lattice_is_affine_with_g_sqrt3_over_4() {
 fn diluted() -> (Network, Material) {
     (
         triangular(6, 6, 0.75, 42),
-        Material {
-            mu: 1.0,
-            kappa: 1e-2,
-        },
+        Material::new(1.0, 1e-2).unwrap(),
     )
 }
 
@@ -65,19 +59,13 @@ fn exact_k_matches_finite_difference_of_sigma() {
         (
             "cubic_3d",
             cubic_3d(3, 0.6, 5),
-            Material {
-                mu: 1.0,
-                kappa: 1e-2,
-            },
+            Material::new(1.0, 1e-2).unwrap(),
             0.05,
         ),
         (
             "mikado_like",
             mikado_like(),
-            Material {
-                mu: 1.0,
-                kappa: 1e-3,
-            },
+            Material::new(1.0, 1e-3).unwrap(),
             0.02,
         ),
     ] {
@@ -101,7 +89,7 @@ fn exact_k_matches_finite_difference_of_sigma() {
                 .map(|(a, t)| a + (g - gamma) * t)
                 .collect();
             let x = relax(&net, mat, g, 0.0, &start);
-            FiberProblem::new(&net, mat, Deformation { gamma: g, eps: 0.0 })
+            FiberProblem::new(&net, mat, Deformation::shear(g))
                 .unwrap()
                 .observables(&x)
                 .sigma
@@ -185,10 +173,7 @@ fn normal_strain_derivatives_match_finite_differences() {
 fn scaling_mu_and_kappa_scales_stresses_and_moduli() {
     let (net, mat) = diluted();
     let c = 7.3;
-    let scaled = Material {
-        mu: c * mat.mu,
-        kappa: c * mat.kappa,
-    };
+    let scaled = Material::new(c * mat.mu, c * mat.kappa).unwrap();
     let n = 2 * (net.n_nodes() - 1);
     let (gamma, eps) = (0.2, -0.005);
     let u1 = relax(&net, mat, gamma, eps, &vec![0.0; n]);

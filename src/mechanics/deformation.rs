@@ -28,6 +28,11 @@ impl Deformation {
         Ok(d)
     }
 
+    /// Simple shear γ at ε = 0 (validated where it is used, e.g. `FiberProblem::new`).
+    pub fn shear(gamma: f64) -> Self {
+        Deformation { gamma, eps: 0.0 }
+    }
+
     pub fn validate(&self) -> Result<(), MechanicsError> {
         if !self.gamma.is_finite() {
             return Err(MechanicsError::param("gamma", self.gamma, "finite"));
@@ -113,7 +118,7 @@ mod tests {
         let v = [0.3, -1.7, 0.4];
         let h = 1e-6;
         for (s, dp) in [
-            (Strain::Gamma, Deformation { gamma: h, eps: 0.0 }),
+            (Strain::Gamma, Deformation::shear(h)),
             (Strain::Eps, Deformation { gamma: 0.0, eps: h }),
         ] {
             let fd = dp.apply(v);

@@ -248,10 +248,7 @@ mod tests {
     fn err(net: &Network) -> String {
         FiberProblem::new(
             net,
-            Material {
-                mu: 1.0,
-                kappa: 0.1,
-            },
+            Material::new(1.0, 0.1).unwrap(),
             Deformation::default(),
         )
         .err()
@@ -284,10 +281,7 @@ mod tests {
         let net = triangular(2, 2, 1.0, 0);
         let e = FiberProblem::new(
             &net,
-            Material {
-                mu: 1.0,
-                kappa: f64::INFINITY,
-            },
+            Material::new(1.0, f64::INFINITY).unwrap(),
             Deformation::default(),
         )
         .err()
@@ -295,10 +289,7 @@ mod tests {
         assert!(e.to_string().contains("kappa"));
         let mut p = FiberProblem::new(
             &net,
-            Material {
-                mu: 1.0,
-                kappa: 0.0,
-            },
+            Material::new(1.0, 0.0).unwrap(),
             Deformation::default(),
         )
         .unwrap();

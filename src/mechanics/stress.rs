@@ -150,10 +150,7 @@ mod tests {
         assert!(st.iter().all(|s| s.len() == 2));
         let p = FiberProblem::new(
             &net,
-            Material {
-                mu: 1.0,
-                kappa: 0.1,
-            },
+            Material::new(1.0, 0.1).unwrap(),
             Deformation::default(),
         )
         .unwrap();
@@ -168,10 +165,7 @@ mod tests {
         let eps = -1e-3;
         let p = FiberProblem::new(
             &net,
-            Material {
-                mu: 1.0,
-                kappa: 0.1,
-            },
+            Material::new(1.0, 0.1).unwrap(),
             Deformation { gamma: 0.0, eps },
         )
         .unwrap();
