@@ -281,7 +281,10 @@ mod tests {
         let net = triangular(2, 2, 1.0, 0);
         let e = FiberProblem::new(
             &net,
-            Material::new(1.0, f64::INFINITY).unwrap(),
+            Material {
+                mu: 1.0,
+                kappa: f64::INFINITY,
+            },
             Deformation::default(),
         )
         .err()
