@@ -1,6 +1,7 @@
 //! Hard cases: κ̃ = 1e-8, γ = 10, κ = 0 exactly (floppy), a strain step across γ_c, segment
 //! lengths differing by 10³, and a singular Hessian in the linear-response solve.
 
+use fibernet::linalg::SparseCholesky;
 use fibernet::mechanics::fixtures::{mikado_like, triangular};
 use fibernet::mechanics::{
     Deformation, FiberProblem, Material, ResponseStatus, affine_modulus, linear_response,
@@ -170,6 +171,10 @@ fn singular_hessian_in_linear_response_is_regularized_not_garbage() {
         let mat = Material::new(1.0, 0.0).unwrap();
         let p = FiberProblem::new(&net, mat, Deformation::default()).unwrap();
         let u = vec![0.0; p.n_dof()];
+        let supernodal = SparseCholesky::new(p.hessian(&u).symbolic())
+            .unwrap()
+            .is_supernodal();
+        assert_eq!(supernodal, w == 24, "W={w}: factorization kind");
         let r = linear_response(&p, &u);
         let status = r.status;
         assert!(
