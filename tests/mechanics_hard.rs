@@ -1,8 +1,11 @@
 //! Hard cases: κ̃ = 1e-8, γ = 10, κ = 0 exactly (floppy), a strain step across γ_c, segment
 //! lengths differing by 10³, and a singular Hessian in the linear-response solve.
 
+use fibernet::linalg::SparseCholesky;
 use fibernet::mechanics::fixtures::{mikado_like, triangular};
-use fibernet::mechanics::{affine_modulus, linear_response, Deformation, FiberProblem, Material, ResponseStatus};
+use fibernet::mechanics::{
+    Deformation, FiberProblem, Material, ResponseStatus, affine_modulus, linear_response,
+};
 use fibernet::minimize::newton::Newton;
 use fibernet::minimize::{Criterion, Minimizer, Problem, Report, Status};
 use fibernet::network::graph::Network;
@@ -21,10 +24,19 @@ fn floppy_lattice() -> Network {
     triangular(8, 8, 0.6, 3)
 }
 
+/// The floppy lattice at κ = 0 with a bounded iteration budget.
+fn zero_kappa_case() -> (Network, Material, Criterion) {
+    let c = Criterion {
+        max_iter: 300,
+        ..Criterion::default()
+    };
+    (floppy_lattice(), Material::new(1.0, 0.0).unwrap(), c)
+}
+
 #[test]
 fn tiny_kappa_converges_and_k_matches_fd() {
     let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 1e-8 };
+    let mat = Material::new(1.0, 1e-8).unwrap();
     let c = Criterion::default();
     let gamma = 1e-3;
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
@@ -35,50 +47,70 @@ fn tiny_kappa_converges_and_k_matches_fd() {
     assert_ne!(resp.status, ResponseStatus::Failed);
     let h = 1e-5;
     let sigma_at = |g: f64| {
-        let mut x: Vec<f64> = u.iter().zip(&resp.tangent).map(|(a, t)| a + (g - gamma) * t).collect();
+        let mut x: Vec<f64> = u
+            .iter()
+            .zip(&resp.tangent)
+            .map(|(a, t)| a + (g - gamma) * t)
+            .collect();
         let r = solve(&net, mat, g, &mut x, &c);
         assert_eq!(r.status, Status::Converged, "{r:?}");
-        FiberProblem::new(&net, mat, Deformation { gamma: g, eps: 0.0 }).unwrap().observables(&x).sigma
+        FiberProblem::new(&net, mat, Deformation::shear(g))
+            .unwrap()
+            .observables(&x)
+            .sigma
     };
     let k_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
-    assert!(resp.k > 0.0 && resp.k < 1e-3 * affine_modulus(&net, 1.0), "bending-dominated K = {}", resp.k);
-    assert!(rel(resp.k, k_fd) <= 1e-4, "K = {} vs FD {k_fd} (rel {:e})", resp.k, rel(resp.k, k_fd));
+    assert!(
+        resp.k > 0.0 && resp.k < 1e-3 * affine_modulus(&net, 1.0),
+        "bending-dominated K = {}",
+        resp.k
+    );
+    assert!(
+        rel(resp.k, k_fd) <= 1e-4,
+        "K = {} vs FD {k_fd} (rel {:e})",
+        resp.k,
+        rel(resp.k, k_fd)
+    );
 }
 
 #[test]
 fn large_strain_gamma_10_is_exact_and_converges() {
     let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 1e-3 };
+    let mat = Material::new(1.0, 1e-3).unwrap();
     let c = Criterion::default();
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let mut prev = 0.0;
     for gamma in [0.3, 1.0, 2.0, 4.0, 7.0, 10.0] {
-        let p = FiberProblem::new(&net, mat, Deformation { gamma: prev, eps: 0.0 }).unwrap();
+        let p = FiberProblem::new(&net, mat, Deformation::shear(prev)).unwrap();
         if prev > 0.0 {
             let t = linear_response(&p, &u).tangent;
-            u.iter_mut().zip(&t).for_each(|(a, t)| *a += (gamma - prev) * t);
+            u.iter_mut()
+                .zip(&t)
+                .for_each(|(a, t)| *a += (gamma - prev) * t);
         }
         let r = solve(&net, mat, gamma, &mut u, &c);
         assert_eq!(r.status, Status::Converged, "γ = {gamma}: {r:?}");
         prev = gamma;
     }
-    let p = FiberProblem::new(&net, mat, Deformation { gamma: 10.0, eps: 0.0 }).unwrap();
+    let p = FiberProblem::new(&net, mat, Deformation::shear(10.0)).unwrap();
     let o = p.observables(&u);
     assert!(o.sigma.is_finite() && o.sigma > 0.0 && o.tau < 0.0, "{o:?}");
 }
 
 #[test]
 fn zero_kappa_floppy_network_relaxes_to_zero_energy_honestly() {
-    let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 0.0 };
-    let c = Criterion { max_iter: 300, ..Criterion::default() };
+    let (net, mat, c) = zero_kappa_case();
     let gamma = 0.05;
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let p = FiberProblem::new(&net, mat, Deformation { gamma, eps: 0.0 }).unwrap();
     let e_affine = p.energy(&u);
     let r = Newton::new().minimize(&p, &mut u, &c);
     assert!(u.iter().all(|x| x.is_finite()) && r.energy.is_finite());
-    assert!(r.energy <= 1e-12 * e_affine, "E = {:e} of affine {e_affine:e}", r.energy);
+    assert!(
+        r.energy <= 1e-12 * e_affine,
+        "E = {:e} of affine {e_affine:e}",
+        r.energy
+    );
     // The force scale vanishes, so the criterion falls back to |g| ≤ tol·abs_floor, which may
     // lie below the rounding floor of |g|: then the honest outcome is Stalled, early.
     match r.status {
@@ -90,15 +122,16 @@ fn zero_kappa_floppy_network_relaxes_to_zero_energy_honestly() {
 
 #[test]
 fn strain_steps_across_gamma_c_at_zero_kappa() {
-    let net = floppy_lattice();
-    let mat = Material { mu: 1.0, kappa: 0.0 };
-    let c = Criterion { max_iter: 300, ..Criterion::default() };
+    let (net, mat, c) = zero_kappa_case();
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let mut densities = Vec::new();
     for gamma in [0.05, 0.1, 0.2, 0.4, 0.8, 1.6] {
         let r = solve(&net, mat, gamma, &mut u, &c);
         assert!(r.energy.is_finite());
-        assert!(r.status == Status::Converged || r.status == Status::Stalled, "γ = {gamma}: {r:?}");
+        assert!(
+            r.status == Status::Converged || r.status == Status::Stalled,
+            "γ = {gamma}: {r:?}"
+        );
         if r.status == Status::Stalled {
             // Only the exactly floppy (zero-force-scale) steps may stall at the rounding floor.
             assert!(r.energy < 1e-25, "γ = {gamma}: {r:?}");
@@ -115,13 +148,14 @@ fn strain_steps_across_gamma_c_at_zero_kappa() {
 fn segment_lengths_differing_by_1e3_relax_and_respond() {
     let net = mikado_like();
     let ls: Vec<f64> = net.segments.iter().map(|s| s.rest_length).collect();
-    let ratio = ls.iter().cloned().fold(0.0, f64::max) / ls.iter().cloned().fold(f64::INFINITY, f64::min);
+    let ratio =
+        ls.iter().cloned().fold(0.0, f64::max) / ls.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(ratio > 500.0);
-    let mat = Material { mu: 1.0, kappa: 1e-4 };
+    let mat = Material::new(1.0, 1e-4).unwrap();
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let r = solve(&net, mat, 0.3, &mut u, &Criterion::default());
     assert_eq!(r.status, Status::Converged, "{r:?}");
-    let p = FiberProblem::new(&net, mat, Deformation { gamma: 0.3, eps: 0.0 }).unwrap();
+    let p = FiberProblem::new(&net, mat, Deformation::shear(0.3)).unwrap();
     let resp = linear_response(&p, &u);
     assert_ne!(resp.status, ResponseStatus::Failed);
     assert!(resp.k.is_finite() && resp.k > 0.0);
@@ -130,15 +164,28 @@ fn segment_lengths_differing_by_1e3_relax_and_respond() {
 #[test]
 fn singular_hessian_in_linear_response_is_regularized_not_garbage() {
     // κ = 0: the transverse motion of every midpoint is a zero mode of H. The full lattice
-    // still deforms affinely, so K = G_aff = √3/4 exactly.
-    let net = triangular(6, 6, 1.0, 0);
-    let p = FiberProblem::new(&net, Material { mu: 1.0, kappa: 0.0 }, Deformation::default()).unwrap();
-    let u = vec![0.0; p.n_dof()];
-    let r = linear_response(&p, &u);
-    assert!(matches!(r.status, ResponseStatus::Regularized { .. }), "{:?} residual {:e}", r.status, r.residual);
-    assert!(r.residual <= 1e-8);
-    assert!(rel(r.k, 3f64.sqrt() / 4.0) <= 1e-8, "K = {} (rel {:e})", r.k, rel(r.k, 3f64.sqrt() / 4.0));
-    // The tangent is unique only up to zero modes; rounding noise in Ξ (~1e-16) along them is
-    // amplified by 1/shift, so only finiteness and the solve residual are asserted.
-    assert!(r.tangent.iter().all(|t| t.is_finite()));
+    // still deforms affinely, so K = G_aff = √3/4 exactly. The W = 24 case is large enough
+    // for faer's supernodal factorization, whose singular-pivot detection must also hold.
+    for w in [6, 24] {
+        let net = triangular(w, w, 1.0, 0);
+        let mat = Material::new(1.0, 0.0).unwrap();
+        let p = FiberProblem::new(&net, mat, Deformation::default()).unwrap();
+        let u = vec![0.0; p.n_dof()];
+        let supernodal = SparseCholesky::new(p.hessian(&u).symbolic())
+            .unwrap()
+            .is_supernodal();
+        assert_eq!(supernodal, w == 24, "W={w}: factorization kind");
+        let r = linear_response(&p, &u);
+        let status = r.status;
+        assert!(
+            matches!(status, ResponseStatus::Regularized { .. }),
+            "W={w}: {status:?}"
+        );
+        assert!(r.residual <= 1e-8, "W={w}: residual {:e}", r.residual);
+        let err = rel(r.k, 3f64.sqrt() / 4.0);
+        assert!(err <= 1e-8, "W={w}: K = {} (rel {err:e})", r.k);
+        // The tangent is unique only up to zero modes; rounding noise in Ξ (~1e-16) along
+        // them is amplified by 1/shift, so only finiteness and the residual are asserted.
+        assert!(r.tangent.iter().all(|t| t.is_finite()));
+    }
 }
