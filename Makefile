@@ -14,10 +14,11 @@ STAGES       := generate linear sweep extract fit claims plot
 figures: build                 ## all figures of the paper profile (default)
 	$(RUN)
 
-check: build                   ## ci profile, including the fitted-exponent checks (non-zero exit on failure)
+check: build                   ## ci profile, then its fitted-exponent checks (non-zero exit on failure)
 	$(FIBERNET) run --profile ci -j $(JOBS) --quiet
+	$(FIBERNET) check --profile ci
 
-test:                          ## unit + integration tests, then the ci checks
+test: build                    ## unit + integration tests, then the ci checks
 	$(CARGO) test --release
 	$(MAKE) check
 
@@ -30,8 +31,8 @@ speed-report: build            ## benchmark cases of pipeline.toml's [bench] as 
 $(STAGES): build               ## one stage and what it needs, e.g. `make sweep PROFILE=ci`
 	$(RUN) --stage $@
 
-build:
-	$(CARGO) build --release
+build:                         ## one build for binary, tests and benches (same features: no second build)
+	$(CARGO) build --release --all-targets
 
 clean: build                   ## remove the task store (committed tables and figures stay)
 	$(FIBERNET) clean
