@@ -15,8 +15,8 @@ figures: build                 ## all figures of the paper profile (default)
 	$(RUN)
 
 check: build                   ## ci profile, then its fitted-exponent checks (non-zero exit on failure)
-	$(FIBERNET) run --profile ci -j $(JOBS) --quiet
-	$(FIBERNET) check --profile ci
+	$(FIBERNET) --results ci/results run --profile ci -j $(JOBS) --quiet
+	$(FIBERNET) --results ci/results check
 
 test: build                    ## unit + integration tests, then the ci checks
 	$(CARGO) test --release

@@ -16,7 +16,8 @@ use crate::pipeline::{lock, planner, validate};
 #[derive(Parser, Debug)]
 #[command(name = "fibernet", version, about = "Reproducible pipeline for sub-isostatic athermal fiber networks")]
 struct Cli {
-    /// Results directory: the store, the tidy tables and the figures live below it.
+    /// Results directory: the store and the tidy tables live below it; figures go to the
+    /// `figures` directory beside it (`results` → `figures`).
     #[arg(long, global = true, default_value = "results")]
     results: PathBuf,
     #[command(subcommand)]
