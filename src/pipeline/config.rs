@@ -155,6 +155,8 @@ pub struct RawNeed {
     pub network: Spanned<String>,
     pub protocol: Option<Spanned<String>>,
     pub linear: Option<Spanned<Vec<Spanned<f64>>>>,
+    /// Draw the network undeformed and relaxed at this shear strain (network figures).
+    pub view: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -222,6 +224,8 @@ pub enum Need {
     Sweep { network: String, protocol: String },
     /// Linear modulus G of `network` at these κ̃ only (no sweep).
     Linear { network: String, kappa_tilde: Vec<f64> },
+    /// Realization 0 of `network` drawn undeformed and relaxed at shear `gamma` (κ̃ = 1e-3).
+    View { network: String, gamma: f64 },
 }
 
 /// A checked figure.

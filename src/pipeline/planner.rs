@@ -11,6 +11,7 @@
 //! fit/{net}/{protocol}                     fits over κ̃ of one network family     <- extracts, curves
 //! fit/global                               fits across families (ζ, L_r, A, B, χ) <- fits, extracts, linears
 //! claims                                   the claims scorecard                    <- fit/global, fits
+//! view/{net}                               r0 undeformed + relaxed at large γ     <- generate r0
 //! plot/{figure}                            one figure                              <- its needs (+ fit/global)
 //! bench/{net}/{protocol}                   one benchmark case (only with --stage bench) <- generate r0
 //! ```
@@ -47,6 +48,9 @@ impl Builder {
 fn params(pairs: Vec<(&str, toml::Value)>) -> Params {
     pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
 }
+
+/// κ̃ of the relaxed state a network figure shows.
+pub const VIEW_KAPPA_TILDE: f64 = 1e-3;
 
 /// Names of the tasks one `Need::Sweep` brings in, per κ̃ (in protocol order).
 struct SweepFamily {
@@ -147,6 +151,11 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                             global_inputs.push(t);
                         }
                     }
+                }
+                Need::View { network, gamma } => {
+                    let g = generate(&mut b, network, 0);
+                    let p = params(vec![("set", network.as_str().into()), ("gamma", (*gamma).into()), ("kappa_tilde", VIEW_KAPPA_TILDE.into())]);
+                    fig_inputs.push(b.add(format!("view/{network}"), "view", p, vec![g]));
                 }
                 Need::Sweep { network, protocol } => {
                     fig_inputs.push(generate(&mut b, network, 0));

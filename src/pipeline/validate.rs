@@ -221,6 +221,14 @@ impl At<'_> {
                 return Err(self.err(r.network.span(), format!("{key}.network"), format!("undefined network `{net}`; defined: {}", names(nets))));
             }
             needs.push(match (&r.protocol, &r.linear) {
+                (None, None) if r.view.is_some() => {
+                    let v = r.view.as_ref().expect("checked");
+                    let gamma = self.check(v, &format!("{key}.view"), |g| g > 1e-3 && g <= 10.0, "1e-3 < view ≤ 10 (shear strain)")?;
+                    Need::View { network: net.clone(), gamma }
+                }
+                (Some(_), _) | (_, Some(_)) if r.view.is_some() => {
+                    return Err(self.err(n.span(), key.clone(), "each need has exactly one of protocol = \"…\" | linear = [κ̃, …] | view = γ".into()));
+                }
                 (Some(p), None) => {
                     if !protos.contains_key(p.get_ref()) {
                         return Err(self.err(p.span(), format!("{key}.protocol"), format!("undefined protocol `{}`; defined: {}", p.get_ref(), names(protos))));
@@ -237,7 +245,7 @@ impl At<'_> {
                     }
                     Need::Linear { network: net.clone(), kappa_tilde: ks }
                 }
-                _ => return Err(self.err(n.span(), key.clone(), "each need has exactly one of protocol = \"…\" | linear = [κ̃, …]".into())),
+                _ => return Err(self.err(n.span(), key.clone(), "each need has exactly one of protocol = \"…\" | linear = [κ̃, …] | view = γ".into())),
             });
         }
         let global = f.global.as_ref().is_some_and(|g| *g.get_ref());

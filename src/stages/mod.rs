@@ -7,6 +7,7 @@ mod linear;
 mod network_task;
 mod params;
 mod sweep;
+mod view;
 
 use crate::pipeline::stage::Registry;
 
@@ -16,5 +17,6 @@ pub fn registry() -> Registry {
     r.register(Box::new(generate::Generate));
     r.register(Box::new(linear::Linear));
     r.register(Box::new(sweep::Sweep));
+    r.register(Box::new(view::View));
     r
 }

@@ -47,6 +47,20 @@ fn norm(v: impl Iterator<Item = f64>) -> f64 {
 
 /// Runs `p` on `net`; `on_step(done, total)` after every recorded strain.
 pub fn run_sweep(net: &Network, p: &SweepProtocol, on_step: &mut dyn FnMut(usize, usize)) -> Result<Vec<SweepRow>> {
+    run_sweep_to_state(net, p, on_step).map(|(rows, _)| rows)
+}
+
+/// The relaxed state at the last recorded strain of a sweep.
+#[derive(Clone, Debug)]
+pub struct FinalState {
+    pub gamma: f64,
+    pub eps: f64,
+    /// Non-affine displacements u of nodes 1.. (node 0 is pinned), `dim` per node.
+    pub u: Vec<f64>,
+}
+
+/// Like [`run_sweep`], and also returns the relaxed state at the last strain.
+pub fn run_sweep_to_state(net: &Network, p: &SweepProtocol, on_step: &mut dyn FnMut(usize, usize)) -> Result<(Vec<SweepRow>, FinalState)> {
     p.validate()?;
     let eps_start = -p.mode.eps0();
     let problem = FiberProblem::new(net, Material::new(1.0, p.kappa)?, Deformation { gamma: 0.0, eps: eps_start })?;
@@ -76,7 +90,7 @@ pub fn run_sweep(net: &Network, p: &SweepProtocol, on_step: &mut dyn FnMut(usize
     for (r, k) in rows.iter_mut().zip(finite_difference_k((start.gamma, start.obs.sigma), &points)) {
         r.k_fd = k;
     }
-    Ok(rows)
+    Ok((rows, FinalState { gamma: current.gamma, eps: current.eps, u: current.u }))
 }
 
 fn row(s: &State, k: f64, c: Cost, wall_time_s: f64) -> SweepRow {

@@ -12,7 +12,7 @@ pub mod relax;
 pub mod row;
 
 pub use cli::{SweepArgs, run_sweep_cmd};
-pub use driver::run_sweep;
+pub use driver::{FinalState, run_sweep, run_sweep_to_state};
 pub use linear::linear_modulus;
 pub use protocol::{BoundaryMode, ProtocolError, SolverKind, SweepProtocol, log_grid};
 pub use row::{LinearRow, SweepRow, finite_difference_k, rows_to_dataframe};

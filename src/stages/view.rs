@@ -1,0 +1,103 @@
+//! Stage `view`: one network drawn undeformed and relaxed at a large strain, segment by
+//! segment, with each segment's tension μλ (the table behind the `network_<arch>` figures).
+//! The strained state is the end of a quasi-static sweep (log grid, 4 steps per decade, Newton)
+//! from γ = 1e-3 to the requested γ at the requested κ̃.
+
+use anyhow::Result;
+use polars::prelude::{Column, DataFrame, DataType};
+
+use super::network_task::load;
+use super::params::f64_of;
+use crate::mechanics::Deformation;
+use crate::network::graph::Network;
+use crate::pipeline::planner::strain_steps;
+use crate::pipeline::stage::{Stage, TaskCtx};
+use crate::sweep::{SweepProtocol, run_sweep_to_state};
+
+pub struct View;
+
+/// Segments kept in the drawing: all in 2D; in 3D the slab of the lowest quarter in z.
+fn drawn(net: &Network, i: usize) -> bool {
+    if net.dim < 3 {
+        return true;
+    }
+    let s = &net.segments[i];
+    let z = 0.5 * (net.positions[s.a as usize][2] + net.positions[s.b as usize][2]);
+    z < 0.25 * net.box_lengths[2]
+}
+
+/// One row per drawn segment: unwrapped end points r_a = F X_a + u_a and r_a + d, and μλ.
+fn segment_rows(net: &Network, def: &Deformation, u: &[f64], state: &str, rows: &mut Rows) {
+    let d = net.dim;
+    let disp = |node: usize| -> [f64; 3] {
+        let mut v = [0.0; 3];
+        if node > 0 && !u.is_empty() {
+            v[..d].copy_from_slice(&u[(node - 1) * d..node * d]);
+        }
+        v
+    };
+    for i in (0..net.segments.len()).filter(|&i| drawn(net, i)) {
+        let s = &net.segments[i];
+        let (xa, d0) = (def.apply(net.positions[s.a as usize]), def.apply(net.reference_vector(s)));
+        let (ua, ub) = (disp(s.a as usize), disp(s.b as usize));
+        let a: Vec<f64> = (0..3).map(|k| xa[k] + ua[k]).collect();
+        let seg: Vec<f64> = (0..3).map(|k| d0[k] + ub[k] - ua[k]).collect();
+        let len = seg.iter().map(|x| x * x).sum::<f64>().sqrt();
+        rows.state.push(state.to_string());
+        rows.gamma.push(def.gamma);
+        rows.x0.push(a[0]);
+        rows.y0.push(a[1]);
+        rows.x1.push(a[0] + seg[0]);
+        rows.y1.push(a[1] + seg[1]);
+        rows.tension.push((len - s.rest_length) / s.rest_length);
+    }
+}
+
+#[derive(Default)]
+struct Rows {
+    state: Vec<String>,
+    gamma: Vec<f64>,
+    x0: Vec<f64>,
+    y0: Vec<f64>,
+    x1: Vec<f64>,
+    y1: Vec<f64>,
+    tension: Vec<f64>,
+}
+
+impl Stage for View {
+    fn name(&self) -> &str {
+        "view"
+    }
+
+    fn version(&self) -> u32 {
+        1
+    }
+
+    fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+        let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
+        let gamma = f64_of(ctx.params, "gamma")?;
+        let kappa_tilde = f64_of(ctx.params, "kappa_tilde")?;
+        let seed = inputs[0].column("seed")?.cast(&DataType::UInt64)?.u64()?.get(0).unwrap_or(0);
+        let mut pr = SweepProtocol::new(info.kappa(kappa_tilde), strain_steps(1e-3, gamma, 4));
+        pr.seed = seed;
+        pr.tol = 1e-8;
+        let (_, last) = run_sweep_to_state(&net, &pr, &mut |_, _| {})?;
+        let mut rows = Rows::default();
+        segment_rows(&net, &Deformation::shear(0.0), &[], "undeformed", &mut rows);
+        segment_rows(&net, &Deformation { gamma: last.gamma, eps: last.eps }, &last.u, "strained", &mut rows);
+        let n = rows.state.len();
+        let f = |name: &str, v: Vec<f64>| Column::new(name.into(), v);
+        let cols = vec![
+            Column::new("set".into(), vec![info.set.as_str(); n]),
+            Column::new("arch".into(), vec![info.arch.as_str(); n]),
+            Column::new("state".into(), rows.state),
+            f("gamma", rows.gamma),
+            f("x0", rows.x0),
+            f("y0", rows.y0),
+            f("x1", rows.x1),
+            f("y1", rows.y1),
+            f("tension", rows.tension),
+        ];
+        Ok(DataFrame::new(n, cols)?)
+    }
+}
