@@ -1,0 +1,57 @@
+//! Fig. 2: collapse of the linear modulus with the non-affinity length λ_NA = l_c (l_c/l_b)^ζ
+//! (Eq. 5), G/G_aff ∼ (L/λ_NA)^{2/ζ} (Eq. 6); with l_b = √(κ/μ), l_c/l_b = κ̃^{−1/2}, so
+//! L/λ_NA = (L/l_c) κ̃^{ζ/2}. (b) uses L − L_r in place of L; its inset plots G/G_aff against
+//! κ̃ (L − L_r)², lengths in units of l_c. ζ and L_r come from `fits` (scope `lattice`).
+
+use anyhow::Result;
+
+use super::chart::{Figure, Panel, Series};
+use super::families::{l_color, power_guide, set_marker};
+use super::style::{self, Dash};
+use super::tables::{TableSet, fit_value};
+
+/// Points (x(L/l_c, κ̃), G/G_aff), one series per set.
+fn collapse(t: &TableSet, x_label: &str, x_of: impl Fn(f64, f64) -> f64) -> Result<Panel> {
+    let lin = t.table("linear")?.nonempty()?;
+    let mut p = Panel::new(x_label, "G/G_{aff}", true, true);
+    for set in lin.distinct_str("set")? {
+        let r = lin.eq("set", &set)?;
+        let (l, kt, g, ga) = (r.f64("l_over_lc")?, r.f64("kappa_tilde")?, r.f64("g")?, r.f64("g_aff")?);
+        let arch = r.str("arch")?.first().cloned().unwrap_or_default();
+        let mut pts: Vec<(f64, f64)> = (0..l.len()).map(|i| (x_of(l[i], kt[i]), g[i] / ga[i])).collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (x, y) = pts.into_iter().unzip();
+        let label = format!("{arch}, L/l_{{c}} = {}", l[0]);
+        p.series.push(Series::scatter(label, x, y, l_color(l[0]), set_marker(&arch, l[0]), true));
+    }
+    Ok(p)
+}
+
+/// Slope-2/ζ guide through the geometric middle of the bend-dominated points (G/G_aff < 0.1).
+fn slope_guide(p: &mut Panel, zeta: f64) {
+    let pts: Vec<(f64, f64)> = p.series.iter().flat_map(|s| s.x.iter().copied().zip(s.y.iter().copied())).filter(|&(x, y)| x > 0.0 && y > 0.0 && y < 0.1).collect();
+    if pts.is_empty() {
+        return;
+    }
+    let n = pts.len() as f64;
+    let (lx, ly) = pts.iter().fold((0.0, 0.0), |a, &(x, y)| (a.0 + x.log10() / n, a.1 + y.log10() / n));
+    let (x0, x1) = pts.iter().fold((f64::INFINITY, 0.0f64), |a, &(x, _)| (a.0.min(x), a.1.max(x)));
+    let a = 10f64.powf(ly - 2.0 / zeta * lx);
+    p.guides.push(power_guide(&format!("slope 2/ζ = {:.1}", 2.0 / zeta), a, 2.0 / zeta, x0, x1, Dash::Dashed, style::BLACK));
+}
+
+pub fn fig2a(t: &TableSet) -> Result<Figure> {
+    let zeta = fit_value(t, "zeta", "lattice")?;
+    let mut main = collapse(t, "L/λ_{NA}", |l, kt| l * kt.powf(zeta / 2.0))?;
+    slope_guide(&mut main, zeta);
+    Ok(Figure { main, insets: vec![] })
+}
+
+pub fn fig2b(t: &TableSet) -> Result<Figure> {
+    let zeta = fit_value(t, "zeta", "lattice")?;
+    let l_r = fit_value(t, "L_r", "lattice")?;
+    let mut main = collapse(t, "(L − L_{r})/λ_{NA}", |l, kt| (l - l_r) * kt.powf(zeta / 2.0))?;
+    slope_guide(&mut main, zeta);
+    let inset = collapse(t, "~{κ}(L − L_{r})^{2}", |l, kt| kt * (l - l_r).powi(2))?.without_legend();
+    Ok(Figure { main, insets: vec![inset] })
+}

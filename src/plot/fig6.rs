@@ -1,0 +1,80 @@
+//! Fig. 6: the onset strain γ₀. (a) γ₀ of the most floppy network of each 2D lattice vs L/l_c
+//! with γ_g = A (l_c/L)² (Eq. 9); (b) γ₀ vs κ̃ for each set with the fitted γ₀ = γ_g + Bκ̃
+//! (Eq. 11) dashed; (c) the collapse (γ₀ − γ_g)/γ_g vs Bκ̃/γ_g onto y = x.
+//! A, γ_g and B come from `fits` (A: scope `all`; γ_g, B: scope = set).
+
+use anyhow::Result;
+
+use super::chart::{Figure, Panel, Series};
+use super::families::{l_color, observables, power_guide, set_marker};
+use super::sets;
+use super::style::{self, Dash, Marker};
+use super::tables::{TableSet, fit_value};
+
+const ALL: [&str; 6] = [sets::TRI_L3, sets::TRI_L6, sets::TRI_L9, sets::TRI_L15, sets::FCC, sets::MIKADO];
+
+/// Legend name, L/l_c, marker and colour of a set.
+fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::style::RGBColor)> {
+    let o = observables(t, set, "fixed")?;
+    let arch = o.str("arch")?.first().cloned().unwrap_or_default();
+    let l = o.scalar("l_over_lc")?;
+    let name = match arch.as_str() {
+        "fcc" => format!("3D lattice, L/l_{{c}} ≈ {l}"),
+        "mikado" => format!("Mikado, L/l_{{c}} ≈ {l}"),
+        _ => format!("L/l_{{c}} = {l}"),
+    };
+    Ok((name, l, set_marker(&arch, l), l_color(l)))
+}
+
+pub fn fig6a(t: &TableSet) -> Result<Figure> {
+    let mut main = Panel::new("L/l_{c}", "γ_{0}", true, true);
+    let (mut x, mut y) = (vec![], vec![]);
+    for set in sets::LATTICES {
+        let o = observables(t, set, "fixed")?;
+        let (kt, g0) = o.xy("kappa_tilde", "gamma_0")?;
+        if !kt.is_empty() {
+            x.push(o.scalar("l_over_lc")?);
+            y.push(g0[0]);
+        }
+    }
+    let a = fit_value(t, "A", "all")?;
+    let (x0, x1) = (x.iter().copied().fold(f64::INFINITY, f64::min), x.iter().copied().fold(0.0, f64::max));
+    main.guides.push(power_guide(&format!("{a:.2}(l_{{c}}/L)^{{2}}"), a, -2.0, x0 / 1.3, x1 * 1.3, Dash::Dashed, style::BLACK));
+    main.series.push(Series::scatter("γ_{0}, smallest ~{κ}", x, y, style::BLACK, Marker::Circle, true));
+    Ok(Figure { main, insets: vec![] })
+}
+
+pub fn fig6b(t: &TableSet) -> Result<Figure> {
+    let mut main = Panel::new("~{κ}", "γ_{0}", true, true);
+    for set in ALL {
+        let (name, _, marker, color) = describe(t, set)?;
+        let (kt, g0) = observables(t, set, "fixed")?.xy("kappa_tilde", "gamma_0")?;
+        let (gg, b) = (fit_value(t, "gamma_g", set)?, fit_value(t, "B", set)?);
+        let fit: Vec<f64> = kt.iter().map(|k| gg + b * k).collect();
+        main.guides.push(Series::line("", kt.clone(), fit, color, Dash::Dashed));
+        main.series.push(Series::scatter(name, kt, g0, color, marker, marker != Marker::Circle));
+    }
+    main.guides.push(Series::line("γ_{g} + B~{κ}", vec![], vec![], style::GREY, Dash::Dashed));
+    Ok(Figure { main, insets: vec![] })
+}
+
+pub fn fig6c(t: &TableSet) -> Result<Figure> {
+    let mut main = Panel::new("B~{κ}/γ_{g}", "(γ_{0} − γ_{g})/γ_{g}", true, true);
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for set in ALL {
+        let (name, _, marker, color) = describe(t, set)?;
+        let (kt, g0) = observables(t, set, "fixed")?.xy("kappa_tilde", "gamma_0")?;
+        let (gg, b) = (fit_value(t, "gamma_g", set)?, fit_value(t, "B", set)?);
+        let x: Vec<f64> = kt.iter().map(|k| b * k / gg).collect();
+        let y: Vec<f64> = g0.iter().map(|g| (g - gg) / gg).collect();
+        x.iter().filter(|v| **v > 0.0).for_each(|&v| {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        });
+        main.series.push(Series::scatter(name, x, y, color, marker, marker != Marker::Circle));
+    }
+    if hi > 0.0 {
+        main.guides.push(power_guide("y = x", 1.0, 1.0, lo, hi, Dash::Dashed, style::BLACK));
+    }
+    Ok(Figure { main, insets: vec![] })
+}

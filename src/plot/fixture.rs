@@ -1,0 +1,270 @@
+//! A synthetic `TableSet` with the schemas of docs/tables.md and plausible shapes (power laws
+//! with the paper's exponents: G ∼ κ̃ then κ̃⁰, γ₀ = γ_g + Bκ̃ with γ_g = (l_c/L)², |τ| ∼ γ²),
+//! so that every figure can be drawn and tested without running physics. Not physics: the
+//! numbers only have to look like the paper's.
+
+use polars::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::sets;
+use super::tables::TableSet;
+
+/// (set, arch, L/l_c, z, ρ̃, l_c)
+const SETS: [(&str, &str, f64, f64, f64, f64); 6] = [
+    (sets::TRI_L3, "triangular", 3.0, 3.2, 0.55, 1.4),
+    (sets::TRI_L6, "triangular", 6.0, 3.6, 0.75, 1.2),
+    (sets::TRI_L9, "triangular", 9.0, 3.8, 0.85, 1.1),
+    (sets::TRI_L15, "triangular", 15.0, 3.9, 0.92, 1.05),
+    (sets::MIKADO, "mikado", 11.0, 3.6, 0.40, 0.09),
+    (sets::FCC, "fcc", 3.0, 3.2, 0.35, 1.0),
+];
+const ZETA: f64 = 0.4;
+const L_R: f64 = 1.5;
+const B: f64 = 30.0;
+const CURVE_KAPPAS: [f64; 5] = [0.0, 1e-5, 1e-4, 1e-3, 1e-2];
+
+fn g_aff(rho: f64) -> f64 {
+    0.3 * rho
+}
+
+/// Linear modulus: G/G_aff = x^{2/ζ}/(1 + x^{2/ζ}), x = ((L − L_r)/l_c) κ̃^{ζ/2}.
+fn g_linear(l: f64, rho: f64, kt: f64) -> f64 {
+    let x = (l - L_R).max(0.3) * kt.powf(ZETA / 2.0);
+    let p = x.powf(2.0 / ZETA);
+    g_aff(rho) * p / (1.0 + p)
+}
+
+fn gamma_0(l: f64, kt: f64) -> f64 {
+    (1.0 / (l * l) + B * kt).min(0.5)
+}
+
+fn gamma_c(l: f64) -> f64 {
+    3.0 / (l * l)
+}
+
+struct Curve {
+    gamma: Vec<f64>,
+    k: Vec<f64>,
+    sigma: Vec<f64>,
+    tau: Vec<f64>,
+    energy: Vec<f64>,
+    bend: Vec<f64>,
+    excess: Vec<f64>,
+}
+
+/// K(γ) = G (1 + (γ/γ₀)²) + K_s(γ) with the κ̃-independent stretching part K_s; σ = ∫K dγ.
+fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
+    let gamma: Vec<f64> = (0..41).map(|i| 10f64.powf(-3.0 + 4.0 * i as f64 / 40.0)).collect();
+    let (g, g0, gc) = (g_linear(l, rho, kt), gamma_0(l, kt), gamma_c(l));
+    let k: Vec<f64> = gamma
+        .iter()
+        .map(|&x| {
+            let ks = 0.1 * rho * (x / gc).powi(3) / (1.0 + (x / gc).powi(2));
+            let bend = match mode {
+                "free" => g,
+                _ => g * (1.0 + (x / g0).powi(2)),
+            };
+            let soft = if dip { 1.0 - 0.08 * (-((x / (0.4 * g0)).ln()).powi(2)).exp() } else { 1.0 };
+            bend * soft + ks
+        })
+        .collect();
+    let mut sigma = vec![k[0] * gamma[0]];
+    let mut energy = vec![0.5 * k[0] * gamma[0] * gamma[0]];
+    for i in 1..gamma.len() {
+        let dg = gamma[i] - gamma[i - 1];
+        sigma.push(sigma[i - 1] + 0.5 * (k[i] + k[i - 1]) * dg);
+        energy.push(energy[i - 1] + 0.5 * (sigma[i] + sigma[i - 1]) * dg);
+    }
+    let tau = gamma.iter().zip(&sigma).map(|(&x, &s)| -0.8 * s * x / (x + g0)).collect();
+    let bend = gamma.iter().map(|&x| 1.0 / (1.0 + (x / gc).powi(2))).collect();
+    let excess = gamma.iter().map(|&x| 0.05 * x * x * (1.0 + (x / g0).powi(2)) / (1.0 + (x / gc).powi(4))).collect();
+    Curve { gamma, k, sigma, tau, energy, bend, excess }
+}
+
+fn curves_and_observables() -> (DataFrame, DataFrame) {
+    let mut c: [Vec<f64>; 13] = Default::default();
+    let (mut cs, mut ca, mut cm) = (vec![], vec![], vec![]);
+    let mut o: [Vec<f64>; 20] = Default::default();
+    let (mut os, mut oa, mut om, mut orule) = (vec![], vec![], vec![], vec![]);
+    for &(set, arch, l, z, rho, lc) in &SETS {
+        let modes: &[&str] = match set {
+            sets::TRI_L3 => &["fixed", "free"],
+            sets::TRI_L9 => &["fixed", "prestrain"],
+            _ => &["fixed"],
+        };
+        for &mode in modes {
+            for &kt in &CURVE_KAPPAS {
+                if kt == 0.0 && mode != "fixed" {
+                    continue;
+                }
+                let cv = curve(l, rho, kt, mode, set == sets::TRI_L9 && mode == "fixed");
+                for i in 0..cv.gamma.len() {
+                    cs.push(set);
+                    ca.push(arch);
+                    cm.push(mode);
+                    let u = cv.energy[i];
+                    let vals = [kt, cv.gamma[i], 4.0, cv.sigma[i], 0.05 * cv.sigma[i], cv.tau[i], 0.05 * cv.tau[i].abs(), cv.k[i], 0.05 * cv.k[i], u * (1.0 - cv.bend[i]), u * cv.bend[i], cv.bend[i], cv.excess[i]];
+                    for (col, v) in c.iter_mut().zip(vals) {
+                        col.push(v);
+                    }
+                }
+                if kt == 0.0 {
+                    continue;
+                }
+                let (g, g0) = (g_linear(l, rho, kt), gamma_0(l, kt));
+                let s0 = 4.0 / 3.0 * g * g0;
+                let alpha = 1.0 + 0.6 / (1.0 + kt / 1e-3);
+                let vals = [
+                    kt, -1.0, z, l, lc, rho, g, g_aff(rho), g0, s0, -0.4 * s0, 2.0 * g, gamma_c(l), 1.1 * gamma_c(l), 1.0 / g0, alpha, alpha,
+                    0.5 * g, 40.0 * kt * kt * l.powi(4), 0.0,
+                ];
+                for (col, v) in o.iter_mut().zip(vals) {
+                    col.push(v);
+                }
+                os.push(set);
+                oa.push(arch);
+                om.push(mode);
+                orule.push("k_over_g_1.1");
+            }
+        }
+    }
+    let n = |s: &str| s.to_string();
+    let mut cols: Vec<Column> = vec![Column::new(n("set").into(), cs), Column::new(n("arch").into(), ca)];
+    let cnames = ["kappa_tilde", "gamma", "n", "sigma", "sigma_sem", "tau", "tau_sem", "k", "k_sem", "u_stretch", "u_bend", "bend_fraction", "excess_length"];
+    cols.insert(2, Column::new("mode".into(), cm));
+    for (name, v) in cnames.iter().zip(c) {
+        cols.push(Column::new((*name).into(), v));
+    }
+    cols.push(Column::new("excess_length_sem".into(), vec![0.0; cols[0].len()]));
+    let curves = DataFrame::new_infer_height(cols).expect("curves columns have equal length");
+    let onames = [
+        "kappa_tilde", "realization", "z", "l_over_lc", "l_c", "rho_tilde", "g", "g_aff", "gamma_0", "sigma_0", "tau_0", "k_0", "gamma_c", "gamma_c_alt",
+        "chi", "alpha", "k_sigma_exponent", "u_b_linear", "u_s_linear", "unused",
+    ];
+    let mut cols: Vec<Column> = vec![Column::new("set".into(), os), Column::new("arch".into(), oa), Column::new("mode".into(), om), Column::new("gamma_0_rule".into(), orule)];
+    for (name, v) in onames.iter().zip(o).filter(|(n, _)| **n != "unused") {
+        cols.push(Column::new((*name).into(), v));
+    }
+    let observables = DataFrame::new_infer_height(cols).expect("observables columns have equal length");
+    (curves, observables)
+}
+
+fn linear() -> DataFrame {
+    let (mut set, mut arch, mut status) = (vec![], vec![], vec![]);
+    let mut v: [Vec<f64>; 9] = Default::default();
+    for &(s, a, l, z, rho, lc) in &SETS {
+        for i in 0..11 {
+            let kt = 10f64.powf(-6.0 + 0.5 * i as f64);
+            let kappa = if a == "mikado" { kt * lc * lc } else { kt };
+            let vals = [0.0, kt, kappa, g_linear(l, rho, kt), g_aff(rho), rho, lc, l, z];
+            for (col, x) in v.iter_mut().zip(vals) {
+                col.push(x);
+            }
+            set.push(s);
+            arch.push(a);
+            status.push("converged");
+        }
+    }
+    let names = ["realization", "kappa_tilde", "kappa", "g", "g_aff", "rho_tilde", "l_c", "l_over_lc", "z"];
+    let mut cols = vec![Column::new("set".into(), set.clone()), Column::new("network".into(), set), Column::new("arch".into(), arch)];
+    for (n, x) in names.iter().zip(v) {
+        cols.push(Column::new((*n).into(), x));
+    }
+    cols.push(Column::new("status".into(), status));
+    DataFrame::new_infer_height(cols).expect("linear columns have equal length")
+}
+
+fn fits() -> DataFrame {
+    let mut rows: Vec<(String, String, f64)> = vec![("zeta".into(), "lattice".into(), ZETA), ("L_r".into(), "lattice".into(), L_R), ("A".into(), "all".into(), 1.0)];
+    for &(s, _, l, ..) in &SETS {
+        rows.push(("gamma_g".into(), s.into(), 1.0 / (l * l)));
+        rows.push(("B".into(), s.into(), B));
+    }
+    let n = rows.len();
+    df!(
+        "quantity" => rows.iter().map(|r| r.0.clone()).collect::<Vec<_>>(),
+        "scope" => rows.iter().map(|r| r.1.clone()).collect::<Vec<_>>(),
+        "value" => rows.iter().map(|r| r.2).collect::<Vec<_>>(),
+        "stderr" => vec![0.01; n],
+        "ci_low" => rows.iter().map(|r| 0.95 * r.2).collect::<Vec<_>>(),
+        "ci_high" => rows.iter().map(|r| 1.05 * r.2).collect::<Vec<_>>(),
+        "n" => vec![4i64; n],
+        "method" => vec!["least_squares"; n],
+    )
+    .expect("fits columns have equal length")
+}
+
+/// Speed report: error of K against a reference vs cost, per minimizer, size and tolerance.
+fn speed() -> DataFrame {
+    let (mut solver, mut nodes, mut tol, mut err, mut cost) = (vec![], vec![], vec![], vec![], vec![]);
+    for (s, p, c0, e0) in [("fire", 1.5, 2e-5, 3.0), ("lbfgs", 1.3, 1e-5, 1.0), ("newton", 1.2, 4e-5, 0.1)] {
+        for n in [400.0, 1600.0, 6400.0, 25600.0] {
+            for k in 4..=10 {
+                let t = 10f64.powi(-k);
+                solver.push(s);
+                nodes.push(n);
+                tol.push(t);
+                err.push(e0 * t.sqrt());
+                let iters = if s == "newton" { (k as f64).ln() + 1.0 } else { k as f64 };
+                cost.push(c0 * f64::powf(n, p) * iters);
+            }
+        }
+    }
+    df!("solver" => solver, "n_nodes" => nodes, "tol" => tol, "error" => err, "cost_s" => cost).expect("speed columns have equal length")
+}
+
+/// A network view: segments of a w×w lattice (or random sticks for Mikado) undeformed and
+/// affinely sheared to γ = 0.5, with a tension that grows along the stretched diagonal.
+fn view(arch: &str) -> DataFrame {
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let mut segs: Vec<(f64, f64, f64, f64)> = Vec::new();
+    let w = 12;
+    if arch == "mikado" {
+        for _ in 0..120 {
+            let (x, y, t) = (rng.random::<f64>() * w as f64, rng.random::<f64>() * w as f64, rng.random::<f64>() * std::f64::consts::PI);
+            segs.push((x, y, x + 3.0 * t.cos(), y + 3.0 * t.sin()));
+        }
+    } else {
+        let h = 3f64.sqrt() / 2.0;
+        for j in 0..w {
+            for i in 0..w {
+                let (x, y) = (i as f64 + 0.5 * (j % 2) as f64, j as f64 * h);
+                for (dx, dy) in [(1.0, 0.0), (0.5, h), (-0.5, h)] {
+                    if rng.random::<f64>() < 0.6 {
+                        segs.push((x, y, x + dx, y + dy));
+                    }
+                }
+            }
+        }
+    }
+    let mut cols: [Vec<f64>; 6] = Default::default();
+    let mut state = vec![];
+    for (name, gamma) in [("undeformed", 0.0), ("strained", 0.5)] {
+        for &(x0, y0, x1, y1) in &segs {
+            let (dx, dy) = (x1 - x0, y1 - y0);
+            let tension = gamma * dx * dy / (dx * dx + dy * dy).sqrt() + gamma * 0.05 * (rng.random::<f64>() - 0.5);
+            for (c, v) in cols.iter_mut().zip([gamma, x0 + gamma * y0, y0, x1 + gamma * y1, y1, tension]) {
+                c.push(v);
+            }
+            state.push(name);
+        }
+    }
+    let [gamma, x0, y0, x1, y1, tension] = cols;
+    df!("state" => state, "gamma" => gamma, "x0" => x0, "y0" => y0, "x1" => x1, "y1" => y1, "tension" => tension).expect("view columns have equal length")
+}
+
+/// Every table the figures read, synthetic.
+pub fn synthetic() -> TableSet {
+    let mut t = TableSet::new();
+    let (curves, observables) = curves_and_observables();
+    t.insert("curves", curves);
+    t.insert("observables", observables);
+    t.insert("linear", linear());
+    t.insert("fits", fits());
+    t.insert("speed_vs_error", speed());
+    for arch in ["triangular", "fcc", "mikado"] {
+        t.insert(&format!("view_{arch}"), view(arch));
+    }
+    t
+}

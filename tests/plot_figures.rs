@@ -1,0 +1,86 @@
+//! Every declared figure is drawn from the synthetic fixture as PNG (expected size), SVG
+//! (well-formed XML with <text> axis labels) and data Parquet; missing data fail by name.
+
+use std::path::Path;
+
+use fibernet::plot::{STEMS, TableSet, fixture, render, render_all, style};
+use quick_xml::Reader;
+use quick_xml::events::Event;
+
+/// Parse the SVG fully; return the concatenated text content of its <text> elements.
+fn svg_texts(path: &Path) -> Vec<String> {
+    let xml = std::fs::read_to_string(path).unwrap();
+    let mut reader = Reader::from_str(&xml);
+    let (mut depth, mut in_text, mut texts) = (0i64, false, Vec::new());
+    loop {
+        match reader.read_event() {
+            Ok(Event::Start(e)) => {
+                depth += 1;
+                if e.name().as_ref() == b"text" {
+                    in_text = true;
+                    texts.push(String::new());
+                }
+            }
+            Ok(Event::End(e)) => {
+                depth -= 1;
+                if e.name().as_ref() == b"text" {
+                    in_text = false;
+                }
+            }
+            Ok(Event::Text(t)) if in_text => texts.last_mut().unwrap().push_str(&t.decode().unwrap()),
+            Ok(Event::Eof) => break,
+            Err(e) => panic!("{} is not well-formed XML: {e}", path.display()),
+            _ => {}
+        }
+    }
+    assert_eq!(depth, 0, "{}: unbalanced elements", path.display());
+    texts
+}
+
+#[test]
+fn every_stem_is_drawn_as_png_svg_and_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let tables = fixture::synthetic();
+    let paths = render_all(&tables, dir.path()).unwrap();
+    assert_eq!(paths.len(), 3 * STEMS.len());
+    for stem in STEMS {
+        let png = image::open(dir.path().join(format!("{stem}.png"))).unwrap();
+        assert_eq!((png.width(), png.height()), style::SIZE, "{stem}.png size");
+        let texts = svg_texts(&dir.path().join(format!("{stem}.svg")));
+        assert!(texts.len() >= 3, "{stem}.svg has {} <text> elements", texts.len());
+        let (df, meta) = fibernet::io::parquet::read(&dir.path().join("data").join(format!("{stem}.parquet"))).unwrap();
+        assert!(df.height() > 0, "{stem} data is empty");
+        assert_eq!(meta.get("fibernet.figure").map(String::as_str), Some(*stem));
+    }
+    let readme = std::fs::read_to_string(dir.path().join("README.md")).unwrap();
+    assert!(STEMS.iter().all(|s| readme.contains(&format!("({s}.png)"))));
+}
+
+#[test]
+fn axis_labels_are_svg_text_with_greek_letters() {
+    let dir = tempfile::tempdir().unwrap();
+    render("fig3a", &fixture::synthetic(), dir.path()).unwrap();
+    let texts = svg_texts(&dir.path().join("fig3a.svg"));
+    for label in ["γ", "σ,  −τ", "κ", "0"] {
+        assert!(texts.iter().any(|t| t == label), "no <text>{label}</text> in {texts:?}");
+    }
+}
+
+#[test]
+fn missing_table_or_column_is_named_not_panicked() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut tables = fixture::synthetic();
+    tables.remove("observables");
+    let e = format!("{:#}", render("fig6b", &tables, dir.path()).unwrap_err());
+    assert!(e.contains("`observables`") && e.contains("fig6b"), "{e}");
+    assert!(!dir.path().join("fig6b.png").exists(), "no figure may be written without its data");
+
+    let mut tables = fixture::synthetic();
+    let curves = tables.remove("curves").unwrap().drop("sigma").unwrap();
+    tables.insert("curves", curves);
+    let e = format!("{:#}", render("fig3b", &tables, dir.path()).unwrap_err());
+    assert!(e.contains("`sigma`") && e.contains("curves"), "{e}");
+
+    let e = format!("{:#}", render("fig4", &TableSet::new(), dir.path()).unwrap_err());
+    assert!(e.contains("unknown figure `fig4`"), "{e}");
+}
