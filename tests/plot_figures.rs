@@ -41,18 +41,21 @@ fn svg_texts(path: &Path) -> Vec<String> {
 fn every_stem_is_drawn_as_png_svg_and_data() {
     let dir = tempfile::tempdir().unwrap();
     let tables = fixture::synthetic();
-    let paths = render_all(&tables, dir.path()).unwrap();
+    let out = std::env::var_os("FIBERNET_FIGURES_DIR").map(std::path::PathBuf::from);
+    let dir_path = out.as_deref().unwrap_or(dir.path());
+    let paths = render_all(&tables, dir_path).unwrap();
     assert_eq!(paths.len(), 3 * STEMS.len());
+    let dir = dir_path;
     for stem in STEMS {
-        let png = image::open(dir.path().join(format!("{stem}.png"))).unwrap();
+        let png = image::open(dir.join(format!("{stem}.png"))).unwrap();
         assert_eq!((png.width(), png.height()), style::SIZE, "{stem}.png size");
-        let texts = svg_texts(&dir.path().join(format!("{stem}.svg")));
+        let texts = svg_texts(&dir.join(format!("{stem}.svg")));
         assert!(texts.len() >= 3, "{stem}.svg has {} <text> elements", texts.len());
-        let (df, meta) = fibernet::io::parquet::read(&dir.path().join("data").join(format!("{stem}.parquet"))).unwrap();
+        let (df, meta) = fibernet::io::parquet::read(&dir.join("data").join(format!("{stem}.parquet"))).unwrap();
         assert!(df.height() > 0, "{stem} data is empty");
         assert_eq!(meta.get("fibernet.figure").map(String::as_str), Some(*stem));
     }
-    let readme = std::fs::read_to_string(dir.path().join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
     assert!(STEMS.iter().all(|s| readme.contains(&format!("({s}.png)"))));
 }
 
@@ -62,7 +65,7 @@ fn axis_labels_are_svg_text_with_greek_letters() {
     render("fig3a", &fixture::synthetic(), dir.path()).unwrap();
     let texts = svg_texts(&dir.path().join("fig3a.svg"));
     for label in ["γ", "σ,  −τ", "κ", "0"] {
-        assert!(texts.iter().any(|t| t == label), "no <text>{label}</text> in {texts:?}");
+        assert!(texts.iter().any(|t| t.trim() == label), "no <text>{label}</text> in {texts:?}");
     }
 }
 

@@ -85,8 +85,8 @@ fn chart_of(stem: &str, t: &TableSet) -> Result<chart::Figure> {
 pub fn render(stem: &str, tables: &TableSet, out_dir: &Path) -> Result<Vec<PathBuf>> {
     style::ensure_font();
     let result = match stem.strip_prefix("network_") {
-        Some(arch) if STEMS.contains(&stem) => write_all(stem, &network_view::view(tables, arch)?, out_dir),
-        _ => write_all(stem, &chart_of(stem, tables)?, out_dir),
+        Some(arch) if STEMS.contains(&stem) => network_view::view(tables, arch).and_then(|v| write_all(stem, &v, out_dir)),
+        _ => chart_of(stem, tables).and_then(|f| write_all(stem, &f, out_dir)),
     };
     result.with_context(|| format!("figure `{stem}`"))
 }

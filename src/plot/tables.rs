@@ -72,7 +72,7 @@ impl Table {
     /// A numeric column as f64 (nulls become NaN).
     pub fn f64(&self, col: &str) -> Result<Vec<f64>> {
         let c = self.column(col)?.cast(&DataType::Float64).map_err(|_| anyhow!("column `{col}` of `{}` is not numeric", self.what))?;
-        Ok(c.f64()?.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+        Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
     }
 
     /// A string column (nulls become "").
