@@ -107,7 +107,7 @@ pub fn draw_rich<DB: DrawingBackend>(
                 .map(|k| {
                     let f = k as f64 / 12.0;
                     let a = adv + w * (0.15 + 0.7 * f);
-                    let rr = r + 0.42 * sz + 0.05 * sz * (std::f64::consts::TAU * f).sin();
+                    let rr = r + 0.6 * sz + 0.05 * sz * (std::f64::consts::TAU * f).sin();
                     map(a, rr)
                 })
                 .collect();
@@ -160,7 +160,7 @@ impl Scale {
 
     fn log_ticks(&self) -> (Vec<(f64, String)>, Vec<f64>) {
         let (a, b) = (self.lo.log10().ceil() as i32, self.hi.log10().floor() as i32);
-        let every = if b - a > 6 { 2 } else { 1 };
+        let every = if b - a > 4 { 2 } else { 1 };
         let mut major = Vec::new();
         let mut minor = Vec::new();
         for e in (self.lo.log10().floor() as i32)..=(self.hi.log10().ceil() as i32) {

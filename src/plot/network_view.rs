@@ -70,7 +70,8 @@ impl Drawable for NetworkView {
             let ox = k as f64 * panel_w + 15.0;
             let title = if s.gamma == 0.0 { "undeformed".to_string() } else { format!("γ = {}", s.gamma) };
             draw_rich(area, &title, (ox + 0.5 * (panel_w - 30.0), 35.0), style::LABEL_PX, 0.5, false, &BLACK)?;
-            let px = |x: f64, y: f64| ((ox + (x - xl) * scale).round() as i32, (h - 20.0 - (y - yl) * scale).round() as i32);
+            let oy = top + 0.5 * (h - top - 20.0 + (yh - yl) * scale);
+            let px = |x: f64, y: f64| ((ox + (x - xl) * scale).round() as i32, (oy - (y - yl) * scale).round() as i32);
             for (seg, t) in s.segments.iter().zip(&s.tension) {
                 let c = tension_color(t / self.t_max);
                 area.draw(&PathElement::new(vec![px(seg[0], seg[1]), px(seg[2], seg[3])], c.stroke_width(3)))?;
@@ -87,7 +88,7 @@ impl Drawable for NetworkView {
         let lab = |v: f64| super::families::number(v);
         draw_rich(area, &lab(self.t_max), (bx + 14.0, b0 - 22.0), style::LEGEND_PX, 0.5, false, &BLACK)?;
         draw_rich(area, &lab(-self.t_max), (bx + 14.0, b1 + 22.0), style::LEGEND_PX, 0.5, false, &BLACK)?;
-        draw_rich(area, "tension", (bx + 14.0, top + 5.0), style::LEGEND_PX, 0.5, false, &BLACK)?;
+        draw_rich(area, "tension", (bx + 14.0, top - 25.0), style::LEGEND_PX, 0.5, false, &BLACK)?;
         Ok(())
     }
 
