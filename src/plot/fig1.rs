@@ -44,14 +44,14 @@ fn rho_tilde(t: &TableSet, set: &str) -> Result<f64> {
 
 pub fn fig1a(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new(GAMMA, K_LABEL, true, true);
-    main.series.extend(stiffening(t, sets::TRI_L3, 1.0, false, true)?);
-    main.series.extend(stiffening(t, sets::TRI_L9, 1.0, true, false)?);
-    main.series.push(onsets(t, sets::TRI_L3, 1.0, "γ_{0}")?);
-    main.series.push(onsets(t, sets::TRI_L9, 1.0, "")?);
+    main.series.extend(stiffening(t, sets::TRI_Z32, 1.0, false, true)?);
+    main.series.extend(stiffening(t, sets::TRI_Z38, 1.0, true, false)?);
+    main.series.push(onsets(t, sets::TRI_Z32, 1.0, "γ_{0}")?);
+    main.series.push(onsets(t, sets::TRI_Z38, 1.0, "")?);
     main.guides.push(legend_entry("L/l_{c} = 3", Marker::Circle, true));
     main.guides.push(legend_entry("L/l_{c} = 9", Marker::Circle, false));
     let mut inset = Panel::new("~{κ}", "G", true, true).without_legend();
-    for set in [sets::TRI_L3, sets::TRI_L9] {
+    for set in [sets::TRI_Z32, sets::TRI_Z38] {
         let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
         let (x, y) = lin.xy("kappa_tilde", "g")?;
         let l = lin.scalar("l_over_lc")?;
@@ -75,14 +75,14 @@ fn compare(t: &TableSet, a: (&str, &str), b: (&str, &str)) -> Result<Panel> {
 }
 
 pub fn fig1b(t: &TableSet) -> Result<Figure> {
-    let main = compare(t, (sets::MIKADO, "Mikado, L/l_{c} = 11"), (sets::TRI_L6, "lattice, L/l_{c} = 6"))?;
+    let main = compare(t, (sets::MIKADO, "Mikado, L/l_{c} = 11"), (sets::TRI_Z36, "lattice, L/l_{c} = 6"))?;
     Ok(Figure { main, insets: vec![] })
 }
 
 pub fn fig1c(t: &TableSet) -> Result<Figure> {
-    let main = compare(t, (sets::FCC, "3D FCC, z = 3.2"), (sets::TRI_L3, "2D lattice, z = 3.2"))?;
+    let main = compare(t, (sets::FCC, "3D FCC, z = 3.2"), (sets::TRI_Z32, "2D lattice, z = 3.2"))?;
     let mut inset = Panel::new("κ/μl_{c}^{2}", "G/~{ρ}", true, true).without_legend();
-    for (i, set) in [sets::FCC, sets::TRI_L3].into_iter().enumerate() {
+    for (i, set) in [sets::FCC, sets::TRI_Z32].into_iter().enumerate() {
         let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
         let (kappa, g, lc, rho) = (lin.f64("kappa")?, lin.f64("g")?, lin.f64("l_c")?, lin.f64("rho_tilde")?);
         let mut pts: Vec<(f64, f64)> = (0..kappa.len()).map(|j| (kappa[j] / (lc[j] * lc[j]), g[j] / rho[j])).collect();

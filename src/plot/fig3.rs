@@ -16,7 +16,7 @@ fn neg(v: Vec<f64>) -> Vec<f64> {
 }
 
 pub fn fig3a(t: &TableSet) -> Result<Figure> {
-    let c = curves(t, sets::TRI_L3, "fixed")?;
+    let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("γ", "σ,  −τ", true, true);
     main.series.extend(per_kappa(&c, false, |r| r.xy("gamma", "sigma"))?);
     let mut taus = per_kappa(&c, false, |r| r.xy("gamma", "tau").map(|(x, y)| (x, neg(y))))?;
@@ -34,7 +34,7 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
         main.series.push(Series::points(format!("Mikado, {}", kappa_label(kt)), x.clone(), s, style::RED, Marker::Plus, Dash::Solid));
         main.series.push(Series::points("", x, neg(tau), style::RED, Marker::Cross, Dash::Dashed));
     }
-    let o = observables(t, sets::TRI_L3, "fixed")?;
+    let o = observables(t, sets::TRI_Z32, "fixed")?;
     let (g0, s0) = o.xy("gamma_0", "sigma_0")?;
     let (_, t0) = o.xy("gamma_0", "tau_0")?;
     main.series.push(Series::points("(γ_{0}, σ_{0}), (γ_{0}, −τ_{0})", g0.clone(), s0, style::GREEN, Marker::Diamond, Dash::Dashed));
@@ -53,10 +53,10 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
 }
 
 pub fn fig3b(t: &TableSet) -> Result<Figure> {
-    let c = curves(t, sets::TRI_L3, "fixed")?;
+    let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("σ", "K", true, true);
     main.series.extend(per_kappa(&c, false, |r| r.xy("sigma", "k"))?);
-    let o = observables(t, sets::TRI_L3, "fixed")?;
+    let o = observables(t, sets::TRI_Z32, "fixed")?;
     let (s0, k0) = o.xy("sigma_0", "k_0")?;
     main.series.push(Series::scatter("(σ_{0}, K_{0})", s0, k0, style::GREEN, Marker::Diamond, true));
     // σ^α from the onset of the most floppy network, σ^{1/2} through the end of the stiffest.

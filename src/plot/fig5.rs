@@ -12,7 +12,7 @@ use super::style::{self, Dash, Marker};
 use super::tables::TableSet;
 
 pub fn fig5a(t: &TableSet) -> Result<Figure> {
-    let c = curves(t, sets::TRI_L3, "fixed")?;
+    let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("γ", "⟨δℒ⟩/γ^{2}", true, true);
     main.series.extend(per_kappa(&c, false, |r| {
         let (g, e) = r.xy("gamma", "excess_length")?;
@@ -20,7 +20,7 @@ pub fn fig5a(t: &TableSet) -> Result<Figure> {
         Ok((g, y))
     })?);
     // Regimes from the most floppy network: I below γ₀, II between γ₀ and γ_c, III above.
-    let o = observables(t, sets::TRI_L3, "fixed")?;
+    let o = observables(t, sets::TRI_Z32, "fixed")?;
     let (kt, g0, gc) = (o.f64("kappa_tilde")?, o.f64("gamma_0")?, o.f64("gamma_c")?);
     if let Some(i) = (0..kt.len()).min_by(|&a, &b| kt[a].total_cmp(&kt[b])) {
         let (lo, hi) = (main.series.iter().flat_map(|s| s.x.iter().copied()).fold(f64::INFINITY, f64::min), main.series.iter().flat_map(|s| s.x.iter().copied()).fold(0.0, f64::max));
@@ -36,7 +36,7 @@ pub fn fig5a(t: &TableSet) -> Result<Figure> {
 }
 
 fn fraction(t: &TableSet, label: &str, bend: bool) -> Result<Panel> {
-    let c = curves(t, sets::TRI_L3, "fixed")?;
+    let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut p = Panel::new("γ", label, true, false);
     p.series.extend(per_kappa(&c, false, |r| {
         let (g, f) = r.xy("gamma", "bend_fraction")?;
@@ -52,7 +52,7 @@ pub fn fig5b(t: &TableSet) -> Result<Figure> {
 
 pub fn fig5c(t: &TableSet) -> Result<Figure> {
     let main = fraction(t, "U_{s}/U", false)?;
-    let o = observables(t, sets::TRI_L3, "fixed")?;
+    let o = observables(t, sets::TRI_Z32, "fixed")?;
     let mut inset = Panel::new("~{κ}", "U_{b},  U_{s}", true, true);
     let (kt, ub) = o.xy("kappa_tilde", "u_b_linear")?;
     let (_, us) = o.xy("kappa_tilde", "u_s_linear")?;

@@ -11,7 +11,7 @@ use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::{TableSet, fit_value};
 
-const ALL: [&str; 6] = [sets::TRI_L3, sets::TRI_L6, sets::TRI_L9, sets::TRI_L15, sets::FCC, sets::MIKADO];
+const ALL: [&str; 6] = [sets::TRI_Z32, sets::TRI_Z36, sets::TRI_Z38, sets::TRI_LC15, sets::FCC, sets::MIKADO];
 
 /// Legend name, L/l_c, marker and colour of a set.
 fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::style::RGBColor)> {

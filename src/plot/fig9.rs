@@ -25,7 +25,7 @@ fn common_kappa(t: &TableSet, sets_: &[&str]) -> Result<f64> {
 }
 
 pub fn fig9a(t: &TableSet) -> Result<Figure> {
-    let compared = [sets::TRI_L3, sets::TRI_L9, sets::MIKADO];
+    let compared = [sets::TRI_Z32, sets::TRI_Z38, sets::MIKADO];
     let kt = common_kappa(t, &compared)?;
     let mut main = Panel::new("σ", "K,  G + χ|τ|", true, true);
     for set in compared {
@@ -49,8 +49,8 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
 
 pub fn fig9b(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("σ", "K", true, true);
-    main.series.extend(per_kappa(&curves(t, sets::TRI_L3, "fixed")?, false, |r| r.xy("sigma", "k"))?);
-    let mut free = per_kappa(&curves(t, sets::TRI_L3, "free")?, false, |r| r.xy("sigma", "k"))?;
+    main.series.extend(per_kappa(&curves(t, sets::TRI_Z32, "fixed")?, false, |r| r.xy("sigma", "k"))?);
+    let mut free = per_kappa(&curves(t, sets::TRI_Z32, "free")?, false, |r| r.xy("sigma", "k"))?;
     for s in &mut free {
         s.label.clear();
         s.filled = false;

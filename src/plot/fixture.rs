@@ -12,10 +12,10 @@ use super::tables::TableSet;
 
 /// (set, arch, L/l_c, z, ρ̃, l_c)
 const SETS: [(&str, &str, f64, f64, f64, f64); 6] = [
-    (sets::TRI_L3, "triangular", 3.0, 3.2, 0.55, 1.4),
-    (sets::TRI_L6, "triangular", 6.0, 3.6, 0.75, 1.2),
-    (sets::TRI_L9, "triangular", 9.0, 3.8, 0.85, 1.1),
-    (sets::TRI_L15, "triangular", 15.0, 3.9, 0.92, 1.05),
+    (sets::TRI_Z32, "triangular", 3.0, 3.2, 0.55, 1.4),
+    (sets::TRI_Z36, "triangular", 6.0, 3.6, 0.75, 1.2),
+    (sets::TRI_Z38, "triangular", 9.0, 3.8, 0.85, 1.1),
+    (sets::TRI_LC15, "triangular", 15.0, 3.9, 0.92, 1.05),
     (sets::MIKADO, "mikado", 11.0, 3.6, 0.40, 0.09),
     (sets::FCC, "fcc", 3.0, 3.2, 0.35, 1.0),
 ];
@@ -89,8 +89,8 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
     let (mut os, mut oa, mut om, mut orule) = (vec![], vec![], vec![], vec![]);
     for &(set, arch, l, z, rho, lc) in &SETS {
         let modes: &[&str] = match set {
-            sets::TRI_L3 => &["fixed", "free"],
-            sets::TRI_L9 => &["fixed", "prestrain"],
+            sets::TRI_Z32 => &["fixed", "free"],
+            sets::TRI_Z38 => &["fixed", "prestrain"],
             _ => &["fixed"],
         };
         for &mode in modes {
@@ -98,7 +98,7 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
                 if kt == 0.0 && mode != "fixed" {
                     continue;
                 }
-                let cv = curve(l, rho, kt, mode, set == sets::TRI_L9 && mode == "fixed");
+                let cv = curve(l, rho, kt, mode, set == sets::TRI_Z38 && mode == "fixed");
                 for i in 0..cv.gamma.len() {
                     cs.push(set);
                     ca.push(arch);

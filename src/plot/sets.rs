@@ -2,17 +2,17 @@
 //! observables, linear and the `scope` of fits). pipeline.toml must define sets of these names.
 
 /// 2D triangular lattice, z = 3.2 (measured L/l_c ≈ 4, docs/networks.md).
-pub const TRI_L3: &str = "tri_z32";
+pub const TRI_Z32: &str = "tri_z32";
 /// 2D triangular lattice, z = 3.6 (measured L/l_c ≈ 9).
-pub const TRI_L6: &str = "tri_z36";
+pub const TRI_Z36: &str = "tri_z36";
 /// 2D triangular lattice, z = 3.8 (measured L/l_c ≈ 19).
-pub const TRI_L9: &str = "tri_z38";
+pub const TRI_Z38: &str = "tri_z38";
 /// 2D triangular lattice, L/l_c = 15.
-pub const TRI_L15: &str = "tri_lc15";
-/// 2D Mikado, L/l_c ≈ 11, z ≈ 3.6.
+pub const TRI_LC15: &str = "tri_lc15";
+/// 2D Mikado, z = 3.6 (measured L/l_c ≈ 10).
 pub const MIKADO: &str = "mikado_z36";
-/// 3D FCC lattice, L/l_c ≈ 3, z ≈ 3.2.
+/// 3D FCC lattice, z = 3.2 (measured L/l_c ≈ 4).
 pub const FCC: &str = "fcc_z32";
 
-/// The 2D lattice sets in order of L/l_c.
-pub const LATTICES: [&str; 4] = [TRI_L3, TRI_L6, TRI_L9, TRI_L15];
+/// The 2D lattice sets in order of L/l_c (z = 3.2, 3.6, 3.8 give L/l_c ≈ 4, 9, 19).
+pub const LATTICES: [&str; 4] = [TRI_Z32, TRI_Z36, TRI_Z38, TRI_LC15];

@@ -6,6 +6,7 @@ mod generate;
 mod linear;
 mod network_task;
 mod params;
+mod plot;
 mod sweep;
 mod view;
 
@@ -18,5 +19,6 @@ pub fn registry() -> Registry {
     r.register(Box::new(linear::Linear));
     r.register(Box::new(sweep::Sweep));
     r.register(Box::new(view::View));
+    r.register(Box::new(plot::Plot));
     r
 }

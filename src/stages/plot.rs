@@ -1,0 +1,85 @@
+//! Stage `plot`: one figure, drawn from the tables of the tasks it needs (never running
+//! physics). The PNG, SVG and data Parquet are stored with the task (hashed like any output)
+//! and published to the `figures/` directory beside the results directory, with
+//! `figures/README.md`.
+
+use std::fs;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use polars::prelude::DataFrame;
+
+use super::params::str_of;
+use crate::io::parquet;
+use crate::pipeline::stage::{Stage, TaskCtx};
+use crate::plot::{self, TableSet};
+
+pub struct Plot;
+
+/// The table name a figure module reads for the output of an input of stage `stage`.
+fn table_name(stage: &str, df: &DataFrame) -> Result<String> {
+    Ok(match stage {
+        "generate" => "networks".into(),
+        "linear" => "linear".into(),
+        "curves" => "curves".into(),
+        "extract" => "observables".into(),
+        "fit" | "globalfit" => "fits".into(),
+        "bench" => "speed_vs_error".into(),
+        "view" => {
+            let arch = df.column("arch")?.str()?.get(0).context("view table without rows")?.to_string();
+            format!("view_{arch}")
+        }
+        other => bail!("a figure cannot read the output of stage `{other}`"),
+    })
+}
+
+/// The inputs gathered into named tables (same-named tables stacked in input order).
+fn table_set(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<TableSet> {
+    let mut stacked: Vec<(String, DataFrame)> = Vec::new();
+    for (df, stage) in inputs.iter().zip(ctx.input_stages) {
+        let name = table_name(stage, df)?;
+        match stacked.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, t)) => {
+                t.vstack_mut(df).with_context(|| format!("stacking the `{name}` tables of figure inputs"))?;
+            }
+            None => stacked.push((name, df.clone())),
+        }
+    }
+    let mut set = TableSet::new();
+    for (name, df) in stacked {
+        set.insert(&name, df);
+    }
+    Ok(set)
+}
+
+/// Copy `src` to `dst` atomically (temp file + rename).
+fn publish(src: &Path, dst: &Path) -> Result<()> {
+    let tmp = dst.with_extension(format!("{}.tmp", std::process::id()));
+    fs::copy(src, &tmp).with_context(|| format!("copying {} to {}", src.display(), tmp.display()))?;
+    fs::rename(&tmp, dst).with_context(|| format!("renaming into {}", dst.display()))
+}
+
+impl Stage for Plot {
+    fn name(&self) -> &str {
+        "plot"
+    }
+
+    fn version(&self) -> u32 {
+        1
+    }
+
+    fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+        let stem = str_of(ctx.params, "stem")?;
+        let tables = table_set(ctx, inputs)?;
+        let written = plot::render(stem, &tables, ctx.files)?;
+        let (df, _) = parquet::read(&ctx.files.join("data").join(format!("{stem}.parquet")))?;
+        let figures = ctx.results.parent().unwrap_or(Path::new(".")).join("figures");
+        fs::create_dir_all(figures.join("data")).with_context(|| format!("creating {}", figures.display()))?;
+        for path in &written {
+            let rel = path.strip_prefix(ctx.files).unwrap_or(path);
+            publish(path, &figures.join(rel))?;
+        }
+        plot::readme::write(&figures)?;
+        Ok(df)
+    }
+}
