@@ -109,7 +109,7 @@ mod tests {
         let (b, s) = modulus_kappa_slopes(&kt, &g, 0.05, 0.8).unwrap();
         assert!((b.slope - 1.0).abs() < 0.05, "bend slope {}", b.slope);
         assert!(s.slope.abs() < 0.1, "stretch slope {}", s.slope);
-        assert!(modulus_kappa_slopes(&kt, &vec![1.0; 25], 0.05, 0.8).is_err(), "flat G has no bend branch");
+        assert!(modulus_kappa_slopes(&kt, &[1.0; 25], 0.05, 0.8).is_err(), "flat G has no bend branch");
     }
 
     #[test]

@@ -54,7 +54,7 @@ pub struct OnsetFit {
 /// (γ₀ spans decades across L/l_c), over samples with γ₀ ≤ `gamma_max`: Eq. 13 is linear in
 /// κ̃ while rigid fibers saturate at γ₀ → 1, which it does not describe (fibernet uses 0.5).
 pub fn fit_onset(samples: &[OnsetSample], gamma_max: f64) -> Result<OnsetFit, AnalysisError> {
-    if !(gamma_max > 0.0) {
+    if gamma_max.is_nan() || gamma_max <= 0.0 {
         return Err(AnalysisError::Range { name: "gamma_max", value: gamma_max, allowed: "> 0" });
     }
     let rows: Vec<(f64, f64)> = samples
