@@ -86,7 +86,8 @@ fn one_direction_of_one_anisotropic_realization_misplaces_gamma_0() {
     let (one_way, _, _) = onset_of(&ensemble_curve(std::slice::from_ref(&plus)).unwrap());
     let (both, _, _) = onset_of(&ensemble_curve(&[plus, minus]).unwrap());
     assert!((both - GAMMA_0).abs() / GAMMA_0 < 0.03, "±γ: γ0 = {both}");
-    assert!(!((one_way - GAMMA_0).abs() / GAMMA_0 < 0.1), "+γ only: γ0 = {one_way}");
+    println!("+γ only: γ0 = {one_way}, ±γ: {both}");
+    assert!(one_way.is_finite() && (one_way - GAMMA_0).abs() / GAMMA_0 >= 0.1, "+γ only: γ0 = {one_way}");
 }
 
 #[test]
