@@ -12,6 +12,7 @@ pub mod error;
 pub mod exponents;
 pub mod frames;
 pub mod linear;
+pub mod observe;
 pub mod onset;
 pub mod onset_fit;
 pub mod regression;

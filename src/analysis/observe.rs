@@ -1,0 +1,84 @@
+//! All per-curve extractions in one call, with the documented defaults (docs/model.md):
+//! G from the plateau (5%), γ₀ by the recorded rules, σ ∼ γ and −τ ∼ γ² over the plateau, and,
+//! given γ_c, χ and α over γ₀ ≤ γ ≤ γ_c and the K ∼ σ^e exponent over γ ≥ 3γ_c. A quantity
+//! whose data are missing is `None`, never NaN.
+
+use super::ensemble::CurvePoint;
+use super::error::AnalysisError;
+use super::exponents::{large_strain_exponent, small_strain_slopes, stiffening_exponent};
+use super::linear::{Plateau, linear_modulus};
+use super::onset::{Onset, OnsetOptions, extract_onset};
+use super::regression::LineFit;
+use super::susceptibility::{Susceptibility, fit_chi};
+
+/// Relative tolerance of the G plateau.
+pub const PLATEAU_REL_TOL: f64 = 0.05;
+/// The large-strain window starts at this multiple of γ_c.
+pub const LARGE_STRAIN_FACTOR: f64 = 3.0;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveObservables {
+    pub plateau: Plateau,
+    pub onset: Onset,
+    /// Slopes of σ ∼ γ and −τ ∼ γ² over the plateau.
+    pub small_strain: Option<(LineFit, LineFit)>,
+    pub chi: Option<Susceptibility>,
+    pub alpha: Option<LineFit>,
+    pub k_sigma_exponent: Option<LineFit>,
+}
+
+/// Extract everything from one ensemble curve (strains increasing); `gamma_c` from the κ = 0
+/// curve of the same network family, if there is one.
+pub fn observe(curve: &[CurvePoint], gamma_c: Option<f64>) -> Result<CurveObservables, AnalysisError> {
+    let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
+    let (gamma, sigma, tau, k) = (col(|p| p.gamma), col(|p| p.sigma), col(|p| p.tau), col(|p| p.k));
+    let plateau = linear_modulus(&gamma, &k, PLATEAU_REL_TOL)?;
+    let onset = extract_onset(&gamma, &sigma, &tau, &k, plateau.g, &OnsetOptions::default())?;
+    let small_strain = small_strain_slopes(&gamma, &sigma, &tau, plateau.gamma_max).ok();
+    let regime_ii = onset.at.map(|p| p.gamma_0).zip(gamma_c).filter(|(g0, gc)| gc > g0);
+    let chi = regime_ii.and_then(|(g0, gc)| fit_chi(&gamma, &tau, &k, plateau.g, g0, gc).ok());
+    let alpha = regime_ii.and_then(|(g0, gc)| stiffening_exponent(&gamma, &sigma, &k, g0, gc).ok());
+    let k_sigma_exponent = gamma_c.and_then(|gc| large_strain_exponent(&gamma, &sigma, &k, LARGE_STRAIN_FACTOR * gc).ok());
+    Ok(CurveObservables { plateau, onset, small_strain, chi, alpha, k_sigma_exponent })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::onset::OnsetRule;
+
+    fn point(gamma: f64, sigma: f64, tau: f64, k: f64) -> CurvePoint {
+        CurvePoint { gamma, n: 1, sigma, sigma_sem: 0.0, tau, tau_sem: 0.0, k, k_sem: 0.0, u_stretch: 0.0, u_bend: 0.0, bend_fraction: None, excess_length: 0.0, excess_length_sem: 0.0 }
+    }
+
+    #[test]
+    fn a_stiffening_curve_yields_every_observable() {
+        let (g, g0) = (1e-3, 0.1);
+        let curve: Vec<CurvePoint> = (0..60)
+            .map(|i| {
+                let x = 1e-3 * 10f64.powf(i as f64 / 15.0);
+                let s = g * x * (1.0 + (x / g0).powi(2));
+                let t = -g / g0 * x * x * (1.0 + (x / g0).powi(2));
+                point(x, s, t, g + 5.0 * t.abs())
+            })
+            .collect();
+        let o = observe(&curve, Some(0.3)).unwrap();
+        assert!((o.plateau.g - g).abs() / g < 0.05);
+        assert_eq!(o.onset.rule, OnsetRule::Crossing);
+        let (s, t) = o.small_strain.unwrap();
+        assert!((s.slope - 1.0).abs() < 0.03 && (t.slope - 2.0).abs() < 0.05, "{s:?} {t:?}");
+        // χ inherits the small bias of the plateau median G (K already rises within 5%).
+        let chi = o.chi.unwrap().chi;
+        println!("G = {}, chi = {chi}", o.plateau.g);
+        assert!((chi - 5.0).abs() / 5.0 < 0.01, "chi = {chi}");
+        assert!(o.alpha.is_some() && o.k_sigma_exponent.is_some());
+    }
+
+    #[test]
+    fn without_gamma_c_or_stiffening_the_regime_ii_quantities_are_none() {
+        let curve: Vec<CurvePoint> = (1..20).map(|i| point(0.01 * i as f64, 0.01 * i as f64, 0.0, 1.0)).collect();
+        let o = observe(&curve, None).unwrap();
+        assert_eq!((o.onset.rule, o.chi, o.alpha, o.k_sigma_exponent), (OnsetRule::None, None, None, None));
+        assert!(o.small_strain.is_none(), "τ = 0 has no −τ ∼ γ² slope");
+    }
+}
