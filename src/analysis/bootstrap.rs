@@ -26,7 +26,9 @@ pub struct Estimate {
 
 /// Bootstrap `stat` over `n_groups` realizations. `stat` receives realization indices (the
 /// full sample 0..n_groups first, then `resamples` draws with replacement) and returns `None`
-/// where the statistic is not defined; such draws are skipped and counted out.
+/// where the statistic is not defined; such draws are skipped and counted out. A draw repeats
+/// indices: a statistic that keys its data on realization ids must relabel the copies (see
+/// `tests/analysis_ensemble_chain.rs`).
 pub fn bootstrap<F>(n_groups: usize, resamples: usize, seed: u64, stat: F) -> Result<Estimate, AnalysisError>
 where
     F: Fn(&[usize]) -> Option<f64>,

@@ -220,7 +220,7 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
             (None, _) => "—".to_string(),
         };
         let cells = [r.claim, r.reference, r.paper_value, &measured, &r.tolerance, &r.ci_tolerance, r.status.as_str(), &r.note];
-        let escaped: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
+        let escaped: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|").replace('\n', " ")).collect();
         out.push_str(&format!("| {} |\n", escaped.join(" | ")));
     }
     out
