@@ -138,6 +138,8 @@ pub struct ClaimRow {
     pub status: Status,
     pub profile: String,
     pub note: String,
+    /// For a claim not reproduced: what is known to cause it (finite size, conventions…), or empty.
+    pub why: String,
 }
 
 /// The scorecard: every claim of `CLAIMS`, in order. `measured` and `ci` are keyed by claim id;
@@ -169,6 +171,7 @@ pub fn scorecard(measured: &BTreeMap<String, Measurement>, ci: &BTreeMap<String,
                 status,
                 profile: profile.to_string(),
                 note,
+                why: String::new(),
             }
         })
         .collect()
@@ -206,8 +209,8 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
     let mut out = format!(
         "# Claims scorecard ({profile} profile)\n\nLicup, Sharma & MacKintosh, PRE 93, 012407 (2016). \
          {} reproduced, {} not reproduced, {} not measured, of {}.\n\n\
-         | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | note |\n\
-         |---|---|---|---|---|---|---|---|\n",
+         | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | note | why not reproduced |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
         count(Status::Reproduced),
         count(Status::NotReproduced),
         count(Status::NotMeasured),
@@ -219,7 +222,7 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
             (Some(v), None) => sig(v),
             (None, _) => "—".to_string(),
         };
-        let cells = [r.claim, r.reference, r.paper_value, &measured, &r.tolerance, &r.ci_tolerance, r.status.as_str(), &r.note];
+        let cells = [r.claim, r.reference, r.paper_value, &measured, &r.tolerance, &r.ci_tolerance, r.status.as_str(), &r.note, &r.why];
         let escaped: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|").replace('\n', " ")).collect();
         out.push_str(&format!("| {} |\n", escaped.join(" | ")));
     }

@@ -240,3 +240,56 @@ pub fn claims_frame(rows: &[ClaimRow]) -> Result<DataFrame> {
     ];
     Ok(DataFrame::new(rows.len(), cols)?)
 }
+
+fn opt_f64s(df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>> {
+    let col = df.column(name).with_context(|| format!("column `{name}` is missing"))?;
+    let cast = col.cast(&DataType::Float64).with_context(|| format!("column `{name}` is not numeric"))?;
+    Ok(cast.f64()?.iter().map(|v| v.filter(|x| x.is_finite())).collect())
+}
+
+/// Observables rows back from `results/observables.parquet` (nulls and NaN read as `None`).
+pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
+    let (set, arch, mode, rule) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?, strs(df, "gamma_0_rule")?);
+    let [kt, real, z, llc, lc, rho, gaff] =
+        ["kappa_tilde", "realization", "z", "l_over_lc", "l_c", "rho_tilde", "g_aff"].map(|c| f64s(df, c));
+    let (kt, real, z, llc, lc, rho, gaff) = (kt?, real?, z?, llc?, lc?, rho?, gaff?);
+    let names = ["g", "gamma_0", "sigma_0", "tau_0", "k_0", "gamma_c", "gamma_c_alt", "chi", "alpha", "k_sigma_exponent", "u_b_linear", "u_s_linear"];
+    let o: Vec<Vec<Option<f64>>> = names.iter().map(|n| opt_f64s(df, n)).collect::<Result<_>>()?;
+    Ok((0..df.height())
+        .map(|i| ObservableRow {
+            set: set[i].clone(),
+            arch: arch[i].clone(),
+            kappa_tilde: kt[i],
+            mode: mode[i].clone(),
+            realization: real[i] as i64,
+            z: z[i],
+            l_over_lc: llc[i],
+            l_c: lc[i],
+            rho_tilde: rho[i],
+            g: o[0][i],
+            g_aff: gaff[i],
+            gamma_0: o[1][i],
+            gamma_0_rule: rule[i].clone(),
+            sigma_0: o[2][i],
+            tau_0: o[3][i],
+            k_0: o[4][i],
+            gamma_c: o[5][i],
+            gamma_c_alt: o[6][i],
+            chi: o[7][i],
+            alpha: o[8][i],
+            k_sigma_exponent: o[9][i],
+            u_b_linear: o[10][i],
+            u_s_linear: o[11][i],
+        })
+        .collect())
+}
+
+/// Fit rows back from `results/fits.parquet`.
+pub fn fits_from_frame(df: &DataFrame) -> Result<Vec<FitRow>> {
+    let (q, scope, method) = (strs(df, "quantity")?, strs(df, "scope")?, strs(df, "method")?);
+    let [value, se, lo, hi, n] = ["value", "stderr", "ci_low", "ci_high", "n"].map(|c| f64s(df, c));
+    let (value, se, lo, hi, n) = (value?, se?, lo?, hi?, n?);
+    Ok((0..df.height())
+        .map(|i| FitRow { quantity: q[i].clone(), scope: scope[i].clone(), value: value[i], stderr: se[i], ci_low: lo[i], ci_high: hi[i], n: n[i] as usize, method: method[i].clone() })
+        .collect())
+}

@@ -28,12 +28,12 @@ pub struct CurveObservables {
 }
 
 /// Extract everything from one ensemble curve (strains increasing); `gamma_c` from the κ = 0
-/// curve of the same network family, if there is one.
-pub fn observe(curve: &[CurvePoint], gamma_c: Option<f64>) -> Result<CurveObservables, AnalysisError> {
+/// curve of the same network family, if there is one; `opts` are the γ₀ rule thresholds.
+pub fn observe(curve: &[CurvePoint], gamma_c: Option<f64>, opts: &OnsetOptions) -> Result<CurveObservables, AnalysisError> {
     let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
     let (gamma, sigma, tau, k) = (col(|p| p.gamma), col(|p| p.sigma), col(|p| p.tau), col(|p| p.k));
     let plateau = linear_modulus(&gamma, &k, PLATEAU_REL_TOL)?;
-    let onset = extract_onset(&gamma, &sigma, &tau, &k, plateau.g, &OnsetOptions::default())?;
+    let onset = extract_onset(&gamma, &sigma, &tau, &k, plateau.g, opts)?;
     let small_strain = small_strain_slopes(&gamma, &sigma, &tau, plateau.gamma_max).ok();
     let regime_ii = onset.at.map(|p| p.gamma_0).zip(gamma_c).filter(|(g0, gc)| gc > g0);
     let chi = regime_ii.and_then(|(g0, gc)| fit_chi(&gamma, &tau, &k, plateau.g, g0, gc).ok());
@@ -62,7 +62,7 @@ mod tests {
                 point(x, s, t, g + 5.0 * t.abs())
             })
             .collect();
-        let o = observe(&curve, Some(0.3)).unwrap();
+        let o = observe(&curve, Some(0.3), &OnsetOptions::default()).unwrap();
         assert!((o.plateau.g - g).abs() / g < 0.05);
         assert_eq!(o.onset.rule, OnsetRule::Crossing);
         let (s, t) = o.small_strain.unwrap();
@@ -77,7 +77,7 @@ mod tests {
     #[test]
     fn without_gamma_c_or_stiffening_the_regime_ii_quantities_are_none() {
         let curve: Vec<CurvePoint> = (1..20).map(|i| point(0.01 * i as f64, 0.01 * i as f64, 0.0, 1.0)).collect();
-        let o = observe(&curve, None).unwrap();
+        let o = observe(&curve, None, &OnsetOptions::default()).unwrap();
         assert_eq!((o.onset.rule, o.chi, o.alpha, o.k_sigma_exponent), (OnsetRule::None, None, None, None));
         assert!(o.small_strain.is_none(), "τ = 0 has no −τ ∼ γ² slope");
     }

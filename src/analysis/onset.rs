@@ -16,7 +16,7 @@ pub enum OnsetRule {
     /// (a maximum at the end of the sweep is no peak): γ₀ is the strain of the maximum
     /// (parabola in ln γ through the three steps around it).
     RatioPeak,
-    /// Neither: γ₀ is the first strain where K = 2G (log–log interpolation).
+    /// Neither: γ₀ is the first strain where K = `k_ratio`·G, default 2G (log–log interpolation).
     KDoubling,
     /// No rule applies (|τ| stays small and K never reaches 2G): γ₀ is not measured.
     None,
@@ -41,11 +41,13 @@ pub struct OnsetOptions {
     pub min_log_slope: f64,
     /// Smallest max |τ|/|σ| for the peak rule. Default 0.7.
     pub peak_threshold: f64,
+    /// K/G that marks the onset in the `k_2g` rule (config `extract.gamma_0_ratio`). Default 2.
+    pub k_ratio: f64,
 }
 
 impl Default for OnsetOptions {
     fn default() -> Self {
-        OnsetOptions { min_log_slope: 0.25, peak_threshold: 0.7 }
+        OnsetOptions { min_log_slope: 0.25, peak_threshold: 0.7, k_ratio: 2.0 }
     }
 }
 
@@ -94,7 +96,7 @@ pub fn extract_onset(
         (OnsetRule::Crossing, Some(g0))
     } else if ratio_max >= opts.peak_threshold && imax > 0 && imax + 1 < n {
         (OnsetRule::RatioPeak, Some(log_parabola_peak(gamma, &ratio, imax)))
-    } else if let Some(g0) = k_doubling(gamma, k, g) {
+    } else if let Some(g0) = k_doubling(gamma, k, opts.k_ratio * g) {
         (OnsetRule::KDoubling, Some(g0))
     } else {
         (OnsetRule::None, None)
@@ -119,16 +121,16 @@ fn crossing(gamma: &[f64], ratio: &[f64], min_slope: f64) -> Option<f64> {
     Some((x0 + (-l0) / (l1 - l0) * (x1 - x0)).exp())
 }
 
-/// First strain where K reaches 2G, interpolated in log–log.
-fn k_doubling(gamma: &[f64], k: &[f64], g: f64) -> Option<f64> {
-    if !(g.is_finite() && g > 0.0) {
+/// First strain where K reaches `level` (k_ratio·G), interpolated in log–log.
+fn k_doubling(gamma: &[f64], k: &[f64], level: f64) -> Option<f64> {
+    if !(level.is_finite() && level > 0.0) {
         return None;
     }
-    let i = (0..gamma.len().saturating_sub(1)).find(|&i| k[i] < 2.0 * g && k[i + 1] >= 2.0 * g)?;
+    let i = (0..gamma.len().saturating_sub(1)).find(|&i| k[i] < level && k[i + 1] >= level)?;
     if k[i] <= 0.0 {
         return Some(gamma[i + 1]);
     }
-    let t = ((2.0 * g).ln() - k[i].ln()) / (k[i + 1].ln() - k[i].ln());
+    let t = (level.ln() - k[i].ln()) / (k[i + 1].ln() - k[i].ln());
     Some((gamma[i].ln() + t * (gamma[i + 1].ln() - gamma[i].ln())).exp())
 }
 
