@@ -293,3 +293,73 @@ pub fn fits_from_frame(df: &DataFrame) -> Result<Vec<FitRow>> {
         .map(|i| FitRow { quantity: q[i].clone(), scope: scope[i].clone(), value: value[i], stderr: se[i], ci_low: lo[i], ci_high: hi[i], n: n[i] as usize, method: method[i].clone() })
         .collect())
 }
+
+/// The rows of all `tables` (same columns) in input order.
+pub fn concat(tables: &[DataFrame]) -> Result<DataFrame> {
+    let mut it = tables.iter();
+    let mut out = it.next().context("no input tables")?.clone();
+    for t in it {
+        out.vstack_mut(t).context("input tables have different columns")?;
+    }
+    Ok(out)
+}
+
+/// Whether `df` has a column `name` (stages with mixed inputs tell the tables apart this way).
+pub fn has_column(df: &DataFrame, name: &str) -> bool {
+    df.column(name).is_ok()
+}
+
+/// The network columns of a sweeps table (constant along a sweep), per realization.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NetworkColumns {
+    pub z: f64,
+    pub l_over_lc: f64,
+    pub l_c: f64,
+    pub rho_tilde: f64,
+    pub g_aff: f64,
+}
+
+/// `NetworkColumns` of the first row of each realization in a sweeps table.
+pub fn network_columns(df: &DataFrame) -> Result<BTreeMap<i64, NetworkColumns>> {
+    let [real, z, llc, lc, rho, gaff] = ["realization", "z", "l_over_lc", "l_c", "rho_tilde", "g_aff"].map(|c| f64s(df, c));
+    let (real, z, llc, lc, rho, gaff) = (real?, z?, llc?, lc?, rho?, gaff?);
+    let mut out = BTreeMap::new();
+    for i in 0..df.height() {
+        out.entry(real[i] as i64).or_insert(NetworkColumns { z: z[i], l_over_lc: llc[i], l_c: lc[i], rho_tilde: rho[i], g_aff: gaff[i] });
+    }
+    Ok(out)
+}
+
+/// One row of `results/linear.parquet` (the columns the collapse needs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearPoint {
+    pub set: String,
+    pub arch: String,
+    pub realization: i64,
+    pub kappa: f64,
+    pub g: f64,
+    pub g_aff: f64,
+    pub l_c: f64,
+    pub l_over_lc: f64,
+    pub converged: bool,
+}
+
+/// `results/linear.parquet` rows.
+pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
+    let (set, arch, status) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "status")?);
+    let [real, kappa, g, gaff, lc, llc] = ["realization", "kappa", "g", "g_aff", "l_c", "l_over_lc"].map(|c| f64s(df, c));
+    let (real, kappa, g, gaff, lc, llc) = (real?, kappa?, g?, gaff?, lc?, llc?);
+    Ok((0..df.height())
+        .map(|i| LinearPoint {
+            set: set[i].clone(),
+            arch: arch[i].clone(),
+            realization: real[i] as i64,
+            kappa: kappa[i],
+            g: g[i],
+            g_aff: gaff[i],
+            l_c: lc[i],
+            l_over_lc: llc[i],
+            converged: status[i] == "converged",
+        })
+        .collect())
+}

@@ -2,6 +2,11 @@
 //! sweep, analysis, plot) to the engine's `Stage` trait. The task shapes and their inputs are
 //! laid out in `pipeline::planner`.
 
+pub mod claims;
+mod curves;
+mod extract;
+mod fit;
+mod globalfit;
 mod network_task;
 mod params;
 
@@ -9,6 +14,11 @@ use crate::pipeline::stage::Registry;
 
 /// Every science stage, registered under its name.
 pub fn registry() -> Registry {
-    let r = Registry::new();
+    let mut r = Registry::new();
+    r.register(Box::new(curves::Curves));
+    r.register(Box::new(extract::Extract));
+    r.register(Box::new(fit::Fit));
+    r.register(Box::new(globalfit::GlobalFit));
+    r.register(Box::new(claims::Claims));
     r
 }

@@ -1,0 +1,37 @@
+//! Stage `curves`: the ensemble-mean curves of one network family at one κ̃ and protocol
+//! (docs/tables.md "curves"), each realization ±γ-symmetrized first (`analysis::ensemble`).
+
+use anyhow::{Result, bail};
+use polars::prelude::DataFrame;
+
+use super::params::{f64_of, str_of};
+
+use crate::analysis::ensemble::ensemble_curve;
+use crate::analysis::frames::{concat, curves_frame, series_from_sweeps};
+use crate::pipeline::stage::{Stage, TaskCtx};
+
+pub struct Curves;
+
+impl Stage for Curves {
+    fn name(&self) -> &str {
+        "curves"
+    }
+    fn version(&self) -> u32 {
+        1
+    }
+    fn tidy_table(&self) -> Option<&str> {
+        Some("curves")
+    }
+    fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+        let (set, kappa_tilde) = (str_of(ctx.params, "set")?, f64_of(ctx.params, "kappa_tilde")?);
+        let keyed = series_from_sweeps(&concat(inputs)?)?;
+        let [(key, series)] = keyed.as_slice() else {
+            bail!("curves {}: the sweep inputs hold {} curve keys (set, arch, κ̃, mode), expected one", ctx.name, keyed.len());
+        };
+        if key.set != set || key.kappa_tilde != kappa_tilde {
+            bail!("curves {}: sweeps are of set {} at kappa_tilde {}, the task is of {set} at {kappa_tilde}", ctx.name, key.set, key.kappa_tilde);
+        }
+        let curve = ensemble_curve(series)?;
+        curves_frame(&[(key.clone(), curve)])
+    }
+}
