@@ -39,7 +39,7 @@ const Z95: f64 = 1.96;
 pub struct FitSettings {
     pub resamples: usize,
     pub seed: u64,
-    /// Onset-stress and energy slopes use κ̃ ≤ this (the floppy, linear-in-κ̃ regime).
+    /// Onset-stress and energy slopes use κ̃ ≤ this (and the bend branch of G).
     pub kappa_tilde_max: f64,
 }
 
@@ -155,7 +155,11 @@ impl Stage for Fit {
         let mut rows: Vec<FitRow> = Vec::new();
         let kmax = s.kappa_tilde_max;
         let finite_k = |r: &ObservableRow| r.kappa_tilde > 0.0;
-        let floppy_k = |r: &ObservableRow| r.kappa_tilde > 0.0 && r.kappa_tilde <= kmax;
+        // The bend-dominated regime of Eqs. 14–15 and Fig. 2a inset: κ̃ ≤ kappa_tilde_max on the bend branch.
+        let floppy = |rows: &[ObservableRow]| -> Vec<ObservableRow> {
+            let g_max = rows.iter().filter_map(|r| r.g).fold(0.0, f64::max);
+            rows.iter().filter(|r| r.kappa_tilde > 0.0 && r.kappa_tilde <= kmax && r.g.is_some_and(|g| g <= BEND_BELOW * g_max)).cloned().collect()
+        };
 
         // σ ∼ γ and −τ ∼ γ² on the ensemble curve of the smallest κ̃ > 0 (Fig. 2a).
         if let Some((k, c)) = curves.iter().find(|(k, _)| *k > 0.0)
@@ -174,7 +178,8 @@ impl Stage for Fit {
         rows.extend(fam.estimate(&s, "g_kappa_bend", &scope, "slope of ln G vs ln kappa_tilde, G <= 0.05 max G", bend));
         rows.extend(fam.estimate(&s, "g_kappa_stretch", &scope, "slope of ln G vs ln kappa_tilde, G >= 0.8 max G", stretch));
         let onset = |rows: &[ObservableRow]| {
-            let pts: Vec<&ObservableRow> = rows.iter().filter(|r| floppy_k(r) && r.sigma_0.is_some() && r.tau_0.is_some()).collect();
+            let bend = floppy(rows);
+            let pts: Vec<&ObservableRow> = bend.iter().filter(|r| r.sigma_0.is_some() && r.tau_0.is_some()).collect();
             let kt: Vec<f64> = pts.iter().map(|r| r.kappa_tilde).collect();
             let s0: Vec<f64> = pts.iter().filter_map(|r| r.sigma_0).collect();
             let t0: Vec<f64> = pts.iter().filter_map(|r| r.tau_0).collect();
@@ -187,7 +192,8 @@ impl Stage for Fit {
             median(&r.iter().filter_map(|r| r.k_sigma_exponent).collect::<Vec<f64>>())
         }));
         let energy = |rows: &[ObservableRow]| {
-            let pts: Vec<&ObservableRow> = rows.iter().filter(|r| floppy_k(r) && r.u_b_linear.is_some() && r.u_s_linear.is_some()).collect();
+            let bend = floppy(rows);
+            let pts: Vec<&ObservableRow> = bend.iter().filter(|r| r.u_b_linear.is_some() && r.u_s_linear.is_some()).collect();
             let kt: Vec<f64> = pts.iter().map(|r| r.kappa_tilde).collect();
             let ub: Vec<f64> = pts.iter().filter_map(|r| r.u_b_linear).collect();
             let us: Vec<f64> = pts.iter().filter_map(|r| r.u_s_linear).collect();
