@@ -288,6 +288,11 @@ fn the_five_stages_recover_the_built_in_physics() {
         assert!(rel(o.gamma_0.unwrap(), g0) < 0.05, "realization {}: γ0 = {:?}", o.realization, o.gamma_0);
     }
 
+    for task in ["fit/tri32/fixed", "fit/global"] {
+        for f in fits_from_frame(&t[task]).unwrap() {
+            println!("{task}: {} [{}] = {} ± {} (n = {})", f.quantity, f.scope, f.value, f.stderr, f.n);
+        }
+    }
     let fam = "fit/tri32/fixed";
     let scope = "tri32/fixed";
     let q = |name: &str| fit(&t, fam, name, scope).unwrap_or_else(|| panic!("{name} not measured"));

@@ -56,10 +56,14 @@ pub fn plain(quantity: &str, scope: &str, value: f64, n: usize, method: &str) ->
     FitRow { quantity: quantity.into(), scope: scope.into(), value, stderr: f64::NAN, ci_low: f64::NAN, ci_high: f64::NAN, n, method: method.into() }
 }
 
-/// A least-squares slope with its standard error and the ±1.96 se interval.
+/// A least-squares estimate with its standard error and the ±1.96 se interval.
+pub fn se_row(quantity: &str, scope: &str, value: f64, se: f64, n: usize, method: &str) -> FitRow {
+    FitRow { quantity: quantity.into(), scope: scope.into(), value, stderr: se, ci_low: value - Z95 * se, ci_high: value + Z95 * se, n, method: method.into() }
+}
+
+/// A least-squares slope (its error is not estimated, NaN, through two points).
 pub fn slope_row(quantity: &str, scope: &str, f: &LineFit, method: &str) -> FitRow {
-    let se = f.slope_se;
-    FitRow { quantity: quantity.into(), scope: scope.into(), value: f.slope, stderr: se, ci_low: f.slope - Z95 * se, ci_high: f.slope + Z95 * se, n: f.n, method: method.into() }
+    se_row(quantity, scope, f.slope, if f.n > 2 { f.slope_se } else { f64::NAN }, f.n, method)
 }
 
 /// Observables of one family: ensemble rows and per-realization rows, each sorted by κ̃.
@@ -201,7 +205,10 @@ impl Stage for Fit {
         };
         rows.extend(fam.estimate(&s, "u_b_kappa", &scope, "slope of ln U_b vs ln kappa_tilde at the smallest strain", |r| energy(r).map(|e| e.0.slope)));
         rows.extend(fam.estimate(&s, "u_s_kappa", &scope, "slope of ln U_s vs ln kappa_tilde at the smallest strain", |r| energy(r).map(|e| e.1.slope)));
-        rows.extend(fam.estimate(&s, "gamma_c", &scope, "K of the kappa = 0 curve reaches 1e-3 of its maximum", |r| r.iter().find_map(|r| r.gamma_c)));
+        // γ_c comes from the κ = 0 ensemble curve only: no per-realization scatter to resample.
+        if let Some(gc) = fam.ensemble.iter().find_map(|r| r.gamma_c) {
+            rows.push(plain("gamma_c", &scope, gc, fam.by_realization.len(), "K of the kappa = 0 ensemble curve reaches 1e-3 of its maximum; error not estimated"));
+        }
         rows.extend(fam.estimate(&s, "gamma_c_alt", &scope, "peak of excess length / gamma^2 at the smallest kappa_tilde", |r| r.first().and_then(|r| r.gamma_c_alt)));
         for e in fam.ensemble.iter().filter(|r| r.alpha.is_some()) {
             let k = e.kappa_tilde;

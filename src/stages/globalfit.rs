@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use anyhow::Result;
 use polars::prelude::DataFrame;
 
-use super::fit::{FitSettings, plain, slope_row};
+use super::fit::{FitSettings, plain, se_row, slope_row};
 use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
 use crate::analysis::critical::relative_difference;
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow, concat, fits_frame, has_column, linear_from_frame, observables_from_frame};
@@ -108,8 +108,8 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let l: Vec<f64> = floppy.iter().map(|o| o.l_over_lc).collect();
     let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0).collect();
     if let Ok(f) = fit_gamma_g(&l, &gg) {
-        let se = if f.a_se.is_finite() { f.a_se } else { f64::NAN };
-        out.push(FitRow { quantity: "a_gamma_g".into(), scope: "global".into(), value: f.a, stderr: se, ci_low: f.a - 1.96 * se, ci_high: f.a + 1.96 * se, n: gg.len(), method: "geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde".into() });
+        let se = if gg.len() > 1 { f.a_se } else { f64::NAN };
+        out.push(se_row("a_gamma_g", "global", f.a, se, gg.len(), "geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde"));
         out.push(slope_row("gamma_g_exponent", "global", &f.free, "log-log OLS of gamma_g vs L/l_c over families"));
     }
     let samples: Vec<OnsetSample> = fams
@@ -119,7 +119,7 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
         .filter_map(|o| o.gamma_0.map(|g| OnsetSample { l_over_lc: o.l_over_lc, kappa_tilde: o.kappa_tilde, gamma_0: g }))
         .collect();
     if let Ok(f) = fit_onset(&samples, ONSET_GAMMA_MAX) {
-        out.push(FitRow { quantity: "b_onset".into(), scope: "global".into(), value: f.b, stderr: f.b_se, ci_low: f.b - 1.96 * f.b_se, ci_high: f.b + 1.96 * f.b_se, n: f.n, method: format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}") });
+        out.push(se_row("b_onset", "global", f.b, f.b_se, f.n, &format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}")));
     }
     let with_chi: Vec<&ObservableRow> = fams.values().filter_map(|v| v.iter().find(|o| o.kappa_tilde > 0.0 && o.chi.is_some()).copied()).collect();
     let l: Vec<f64> = with_chi.iter().map(|o| o.l_over_lc).collect();
