@@ -132,6 +132,21 @@ fn column(rows: &[ObservableRow], keep: impl Fn(&ObservableRow) -> bool, f: fn(&
     rows.iter().filter(|r| keep(r)).filter_map(|r| f(r).map(|v| (r.kappa_tilde, v))).unzip()
 }
 
+/// κ̃, a and b of the rows in the bend-dominated regime of Eqs. 14–15 and Fig. 2a inset
+/// (κ̃ ≤ `kmax` on the bend branch G ≤ 0.05 max G) where both a and b are measured.
+fn bend_pairs(rows: &[ObservableRow], kmax: f64, a: fn(&ObservableRow) -> Option<f64>, b: fn(&ObservableRow) -> Option<f64>) -> [Vec<f64>; 3] {
+    let g_max = rows.iter().filter_map(|r| r.g).fold(0.0, f64::max);
+    let mut out = [Vec::new(), Vec::new(), Vec::new()];
+    for r in rows.iter().filter(|r| r.kappa_tilde > 0.0 && r.kappa_tilde <= kmax && r.g.is_some_and(|g| g <= BEND_BELOW * g_max)) {
+        if let (Some(x), Some(y)) = (a(r), b(r)) {
+            out[0].push(r.kappa_tilde);
+            out[1].push(x);
+            out[2].push(y);
+        }
+    }
+    out
+}
+
 pub struct Fit;
 
 impl Stage for Fit {
@@ -159,12 +174,6 @@ impl Stage for Fit {
         let mut rows: Vec<FitRow> = Vec::new();
         let kmax = s.kappa_tilde_max;
         let finite_k = |r: &ObservableRow| r.kappa_tilde > 0.0;
-        // The bend-dominated regime of Eqs. 14–15 and Fig. 2a inset: κ̃ ≤ kappa_tilde_max on the bend branch.
-        let floppy = |rows: &[ObservableRow]| -> Vec<ObservableRow> {
-            let g_max = rows.iter().filter_map(|r| r.g).fold(0.0, f64::max);
-            rows.iter().filter(|r| r.kappa_tilde > 0.0 && r.kappa_tilde <= kmax && r.g.is_some_and(|g| g <= BEND_BELOW * g_max)).cloned().collect()
-        };
-
         // σ ∼ γ and −τ ∼ γ² on the ensemble curve of the smallest κ̃ > 0 (Fig. 2a).
         if let Some((k, c)) = curves.iter().find(|(k, _)| *k > 0.0)
             && let Some((fs, ft)) = observe(c, None, &OnsetOptions::default()).ok().and_then(|o| o.small_strain)
@@ -182,11 +191,7 @@ impl Stage for Fit {
         rows.extend(fam.estimate(&s, "g_kappa_bend", &scope, "slope of ln G vs ln kappa_tilde, G <= 0.05 max G", bend));
         rows.extend(fam.estimate(&s, "g_kappa_stretch", &scope, "slope of ln G vs ln kappa_tilde, G >= 0.8 max G", stretch));
         let onset = |rows: &[ObservableRow]| {
-            let bend = floppy(rows);
-            let pts: Vec<&ObservableRow> = bend.iter().filter(|r| r.sigma_0.is_some() && r.tau_0.is_some()).collect();
-            let kt: Vec<f64> = pts.iter().map(|r| r.kappa_tilde).collect();
-            let s0: Vec<f64> = pts.iter().filter_map(|r| r.sigma_0).collect();
-            let t0: Vec<f64> = pts.iter().filter_map(|r| r.tau_0).collect();
+            let [kt, s0, t0] = bend_pairs(rows, kmax, |r| r.sigma_0, |r| r.tau_0);
             onset_stress_scaling(&kt, &s0, &t0).ok()
         };
         rows.extend(fam.estimate(&s, "onset_stress_kappa", &scope, "slope of ln sigma_0 vs ln kappa_tilde", |r| onset(r).map(|o| o.0.slope)));
@@ -196,11 +201,7 @@ impl Stage for Fit {
             median(&r.iter().filter_map(|r| r.k_sigma_exponent).collect::<Vec<f64>>())
         }));
         let energy = |rows: &[ObservableRow]| {
-            let bend = floppy(rows);
-            let pts: Vec<&ObservableRow> = bend.iter().filter(|r| r.u_b_linear.is_some() && r.u_s_linear.is_some()).collect();
-            let kt: Vec<f64> = pts.iter().map(|r| r.kappa_tilde).collect();
-            let ub: Vec<f64> = pts.iter().filter_map(|r| r.u_b_linear).collect();
-            let us: Vec<f64> = pts.iter().filter_map(|r| r.u_s_linear).collect();
+            let [kt, ub, us] = bend_pairs(rows, kmax, |r| r.u_b_linear, |r| r.u_s_linear);
             energy_kappa_slopes(&kt, &ub, &us).ok()
         };
         rows.extend(fam.estimate(&s, "u_b_kappa", &scope, "slope of ln U_b vs ln kappa_tilde at the smallest strain", |r| energy(r).map(|e| e.0.slope)));
