@@ -2,7 +2,12 @@
 //! sweep, analysis, plot) to the engine's `Stage` trait. The task shapes and their inputs are
 //! laid out in `pipeline::planner`.
 
+pub mod claims;
+mod curves;
+mod extract;
+mod fit;
 mod generate;
+mod globalfit;
 mod linear;
 mod network_task;
 mod params;
@@ -18,6 +23,11 @@ pub fn registry() -> Registry {
     r.register(Box::new(generate::Generate));
     r.register(Box::new(linear::Linear));
     r.register(Box::new(sweep::Sweep));
+    r.register(Box::new(curves::Curves));
+    r.register(Box::new(extract::Extract));
+    r.register(Box::new(fit::Fit));
+    r.register(Box::new(globalfit::GlobalFit));
+    r.register(Box::new(claims::Claims));
     r.register(Box::new(view::View));
     r.register(Box::new(plot::Plot));
     r
