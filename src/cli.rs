@@ -8,6 +8,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::pipeline::dag::Dag;
 use crate::pipeline::executor::{self, RunOptions};
+use crate::pipeline::slurm_executor::SlurmExecutor;
 use crate::pipeline::stage::Registry;
 use crate::pipeline::status::{State, state_of};
 use crate::pipeline::store::Store;
@@ -76,6 +77,16 @@ struct RunArgs {
     /// Fail instead of waiting when another run holds results/.lock.
     #[arg(long)]
     no_wait: bool,
+    /// Where tasks run: `local` (this machine, -j threads) or `slurm` (one `sbatch --array` job
+    /// per wave, settings from `[slurm]` of the config; with --dry-run, print each sbatch command).
+    #[arg(long, value_enum, default_value_t = ExecutorKind::Local)]
+    executor: ExecutorKind,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum ExecutorKind {
+    Local,
+    Slurm,
 }
 
 #[derive(Args, Debug)]
@@ -143,7 +154,8 @@ fn load_dag(registry: &Registry, p: &PlanArgs) -> Result<Dag> {
 }
 
 fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
-    let dag = load_dag(registry, &a.plan)?;
+    let cfg = validate::load(&a.plan.config, &a.plan.profile)?;
+    let dag = Dag::new(planner::plan(&cfg), registry)?;
     let selected = match (&a.stage, &a.only) {
         (Some(_), Some(_)) => bail!("give at most one of --stage and --only"),
         (Some(s), None) => {
@@ -163,6 +175,17 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         }
         (None, None) => dag.closure(|n| n.task.stage != "bench"),
     };
+    if a.executor == ExecutorKind::Slurm {
+        let slurm = SlurmExecutor::new(&cfg.slurm, store.results(), &a.plan.config, &a.plan.profile)?;
+        if a.dry_run {
+            print!("{}", slurm.dry_run(&dag, store, &selected, a.force)?);
+            return Ok(());
+        }
+        let _lock = lock::acquire(store.results(), !a.no_wait)?;
+        let summary = slurm.run(&dag, registry, store, &selected, a.force)?;
+        println!("ran {} tasks, {} cached", summary.executed.len(), summary.cached);
+        return Ok(());
+    }
     if a.dry_run {
         let todo = executor::stale(&dag, store, &selected, a.force);
         for &(i, reason) in &todo {

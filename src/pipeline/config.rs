@@ -23,6 +23,9 @@
 //! needs = [{ network = "tri", protocol = "fixed" },          # sweeps → extract → fit
 //!          { network = "tri", linear = [1e-3, 1e-2] }]       # G at γ = 0 only
 //! plot = { xscale = "log" }          # free-form plot settings: change one, rerun one figure
+//!
+//! [slurm]                            # top level, optional: the Slurm executor (docs/cluster.md)
+//! partition = "short"                # every field optional; see pipeline::slurm::SlurmSettings
 //! ```
 //!
 //! [`validate`]: super::validate
@@ -33,6 +36,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use super::key::Params;
+use super::slurm::SlurmSettings;
 
 /// Network architecture (see docs/architecture.md, network).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -78,6 +82,8 @@ lowercase_name!(Arch, Mode, Solver);
 #[serde(deny_unknown_fields)]
 pub struct RawFile {
     pub profile: BTreeMap<String, Spanned<RawProfile>>,
+    /// `[slurm]`: how `fibernet run --executor slurm` submits, shared by every profile.
+    pub slurm: Option<Spanned<SlurmSettings>>,
 }
 
 /// One `[profile.NAME]`.
@@ -256,4 +262,6 @@ pub struct Config {
     pub bench: Option<Bench>,
     /// CI tolerances per claim id, passed to the claims task (checked there against the claim list).
     pub claims: Params,
+    /// The file's `[slurm]` table (defaults when absent); never part of a task key.
+    pub slurm: SlurmSettings,
 }

@@ -1,6 +1,6 @@
 //! The pipeline engine: a declarative `pipeline.toml`, tasks keyed by content hash, a
 //! verified Parquet store, a lock, a planner that builds the DAG from what figures need,
-//! and a local parallel executor. See docs/architecture.md and README "Running the pipeline".
+//! a local parallel executor and a Slurm executor. See docs/architecture.md and README "Running the pipeline".
 //!
 //! The engine is generic: a [`stage::Stage`] is any pure function from its parameters and
 //! its inputs' tables to one table. Science stages register themselves in a
@@ -15,6 +15,7 @@ pub mod lock;
 pub mod planner;
 pub mod progress;
 pub mod slurm;
+pub mod slurm_executor;
 pub mod stage;
 pub mod status;
 pub mod store;

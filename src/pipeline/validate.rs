@@ -11,6 +11,7 @@ use toml::Spanned;
 use super::config::*;
 use super::key::Params;
 use super::location::{key_at, line_col};
+use super::slurm::SlurmSettings;
 
 /// A configuration error at a place in a file.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,7 +55,8 @@ pub fn parse(file: &str, src: &str, profile: &str) -> Result<Config, ConfigError
         let known: Vec<_> = raw.profile.keys().map(String::as_str).collect();
         return Err(at.err(0..0, "profile".into(), format!("no profile `{profile}`; the file defines: {}", known.join(", "))));
     };
-    at.profile(profile, p)
+    let slurm = at.slurm(raw.slurm.as_ref())?;
+    Ok(Config { slurm, ..at.profile(profile, p)? })
 }
 
 struct At<'a> {
@@ -116,7 +118,26 @@ impl At<'_> {
             Some(b) => Some(self.bench(&format!("{pre}.bench"), b.get_ref(), &networks, &protocols)?),
         };
         let claims = raw.claims.clone().unwrap_or_default();
-        Ok(Config { profile: name.into(), networks, protocols, extract, fit, figures, bench, claims })
+        Ok(Config { profile: name.into(), networks, protocols, extract, fit, figures, bench, claims, slurm: SlurmSettings::default() })
+    }
+
+    /// The `[slurm]` table, checked; an error points at the offending `key = …` line (or at
+    /// the table when the field has its default).
+    fn slurm(&self, raw: Option<&Spanned<SlurmSettings>>) -> R<SlurmSettings> {
+        let Some(s) = raw else { return Ok(SlurmSettings::default()) };
+        s.get_ref().validate().map_err(|e| {
+            let table = s.span();
+            let at = self.src[table.clone()]
+                .match_indices(e.name)
+                .map(|(i, _)| table.start + i)
+                .find(|&i| {
+                    let line_start = self.src[..i].rfind('\n').map_or(0, |n| n + 1);
+                    self.src[line_start..i].trim().is_empty() && self.src[i + e.name.len()..].trim_start().starts_with('=')
+                })
+                .unwrap_or(table.start);
+            self.err(at..at, format!("slurm.{}", e.name), format!("{} is invalid; allowed: {}", e.value, e.allowed))
+        })?;
+        Ok(s.get_ref().clone())
     }
 
     fn network(&self, pre: &str, v: &Spanned<RawNetwork>) -> R<Network> {
@@ -277,5 +298,20 @@ mod tests {
         let err = parse("f.toml", &NET.replace("density = 7.0", "p = 0.5"), "x").unwrap_err();
         assert_eq!((err.line, err.key.as_str()), (4, "profile.x.networks.m.p"));
         assert!(err.to_string().starts_with("f.toml:4:5: key `profile.x.networks.m.p`: p is for lattices"), "{err}");
+    }
+
+    #[test]
+    fn slurm_table_is_optional_strict_and_errors_name_its_line() {
+        assert_eq!(parse("f.toml", NET, "x").unwrap().slurm, SlurmSettings::default());
+        let cfg = parse("f.toml", &format!("{NET}[slurm]\npartition = \"short\"\nthrottle = 4\n"), "x").unwrap();
+        assert_eq!((cfg.slurm.partition.as_deref(), cfg.slurm.throttle), (Some("short"), Some(4)));
+        let err = parse("f.toml", &format!("{NET}[slurm]\npartition = \"short\"\ntime = \"1 hour\"\n"), "x").unwrap_err();
+        assert_eq!((err.line, err.col, err.key.as_str()), (9, 1, "slurm.time"));
+        assert!(err.to_string().contains("\"1 hour\" is invalid; allowed: a positive Slurm time"), "{err}");
+        let err = parse("f.toml", &format!("{NET}[slurm]\nparititon = \"short\"\n"), "x").unwrap_err();
+        assert_eq!((err.line, err.key.as_str()), (8, "slurm.parititon"), "{err}");
+        assert!(err.to_string().contains("unknown field"), "{err}");
+        let err = parse("f.toml", &format!("{NET}[slurm]\ntime = \"1:00\"\n"), "x").unwrap_err();
+        assert_eq!((err.line, err.key.as_str()), (7, "slurm.pack_seconds"), "a defaulted field points at the table: {err}");
     }
 }

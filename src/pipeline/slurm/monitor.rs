@@ -163,6 +163,13 @@ fn submit(sub: &Submission, s: &SlurmSettings, client: &SlurmClient) -> anyhow::
         bail!("nothing to submit: the array plan has no tasks");
     }
     sub.write()?;
+    // Exit files of an earlier submission of the same tasks would pass for this job's.
+    for (_, t) in &sub.tasks {
+        let exit = sub.task_exit_file(&t.key);
+        if exit.exists() {
+            std::fs::remove_file(&exit).with_context(|| format!("removing {}", exit.display()))?;
+        }
+    }
     let cmd = sbatch_command(sub, s);
     let out = client.run(&client.sbatch, &cmd[1..])?;
     if !out.status.success() {

@@ -13,18 +13,21 @@ pub struct TaskCommand {
 }
 
 impl TaskCommand {
-    /// `BINARY run-task --config CONFIG --store STORE --key {key}`: one pipeline task against the
-    /// shared store. All three paths must be visible from the compute nodes (use absolute paths).
-    pub fn fibernet_run_task(binary: &Path, config: &Path, store: &Path) -> Self {
+    /// `BINARY --results RESULTS run-task --config CONFIG --profile PROFILE --key {key}`: one
+    /// pipeline task against the shared store below RESULTS. The paths must be visible from the
+    /// compute nodes (use absolute paths).
+    pub fn fibernet_run_task(binary: &Path, results: &Path, config: &Path, profile: &str) -> Self {
         let s = |p: &Path| p.display().to_string();
         TaskCommand {
             program: binary.to_path_buf(),
             args: vec![
+                "--results".into(),
+                s(results),
                 "run-task".into(),
                 "--config".into(),
                 s(config),
-                "--store".into(),
-                s(store),
+                "--profile".into(),
+                profile.into(),
                 "--key".into(),
                 KEY_PLACEHOLDER.into(),
             ],
@@ -114,12 +117,13 @@ mod tests {
     fn fibernet_command_substitutes_the_key() {
         let c = TaskCommand::fibernet_run_task(
             Path::new("/opt/fibernet"),
+            Path::new("/p/results"),
             Path::new("/p/pipeline.toml"),
-            Path::new("/p/results/store"),
+            "paper",
         );
         assert_eq!(
             c.shell_words(),
-            "/opt/fibernet run-task --config /p/pipeline.toml --store /p/results/store --key \"$key\""
+            "/opt/fibernet --results /p/results run-task --config /p/pipeline.toml --profile paper --key \"$key\""
         );
     }
 

@@ -33,8 +33,11 @@ pub struct SlurmSettings {
     /// Most elements one array job may have (the cluster's `MaxArraySize` minus one).
     pub max_array_size: usize,
     /// Directory for manifests, job scripts and logs. Must be on a file system shared with the
-    /// compute nodes.
+    /// compute nodes. A relative path is taken from the working directory of `fibernet run`.
     pub log_dir: PathBuf,
+    /// The fibernet binary the array elements run (absolute, visible from the compute nodes);
+    /// `None` runs the binary of the submitting `fibernet run`.
+    pub binary: Option<PathBuf>,
 }
 
 impl Default for SlurmSettings {
@@ -51,6 +54,7 @@ impl Default for SlurmSettings {
             wait_limit_seconds: None,
             max_array_size: 1000,
             log_dir: PathBuf::from("results/slurm"),
+            binary: None,
         }
     }
 }
@@ -174,6 +178,15 @@ impl SlurmSettings {
                 "a directory path shared with the compute nodes",
             );
         }
+        if let Some(b) = &self.binary
+            && !b.is_absolute()
+        {
+            return bad(
+                "binary",
+                format!("{:?}", b.display().to_string()),
+                "an absolute path to the fibernet binary, visible from the compute nodes",
+            );
+        }
         Ok(())
     }
 }
@@ -278,6 +291,10 @@ mod tests {
                 Box::new(|s| s.wait_limit_seconds = Some(-1.0)),
             ),
             ("max_array_size", Box::new(|s| s.max_array_size = 0)),
+            (
+                "binary",
+                Box::new(|s| s.binary = Some("target/release/fibernet".into())),
+            ),
         ];
         for (name, edit) in cases {
             let mut s = SlurmSettings::default();
