@@ -1,21 +1,27 @@
 //! Real single-node Slurm: array jobs through the Slurm executor.
 //!
-//! Opt-in: needs root and the Debian packages `slurm-wlm munge`, and starts daemons, so it runs
-//! only with `FIBERNET_SLURM_TESTS=1` (as `.ci/run` does); otherwise each test returns at once.
+//! Opt-in: needs root and the Debian packages `slurm-wlm munge`, and starts daemons, so the
+//! cluster tests run only with `FIBERNET_SLURM_TESTS=1`; otherwise they return at once.
 //! Each test starts its own cluster (scripts/slurm/start.sh) and a guard stops it on drop, also
 //! when the test fails. The tests hold a lock so two clusters never share the Slurm ports.
 //!
-//! The task runner is a small shell script standing in for `fibernet run-task`: it writes a
-//! deterministic result for its key into the store with temp file + rename, and fails when a
-//! `fail-KEY` marker exists. To run real pipeline tasks, build the command with
-//! `TaskCommand::fibernet_run_task(binary, config, store)` instead of `runner_command`.
+//! Two levels: the `slurm_array_*` tests drive `submit_and_wait` with a small shell runner
+//! standing in for `fibernet run-task` (it writes a deterministic result for its key with temp
+//! file + rename, and fails when a `fail-KEY` marker exists); the `slurm_cli_*` tests run
+//! `fibernet run --executor slurm` end to end over the synthetic stages of pipeline_support,
+//! this test binary re-running itself as the CLI (as in tests/pipeline_cli.rs) both on the
+//! submitting side and in the array elements (through `[slurm] binary`, a wrapper script).
+
+mod pipeline_support;
 
 use fibernet::pipeline::slurm::{
     ArrayOutcome, PlannedTask, SlurmClient, SlurmSettings, Submission, TaskCommand, element_keys,
     plan_array, submit_and_wait,
 };
+use pipeline_support::{Synth, registry, write_config};
+use polars::prelude::*;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 use std::sync::Mutex;
 
 static CLUSTER_LOCK: Mutex<()> = Mutex::new(());
@@ -271,4 +277,161 @@ fn slurm_failed_task_is_reported_and_alone_resubmitted() {
         );
         assert!(w.in_store(&t.key));
     }
+}
+
+const SEP: char = '\u{1f}';
+
+/// The synthetic registry plus the cross-family fit the planner adds for `linear` needs.
+fn cli_registry() -> fibernet::pipeline::stage::Registry {
+    fn globalfit(_: &fibernet::pipeline::stage::TaskCtx, inputs: &[DataFrame]) -> anyhow::Result<DataFrame> {
+        let g: f64 = inputs.iter().map(|d| d.column("g").unwrap().f64().unwrap().into_no_null_iter().sum::<f64>()).sum();
+        Ok(df!("quantity" => ["sum_g"], "value" => [g])?)
+    }
+    let mut r = registry(1);
+    r.register(Box::new(Synth { name: "globalfit", version: 1, tidy: Some("global"), f: globalfit }));
+    r
+}
+
+#[test]
+#[ignore = "entry point of the child processes of the slurm_cli tests"]
+fn child_entry() {
+    let Ok(args) = std::env::var("FIBERNET_CHILD_ARGS") else { return };
+    let argv = std::iter::once("fibernet").chain(args.split(SEP));
+    let code = match fibernet::cli::main_with(&cli_registry(), argv) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            1
+        }
+    };
+    std::process::exit(code);
+}
+
+/// A linear-only profile: generate 2, linear 2, fit/global, claims, plot = 7 tasks in 4 waves.
+const LINEAR: &str = r#"
+[profile.tiny.networks.tri]
+arch = "triangular"
+size = 8
+p = 0.6
+realizations = 2
+seed = 11
+
+[profile.tiny.figures.linfig]
+needs = [{ network = "tri", linear = [0.01, 0.1] }]
+"#;
+
+const TABLES: [&str; 3] = ["linear", "global", "claims"];
+
+/// `dir/pipeline.toml` with LINEAR and a `[slurm]` table whose elements run this test binary.
+fn cli_workspace(dir: &Path) {
+    let wrapper = dir.join("fibernet.sh");
+    std::fs::write(
+        &wrapper,
+        format!(
+            "#!/bin/sh\n# fibernet ARGS... as this test binary's child_entry\nIFS=$(printf '\\037')\n\
+             FIBERNET_CHILD_ARGS=\"$*\" exec {} --ignored --exact child_entry --nocapture --test-threads=1\n",
+            std::env::current_exe().unwrap().display()
+        ),
+    )
+    .unwrap();
+    Command::new("chmod").arg("+x").arg(&wrapper).status().unwrap();
+    let slurm = format!(
+        "[slurm]\ntime = \"5:00\"\nmem = \"100M\"\npoll_seconds = 0.2\nwait_limit_seconds = 120\npack_seconds = 120\n\
+         log_dir = {:?}\nbinary = {:?}\n",
+        dir.join("slurm").display().to_string(),
+        wrapper.display().to_string()
+    );
+    write_config(dir, &format!("{LINEAR}\n{slurm}"));
+}
+
+/// `fibernet ARGS` in `dir` as a child process of this test binary.
+fn cli(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(std::env::current_exe().unwrap());
+    c.args(["--ignored", "--exact", "child_entry", "--nocapture", "--test-threads=1"])
+        .current_dir(dir)
+        .env("FIBERNET_CHILD_ARGS", args.join(&SEP.to_string()))
+        .env_remove("FIBERNET_TEST_FAIL_CLAIMS");
+    c.envs(env.iter().copied());
+    c.output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+const SLURM_RUN: &[&str] = &["run", "--profile", "tiny", "--quiet", "--executor", "slurm"];
+
+#[test]
+fn slurm_cli_dry_run_prints_each_wave_and_submits_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    cli_workspace(dir.path());
+    let out = cli(dir.path(), &[SLURM_RUN, &["--dry-run"]].concat(), &[("PATH", "/nonexistent")]);
+    let stdout = text(&out.stdout);
+    assert!(out.status.success(), "{stdout}{}", text(&out.stderr));
+    for wave in ["wave 1/4: 2 tasks: generate 2", "wave 2/4: 2 tasks: linear 2", "wave 4/4: 1 tasks: claims 1"] {
+        assert!(stdout.contains(wave), "{wave} missing from {stdout}");
+    }
+    assert!(stdout.contains("wave 3/4: 2 tasks: globalfit 1, plot 1"), "{stdout}");
+    assert_eq!(stdout.matches("\nsbatch --parsable --job-name=fibernet --array=0-0 --time=5:00 --mem=100M").count(), 4, "{stdout}");
+    assert!(stdout.contains("7 tasks would run in 4 array jobs, 0 cached"), "{stdout}");
+    assert!(!dir.path().join("slurm").exists() && !dir.path().join("results/store").exists());
+}
+
+#[test]
+fn slurm_cli_run_gives_the_tidy_tables_of_a_local_run() {
+    if !enabled() {
+        return;
+    }
+    let _lock = CLUSTER_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let cluster = Cluster::start();
+    let conf = cluster.dir.path().join("slurm.conf").display().to_string();
+    let (local, slurm) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    cli_workspace(local.path());
+    cli_workspace(slurm.path());
+    let l = cli(local.path(), &["run", "--profile", "tiny", "--quiet"], &[]);
+    assert!(l.status.success(), "{}", text(&l.stderr));
+    let t0 = std::time::Instant::now();
+    let s = cli(slurm.path(), SLURM_RUN, &[("SLURM_CONF", &conf)]);
+    eprintln!("slurm run: {:.1} s\n{}", t0.elapsed().as_secs_f64(), text(&s.stderr));
+    assert!(s.status.success(), "{}{}", text(&s.stdout), text(&s.stderr));
+    assert!(text(&s.stdout).contains("ran 7 tasks, 0 cached"), "{}", text(&s.stdout));
+    for t in TABLES {
+        let read = |d: &Path| std::fs::read(d.join(format!("results/{t}.parquet"))).unwrap();
+        assert_eq!(read(local.path()), read(slurm.path()), "results/{t}.parquet differs");
+    }
+    let again = cli(slurm.path(), SLURM_RUN, &[("SLURM_CONF", &conf)]);
+    assert!(text(&again.stdout).contains("ran 0 tasks, 7 cached"), "{}", text(&again.stderr));
+}
+
+#[test]
+fn slurm_cli_failed_task_is_reported_and_alone_resubmitted() {
+    if !enabled() {
+        return;
+    }
+    let _lock = CLUSTER_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let cluster = Cluster::start();
+    let conf = cluster.dir.path().join("slurm.conf").display().to_string();
+    let dir = tempfile::tempdir().unwrap();
+    cli_workspace(dir.path());
+    // sbatch exports the submitting environment, so the claims task fails on the node.
+    let first = cli(dir.path(), SLURM_RUN, &[("SLURM_CONF", &conf), ("FIBERNET_TEST_FAIL_CLAIMS", "1")]);
+    let err = text(&first.stderr);
+    assert!(!first.status.success(), "{err}");
+    assert!(err.contains("error: 1 of 1 tasks of Slurm job") && err.contains("(wave 4/4) failed"), "{err}");
+    let line = err.lines().find(|l| l.contains("(claims) failed with exit code 1")).unwrap_or_else(|| panic!("{err}"));
+    let log = line.split("; log: ").nth(1).unwrap().split(", element log: ").next().unwrap();
+    let log_text = std::fs::read_to_string(log).unwrap();
+    assert!(log_text.contains("check `zeta` failed"), "{log_text}");
+    let status = text(&cli(dir.path(), &["status", "--profile", "tiny"], &[]).stdout);
+    assert_eq!(status.lines().filter(|l| l.starts_with("cached")).count(), 6, "{status}");
+    assert!(status.contains("stale   claims  (new)"), "a failed task leaves nothing trusted: {status}");
+
+    let second = cli(dir.path(), SLURM_RUN, &[("SLURM_CONF", &conf)]);
+    let err = text(&second.stderr);
+    assert!(second.status.success(), "{err}");
+    assert!(text(&second.stdout).contains("ran 1 tasks, 6 cached"), "{}", text(&second.stdout));
+    let waves: Vec<&str> = err.lines().filter(|l| l.starts_with("wave ")).collect();
+    assert_eq!(waves.len(), 1, "{err}");
+    assert!(waves[0].starts_with("wave 1/1: 1 tasks: claims 1 as 1 array elements"), "{err}");
+    assert!(dir.path().join("results/claims.parquet").exists());
 }
