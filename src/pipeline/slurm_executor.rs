@@ -184,7 +184,7 @@ mod tests {
         let t = |name: &str, stage: &str, inputs: &[&str]| Task {
             name: name.into(),
             stage: stage.into(),
-            params: Params::new(),
+            params: [("name".to_string(), toml::Value::from(name))].into_iter().collect::<Params>(),
             inputs: inputs.iter().map(|s| s.to_string()).collect(),
         };
         let tasks = vec![
@@ -244,13 +244,14 @@ mod tests {
         let out = ex.dry_run(&dag, &store, &vec![true; dag.nodes.len()], false).unwrap();
         let lines: Vec<&str> = out.lines().collect();
         assert_eq!(lines.len(), 4 * 3 + 1, "{out}");
-        assert_eq!(lines[0], "wave 1/4: 2 tasks: generate 2");
-        assert!(lines[1].starts_with("sbatch --parsable --job-name=fibernet --array=0-0%8 --time=01:00:00 --mem=2G"), "{out}");
+        // sweep/r0's network is stored, so it joins the first wave.
+        assert_eq!(lines[0], "wave 1/4: 3 tasks: generate 2, sweep 1");
+        assert!(lines[1].starts_with("sbatch --parsable --job-name=fibernet --array=0-1%8 --time=01:00:00 --mem=2G"), "{out}");
         assert!(lines[1].contains("--partition=short") && lines[1].ends_with("/job.sh"), "{out}");
-        assert_eq!(lines[2], "array size: 1 elements running 2 tasks", "short tasks share an element");
-        assert_eq!(lines[3], "wave 2/4: 3 tasks: sweep 3");
-        assert!(lines[4].contains("--array=0-2%8"), "{out}");
-        assert_eq!(lines[5], "array size: 3 elements running 3 tasks", "long tasks run alone");
+        assert_eq!(lines[2], "array size: 2 elements running 3 tasks", "the short tasks share an element, the sweep runs alone");
+        assert_eq!(lines[3], "wave 2/4: 2 tasks: sweep 2");
+        assert!(lines[4].contains("--array=0-1%8"), "{out}");
+        assert_eq!(lines[5], "array size: 2 elements running 2 tasks", "long tasks run alone");
         assert_eq!(lines[6], "wave 3/4: 1 tasks: fit 1");
         assert_eq!(lines[9], "wave 4/4: 1 tasks: plot 1");
         assert_eq!(lines[12], "7 tasks would run in 4 array jobs, 1 cached");
