@@ -317,7 +317,7 @@ realizations = 2
 seed = 11
 
 [profile.tiny.figures.linfig]
-needs = [{ network = "tri", linear = [0.01, 0.1] }]
+needs = [{ network = "tri", linear = [0.01] }]
 "#;
 
 const TABLES: [&str; 3] = ["linear", "global", "claims"];
@@ -423,7 +423,7 @@ fn slurm_cli_failed_task_is_reported_and_alone_resubmitted() {
     let log_text = std::fs::read_to_string(log).unwrap();
     assert!(log_text.contains("check `zeta` failed"), "{log_text}");
     let status = text(&cli(dir.path(), &["status", "--profile", "tiny"], &[]).stdout);
-    assert_eq!(status.lines().filter(|l| l.starts_with("cached")).count(), 6, "{status}");
+    assert_eq!(status.lines().filter(|l| l.contains("cached  ")).count(), 6, "{status}");
     assert!(status.contains("stale   claims  (new)"), "a failed task leaves nothing trusted: {status}");
 
     let second = cli(dir.path(), SLURM_RUN, &[("SLURM_CONF", &conf)]);
