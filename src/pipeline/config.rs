@@ -23,6 +23,22 @@
 //! needs = [{ network = "tri", protocol = "fixed" },          # sweeps → extract → fit
 //!          { network = "tri", linear = [1e-3, 1e-2] }]       # G at γ = 0 only
 //! plot = { xscale = "log" }          # free-form plot settings: change one, rerun one figure
+//!
+//!
+//! [profile.ci.bench]                # the speed-against-error report (docs/speed.md)
+//! networks = ["tri"]                 # cases: these networks' first realization × kappa_tilde
+//! protocol = "fixed"                 # strain range and boundary mode of every bench sweep
+//! kappa_tilde = [1e-4]
+//! solvers = ["newton", "lbfgs", "fire"]
+//! tols = [1e-4, 1e-6, 1e-8]
+//! per_decade = [2, 4]                # strain-grid densities, each dividing reference_per_decade
+//! reference_tol = 1e-10              # the reference: Newton at reference_tol, densest grid
+//! reference_per_decade = 8
+//! default = { solver = "newton", tol = 1e-6, per_decade = 4 }   # one of the settings above
+//! samples = 2                        # repeats (wall-time spread)
+//! max_iter = 20000                   # iteration cap of one relaxation
+//! step_budget_s = 2.0                # skip FIRE/L-BFGS where one step takes longer
+//! scaling = [{ network = "tri", sizes = [16, 24, 32], kappa_tilde = 1e-4 }]
 //! ```
 //!
 //! [`validate`]: super::validate
@@ -162,7 +178,34 @@ pub struct RawNeed {
 pub struct RawBench {
     pub networks: Spanned<Vec<Spanned<String>>>,
     pub protocol: Spanned<String>,
+    pub kappa_tilde: Spanned<Vec<Spanned<f64>>>,
+    pub solvers: Spanned<Vec<Spanned<Solver>>>,
+    pub tols: Spanned<Vec<Spanned<f64>>>,
+    pub per_decade: Spanned<Vec<Spanned<i64>>>,
+    pub reference_tol: Spanned<f64>,
+    pub reference_per_decade: Spanned<i64>,
+    pub default: Spanned<RawBenchSetting>,
     pub samples: Spanned<i64>,
+    pub max_iter: Spanned<i64>,
+    pub step_budget_s: Spanned<f64>,
+    #[serde(default)]
+    pub scaling: Vec<Spanned<RawScaling>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBenchSetting {
+    pub solver: Spanned<Solver>,
+    pub tol: Spanned<f64>,
+    pub per_decade: Spanned<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScaling {
+    pub network: Spanned<String>,
+    pub sizes: Spanned<Vec<Spanned<f64>>>,
+    pub kappa_tilde: Spanned<f64>,
 }
 
 /// The network target: the quantity that fixes the dilution / density.
@@ -234,12 +277,42 @@ pub struct Figure {
     pub global: bool,
 }
 
-/// Benchmark cases: sweeps of these networks' first realizations under `protocol`.
+/// One solver setting of the speed report: minimizer, tolerance, strain-grid density.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BenchSetting {
+    pub solver: Solver,
+    pub tol: f64,
+    pub per_decade: u32,
+}
+
+/// A scaling series: one network family generated at several sizes (first realization's seed).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scaling {
+    pub network: String,
+    pub sizes: Vec<f64>,
+    pub kappa_tilde: f64,
+}
+
+/// The speed-against-error report (issue 7, docs/speed.md). Cases are `networks` (first
+/// realization) × `kappa_tilde`, swept over `protocol`'s strain range and boundary mode; every
+/// case runs `solvers` × `tols` × `per_decade` plus the reference (Newton at `reference_tol`
+/// on `reference_per_decade`, a multiple of every `per_decade` so that the grids nest),
+/// `samples` times with `default` first in each repeat.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bench {
     pub networks: Vec<String>,
     pub protocol: String,
+    pub kappa_tilde: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    pub tols: Vec<f64>,
+    pub per_decade: Vec<u32>,
+    pub reference: BenchSetting,
+    pub default: BenchSetting,
     pub samples: u32,
+    pub max_iter: u64,
+    /// FIRE/L-BFGS are skipped on a case where their first strain step takes longer (seconds).
+    pub step_budget_s: f64,
+    pub scaling: Vec<Scaling>,
 }
 
 /// One checked profile of pipeline.toml.

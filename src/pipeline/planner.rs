@@ -12,12 +12,13 @@
 //! fit/global                               fits across families (ζ, L_r, A, B, χ) <- fits, extracts, linears
 //! claims                                   the claims scorecard                    <- fit/global, fits
 //! plot/{figure}                            one figure                              <- its needs (+ fit/global)
-//! bench/{net}/{protocol}                   one benchmark case (only with --stage bench) <- generate r0
+//! bench/{net}/k{κ̃}                        one speed-against-error case (only with --stage bench) <- generate r0
+//! bench/scaling/{net}                      cost per strain step vs size (networks made in the task)
 //! ```
 
 use std::collections::HashSet;
 
-use super::config::{Config, Need};
+use super::config::{BenchSetting, Config, Need};
 use super::dag::Task;
 use super::key::Params;
 
@@ -185,15 +186,49 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
     }
     if let Some(bench) = &cfg.bench {
         let pr = &cfg.protocols[&bench.protocol];
+        let setting = |s: &BenchSetting| {
+            toml::Value::Table(params(vec![("solver", s.solver.as_str().into()), ("tol", s.tol.into()), ("per_decade", i64::from(s.per_decade).into())]))
+        };
+        let common = params(vec![
+            ("gamma_min", pr.gamma_min.into()),
+            ("gamma_max", pr.gamma_max.into()),
+            ("mode", pr.mode.as_str().into()),
+            ("eps0", pr.eps0.into()),
+            ("default", setting(&bench.default)),
+            ("samples", i64::from(bench.samples).into()),
+            ("max_iter", (bench.max_iter as i64).into()),
+            ("step_budget_s", bench.step_budget_s.into()),
+        ]);
         for net in &bench.networks {
             let g = generate(&mut b, net, 0);
-            let p = params(vec![
-                ("set", net.as_str().into()),
-                ("protocol", bench.protocol.as_str().into()),
-                ("kappa_tilde", pr.kappa_tilde[0].into()),
-                ("samples", i64::from(bench.samples).into()),
-            ]);
-            b.add(format!("bench/{net}/{}", bench.protocol), "bench", p, vec![g]);
+            for &k in &bench.kappa_tilde {
+                let mut p = common.clone();
+                p.extend(params(vec![
+                    ("series", "case".into()),
+                    ("set", net.as_str().into()),
+                    ("kappa_tilde", k.into()),
+                    ("solvers", bench.solvers.iter().map(|s| toml::Value::from(s.as_str())).collect::<Vec<_>>().into()),
+                    ("tols", bench.tols.clone().into()),
+                    ("per_decade", bench.per_decade.iter().map(|&n| i64::from(n)).collect::<Vec<_>>().into()),
+                    ("reference", setting(&bench.reference)),
+                ]));
+                b.add(format!("bench/{net}/k{k}"), "bench", p, vec![g.clone()]);
+            }
+        }
+        for sc in &bench.scaling {
+            let n = &cfg.networks[&sc.network];
+            let (kind, value) = n.target.parts();
+            let mut p = common.clone();
+            p.extend(params(vec![
+                ("series", "scaling".into()),
+                ("set", sc.network.as_str().into()),
+                ("arch", n.arch.as_str().into()),
+                (kind, value.into()),
+                ("seed", (n.seed as i64).into()),
+                ("sizes", sc.sizes.clone().into()),
+                ("kappa_tilde", sc.kappa_tilde.into()),
+            ]));
+            b.add(format!("bench/scaling/{}", sc.network), "bench", p, vec![]);
         }
     }
     b.tasks

@@ -245,18 +245,68 @@ impl At<'_> {
     }
 
     fn bench(&self, pre: &str, b: &RawBench, nets: &BTreeMap<String, Network>, protos: &BTreeMap<String, Protocol>) -> R<Bench> {
-        let mut networks = Vec::new();
-        for n in b.networks.get_ref() {
-            if !nets.contains_key(n.get_ref()) {
-                return Err(self.err(n.span(), format!("{pre}.networks"), format!("undefined network `{}`; defined: {}", n.get_ref(), names(nets))));
+        let network = |n: &Spanned<String>, key: String| -> R<String> {
+            if nets.contains_key(n.get_ref()) {
+                Ok(n.get_ref().clone())
+            } else {
+                Err(self.err(n.span(), key, format!("undefined network `{}`; defined: {}", n.get_ref(), names(nets))))
             }
-            networks.push(n.get_ref().clone());
-        }
+        };
+        let networks = b.networks.get_ref().iter().map(|n| network(n, format!("{pre}.networks"))).collect::<R<Vec<_>>>()?;
         if !protos.contains_key(b.protocol.get_ref()) {
             return Err(self.err(b.protocol.span(), format!("{pre}.protocol"), format!("undefined protocol `{}`; defined: {}", b.protocol.get_ref(), names(protos))));
         }
-        let samples = self.check(&b.samples, &format!("{pre}.samples"), |s| (10..=10_000).contains(&s), "10 ..= 10000 (criterion's minimum is 10)")?;
-        Ok(Bench { networks, protocol: b.protocol.get_ref().clone(), samples: samples as u32 })
+        let kappa_tilde = self.list(&b.kappa_tilde, &format!("{pre}.kappa_tilde"), |k| k >= 0.0 && k.is_finite(), "each a finite κ̃ ≥ 0")?;
+        let tol_ok = |t: f64| t > 0.0 && t < 1.0;
+        let tols = self.list(&b.tols, &format!("{pre}.tols"), tol_ok, "each 0 < tol < 1")?;
+        let per_decade: Vec<u32> = self
+            .list(&b.per_decade, &format!("{pre}.per_decade"), |n| (1..=100).contains(&n), "each 1 ..= 100")?
+            .into_iter()
+            .map(|n| n as u32)
+            .collect();
+        let solvers: Vec<Solver> = b.solvers.get_ref().iter().map(|s| *s.get_ref()).collect();
+        if solvers.is_empty() {
+            return Err(self.err(b.solvers.span(), format!("{pre}.solvers"), "at least one of newton | lbfgs | fire".into()));
+        }
+        let ref_tol = self.check(&b.reference_tol, &format!("{pre}.reference_tol"), tol_ok, "0 < reference_tol < 1")?;
+        if tols.iter().any(|&t| t < ref_tol) {
+            return Err(self.err(b.reference_tol.span(), format!("{pre}.reference_tol"), format!("{ref_tol} is out of range; allowed: ≤ every entry of tols (the reference is the tightest)")));
+        }
+        let ref_pd = self.check(&b.reference_per_decade, &format!("{pre}.reference_per_decade"), |n| {
+            n >= 1 && per_decade.iter().all(|&p| n % i64::from(p) == 0)
+        }, "a multiple of every per_decade (the coarser grids must be subsets of the reference grid)")? as u32;
+        let d = b.default.get_ref();
+        let default = BenchSetting { solver: *d.solver.get_ref(), tol: *d.tol.get_ref(), per_decade: *d.per_decade.get_ref() as u32 };
+        let reference = BenchSetting { solver: Solver::Newton, tol: ref_tol, per_decade: ref_pd };
+        let in_ladder = solvers.contains(&default.solver) && tols.contains(&default.tol) && per_decade.contains(&default.per_decade);
+        if !in_ladder && default != reference {
+            return Err(self.err(b.default.span(), format!("{pre}.default"), "must be one of the settings: solver in solvers, tol in tols, per_decade in per_decade (or the reference)".into()));
+        }
+        let samples = self.check(&b.samples, &format!("{pre}.samples"), |s| (1..=1000).contains(&s), "1 ..= 1000")? as u32;
+        let max_iter = self.check(&b.max_iter, &format!("{pre}.max_iter"), |m| (1..=10_000_000).contains(&m), "1 ..= 10000000")? as u64;
+        let step_budget_s = self.check(&b.step_budget_s, &format!("{pre}.step_budget_s"), |t| t > 0.0 && t.is_finite(), "a finite time > 0 (seconds)")?;
+        let mut scaling = Vec::new();
+        for (i, s) in b.scaling.iter().enumerate() {
+            let key = format!("{pre}.scaling[{i}]");
+            let s = s.get_ref();
+            let network = network(&s.network, format!("{key}.network"))?;
+            let sizes = self.list(&s.sizes, &format!("{key}.sizes"), |w| w >= 1.0 && w.is_finite(), "each a network size ≥ 1")?;
+            if sizes.len() < 2 {
+                return Err(self.err(s.sizes.span(), format!("{key}.sizes"), "at least two sizes (the exponent is a fit)".into()));
+            }
+            let kappa_tilde = self.check(&s.kappa_tilde, &format!("{key}.kappa_tilde"), |k| k >= 0.0 && k.is_finite(), "a finite κ̃ ≥ 0")?;
+            scaling.push(Scaling { network, sizes, kappa_tilde });
+        }
+        let protocol = b.protocol.get_ref().clone();
+        Ok(Bench { networks, protocol, kappa_tilde, solvers, tols, per_decade, reference, default, samples, max_iter, step_budget_s, scaling })
+    }
+
+    /// A non-empty list whose every entry satisfies `ok`.
+    fn list<T: Copy + fmt::Display>(&self, v: &Spanned<Vec<Spanned<T>>>, key: &str, ok: impl Fn(T) -> bool, allowed: &str) -> R<Vec<T>> {
+        if v.get_ref().is_empty() {
+            return Err(self.err(v.span(), key.into(), format!("an empty list; allowed: {allowed}")));
+        }
+        v.get_ref().iter().map(|x| self.check(x, key, &ok, allowed)).collect()
     }
 }
 

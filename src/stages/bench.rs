@@ -1,0 +1,413 @@
+//! Stage `bench`: the speed-against-error report (issue 7, method in docs/speed.md, columns in
+//! docs/tables.md "speed_vs_error"). A `case` task sweeps one network at one κ̃ with every
+//! solver setting and compares σ, τ, K on the shared strain points and the extracted G, γ₀,
+//! γ_c, χ with the reference (the tightest Newton solve on the densest grid). A `scaling` task
+//! times the default setting on one network family at several sizes. Wall times are measured,
+//! so this is the one table of the pipeline that is not deterministic.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use polars::prelude::{Column, DataFrame, DataType};
+
+use super::network_task::{NetworkInfo, load};
+use super::params::{f64_of, i64_of, str_of};
+use crate::analysis::critical::{gamma_c_excess_peak, gamma_c_rigidity};
+use crate::analysis::linear::linear_modulus;
+use crate::analysis::onset::{OnsetOptions, extract_onset};
+use crate::analysis::regression::{median, power_law};
+use crate::analysis::susceptibility::fit_chi;
+use crate::minimize::Status;
+use crate::network::graph::Network;
+use crate::network::{Architecture, NetworkSpec, Target, generate};
+use crate::pipeline::key::Params;
+use crate::pipeline::planner::strain_steps;
+use crate::pipeline::stage::{Stage, TaskCtx};
+use crate::sweep::{BoundaryMode, SolverKind, SweepProtocol, SweepRow, run_sweep};
+
+pub struct Bench;
+
+/// G is the plateau of K within this relative band (docs/model.md, "G").
+const G_PLATEAU_TOL: f64 = 0.05;
+/// γ_c of a κ = 0 case: K reaches this fraction of its maximum (docs/model.md, "γ_c").
+const GAMMA_C_FRACTION: f64 = 1e-3;
+
+/// One solver setting: minimizer, convergence tolerance, strain points per decade.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Setting {
+    solver: SolverKind,
+    tol: f64,
+    per_decade: u32,
+}
+
+fn solver_of(name: &str) -> Result<SolverKind> {
+    Ok(match name {
+        "newton" => SolverKind::Newton,
+        "lbfgs" => SolverKind::Lbfgs,
+        "fire" => SolverKind::Fire,
+        other => bail!("task parameter `solver` = {other:?}: expected newton | lbfgs | fire"),
+    })
+}
+
+fn setting_of(p: &Params, key: &str) -> Result<Setting> {
+    let t = p.get(key).and_then(toml::Value::as_table).with_context(|| format!("task parameter `{key}`: expected a table"))?;
+    Ok(Setting { solver: solver_of(str_of(t, "solver")?)?, tol: f64_of(t, "tol")?, per_decade: i64_of(t, "per_decade")? as u32 })
+}
+
+fn array_of<'a>(p: &'a Params, key: &str) -> Result<&'a Vec<toml::Value>> {
+    p.get(key).and_then(toml::Value::as_array).with_context(|| format!("task parameter `{key}`: expected an array"))
+}
+
+fn f64s_of(p: &Params, key: &str) -> Result<Vec<f64>> {
+    array_of(p, key)?.iter().map(|v| v.as_float().or(v.as_integer().map(|i| i as f64))).collect::<Option<_>>().with_context(|| format!("task parameter `{key}`: expected numbers"))
+}
+
+/// Every setting of a case: the default first, then solvers × tols × per_decade and the
+/// reference, each once.
+fn settings_of(p: &Params, default: Setting, reference: Setting) -> Result<Vec<Setting>> {
+    let mut out = vec![default];
+    for s in array_of(p, "solvers")? {
+        let solver = solver_of(s.as_str().context("task parameter `solvers`: expected names")?)?;
+        for &tol in &f64s_of(p, "tols")? {
+            for pd in f64s_of(p, "per_decade")? {
+                out.push(Setting { solver, tol, per_decade: pd as u32 });
+            }
+        }
+    }
+    out.push(reference);
+    let mut unique: Vec<Setting> = Vec::new();
+    out.into_iter().for_each(|s| if !unique.contains(&s) { unique.push(s) });
+    Ok(unique)
+}
+
+/// The fixed parts of every bench sweep: strain range, boundary mode, κ, iteration cap.
+struct Sweeps {
+    gamma_min: f64,
+    gamma_max: f64,
+    mode: BoundaryMode,
+    kappa: f64,
+    max_iter: usize,
+}
+
+impl Sweeps {
+    fn of(p: &Params, kappa: f64) -> Result<Self> {
+        let mode = match str_of(p, "mode")? {
+            "fixed" => BoundaryMode::Fixed,
+            "free" => BoundaryMode::FreeNormal,
+            "prestrain" => BoundaryMode::Prestrain { eps0: f64_of(p, "eps0")? },
+            other => bail!("task parameter `mode` = {other:?}: expected fixed | free | prestrain"),
+        };
+        let max_iter = i64_of(p, "max_iter")? as usize;
+        Ok(Sweeps { gamma_min: f64_of(p, "gamma_min")?, gamma_max: f64_of(p, "gamma_max")?, mode, kappa, max_iter })
+    }
+
+    fn gammas(&self, s: &Setting) -> Vec<f64> {
+        strain_steps(self.gamma_min, self.gamma_max, s.per_decade)
+    }
+
+    /// Sweep `net` with setting `s` over `gammas`; the rows and the wall time of the whole sweep.
+    fn run(&self, net: &Network, s: &Setting, gammas: Vec<f64>) -> Result<(Vec<SweepRow>, f64)> {
+        let mut pr = SweepProtocol::new(self.kappa, gammas);
+        pr.mode = self.mode;
+        pr.solver = s.solver;
+        pr.tol = s.tol;
+        pr.max_iter = self.max_iter;
+        let clock = Instant::now();
+        let rows = run_sweep(net, &pr, &mut |_, _| {})?;
+        Ok((rows, clock.elapsed().as_secs_f64()))
+    }
+}
+
+/// G, γ₀, γ_c and χ of one sweep (NaN where not measurable).
+#[derive(Clone, Copy, Debug)]
+struct Extracted {
+    g: f64,
+    gamma_0: f64,
+    gamma_c: f64,
+    chi: f64,
+}
+
+/// The extraction of docs/model.md on one curve: G from the K plateau, γ₀ by the onset
+/// rules, γ_c by the K-rigidity estimator when κ̃ = 0 and by the excess-length peak otherwise
+/// (a bench case has no κ = 0 companion sweep), χ over γ₀ ≤ γ ≤ γ_c.
+fn extract(rows: &[SweepRow], kappa_tilde: f64) -> Extracted {
+    let col = |f: fn(&SweepRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    let (gamma, sigma, tau, k) = (col(|r| r.gamma.abs()), col(|r| r.sigma), col(|r| r.tau), col(|r| r.k));
+    if kappa_tilde == 0.0 {
+        let gamma_c = gamma_c_rigidity(&gamma, &k, GAMMA_C_FRACTION).unwrap_or(f64::NAN);
+        return Extracted { g: f64::NAN, gamma_0: f64::NAN, gamma_c, chi: f64::NAN };
+    }
+    let g = linear_modulus(&gamma, &k, G_PLATEAU_TOL).map_or(f64::NAN, |p| p.g);
+    let gamma_0 = extract_onset(&gamma, &sigma, &tau, &k, g, &OnsetOptions::default())
+        .ok()
+        .and_then(|o| o.at)
+        .map_or(f64::NAN, |a| a.gamma_0);
+    let gamma_c = gamma_c_excess_peak(&gamma, &col(|r| r.excess_length)).unwrap_or(f64::NAN);
+    let chi = fit_chi(&gamma, &tau, &k, g, gamma_0, gamma_c).map_or(f64::NAN, |s| s.chi);
+    Extracted { g, gamma_0, gamma_c, chi }
+}
+
+/// |x − ref| / |ref|: infinite when x is not finite but ref is, NaN when ref is 0 or not finite.
+fn rel_err(x: f64, reference: f64) -> f64 {
+    if !(reference.is_finite() && reference != 0.0) {
+        f64::NAN
+    } else if !x.is_finite() {
+        f64::INFINITY
+    } else {
+        (x - reference).abs() / reference.abs()
+    }
+}
+
+/// (max, median) of the relative errors of `f` over the strain points the run shares with
+/// the reference (the run's grid nests in the reference grid).
+fn curve_err(run: &[SweepRow], reference: &[SweepRow], f: fn(&SweepRow) -> f64) -> (f64, f64) {
+    let errs: Vec<f64> = run
+        .iter()
+        .filter_map(|r| reference.iter().find(|q| (q.gamma - r.gamma).abs() <= 1e-12 * r.gamma.abs()).map(|q| rel_err(f(r), f(q))))
+        .filter(|e| !e.is_nan())
+        .collect();
+    (errs.iter().copied().fold(f64::NAN, f64::max), median(&errs).unwrap_or(f64::NAN))
+}
+
+/// One row of `speed_vs_error` (docs/tables.md).
+#[derive(Clone, Debug)]
+struct BenchRow {
+    series: &'static str,
+    n_nodes: u64,
+    kappa_tilde: f64,
+    setting: Setting,
+    repeat: i64,
+    is_reference: bool,
+    is_default: bool,
+    note: String,
+    wall_time_ratio: f64,
+    wall_time_s: f64,
+    iterations: u64,
+    grad_evals: u64,
+    linear_solves: u64,
+    steps: u64,
+    n_unconverged: u64,
+    /// err_sigma_max, err_sigma_median, err_tau_max, err_tau_median, err_k_max, err_k_median,
+    /// err_g, err_gamma_0, err_gamma_c, err_chi.
+    errors: [f64; 10],
+    scaling_exponent: f64,
+    scaling_exponent_se: f64,
+}
+
+const ERROR_COLUMNS: [&str; 10] = [
+    "err_sigma_max",
+    "err_sigma_median",
+    "err_tau_max",
+    "err_tau_median",
+    "err_k_max",
+    "err_k_median",
+    "err_g",
+    "err_gamma_0",
+    "err_gamma_c",
+    "err_chi",
+];
+
+impl BenchRow {
+    /// A row of costs for a finished sweep; errors NaN until compared.
+    fn measured(series: &'static str, n_nodes: u64, kappa_tilde: f64, setting: Setting, repeat: i64, rows: &[SweepRow], wall: f64) -> Self {
+        let sum = |f: fn(&SweepRow) -> usize| rows.iter().map(f).sum::<usize>() as u64;
+        BenchRow {
+            series,
+            n_nodes,
+            kappa_tilde,
+            setting,
+            repeat,
+            is_reference: false,
+            is_default: false,
+            note: String::new(),
+            wall_time_ratio: f64::NAN,
+            wall_time_s: wall,
+            iterations: sum(|r| r.iterations),
+            grad_evals: sum(|r| r.grad_evals),
+            linear_solves: sum(|r| r.linear_solves),
+            steps: rows.len() as u64,
+            n_unconverged: rows.iter().filter(|r| r.status != Status::Converged).count() as u64,
+            errors: [f64::NAN; 10],
+            scaling_exponent: f64::NAN,
+            scaling_exponent_se: f64::NAN,
+        }
+    }
+
+    fn cost_per_step_s(&self) -> f64 {
+        if self.steps > 0 { self.wall_time_s / self.steps as f64 } else { f64::NAN }
+    }
+}
+
+fn to_dataframe(rows: &[BenchRow], set: &str, arch: &str) -> Result<DataFrame> {
+    let n = rows.len();
+    let f = |name: &str, g: &dyn Fn(&BenchRow) -> f64| Column::new(name.into(), rows.iter().map(g).collect::<Vec<f64>>());
+    let u = |name: &str, g: &dyn Fn(&BenchRow) -> u64| Column::new(name.into(), rows.iter().map(g).collect::<Vec<u64>>());
+    let b = |name: &str, g: &dyn Fn(&BenchRow) -> bool| Column::new(name.into(), rows.iter().map(g).collect::<Vec<bool>>());
+    let mut cols = vec![
+        Column::new("series".into(), rows.iter().map(|r| r.series).collect::<Vec<&str>>()),
+        Column::new("set".into(), vec![set; n]),
+        Column::new("arch".into(), vec![arch; n]),
+        u("n_nodes", &|r| r.n_nodes),
+        f("kappa_tilde", &|r| r.kappa_tilde),
+        Column::new("solver".into(), rows.iter().map(|r| r.setting.solver.to_string()).collect::<Vec<String>>()),
+        f("tol", &|r| r.setting.tol),
+        u("per_decade", &|r| u64::from(r.setting.per_decade)),
+        Column::new("repeat".into(), rows.iter().map(|r| r.repeat).collect::<Vec<i64>>()),
+        b("is_reference", &|r| r.is_reference),
+        b("is_default", &|r| r.is_default),
+        Column::new("note".into(), rows.iter().map(|r| r.note.as_str()).collect::<Vec<&str>>()),
+        f("wall_time_ratio", &|r| r.wall_time_ratio),
+        f("wall_time_s", &|r| r.wall_time_s),
+        u("iterations", &|r| r.iterations),
+        u("grad_evals", &|r| r.grad_evals),
+        u("linear_solves", &|r| r.linear_solves),
+        u("steps", &|r| r.steps),
+        u("n_unconverged", &|r| r.n_unconverged),
+        f("cost_per_step_s", &|r| r.cost_per_step_s()),
+    ];
+    for (i, name) in ERROR_COLUMNS.iter().enumerate() {
+        cols.push(f(name, &|r| r.errors[i]));
+    }
+    cols.push(f("scaling_exponent", &|r| r.scaling_exponent));
+    cols.push(f("scaling_exponent_se", &|r| r.scaling_exponent_se));
+    Ok(DataFrame::new(n, cols)?)
+}
+
+/// A case task: every setting on one network at one κ̃, `samples` repeats, default first.
+fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let p = ctx.params;
+    let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
+    let n_nodes = inputs[0].column("n_nodes")?.cast(&DataType::UInt64)?.u64()?.get(0).unwrap_or(0);
+    let kappa_tilde = f64_of(p, "kappa_tilde")?;
+    let sweeps = Sweeps::of(p, info.kappa(kappa_tilde))?;
+    let (default, reference) = (setting_of(p, "default")?, setting_of(p, "reference")?);
+    let settings = settings_of(p, default, reference)?;
+    let budget = f64_of(p, "step_budget_s")?;
+    // FIRE/L-BFGS probe: the first strain step alone; slower than the budget ⇒ skipped.
+    let mut skipped: Vec<(Setting, String)> = Vec::new();
+    for s in settings.iter().filter(|s| s.solver != SolverKind::Newton) {
+        let (_, wall) = sweeps.run(&net, s, vec![sweeps.gamma_min])?;
+        if wall > budget {
+            skipped.push((*s, format!("skipped: the first strain step took {wall:.3} s > step_budget_s = {budget} s")));
+        }
+    }
+    let note_of = |s: &Setting| skipped.iter().find(|(t, _)| t == s).map(|(_, n)| n.clone());
+    let mut out = Vec::new();
+    let mut curves: Vec<(Setting, Vec<SweepRow>)> = Vec::new();
+    for repeat in 0..i64_of(p, "samples")? {
+        let mut default_wall = f64::NAN;
+        for s in &settings {
+            let mut row = match note_of(s) {
+                Some(note) => {
+                    let mut r = BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &[], f64::NAN);
+                    r.note = note;
+                    r
+                }
+                None => {
+                    let (rows, wall) = sweeps.run(&net, s, sweeps.gammas(s))?;
+                    if *s == default {
+                        default_wall = wall;
+                    }
+                    let r = BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &rows, wall);
+                    if repeat == 0 {
+                        curves.push((*s, rows));
+                    }
+                    r
+                }
+            };
+            row.wall_time_ratio = row.wall_time_s / default_wall;
+            row.is_default = *s == default;
+            row.is_reference = *s == reference;
+            out.push(row);
+        }
+    }
+    let ref_rows = &curves.iter().find(|(s, _)| *s == reference).context("the reference sweep did not run")?.1;
+    let ref_x = extract(ref_rows, kappa_tilde);
+    for (s, rows) in &curves {
+        let (sm, sd) = curve_err(rows, ref_rows, |r| r.sigma);
+        let (tm, td) = curve_err(rows, ref_rows, |r| r.tau);
+        let (km, kd) = curve_err(rows, ref_rows, |r| r.k);
+        let x = extract(rows, kappa_tilde);
+        let errors = [sm, sd, tm, td, km, kd, rel_err(x.g, ref_x.g), rel_err(x.gamma_0, ref_x.gamma_0), rel_err(x.gamma_c, ref_x.gamma_c), rel_err(x.chi, ref_x.chi)];
+        // Sweeps are deterministic, so the errors of repeat 0 hold for every repeat.
+        out.iter_mut().filter(|r| r.setting == *s).for_each(|r| r.errors = errors);
+    }
+    to_dataframe(&out, &info.set, &info.arch)
+}
+
+/// The network spec of a scaling task at one size.
+fn spec_at(p: &Params, size: f64) -> Result<NetworkSpec> {
+    let arch = match str_of(p, "arch")? {
+        "triangular" => Architecture::Triangular { w: size as usize },
+        "fcc" => Architecture::Fcc { n: size as usize },
+        "mikado" => Architecture::Mikado { w: size },
+        other => bail!("task parameter `arch` = {other:?}: expected triangular | fcc | mikado"),
+    };
+    let target = [("p", Target::P as fn(f64) -> Target), ("z", Target::Z), ("l_over_lc", Target::LOverLc), ("density", Target::Density)]
+        .into_iter()
+        .find_map(|(key, t)| f64_of(p, key).ok().map(t))
+        .context("task parameter: one of `p`, `z`, `l_over_lc`, `density` is required")?;
+    Ok(NetworkSpec { arch, target })
+}
+
+/// A scaling task: the default setting at each size, `samples` repeats, and the log–log OLS
+/// exponent of cost per strain step against the number of nodes.
+fn run_scaling(ctx: &TaskCtx) -> Result<DataFrame> {
+    let p = ctx.params;
+    let set = str_of(p, "set")?;
+    let kappa_tilde = f64_of(p, "kappa_tilde")?;
+    let default = setting_of(p, "default")?;
+    let mut out = Vec::new();
+    let mut arch = String::new();
+    for size in f64s_of(p, "sizes")? {
+        let spec = spec_at(p, size)?;
+        arch = spec.arch.name().to_string();
+        let g = generate(&spec, i64_of(p, "seed")? as u64).map_err(|e| anyhow::anyhow!("scaling network `{set}` at size {size}: {e}"))?;
+        let st = &g.stats;
+        let info = NetworkInfo {
+            set: set.into(),
+            network: format!("{set}/size{size}"),
+            arch: arch.clone(),
+            realization: 0,
+            z: st.z,
+            l_over_lc: st.l_over_lc,
+            l_c: st.l_c,
+            rho_tilde: st.rho_tilde,
+            g_aff: st.g_aff,
+        };
+        let sweeps = Sweeps::of(p, info.kappa(kappa_tilde))?;
+        for repeat in 0..i64_of(p, "samples")? {
+            let (rows, wall) = sweeps.run(&g.network, &default, sweeps.gammas(&default))?;
+            let mut r = BenchRow::measured("scaling", g.stats.n_nodes as u64, kappa_tilde, default, repeat, &rows, wall);
+            r.is_default = true;
+            out.push(r);
+        }
+    }
+    let n: Vec<f64> = out.iter().map(|r| r.n_nodes as f64).collect();
+    let c: Vec<f64> = out.iter().map(BenchRow::cost_per_step_s).collect();
+    let (e, se) = power_law("cost_per_step_s", &n, &c).map_or((f64::NAN, f64::NAN), |f| (f.slope, f.slope_se));
+    out.iter_mut().for_each(|r| (r.scaling_exponent, r.scaling_exponent_se) = (e, se));
+    to_dataframe(&out, set, &arch)
+}
+
+impl Stage for Bench {
+    fn name(&self) -> &str {
+        "bench"
+    }
+
+    fn version(&self) -> u32 {
+        1
+    }
+
+    fn tidy_table(&self) -> Option<&str> {
+        Some("speed_vs_error")
+    }
+
+    fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+        match str_of(ctx.params, "series")? {
+            "case" => run_case(ctx, inputs),
+            "scaling" => run_scaling(ctx),
+            other => bail!("task parameter `series` = {other:?}: expected case | scaling"),
+        }
+    }
+}
