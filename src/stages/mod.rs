@@ -6,6 +6,7 @@ pub mod claims;
 mod curves;
 mod extract;
 mod fit;
+mod bench;
 mod generate;
 mod globalfit;
 mod linear;
@@ -20,6 +21,7 @@ use crate::pipeline::stage::Registry;
 /// Every science stage, registered under its name.
 pub fn registry() -> Registry {
     let mut r = Registry::new();
+    r.register(Box::new(bench::Bench));
     r.register(Box::new(generate::Generate));
     r.register(Box::new(linear::Linear));
     r.register(Box::new(sweep::Sweep));
