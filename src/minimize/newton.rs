@@ -1,15 +1,18 @@
 //! Damped Newton with a Levenberg–Marquardt shift, on the sparse Cholesky of `linalg`.
 //!
-//! Each iteration factorizes H + λI (λ = 0 when H is positive definite; otherwise raised
-//! ×10 from λ_min = 1e-12·mean|diag H| until the Cholesky succeeds, so compressed, buckling
-//! states with indefinite H get a descent direction) and takes p = −(H + λI)⁻¹ g with a
-//! backtracking line search. A step is accepted on the Armijo condition, or — where energy
-//! differences are below rounding (ΔE ≤ 1e-13 |E|) — when it does not raise E beyond that and
-//! lowers |g|. A failed line search raises λ (a shorter, more gradient-like step). λ is
-//! divided by 10 after every full step. All thresholds are relative, so the iteration is
-//! invariant under μ, κ → cμ, cκ. The run stops with `Stalled` when λ exceeds 1e8·mean|diag H|
-//! or when the residual has stopped improving (a rounding floor above the tolerance), never
-//! reporting an unconverged state as converged.
+//! Each iteration factorizes H + λI (λ = 0 while H is positive definite; compressed, buckling
+//! states with indefinite H get the shift that makes it definite, a descent direction). The
+//! step p = −(H + λI)⁻¹ g is taken with a backtracking Armijo line search; where
+//! energy differences are below rounding (ΔE ≤ 1e-13 |E|) a step is accepted when it does not
+//! raise E beyond that and lowers |g|.
+//! The shift λ (relative to mean|diag H|) starts at 0 in every `minimize`. It is raised only
+//! when H + λI does not factorize, a line search has to shorten the step, or fails: from 1e-6, then ×ν with
+//! ν = 2, 4, 8, …; after a full step it follows Nielsen's rule λ ← λ·max(1/3, 1 − (2ρ − 1)³)
+//! (ρ = actual / predicted decrease of the quadratic model, ν reset to 2), and drops to 0
+//! below 1e-12. All thresholds are relative, so the iteration is invariant under
+//! μ, κ → cμ, cκ. The run stops with `Stalled` when λ exceeds 1e8 or when the residual has
+//! stopped improving (a rounding floor above the tolerance), never reporting an unconverged
+//! state as converged.
 
 use super::{Criterion, Minimizer, Problem, Report, Status};
 use crate::linalg::{mean_abs_diag, CholeskyError, SparseCholesky};
@@ -23,12 +26,42 @@ pub struct Newton {
 
 const ARMIJO: f64 = 1e-4;
 const MAX_HALVINGS: usize = 30;
+/// The first nonzero relative shift (Nielsen's τ).
+const LAMBDA_START_REL: f64 = 1e-6;
+/// Relative shifts below this are dropped to zero.
 const LAMBDA_MIN_REL: f64 = 1e-12;
 const LAMBDA_MAX_REL: f64 = 1e8;
 const ROUNDING_REL: f64 = 1e-13;
 /// Stalled after this many iterations without progress (neither the residual dropped by 10%
 /// nor the energy beyond rounding): the rounding floor of the gradient has been reached.
 const STAGNATION_ITERS: usize = 20;
+
+/// The relative LM shift and its growth factor ν.
+struct Damping {
+    lambda: f64,
+    nu: f64,
+}
+
+impl Damping {
+    fn raise(&mut self) {
+        self.lambda = if self.lambda == 0.0 { LAMBDA_START_REL } else { self.lambda * self.nu };
+        self.nu *= 2.0;
+    }
+
+    /// Nielsen's update after a full step with gain ratio `rho`; a poor model (ρ < ½) at
+    /// λ = 0 starts the damping.
+    fn full_step(&mut self, rho: f64) {
+        let factor = (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+        if self.lambda == 0.0 && factor > 1.0 {
+            self.lambda = LAMBDA_START_REL;
+        }
+        self.lambda *= factor;
+        if self.lambda < LAMBDA_MIN_REL {
+            self.lambda = 0.0;
+        }
+        self.nu = 2.0;
+    }
+}
 
 impl Newton {
     pub fn new() -> Self {
@@ -64,7 +97,7 @@ impl Minimizer for Newton {
         let mut g = vec![0.0; n];
         let mut e = p.energy_gradient(x, &mut g);
         let mut rep = Report { status: Status::MaxIterations, iterations: 0, grad_evals: 1, hessian_evals: 0, linear_solves: 0, residual: f64::NAN, energy: e };
-        let mut lambda_rel = 0.0f64;
+        let mut damp = Damping { lambda: 0.0, nu: 2.0 };
         let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
         let (mut trial, mut g_trial, mut step) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         loop {
@@ -98,17 +131,15 @@ impl Minimizer for Newton {
             let scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
             let mut accepted = false;
             while !accepted {
-                // Find the smallest admissible shift, then try the step it gives.
+                // Raise λ until H + λI factorizes.
                 loop {
-                    if lambda_rel > LAMBDA_MAX_REL {
+                    if damp.lambda > LAMBDA_MAX_REL {
                         rep.status = Status::Stalled;
                         return rep;
                     }
-                    match self.factorize(h.as_ref(), lambda_rel * scale) {
+                    match self.factorize(h.as_ref(), damp.lambda * scale) {
                         Ok(()) => break,
-                        Err(CholeskyError::NotPositiveDefinite { .. }) => {
-                            lambda_rel = (lambda_rel * 10.0).max(LAMBDA_MIN_REL);
-                        }
+                        Err(CholeskyError::NotPositiveDefinite { .. }) => damp.raise(),
                         Err(_) => {
                             rep.status = Status::Stalled;
                             return rep;
@@ -119,6 +150,8 @@ impl Minimizer for Newton {
                 self.chol.as_ref().expect("factorized above").solve_in_place(&mut step);
                 rep.linear_solves += 1;
                 let slope: f64 = step.iter().zip(&g).map(|(s, gi)| s * gi).sum();
+                // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
+                let predicted = 0.5 * (damp.lambda * scale * step.iter().map(|s| s * s).sum::<f64>() - slope);
                 let mut alpha = 1.0;
                 for _ in 0..MAX_HALVINGS {
                     trial.iter_mut().zip(x.iter()).zip(&step).for_each(|((t, xi), s)| *t = xi + alpha * s);
@@ -127,6 +160,11 @@ impl Minimizer for Newton {
                     let armijo = et <= e + ARMIJO * alpha * slope;
                     let flat = et - e <= ROUNDING_REL * e.abs() && norm(&g_trial) < gn;
                     if et.is_finite() && (armijo || flat) {
+                        if alpha == 1.0 {
+                            damp.full_step((e - et) / predicted);
+                        } else {
+                            damp.raise();
+                        }
                         x.copy_from_slice(&trial);
                         std::mem::swap(&mut g, &mut g_trial);
                         e = et;
@@ -136,9 +174,7 @@ impl Minimizer for Newton {
                     alpha *= 0.5;
                 }
                 if !accepted {
-                    lambda_rel = (lambda_rel * 10.0).max(LAMBDA_MIN_REL);
-                } else if alpha == 1.0 {
-                    lambda_rel = if lambda_rel <= LAMBDA_MIN_REL { 0.0 } else { lambda_rel / 10.0 };
+                    damp.raise();
                 }
             }
         }
