@@ -67,8 +67,10 @@ fn changing_one_kappa_reruns_only_its_sweeps_and_dependants() {
         "sweep/tri/r0/fixed/k0.02/-1".into(),
         "sweep/tri/r1/fixed/k0.02/+1".into(),
         "sweep/tri/r1/fixed/k0.02/-1".into(),
+        "curves/tri/fixed/k0.02".into(),
         "extract/tri/fixed/k0.02".into(),
         "fit/tri/fixed".into(),
+        "fit/global".into(),
         "claims".into(),
         "plot/sweepfig".into(),
     ]);
@@ -91,7 +93,7 @@ fn code_version_bump_reruns_stage_and_dependants_with_reason() {
     let why = reasons(dir.path(), TINY, 2);
     assert_eq!(why.iter().filter(|(_, r)| *r == Reason::VersionChanged).count(), 8);
     assert!(why.iter().filter(|(n, _)| !n.starts_with("sweep/")).all(|(_, r)| *r == Reason::InputChanged));
-    assert_eq!(why.len(), 8 + 2 + 1 + 1 + 1, "sweeps, extracts, fit, claims, sweep figure");
+    assert_eq!(why.len(), 8 + 2 + 2 + 1 + 1 + 1 + 1, "sweeps, curves, extracts, fit, global fit, claims, sweep figure");
 }
 
 #[test]
@@ -154,7 +156,7 @@ fn figures_decide_which_tasks_exist() {
     let only_linear = TINY.replace("[profile.tiny.figures.sweepfig]\nneeds = [{ network = \"tri\", protocol = \"fixed\" }]\nplot = { xscale = \"log\" }\n", "");
     let d = dag(&only_linear, 1);
     let stages: Vec<&str> = d.nodes.iter().map(|n| n.task.stage.as_str()).collect();
-    assert_eq!(stages, ["generate", "linear", "generate", "linear", "claims", "plot"]);
+    assert_eq!(stages, ["generate", "linear", "generate", "linear", "globalfit", "claims", "plot"]);
 }
 
 #[test]

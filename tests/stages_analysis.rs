@@ -233,7 +233,7 @@ fn run_all(dir: &Path) -> (Vec<Task>, HashMap<String, DataFrame>) {
             "linear" => linear_table(t),
             "curves" | "extract" | "fit" | "globalfit" | "claims" => {
                 let inputs: Vec<DataFrame> = t.inputs.iter().map(|i| out[i].clone()).collect();
-                let ctx = TaskCtx { name: &t.name, key: "k", params: &t.params, results: dir, files: dir, input_files: &[] };
+                let ctx = TaskCtx { name: &t.name, key: "k", params: &t.params, results: dir, files: dir, input_files: &[], input_stages: &[] };
                 reg.get(&t.stage).unwrap().run(&ctx, &inputs).unwrap_or_else(|e| panic!("{}: {e:#}", t.name))
             }
             _ => continue,
@@ -360,7 +360,7 @@ fn check_claims_fails_outside_the_ci_range_and_unknown_ids_are_errors() {
     let run = |ci: &str| {
         let mut params = task.params.clone();
         params.insert("ci".into(), toml::Value::Table(toml::from_str(ci).unwrap()));
-        let ctx = TaskCtx { name: &task.name, key: "k", params: &params, results: dir.path(), files: dir.path(), input_files: &[] };
+        let ctx = TaskCtx { name: &task.name, key: "k", params: &params, results: dir.path(), files: dir.path(), input_files: &[], input_stages: &[] };
         reg.get("claims").unwrap().run(&ctx, &inputs)
     };
     let mut bad = run("sigma_gamma = { min = 5.0, max = 6.0 }\nl_r = { max = 100.0 }").unwrap();

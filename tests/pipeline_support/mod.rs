@@ -81,6 +81,16 @@ fn sweep(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     )?)
 }
 
+/// Ensemble curve: the summed σ of its sweeps (and no `mean_abs_sigma` weight for fits).
+fn curves(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let total: f64 = inputs.iter().map(|d| col_sum(d, "sigma")).sum();
+    Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "sigma" => [total], "mean_abs_sigma" => [0.0])?)
+}
+
+fn global(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    Ok(df!("quantity" => ["n_inputs"], "value" => [inputs.len() as f64])?)
+}
+
 fn extract(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let total: f64 = inputs.iter().map(|d| col_sum(d, "sigma").abs()).sum();
     Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "mean_abs_sigma" => [total / inputs.len() as f64])?)
@@ -114,7 +124,9 @@ pub fn registry(sweep_version: u32) -> Registry {
         Synth { name: "generate", version: 1, tidy: None, f: generate },
         Synth { name: "linear", version: 1, tidy: Some("linear"), f: linear },
         Synth { name: "sweep", version: sweep_version, tidy: Some("sweeps"), f: sweep },
+        Synth { name: "curves", version: 1, tidy: Some("curves"), f: curves },
         Synth { name: "extract", version: 1, tidy: Some("observables"), f: extract },
+        Synth { name: "globalfit", version: 1, tidy: Some("fits_global"), f: global },
         Synth { name: "fit", version: 1, tidy: Some("fits"), f: fit },
         Synth { name: "claims", version: 1, tidy: Some("claims"), f: claims },
         Synth { name: "plot", version: 1, tidy: None, f: plot },
@@ -125,7 +137,7 @@ pub fn registry(sweep_version: u32) -> Registry {
 }
 
 /// A tiny profile: 2 realizations, 2 κ̃ × 2 directions of sweeps, one linear figure.
-/// 18 tasks: generate 2, sweep 8, extract 2, fit 1, linear 2, claims 1, plot 2.
+/// 21 tasks: generate 2, sweep 8, curves 2, extract 2, fit 1, linear 2, fit/global 1, claims 1, plot 2.
 pub const TINY: &str = r#"
 [profile.tiny.networks.tri]
 arch = "triangular"
@@ -153,7 +165,7 @@ needs = [{ network = "tri", linear = [0.01] }]
 plot = { xscale = "linear" }
 "#;
 
-pub const TINY_TASKS: usize = 18;
+pub const TINY_TASKS: usize = 21;
 
 pub fn write_config(dir: &Path, text: &str) -> std::path::PathBuf {
     let p = dir.join("pipeline.toml");
