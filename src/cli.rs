@@ -37,6 +37,9 @@ enum Command {
     Clean,
     /// Run exactly one task of the plan, by key (its inputs must be stored). Takes no lock.
     RunTask(RunTaskArgs),
+    /// Check the claims scorecard (results/claims.parquet) against its CI tolerances; non-zero
+    /// exit, listing each failed claim, when one fails.
+    Check,
     /// Generate one network from flags and write its nodes/segments/hinges Parquet tables.
     Generate(crate::network::GenerateArgs),
     /// Run one quasi-static shear sweep of a network written by `generate`.
@@ -132,6 +135,12 @@ where
             let _lock = lock::acquire(&cli.results, true)?;
             store.clean()?;
             println!("removed {}", store.root().display());
+            Ok(())
+        }
+        Command::Check => {
+            let path = cli.results.join("claims.parquet");
+            crate::stages::claims::check_claims(&path)?;
+            println!("every claim with a CI tolerance is within it ({})", path.display());
             Ok(())
         }
         Command::Generate(a) => crate::network::run_generate(&a),
