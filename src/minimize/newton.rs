@@ -195,63 +195,22 @@ impl Minimizer for Newton {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use faer::sparse::{SparseColMat, Triplet};
+    use crate::minimize::lbfgs::test_problems::{check_ill_conditioned_quadratic, check_max_iterations, check_rosenbrock};
 
-    /// Rosenbrock-like 2D problem: indefinite Hessian away from the minimum at (1, 1).
-    struct Rosen;
-    impl Problem for Rosen {
-        fn n_dof(&self) -> usize {
-            2
-        }
-        fn energy(&self, x: &[f64]) -> f64 {
-            (1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2)
-        }
-        fn energy_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
-            g[0] = -2.0 * (1.0 - x[0]) - 400.0 * x[0] * (x[1] - x[0] * x[0]);
-            g[1] = 200.0 * (x[1] - x[0] * x[0]);
-            self.energy(x)
-        }
-        fn hessian(&self, x: &[f64]) -> SparseColMat<usize, f64> {
-            let t = [
-                Triplet::new(0, 0, 2.0 - 400.0 * (x[1] - 3.0 * x[0] * x[0])),
-                Triplet::new(0, 1, -400.0 * x[0]),
-                Triplet::new(1, 1, 200.0),
-            ];
-            SparseColMat::try_new_from_triplets(2, 2, &t).unwrap()
-        }
-        fn force_scale(&self, _: &[f64]) -> f64 {
-            1.0
-        }
+    #[test]
+    fn converges_through_the_indefinite_region_of_rosenbrock() {
+        let r = check_rosenbrock(&mut Newton::new(), 200);
+        assert!(r.iterations < 100 && r.linear_solves >= r.iterations, "{r:?}");
     }
 
     #[test]
-    fn converges_through_indefinite_region() {
-        let mut x = [-1.2, 1.0];
-        let c = Criterion {
-            tol: 1e-12,
-            abs_floor: 1e-14,
-            max_iter: 200,
-        };
-        let r = Newton::new().minimize(&Rosen, &mut x, &c);
-        assert_eq!(r.status, Status::Converged, "{r:?}");
-        assert!(
-            (x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8,
-            "{x:?}"
-        );
-        assert!(r.iterations < 100 && r.linear_solves >= r.iterations);
+    fn ill_conditioned_quadratic_in_one_newton_step() {
+        let r = check_ill_conditioned_quadratic(&mut Newton::new(), 5);
+        assert!(r.iterations <= 2, "{r:?}");
     }
 
     #[test]
     fn max_iterations_is_reported_honestly() {
-        let mut x = [-1.2, 1.0];
-        let c = Criterion {
-            tol: 1e-12,
-            abs_floor: 1e-14,
-            max_iter: 2,
-        };
-        let r = Newton::new().minimize(&Rosen, &mut x, &c);
-        assert_eq!(r.status, Status::MaxIterations);
-        assert_eq!(r.iterations, 2);
-        assert!(r.residual > c.tol);
+        check_max_iterations(&mut Newton::new(), 2);
     }
 }
