@@ -40,6 +40,32 @@ pub enum Target {
     Density(f64),
 }
 
+impl Target {
+    /// The parameter names of the targets, as in pipeline.toml and the CLI.
+    pub const KEYS: [&'static str; 4] = ["p", "z", "l_over_lc", "density"];
+
+    /// (parameter name, value).
+    pub fn parts(&self) -> (&'static str, f64) {
+        match *self {
+            Target::P(v) => ("p", v),
+            Target::Z(v) => ("z", v),
+            Target::LOverLc(v) => ("l_over_lc", v),
+            Target::Density(v) => ("density", v),
+        }
+    }
+
+    /// The target called `key` (one of [`Target::KEYS`]) at `value`.
+    pub fn from_parts(key: &str, value: f64) -> Option<Target> {
+        match key {
+            "p" => Some(Target::P(value)),
+            "z" => Some(Target::Z(value)),
+            "l_over_lc" => Some(Target::LOverLc(value)),
+            "density" => Some(Target::Density(value)),
+            _ => None,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NetworkSpec {
     pub arch: Architecture,

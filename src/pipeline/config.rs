@@ -215,30 +215,7 @@ pub struct RawScaling {
     pub kappa_tilde: Spanned<f64>,
 }
 
-/// The network target: the quantity that fixes the dilution / density.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Target {
-    /// Bond occupation probability, lattices only, 0 < p ≤ 1.
-    P(f64),
-    /// Average connectivity z.
-    Z(f64),
-    /// L/l_c, fiber length over mean cross-link spacing.
-    LOverLc(f64),
-    /// Mikado density n L² (rods per area in units of the rod length).
-    Density(f64),
-}
-
-impl Target {
-    /// (parameter name, value).
-    pub fn parts(&self) -> (&'static str, f64) {
-        match *self {
-            Target::P(v) => ("p", v),
-            Target::Z(v) => ("z", v),
-            Target::LOverLc(v) => ("l_over_lc", v),
-            Target::Density(v) => ("density", v),
-        }
-    }
-}
+pub use crate::network::Target;
 
 /// A checked network family.
 #[derive(Clone, Debug, PartialEq)]

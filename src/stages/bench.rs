@@ -19,7 +19,7 @@ use crate::analysis::regression::{median, power_law};
 use crate::analysis::susceptibility::fit_chi;
 use crate::minimize::Status;
 use crate::network::graph::Network;
-use crate::network::{Architecture, NetworkSpec, Target, generate};
+use crate::network::generate;
 use crate::pipeline::key::Params;
 use crate::pipeline::planner::strain_steps;
 use crate::pipeline::stage::{Stage, TaskCtx};
@@ -335,20 +335,6 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     to_dataframe(&out, &info.set, &info.arch)
 }
 
-/// The network spec of a scaling task at one size.
-fn spec_at(p: &Params, size: f64) -> Result<NetworkSpec> {
-    let arch = match str_of(p, "arch")? {
-        "triangular" => Architecture::Triangular { w: size as usize },
-        "fcc" => Architecture::Fcc { n: size as usize },
-        "mikado" => Architecture::Mikado { w: size },
-        other => bail!("task parameter `arch` = {other:?}: expected triangular | fcc | mikado"),
-    };
-    let target = [("p", Target::P as fn(f64) -> Target), ("z", Target::Z), ("l_over_lc", Target::LOverLc), ("density", Target::Density)]
-        .into_iter()
-        .find_map(|(key, t)| f64_of(p, key).ok().map(t))
-        .context("task parameter: one of `p`, `z`, `l_over_lc`, `density` is required")?;
-    Ok(NetworkSpec { arch, target })
-}
 
 /// A scaling task: the default setting at each size, `samples` repeats, and the log–log OLS
 /// exponent of cost per strain step against the number of nodes.
@@ -360,7 +346,7 @@ fn run_scaling(ctx: &TaskCtx) -> Result<DataFrame> {
     let mut out = Vec::new();
     let mut arch = String::new();
     for size in f64s_of(p, "sizes")? {
-        let spec = spec_at(p, size)?;
+        let (spec, _) = super::generate::spec_of(p, Some(size))?;
         arch = spec.arch.name().to_string();
         let g = generate(&spec, i64_of(p, "seed")? as u64).map_err(|e| anyhow::anyhow!("scaling network `{set}` at size {size}: {e}"))?;
         let st = &g.stats;

@@ -1,7 +1,7 @@
 //! Stage `generate`: one network realization (issue 2). Its table is the network's row of
 //! `results/networks.parquet`; its files are the nodes/segments/hinges Parquet tables.
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::params::{f64_of, i64_of, str_of};
@@ -11,26 +11,24 @@ use crate::pipeline::stage::{Stage, TaskCtx};
 
 pub struct Generate;
 
-/// The spec and seed of a generate task: `arch`, `size`, one of `p | z | l_over_lc | density`.
-fn spec_of(p: &Params) -> Result<(NetworkSpec, u64, &'static str, f64)> {
-    let size = f64_of(p, "size")?;
+/// The spec and seed of a generate task: `arch`, `size`, one of `p | z | l_over_lc | density`,
+/// `seed`; `size` overrides the parameter's when given (the bench's scaling series).
+pub fn spec_of(p: &Params, size: Option<f64>) -> Result<(NetworkSpec, u64)> {
+    let size = match size {
+        Some(s) => s,
+        None => f64_of(p, "size")?,
+    };
     let arch = match str_of(p, "arch")? {
         "triangular" => Architecture::Triangular { w: size as usize },
         "fcc" => Architecture::Fcc { n: size as usize },
         "mikado" => Architecture::Mikado { w: size },
         other => bail!("task parameter `arch` = {other:?}: expected triangular | fcc | mikado"),
     };
-    let (kind, value, target) = if let Ok(v) = f64_of(p, "p") {
-        ("p", v, Target::P(v))
-    } else if let Ok(v) = f64_of(p, "z") {
-        ("z", v, Target::Z(v))
-    } else if let Ok(v) = f64_of(p, "l_over_lc") {
-        ("l_over_lc", v, Target::LOverLc(v))
-    } else {
-        let v = f64_of(p, "density")?;
-        ("density", v, Target::Density(v))
-    };
-    Ok((NetworkSpec { arch, target }, i64_of(p, "seed")? as u64, kind, value))
+    let target = Target::KEYS
+        .iter()
+        .find_map(|k| f64_of(p, k).ok().and_then(|v| Target::from_parts(k, v)))
+        .context("task parameter: one of `p`, `z`, `l_over_lc`, `density` is required")?;
+    Ok((NetworkSpec { arch, target }, i64_of(p, "seed").unwrap_or(0) as u64))
 }
 
 impl Stage for Generate {
@@ -48,7 +46,8 @@ impl Stage for Generate {
 
     fn run(&self, ctx: &TaskCtx, _inputs: &[DataFrame]) -> Result<DataFrame> {
         let p = ctx.params;
-        let (spec, seed, kind, value) = spec_of(p)?;
+        let (spec, seed) = spec_of(p, None)?;
+        let (kind, value) = spec.target.parts();
         let set = str_of(p, "set")?;
         let realization = i64_of(p, "realization")?;
         let g = generate(&spec, seed).map_err(|e| anyhow::anyhow!("network `{set}`: {e}"))?;
