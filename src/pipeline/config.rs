@@ -168,6 +168,8 @@ pub struct RawFigure {
     pub plot: Option<Params>,
     /// The figure also needs the global fits (ζ, L_r, A, B, χ across networks).
     pub global: Option<Spanned<bool>>,
+    /// The figure needs only the collapse fit (ζ, L_r) of the linear-response tasks.
+    pub collapse: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -261,6 +263,8 @@ pub struct Figure {
     pub plot: Params,
     /// Needs the `fit/global` task too.
     pub global: bool,
+    /// Needs the `fit/collapse` task (ζ, L_r from the linear tasks only).
+    pub collapse: bool,
 }
 
 /// One solver setting of the speed report: minimizer, tolerance, strain-grid density.

@@ -10,6 +10,7 @@
 //! extract/{net}/{protocol}/k{κ̃}           observables per realization + ensemble <- curves, κ=0 curves, sweeps
 //! fit/{net}/{protocol}                     fits over κ̃ of one network family     <- extracts, curves
 //! fit/global                               fits across families (ζ, L_r, A, B, χ) <- fits, extracts, linears
+//! fit/collapse                             ζ, L_r only (figures 2a, 2b)            <- linears
 //! claims                                   the claims scorecard                    <- fit/global, fits
 //! view/{net}                               r0 undeformed + relaxed at large γ     <- generate r0
 //! plot/{figure}                            one figure                              <- its needs (+ fit/global)
@@ -184,9 +185,18 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         let p = params(vec![("profile", cfg.profile.as_str().into()), ("ci", toml::Value::Table(cfg.claims.clone()))]);
         b.add("claims".into(), "claims", p, claim_inputs);
     }
+    let linears: Vec<String> = global_inputs.iter().filter(|n| n.starts_with("linear/")).cloned().collect();
+    if plots.iter().any(|(_, f, _)| f.collapse) && !linears.is_empty() {
+        let mut p = cfg.fit.clone();
+        p.insert("profile".into(), cfg.profile.as_str().into());
+        b.add("fit/collapse".into(), "globalfit", p, linears);
+    }
     for (fig_name, fig, mut inputs) in plots {
         if fig.global && has_global {
             inputs.push("fit/global".into());
+        }
+        if fig.collapse && b.seen.contains("fit/collapse") {
+            inputs.push("fit/collapse".into());
         }
         let mut seen = HashSet::new();
         inputs.retain(|n| seen.insert(n.clone()));

@@ -273,7 +273,8 @@ impl At<'_> {
             });
         }
         let global = f.global.as_ref().is_some_and(|g| *g.get_ref());
-        Ok(Figure { stem, needs, plot: f.plot.clone().unwrap_or_default(), global })
+        let collapse = f.collapse.as_ref().is_some_and(|g| *g.get_ref());
+        Ok(Figure { stem, needs, plot: f.plot.clone().unwrap_or_default(), global, collapse })
     }
 
     fn bench(&self, pre: &str, b: &RawBench, nets: &BTreeMap<String, Network>, protos: &BTreeMap<String, Protocol>) -> R<Bench> {
