@@ -1,4 +1,4 @@
-//! The local executor: runs the stale tasks of a selection on a rayon pool of `jobs`
+//! The local executor: runs the stale tasks of a selection on `jobs` worker
 //! threads, wave by wave (a wave holds tasks whose stale inputs all ran in earlier waves).
 //! Results do not depend on `jobs`: each task is a pure function of its key.
 
@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow};
-use rayon::prelude::*;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::dag::{Dag, Node};
 use super::progress::Progress;
@@ -69,18 +70,13 @@ pub fn run(dag: &Dag, registry: &Registry, store: &Store, selected: &[bool], opt
         }
     }
     let progress = Progress::new(&per_stage, opts.quiet);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.max(1)).build()?;
     for wave in &waves {
-        let results: Vec<Result<()>> = pool.install(|| {
-            wave.par_iter()
-                .map(|&i| {
-                    let node = &dag.nodes[i];
-                    let t0 = Instant::now();
-                    run_one(dag, registry, store, node)?;
-                    progress.done(&node.task.stage, &node.task.name, t0.elapsed());
-                    Ok(())
-                })
-                .collect()
+        let results = run_wave(wave, opts.jobs.max(1), |i| {
+            let node = &dag.nodes[i];
+            let t0 = Instant::now();
+            run_one(dag, registry, store, node)?;
+            progress.done(&node.task.stage, &node.task.name, t0.elapsed());
+            Ok(())
         });
         if let Some(err) = results.into_iter().find_map(Result::err) {
             progress.finish();
@@ -92,6 +88,30 @@ pub fn run(dag: &Dag, registry: &Registry, store: &Store, selected: &[bool], opt
     let executed = todo.iter().map(|&(i, _)| dag.nodes[i].task.name.clone()).collect();
     let cached = selected.iter().filter(|&&s| s).count() - todo.len();
     Ok(RunSummary { executed, cached })
+}
+
+/// Run `f` on every task of a wave with `jobs` worker threads pulling the next task from a
+/// shared counter; the results come back in wave order. Plain scoped threads, not a rayon pool:
+/// polars runs its own rayon pool inside a task, and a rayon worker waiting on another pool
+/// steals and nests further tasks of ours, which hides their run times and their order.
+fn run_wave<F>(wave: &[usize], jobs: usize, f: F) -> Vec<Result<()>>
+where
+    F: Fn(usize) -> Result<()> + Sync,
+{
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Result<()>>>> = wave.iter().map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|s| {
+        for _ in 0..jobs.min(wave.len()) {
+            s.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&i) = wave.get(k) else { break };
+                    *slots[k].lock().expect("a task panicked") = Some(f(i));
+                }
+            });
+        }
+    });
+    slots.into_iter().map(|m| m.into_inner().expect("a task panicked").expect("every task ran")).collect()
 }
 
 /// Run one task whose inputs are in the store, and store its output.
