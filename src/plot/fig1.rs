@@ -48,8 +48,8 @@ pub fn fig1a(t: &TableSet) -> Result<Figure> {
     main.series.extend(stiffening(t, sets::TRI_Z38, 1.0, true, false)?);
     main.series.push(onsets(t, sets::TRI_Z32, 1.0, "γ_{0}")?);
     main.series.push(onsets(t, sets::TRI_Z38, 1.0, "")?);
-    main.guides.push(legend_entry("L/l_{c} = 3", Marker::Circle, true));
-    main.guides.push(legend_entry("L/l_{c} = 9", Marker::Circle, false));
+    main.guides.push(legend_entry("z = 3.2", Marker::Circle, true));
+    main.guides.push(legend_entry("z = 3.8", Marker::Circle, false));
     let mut inset = Panel::new("~{κ}", "G", true, true).without_legend();
     for set in [sets::TRI_Z32, sets::TRI_Z38] {
         let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
@@ -75,7 +75,7 @@ fn compare(t: &TableSet, a: (&str, &str), b: (&str, &str)) -> Result<Panel> {
 }
 
 pub fn fig1b(t: &TableSet) -> Result<Figure> {
-    let main = compare(t, (sets::MIKADO, "Mikado, L/l_{c} = 11"), (sets::TRI_Z36, "lattice, L/l_{c} = 6"))?;
+    let main = compare(t, (sets::MIKADO, "Mikado, z = 3.6"), (sets::TRI_Z36, "lattice, z = 3.6"))?;
     Ok(Figure { main, insets: vec![] })
 }
 

@@ -1,5 +1,5 @@
 //! Fig. 10: the apparent softening K < G just before stiffening at z = 3.8 (2D lattice,
-//! L/l_c = 9, filled), absent at L/l_c = 3 (z = 3.2) and when the fibres are undulated by a
+//! the paper's L/l_c = 9, filled), absent at z = 3.2 and when the fibres are undulated by a
 //! small normal pre-compression (mode `prestrain`, open). K/G vs γ at one κ̃.
 
 use anyhow::Result;
@@ -21,11 +21,11 @@ pub fn fig10(t: &TableSet) -> Result<Figure> {
     let kt = ks.iter().copied().min_by(|a, b| (a.log10() + 4.0).abs().total_cmp(&(b.log10() + 4.0).abs())).unwrap_or(1e-4);
     let mut main = Panel::new("γ", "K/G", true, false);
     let (x, y) = k_over_g(t, sets::TRI_Z38, "fixed", kt)?;
-    main.series.push(Series::points("z = 3.8, L/l_{c} = 9", x, y, l_color(9.0), Marker::Diamond, Dash::Solid));
+    main.series.push(Series::points("z = 3.8", x, y, l_color(9.0), Marker::Diamond, Dash::Solid));
     let (x, y) = k_over_g(t, sets::TRI_Z38, "prestrain", kt)?;
     main.series.push(Series::points("with undulations (ε < 0)", x, y, l_color(9.0), Marker::Diamond, Dash::Dashed).open());
     let (x, y) = k_over_g(t, sets::TRI_Z32, "fixed", kt)?;
-    main.series.push(Series::points("z = 3.2, L/l_{c} = 3", x, y, style::BLACK, Marker::Circle, Dash::DashDot));
+    main.series.push(Series::points("z = 3.2", x, y, style::BLACK, Marker::Circle, Dash::DashDot));
     let (x0, x1) = super::families::extent(main.series.iter().flat_map(|s| s.x.iter().copied())).unwrap_or((1e-3, 1.0));
     main.guides.push(Series::line(kappa_label(kt), vec![x0, x1], vec![1.0, 1.0], style::GREY, Dash::Dotted));
     main.y_range = Some((0.85, 1.6));

@@ -1,7 +1,7 @@
 //! Fig. 2: collapse of the linear modulus with the non-affinity length λ_NA = l_c (l_c/l_b)^ζ
 //! (Eq. 5), G/G_aff ∼ (L/λ_NA)^{2/ζ} (Eq. 6); with l_b = √(κ/μ), l_c/l_b = κ̃^{−1/2}, so
 //! L/λ_NA = (L/l_c) κ̃^{ζ/2}. (b) uses L − L_r in place of L; its inset plots G/G_aff against
-//! κ̃ (L − L_r)², lengths in units of l_c. ζ and L_r come from `fits` (scope `lattice`).
+//! κ̃ (L − L_r)², lengths in units of l_c. ζ and L_r come from the global fits (scope `triangular`: `zeta` without, `zeta_lr` and `l_r` with the L_r correction).
 
 use anyhow::Result;
 
@@ -21,7 +21,7 @@ fn collapse(t: &TableSet, x_label: &str, x_of: impl Fn(f64, f64) -> f64) -> Resu
         let mut pts: Vec<(f64, f64)> = (0..l.len()).map(|i| (x_of(l[i], kt[i]), g[i] / ga[i])).collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let (x, y) = pts.into_iter().unzip();
-        let label = format!("{arch}, L/l_{{c}} = {}", l[0]);
+        let label = format!("{arch}, L/l_{{c}} = {:.1}", l[0]);
         p.series.push(Series::scatter(label, x, y, l_color(l[0]), set_marker(&arch, l[0]), true));
     }
     Ok(p)
@@ -41,15 +41,15 @@ fn slope_guide(p: &mut Panel, zeta: f64) {
 }
 
 pub fn fig2a(t: &TableSet) -> Result<Figure> {
-    let zeta = fit_value(t, "zeta", "lattice")?;
+    let zeta = fit_value(t, "zeta", "triangular")?;
     let mut main = collapse(t, "L/λ_{NA}", |l, kt| l * kt.powf(zeta / 2.0))?;
     slope_guide(&mut main, zeta);
     Ok(Figure { main, insets: vec![] })
 }
 
 pub fn fig2b(t: &TableSet) -> Result<Figure> {
-    let zeta = fit_value(t, "zeta", "lattice")?;
-    let l_r = fit_value(t, "L_r", "lattice")?;
+    let zeta = fit_value(t, "zeta_lr", "triangular")?;
+    let l_r = fit_value(t, "l_r", "triangular")?;
     let mut main = collapse(t, "(L − L_{r})/λ_{NA}", |l, kt| (l - l_r) * kt.powf(zeta / 2.0))?;
     slope_guide(&mut main, zeta);
     let inset = collapse(t, "~{κ}(L − L_{r})^{2}", |l, kt| kt * (l - l_r).powi(2))?.without_legend();

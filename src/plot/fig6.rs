@@ -1,7 +1,8 @@
 //! Fig. 6: the onset strain γ₀. (a) γ₀ of the most floppy network of each 2D lattice vs L/l_c
 //! with γ_g = A (l_c/L)² (Eq. 9); (b) γ₀ vs κ̃ for each set with the fitted γ₀ = γ_g + Bκ̃
 //! (Eq. 11) dashed; (c) the collapse (γ₀ − γ_g)/γ_g vs Bκ̃/γ_g onto y = x.
-//! A, γ_g and B come from `fits` (A: scope `all`; γ_g, B: scope = set).
+//! A and B come from the global fits (`a_gamma_g`, `b_onset`, scope `global`); a family's
+//! γ_g = A (l_c/L)² with its measured L/l_c (Eq. 11).
 
 use anyhow::Result;
 
@@ -37,11 +38,17 @@ pub fn fig6a(t: &TableSet) -> Result<Figure> {
             y.push(g0[0]);
         }
     }
-    let a = fit_value(t, "A", "all")?;
+    let a = fit_value(t, "a_gamma_g", "global")?;
     let (x0, x1) = (x.iter().copied().fold(f64::INFINITY, f64::min), x.iter().copied().fold(0.0, f64::max));
     main.guides.push(power_guide(&format!("{a:.2}(l_{{c}}/L)^{{2}}"), a, -2.0, x0 / 1.3, x1 * 1.3, Dash::Dashed, style::BLACK));
     main.series.push(Series::scatter("γ_{0}, smallest ~{κ}", x, y, style::BLACK, Marker::Circle, true));
     Ok(Figure { main, insets: vec![] })
+}
+
+/// γ_g = A (l_c/L)² of family `set` and the global B of Eq. 13.
+fn onset_law(t: &TableSet, set: &str) -> Result<(f64, f64)> {
+    let l = observables(t, set, "fixed")?.scalar("l_over_lc")?;
+    Ok((fit_value(t, "a_gamma_g", "global")? / (l * l), fit_value(t, "b_onset", "global")?))
 }
 
 pub fn fig6b(t: &TableSet) -> Result<Figure> {
@@ -49,7 +56,7 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
         let (kt, g0) = observables(t, set, "fixed")?.xy("kappa_tilde", "gamma_0")?;
-        let (gg, b) = (fit_value(t, "gamma_g", set)?, fit_value(t, "B", set)?);
+        let (gg, b) = onset_law(t, set)?;
         let fit: Vec<f64> = kt.iter().map(|k| gg + b * k).collect();
         main.guides.push(Series::line("", kt.clone(), fit, color, Dash::Dashed));
         main.series.push(Series::scatter(name, kt, g0, color, marker, marker != Marker::Circle));
@@ -64,7 +71,7 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
         let (kt, g0) = observables(t, set, "fixed")?.xy("kappa_tilde", "gamma_0")?;
-        let (gg, b) = (fit_value(t, "gamma_g", set)?, fit_value(t, "B", set)?);
+        let (gg, b) = onset_law(t, set)?;
         let x: Vec<f64> = kt.iter().map(|k| b * k / gg).collect();
         let y: Vec<f64> = g0.iter().map(|g| (g - gg) / gg).collect();
         x.iter().filter(|v| **v > 0.0).for_each(|&v| {

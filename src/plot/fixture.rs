@@ -176,11 +176,13 @@ fn linear() -> DataFrame {
 }
 
 fn fits() -> DataFrame {
-    let mut rows: Vec<(String, String, f64)> = vec![("zeta".into(), "lattice".into(), ZETA), ("L_r".into(), "lattice".into(), L_R), ("A".into(), "all".into(), 1.0)];
-    for &(s, _, l, ..) in &SETS {
-        rows.push(("gamma_g".into(), s.into(), 1.0 / (l * l)));
-        rows.push(("B".into(), s.into(), B));
-    }
+    let rows: Vec<(String, String, f64)> = vec![
+        ("zeta".into(), "triangular".into(), ZETA),
+        ("zeta_lr".into(), "triangular".into(), ZETA),
+        ("l_r".into(), "triangular".into(), L_R),
+        ("a_gamma_g".into(), "global".into(), 1.0),
+        ("b_onset".into(), "global".into(), B),
+    ];
     let n = rows.len();
     df!(
         "quantity" => rows.iter().map(|r| r.0.clone()).collect::<Vec<_>>(),
