@@ -297,7 +297,8 @@ fn cli_registry() -> fibernet::pipeline::stage::Registry {
 fn child_entry() {
     let Ok(args) = std::env::var("FIBERNET_CHILD_ARGS") else { return };
     let argv = std::iter::once("fibernet").chain(args.split(SEP));
-    let code = match fibernet::cli::main_with(&cli_registry(), argv) {
+    let registry = if std::env::var_os("FIBERNET_CHILD_SCIENCE").is_some() { fibernet::stages::registry() } else { cli_registry() };
+    let code = match fibernet::cli::main_with(&registry, argv) {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("error: {e:#}");
@@ -322,14 +323,46 @@ needs = [{ network = "tri", linear = [0.01] }]
 
 const TABLES: [&str; 3] = ["linear", "global", "claims"];
 
+/// A miniature of the ci profile on the real science stages: two W = 8 lattice realizations,
+/// ±γ sweeps at one κ̃, the whole chain sweep → curves → extract → fit → global fit → claims →
+/// figure 5b (12 tasks).
+const SCIENCE: &str = r#"
+[profile.tiny.networks.tri_z32]
+arch = "triangular"
+size = 8
+z = 3.2
+realizations = 2
+seed = 21
+
+[profile.tiny.protocols.fixed]
+gamma_min = 0.01
+gamma_max = 1.0
+per_decade = 2
+kappa_tilde = [0.01]
+mode = "fixed"
+directions = [1, -1]
+solver = "newton"
+tol = 1e-8
+
+[profile.tiny.figures.fig5b]
+needs = [{ network = "tri_z32", protocol = "fixed" }]
+"#;
+
 /// `dir/pipeline.toml` with LINEAR and a `[slurm]` table whose elements run this test binary.
 fn cli_workspace(dir: &Path) {
+    cli_workspace_with(dir, LINEAR, false);
+}
+
+/// `dir/pipeline.toml` with `profile` and a `[slurm]` table whose elements run this test binary
+/// (over the real science stages when `science`).
+fn cli_workspace_with(dir: &Path, profile: &str, science: bool) {
     let wrapper = dir.join("fibernet.sh");
     std::fs::write(
         &wrapper,
         format!(
-            "#!/bin/sh\n# fibernet ARGS... as this test binary's child_entry\nIFS=$(printf '\\037')\n\
+            "#!/bin/sh\n# fibernet ARGS... as this test binary's child_entry\nIFS=$(printf '\\037')\n{}\
              FIBERNET_CHILD_ARGS=\"$*\" exec {} --ignored --exact child_entry --nocapture --test-threads=1\n",
+            if science { "export FIBERNET_CHILD_SCIENCE=1\n" } else { "" },
             std::env::current_exe().unwrap().display()
         ),
     )
@@ -341,7 +374,7 @@ fn cli_workspace(dir: &Path) {
         dir.join("slurm").display().to_string(),
         wrapper.display().to_string()
     );
-    write_config(dir, &format!("{LINEAR}\n{slurm}"));
+    write_config(dir, &format!("{profile}\n{slurm}"));
 }
 
 /// `fibernet ARGS` in `dir` as a child process of this test binary.
@@ -434,4 +467,31 @@ fn slurm_cli_failed_task_is_reported_and_alone_resubmitted() {
     assert_eq!(waves.len(), 1, "{err}");
     assert!(waves[0].starts_with("wave 1/1: 1 tasks: claims 1 as 1 array elements"), "{err}");
     assert!(dir.path().join("results/claims.parquet").exists());
+}
+
+#[test]
+fn slurm_run_of_the_science_stages_equals_a_local_run() {
+    if !enabled() {
+        return;
+    }
+    let _lock = CLUSTER_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let cluster = Cluster::start();
+    let conf = cluster.dir.path().join("slurm.conf").display().to_string();
+    let (local, slurm) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    cli_workspace_with(local.path(), SCIENCE, true);
+    cli_workspace_with(slurm.path(), SCIENCE, true);
+    let science = [("FIBERNET_CHILD_SCIENCE", "1")];
+    let l = cli(local.path(), &["run", "--profile", "tiny", "--quiet", "-j", "2"], &science);
+    assert!(l.status.success(), "{}", text(&l.stderr));
+    assert!(text(&l.stdout).contains("ran 12 tasks, 0 cached"), "{}", text(&l.stdout));
+    let s = cli(slurm.path(), SLURM_RUN, &[("SLURM_CONF", &conf), science[0]]);
+    assert!(s.status.success(), "{}{}", text(&s.stdout), text(&s.stderr));
+    assert!(text(&s.stdout).contains("ran 12 tasks, 0 cached"), "{}", text(&s.stdout));
+    for t in ["networks", "sweeps", "curves", "observables", "fits", "fits_global", "claims"] {
+        let read = |d: &Path| std::fs::read(d.join(format!("results/{t}.parquet"))).unwrap();
+        assert_eq!(read(local.path()), read(slurm.path()), "results/{t}.parquet differs");
+    }
+    for f in ["fig5b.png", "fig5b.svg"] {
+        assert!(slurm.path().join("figures").join(f).exists(), "figures/{f} missing");
+    }
 }
