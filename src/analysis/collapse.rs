@@ -35,8 +35,14 @@ pub struct CollapseFit {
     pub n: usize,
 }
 
+/// G/G_aff below which a network counts as floppy: the exact-K solve resolves G to about
+/// 1e-15 G_aff, and a network below its rigidity threshold returns ±rounding at every κ̃.
+pub const RIGID_FLOOR: f64 = 1e-12;
+
 /// The bend-dominated branch: per network (realization and ℓ), the points whose G/κ (∝
 /// (G/G_aff)/(l_b/l_c)²) stays within `rel_tol` of its value at the smallest κ, i.e. G ∝ κ.
+/// A network whose smallest-κ point is below [`RIGID_FLOOR`] (floppy), or whose branch has
+/// fewer than two points (no G ∝ κ seen), contributes nothing.
 pub fn bend_branch(points: &[CollapsePoint], rel_tol: f64) -> Vec<CollapsePoint> {
     let mut nets: BTreeMap<(i64, u64), Vec<CollapsePoint>> = BTreeMap::new();
     for p in points.iter().filter(|p| p.lb_over_lc > 0.0 && p.g_over_gaff > 0.0 && p.l_over_lc.is_finite()) {
@@ -46,8 +52,14 @@ pub fn bend_branch(points: &[CollapsePoint], rel_tol: f64) -> Vec<CollapsePoint>
     for mut net in nets.into_values() {
         net.sort_by(|a, b| a.lb_over_lc.total_cmp(&b.lb_over_lc));
         let per_kappa = |p: &CollapsePoint| p.g_over_gaff / (p.lb_over_lc * p.lb_over_lc);
+        if net[0].g_over_gaff < RIGID_FLOOR {
+            continue;
+        }
         let reference = per_kappa(&net[0]);
-        out.extend(net.iter().take_while(|p| (per_kappa(p) / reference - 1.0).abs() <= rel_tol));
+        let branch: Vec<_> = net.iter().take_while(|p| (per_kappa(p) / reference - 1.0).abs() <= rel_tol).collect();
+        if branch.len() >= 2 {
+            out.extend(branch);
+        }
     }
     out
 }
@@ -129,6 +141,14 @@ mod tests {
             }
         }
         out
+    }
+
+    #[test]
+    fn floppy_networks_are_left_out_of_the_branch() {
+        let mut pts = synthetic(1.0, 0.0, 0.0);
+        let n = bend_branch(&pts, 0.1).len();
+        pts.extend([1e-6, 1e-5, 1e-4].map(|lb| CollapsePoint { realization: 99, l_over_lc: 1.7, lb_over_lc: lb, g_over_gaff: 3e-15 }));
+        assert_eq!(bend_branch(&pts, 0.1).len(), n);
     }
 
     #[test]

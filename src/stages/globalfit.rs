@@ -32,7 +32,7 @@ impl Stage for GlobalFit {
         "globalfit"
     }
     fn version(&self) -> u32 {
-        1
+        2
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
