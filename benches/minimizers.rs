@@ -30,7 +30,15 @@ const SAMPLED_BELOW_S: f64 = 2.0;
 const MAX_ITER: usize = 200_000;
 
 fn network(arch: Architecture) -> Network {
-    generate(&NetworkSpec { arch, target: Target::Z(3.4) }, 1).unwrap().network
+    generate(
+        &NetworkSpec {
+            arch,
+            target: Target::Z(3.4),
+        },
+        1,
+    )
+    .unwrap()
+    .network
 }
 
 fn solver(name: &str, p: &dyn Problem, u: &[f64]) -> Box<dyn Minimizer> {
@@ -42,16 +50,42 @@ fn solver(name: &str, p: &dyn Problem, u: &[f64]) -> Box<dyn Minimizer> {
 }
 
 fn bench_case(c: &mut Criterion, label: &str, net: &Network, kappa: f64) {
-    let tol = Tol { tol: 1e-10, max_iter: MAX_ITER, ..Tol::default() };
+    let tol = Tol {
+        tol: 1e-10,
+        max_iter: MAX_ITER,
+        ..Tol::default()
+    };
     let gamma_to = GAMMA_FROM * 10f64.powf(0.1);
     let mat = Material { mu: 1.0, kappa };
-    let mut p = FiberProblem::new(net, mat, Deformation { gamma: GAMMA_FROM, eps: 0.0 }).unwrap();
+    let mut p = FiberProblem::new(
+        net,
+        mat,
+        Deformation {
+            gamma: GAMMA_FROM,
+            eps: 0.0,
+        },
+    )
+    .unwrap();
     let mut u = vec![0.0; p.n_dof()];
     let prep = Newton::default().minimize(&p, &mut u, &tol);
     let tangent = linear_response(&p, &u).tangent;
-    let start: Vec<f64> = u.iter().zip(&tangent).map(|(u, t)| u + t * (gamma_to - GAMMA_FROM)).collect();
-    p.set_deformation(Deformation { gamma: gamma_to, eps: 0.0 }).unwrap();
-    eprintln!("{label}: {} nodes, {} segments, {} hinges; preparation {:?}", net.n_nodes(), net.segments.len(), net.hinges.len(), prep.status);
+    let start: Vec<f64> = u
+        .iter()
+        .zip(&tangent)
+        .map(|(u, t)| u + t * (gamma_to - GAMMA_FROM))
+        .collect();
+    p.set_deformation(Deformation {
+        gamma: gamma_to,
+        eps: 0.0,
+    })
+    .unwrap();
+    eprintln!(
+        "{label}: {} nodes, {} segments, {} hinges; preparation {:?}",
+        net.n_nodes(),
+        net.segments.len(),
+        net.hinges.len(),
+        prep.status
+    );
     let mut reference: Option<(Report, f64)> = None;
     let mut timed = Vec::new();
     for name in ["newton", "lbfgs", "fire"] {
@@ -77,10 +111,17 @@ fn bench_case(c: &mut Criterion, label: &str, net: &Network, kappa: f64) {
         }
     }
     let mut group = c.benchmark_group(label);
-    group.sample_size(10).warm_up_time(std::time::Duration::from_millis(100)).measurement_time(std::time::Duration::from_secs(1));
+    group
+        .sample_size(10)
+        .warm_up_time(std::time::Duration::from_millis(100))
+        .measurement_time(std::time::Duration::from_secs(1));
     for name in timed {
         group.bench_function(name, |b| {
-            b.iter_batched(|| start.clone(), |mut x| solver(name, &p, &x).minimize(&p, &mut x, &tol), BatchSize::LargeInput)
+            b.iter_batched(
+                || start.clone(),
+                |mut x| solver(name, &p, &x).minimize(&p, &mut x, &tol),
+                BatchSize::LargeInput,
+            )
         });
     }
     group.finish();
@@ -89,7 +130,11 @@ fn bench_case(c: &mut Criterion, label: &str, net: &Network, kappa: f64) {
 fn minimizers(c: &mut Criterion) {
     // Skip the (long) one-off runs of cases a command-line filter excludes.
     let filter = std::env::args().skip(1).find(|a| !a.starts_with('-'));
-    let cases = [("w32", Architecture::Triangular { w: 32 }), ("w64", Architecture::Triangular { w: 64 }), ("fcc4", Architecture::Fcc { n: 4 })];
+    let cases = [
+        ("w32", Architecture::Triangular { w: 32 }),
+        ("w64", Architecture::Triangular { w: 64 }),
+        ("fcc4", Architecture::Fcc { n: 4 }),
+    ];
     for (name, arch) in cases {
         let net = network(arch);
         for kappa in [1e-2, 1e-4, 1e-6] {

@@ -15,7 +15,11 @@ use crate::pipeline::store::Store;
 use crate::pipeline::{lock, planner, validate};
 
 #[derive(Parser, Debug)]
-#[command(name = "fibernet", version, about = "Reproducible pipeline for sub-isostatic athermal fiber networks")]
+#[command(
+    name = "fibernet",
+    version,
+    about = "Reproducible pipeline for sub-isostatic athermal fiber networks"
+)]
 struct Cli {
     /// Results directory: the store and the tidy tables live below it; figures go to the
     /// `figures` directory beside it (`results` → `figures`).
@@ -140,16 +144,25 @@ where
         Command::Check => {
             let path = cli.results.join("claims.parquet");
             crate::stages::claims::check_claims(&path)?;
-            println!("every claim with a CI tolerance is within it ({})", path.display());
+            println!(
+                "every claim with a CI tolerance is within it ({})",
+                path.display()
+            );
             Ok(())
         }
         Command::Generate(a) => crate::network::run_generate(&a),
         Command::Sweep(a) => crate::sweep::run_sweep_cmd(&a),
         Command::RunTask(a) => {
             let dag = load_dag(registry, &a.plan)?;
-            let matches: Vec<usize> = (0..dag.nodes.len()).filter(|&i| dag.nodes[i].key.starts_with(&a.key)).collect();
+            let matches: Vec<usize> = (0..dag.nodes.len())
+                .filter(|&i| dag.nodes[i].key.starts_with(&a.key))
+                .collect();
             let &[i] = &matches[..] else {
-                bail!("--key {}: {} tasks of the plan match; give a unique key prefix (see `fibernet dag`)", a.key, matches.len());
+                bail!(
+                    "--key {}: {} tasks of the plan match; give a unique key prefix (see `fibernet dag`)",
+                    a.key,
+                    matches.len()
+                );
             };
             executor::run_one(&dag, registry, &store, &dag.nodes[i])?;
             println!("ran {}", dag.nodes[i].task.name);
@@ -170,9 +183,13 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         (Some(_), Some(_)) => bail!("give at most one of --stage and --only"),
         (Some(s), None) => {
             if !dag.nodes.iter().any(|n| &n.task.stage == s) {
-                let mut stages: Vec<&str> = dag.nodes.iter().map(|n| n.task.stage.as_str()).collect();
+                let mut stages: Vec<&str> =
+                    dag.nodes.iter().map(|n| n.task.stage.as_str()).collect();
                 stages.dedup();
-                bail!("--stage {s}: the plan has no task of that stage; stages: {}", stages.join(", "));
+                bail!(
+                    "--stage {s}: the plan has no task of that stage; stages: {}",
+                    stages.join(", ")
+                );
             }
             dag.closure(|n| &n.task.stage == s)
         }
@@ -186,14 +203,19 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         (None, None) => dag.closure(|n| n.task.stage != "bench"),
     };
     if a.executor == ExecutorKind::Slurm {
-        let slurm = SlurmExecutor::new(&cfg.slurm, store.results(), &a.plan.config, &a.plan.profile)?;
+        let slurm =
+            SlurmExecutor::new(&cfg.slurm, store.results(), &a.plan.config, &a.plan.profile)?;
         if a.dry_run {
             print!("{}", slurm.dry_run(&dag, store, &selected, a.force)?);
             return Ok(());
         }
         let _lock = lock::acquire(store.results(), !a.no_wait)?;
         let summary = slurm.run(&dag, registry, store, &selected, a.force)?;
-        println!("ran {} tasks, {} cached", summary.executed.len(), summary.cached);
+        println!(
+            "ran {} tasks, {} cached",
+            summary.executed.len(),
+            summary.cached
+        );
         return Ok(());
     }
     if a.dry_run {
@@ -202,12 +224,24 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
             println!("would run  {}  ({reason})", dag.nodes[i].task.name);
         }
         let total = selected.iter().filter(|&&s| s).count();
-        println!("{} tasks would run, {} cached", todo.len(), total - todo.len());
+        println!(
+            "{} tasks would run, {} cached",
+            todo.len(),
+            total - todo.len()
+        );
         return Ok(());
     }
     let _lock = lock::acquire(store.results(), !a.no_wait)?;
-    let opts = RunOptions { jobs: usize::from(a.jobs), force: a.force, quiet: a.quiet };
+    let opts = RunOptions {
+        jobs: usize::from(a.jobs),
+        force: a.force,
+        quiet: a.quiet,
+    };
     let summary = executor::run(&dag, registry, store, &selected, &opts)?;
-    println!("ran {} tasks, {} cached", summary.executed.len(), summary.cached);
+    println!(
+        "ran {} tasks, {} cached",
+        summary.executed.len(),
+        summary.cached
+    );
     Ok(())
 }

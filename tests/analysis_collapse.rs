@@ -19,7 +19,12 @@ fn crossover(zeta: f64, l_r: f64, noise: f64, seed: u64) -> Vec<CollapsePoint> {
                 let lb = kappa_tilde.sqrt();
                 let x = ((l - l_r) * lb.powf(zeta)).powf(2.0 / zeta);
                 let wiggle = 1.0 + noise * (rng.random::<f64>() - 0.5);
-                out.push(CollapsePoint { realization: real, l_over_lc: l, lb_over_lc: lb, g_over_gaff: x / (1.0 + x) * offset * wiggle });
+                out.push(CollapsePoint {
+                    realization: real,
+                    l_over_lc: l,
+                    lb_over_lc: lb,
+                    g_over_gaff: x / (1.0 + x) * offset * wiggle,
+                });
             }
         }
     }
@@ -30,7 +35,12 @@ fn crossover(zeta: f64, l_r: f64, noise: f64, seed: u64) -> Vec<CollapsePoint> {
 fn zeta_and_l_r_of_a_noisy_lattice_like_crossover() {
     let pts = crossover(1.0, 2.94, 0.1, 3);
     let bend = bend_branch(&pts, 0.1);
-    assert!(bend.len() > 40 && bend.len() < pts.len(), "bend branch has {} of {} points", bend.len(), pts.len());
+    assert!(
+        bend.len() > 40 && bend.len() < pts.len(),
+        "bend branch has {} of {} points",
+        bend.len(),
+        pts.len()
+    );
     let (zeta, l_r) = bootstrap_collapse(&bend, true, 60, 5).unwrap();
     println!("ζ = {zeta:?}\nL_r = {l_r:?}");
     assert!((zeta.value - 1.0).abs() < 0.15, "ζ = {zeta:?}");
@@ -38,7 +48,10 @@ fn zeta_and_l_r_of_a_noisy_lattice_like_crossover() {
     assert!(zeta.stderr > 0.0 && zeta.ci_low <= zeta.value && zeta.value <= zeta.ci_high);
     let plain = fit_collapse(&bend, false).unwrap();
     let corrected = fit_collapse(&bend, true).unwrap();
-    assert!(corrected.spread < plain.spread, "the L − L_r correction improves the collapse");
+    assert!(
+        corrected.spread < plain.spread,
+        "the L − L_r correction improves the collapse"
+    );
 }
 
 #[test]

@@ -18,7 +18,9 @@ const GAMMA_C: f64 = 0.3;
 const CHI: f64 = 12.0;
 
 fn grid() -> Vec<f64> {
-    (0..73).map(|i| 1e-3 * 10f64.powf(i as f64 / 18.0)).collect()
+    (0..73)
+        .map(|i| 1e-3 * 10f64.powf(i as f64 / 18.0))
+        .collect()
 }
 
 /// σ = Gγ(1 + (γ/γ₀)²), τ = −(G/γ₀)γ²(1 + (γ/γ₀)²) (so |τ| = σ at γ₀), K = G + χ|τ|, excess
@@ -27,30 +29,50 @@ fn realization(r: i64, odd: f64, rng: &mut ChaCha8Rng) -> [Series; 2] {
     let gm = grid();
     [1.0, -1.0].map(|dir| {
         let mut noise = || 1.0 + 0.02 * (rng.random::<f64>() - 0.5);
-        let s0: Vec<f64> = gm.iter().map(|x| G * x * (1.0 + (x / GAMMA_0).powi(2))).collect();
-        let t0: Vec<f64> = gm.iter().map(|x| -G / GAMMA_0 * x * x * (1.0 + (x / GAMMA_0).powi(2))).collect();
+        let s0: Vec<f64> = gm
+            .iter()
+            .map(|x| G * x * (1.0 + (x / GAMMA_0).powi(2)))
+            .collect();
+        let t0: Vec<f64> = gm
+            .iter()
+            .map(|x| -G / GAMMA_0 * x * x * (1.0 + (x / GAMMA_0).powi(2)))
+            .collect();
         Series {
             realization: r,
             direction: dir,
             gamma: gm.clone(),
             sigma: s0.iter().map(|s| dir * s * noise()).collect(),
-            tau: t0.iter().zip(&s0).map(|(t, s)| t * noise() + odd * dir * s).collect(),
+            tau: t0
+                .iter()
+                .zip(&s0)
+                .map(|(t, s)| t * noise() + odd * dir * s)
+                .collect(),
             k: t0.iter().map(|t| (G + CHI * t.abs()) * noise()).collect(),
             u_stretch: vec![0.0; gm.len()],
             u_bend: gm.iter().map(|x| G * x * x).collect(),
-            excess_length: gm.iter().map(|x| x * x * (1.0 + 5.0 * (-(x / GAMMA_C).ln().powi(2) / 0.1).exp()) * noise()).collect(),
+            excess_length: gm
+                .iter()
+                .map(|x| x * x * (1.0 + 5.0 * (-(x / GAMMA_C).ln().powi(2) / 0.1).exp()) * noise())
+                .collect(),
         }
     })
 }
 
 fn ensemble(n: usize) -> Vec<Series> {
     let mut rng = ChaCha8Rng::seed_from_u64(2016);
-    (0..n as i64).flat_map(|r| realization(r, 0.6 * (rng.random::<f64>() * 2.0 - 1.0), &mut rng)).collect()
+    (0..n as i64)
+        .flat_map(|r| realization(r, 0.6 * (rng.random::<f64>() * 2.0 - 1.0), &mut rng))
+        .collect()
 }
 
 fn onset_of(curve: &[CurvePoint]) -> (f64, OnsetRule, f64) {
     let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
-    let (gm, s, t, k) = (col(|p| p.gamma), col(|p| p.sigma), col(|p| p.tau), col(|p| p.k));
+    let (gm, s, t, k) = (
+        col(|p| p.gamma),
+        col(|p| p.sigma),
+        col(|p| p.tau),
+        col(|p| p.k),
+    );
     let g = linear_modulus(&gm, &k, 0.05).unwrap().g;
     let o = extract_onset(&gm, &s, &t, &k, g, &OnsetOptions::default()).unwrap();
     (o.at.map_or(f64::NAN, |p| p.gamma_0), o.rule, g)
@@ -67,14 +89,29 @@ fn extraction_chain_recovers_the_built_in_values() {
 
     let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
     let gm = col(|p| p.gamma);
-    let k_zero: Vec<f64> = gm.iter().map(|x| if *x > GAMMA_C { (x - GAMMA_C).powf(0.75) } else { 0.0 }).collect();
+    let k_zero: Vec<f64> = gm
+        .iter()
+        .map(|x| {
+            if *x > GAMMA_C {
+                (x - GAMMA_C).powf(0.75)
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let gc = gamma_c_rigidity(&gm, &k_zero, 1e-3).unwrap();
     let gc_alt = gamma_c_excess_peak(&gm, &col(|p| p.excess_length)).unwrap();
     assert!(relative_difference(gc, gc_alt) < 0.1, "γc = {gc}, {gc_alt}");
-    assert!((gc_alt - GAMMA_C).abs() / GAMMA_C < 0.03, "γc_alt = {gc_alt}");
+    assert!(
+        (gc_alt - GAMMA_C).abs() / GAMMA_C < 0.03,
+        "γc_alt = {gc_alt}"
+    );
 
     let chi = fit_chi(&gm, &col(|p| p.tau), &col(|p| p.k), g, gamma_0, gc).unwrap();
-    assert!((chi.chi - CHI).abs() / CHI < 0.03 && chi.median_rel_dev < 0.02, "{chi:?}");
+    assert!(
+        (chi.chi - CHI).abs() / CHI < 0.03 && chi.median_rel_dev < 0.02,
+        "{chi:?}"
+    );
 }
 
 #[test]
@@ -87,7 +124,10 @@ fn one_direction_of_one_anisotropic_realization_misplaces_gamma_0() {
     let (both, _, _) = onset_of(&ensemble_curve(&[plus, minus]).unwrap());
     assert!((both - GAMMA_0).abs() / GAMMA_0 < 0.03, "±γ: γ0 = {both}");
     println!("+γ only: γ0 = {one_way}, ±γ: {both}");
-    assert!(one_way.is_finite() && (one_way - GAMMA_0).abs() / GAMMA_0 >= 0.1, "+γ only: γ0 = {one_way}");
+    assert!(
+        one_way.is_finite() && (one_way - GAMMA_0).abs() / GAMMA_0 >= 0.1,
+        "+γ only: γ0 = {one_way}"
+    );
 }
 
 #[test]
@@ -97,7 +137,15 @@ fn bootstrap_error_of_gamma_0_over_realizations() {
         let pick: Vec<Series> = idx
             .iter()
             .enumerate()
-            .flat_map(|(slot, &r)| series.iter().filter(move |s| s.realization == r as i64).map(move |s| Series { realization: slot as i64, ..s.clone() }))
+            .flat_map(|(slot, &r)| {
+                series
+                    .iter()
+                    .filter(move |s| s.realization == r as i64)
+                    .map(move |s| Series {
+                        realization: slot as i64,
+                        ..s.clone()
+                    })
+            })
             .collect();
         let (g0, _, _) = onset_of(&ensemble_curve(&pick).ok()?);
         g0.is_finite().then_some(g0)

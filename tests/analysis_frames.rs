@@ -5,11 +5,17 @@ use std::collections::BTreeMap;
 
 use fibernet::analysis::claims::scorecard;
 use fibernet::analysis::ensemble::ensemble_curve;
-use fibernet::analysis::frames::{FitRow, ObservableRow, claims_frame, curves_frame, curves_from_frame, fits_frame, observables_frame, series_from_sweeps};
+use fibernet::analysis::frames::{
+    FitRow, ObservableRow, claims_frame, curves_frame, curves_from_frame, fits_frame,
+    observables_frame, series_from_sweeps,
+};
 use polars::prelude::{Column, DataFrame};
 
 fn names(df: &DataFrame) -> Vec<String> {
-    df.get_column_names().iter().map(|s| s.to_string()).collect()
+    df.get_column_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
 }
 
 fn sweeps() -> DataFrame {
@@ -21,20 +27,40 @@ fn sweeps() -> DataFrame {
                 let g = 0.01 * (step + 1) as f64;
                 let odd = if real == 0 { 0.5 } else { -0.5 };
                 for (c, v) in [
-                    ("kappa_tilde", 1e-4), ("realization", real as f64), ("direction", dir), ("step", step as f64),
-                    ("gamma", dir * g), ("sigma", dir * g), ("tau", -g * g + odd * dir * g), ("k", 1.0),
-                    ("u_stretch", 0.0), ("u_bend", g * g), ("excess_length", 0.1 * g * g),
+                    ("kappa_tilde", 1e-4),
+                    ("realization", real as f64),
+                    ("direction", dir),
+                    ("step", step as f64),
+                    ("gamma", dir * g),
+                    ("sigma", dir * g),
+                    ("tau", -g * g + odd * dir * g),
+                    ("k", 1.0),
+                    ("u_stretch", 0.0),
+                    ("u_bend", g * g),
+                    ("excess_length", 0.1 * g * g),
                 ] {
                     cols.entry(c).or_default().push(v);
                 }
-                let status = if real == 1 && step == 3 && dir < 0.0 { "max_iterations" } else { "converged" };
-                for (c, v) in [("set", "lat"), ("arch", "triangular"), ("mode", "fixed"), ("status", status)] {
+                let status = if real == 1 && step == 3 && dir < 0.0 {
+                    "max_iterations"
+                } else {
+                    "converged"
+                };
+                for (c, v) in [
+                    ("set", "lat"),
+                    ("arch", "triangular"),
+                    ("mode", "fixed"),
+                    ("status", status),
+                ] {
                     strs.entry(c).or_default().push(v.to_string());
                 }
             }
         }
     }
-    let mut all: Vec<Column> = strs.into_iter().map(|(k, v)| Column::new(k.into(), v)).collect();
+    let mut all: Vec<Column> = strs
+        .into_iter()
+        .map(|(k, v)| Column::new(k.into(), v))
+        .collect();
     all.extend(cols.into_iter().map(|(k, v)| Column::new(k.into(), v)));
     DataFrame::new(16, all).unwrap()
 }
@@ -45,25 +71,92 @@ fn sweeps_to_curves_and_back() {
     assert_eq!(grouped.len(), 1);
     assert_eq!(grouped[0].1.len(), 4, "two realizations × two directions");
     let curve = ensemble_curve(&grouped[0].1).unwrap();
-    assert_eq!(curve.len(), 3, "the strain with an unconverged step is left out");
-    assert!(curve.iter().all(|p| (p.tau + p.gamma * p.gamma).abs() < 1e-15), "±γ removes the odd part of τ");
+    assert_eq!(
+        curve.len(),
+        3,
+        "the strain with an unconverged step is left out"
+    );
+    assert!(
+        curve
+            .iter()
+            .all(|p| (p.tau + p.gamma * p.gamma).abs() < 1e-15),
+        "±γ removes the odd part of τ"
+    );
     let table = vec![(grouped[0].0.clone(), curve)];
     let df = curves_frame(&table).unwrap();
     assert_eq!(
         names(&df),
-        ["set", "arch", "kappa_tilde", "mode", "gamma", "n", "sigma", "sigma_sem", "tau", "tau_sem", "k", "k_sem", "u_stretch", "u_bend", "bend_fraction", "excess_length", "excess_length_sem"]
+        [
+            "set",
+            "arch",
+            "kappa_tilde",
+            "mode",
+            "gamma",
+            "n",
+            "sigma",
+            "sigma_sem",
+            "tau",
+            "tau_sem",
+            "k",
+            "k_sem",
+            "u_stretch",
+            "u_bend",
+            "bend_fraction",
+            "excess_length",
+            "excess_length_sem"
+        ]
     );
     assert_eq!(curves_from_frame(&df).unwrap(), table);
 }
 
 #[test]
 fn result_tables_have_the_documented_columns() {
-    let obs = observables_frame(&[ObservableRow { gamma_0_rule: "none".into(), ..Default::default() }]).unwrap();
+    let obs = observables_frame(&[ObservableRow {
+        gamma_0_rule: "none".into(),
+        ..Default::default()
+    }])
+    .unwrap();
     assert_eq!(names(&obs).len(), 23);
-    assert_eq!(obs.column("gamma_0").unwrap().null_count(), 1, "not measured is null, not NaN");
-    let fits = fits_frame(&[FitRow { quantity: "zeta".into(), scope: "lat".into(), value: 1.0, stderr: 0.1, ci_low: 0.8, ci_high: 1.2, n: 5, method: "collapse".into() }]).unwrap();
-    assert_eq!(names(&fits), ["quantity", "scope", "value", "stderr", "ci_low", "ci_high", "n", "method"]);
+    assert_eq!(
+        obs.column("gamma_0").unwrap().null_count(),
+        1,
+        "not measured is null, not NaN"
+    );
+    let fits = fits_frame(&[FitRow {
+        quantity: "zeta".into(),
+        scope: "lat".into(),
+        value: 1.0,
+        stderr: 0.1,
+        ci_low: 0.8,
+        ci_high: 1.2,
+        n: 5,
+        method: "collapse".into(),
+    }])
+    .unwrap();
+    assert_eq!(
+        names(&fits),
+        [
+            "quantity", "scope", "value", "stderr", "ci_low", "ci_high", "n", "method"
+        ]
+    );
     let claims = claims_frame(&scorecard(&BTreeMap::new(), &BTreeMap::new(), "ci")).unwrap();
-    assert_eq!(names(&claims), ["claim", "reference", "paper_value", "measured", "error", "tolerance", "ci_tolerance", "status", "profile", "note"]);
-    assert_eq!(claims.column("measured").unwrap().null_count(), claims.height());
+    assert_eq!(
+        names(&claims),
+        [
+            "claim",
+            "reference",
+            "paper_value",
+            "measured",
+            "error",
+            "tolerance",
+            "ci_tolerance",
+            "status",
+            "profile",
+            "note"
+        ]
+    );
+    assert_eq!(
+        claims.column("measured").unwrap().null_count(),
+        claims.height()
+    );
 }

@@ -2,7 +2,7 @@
 
 use clap::{CommandFactory, Parser};
 use fibernet::network::io::read_network;
-use fibernet::network::{run_generate, GenerateArgs};
+use fibernet::network::{GenerateArgs, run_generate};
 
 #[derive(Parser)]
 struct Cli {
@@ -11,16 +11,37 @@ struct Cli {
 }
 
 fn parse(flags: &str) -> GenerateArgs {
-    Cli::try_parse_from(std::iter::once("generate").chain(flags.split_whitespace())).unwrap().args
+    Cli::try_parse_from(std::iter::once("generate").chain(flags.split_whitespace()))
+        .unwrap()
+        .args
 }
 
 #[test]
 fn help_explains_every_flag_with_unit_and_range() {
     let help = Cli::command().render_long_help().to_string();
-    for needle in ["--arch", "--W", "--n", "--p", "--density", "--z", "--l-over-lc", "--seed", "--out"] {
+    for needle in [
+        "--arch",
+        "--W",
+        "--n",
+        "--p",
+        "--density",
+        "--z",
+        "--l-over-lc",
+        "--seed",
+        "--out",
+    ] {
         assert!(help.contains(needle), "{needle} missing from help:\n{help}");
     }
-    for range in ["[4, 4096]", "[1, 1000]", "[2, 256]", "(0, 1]", "(0, 100]", "(2, 4)", "(1, 1000]", "rod lengths"] {
+    for range in [
+        "[4, 4096]",
+        "[1, 1000]",
+        "[2, 256]",
+        "(0, 1]",
+        "(0, 100]",
+        "(2, 4)",
+        "(1, 1000]",
+        "rod lengths",
+    ] {
         assert!(help.contains(range), "{range} missing from help:\n{help}");
     }
 }
@@ -28,17 +49,30 @@ fn help_explains_every_flag_with_unit_and_range() {
 #[test]
 fn generate_writes_three_tables_for_each_architecture() {
     let tmp = tempfile::tempdir().unwrap();
-    for (k, flags) in ["--arch triangular --W 16 --p 0.78 --seed 7", "--arch fcc --n 2 --p 0.8", "--arch mikado --W 6 --density 8"]
-        .iter()
-        .enumerate()
+    for (k, flags) in [
+        "--arch triangular --W 16 --p 0.78 --seed 7",
+        "--arch fcc --n 2 --p 0.8",
+        "--arch mikado --W 6 --density 8",
+    ]
+    .iter()
+    .enumerate()
     {
         let out = tmp.path().join(k.to_string());
         run_generate(&parse(&format!("{flags} --out {}", out.display()))).unwrap();
         for t in ["nodes", "segments", "hinges"] {
-            assert!(out.join(format!("{t}.parquet")).is_file(), "{flags}: {t}.parquet missing");
+            assert!(
+                out.join(format!("{t}.parquet")).is_file(),
+                "{flags}: {t}.parquet missing"
+            );
         }
         let meta = fibernet::io::parquet::read_metadata(&out.join("nodes.parquet")).unwrap();
-        for key in ["fibernet.arch", "fibernet.seed", "fibernet.params", "fibernet.box", "fibernet.stats.g_aff"] {
+        for key in [
+            "fibernet.arch",
+            "fibernet.seed",
+            "fibernet.params",
+            "fibernet.box",
+            "fibernet.stats.g_aff",
+        ] {
             assert!(meta.contains_key(key), "{flags}: {key} missing");
         }
         assert!(read_network(&out).unwrap().n_nodes() > 0);
@@ -60,7 +94,9 @@ fn bad_flags_name_the_parameter_and_range() {
         ("--arch mikado --W 5 --density 5 --z 3.5", "exactly one"),
         ("--arch mikado --W 3 --l-over-lc 900", "unreachable"),
     ] {
-        let e = run_generate(&parse(&format!("{flags} --out {o}"))).unwrap_err().to_string();
+        let e = run_generate(&parse(&format!("{flags} --out {o}")))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(needle), "{flags}: {e}");
     }
 }

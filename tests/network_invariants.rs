@@ -1,7 +1,7 @@
 //! Every generated network satisfies the graph invariants of src/network/graph.rs.
 
 use fibernet::network::graph::{Network, NodeKind};
-use fibernet::network::{generate, Architecture, Generated, NetworkSpec, Target};
+use fibernet::network::{Architecture, Generated, NetworkSpec, Target, generate};
 
 fn build(arch: Architecture, target: Target, seed: u64) -> Generated {
     generate(&NetworkSpec { arch, target }, seed).unwrap()
@@ -21,28 +21,48 @@ fn check(net: &Network) {
     for s in &net.segments {
         let d = net.reference_vector(s);
         let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        assert!((len - s.rest_length).abs() <= 1e-12 * len.max(1.0), "rest length {} vs {len}", s.rest_length);
+        assert!(
+            (len - s.rest_length).abs() <= 1e-12 * len.max(1.0),
+            "rest length {} vs {len}",
+            s.rest_length
+        );
         assert!(s.rest_length > 1e-9, "zero-length segment");
         deg[s.a as usize] += 1;
         deg[s.b as usize] += 1;
-        let (ra, rb) = (find(&mut parent, s.a as usize), find(&mut parent, s.b as usize));
+        let (ra, rb) = (
+            find(&mut parent, s.a as usize),
+            find(&mut parent, s.b as usize),
+        );
         parent[ra] = rb;
     }
     assert!(deg.iter().all(|&k| k >= 2), "a node of degree < 2");
     let root = find(&mut parent, 0);
-    assert!((0..n).all(|v| find(&mut parent, v) == root), "more than one component");
+    assert!(
+        (0..n).all(|v| find(&mut parent, v) == root),
+        "more than one component"
+    );
     let mut fibers_at: Vec<Vec<u32>> = vec![Vec::new(); n];
     for s in &net.segments {
         fibers_at[s.a as usize].push(s.fiber);
         fibers_at[s.b as usize].push(s.fiber);
     }
     for h in &net.hinges {
-        let (i, o) = (net.segments[h.seg_in as usize], net.segments[h.seg_out as usize]);
-        assert_eq!((i.b, o.a), (h.node, h.node), "hinge not at the joint of its segments");
+        let (i, o) = (
+            net.segments[h.seg_in as usize],
+            net.segments[h.seg_out as usize],
+        );
+        assert_eq!(
+            (i.b, o.a),
+            (h.node, h.node),
+            "hinge not at the joint of its segments"
+        );
         assert_eq!(i.fiber, o.fiber, "hinge across two fibers");
         let (ti, to) = (net.reference_vector(&i), net.reference_vector(&o));
         let cos = (ti[0] * to[0] + ti[1] * to[1] + ti[2] * to[2]) / (i.rest_length * o.rest_length);
-        assert!(cos > 1.0 - 1e-9, "hinge between non-collinear segments (cos = {cos})");
+        assert!(
+            cos > 1.0 - 1e-9,
+            "hinge between non-collinear segments (cos = {cos})"
+        );
     }
     for (v, fibers) in fibers_at.iter_mut().enumerate() {
         fibers.sort();
@@ -53,8 +73,16 @@ fn check(net: &Network) {
         }
     }
     // Every interior node of a fiber carries exactly one hinge, so bending acts everywhere.
-    let interior = net.segments.windows(2).filter(|w| w[0].fiber == w[1].fiber).count();
-    let closed = net.segments.chunk_by(|a, b| a.fiber == b.fiber).filter(|f| f[f.len() - 1].b == f[0].a).count();
+    let interior = net
+        .segments
+        .windows(2)
+        .filter(|w| w[0].fiber == w[1].fiber)
+        .count();
+    let closed = net
+        .segments
+        .chunk_by(|a, b| a.fiber == b.fiber)
+        .filter(|f| f[f.len() - 1].b == f[0].a)
+        .count();
     assert_eq!(net.hinges.len(), interior + closed);
 }
 
@@ -71,10 +99,20 @@ fn triangular_networks_are_valid() {
 fn near_rigidity_percolation_the_small_largest_component_is_valid() {
     // Far below the rigidity threshold (p ≈ 0.6 here) only a small cluster survives pruning.
     for seed in 0..5 {
-        match generate(&NetworkSpec { arch: Architecture::Triangular { w: 32 }, target: Target::P(0.45) }, seed) {
+        match generate(
+            &NetworkSpec {
+                arch: Architecture::Triangular { w: 32 },
+                target: Target::P(0.45),
+            },
+            seed,
+        ) {
             Ok(g) => {
                 check(&g.network);
-                assert!(g.stats.p < 0.2, "largest component should be small, p_final = {}", g.stats.p);
+                assert!(
+                    g.stats.p < 0.2,
+                    "largest component should be small, p_final = {}",
+                    g.stats.p
+                );
             }
             Err(e) => assert!(e.to_string().contains("empty"), "{e}"),
         }
@@ -90,7 +128,12 @@ fn fcc_networks_are_valid() {
 
 #[test]
 fn mikado_networks_are_valid() {
-    for (w, d, seed) in [(6.0, 8.0, 1), (1.5, 12.0, 2), (1.0, 20.0, 3), (10.0, 12.0, 4)] {
+    for (w, d, seed) in [
+        (6.0, 8.0, 1),
+        (1.5, 12.0, 2),
+        (1.0, 20.0, 3),
+        (10.0, 12.0, 4),
+    ] {
         let g = build(Architecture::Mikado { w }, Target::Density(d), seed);
         check(&g.network);
         assert!(g.network.kinds.iter().all(|&k| k != NodeKind::Phantom));
@@ -99,8 +142,15 @@ fn mikado_networks_are_valid() {
 
 #[test]
 fn same_seed_same_network_other_seed_other_network() {
-    let spec = NetworkSpec { arch: Architecture::Mikado { w: 5.0 }, target: Target::Density(10.0) };
-    let (a, b, c) = (generate(&spec, 9).unwrap(), generate(&spec, 9).unwrap(), generate(&spec, 10).unwrap());
+    let spec = NetworkSpec {
+        arch: Architecture::Mikado { w: 5.0 },
+        target: Target::Density(10.0),
+    };
+    let (a, b, c) = (
+        generate(&spec, 9).unwrap(),
+        generate(&spec, 9).unwrap(),
+        generate(&spec, 10).unwrap(),
+    );
     assert_eq!(a.network, b.network);
     assert_ne!(a.network, c.network);
 }

@@ -4,14 +4,17 @@ use std::path::Path;
 use std::process::Command;
 
 use fibernet::network::io::{read_network, write_network};
-use fibernet::network::{generate, Architecture, Generated, NetworkSpec, Target};
+use fibernet::network::{Architecture, Generated, NetworkSpec, Target, generate};
 
 fn make(arch: Architecture, target: Target, seed: u64) -> Generated {
     generate(&NetworkSpec { arch, target }, seed).unwrap()
 }
 
 fn bytes(dir: &Path) -> Vec<Vec<u8>> {
-    ["nodes", "segments", "hinges"].iter().map(|t| std::fs::read(dir.join(format!("{t}.parquet"))).unwrap()).collect()
+    ["nodes", "segments", "hinges"]
+        .iter()
+        .map(|t| std::fs::read(dir.join(format!("{t}.parquet"))).unwrap())
+        .collect()
 }
 
 fn cases() -> Vec<Generated> {
@@ -27,7 +30,10 @@ fn same_parameters_and_seed_give_identical_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     // Generate twice from scratch: nothing may depend on time, threads or hash order.
     for (k, (ga, gb)) in cases().iter().zip(cases().iter()).enumerate() {
-        let (a, b) = (tmp.path().join(format!("{k}a")), tmp.path().join(format!("{k}b")));
+        let (a, b) = (
+            tmp.path().join(format!("{k}a")),
+            tmp.path().join(format!("{k}b")),
+        );
         write_network(&a, ga, &[]).unwrap();
         write_network(&b, gb, &[]).unwrap();
         assert_eq!(bytes(&a), bytes(&b), "case {k}");
@@ -59,7 +65,9 @@ fn pandas_reads_the_tables_as_a_user_would() {
     let tmp = tempfile::tempdir().unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/read_network.py");
     let gs = cases();
-    let dirs: Vec<_> = (0..gs.len()).map(|k| tmp.path().join(k.to_string())).collect();
+    let dirs: Vec<_> = (0..gs.len())
+        .map(|k| tmp.path().join(k.to_string()))
+        .collect();
     for (g, dir) in gs.iter().zip(&dirs) {
         write_network(dir, g, &[]).unwrap();
     }
@@ -73,7 +81,11 @@ fn pandas_reads_the_tables_as_a_user_would() {
     );
     let stdout = String::from_utf8(out.stdout).unwrap();
     let lines: Vec<&str> = stdout.lines().collect();
-    assert_eq!(lines.len(), gs.len(), "one JSON line per network expected:\n{stdout}");
+    assert_eq!(
+        lines.len(),
+        gs.len(),
+        "one JSON line per network expected:\n{stdout}"
+    );
     for (k, (g, json)) in gs.iter().zip(lines).enumerate() {
         let s = &g.stats;
         for expected in [
@@ -86,9 +98,23 @@ fn pandas_reads_the_tables_as_a_user_would() {
             format!("\"fibernet.stats.z\": \"{:?}\"", s.z),
             format!("\"fibernet.dim\": \"{}\"", g.network.dim),
         ] {
-            assert!(json.contains(&expected), "case {k}: {expected} not in {json}");
+            assert!(
+                json.contains(&expected),
+                "case {k}: {expected} not in {json}"
+            );
         }
-        let err: f64 = json.split("\"max_rest_length_error\": ").nth(1).unwrap().split(',').next().unwrap().parse().unwrap();
-        assert!(err < 1e-12, "case {k}: rest length error {err} as read by numpy");
+        let err: f64 = json
+            .split("\"max_rest_length_error\": ")
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            err < 1e-12,
+            "case {k}: rest length error {err} as read by numpy"
+        );
     }
 }

@@ -1,7 +1,7 @@
 //! Prints the tables of docs/networks.md (measured p, z, L/l_c, ρ̃ for the paper's parameter
 //! sets). Not a check: `cargo test --release --test network_table -- --ignored --nocapture`.
 
-use fibernet::network::{generate, Architecture, NetworkSpec, Target};
+use fibernet::network::{Architecture, NetworkSpec, Target, generate};
 
 const SEEDS: u64 = 4;
 
@@ -10,7 +10,13 @@ fn row(label: &str, arch: Architecture, target: Target) {
     let mut v: Vec<[f64; 5]> = Vec::new();
     for seed in 0..SEEDS {
         let g = generate(&NetworkSpec { arch, target }, seed).unwrap();
-        v.push([g.p_used, g.stats.z, g.stats.l_over_lc, g.stats.l_c, g.stats.rho_tilde]);
+        v.push([
+            g.p_used,
+            g.stats.z,
+            g.stats.l_over_lc,
+            g.stats.l_c,
+            g.stats.rho_tilde,
+        ]);
     }
     let n = v.len() as f64;
     let cells: Vec<String> = (0..5)
@@ -20,7 +26,11 @@ fn row(label: &str, arch: Architecture, target: Target) {
             format!("{m:.4} ± {sd:.4}")
         })
         .collect();
-    println!("| {label} | {} | {target:?} | {} |", arch.name(), cells.join(" | "));
+    println!(
+        "| {label} | {} | {target:?} | {} |",
+        arch.name(),
+        cells.join(" | ")
+    );
 }
 
 #[test]
@@ -44,7 +54,9 @@ fn network_table() {
     println!();
     println!("| set | arch | target | p or nL² | z | L/l_c | l_c | ρ̃ |");
     println!("|---|---|---|---|---|---|---|---|");
-    for p in [0.5, 0.55, 0.58, 0.62, 0.65, 0.68, 0.72, 0.76, 0.80, 0.85, 0.90, 0.94, 0.97, 0.985, 0.99] {
+    for p in [
+        0.5, 0.55, 0.58, 0.62, 0.65, 0.68, 0.72, 0.76, 0.80, 0.85, 0.90, 0.94, 0.97, 0.985, 0.99,
+    ] {
         row("2D collapse", tri, Target::P(p));
     }
     for d in [6.0, 10.0, 15.0, 20.0, 30.0] {

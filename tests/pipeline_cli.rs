@@ -15,7 +15,9 @@ const SEP: char = '\u{1f}';
 #[test]
 #[ignore = "entry point of the child processes of the other tests"]
 fn child_entry() {
-    let Ok(args) = std::env::var("FIBERNET_CHILD_ARGS") else { return };
+    let Ok(args) = std::env::var("FIBERNET_CHILD_ARGS") else {
+        return;
+    };
     let argv = std::iter::once("fibernet").chain(args.split(SEP));
     let code = match fibernet::cli::main_with(&registry(1), argv) {
         Ok(()) => 0,
@@ -29,11 +31,17 @@ fn child_entry() {
 
 fn child(dir: &Path, args: &[&str], slow_ms: Option<u64>) -> Command {
     let mut c = Command::new(std::env::current_exe().unwrap());
-    c.args(["--ignored", "--exact", "child_entry", "--nocapture", "--test-threads=1"])
-        .current_dir(dir)
-        .env("FIBERNET_CHILD_ARGS", args.join(&SEP.to_string()))
-        .env_remove("FIBERNET_TEST_SLOW_MS")
-        .env_remove("FIBERNET_TEST_FAIL_CLAIMS");
+    c.args([
+        "--ignored",
+        "--exact",
+        "child_entry",
+        "--nocapture",
+        "--test-threads=1",
+    ])
+    .current_dir(dir)
+    .env("FIBERNET_CHILD_ARGS", args.join(&SEP.to_string()))
+    .env_remove("FIBERNET_TEST_SLOW_MS")
+    .env_remove("FIBERNET_TEST_FAIL_CLAIMS");
     if let Some(ms) = slow_ms {
         c.env("FIBERNET_TEST_SLOW_MS", ms.to_string());
     }
@@ -47,7 +55,10 @@ fn fibernet(dir: &Path, args: &[&str]) -> Output {
 /// The child's stdout without the test harness's header.
 fn stdout(o: &Output) -> String {
     let s = String::from_utf8_lossy(&o.stdout);
-    s.trim_start_matches("\nrunning 1 test\n").trim_start_matches("running 1 test\n").trim_start_matches("test child_entry ... ").to_string()
+    s.trim_start_matches("\nrunning 1 test\n")
+        .trim_start_matches("running 1 test\n")
+        .trim_start_matches("test child_entry ... ")
+        .to_string()
 }
 
 const RUN: &[&str] = &["run", "--profile", "tiny", "--quiet"];
@@ -55,13 +66,19 @@ const RUN: &[&str] = &["run", "--profile", "tiny", "--quiet"];
 /// "ran N tasks, M cached" → (N, M).
 fn counts(o: &Output) -> (usize, usize) {
     let s = stdout(o);
-    let line = s.lines().find(|l| l.starts_with("ran ")).unwrap_or_else(|| panic!("no summary in {s}"));
+    let line = s
+        .lines()
+        .find(|l| l.starts_with("ran "))
+        .unwrap_or_else(|| panic!("no summary in {s}"));
     let w: Vec<&str> = line.split_whitespace().collect();
     (w[1].parse().unwrap(), w[3].parse().unwrap())
 }
 
 fn tables(dir: &Path) -> Vec<Vec<u8>> {
-    ["sweeps", "observables", "fits", "linear", "claims"].iter().map(|t| fs::read(dir.join(format!("results/{t}.parquet"))).unwrap()).collect()
+    ["sweeps", "observables", "fits", "linear", "claims"]
+        .iter()
+        .map(|t| fs::read(dir.join(format!("results/{t}.parquet"))).unwrap())
+        .collect()
 }
 
 #[test]
@@ -71,27 +88,70 @@ fn dry_run_lists_every_task_with_reason_then_run_then_nothing() {
     let dry = fibernet(dir.path(), &["run", "--profile", "tiny", "--dry-run"]);
     assert!(dry.status.success());
     let out = stdout(&dry);
-    assert_eq!(out.lines().filter(|l| l.starts_with("would run") && l.ends_with("(new)")).count(), TINY_TASKS, "{out}");
-    assert!(!dir.path().join("results/store").exists(), "a dry run writes nothing");
+    assert_eq!(
+        out.lines()
+            .filter(|l| l.starts_with("would run") && l.ends_with("(new)"))
+            .count(),
+        TINY_TASKS,
+        "{out}"
+    );
+    assert!(
+        !dir.path().join("results/store").exists(),
+        "a dry run writes nothing"
+    );
     assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS, 0));
     let t0 = Instant::now();
     assert_eq!(counts(&fibernet(dir.path(), RUN)), (0, TINY_TASKS));
-    eprintln!("second run (process included): {:.3} s", t0.elapsed().as_secs_f64());
-    write_config(dir.path(), &TINY.replace("plot = { xscale = \"linear\" }", "plot = { xscale = \"symlog\" }"));
-    let out = stdout(&fibernet(dir.path(), &["run", "--profile", "tiny", "--dry-run"]));
-    assert!(out.contains("would run  plot/linfig  (parameters changed)\n1 tasks would run"), "{out}");
+    eprintln!(
+        "second run (process included): {:.3} s",
+        t0.elapsed().as_secs_f64()
+    );
+    write_config(
+        dir.path(),
+        &TINY.replace(
+            "plot = { xscale = \"linear\" }",
+            "plot = { xscale = \"symlog\" }",
+        ),
+    );
+    let out = stdout(&fibernet(
+        dir.path(),
+        &["run", "--profile", "tiny", "--dry-run"],
+    ));
+    assert!(
+        out.contains("would run  plot/linfig  (parameters changed)\n1 tasks would run"),
+        "{out}"
+    );
     let status = stdout(&fibernet(dir.path(), &["status", "--profile", "tiny"]));
-    assert!(status.contains("stale   plot/linfig  (parameters changed)") && status.contains("cached  claims"), "{status}");
+    assert!(
+        status.contains("stale   plot/linfig  (parameters changed)")
+            && status.contains("cached  claims"),
+        "{status}"
+    );
 }
 
 #[test]
 fn only_and_stage_select_what_they_need() {
     let dir = tempfile::tempdir().unwrap();
     write_config(dir.path(), TINY);
-    assert_eq!(counts(&fibernet(dir.path(), &[RUN, &["--only", "linfig"]].concat())), (5, 0));
-    assert_eq!(counts(&fibernet(dir.path(), &[RUN, &["--stage", "sweep"]].concat())), (8, 2));
+    assert_eq!(
+        counts(&fibernet(
+            dir.path(),
+            &[RUN, &["--only", "linfig"]].concat()
+        )),
+        (5, 0)
+    );
+    assert_eq!(
+        counts(&fibernet(
+            dir.path(),
+            &[RUN, &["--stage", "sweep"]].concat()
+        )),
+        (8, 2)
+    );
     let bad = fibernet(dir.path(), &[RUN, &["--only", "fig9"]].concat());
-    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("error: --only fig9"));
+    assert!(
+        !bad.status.success()
+            && String::from_utf8_lossy(&bad.stderr).contains("error: --only fig9")
+    );
 }
 
 #[test]
@@ -99,10 +159,20 @@ fn run_task_runs_exactly_one_task_by_key() {
     let dir = tempfile::tempdir().unwrap();
     write_config(dir.path(), TINY);
     let dag = stdout(&fibernet(dir.path(), &["dag", "--profile", "tiny"]));
-    let line = dag.lines().find(|l| l.starts_with("generate/tri/r1 ")).unwrap();
+    let line = dag
+        .lines()
+        .find(|l| l.starts_with("generate/tri/r1 "))
+        .unwrap();
     let prefix = line.split_whitespace().last().unwrap();
-    let one = fibernet(dir.path(), &["run-task", "--profile", "tiny", "--key", prefix]);
-    assert!(one.status.success(), "{}", String::from_utf8_lossy(&one.stderr));
+    let one = fibernet(
+        dir.path(),
+        &["run-task", "--profile", "tiny", "--key", prefix],
+    );
+    assert!(
+        one.status.success(),
+        "{}",
+        String::from_utf8_lossy(&one.stderr)
+    );
     assert_eq!(stdout(&one).trim(), "ran generate/tri/r1");
     assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS - 1, 1));
 }
@@ -120,7 +190,14 @@ fn wait_for(child: &mut Child, deadline: Duration) -> std::process::ExitStatus {
 
 fn stored_sweeps(dir: &Path) -> usize {
     fs::read_dir(dir.join("results/store/sweep")).map_or(0, |d| {
-        d.filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "toml")).count()
+        d.filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "toml")
+        })
+        .count()
     })
 }
 
@@ -130,10 +207,17 @@ fn sigkill_mid_stage_then_rerun_gives_identical_results() {
     for d in [&killed, &clean] {
         write_config(d.path(), TINY);
     }
-    let mut c = child(killed.path(), RUN, Some(150)).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+    let mut c = child(killed.path(), RUN, Some(150))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
     let t0 = Instant::now();
     while stored_sweeps(killed.path()) < 2 {
-        assert!(t0.elapsed() < Duration::from_secs(4), "no sweep stored in time");
+        assert!(
+            t0.elapsed() < Duration::from_secs(4),
+            "no sweep stored in time"
+        );
         std::thread::sleep(Duration::from_millis(10));
     }
     c.kill().unwrap(); // SIGKILL on unix
@@ -142,7 +226,10 @@ fn sigkill_mid_stage_then_rerun_gives_identical_results() {
     assert!(done < 8, "killed mid-stage (stored {done} of 8 sweeps)");
     let (ran, cached) = counts(&fibernet(killed.path(), RUN));
     assert_eq!(ran + cached, TINY_TASKS);
-    assert!(ran < TINY_TASKS, "the rerun reuses what the killed run stored");
+    assert!(
+        ran < TINY_TASKS,
+        "the rerun reuses what the killed run stored"
+    );
     assert_eq!(counts(&fibernet(clean.path(), RUN)), (TINY_TASKS, 0));
     assert_eq!(tables(killed.path()), tables(clean.path()));
 }
@@ -151,21 +238,41 @@ fn sigkill_mid_stage_then_rerun_gives_identical_results() {
 fn concurrent_runs_wait_or_refuse_and_do_not_corrupt() {
     let dir = tempfile::tempdir().unwrap();
     write_config(dir.path(), TINY);
-    let mut first = child(dir.path(), RUN, Some(60)).stdout(Stdio::piped()).stderr(Stdio::null()).spawn().unwrap();
+    let mut first = child(dir.path(), RUN, Some(60))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
     let t0 = Instant::now();
     while stored_sweeps(dir.path()) < 1 {
-        assert!(t0.elapsed() < Duration::from_secs(4), "first run did not start");
+        assert!(
+            t0.elapsed() < Duration::from_secs(4),
+            "first run did not start"
+        );
         std::thread::sleep(Duration::from_millis(10));
     }
     let refused = fibernet(dir.path(), &[RUN, &["--no-wait"]].concat());
     assert!(!refused.status.success());
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("another fibernet run holds results/.lock; not waiting"));
+    assert!(
+        String::from_utf8_lossy(&refused.stderr)
+            .contains("another fibernet run holds results/.lock; not waiting")
+    );
     let second = child(dir.path(), RUN, None).output().unwrap();
-    assert!(String::from_utf8_lossy(&second.stderr).contains("waiting: another fibernet run holds"));
+    assert!(
+        String::from_utf8_lossy(&second.stderr).contains("waiting: another fibernet run holds")
+    );
     assert!(wait_for(&mut first, Duration::from_secs(10)).success());
-    assert_eq!(counts(&second), (0, TINY_TASKS), "the waiting run found everything done");
+    assert_eq!(
+        counts(&second),
+        (0, TINY_TASKS),
+        "the waiting run found everything done"
+    );
     let status = stdout(&fibernet(dir.path(), &["status", "--profile", "tiny"]));
-    assert_eq!(status.lines().filter(|l| l.starts_with("cached")).count(), TINY_TASKS, "{status}");
+    assert_eq!(
+        status.lines().filter(|l| l.starts_with("cached")).count(),
+        TINY_TASKS,
+        "{status}"
+    );
 }
 
 #[test]
@@ -183,11 +290,24 @@ fn clean_removes_the_store_and_keeps_tidy_tables() {
 fn failing_check_exits_non_zero_naming_the_task_and_stores_nothing_for_it() {
     let dir = tempfile::tempdir().unwrap();
     write_config(dir.path(), TINY);
-    let out = child(dir.path(), RUN, None).env("FIBERNET_TEST_FAIL_CLAIMS", "1").output().unwrap();
+    let out = child(dir.path(), RUN, None)
+        .env("FIBERNET_TEST_FAIL_CLAIMS", "1")
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(err.contains("error: task `claims` failed: check `zeta` failed"), "{err}");
-    let dry = stdout(&fibernet(dir.path(), &["run", "--profile", "tiny", "--dry-run"]));
+    assert!(
+        err.contains("error: task `claims` failed: check `zeta` failed"),
+        "{err}"
+    );
+    let dry = stdout(&fibernet(
+        dir.path(),
+        &["run", "--profile", "tiny", "--dry-run"],
+    ));
     assert!(dry.contains("would run  claims  (new)"), "{dry}");
-    assert_eq!(counts(&fibernet(dir.path(), RUN)), (1, TINY_TASKS - 1), "only claims is left to run");
+    assert_eq!(
+        counts(&fibernet(dir.path(), RUN)),
+        (1, TINY_TASKS - 1),
+        "only claims is left to run"
+    );
 }

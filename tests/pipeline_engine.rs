@@ -20,8 +20,19 @@ fn dag(text: &str, sweep_version: u32) -> Dag {
 fn run_with(results: &Path, text: &str, sweep_version: u32, jobs: usize) -> RunSummary {
     let d = dag(text, sweep_version);
     let all = vec![true; d.nodes.len()];
-    let opts = RunOptions { jobs, force: false, quiet: true };
-    executor::run(&d, &registry(sweep_version), &Store::new(results), &all, &opts).unwrap()
+    let opts = RunOptions {
+        jobs,
+        force: false,
+        quiet: true,
+    };
+    executor::run(
+        &d,
+        &registry(sweep_version),
+        &Store::new(results),
+        &all,
+        &opts,
+    )
+    .unwrap()
 }
 
 fn run(results: &Path, text: &str) -> RunSummary {
@@ -31,7 +42,10 @@ fn run(results: &Path, text: &str) -> RunSummary {
 fn reasons(results: &Path, text: &str, sweep_version: u32) -> Vec<(String, Reason)> {
     let d = dag(text, sweep_version);
     let all = vec![true; d.nodes.len()];
-    executor::stale(&d, &Store::new(results), &all, false).into_iter().map(|(i, r)| (d.nodes[i].task.name.clone(), r)).collect()
+    executor::stale(&d, &Store::new(results), &all, false)
+        .into_iter()
+        .map(|(i, r)| (d.nodes[i].task.name.clone(), r))
+        .collect()
 }
 
 fn sorted(mut v: Vec<String>) -> Vec<String> {
@@ -45,7 +59,13 @@ fn first_run_does_everything_second_run_nothing() {
     let first = run(dir.path(), TINY);
     assert_eq!(first.executed.len(), TINY_TASKS);
     let second = run(dir.path(), TINY);
-    assert_eq!(second, RunSummary { executed: vec![], cached: TINY_TASKS });
+    assert_eq!(
+        second,
+        RunSummary {
+            executed: vec![],
+            cached: TINY_TASKS
+        }
+    );
     for t in ["sweeps", "observables", "fits", "linear", "claims"] {
         assert!(dir.path().join(format!("{t}.parquet")).exists(), "{t}");
     }
@@ -59,8 +79,15 @@ fn changing_one_kappa_reruns_only_its_sweeps_and_dependants() {
     let changed = TINY.replace("kappa_tilde = [0.001, 0.01]", "kappa_tilde = [0.001, 0.02]");
     let why = reasons(dir.path(), &changed, 1);
     // A κ̃ is part of the sweep's name: the sweeps at the new value are new tasks.
-    assert!(why.iter().filter(|(n, _)| n.starts_with("sweep/")).all(|(_, r)| *r == Reason::New));
-    assert!(why.iter().any(|(n, r)| n == "fit/tri/fixed" && *r == Reason::InputChanged));
+    assert!(
+        why.iter()
+            .filter(|(n, _)| n.starts_with("sweep/"))
+            .all(|(_, r)| *r == Reason::New)
+    );
+    assert!(
+        why.iter()
+            .any(|(n, r)| n == "fit/tri/fixed" && *r == Reason::InputChanged)
+    );
     let ran = sorted(run(dir.path(), &changed).executed);
     let expect = sorted(vec![
         "sweep/tri/r0/fixed/k0.02/+1".into(),
@@ -81,8 +108,14 @@ fn changing_one_kappa_reruns_only_its_sweeps_and_dependants() {
 fn changing_a_plot_setting_reruns_only_that_figure() {
     let dir = tempfile::tempdir().unwrap();
     run(dir.path(), TINY);
-    let changed = TINY.replace("plot = { xscale = \"linear\" }", "plot = { xscale = \"log\" }");
-    assert_eq!(reasons(dir.path(), &changed, 1), [("plot/linfig".to_string(), Reason::ParamsChanged)]);
+    let changed = TINY.replace(
+        "plot = { xscale = \"linear\" }",
+        "plot = { xscale = \"log\" }",
+    );
+    assert_eq!(
+        reasons(dir.path(), &changed, 1),
+        [("plot/linfig".to_string(), Reason::ParamsChanged)]
+    );
     assert_eq!(run(dir.path(), &changed).executed, ["plot/linfig"]);
 }
 
@@ -91,9 +124,22 @@ fn code_version_bump_reruns_stage_and_dependants_with_reason() {
     let dir = tempfile::tempdir().unwrap();
     run(dir.path(), TINY);
     let why = reasons(dir.path(), TINY, 2);
-    assert_eq!(why.iter().filter(|(_, r)| *r == Reason::VersionChanged).count(), 8);
-    assert!(why.iter().filter(|(n, _)| !n.starts_with("sweep/")).all(|(_, r)| *r == Reason::InputChanged));
-    assert_eq!(why.len(), 8 + 2 + 2 + 1 + 1 + 1 + 1, "sweeps, curves, extracts, fit, global fit, claims, sweep figure");
+    assert_eq!(
+        why.iter()
+            .filter(|(_, r)| *r == Reason::VersionChanged)
+            .count(),
+        8
+    );
+    assert!(
+        why.iter()
+            .filter(|(n, _)| !n.starts_with("sweep/"))
+            .all(|(_, r)| *r == Reason::InputChanged)
+    );
+    assert_eq!(
+        why.len(),
+        8 + 2 + 2 + 1 + 1 + 1 + 1,
+        "sweeps, curves, extracts, fit, global fit, claims, sweep figure"
+    );
 }
 
 #[test]
@@ -101,11 +147,21 @@ fn deleted_result_recomputes_only_it() {
     let dir = tempfile::tempdir().unwrap();
     run(dir.path(), TINY);
     let d = dag(TINY, 1);
-    let node = d.nodes.iter().find(|n| n.task.name == "sweep/tri/r1/fixed/k0.001/-1").unwrap();
+    let node = d
+        .nodes
+        .iter()
+        .find(|n| n.task.name == "sweep/tri/r1/fixed/k0.001/-1")
+        .unwrap();
     let store = Store::new(dir.path());
     fs::remove_file(store.table_path("sweep", &node.key)).unwrap();
-    assert_eq!(reasons(dir.path(), TINY, 1), [(node.task.name.clone(), Reason::Missing)]);
-    assert_eq!(run(dir.path(), TINY).executed, std::slice::from_ref(&node.task.name));
+    assert_eq!(
+        reasons(dir.path(), TINY, 1),
+        [(node.task.name.clone(), Reason::Missing)]
+    );
+    assert_eq!(
+        run(dir.path(), TINY).executed,
+        std::slice::from_ref(&node.task.name)
+    );
 }
 
 #[test]
@@ -115,7 +171,10 @@ fn truncated_and_bit_flipped_tables_are_detected_and_recomputed() {
     let before = fs::read(dir.path().join("sweeps.parquet")).unwrap();
     let d = dag(TINY, 1);
     let store = Store::new(dir.path());
-    let (a, b) = (&d.nodes[0], d.nodes.iter().find(|n| n.task.stage == "sweep").unwrap());
+    let (a, b) = (
+        &d.nodes[0],
+        d.nodes.iter().find(|n| n.task.stage == "sweep").unwrap(),
+    );
     let pa = store.table_path(&a.task.stage, &a.key);
     let bytes = fs::read(&pa).unwrap();
     fs::write(&pa, &bytes[..bytes.len() / 2]).unwrap();
@@ -125,12 +184,22 @@ fn truncated_and_bit_flipped_tables_are_detected_and_recomputed() {
     bytes[at] ^= 0x10;
     fs::write(&pb, &bytes).unwrap();
     let why = reasons(dir.path(), TINY, 1);
-    assert_eq!(why, [(a.task.name.clone(), Reason::Corrupt), (b.task.name.clone(), Reason::Corrupt)]);
+    assert_eq!(
+        why,
+        [
+            (a.task.name.clone(), Reason::Corrupt),
+            (b.task.name.clone(), Reason::Corrupt)
+        ]
+    );
     assert_eq!(run(dir.path(), TINY).executed.len(), 2);
     assert!(reasons(dir.path(), TINY, 1).is_empty());
     fs::remove_file(dir.path().join("sweeps.parquet")).unwrap();
     run(dir.path(), TINY);
-    assert_eq!(fs::read(dir.path().join("sweeps.parquet")).unwrap(), before, "recomputed results are identical");
+    assert_eq!(
+        fs::read(dir.path().join("sweeps.parquet")).unwrap(),
+        before,
+        "recomputed results are identical"
+    );
 }
 
 #[test]
@@ -140,14 +209,23 @@ fn one_and_two_threads_give_identical_tables_and_store() {
     run_with(d2.path(), TINY, 1, 2);
     for t in ["sweeps", "observables", "fits", "linear", "claims"] {
         let f = format!("{t}.parquet");
-        assert_eq!(fs::read(d1.path().join(&f)).unwrap(), fs::read(d2.path().join(&f)).unwrap(), "{t}");
+        assert_eq!(
+            fs::read(d1.path().join(&f)).unwrap(),
+            fs::read(d2.path().join(&f)).unwrap(),
+            "{t}"
+        );
     }
     let d = dag(TINY, 1);
     let store = Store::new(d1.path());
     for n in &d.nodes {
         let p = store.table_path(&n.task.stage, &n.key);
         let q = Store::new(d2.path()).table_path(&n.task.stage, &n.key);
-        assert_eq!(fs::read(p).unwrap(), fs::read(q).unwrap(), "{}", n.task.name);
+        assert_eq!(
+            fs::read(p).unwrap(),
+            fs::read(q).unwrap(),
+            "{}",
+            n.task.name
+        );
     }
 }
 
@@ -156,7 +234,18 @@ fn figures_decide_which_tasks_exist() {
     let only_linear = TINY.replace("[profile.tiny.figures.sweepfig]\nneeds = [{ network = \"tri\", protocol = \"fixed\" }]\nplot = { xscale = \"log\" }\n", "");
     let d = dag(&only_linear, 1);
     let stages: Vec<&str> = d.nodes.iter().map(|n| n.task.stage.as_str()).collect();
-    assert_eq!(stages, ["generate", "linear", "generate", "linear", "globalfit", "claims", "plot"]);
+    assert_eq!(
+        stages,
+        [
+            "generate",
+            "linear",
+            "generate",
+            "linear",
+            "globalfit",
+            "claims",
+            "plot"
+        ]
+    );
 }
 
 #[test]
@@ -165,10 +254,18 @@ fn changed_extra_file_of_a_task_is_corrupt_and_recomputed() {
     run(dir.path(), TINY);
     let d = dag(TINY, 1);
     let g = &d.nodes[0];
-    let file = Store::new(dir.path()).files_dir("generate", &g.key).join("network.txt");
+    let file = Store::new(dir.path())
+        .files_dir("generate", &g.key)
+        .join("network.txt");
     let good = fs::read(&file).unwrap();
     fs::write(&file, b"[0.5]").unwrap();
-    assert_eq!(reasons(dir.path(), TINY, 1), [(g.task.name.clone(), Reason::Corrupt)]);
-    assert_eq!(run(dir.path(), TINY).executed, std::slice::from_ref(&g.task.name));
+    assert_eq!(
+        reasons(dir.path(), TINY, 1),
+        [(g.task.name.clone(), Reason::Corrupt)]
+    );
+    assert_eq!(
+        run(dir.path(), TINY).executed,
+        std::slice::from_ref(&g.task.name)
+    );
     assert_eq!(fs::read(&file).unwrap(), good);
 }

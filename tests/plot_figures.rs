@@ -27,7 +27,9 @@ fn svg_texts(path: &Path) -> Vec<String> {
                     in_text = false;
                 }
             }
-            Ok(Event::Text(t)) if in_text => texts.last_mut().unwrap().push_str(&t.decode().unwrap()),
+            Ok(Event::Text(t)) if in_text => {
+                texts.last_mut().unwrap().push_str(&t.decode().unwrap())
+            }
             Ok(Event::Eof) => break,
             Err(e) => panic!("{} is not well-formed XML: {e}", path.display()),
             _ => {}
@@ -50,8 +52,13 @@ fn every_stem_is_drawn_as_png_svg_and_data() {
         let png = image::open(dir.join(format!("{stem}.png"))).unwrap();
         assert_eq!((png.width(), png.height()), style::SIZE, "{stem}.png size");
         let texts = svg_texts(&dir.join(format!("{stem}.svg")));
-        assert!(texts.len() >= 3, "{stem}.svg has {} <text> elements", texts.len());
-        let (df, meta) = fibernet::io::parquet::read(&dir.join("data").join(format!("{stem}.parquet"))).unwrap();
+        assert!(
+            texts.len() >= 3,
+            "{stem}.svg has {} <text> elements",
+            texts.len()
+        );
+        let (df, meta) =
+            fibernet::io::parquet::read(&dir.join("data").join(format!("{stem}.parquet"))).unwrap();
         assert!(df.height() > 0, "{stem} data is empty");
         assert_eq!(meta.get("fibernet.figure").map(String::as_str), Some(*stem));
     }
@@ -65,7 +72,10 @@ fn axis_labels_are_svg_text_with_greek_letters() {
     render("fig3a", &fixture::synthetic(), dir.path()).unwrap();
     let texts = svg_texts(&dir.path().join("fig3a.svg"));
     for label in ["γ", "σ,  −τ", "κ", "0"] {
-        assert!(texts.iter().any(|t| t.trim() == label), "no <text>{label}</text> in {texts:?}");
+        assert!(
+            texts.iter().any(|t| t.trim() == label),
+            "no <text>{label}</text> in {texts:?}"
+        );
     }
 }
 
@@ -76,7 +86,10 @@ fn missing_table_or_column_is_named_not_panicked() {
     tables.remove("observables");
     let e = format!("{:#}", render("fig6b", &tables, dir.path()).unwrap_err());
     assert!(e.contains("`observables`") && e.contains("fig6b"), "{e}");
-    assert!(!dir.path().join("fig6b.png").exists(), "no figure may be written without its data");
+    assert!(
+        !dir.path().join("fig6b.png").exists(),
+        "no figure may be written without its data"
+    );
 
     let mut tables = fixture::synthetic();
     let curves = tables.remove("curves").unwrap().drop("sigma").unwrap();
@@ -84,6 +97,9 @@ fn missing_table_or_column_is_named_not_panicked() {
     let e = format!("{:#}", render("fig3b", &tables, dir.path()).unwrap_err());
     assert!(e.contains("`sigma`") && e.contains("curves"), "{e}");
 
-    let e = format!("{:#}", render("fig4", &TableSet::new(), dir.path()).unwrap_err());
+    let e = format!(
+        "{:#}",
+        render("fig4", &TableSet::new(), dir.path()).unwrap_err()
+    );
     assert!(e.contains("unknown figure `fig4`"), "{e}");
 }

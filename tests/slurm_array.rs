@@ -283,21 +283,45 @@ const SEP: char = '\u{1f}';
 
 /// The synthetic registry plus the cross-family fit the planner adds for `linear` needs.
 fn cli_registry() -> fibernet::pipeline::stage::Registry {
-    fn globalfit(_: &fibernet::pipeline::stage::TaskCtx, inputs: &[DataFrame]) -> anyhow::Result<DataFrame> {
-        let g: f64 = inputs.iter().map(|d| d.column("g").unwrap().f64().unwrap().into_no_null_iter().sum::<f64>()).sum();
+    fn globalfit(
+        _: &fibernet::pipeline::stage::TaskCtx,
+        inputs: &[DataFrame],
+    ) -> anyhow::Result<DataFrame> {
+        let g: f64 = inputs
+            .iter()
+            .map(|d| {
+                d.column("g")
+                    .unwrap()
+                    .f64()
+                    .unwrap()
+                    .into_no_null_iter()
+                    .sum::<f64>()
+            })
+            .sum();
         Ok(df!("quantity" => ["sum_g"], "value" => [g])?)
     }
     let mut r = registry(1);
-    r.register(Box::new(Synth { name: "globalfit", version: 1, tidy: Some("global"), f: globalfit }));
+    r.register(Box::new(Synth {
+        name: "globalfit",
+        version: 1,
+        tidy: Some("global"),
+        f: globalfit,
+    }));
     r
 }
 
 #[test]
 #[ignore = "entry point of the child processes of the slurm_cli tests"]
 fn child_entry() {
-    let Ok(args) = std::env::var("FIBERNET_CHILD_ARGS") else { return };
+    let Ok(args) = std::env::var("FIBERNET_CHILD_ARGS") else {
+        return;
+    };
     let argv = std::iter::once("fibernet").chain(args.split(SEP));
-    let registry = if std::env::var_os("FIBERNET_CHILD_SCIENCE").is_some() { fibernet::stages::registry() } else { cli_registry() };
+    let registry = if std::env::var_os("FIBERNET_CHILD_SCIENCE").is_some() {
+        fibernet::stages::registry()
+    } else {
+        cli_registry()
+    };
     let code = match fibernet::cli::main_with(&registry, argv) {
         Ok(()) => 0,
         Err(e) => {
@@ -367,7 +391,11 @@ fn cli_workspace_with(dir: &Path, profile: &str, science: bool) {
         ),
     )
     .unwrap();
-    Command::new("chmod").arg("+x").arg(&wrapper).status().unwrap();
+    Command::new("chmod")
+        .arg("+x")
+        .arg(&wrapper)
+        .status()
+        .unwrap();
     let slurm = format!(
         "[slurm]\ntime = \"5:00\"\nmem = \"100M\"\npoll_seconds = 0.2\nwait_limit_seconds = 120\npack_seconds = 120\n\
          log_dir = {:?}\nbinary = {:?}\n",
@@ -380,10 +408,16 @@ fn cli_workspace_with(dir: &Path, profile: &str, science: bool) {
 /// `fibernet ARGS` in `dir` as a child process of this test binary.
 fn cli(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
     let mut c = Command::new(std::env::current_exe().unwrap());
-    c.args(["--ignored", "--exact", "child_entry", "--nocapture", "--test-threads=1"])
-        .current_dir(dir)
-        .env("FIBERNET_CHILD_ARGS", args.join(&SEP.to_string()))
-        .env_remove("FIBERNET_TEST_FAIL_CLAIMS");
+    c.args([
+        "--ignored",
+        "--exact",
+        "child_entry",
+        "--nocapture",
+        "--test-threads=1",
+    ])
+    .current_dir(dir)
+    .env("FIBERNET_CHILD_ARGS", args.join(&SEP.to_string()))
+    .env_remove("FIBERNET_TEST_FAIL_CLAIMS");
     c.envs(env.iter().copied());
     c.output().unwrap()
 }
@@ -398,15 +432,35 @@ const SLURM_RUN: &[&str] = &["run", "--profile", "tiny", "--quiet", "--executor"
 fn slurm_cli_dry_run_prints_each_wave_and_submits_nothing() {
     let dir = tempfile::tempdir().unwrap();
     cli_workspace(dir.path());
-    let out = cli(dir.path(), &[SLURM_RUN, &["--dry-run"]].concat(), &[("PATH", "/nonexistent")]);
+    let out = cli(
+        dir.path(),
+        &[SLURM_RUN, &["--dry-run"]].concat(),
+        &[("PATH", "/nonexistent")],
+    );
     let stdout = text(&out.stdout);
     assert!(out.status.success(), "{stdout}{}", text(&out.stderr));
-    for wave in ["wave 1/4: 2 tasks: generate 2", "wave 2/4: 2 tasks: linear 2", "wave 4/4: 1 tasks: claims 1"] {
+    for wave in [
+        "wave 1/4: 2 tasks: generate 2",
+        "wave 2/4: 2 tasks: linear 2",
+        "wave 4/4: 1 tasks: claims 1",
+    ] {
         assert!(stdout.contains(wave), "{wave} missing from {stdout}");
     }
-    assert!(stdout.contains("wave 3/4: 2 tasks: globalfit 1, plot 1"), "{stdout}");
-    assert_eq!(stdout.matches("\nsbatch --parsable --job-name=fibernet --array=0-0 --time=5:00 --mem=100M").count(), 4, "{stdout}");
-    assert!(stdout.contains("7 tasks would run in 4 array jobs, 0 cached"), "{stdout}");
+    assert!(
+        stdout.contains("wave 3/4: 2 tasks: globalfit 1, plot 1"),
+        "{stdout}"
+    );
+    assert_eq!(
+        stdout
+            .matches("\nsbatch --parsable --job-name=fibernet --array=0-0 --time=5:00 --mem=100M")
+            .count(),
+        4,
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("7 tasks would run in 4 array jobs, 0 cached"),
+        "{stdout}"
+    );
     assert!(!dir.path().join("slurm").exists() && !dir.path().join("results/store").exists());
 }
 
@@ -425,15 +479,31 @@ fn slurm_cli_run_gives_the_tidy_tables_of_a_local_run() {
     assert!(l.status.success(), "{}", text(&l.stderr));
     let t0 = std::time::Instant::now();
     let s = cli(slurm.path(), SLURM_RUN, &[("SLURM_CONF", &conf)]);
-    eprintln!("slurm run: {:.1} s\n{}", t0.elapsed().as_secs_f64(), text(&s.stderr));
+    eprintln!(
+        "slurm run: {:.1} s\n{}",
+        t0.elapsed().as_secs_f64(),
+        text(&s.stderr)
+    );
     assert!(s.status.success(), "{}{}", text(&s.stdout), text(&s.stderr));
-    assert!(text(&s.stdout).contains("ran 7 tasks, 0 cached"), "{}", text(&s.stdout));
+    assert!(
+        text(&s.stdout).contains("ran 7 tasks, 0 cached"),
+        "{}",
+        text(&s.stdout)
+    );
     for t in TABLES {
         let read = |d: &Path| std::fs::read(d.join(format!("results/{t}.parquet"))).unwrap();
-        assert_eq!(read(local.path()), read(slurm.path()), "results/{t}.parquet differs");
+        assert_eq!(
+            read(local.path()),
+            read(slurm.path()),
+            "results/{t}.parquet differs"
+        );
     }
     let again = cli(slurm.path(), SLURM_RUN, &[("SLURM_CONF", &conf)]);
-    assert!(text(&again.stdout).contains("ran 0 tasks, 7 cached"), "{}", text(&again.stderr));
+    assert!(
+        text(&again.stdout).contains("ran 0 tasks, 7 cached"),
+        "{}",
+        text(&again.stderr)
+    );
 }
 
 #[test]
@@ -447,25 +517,55 @@ fn slurm_cli_failed_task_is_reported_and_alone_resubmitted() {
     let dir = tempfile::tempdir().unwrap();
     cli_workspace(dir.path());
     // sbatch exports the submitting environment, so the claims task fails on the node.
-    let first = cli(dir.path(), SLURM_RUN, &[("SLURM_CONF", &conf), ("FIBERNET_TEST_FAIL_CLAIMS", "1")]);
+    let first = cli(
+        dir.path(),
+        SLURM_RUN,
+        &[("SLURM_CONF", &conf), ("FIBERNET_TEST_FAIL_CLAIMS", "1")],
+    );
     let err = text(&first.stderr);
     assert!(!first.status.success(), "{err}");
-    assert!(err.contains("error: 1 of 1 tasks of Slurm job") && err.contains("(wave 4/4) failed"), "{err}");
-    let line = err.lines().find(|l| l.contains("(claims) failed with exit code 1")).unwrap_or_else(|| panic!("{err}"));
-    let log = line.split("; log: ").nth(1).unwrap().split(", element log: ").next().unwrap();
+    assert!(
+        err.contains("error: 1 of 1 tasks of Slurm job") && err.contains("(wave 4/4) failed"),
+        "{err}"
+    );
+    let line = err
+        .lines()
+        .find(|l| l.contains("(claims) failed with exit code 1"))
+        .unwrap_or_else(|| panic!("{err}"));
+    let log = line
+        .split("; log: ")
+        .nth(1)
+        .unwrap()
+        .split(", element log: ")
+        .next()
+        .unwrap();
     let log_text = std::fs::read_to_string(log).unwrap();
     assert!(log_text.contains("check `zeta` failed"), "{log_text}");
     let status = text(&cli(dir.path(), &["status", "--profile", "tiny"], &[]).stdout);
-    assert_eq!(status.lines().filter(|l| l.contains("cached  ")).count(), 6, "{status}");
-    assert!(status.contains("stale   claims  (new)"), "a failed task leaves nothing trusted: {status}");
+    assert_eq!(
+        status.lines().filter(|l| l.contains("cached  ")).count(),
+        6,
+        "{status}"
+    );
+    assert!(
+        status.contains("stale   claims  (new)"),
+        "a failed task leaves nothing trusted: {status}"
+    );
 
     let second = cli(dir.path(), SLURM_RUN, &[("SLURM_CONF", &conf)]);
     let err = text(&second.stderr);
     assert!(second.status.success(), "{err}");
-    assert!(text(&second.stdout).contains("ran 1 tasks, 6 cached"), "{}", text(&second.stdout));
+    assert!(
+        text(&second.stdout).contains("ran 1 tasks, 6 cached"),
+        "{}",
+        text(&second.stdout)
+    );
     let waves: Vec<&str> = err.lines().filter(|l| l.starts_with("wave ")).collect();
     assert_eq!(waves.len(), 1, "{err}");
-    assert!(waves[0].starts_with("wave 1/1: 1 tasks: claims 1 as 1 array elements"), "{err}");
+    assert!(
+        waves[0].starts_with("wave 1/1: 1 tasks: claims 1 as 1 array elements"),
+        "{err}"
+    );
     assert!(dir.path().join("results/claims.parquet").exists());
 }
 
@@ -481,17 +581,48 @@ fn slurm_run_of_the_science_stages_equals_a_local_run() {
     cli_workspace_with(local.path(), SCIENCE, true);
     cli_workspace_with(slurm.path(), SCIENCE, true);
     let science = [("FIBERNET_CHILD_SCIENCE", "1")];
-    let l = cli(local.path(), &["run", "--profile", "tiny", "--quiet", "-j", "2"], &science);
+    let l = cli(
+        local.path(),
+        &["run", "--profile", "tiny", "--quiet", "-j", "2"],
+        &science,
+    );
     assert!(l.status.success(), "{}", text(&l.stderr));
-    assert!(text(&l.stdout).contains("ran 12 tasks, 0 cached"), "{}", text(&l.stdout));
-    let s = cli(slurm.path(), SLURM_RUN, &[("SLURM_CONF", &conf), science[0]]);
+    assert!(
+        text(&l.stdout).contains("ran 12 tasks, 0 cached"),
+        "{}",
+        text(&l.stdout)
+    );
+    let s = cli(
+        slurm.path(),
+        SLURM_RUN,
+        &[("SLURM_CONF", &conf), science[0]],
+    );
     assert!(s.status.success(), "{}{}", text(&s.stdout), text(&s.stderr));
-    assert!(text(&s.stdout).contains("ran 12 tasks, 0 cached"), "{}", text(&s.stdout));
-    for t in ["networks", "sweeps", "curves", "observables", "fits", "fits_global", "claims"] {
+    assert!(
+        text(&s.stdout).contains("ran 12 tasks, 0 cached"),
+        "{}",
+        text(&s.stdout)
+    );
+    for t in [
+        "networks",
+        "sweeps",
+        "curves",
+        "observables",
+        "fits",
+        "fits_global",
+        "claims",
+    ] {
         let read = |d: &Path| std::fs::read(d.join(format!("results/{t}.parquet"))).unwrap();
-        assert_eq!(read(local.path()), read(slurm.path()), "results/{t}.parquet differs");
+        assert_eq!(
+            read(local.path()),
+            read(slurm.path()),
+            "results/{t}.parquet differs"
+        );
     }
     for f in ["fig5b.png", "fig5b.svg"] {
-        assert!(slurm.path().join("figures").join(f).exists(), "figures/{f} missing");
+        assert!(
+            slurm.path().join("figures").join(f).exists(),
+            "figures/{f} missing"
+        );
     }
 }

@@ -42,10 +42,32 @@ scaling = [{ network = "tri", sizes = [8, 10], kappa_tilde = 0.001 }]
 "#;
 
 const COLUMNS: [&str; 26] = [
-    "set", "arch", "n_nodes", "kappa_tilde", "solver", "tol", "per_decade", "repeat", "is_reference", "is_default",
-    "wall_time_ratio", "wall_time_s", "iterations", "grad_evals", "linear_solves", "steps", "cost_per_step_s",
-    "err_sigma_max", "err_sigma_median", "err_tau_max", "err_tau_median", "err_k_max", "err_k_median", "err_g",
-    "err_gamma_0", "err_gamma_c",
+    "set",
+    "arch",
+    "n_nodes",
+    "kappa_tilde",
+    "solver",
+    "tol",
+    "per_decade",
+    "repeat",
+    "is_reference",
+    "is_default",
+    "wall_time_ratio",
+    "wall_time_s",
+    "iterations",
+    "grad_evals",
+    "linear_solves",
+    "steps",
+    "cost_per_step_s",
+    "err_sigma_max",
+    "err_sigma_median",
+    "err_tau_max",
+    "err_tau_median",
+    "err_k_max",
+    "err_k_median",
+    "err_g",
+    "err_gamma_0",
+    "err_gamma_c",
 ];
 
 fn run_bench(dir: &Path) -> DataFrame {
@@ -53,22 +75,36 @@ fn run_bench(dir: &Path) -> DataFrame {
     std::fs::write(&config, CONFIG).unwrap();
     let results = dir.join("results");
     let out = Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(["--results", results.to_str().unwrap(), "run", "--config", config.to_str().unwrap()])
+        .args([
+            "--results",
+            results.to_str().unwrap(),
+            "run",
+            "--config",
+            config.to_str().unwrap(),
+        ])
         .args(["--profile", "t", "--stage", "bench", "--quiet"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     read(&results.join("speed_vs_error.parquet")).unwrap().0
 }
 
 fn f64s(df: &DataFrame, c: &str) -> Vec<f64> {
     let c = df.column(c).unwrap().cast(&DataType::Float64).unwrap();
-    (0..c.len()).map(|i| c.f64().unwrap().get(i).unwrap_or(f64::NAN)).collect()
+    (0..c.len())
+        .map(|i| c.f64().unwrap().get(i).unwrap_or(f64::NAN))
+        .collect()
 }
 
 fn strs(df: &DataFrame, c: &str) -> Vec<String> {
     let c = df.column(c).unwrap().str().unwrap();
-    (0..c.len()).map(|i| c.get(i).unwrap_or("").to_string()).collect()
+    (0..c.len())
+        .map(|i| c.get(i).unwrap_or("").to_string())
+        .collect()
 }
 
 fn bools(df: &DataFrame, c: &str) -> Vec<bool> {
@@ -80,43 +116,96 @@ fn bools(df: &DataFrame, c: &str) -> Vec<bool> {
 fn bench_table_has_zero_reference_error_and_errors_shrink_with_tol() {
     let dir = tempfile::tempdir().unwrap();
     let df = run_bench(dir.path());
-    for c in COLUMNS.iter().chain(&["err_chi", "series", "note", "n_unconverged", "scaling_exponent"]) {
+    for c in COLUMNS.iter().chain(&[
+        "err_chi",
+        "series",
+        "note",
+        "n_unconverged",
+        "scaling_exponent",
+    ]) {
         assert!(df.column(c).is_ok(), "missing column {c}");
     }
     let (series, solver, tol) = (strs(&df, "series"), strs(&df, "solver"), f64s(&df, "tol"));
     let (is_ref, is_def) = (bools(&df, "is_reference"), bools(&df, "is_default"));
-    let (err_k, err_s, ratio) = (f64s(&df, "err_k_max"), f64s(&df, "err_sigma_max"), f64s(&df, "wall_time_ratio"));
+    let (err_k, err_s, ratio) = (
+        f64s(&df, "err_k_max"),
+        f64s(&df, "err_sigma_max"),
+        f64s(&df, "wall_time_ratio"),
+    );
     let cases: Vec<usize> = (0..df.height()).filter(|&i| series[i] == "case").collect();
     // 1 solver × 3 tols × 1 grid (the default among them) + the reference.
     assert_eq!(cases.len(), 4);
     assert_eq!(cases.iter().filter(|&&i| is_ref[i]).count(), 1);
     assert_eq!(cases.iter().filter(|&&i| is_def[i]).count(), 1);
     let r = *cases.iter().find(|&&i| is_ref[i]).unwrap();
-    assert_eq!((err_k[r], err_s[r], f64s(&df, "err_tau_max")[r], f64s(&df, "err_g")[r]), (0.0, 0.0, 0.0, 0.0));
+    assert_eq!(
+        (
+            err_k[r],
+            err_s[r],
+            f64s(&df, "err_tau_max")[r],
+            f64s(&df, "err_g")[r]
+        ),
+        (0.0, 0.0, 0.0, 0.0)
+    );
     let d = *cases.iter().find(|&&i| is_def[i]).unwrap();
     assert_eq!(ratio[d], 1.0);
     // Newton on the coarse grid: the error of K against the reference falls as tol tightens.
-    let newton = |t: f64| *cases.iter().find(|&&i| solver[i] == "newton" && tol[i] == t && !is_ref[i]).unwrap();
+    let newton = |t: f64| {
+        *cases
+            .iter()
+            .find(|&&i| solver[i] == "newton" && tol[i] == t && !is_ref[i])
+            .unwrap()
+    };
     let (loose, tight) = (newton(1e-3), newton(1e-7));
-    assert!(err_k[tight] < err_k[loose], "err_k_max: tol 1e-7 gives {}, tol 1e-3 gives {}", err_k[tight], err_k[loose]);
-    assert!(err_s[tight] < err_s[loose], "err_sigma_max: tol 1e-7 gives {}, tol 1e-3 gives {}", err_s[tight], err_s[loose]);
+    assert!(
+        err_k[tight] < err_k[loose],
+        "err_k_max: tol 1e-7 gives {}, tol 1e-3 gives {}",
+        err_k[tight],
+        err_k[loose]
+    );
+    assert!(
+        err_s[tight] < err_s[loose],
+        "err_sigma_max: tol 1e-7 gives {}, tol 1e-3 gives {}",
+        err_s[tight],
+        err_s[loose]
+    );
     // The scaling series: two sizes, one repeat each, a finite exponent on every row.
-    let scaling: Vec<usize> = (0..df.height()).filter(|&i| series[i] == "scaling").collect();
+    let scaling: Vec<usize> = (0..df.height())
+        .filter(|&i| series[i] == "scaling")
+        .collect();
     assert_eq!(scaling.len(), 2);
-    assert!(scaling.iter().all(|&i| f64s(&df, "scaling_exponent")[i].is_finite()));
+    assert!(
+        scaling
+            .iter()
+            .all(|&i| f64s(&df, "scaling_exponent")[i].is_finite())
+    );
 }
 
 #[test]
 fn bench_config_rejects_grids_that_do_not_nest() {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("pipeline.toml");
-    std::fs::write(&config, CONFIG.replace("reference_per_decade = 4", "reference_per_decade = 3")).unwrap();
+    std::fs::write(
+        &config,
+        CONFIG.replace("reference_per_decade = 4", "reference_per_decade = 3"),
+    )
+    .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(["--results", dir.path().join("r").to_str().unwrap(), "run", "--config", config.to_str().unwrap()])
+        .args([
+            "--results",
+            dir.path().join("r").to_str().unwrap(),
+            "run",
+            "--config",
+            config.to_str().unwrap(),
+        ])
         .args(["--profile", "t", "--stage", "bench", "--dry-run"])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(err.contains("profile.t.bench.reference_per_decade") && err.contains("multiple of every per_decade"), "{err}");
+    assert!(
+        err.contains("profile.t.bench.reference_per_decade")
+            && err.contains("multiple of every per_decade"),
+        "{err}"
+    );
 }

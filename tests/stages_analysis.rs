@@ -122,7 +122,10 @@ fn family(set: &str) -> (&'static str, f64, f64) {
 }
 
 fn num(t: &Task, k: &str) -> f64 {
-    t.params[k].as_float().or_else(|| t.params[k].as_integer().map(|i| i as f64)).unwrap()
+    t.params[k]
+        .as_float()
+        .or_else(|| t.params[k].as_integer().map(|i| i as f64))
+        .unwrap()
 }
 
 /// The bend-branch G/G_aff of the collapse (ζ = 1: (ℓ − L_r)² κ̃/l_c²).
@@ -148,8 +151,16 @@ fn network_cols(set: &str, r: i64, n: usize) -> Vec<Column> {
 
 fn sweep_table(t: &Task) -> DataFrame {
     let set = t.params["set"].as_str().unwrap();
-    let (r, kt, dir) = (num(t, "realization") as i64, num(t, "kappa_tilde"), num(t, "direction"));
-    let gammas = strain_steps(num(t, "gamma_min"), num(t, "gamma_max"), num(t, "per_decade") as u32);
+    let (r, kt, dir) = (
+        num(t, "realization") as i64,
+        num(t, "kappa_tilde"),
+        num(t, "direction"),
+    );
+    let gammas = strain_steps(
+        num(t, "gamma_min"),
+        num(t, "gamma_max"),
+        num(t, "per_decade") as u32,
+    );
     let (_, l, _) = family(set);
     let flat = t.params["protocol"].as_str() == Some("flat");
     let g_s = 0.5 * 0.1 * g_over_gaff_bend(l, 1.0);
@@ -157,22 +168,45 @@ fn sweep_table(t: &Task) -> DataFrame {
     let g0 = A / (l * l) + B * kt / (1.0 + B * kt);
     let chi = l * l;
     let odd = [0.6, -0.4, 0.3][r as usize % 3];
-    let mut rng = ChaCha8Rng::seed_from_u64((r as u64) * 1000 + (kt * 1e6) as u64 + if dir > 0.0 { 0 } else { 7 });
+    let mut rng = ChaCha8Rng::seed_from_u64(
+        (r as u64) * 1000 + (kt * 1e6) as u64 + if dir > 0.0 { 0 } else { 7 },
+    );
     let mut noise = || 1.0 + 0.01 * (rng.random::<f64>() - 0.5);
     let n = gammas.len();
-    let (mut sigma, mut tau, mut k, mut ub, mut us, mut ex) = (vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut sigma, mut tau, mut k, mut ub, mut us, mut ex) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
     let kc = g + chi * (g / g0) * GAMMA_C * GAMMA_C * (1.0 + (GAMMA_C / g0).powi(2));
     let sc = g * GAMMA_C * (1.0 + (GAMMA_C / g0).powi(2));
     for &x in &gammas {
         let (s0, t0, k0) = if flat {
             (g * x, -1e-3 * g * x * x, g)
         } else if kt == 0.0 {
-            let s = if x > GAMMA_C { (x - GAMMA_C).powf(1.75) } else { 0.0 };
-            (s, -s, if x > GAMMA_C { (x - GAMMA_C).powf(0.75) } else { 0.0 })
+            let s = if x > GAMMA_C {
+                (x - GAMMA_C).powf(1.75)
+            } else {
+                0.0
+            };
+            (
+                s,
+                -s,
+                if x > GAMMA_C {
+                    (x - GAMMA_C).powf(0.75)
+                } else {
+                    0.0
+                },
+            )
         } else {
             let s = g * x * (1.0 + (x / g0).powi(2));
             let t = -g / g0 * x * x * (1.0 + (x / g0).powi(2));
-            (s, t, if x <= GAMMA_C { g + chi * t.abs() } else { kc * (s / sc).sqrt() })
+            (
+                s,
+                t,
+                if x <= GAMMA_C {
+                    g + chi * t.abs()
+                } else {
+                    kc * (s / sc).sqrt()
+                },
+            )
         };
         sigma.push(dir * s0 * noise());
         tau.push(t0 * noise() + odd * dir * s0);
@@ -189,9 +223,15 @@ fn sweep_table(t: &Task) -> DataFrame {
         Column::new("eps0".into(), vec![0.0; n]),
         Column::new("direction".into(), vec![dir as i32; n]),
         Column::new("step".into(), (0..n as u32).collect::<Vec<u32>>()),
-        Column::new("gamma".into(), gammas.iter().map(|x| dir * x).collect::<Vec<f64>>()),
+        Column::new(
+            "gamma".into(),
+            gammas.iter().map(|x| dir * x).collect::<Vec<f64>>(),
+        ),
         Column::new("eps".into(), vec![0.0; n]),
-        Column::new("energy_density".into(), ub.iter().zip(&us).map(|(a, b)| a + b).collect::<Vec<f64>>()),
+        Column::new(
+            "energy_density".into(),
+            ub.iter().zip(&us).map(|(a, b)| a + b).collect::<Vec<f64>>(),
+        ),
         Column::new("u_stretch".into(), us),
         Column::new("u_bend".into(), ub),
         Column::new("sigma".into(), sigma),
@@ -233,8 +273,19 @@ fn run_all(dir: &Path) -> (Vec<Task>, HashMap<String, DataFrame>) {
             "linear" => linear_table(t),
             "curves" | "extract" | "fit" | "globalfit" | "claims" => {
                 let inputs: Vec<DataFrame> = t.inputs.iter().map(|i| out[i].clone()).collect();
-                let ctx = TaskCtx { name: &t.name, key: "k", params: &t.params, results: dir, files: dir, input_files: &[], input_stages: &[] };
-                reg.get(&t.stage).unwrap().run(&ctx, &inputs).unwrap_or_else(|e| panic!("{}: {e:#}", t.name))
+                let ctx = TaskCtx {
+                    name: &t.name,
+                    key: "k",
+                    params: &t.params,
+                    results: dir,
+                    files: dir,
+                    input_files: &[],
+                    input_stages: &[],
+                };
+                reg.get(&t.stage)
+                    .unwrap()
+                    .run(&ctx, &inputs)
+                    .unwrap_or_else(|e| panic!("{}: {e:#}", t.name))
             }
             _ => continue,
         };
@@ -243,15 +294,27 @@ fn run_all(dir: &Path) -> (Vec<Task>, HashMap<String, DataFrame>) {
     (tasks, out)
 }
 
-fn fit(tables: &HashMap<String, DataFrame>, task: &str, quantity: &str, scope: &str) -> Option<f64> {
-    fits_from_frame(&tables[task]).unwrap().into_iter().find(|f| f.quantity == quantity && f.scope == scope).map(|f| {
-        assert!(f.value.is_finite(), "{quantity}: a fits row is never NaN");
-        f.value
-    })
+fn fit(
+    tables: &HashMap<String, DataFrame>,
+    task: &str,
+    quantity: &str,
+    scope: &str,
+) -> Option<f64> {
+    fits_from_frame(&tables[task])
+        .unwrap()
+        .into_iter()
+        .find(|f| f.quantity == quantity && f.scope == scope)
+        .map(|f| {
+            assert!(f.value.is_finite(), "{quantity}: a fits row is never NaN");
+            f.value
+        })
 }
 
 fn names(df: &DataFrame) -> Vec<String> {
-    df.get_column_names().iter().map(|s| s.to_string()).collect()
+    df.get_column_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
 }
 
 fn within_one_step(gamma_c: f64) -> bool {
@@ -268,8 +331,37 @@ fn the_five_stages_recover_the_built_in_physics() {
     let (_, t) = run_all(dir.path());
 
     let curves = &t["curves/tri32/fixed/k0.001"];
-    assert_eq!(names(curves), ["set", "arch", "kappa_tilde", "mode", "gamma", "n", "sigma", "sigma_sem", "tau", "tau_sem", "k", "k_sem", "u_stretch", "u_bend", "bend_fraction", "excess_length", "excess_length_sem"]);
-    assert!(curves.column("n").unwrap().u32().unwrap().into_no_null_iter().all(|n| n == 3));
+    assert_eq!(
+        names(curves),
+        [
+            "set",
+            "arch",
+            "kappa_tilde",
+            "mode",
+            "gamma",
+            "n",
+            "sigma",
+            "sigma_sem",
+            "tau",
+            "tau_sem",
+            "k",
+            "k_sem",
+            "u_stretch",
+            "u_bend",
+            "bend_fraction",
+            "excess_length",
+            "excess_length_sem"
+        ]
+    );
+    assert!(
+        curves
+            .column("n")
+            .unwrap()
+            .u32()
+            .unwrap()
+            .into_no_null_iter()
+            .all(|n| n == 3)
+    );
 
     let obs = observables_from_frame(&t["extract/tri32/fixed/k0.0001"]).unwrap();
     assert_eq!(obs.len(), 4, "three realizations and the ensemble");
@@ -278,50 +370,132 @@ fn the_five_stages_recover_the_built_in_physics() {
     let g = 0.5 * 0.1 * g_over_gaff_bend(l, 1.0) * 1e-4 / (1e-4 + 0.1);
     assert!(rel(e.g.unwrap(), g) < 0.01, "G = {:?} vs {g}", e.g);
     assert_eq!(e.gamma_0_rule, "crossing");
-    assert!(rel(e.gamma_0.unwrap(), g0) < 0.03, "γ0 = {:?} vs {g0}", e.gamma_0);
+    assert!(
+        rel(e.gamma_0.unwrap(), g0) < 0.03,
+        "γ0 = {:?} vs {g0}",
+        e.gamma_0
+    );
     // Estimator 1 resolves γ_c to the strain step that brackets it (12 per decade).
-    assert!(within_one_step(e.gamma_c.unwrap()) && rel(e.gamma_c_alt.unwrap(), GAMMA_C) < 0.03, "γc {:?} {:?}", e.gamma_c, e.gamma_c_alt);
+    assert!(
+        within_one_step(e.gamma_c.unwrap()) && rel(e.gamma_c_alt.unwrap(), GAMMA_C) < 0.03,
+        "γc {:?} {:?}",
+        e.gamma_c,
+        e.gamma_c_alt
+    );
     assert!(rel(e.chi.unwrap(), l * l) < 0.03, "χ = {:?}", e.chi);
-    assert!(rel(e.k_sigma_exponent.unwrap(), 0.5) < 0.05, "K∼σ^e: {:?}", e.k_sigma_exponent);
-    assert!(rel(e.z, 3.2) < 1e-12 && rel(e.l_over_lc, 6.0) < 1e-12 && rel(e.l_c, L_C) < 1e-12, "ensemble network columns are realization means");
+    assert!(
+        rel(e.k_sigma_exponent.unwrap(), 0.5) < 0.05,
+        "K∼σ^e: {:?}",
+        e.k_sigma_exponent
+    );
+    assert!(
+        rel(e.z, 3.2) < 1e-12 && rel(e.l_over_lc, 6.0) < 1e-12 && rel(e.l_c, L_C) < 1e-12,
+        "ensemble network columns are realization means"
+    );
     for o in obs.iter().filter(|o| o.realization >= 0) {
-        assert!(rel(o.gamma_0.unwrap(), g0) < 0.05, "realization {}: γ0 = {:?}", o.realization, o.gamma_0);
+        assert!(
+            rel(o.gamma_0.unwrap(), g0) < 0.05,
+            "realization {}: γ0 = {:?}",
+            o.realization,
+            o.gamma_0
+        );
     }
 
     for task in ["fit/tri32/fixed", "fit/global"] {
         for f in fits_from_frame(&t[task]).unwrap() {
-            println!("{task}: {} [{}] = {} ± {} (n = {})", f.quantity, f.scope, f.value, f.stderr, f.n);
+            println!(
+                "{task}: {} [{}] = {} ± {} (n = {})",
+                f.quantity, f.scope, f.value, f.stderr, f.n
+            );
         }
     }
     let fam = "fit/tri32/fixed";
     let scope = "tri32/fixed";
     let q = |name: &str| fit(&t, fam, name, scope).unwrap_or_else(|| panic!("{name} not measured"));
-    assert!((q("sigma_gamma") - 1.0).abs() < 0.05 && (q("tau_gamma2") - 2.0).abs() < 0.1, "{} {}", q("sigma_gamma"), q("tau_gamma2"));
-    assert!((q("g_kappa_bend") - 1.0).abs() < 0.02 && q("g_kappa_stretch").abs() < 0.1, "{} {}", q("g_kappa_bend"), q("g_kappa_stretch"));
+    assert!(
+        (q("sigma_gamma") - 1.0).abs() < 0.05 && (q("tau_gamma2") - 2.0).abs() < 0.1,
+        "{} {}",
+        q("sigma_gamma"),
+        q("tau_gamma2")
+    );
+    assert!(
+        (q("g_kappa_bend") - 1.0).abs() < 0.02 && q("g_kappa_stretch").abs() < 0.1,
+        "{} {}",
+        q("g_kappa_bend"),
+        q("g_kappa_stretch")
+    );
     assert!((q("u_b_kappa") - 1.0).abs() < 0.02 && (q("u_s_kappa") - 2.0).abs() < 0.05);
-    assert!(q("gamma0_rigid") > 0.9 && q("gamma0_rigid") < 1.1, "rigid γ0 = {}", q("gamma0_rigid"));
-    assert!(q("stiffening_relation") < 0.02, "Eq. 17 deviation {}", q("stiffening_relation"));
+    assert!(
+        q("gamma0_rigid") > 0.9 && q("gamma0_rigid") < 1.1,
+        "rigid γ0 = {}",
+        q("gamma0_rigid")
+    );
+    assert!(
+        q("stiffening_relation") < 0.02,
+        "Eq. 17 deviation {}",
+        q("stiffening_relation")
+    );
     assert!(within_one_step(q("gamma_c")));
     let fits = fits_from_frame(&t[fam]).unwrap();
     let gb = fits.iter().find(|f| f.quantity == "g_kappa_bend").unwrap();
-    assert!(gb.stderr > 0.0 && gb.ci_low <= gb.ci_high && gb.n == 3, "bootstrap over 3 realizations: {gb:?}");
-    assert_eq!(names(&t[fam]), ["quantity", "scope", "value", "stderr", "ci_low", "ci_high", "n", "method"]);
+    assert!(
+        gb.stderr > 0.0 && gb.ci_low <= gb.ci_high && gb.n == 3,
+        "bootstrap over 3 realizations: {gb:?}"
+    );
+    assert_eq!(
+        names(&t[fam]),
+        [
+            "quantity", "scope", "value", "stderr", "ci_low", "ci_high", "n", "method"
+        ]
+    );
 
     let global = "fit/global";
-    let gq = |name: &str, scope: &str| fit(&t, global, name, scope).unwrap_or_else(|| panic!("{name} ({scope}) not measured"));
-    assert!((gq("zeta_lr", "triangular") - ZETA).abs() < 0.05, "ζ = {}", gq("zeta_lr", "triangular"));
-    assert!((gq("l_r", "triangular") - L_R).abs() < 0.2, "L_r = {}", gq("l_r", "triangular"));
+    let gq = |name: &str, scope: &str| {
+        fit(&t, global, name, scope).unwrap_or_else(|| panic!("{name} ({scope}) not measured"))
+    };
+    assert!(
+        (gq("zeta_lr", "triangular") - ZETA).abs() < 0.05,
+        "ζ = {}",
+        gq("zeta_lr", "triangular")
+    );
+    assert!(
+        (gq("l_r", "triangular") - L_R).abs() < 0.2,
+        "L_r = {}",
+        gq("l_r", "triangular")
+    );
     // Without L_r the local slope of ln(ℓ − L_r) vs ln ℓ, ℓ/(ℓ − L_r) > 1, makes 2/ζ larger.
-    assert!(gq("zeta", "triangular") < 0.8 * ZETA, "without L_r: ζ = {}", gq("zeta", "triangular"));
-    assert!(rel(gq("a_gamma_g", "global"), A) < 0.05 && (gq("gamma_g_exponent", "global") + 2.0).abs() < 0.1);
-    assert!(rel(gq("b_onset", "global"), B) < 0.1, "B = {}", gq("b_onset", "global"));
+    assert!(
+        gq("zeta", "triangular") < 0.8 * ZETA,
+        "without L_r: ζ = {}",
+        gq("zeta", "triangular")
+    );
+    assert!(
+        rel(gq("a_gamma_g", "global"), A) < 0.05
+            && (gq("gamma_g_exponent", "global") + 2.0).abs() < 0.1
+    );
+    assert!(
+        rel(gq("b_onset", "global"), B) < 0.1,
+        "B = {}",
+        gq("b_onset", "global")
+    );
     assert!((gq("chi_l_exponent", "global") - 2.0).abs() < 0.1 && gq("chi_gamma0", "global") < 1.1);
     assert!(gq("gamma_c_2d_3d", "global") < 0.02);
-    assert!(fit(&t, global, "gamma_c_mikado_2d", "global").is_none(), "no Mikado family: not measured");
+    assert!(
+        fit(&t, global, "gamma_c_mikado_2d", "global").is_none(),
+        "no Mikado family: not measured"
+    );
     assert!(fit(&t, global, "zeta", "mikado").is_none());
 
     let claims = &t["claims"];
-    for c in ["id", "claim", "measured", "ci_tolerance", "status", "ci_pass", "why"] {
+    for c in [
+        "id",
+        "claim",
+        "measured",
+        "ci_tolerance",
+        "status",
+        "ci_pass",
+        "why",
+    ] {
         assert!(names(claims).iter().any(|n| n == c), "claims column {c}");
     }
     let md = std::fs::read_to_string(dir.path().join("CLAIMS.md")).unwrap();
@@ -340,13 +514,28 @@ fn a_degenerate_family_is_not_measured() {
     assert_eq!(obs.len(), 2);
     for o in &obs {
         assert_eq!(o.gamma_0_rule, "none");
-        assert_eq!((o.gamma_0, o.gamma_c, o.chi, o.alpha), (None, None, None, None));
+        assert_eq!(
+            (o.gamma_0, o.gamma_c, o.chi, o.alpha),
+            (None, None, None, None)
+        );
         assert!(o.g.is_some_and(|g| g.is_finite()));
     }
     let df = &t["extract/one/flat/k0.001"];
-    assert_eq!(df.column("gamma_0").unwrap().null_count(), 2, "not measured is null, never NaN");
-    for q in ["gamma0_rigid", "gamma_c", "stiffening_relation", "onset_stress_ratio"] {
-        assert!(fit(&t, "fit/one/flat", q, "one/flat").is_none(), "{q} must be not measured");
+    assert_eq!(
+        df.column("gamma_0").unwrap().null_count(),
+        2,
+        "not measured is null, never NaN"
+    );
+    for q in [
+        "gamma0_rigid",
+        "gamma_c",
+        "stiffening_relation",
+        "onset_stress_ratio",
+    ] {
+        assert!(
+            fit(&t, "fit/one/flat", q, "one/flat").is_none(),
+            "{q} must be not measured"
+        );
     }
 }
 
@@ -360,14 +549,25 @@ fn check_claims_fails_outside_the_ci_range_and_unknown_ids_are_errors() {
     let run = |ci: &str| {
         let mut params = task.params.clone();
         params.insert("ci".into(), toml::Value::Table(toml::from_str(ci).unwrap()));
-        let ctx = TaskCtx { name: &task.name, key: "k", params: &params, results: dir.path(), files: dir.path(), input_files: &[], input_stages: &[] };
+        let ctx = TaskCtx {
+            name: &task.name,
+            key: "k",
+            params: &params,
+            results: dir.path(),
+            files: dir.path(),
+            input_files: &[],
+            input_stages: &[],
+        };
         reg.get("claims").unwrap().run(&ctx, &inputs)
     };
     let mut bad = run("sigma_gamma = { min = 5.0, max = 6.0 }\nl_r = { max = 100.0 }").unwrap();
     let path = dir.path().join("claims.parquet");
     write_atomic(&path, &mut bad, &Default::default()).unwrap();
     let err = format!("{:#}", check_claims(&path).unwrap_err());
-    assert!(err.contains("sigma_gamma") && err.contains("5") && !err.contains("l_r:"), "{err}");
+    assert!(
+        err.contains("sigma_gamma") && err.contains("5") && !err.contains("l_r:"),
+        "{err}"
+    );
     let unknown = format!("{:#}", run("no_such_claim = { max = 1.0 }").unwrap_err());
     assert!(unknown.contains("no_such_claim"), "{unknown}");
 }

@@ -13,11 +13,22 @@ fn floppy_network_at_kappa_zero_has_no_energy_and_no_nan() {
     p.max_iter = 2000;
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
     for r in &rows {
-        eprintln!("γ {:.1e} U {:.3e} σ {:.3e} K {:.3e} {:?} res {:.1e} it {}", r.gamma, r.energy_density, r.sigma, r.k, r.status, r.residual, r.iterations);
-        assert!(r.energy_density.is_finite() && r.sigma.is_finite() && r.k.is_finite() && r.tau.is_finite());
+        eprintln!(
+            "γ {:.1e} U {:.3e} σ {:.3e} K {:.3e} {:?} res {:.1e} it {}",
+            r.gamma, r.energy_density, r.sigma, r.k, r.status, r.residual, r.iterations
+        );
+        assert!(
+            r.energy_density.is_finite()
+                && r.sigma.is_finite()
+                && r.k.is_finite()
+                && r.tau.is_finite()
+        );
         // Below γ_c a sub-isostatic spring network deforms without stretching anything.
         assert!(r.energy_density <= 1e-12, "U = {}", r.energy_density);
-        assert!(r.status == Status::Converged || r.residual > p.tol, "an unconverged step is never called converged");
+        assert!(
+            r.status == Status::Converged || r.residual > p.tol,
+            "an unconverged step is never called converged"
+        );
     }
 }
 
@@ -27,12 +38,20 @@ fn a_step_across_gamma_c_of_a_floppy_network_lands_on_the_stiff_branch() {
     let p = SweepProtocol::new(0.0, vec![0.02, 1.0]);
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
     for r in &rows {
-        eprintln!("γ {:.2} U {:.3e} σ {:.3e} K {:.3e} {:?} it {}", r.gamma, r.energy_density, r.sigma, r.k, r.status, r.iterations);
+        eprintln!(
+            "γ {:.2} U {:.3e} σ {:.3e} K {:.3e} {:?} it {}",
+            r.gamma, r.energy_density, r.sigma, r.k, r.status, r.iterations
+        );
         assert_eq!(r.status, Status::Converged);
     }
     assert!(rows[0].energy_density <= 1e-12);
     // Past γ_c the stretching network carries stress and has a stiffness of order μ.
-    assert!(rows[1].sigma > 1e-3 && rows[1].k > 1e-2, "σ = {}, K = {}", rows[1].sigma, rows[1].k);
+    assert!(
+        rows[1].sigma > 1e-3 && rows[1].k > 1e-2,
+        "σ = {}, K = {}",
+        rows[1].sigma,
+        rows[1].k
+    );
 }
 
 #[test]

@@ -2,9 +2,9 @@
 
 mod sweep_support;
 
+use fibernet::mechanics::fixtures::triangular;
 use fibernet::minimize::Status;
 use fibernet::sweep::{linear_modulus, run_sweep};
-use fibernet::mechanics::fixtures::triangular;
 use sweep_support::{lattice, protocol};
 
 #[test]
@@ -22,9 +22,20 @@ fn linear_modulus_is_the_small_strain_limit_of_the_sweep() {
     let net = lattice(8, 3.4, 4);
     let g = linear_modulus(&net, 1e-3).unwrap();
     let rows = run_sweep(&net, &protocol(1e-3, 1e-4, 1e-3, 1), &mut |_, _| {}).unwrap();
-    assert!(g.g > 0.0 && g.g < g.g_aff, "sub-isostatic: 0 < G = {} < G_aff = {}", g.g, g.g_aff);
+    assert!(
+        g.g > 0.0 && g.g < g.g_aff,
+        "sub-isostatic: 0 < G = {} < G_aff = {}",
+        g.g,
+        g.g_aff
+    );
     for r in &rows {
-        assert!((r.k - g.g).abs() <= 1e-2 * g.g, "K(γ = {}) = {} vs G = {}", r.gamma, r.k, g.g);
+        assert!(
+            (r.k - g.g).abs() <= 1e-2 * g.g,
+            "K(γ = {}) = {} vs G = {}",
+            r.gamma,
+            r.k,
+            g.g
+        );
         assert!((r.sigma - g.g * r.gamma).abs() <= 1e-2 * r.sigma, "σ ≈ Gγ");
     }
 }

@@ -18,9 +18,17 @@ fn free_normal_boundaries_leave_tau_below_tolerance_at_every_step() {
     fixed.mode = BoundaryMode::Fixed;
     let fixed_rows = run_sweep(&net, &fixed, &mut |_, _| {}).unwrap();
     for (r, f) in rows.iter().zip(&fixed_rows) {
-        eprintln!("γ {:.3e} ε {:+.3e} σ {:.3e} τ {:+.3e} (fixed: σ {:.3e} τ {:+.3e})", r.gamma, r.eps, r.sigma, r.tau, f.sigma, f.tau);
+        eprintln!(
+            "γ {:.3e} ε {:+.3e} σ {:.3e} τ {:+.3e} (fixed: σ {:.3e} τ {:+.3e})",
+            r.gamma, r.eps, r.sigma, r.tau, f.sigma, f.tau
+        );
         assert_eq!(r.status, Status::Converged);
-        assert!(r.tau.abs() <= TAU_TOL * r.sigma.abs().max(TAU_FLOOR), "γ = {}: τ = {}", r.gamma, r.tau);
+        assert!(
+            r.tau.abs() <= TAU_TOL * r.sigma.abs().max(TAU_FLOOR),
+            "γ = {}: τ = {}",
+            r.gamma,
+            r.tau
+        );
     }
     // With the fixed box the same network develops a normal stress of order σ at large strain.
     let last = fixed_rows.last().unwrap();
@@ -42,7 +50,12 @@ fn prestrain_holds_the_compression_and_fixed_holds_zero() {
         assert!(r.sigma.is_finite() && r.tau.is_finite() && r.k.is_finite());
     }
     p.mode = BoundaryMode::Fixed;
-    assert!(run_sweep(&net, &p, &mut |_, _| {}).unwrap().iter().all(|r| r.eps == 0.0));
+    assert!(
+        run_sweep(&net, &p, &mut |_, _| {})
+            .unwrap()
+            .iter()
+            .all(|r| r.eps == 0.0)
+    );
 }
 
 #[test]
@@ -55,7 +68,12 @@ fn shearing_by_minus_gamma_records_the_signed_strain() {
     for (a, b) in plus.iter().zip(&minus) {
         assert_eq!(b.gamma, -a.gamma);
         // In the linear regime σ is odd in γ: σ(−γ) ≈ −σ(γ) to O(γ²), and K is even.
-        assert!((a.sigma + b.sigma).abs() <= 0.05 * a.sigma.abs(), "{} vs {}", a.sigma, b.sigma);
+        assert!(
+            (a.sigma + b.sigma).abs() <= 0.05 * a.sigma.abs(),
+            "{} vs {}",
+            a.sigma,
+            b.sigma
+        );
         assert!((a.k - b.k).abs() <= 0.05 * a.k);
     }
 }
@@ -69,11 +87,31 @@ fn prestrain_relaxes_into_undulations_below_the_straight_compressed_state() {
     let mut p = fibernet::sweep::SweepProtocol::new(1e-4, vec![1e-3]);
     p.mode = BoundaryMode::Prestrain { eps0: 0.005 };
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
-    let problem = FiberProblem::new(&net, Material { mu: 1.0, kappa: p.kappa }, Deformation::default()).unwrap();
+    let problem = FiberProblem::new(
+        &net,
+        Material {
+            mu: 1.0,
+            kappa: p.kappa,
+        },
+        Deformation::default(),
+    )
+    .unwrap();
     let mut rx = Relaxer::new(problem, &p);
     let n = rx.problem.n_dof();
-    let straight = rx.measure(1e-3, -0.005, vec![0.0; n], Status::Converged, 0.0, &mut Cost::default()).unwrap();
-    eprintln!("prestrained U {:.4e} (bend {:.3e}) vs straight {:.4e}", rows[0].energy_density, rows[0].u_bend, straight.obs.energy_density);
+    let straight = rx
+        .measure(
+            1e-3,
+            -0.005,
+            vec![0.0; n],
+            Status::Converged,
+            0.0,
+            &mut Cost::default(),
+        )
+        .unwrap();
+    eprintln!(
+        "prestrained U {:.4e} (bend {:.3e}) vs straight {:.4e}",
+        rows[0].energy_density, rows[0].u_bend, straight.obs.energy_density
+    );
     // Euler buckling: at κ̃ = 1e-4 a 0.5% compression exceeds the threshold ~π²κ̃ of unit segments.
     assert_eq!(rows[0].status, Status::Converged);
     assert!(rows[0].u_bend > 0.0);

@@ -36,7 +36,9 @@ impl Tolerance {
 impl fmt::Display for Tolerance {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Tolerance::Around { center, half_width } => write!(f, "{} ± {}", sig(center), sig(half_width)),
+            Tolerance::Around { center, half_width } => {
+                write!(f, "{} ± {}", sig(center), sig(half_width))
+            }
             Tolerance::Between { lo, hi } => write!(f, "{} – {}", sig(lo), sig(hi)),
             Tolerance::AtMost(m) => write!(f, "≤ {}", sig(m)),
             Tolerance::AtLeast(m) => write!(f, "≥ {}", sig(m)),
@@ -60,37 +62,219 @@ const fn around(center: f64, half_width: f64) -> Tolerance {
     Tolerance::Around { center, half_width }
 }
 
-const fn c(id: &'static str, claim: &'static str, reference: &'static str, paper_value: &'static str, measure: &'static str, tolerance: Tolerance) -> ClaimSpec {
-    ClaimSpec { id, claim, reference, paper_value, measure, tolerance }
+const fn c(
+    id: &'static str,
+    claim: &'static str,
+    reference: &'static str,
+    paper_value: &'static str,
+    measure: &'static str,
+    tolerance: Tolerance,
+) -> ClaimSpec {
+    ClaimSpec {
+        id,
+        claim,
+        reference,
+        paper_value,
+        measure,
+        tolerance,
+    }
 }
 
 /// Every claim of issue 5 item 5 with its paper-profile tolerance, in scorecard order, plus the
 /// energy scalings of Fig. 5c (tolerances chosen in fibernet; issue 5 gives none).
 pub const CLAIMS: &[ClaimSpec] = &[
-    c("g_kappa_bend", "G ∼ κ̃ (bend regime)", "Fig. 1a inset", "slope 1", "slope of ln G vs ln κ̃, bend branch", around(1.0, 0.05)),
-    c("g_kappa_stretch", "G ∼ κ̃⁰ (stretch regime)", "Fig. 1a inset", "slope 0", "slope of ln G vs ln κ̃, stretch branch", around(0.0, 0.1)),
-    c("sigma_gamma", "σ ∼ γ at small strain", "Fig. 2a", "slope 1", "slope of ln σ vs ln γ", around(1.0, 0.03)),
-    c("tau_gamma2", "−τ ∼ γ² at small strain", "Fig. 2a", "slope 2", "slope of ln(−τ) vs ln γ", around(2.0, 0.15)),
-    c("zeta_lattice", "ζ = 1 for the 2D lattice", "Eqs. 5–6, Fig. 4", "1", "ζ of the collapse with L → L − L_r", around(1.0, 0.15)),
-    c("l_r", "L_r ≈ 2.94", "Sec. III, Fig. 4", "2.94", "L_r in units of l_c", around(2.94, 0.5)),
-    c("a_gamma_g", "γ_g = A (l_c/L)², A ≈ 1", "Eq. 11, Fig. 6a", "1", "A with the exponent fixed at −2", Tolerance::Between { lo: 0.5, hi: 2.0 }),
-    c("gamma_g_exponent", "γ_g ∼ (L/l_c)^−2", "Eq. 11, Fig. 6a", "−2", "free exponent of γ_g vs L/l_c", around(-2.0, 0.3)),
-    c("b_onset", "γ₀ = γ_g + B κ̃, B ≈ 28", "Eq. 13, Fig. 6b", "28", "B", around(28.0, 10.0)),
-    c("gamma0_rigid", "γ₀ → 1 for rigid fibers", "Sec. IV A, Fig. 6b", "1", "γ₀ at the largest κ̃", Tolerance::Between { lo: 0.6, hi: 1.5 }),
-    c("onset_stress_kappa", "σ₀ ∝ κ̃", "Fig. 2a inset", "slope 1", "slope of ln σ₀ vs ln κ̃", around(1.0, 0.15)),
-    c("onset_stress_ratio", "σ₀ ≈ −τ₀", "Fig. 2a inset", "1", "median σ₀/(−τ₀)", Tolerance::Between { lo: 0.7, hi: 1.4 }),
-    c("chi_l_exponent", "χ = (L/l_c)²", "Eq. 18, Fig. 8", "exponent 2", "exponent of χ vs L/l_c (floppy limit)", around(2.0, 0.4)),
-    c("chi_gamma0", "χ ∼ 1/γ₀", "Eq. 18, Fig. 8", "χ·γ₀ constant", "max/min of χ·γ₀ over networks", Tolerance::AtMost(2.0)),
-    c("stiffening_relation", "K ≈ G + χ|τ| for γ₀ ≤ γ ≤ γ_c", "Eq. 17, Fig. 9", "0", "median |K − G − χ|τ||/K", Tolerance::AtMost(0.25)),
-    c("k_sigma_half", "K ∼ σ^{1/2} for γ ≫ γ_c", "Fig. 2b", "0.5", "exponent of K vs σ for γ ≥ 3γ_c", around(0.5, 0.1)),
-    c("gamma_c_2d_3d", "equal γ_c for 2D and 3D lattices at z = 3.2", "Fig. 1c", "equal", "relative difference of γ_c", Tolerance::AtMost(0.2)),
-    c("gamma_c_mikado_2d", "equal γ_c for Mikado and 2D lattice at z = 3.6", "Fig. 1b", "equal", "relative difference of γ_c", Tolerance::AtMost(0.2)),
-    c("free_normal", "no stiffening below γ_c with free normal boundaries", "Fig. 10 / Sec. IV", "K ≈ G", "max K/G for γ < γ_c", Tolerance::AtMost(2.0)),
-    c("softening_dip", "softening dip at z = 3.8", "Fig. 10", "K dips below G", "1 − min K/G before stiffening", Tolerance::AtLeast(0.01)),
-    c("softening_undulated", "no softening with undulations (z = 3.8)", "Fig. 10", "no dip", "1 − min K/G before stiffening", Tolerance::AtMost(0.005)),
-    c("u_b_kappa", "U_b ∼ κ̃ in the linear regime (floppy networks)", "Eq. 15, Fig. 5c inset", "slope 1", "slope of ln U_b vs ln κ̃ at small strain", around(1.0, 0.1)),
-    c("u_s_kappa", "U_s ∼ κ̃² in the linear regime (floppy networks)", "Eq. 14, Fig. 5c inset", "slope 2", "slope of ln U_s vs ln κ̃ at small strain", around(2.0, 0.3)),
-    c("zeta_mikado", "ζ ≈ 2/5 for Mikado", "Sec. III", "0.4", "ζ of the Mikado collapse", around(0.4, 0.15)),
+    c(
+        "g_kappa_bend",
+        "G ∼ κ̃ (bend regime)",
+        "Fig. 1a inset",
+        "slope 1",
+        "slope of ln G vs ln κ̃, bend branch",
+        around(1.0, 0.05),
+    ),
+    c(
+        "g_kappa_stretch",
+        "G ∼ κ̃⁰ (stretch regime)",
+        "Fig. 1a inset",
+        "slope 0",
+        "slope of ln G vs ln κ̃, stretch branch",
+        around(0.0, 0.1),
+    ),
+    c(
+        "sigma_gamma",
+        "σ ∼ γ at small strain",
+        "Fig. 2a",
+        "slope 1",
+        "slope of ln σ vs ln γ",
+        around(1.0, 0.03),
+    ),
+    c(
+        "tau_gamma2",
+        "−τ ∼ γ² at small strain",
+        "Fig. 2a",
+        "slope 2",
+        "slope of ln(−τ) vs ln γ",
+        around(2.0, 0.15),
+    ),
+    c(
+        "zeta_lattice",
+        "ζ = 1 for the 2D lattice",
+        "Eqs. 5–6, Fig. 4",
+        "1",
+        "ζ of the collapse with L → L − L_r",
+        around(1.0, 0.15),
+    ),
+    c(
+        "l_r",
+        "L_r ≈ 2.94",
+        "Sec. III, Fig. 4",
+        "2.94",
+        "L_r in units of l_c",
+        around(2.94, 0.5),
+    ),
+    c(
+        "a_gamma_g",
+        "γ_g = A (l_c/L)², A ≈ 1",
+        "Eq. 11, Fig. 6a",
+        "1",
+        "A with the exponent fixed at −2",
+        Tolerance::Between { lo: 0.5, hi: 2.0 },
+    ),
+    c(
+        "gamma_g_exponent",
+        "γ_g ∼ (L/l_c)^−2",
+        "Eq. 11, Fig. 6a",
+        "−2",
+        "free exponent of γ_g vs L/l_c",
+        around(-2.0, 0.3),
+    ),
+    c(
+        "b_onset",
+        "γ₀ = γ_g + B κ̃, B ≈ 28",
+        "Eq. 13, Fig. 6b",
+        "28",
+        "B",
+        around(28.0, 10.0),
+    ),
+    c(
+        "gamma0_rigid",
+        "γ₀ → 1 for rigid fibers",
+        "Sec. IV A, Fig. 6b",
+        "1",
+        "γ₀ at the largest κ̃",
+        Tolerance::Between { lo: 0.6, hi: 1.5 },
+    ),
+    c(
+        "onset_stress_kappa",
+        "σ₀ ∝ κ̃",
+        "Fig. 2a inset",
+        "slope 1",
+        "slope of ln σ₀ vs ln κ̃",
+        around(1.0, 0.15),
+    ),
+    c(
+        "onset_stress_ratio",
+        "σ₀ ≈ −τ₀",
+        "Fig. 2a inset",
+        "1",
+        "median σ₀/(−τ₀)",
+        Tolerance::Between { lo: 0.7, hi: 1.4 },
+    ),
+    c(
+        "chi_l_exponent",
+        "χ = (L/l_c)²",
+        "Eq. 18, Fig. 8",
+        "exponent 2",
+        "exponent of χ vs L/l_c (floppy limit)",
+        around(2.0, 0.4),
+    ),
+    c(
+        "chi_gamma0",
+        "χ ∼ 1/γ₀",
+        "Eq. 18, Fig. 8",
+        "χ·γ₀ constant",
+        "max/min of χ·γ₀ over networks",
+        Tolerance::AtMost(2.0),
+    ),
+    c(
+        "stiffening_relation",
+        "K ≈ G + χ|τ| for γ₀ ≤ γ ≤ γ_c",
+        "Eq. 17, Fig. 9",
+        "0",
+        "median |K − G − χ|τ||/K",
+        Tolerance::AtMost(0.25),
+    ),
+    c(
+        "k_sigma_half",
+        "K ∼ σ^{1/2} for γ ≫ γ_c",
+        "Fig. 2b",
+        "0.5",
+        "exponent of K vs σ for γ ≥ 3γ_c",
+        around(0.5, 0.1),
+    ),
+    c(
+        "gamma_c_2d_3d",
+        "equal γ_c for 2D and 3D lattices at z = 3.2",
+        "Fig. 1c",
+        "equal",
+        "relative difference of γ_c",
+        Tolerance::AtMost(0.2),
+    ),
+    c(
+        "gamma_c_mikado_2d",
+        "equal γ_c for Mikado and 2D lattice at z = 3.6",
+        "Fig. 1b",
+        "equal",
+        "relative difference of γ_c",
+        Tolerance::AtMost(0.2),
+    ),
+    c(
+        "free_normal",
+        "no stiffening below γ_c with free normal boundaries",
+        "Fig. 10 / Sec. IV",
+        "K ≈ G",
+        "max K/G for γ < γ_c",
+        Tolerance::AtMost(2.0),
+    ),
+    c(
+        "softening_dip",
+        "softening dip at z = 3.8",
+        "Fig. 10",
+        "K dips below G",
+        "1 − min K/G before stiffening",
+        Tolerance::AtLeast(0.01),
+    ),
+    c(
+        "softening_undulated",
+        "no softening with undulations (z = 3.8)",
+        "Fig. 10",
+        "no dip",
+        "1 − min K/G before stiffening",
+        Tolerance::AtMost(0.005),
+    ),
+    c(
+        "u_b_kappa",
+        "U_b ∼ κ̃ in the linear regime (floppy networks)",
+        "Eq. 15, Fig. 5c inset",
+        "slope 1",
+        "slope of ln U_b vs ln κ̃ at small strain",
+        around(1.0, 0.1),
+    ),
+    c(
+        "u_s_kappa",
+        "U_s ∼ κ̃² in the linear regime (floppy networks)",
+        "Eq. 14, Fig. 5c inset",
+        "slope 2",
+        "slope of ln U_s vs ln κ̃ at small strain",
+        around(2.0, 0.3),
+    ),
+    c(
+        "zeta_mikado",
+        "ζ ≈ 2/5 for Mikado",
+        "Sec. III",
+        "0.4",
+        "ζ of the Mikado collapse",
+        around(0.4, 0.15),
+    ),
 ];
 
 /// The spec of claim `id`.
@@ -144,7 +328,11 @@ pub struct ClaimRow {
 
 /// The scorecard: every claim of `CLAIMS`, in order. `measured` and `ci` are keyed by claim id;
 /// a non-finite measured value counts as not measured.
-pub fn scorecard(measured: &BTreeMap<String, Measurement>, ci: &BTreeMap<String, Tolerance>, profile: &str) -> Vec<ClaimRow> {
+pub fn scorecard(
+    measured: &BTreeMap<String, Measurement>,
+    ci: &BTreeMap<String, Tolerance>,
+    profile: &str,
+) -> Vec<ClaimRow> {
     CLAIMS
         .iter()
         .map(|s| {
@@ -186,16 +374,28 @@ pub struct CiFailure {
 
 /// The CI gate: every claim with a CI tolerance must be measured and inside it. A CI tolerance
 /// for an unknown claim id is itself a failure (a typo must not switch a check off).
-pub fn check(measured: &BTreeMap<String, Measurement>, ci: &BTreeMap<String, Tolerance>) -> Vec<CiFailure> {
+pub fn check(
+    measured: &BTreeMap<String, Measurement>,
+    ci: &BTreeMap<String, Tolerance>,
+) -> Vec<CiFailure> {
     ci.iter()
         .filter_map(|(id, tol)| {
-            let fail = |reason: String| Some(CiFailure { id: id.clone(), reason });
+            let fail = |reason: String| {
+                Some(CiFailure {
+                    id: id.clone(),
+                    reason,
+                })
+            };
             if spec(id).is_none() {
                 return fail("unknown claim id".to_string());
             }
             match measured.get(id).filter(|m| m.value.is_finite()) {
                 None => fail("not measured".to_string()),
-                Some(m) if !tol.contains(m.value) => fail(format!("measured {} outside the CI tolerance {}", sig(m.value), tol)),
+                Some(m) if !tol.contains(m.value) => fail(format!(
+                    "measured {} outside the CI tolerance {}",
+                    sig(m.value),
+                    tol
+                )),
                 Some(_) => None,
             }
         })
@@ -222,8 +422,21 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
             (Some(v), None) => sig(v),
             (None, _) => "—".to_string(),
         };
-        let cells = [r.claim, r.reference, r.paper_value, &measured, &r.tolerance, &r.ci_tolerance, r.status.as_str(), &r.note, &r.why];
-        let escaped: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|").replace('\n', " ")).collect();
+        let cells = [
+            r.claim,
+            r.reference,
+            r.paper_value,
+            &measured,
+            &r.tolerance,
+            &r.ci_tolerance,
+            r.status.as_str(),
+            &r.note,
+            &r.why,
+        ];
+        let escaped: Vec<String> = cells
+            .iter()
+            .map(|c| c.replace('|', "\\|").replace('\n', " "))
+            .collect();
         out.push_str(&format!("| {} |\n", escaped.join(" | ")));
     }
     out
@@ -248,24 +461,39 @@ mod tests {
     use super::*;
 
     fn m(v: f64) -> Measurement {
-        Measurement { value: v, error: 0.01, note: String::new() }
+        Measurement {
+            value: v,
+            error: 0.01,
+            note: String::new(),
+        }
     }
 
     #[test]
     fn statuses_follow_the_paper_tolerances() {
-        let measured = BTreeMap::from([("sigma_gamma".to_string(), m(1.01)), ("b_onset".to_string(), m(45.0)), ("tau_gamma2".to_string(), m(f64::NAN))]);
+        let measured = BTreeMap::from([
+            ("sigma_gamma".to_string(), m(1.01)),
+            ("b_onset".to_string(), m(45.0)),
+            ("tau_gamma2".to_string(), m(f64::NAN)),
+        ]);
         let rows = scorecard(&measured, &BTreeMap::new(), "ci");
         assert_eq!(rows.len(), CLAIMS.len());
         let st = |id: &str| rows.iter().find(|r| r.id == id).unwrap().status;
         assert_eq!(st("sigma_gamma"), Status::Reproduced);
         assert_eq!(st("b_onset"), Status::NotReproduced);
-        assert_eq!(st("tau_gamma2"), Status::NotMeasured, "NaN is not a measurement");
+        assert_eq!(
+            st("tau_gamma2"),
+            Status::NotMeasured,
+            "NaN is not a measurement"
+        );
         assert_eq!(st("zeta_mikado"), Status::NotMeasured);
     }
 
     #[test]
     fn ci_gate_fails_on_out_of_range_missing_and_unknown() {
-        let measured = BTreeMap::from([("sigma_gamma".to_string(), m(1.01)), ("zeta_lattice".to_string(), m(1.6))]);
+        let measured = BTreeMap::from([
+            ("sigma_gamma".to_string(), m(1.01)),
+            ("zeta_lattice".to_string(), m(1.6)),
+        ]);
         let ci = BTreeMap::from([
             ("sigma_gamma".to_string(), around(1.0, 0.05)),
             ("zeta_lattice".to_string(), around(1.0, 0.4)),
@@ -274,21 +502,39 @@ mod tests {
         ]);
         let fails: Vec<String> = check(&measured, &ci).into_iter().map(|f| f.id).collect();
         assert_eq!(fails, ["l_r", "no_such_claim", "zeta_lattice"]);
-        assert!(check(&measured, &BTreeMap::from([("sigma_gamma".to_string(), around(1.0, 0.05))])).is_empty());
+        assert!(
+            check(
+                &measured,
+                &BTreeMap::from([("sigma_gamma".to_string(), around(1.0, 0.05))])
+            )
+            .is_empty()
+        );
     }
 
     #[test]
     fn markdown_has_a_row_per_claim_and_counts() {
-        let rows = scorecard(&BTreeMap::from([("sigma_gamma".to_string(), m(1.0))]), &BTreeMap::new(), "paper");
+        let rows = scorecard(
+            &BTreeMap::from([("sigma_gamma".to_string(), m(1.0))]),
+            &BTreeMap::new(),
+            "paper",
+        );
         let md = render_markdown(&rows);
         assert!(md.contains("1 reproduced, 0 not reproduced, 23 not measured, of 24"));
-        assert_eq!(md.lines().filter(|l| l.starts_with("| ")).count(), CLAIMS.len() + 1);
-        assert!(md.contains("| σ ∼ γ at small strain | Fig. 2a | slope 1 | 1.00 ± 0.0100 | 1.00 ± 0.0300 |"));
+        assert_eq!(
+            md.lines().filter(|l| l.starts_with("| ")).count(),
+            CLAIMS.len() + 1
+        );
+        assert!(md.contains(
+            "| σ ∼ γ at small strain | Fig. 2a | slope 1 | 1.00 ± 0.0100 | 1.00 ± 0.0300 |"
+        ));
     }
 
     #[test]
     fn tolerances_and_ids() {
-        assert!(Tolerance::Between { lo: 0.5, hi: 2.0 }.contains(2.0) && !Tolerance::AtLeast(0.01).contains(f64::NAN));
+        assert!(
+            Tolerance::Between { lo: 0.5, hi: 2.0 }.contains(2.0)
+                && !Tolerance::AtLeast(0.01).contains(f64::NAN)
+        );
         let mut ids: Vec<&str> = CLAIMS.iter().map(|s| s.id).collect();
         ids.sort();
         ids.dedup();

@@ -11,22 +11,47 @@ use super::regression::log_parabola_peak;
 /// Estimator 1. Strains increasing and positive; K ≤ 0 or non-finite steps count as floppy.
 /// Between the last floppy and the first rigid step γ_c is interpolated in (ln γ, ln K), or
 /// in (ln γ, K) when the floppy K is not positive.
-pub fn gamma_c_rigidity(gamma: &[f64], k_zero: &[f64], fraction: f64) -> Result<f64, AnalysisError> {
+pub fn gamma_c_rigidity(
+    gamma: &[f64],
+    k_zero: &[f64],
+    fraction: f64,
+) -> Result<f64, AnalysisError> {
     same_len("k_zero", k_zero.len(), gamma.len())?;
     if !(fraction > 0.0 && fraction < 1.0) {
-        return Err(AnalysisError::Range { name: "fraction", value: fraction, allowed: "0 < fraction < 1" });
+        return Err(AnalysisError::Range {
+            name: "fraction",
+            value: fraction,
+            allowed: "0 < fraction < 1",
+        });
     }
-    let k_max = k_zero.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let k_max = k_zero
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
     if k_max <= 0.0 {
-        return Err(AnalysisError::Degenerate { name: "k_zero", why: "the kappa = 0 network never becomes rigid on this sweep" });
+        return Err(AnalysisError::Degenerate {
+            name: "k_zero",
+            why: "the kappa = 0 network never becomes rigid on this sweep",
+        });
     }
     let level = fraction * k_max;
-    let i = k_zero.iter().position(|v| v.is_finite() && *v >= level).expect("k_max is attained");
+    let i = k_zero
+        .iter()
+        .position(|v| v.is_finite() && *v >= level)
+        .expect("k_max is attained");
     if i == 0 {
-        return Err(AnalysisError::Degenerate { name: "k_zero", why: "rigid already at the smallest strain; extend the sweep downwards" });
+        return Err(AnalysisError::Degenerate {
+            name: "k_zero",
+            why: "rigid already at the smallest strain; extend the sweep downwards",
+        });
     }
     let (x0, x1) = (gamma[i - 1].ln(), gamma[i].ln());
-    let k0 = if k_zero[i - 1].is_finite() { k_zero[i - 1] } else { 0.0 };
+    let k0 = if k_zero[i - 1].is_finite() {
+        k_zero[i - 1]
+    } else {
+        0.0
+    };
     let t = if k0 > 0.0 {
         (level.ln() - k0.ln()) / (k_zero[i].ln() - k0.ln())
     } else {
@@ -42,14 +67,29 @@ pub fn gamma_c_excess_peak(gamma: &[f64], excess_length: &[f64]) -> Result<f64, 
     let scaled: Vec<f64> = gamma
         .iter()
         .zip(excess_length)
-        .map(|(g, e)| if *g > 0.0 && e.is_finite() { e / (g * g) } else { f64::NEG_INFINITY })
+        .map(|(g, e)| {
+            if *g > 0.0 && e.is_finite() {
+                e / (g * g)
+            } else {
+                f64::NEG_INFINITY
+            }
+        })
         .collect();
     let i = (0..scaled.len())
         .max_by(|a, b| scaled[*a].total_cmp(&scaled[*b]))
-        .ok_or(AnalysisError::TooFew { name: "excess_length", have: 0, need: 3 })?;
-    let flat = scaled.iter().all(|v| (*v - scaled[i]).abs() <= 1e-12 * scaled[i].abs());
+        .ok_or(AnalysisError::TooFew {
+            name: "excess_length",
+            have: 0,
+            need: 3,
+        })?;
+    let flat = scaled
+        .iter()
+        .all(|v| (*v - scaled[i]).abs() <= 1e-12 * scaled[i].abs());
     if flat || i == 0 || i + 1 == scaled.len() || !scaled[i].is_finite() {
-        return Err(AnalysisError::Degenerate { name: "excess_length", why: "excess length / gamma^2 has no interior maximum" });
+        return Err(AnalysisError::Degenerate {
+            name: "excess_length",
+            why: "excess length / gamma^2 has no interior maximum",
+        });
     }
     Ok(log_parabola_peak(gamma, &scaled, i))
 }
@@ -64,14 +104,25 @@ mod tests {
     use super::*;
 
     fn grid() -> Vec<f64> {
-        (0..61).map(|i| 1e-2 * 10f64.powf(i as f64 / 20.0)).collect()
+        (0..61)
+            .map(|i| 1e-2 * 10f64.powf(i as f64 / 20.0))
+            .collect()
     }
 
     #[test]
     fn rigidity_onset_of_a_power_law_rise() {
         let g = grid();
         // K = 0 below γc = 0.31, K = (γ − γc)^0.75 above, with numerical noise 1e-13 below.
-        let k: Vec<f64> = g.iter().map(|x| if *x > 0.31 { (x - 0.31f64).powf(0.75) } else { 1e-13 }).collect();
+        let k: Vec<f64> = g
+            .iter()
+            .map(|x| {
+                if *x > 0.31 {
+                    (x - 0.31f64).powf(0.75)
+                } else {
+                    1e-13
+                }
+            })
+            .collect();
         let gc = gamma_c_rigidity(&g, &k, 1e-3).unwrap();
         assert!((gc - 0.31).abs() / 0.31 < 0.05, "γc = {gc}");
     }
@@ -79,7 +130,10 @@ mod tests {
     #[test]
     fn excess_peak_at_known_strain() {
         let g = grid();
-        let e: Vec<f64> = g.iter().map(|x| x * x * (1.0 + 5.0 * (-(x / 0.3f64).ln().powi(2) / 0.1).exp())).collect();
+        let e: Vec<f64> = g
+            .iter()
+            .map(|x| x * x * (1.0 + 5.0 * (-(x / 0.3f64).ln().powi(2) / 0.1).exp()))
+            .collect();
         let gc = gamma_c_excess_peak(&g, &e).unwrap();
         assert!((gc - 0.3).abs() / 0.3 < 0.01, "γc = {gc}");
     }
@@ -87,9 +141,24 @@ mod tests {
     #[test]
     fn the_two_estimators_agree_on_a_consistent_synthetic_network() {
         let g = grid();
-        let k: Vec<f64> = g.iter().map(|x| if *x > 0.3 { (x - 0.3f64).powf(0.75) } else { 0.0 }).collect();
-        let e: Vec<f64> = g.iter().map(|x| x * x * (1.0 + 5.0 * (-(x / 0.3f64).ln().powi(2) / 0.1).exp())).collect();
-        let d = relative_difference(gamma_c_rigidity(&g, &k, 1e-3).unwrap(), gamma_c_excess_peak(&g, &e).unwrap());
+        let k: Vec<f64> = g
+            .iter()
+            .map(|x| {
+                if *x > 0.3 {
+                    (x - 0.3f64).powf(0.75)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let e: Vec<f64> = g
+            .iter()
+            .map(|x| x * x * (1.0 + 5.0 * (-(x / 0.3f64).ln().powi(2) / 0.1).exp()))
+            .collect();
+        let d = relative_difference(
+            gamma_c_rigidity(&g, &k, 1e-3).unwrap(),
+            gamma_c_excess_peak(&g, &e).unwrap(),
+        );
         assert!(d < 0.1, "relative difference {d}");
     }
 

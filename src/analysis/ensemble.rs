@@ -68,14 +68,28 @@ fn key(gamma: f64) -> i64 {
 
 fn check(s: &Series) -> Result<(), AnalysisError> {
     let n = s.gamma.len();
-    for (name, v) in [("sigma", &s.sigma), ("tau", &s.tau), ("k", &s.k), ("u_stretch", &s.u_stretch), ("u_bend", &s.u_bend), ("excess_length", &s.excess_length)] {
+    for (name, v) in [
+        ("sigma", &s.sigma),
+        ("tau", &s.tau),
+        ("k", &s.k),
+        ("u_stretch", &s.u_stretch),
+        ("u_bend", &s.u_bend),
+        ("excess_length", &s.excess_length),
+    ] {
         same_len(name, v.len(), n)?;
     }
     if s.direction != 1.0 && s.direction != -1.0 {
-        return Err(AnalysisError::Range { name: "direction", value: s.direction, allowed: "+1 or -1" });
+        return Err(AnalysisError::Range {
+            name: "direction",
+            value: s.direction,
+            allowed: "+1 or -1",
+        });
     }
     if s.gamma.iter().any(|g| !(g.is_finite() && *g != 0.0)) {
-        return Err(AnalysisError::Degenerate { name: "gamma", why: "strains must be finite and non-zero" });
+        return Err(AnalysisError::Degenerate {
+            name: "gamma",
+            why: "strains must be finite and non-zero",
+        });
     }
     Ok(())
 }
@@ -86,10 +100,29 @@ pub fn symmetrize(plus: &Series, minus: &Series) -> Result<Series, AnalysisError
     check(plus)?;
     check(minus)?;
     if plus.direction != 1.0 || minus.direction != -1.0 {
-        return Err(AnalysisError::Range { name: "direction", value: plus.direction, allowed: "plus = +1 and minus = -1" });
+        return Err(AnalysisError::Range {
+            name: "direction",
+            value: plus.direction,
+            allowed: "plus = +1 and minus = -1",
+        });
     }
-    let at: BTreeMap<i64, usize> = minus.gamma.iter().enumerate().map(|(i, g)| (key(*g), i)).collect();
-    let mut out = Series { realization: plus.realization, direction: 1.0, gamma: vec![], sigma: vec![], tau: vec![], k: vec![], u_stretch: vec![], u_bend: vec![], excess_length: vec![] };
+    let at: BTreeMap<i64, usize> = minus
+        .gamma
+        .iter()
+        .enumerate()
+        .map(|(i, g)| (key(*g), i))
+        .collect();
+    let mut out = Series {
+        realization: plus.realization,
+        direction: 1.0,
+        gamma: vec![],
+        sigma: vec![],
+        tau: vec![],
+        k: vec![],
+        u_stretch: vec![],
+        u_bend: vec![],
+        excess_length: vec![],
+    };
     for (i, g) in plus.gamma.iter().enumerate() {
         let Some(&j) = at.get(&key(*g)) else { continue };
         let even = |a: &[f64], b: &[f64]| 0.5 * (a[i] + b[j]);
@@ -99,7 +132,8 @@ pub fn symmetrize(plus: &Series, minus: &Series) -> Result<Series, AnalysisError
         out.k.push(even(&plus.k, &minus.k));
         out.u_stretch.push(even(&plus.u_stretch, &minus.u_stretch));
         out.u_bend.push(even(&plus.u_bend, &minus.u_bend));
-        out.excess_length.push(even(&plus.excess_length, &minus.excess_length));
+        out.excess_length
+            .push(even(&plus.excess_length, &minus.excess_length));
     }
     Ok(out)
 }
@@ -113,9 +147,17 @@ pub fn ensemble_curve(series: &[Series]) -> Result<Vec<CurvePoint>, AnalysisErro
     for s in series {
         check(s)?;
         let e = by_real.entry(s.realization).or_default();
-        let slot = if s.direction > 0.0 { &mut e.0 } else { &mut e.1 };
+        let slot = if s.direction > 0.0 {
+            &mut e.0
+        } else {
+            &mut e.1
+        };
         if slot.replace(s).is_some() {
-            return Err(AnalysisError::Range { name: "realization", value: s.realization as f64, allowed: "one series per realization and direction" });
+            return Err(AnalysisError::Range {
+                name: "realization",
+                value: s.realization as f64,
+                allowed: "one series per realization and direction",
+            });
         }
     }
     let reals: Vec<Series> = by_real
@@ -123,19 +165,43 @@ pub fn ensemble_curve(series: &[Series]) -> Result<Vec<CurvePoint>, AnalysisErro
         .map(|pair| match pair {
             (Some(p), Some(m)) => symmetrize(p, m),
             (Some(p), None) => Ok((*p).clone()),
-            (None, Some(m)) => Ok(Series { sigma: m.sigma.iter().map(|s| -s).collect(), direction: 1.0, ..(*m).clone() }),
+            (None, Some(m)) => Ok(Series {
+                sigma: m.sigma.iter().map(|s| -s).collect(),
+                direction: 1.0,
+                ..(*m).clone()
+            }),
             (None, None) => unreachable!("entries are created with a series"),
         })
         .collect::<Result<_, _>>()?;
     if reals.is_empty() {
-        return Err(AnalysisError::TooFew { name: "series", have: 0, need: 1 });
+        return Err(AnalysisError::TooFew {
+            name: "series",
+            have: 0,
+            need: 1,
+        });
     }
-    let index: Vec<BTreeMap<i64, usize>> =
-        reals.iter().map(|s| s.gamma.iter().enumerate().map(|(i, g)| (key(*g), i)).collect()).collect();
+    let index: Vec<BTreeMap<i64, usize>> = reals
+        .iter()
+        .map(|s| {
+            s.gamma
+                .iter()
+                .enumerate()
+                .map(|(i, g)| (key(*g), i))
+                .collect()
+        })
+        .collect();
     let mut rows = Vec::new();
     for (kk, &i0) in &index[0] {
-        let Some(idx) = index.iter().map(|m| m.get(kk).copied()).collect::<Option<Vec<usize>>>() else { continue };
-        let col = |f: fn(&Series) -> &Vec<f64>| -> Vec<f64> { reals.iter().zip(&idx).map(|(s, &i)| f(s)[i]).collect() };
+        let Some(idx) = index
+            .iter()
+            .map(|m| m.get(kk).copied())
+            .collect::<Option<Vec<usize>>>()
+        else {
+            continue;
+        };
+        let col = |f: fn(&Series) -> &Vec<f64>| -> Vec<f64> {
+            reals.iter().zip(&idx).map(|(s, &i)| f(s)[i]).collect()
+        };
         let (sigma, sigma_sem) = mean_sem(&col(|s| &s.sigma));
         let (tau, tau_sem) = mean_sem(&col(|s| &s.tau));
         let (k, k_sem) = mean_sem(&col(|s| &s.k));
@@ -170,7 +236,17 @@ mod tests {
         let g: Vec<f64> = (1..=5).map(|i| 0.01 * i as f64).collect();
         let s: Vec<f64> = g.iter().map(|x| dir * x).collect();
         let t: Vec<f64> = g.iter().map(|x| -x * x + a * dir * x).collect();
-        Series { realization: real, direction: dir, gamma: g.clone(), sigma: s, tau: t, k: vec![1.0; 5], u_stretch: vec![0.0; 5], u_bend: g.iter().map(|x| x * x).collect(), excess_length: g.iter().map(|x| 0.1 * x * x).collect() }
+        Series {
+            realization: real,
+            direction: dir,
+            gamma: g.clone(),
+            sigma: s,
+            tau: t,
+            k: vec![1.0; 5],
+            u_stretch: vec![0.0; 5],
+            u_bend: g.iter().map(|x| x * x).collect(),
+            excess_length: g.iter().map(|x| 0.1 * x * x).collect(),
+        }
     }
 
     #[test]
@@ -179,12 +255,23 @@ mod tests {
         for (g, t) in s.gamma.iter().zip(&s.tau) {
             assert!((t + g * g).abs() < 1e-15);
         }
-        assert!(s.sigma.iter().zip(&s.gamma).all(|(a, b)| (a - b).abs() < 1e-15));
+        assert!(
+            s.sigma
+                .iter()
+                .zip(&s.gamma)
+                .all(|(a, b)| (a - b).abs() < 1e-15)
+        );
     }
 
     #[test]
     fn ensemble_means_and_standard_errors() {
-        let all = [series(0, 1.0, 0.5), series(0, -1.0, 0.5), series(1, 1.0, -0.4), series(1, -1.0, -0.4), series(2, 1.0, 0.0)];
+        let all = [
+            series(0, 1.0, 0.5),
+            series(0, -1.0, 0.5),
+            series(1, 1.0, -0.4),
+            series(1, -1.0, -0.4),
+            series(2, 1.0, 0.0),
+        ];
         let c = ensemble_curve(&all).unwrap();
         assert_eq!(c.len(), 5);
         let p = &c[2];
@@ -200,19 +287,29 @@ mod tests {
     fn single_realization_and_unshared_strains() {
         let mut one = series(7, 1.0, 0.3);
         let c = ensemble_curve(std::slice::from_ref(&one)).unwrap();
-        assert!(c.iter().all(|p| p.n == 1 && p.sigma_sem == 0.0 && p.tau.is_finite()));
+        assert!(
+            c.iter()
+                .all(|p| p.n == 1 && p.sigma_sem == 0.0 && p.tau.is_finite())
+        );
         let mut other = series(8, 1.0, 0.3);
         other.gamma[4] = 0.07;
         one.u_bend = vec![0.0; 5];
         let c2 = ensemble_curve(&[one, other]).unwrap();
-        assert_eq!(c2.len(), 4, "a strain missing from one realization is dropped");
+        assert_eq!(
+            c2.len(),
+            4,
+            "a strain missing from one realization is dropped"
+        );
     }
 
     #[test]
     fn bad_series_are_rejected() {
         let mut s = series(0, 1.0, 0.0);
         s.tau.pop();
-        assert!(matches!(ensemble_curve(&[s]), Err(AnalysisError::Length { name: "tau", .. })));
+        assert!(matches!(
+            ensemble_curve(&[s]),
+            Err(AnalysisError::Length { name: "tau", .. })
+        ));
         assert!(ensemble_curve(&[series(0, 1.0, 0.0), series(0, 1.0, 0.0)]).is_err());
         assert!(ensemble_curve(&[]).is_err());
     }

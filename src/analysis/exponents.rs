@@ -7,29 +7,68 @@ use super::error::{AnalysisError, same_len};
 use super::regression::{LineFit, power_law};
 
 /// Fit y ∼ x^slope over the steps whose strain lies in [lo, hi].
-fn windowed(name: &'static str, gamma: &[f64], x: &[f64], y: &[f64], lo: f64, hi: f64) -> Result<LineFit, AnalysisError> {
+fn windowed(
+    name: &'static str,
+    gamma: &[f64],
+    x: &[f64],
+    y: &[f64],
+    lo: f64,
+    hi: f64,
+) -> Result<LineFit, AnalysisError> {
     same_len(name, x.len(), gamma.len())?;
     same_len(name, y.len(), gamma.len())?;
-    let idx: Vec<usize> = (0..gamma.len()).filter(|&i| gamma[i] >= lo && gamma[i] <= hi).collect();
+    let idx: Vec<usize> = (0..gamma.len())
+        .filter(|&i| gamma[i] >= lo && gamma[i] <= hi)
+        .collect();
     let xs: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
     let ys: Vec<f64> = idx.iter().map(|&i| y[i]).collect();
     power_law(name, &xs, &ys)
 }
 
 /// α of K ∼ σ^α over γ₀ ≤ γ ≤ γ_c (regime II).
-pub fn stiffening_exponent(gamma: &[f64], sigma: &[f64], k: &[f64], gamma_0: f64, gamma_c: f64) -> Result<LineFit, AnalysisError> {
-    windowed("alpha (K vs sigma, gamma_0..gamma_c)", gamma, sigma, k, gamma_0, gamma_c)
+pub fn stiffening_exponent(
+    gamma: &[f64],
+    sigma: &[f64],
+    k: &[f64],
+    gamma_0: f64,
+    gamma_c: f64,
+) -> Result<LineFit, AnalysisError> {
+    windowed(
+        "alpha (K vs sigma, gamma_0..gamma_c)",
+        gamma,
+        sigma,
+        k,
+        gamma_0,
+        gamma_c,
+    )
 }
 
 /// The exponent of K ∼ σ^e for γ ≥ `gamma_min` (the paper: 1/2 for γ ≫ γ_c; fibernet uses
 /// `gamma_min` = 3 γ_c, see docs/model.md).
-pub fn large_strain_exponent(gamma: &[f64], sigma: &[f64], k: &[f64], gamma_min: f64) -> Result<LineFit, AnalysisError> {
-    windowed("K vs sigma, gamma >= gamma_min", gamma, sigma, k, gamma_min, f64::INFINITY)
+pub fn large_strain_exponent(
+    gamma: &[f64],
+    sigma: &[f64],
+    k: &[f64],
+    gamma_min: f64,
+) -> Result<LineFit, AnalysisError> {
+    windowed(
+        "K vs sigma, gamma >= gamma_min",
+        gamma,
+        sigma,
+        k,
+        gamma_min,
+        f64::INFINITY,
+    )
 }
 
 /// Slopes of σ ∼ γ and −τ ∼ γ² over γ ≤ `gamma_max` (steps with −τ ≤ 0 are left out of the
 /// second fit and show up as a smaller `n`).
-pub fn small_strain_slopes(gamma: &[f64], sigma: &[f64], tau: &[f64], gamma_max: f64) -> Result<(LineFit, LineFit), AnalysisError> {
+pub fn small_strain_slopes(
+    gamma: &[f64],
+    sigma: &[f64],
+    tau: &[f64],
+    gamma_max: f64,
+) -> Result<(LineFit, LineFit), AnalysisError> {
     let minus_tau: Vec<f64> = tau.iter().map(|t| -t).collect();
     Ok((
         windowed("sigma vs gamma", gamma, gamma, sigma, 0.0, gamma_max)?,
@@ -47,21 +86,44 @@ pub fn modulus_kappa_slopes(
 ) -> Result<(LineFit, LineFit), AnalysisError> {
     same_len("g", g.len(), kappa_tilde.len())?;
     if !(bend_below > 0.0 && bend_below < stretch_above && stretch_above <= 1.0) {
-        return Err(AnalysisError::Range { name: "bend_below", value: bend_below, allowed: "0 < bend_below < stretch_above <= 1" });
+        return Err(AnalysisError::Range {
+            name: "bend_below",
+            value: bend_below,
+            allowed: "0 < bend_below < stretch_above <= 1",
+        });
     }
-    let g_max = g.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let g_max = g
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
     let branch = |keep: &dyn Fn(f64) -> bool| -> (Vec<f64>, Vec<f64>) {
-        kappa_tilde.iter().zip(g).filter(|(_, v)| keep(**v)).map(|(k, v)| (*k, *v)).unzip()
+        kappa_tilde
+            .iter()
+            .zip(g)
+            .filter(|(_, v)| keep(**v))
+            .map(|(k, v)| (*k, *v))
+            .unzip()
     };
     let (kb, gb) = branch(&|v| v <= bend_below * g_max);
     let (ks, gs) = branch(&|v| v >= stretch_above * g_max);
-    Ok((power_law("G vs kappa_tilde (bend branch)", &kb, &gb)?, power_law("G vs kappa_tilde (stretch branch)", &ks, &gs)?))
+    Ok((
+        power_law("G vs kappa_tilde (bend branch)", &kb, &gb)?,
+        power_law("G vs kappa_tilde (stretch branch)", &ks, &gs)?,
+    ))
 }
 
 /// Slopes of U_b ∼ κ̃^s and U_s ∼ κ̃^s at one small strain over bend-dominated networks
 /// (Eqs. 14–15: 1 and 2).
-pub fn energy_kappa_slopes(kappa_tilde: &[f64], u_bend: &[f64], u_stretch: &[f64]) -> Result<(LineFit, LineFit), AnalysisError> {
-    Ok((power_law("U_b vs kappa_tilde", kappa_tilde, u_bend)?, power_law("U_s vs kappa_tilde", kappa_tilde, u_stretch)?))
+pub fn energy_kappa_slopes(
+    kappa_tilde: &[f64],
+    u_bend: &[f64],
+    u_stretch: &[f64],
+) -> Result<(LineFit, LineFit), AnalysisError> {
+    Ok((
+        power_law("U_b vs kappa_tilde", kappa_tilde, u_bend)?,
+        power_law("U_s vs kappa_tilde", kappa_tilde, u_stretch)?,
+    ))
 }
 
 /// Fraction U_b / (U_b + U_s) of the energy stored in bending; `None` when no energy is stored.
@@ -75,7 +137,9 @@ mod tests {
     use super::*;
 
     fn gm() -> Vec<f64> {
-        (0..50).map(|i| 1e-3 * 10f64.powf(i as f64 / 12.0)).collect()
+        (0..50)
+            .map(|i| 1e-3 * 10f64.powf(i as f64 / 12.0))
+            .collect()
     }
 
     #[test]
@@ -109,7 +173,10 @@ mod tests {
         let (b, s) = modulus_kappa_slopes(&kt, &g, 0.05, 0.8).unwrap();
         assert!((b.slope - 1.0).abs() < 0.05, "bend slope {}", b.slope);
         assert!(s.slope.abs() < 0.1, "stretch slope {}", s.slope);
-        assert!(modulus_kappa_slopes(&kt, &[1.0; 25], 0.05, 0.8).is_err(), "flat G has no bend branch");
+        assert!(
+            modulus_kappa_slopes(&kt, &[1.0; 25], 0.05, 0.8).is_err(),
+            "flat G has no bend branch"
+        );
     }
 
     #[test]
@@ -119,7 +186,10 @@ mod tests {
         let us: Vec<f64> = kt.iter().map(|k| 50.0 * k * k).collect();
         let (b, s) = energy_kappa_slopes(&kt, &ub, &us).unwrap();
         assert!((b.slope - 1.0).abs() < 1e-12 && (s.slope - 2.0).abs() < 1e-12);
-        assert!(energy_kappa_slopes(&kt, &ub, &[0.0; 3]).is_err(), "no stretching energy: no slope");
+        assert!(
+            energy_kappa_slopes(&kt, &ub, &[0.0; 3]).is_err(),
+            "no stretching energy: no slope"
+        );
     }
 
     #[test]

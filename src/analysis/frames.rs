@@ -22,18 +22,31 @@ pub struct CurveKey {
 type MapKey = (String, String, u64, String);
 
 fn map_key(k: &CurveKey) -> MapKey {
-    (k.set.clone(), k.arch.clone(), k.kappa_tilde.to_bits(), k.mode.clone())
+    (
+        k.set.clone(),
+        k.arch.clone(),
+        k.kappa_tilde.to_bits(),
+        k.mode.clone(),
+    )
 }
 
 fn f64s(df: &DataFrame, name: &str) -> Result<Vec<f64>> {
-    let col = df.column(name).with_context(|| format!("column `{name}` is missing"))?;
-    let cast = col.cast(&DataType::Float64).with_context(|| format!("column `{name}` is not numeric"))?;
+    let col = df
+        .column(name)
+        .with_context(|| format!("column `{name}` is missing"))?;
+    let cast = col
+        .cast(&DataType::Float64)
+        .with_context(|| format!("column `{name}` is not numeric"))?;
     Ok(cast.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
 }
 
 fn strs(df: &DataFrame, name: &str) -> Result<Vec<String>> {
-    let col = df.column(name).with_context(|| format!("column `{name}` is missing"))?;
-    let s = col.str().with_context(|| format!("column `{name}` is not a string column"))?;
+    let col = df
+        .column(name)
+        .with_context(|| format!("column `{name}` is missing"))?;
+    let s = col
+        .str()
+        .with_context(|| format!("column `{name}` is not a string column"))?;
     Ok(s.iter().map(|v| v.unwrap_or("").to_string()).collect())
 }
 
@@ -42,19 +55,37 @@ fn strs(df: &DataFrame, name: &str) -> Result<Vec<String>> {
 /// (they then drop out of the ensemble curve at that strain, see `ensemble_curve`).
 pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>> {
     let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
-    let [kt, real, dir, step, gamma, sigma, tau, k, us, ub, ex] =
-        ["kappa_tilde", "realization", "direction", "step", "gamma", "sigma", "tau", "k", "u_stretch", "u_bend", "excess_length"]
-            .map(|c| f64s(df, c));
+    let [kt, real, dir, step, gamma, sigma, tau, k, us, ub, ex] = [
+        "kappa_tilde",
+        "realization",
+        "direction",
+        "step",
+        "gamma",
+        "sigma",
+        "tau",
+        "k",
+        "u_stretch",
+        "u_bend",
+        "excess_length",
+    ]
+    .map(|c| f64s(df, c));
     let (kt, real, dir, step) = (kt?, real?, dir?, step?);
     let status = strs(df, "status")?;
     let (gamma, sigma, tau, k, us, ub, ex) = (gamma?, sigma?, tau?, k?, us?, ub?, ex?);
     let mut rows: BTreeMap<(MapKey, i64, i64), Vec<usize>> = BTreeMap::new();
     let mut keys: BTreeMap<MapKey, CurveKey> = BTreeMap::new();
     for i in (0..df.height()).filter(|&i| status[i] == "converged") {
-        let key = CurveKey { set: set[i].clone(), arch: arch[i].clone(), kappa_tilde: kt[i], mode: mode[i].clone() };
+        let key = CurveKey {
+            set: set[i].clone(),
+            arch: arch[i].clone(),
+            kappa_tilde: kt[i],
+            mode: mode[i].clone(),
+        };
         let mk = map_key(&key);
         keys.entry(mk.clone()).or_insert(key);
-        rows.entry((mk, real[i] as i64, dir[i] as i64)).or_default().push(i);
+        rows.entry((mk, real[i] as i64, dir[i] as i64))
+            .or_default()
+            .push(i);
     }
     let mut out: BTreeMap<MapKey, Vec<Series>> = BTreeMap::new();
     for ((mk, r, d), mut idx) in rows {
@@ -72,21 +103,39 @@ pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>
             excess_length: pick(&ex),
         });
     }
-    Ok(out.into_iter().map(|(mk, s)| (keys[&mk].clone(), s)).collect())
+    Ok(out
+        .into_iter()
+        .map(|(mk, s)| (keys[&mk].clone(), s))
+        .collect())
 }
 
 /// `results/curves.parquet` from ensemble curves.
 pub fn curves_frame(curves: &[(CurveKey, Vec<CurvePoint>)]) -> Result<DataFrame> {
-    let rows: Vec<(&CurveKey, &CurvePoint)> = curves.iter().flat_map(|(k, ps)| ps.iter().map(move |p| (k, p))).collect();
-    let s = |f: fn(&CurveKey) -> &str| rows.iter().map(|(k, _)| f(k).to_string()).collect::<Vec<String>>();
+    let rows: Vec<(&CurveKey, &CurvePoint)> = curves
+        .iter()
+        .flat_map(|(k, ps)| ps.iter().map(move |p| (k, p)))
+        .collect();
+    let s = |f: fn(&CurveKey) -> &str| {
+        rows.iter()
+            .map(|(k, _)| f(k).to_string())
+            .collect::<Vec<String>>()
+    };
     let v = |f: fn(&CurvePoint) -> f64| rows.iter().map(|(_, p)| f(p)).collect::<Vec<f64>>();
     let cols = vec![
         Column::new("set".into(), s(|k| &k.set)),
         Column::new("arch".into(), s(|k| &k.arch)),
-        Column::new("kappa_tilde".into(), rows.iter().map(|(k, _)| k.kappa_tilde).collect::<Vec<f64>>()),
+        Column::new(
+            "kappa_tilde".into(),
+            rows.iter()
+                .map(|(k, _)| k.kappa_tilde)
+                .collect::<Vec<f64>>(),
+        ),
         Column::new("mode".into(), s(|k| &k.mode)),
         Column::new("gamma".into(), v(|p| p.gamma)),
-        Column::new("n".into(), rows.iter().map(|(_, p)| p.n as u32).collect::<Vec<u32>>()),
+        Column::new(
+            "n".into(),
+            rows.iter().map(|(_, p)| p.n as u32).collect::<Vec<u32>>(),
+        ),
         Column::new("sigma".into(), v(|p| p.sigma)),
         Column::new("sigma_sem".into(), v(|p| p.sigma_sem)),
         Column::new("tau".into(), v(|p| p.tau)),
@@ -95,7 +144,12 @@ pub fn curves_frame(curves: &[(CurveKey, Vec<CurvePoint>)]) -> Result<DataFrame>
         Column::new("k_sem".into(), v(|p| p.k_sem)),
         Column::new("u_stretch".into(), v(|p| p.u_stretch)),
         Column::new("u_bend".into(), v(|p| p.u_bend)),
-        Column::new("bend_fraction".into(), rows.iter().map(|(_, p)| p.bend_fraction).collect::<Vec<Option<f64>>>()),
+        Column::new(
+            "bend_fraction".into(),
+            rows.iter()
+                .map(|(_, p)| p.bend_fraction)
+                .collect::<Vec<Option<f64>>>(),
+        ),
         Column::new("excess_length".into(), v(|p| p.excess_length)),
         Column::new("excess_length_sem".into(), v(|p| p.excess_length_sem)),
     ];
@@ -105,11 +159,31 @@ pub fn curves_frame(curves: &[(CurveKey, Vec<CurvePoint>)]) -> Result<DataFrame>
 /// Ensemble curves back from `results/curves.parquet`, rows in table order within a key.
 pub fn curves_from_frame(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<CurvePoint>)>> {
     let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
-    let names = ["kappa_tilde", "gamma", "n", "sigma", "sigma_sem", "tau", "tau_sem", "k", "k_sem", "u_stretch", "u_bend", "bend_fraction", "excess_length", "excess_length_sem"];
+    let names = [
+        "kappa_tilde",
+        "gamma",
+        "n",
+        "sigma",
+        "sigma_sem",
+        "tau",
+        "tau_sem",
+        "k",
+        "k_sem",
+        "u_stretch",
+        "u_bend",
+        "bend_fraction",
+        "excess_length",
+        "excess_length_sem",
+    ];
     let c: Vec<Vec<f64>> = names.iter().map(|n| f64s(df, n)).collect::<Result<_>>()?;
     let mut out: BTreeMap<MapKey, (CurveKey, Vec<CurvePoint>)> = BTreeMap::new();
     for i in 0..df.height() {
-        let key = CurveKey { set: set[i].clone(), arch: arch[i].clone(), kappa_tilde: c[0][i], mode: mode[i].clone() };
+        let key = CurveKey {
+            set: set[i].clone(),
+            arch: arch[i].clone(),
+            kappa_tilde: c[0][i],
+            mode: mode[i].clone(),
+        };
         let bf = c[11][i];
         let p = CurvePoint {
             gamma: c[1][i],
@@ -126,7 +200,10 @@ pub fn curves_from_frame(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<CurvePoint
             excess_length: c[12][i],
             excess_length_sem: c[13][i],
         };
-        out.entry(map_key(&key)).or_insert_with(|| (key, Vec::new())).1.push(p);
+        out.entry(map_key(&key))
+            .or_insert_with(|| (key, Vec::new()))
+            .1
+            .push(p);
     }
     Ok(out.into_values().collect())
 }
@@ -162,7 +239,11 @@ pub struct ObservableRow {
 
 /// `results/observables.parquet`.
 pub fn observables_frame(rows: &[ObservableRow]) -> Result<DataFrame> {
-    let s = |f: fn(&ObservableRow) -> &str| rows.iter().map(|r| f(r).to_string()).collect::<Vec<String>>();
+    let s = |f: fn(&ObservableRow) -> &str| {
+        rows.iter()
+            .map(|r| f(r).to_string())
+            .collect::<Vec<String>>()
+    };
     let v = |f: fn(&ObservableRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let o = |f: fn(&ObservableRow) -> Option<f64>| rows.iter().map(f).collect::<Vec<Option<f64>>>();
     let cols = vec![
@@ -170,7 +251,10 @@ pub fn observables_frame(rows: &[ObservableRow]) -> Result<DataFrame> {
         Column::new("arch".into(), s(|r| &r.arch)),
         Column::new("kappa_tilde".into(), v(|r| r.kappa_tilde)),
         Column::new("mode".into(), s(|r| &r.mode)),
-        Column::new("realization".into(), rows.iter().map(|r| r.realization).collect::<Vec<i64>>()),
+        Column::new(
+            "realization".into(),
+            rows.iter().map(|r| r.realization).collect::<Vec<i64>>(),
+        ),
         Column::new("z".into(), v(|r| r.z)),
         Column::new("l_over_lc".into(), v(|r| r.l_over_lc)),
         Column::new("l_c".into(), v(|r| r.l_c)),
@@ -208,7 +292,11 @@ pub struct FitRow {
 
 /// `results/fits.parquet`.
 pub fn fits_frame(rows: &[FitRow]) -> Result<DataFrame> {
-    let s = |f: fn(&FitRow) -> &str| rows.iter().map(|r| f(r).to_string()).collect::<Vec<String>>();
+    let s = |f: fn(&FitRow) -> &str| {
+        rows.iter()
+            .map(|r| f(r).to_string())
+            .collect::<Vec<String>>()
+    };
     let v = |f: fn(&FitRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let cols = vec![
         Column::new("quantity".into(), s(|r| &r.quantity)),
@@ -217,7 +305,10 @@ pub fn fits_frame(rows: &[FitRow]) -> Result<DataFrame> {
         Column::new("stderr".into(), v(|r| r.stderr)),
         Column::new("ci_low".into(), v(|r| r.ci_low)),
         Column::new("ci_high".into(), v(|r| r.ci_high)),
-        Column::new("n".into(), rows.iter().map(|r| r.n as u32).collect::<Vec<u32>>()),
+        Column::new(
+            "n".into(),
+            rows.iter().map(|r| r.n as u32).collect::<Vec<u32>>(),
+        ),
         Column::new("method".into(), s(|r| &r.method)),
     ];
     Ok(DataFrame::new(rows.len(), cols)?)
@@ -225,13 +316,25 @@ pub fn fits_frame(rows: &[FitRow]) -> Result<DataFrame> {
 
 /// `results/claims.parquet`; measured and error are null when not measured.
 pub fn claims_frame(rows: &[ClaimRow]) -> Result<DataFrame> {
-    let s = |f: fn(&ClaimRow) -> &str| rows.iter().map(|r| f(r).to_string()).collect::<Vec<String>>();
+    let s = |f: fn(&ClaimRow) -> &str| {
+        rows.iter()
+            .map(|r| f(r).to_string())
+            .collect::<Vec<String>>()
+    };
     let cols = vec![
         Column::new("claim".into(), s(|r| r.claim)),
         Column::new("reference".into(), s(|r| r.reference)),
         Column::new("paper_value".into(), s(|r| r.paper_value)),
-        Column::new("measured".into(), rows.iter().map(|r| r.measured).collect::<Vec<Option<f64>>>()),
-        Column::new("error".into(), rows.iter().map(|r| r.error).collect::<Vec<Option<f64>>>()),
+        Column::new(
+            "measured".into(),
+            rows.iter()
+                .map(|r| r.measured)
+                .collect::<Vec<Option<f64>>>(),
+        ),
+        Column::new(
+            "error".into(),
+            rows.iter().map(|r| r.error).collect::<Vec<Option<f64>>>(),
+        ),
         Column::new("tolerance".into(), s(|r| &r.tolerance)),
         Column::new("ci_tolerance".into(), s(|r| &r.ci_tolerance)),
         Column::new("status".into(), s(|r| r.status.as_str())),
@@ -242,19 +345,56 @@ pub fn claims_frame(rows: &[ClaimRow]) -> Result<DataFrame> {
 }
 
 fn opt_f64s(df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>> {
-    let col = df.column(name).with_context(|| format!("column `{name}` is missing"))?;
-    let cast = col.cast(&DataType::Float64).with_context(|| format!("column `{name}` is not numeric"))?;
-    Ok(cast.f64()?.iter().map(|v| v.filter(|x| x.is_finite())).collect())
+    let col = df
+        .column(name)
+        .with_context(|| format!("column `{name}` is missing"))?;
+    let cast = col
+        .cast(&DataType::Float64)
+        .with_context(|| format!("column `{name}` is not numeric"))?;
+    Ok(cast
+        .f64()?
+        .iter()
+        .map(|v| v.filter(|x| x.is_finite()))
+        .collect())
 }
 
 /// Observables rows back from `results/observables.parquet` (nulls and NaN read as `None`).
 pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
-    let (set, arch, mode, rule) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?, strs(df, "gamma_0_rule")?);
-    let [kt, real, z, llc, lc, rho, gaff] =
-        ["kappa_tilde", "realization", "z", "l_over_lc", "l_c", "rho_tilde", "g_aff"].map(|c| f64s(df, c));
+    let (set, arch, mode, rule) = (
+        strs(df, "set")?,
+        strs(df, "arch")?,
+        strs(df, "mode")?,
+        strs(df, "gamma_0_rule")?,
+    );
+    let [kt, real, z, llc, lc, rho, gaff] = [
+        "kappa_tilde",
+        "realization",
+        "z",
+        "l_over_lc",
+        "l_c",
+        "rho_tilde",
+        "g_aff",
+    ]
+    .map(|c| f64s(df, c));
     let (kt, real, z, llc, lc, rho, gaff) = (kt?, real?, z?, llc?, lc?, rho?, gaff?);
-    let names = ["g", "gamma_0", "sigma_0", "tau_0", "k_0", "gamma_c", "gamma_c_alt", "chi", "alpha", "k_sigma_exponent", "u_b_linear", "u_s_linear"];
-    let o: Vec<Vec<Option<f64>>> = names.iter().map(|n| opt_f64s(df, n)).collect::<Result<_>>()?;
+    let names = [
+        "g",
+        "gamma_0",
+        "sigma_0",
+        "tau_0",
+        "k_0",
+        "gamma_c",
+        "gamma_c_alt",
+        "chi",
+        "alpha",
+        "k_sigma_exponent",
+        "u_b_linear",
+        "u_s_linear",
+    ];
+    let o: Vec<Vec<Option<f64>>> = names
+        .iter()
+        .map(|n| opt_f64s(df, n))
+        .collect::<Result<_>>()?;
     Ok((0..df.height())
         .map(|i| ObservableRow {
             set: set[i].clone(),
@@ -286,11 +426,24 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
 
 /// Fit rows back from `results/fits.parquet`.
 pub fn fits_from_frame(df: &DataFrame) -> Result<Vec<FitRow>> {
-    let (q, scope, method) = (strs(df, "quantity")?, strs(df, "scope")?, strs(df, "method")?);
+    let (q, scope, method) = (
+        strs(df, "quantity")?,
+        strs(df, "scope")?,
+        strs(df, "method")?,
+    );
     let [value, se, lo, hi, n] = ["value", "stderr", "ci_low", "ci_high", "n"].map(|c| f64s(df, c));
     let (value, se, lo, hi, n) = (value?, se?, lo?, hi?, n?);
     Ok((0..df.height())
-        .map(|i| FitRow { quantity: q[i].clone(), scope: scope[i].clone(), value: value[i], stderr: se[i], ci_low: lo[i], ci_high: hi[i], n: n[i] as usize, method: method[i].clone() })
+        .map(|i| FitRow {
+            quantity: q[i].clone(),
+            scope: scope[i].clone(),
+            value: value[i],
+            stderr: se[i],
+            ci_low: lo[i],
+            ci_high: hi[i],
+            n: n[i] as usize,
+            method: method[i].clone(),
+        })
         .collect())
 }
 
@@ -299,7 +452,8 @@ pub fn concat(tables: &[DataFrame]) -> Result<DataFrame> {
     let mut it = tables.iter();
     let mut out = it.next().context("no input tables")?.clone();
     for t in it {
-        out.vstack_mut(t).context("input tables have different columns")?;
+        out.vstack_mut(t)
+            .context("input tables have different columns")?;
     }
     Ok(out)
 }
@@ -321,11 +475,18 @@ pub struct NetworkColumns {
 
 /// `NetworkColumns` of the first row of each realization in a sweeps table.
 pub fn network_columns(df: &DataFrame) -> Result<BTreeMap<i64, NetworkColumns>> {
-    let [real, z, llc, lc, rho, gaff] = ["realization", "z", "l_over_lc", "l_c", "rho_tilde", "g_aff"].map(|c| f64s(df, c));
+    let [real, z, llc, lc, rho, gaff] =
+        ["realization", "z", "l_over_lc", "l_c", "rho_tilde", "g_aff"].map(|c| f64s(df, c));
     let (real, z, llc, lc, rho, gaff) = (real?, z?, llc?, lc?, rho?, gaff?);
     let mut out = BTreeMap::new();
     for i in 0..df.height() {
-        out.entry(real[i] as i64).or_insert(NetworkColumns { z: z[i], l_over_lc: llc[i], l_c: lc[i], rho_tilde: rho[i], g_aff: gaff[i] });
+        out.entry(real[i] as i64).or_insert(NetworkColumns {
+            z: z[i],
+            l_over_lc: llc[i],
+            l_c: lc[i],
+            rho_tilde: rho[i],
+            g_aff: gaff[i],
+        });
     }
     Ok(out)
 }
@@ -347,7 +508,8 @@ pub struct LinearPoint {
 /// `results/linear.parquet` rows.
 pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
     let (set, arch, status) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "status")?);
-    let [real, kappa, g, gaff, lc, llc] = ["realization", "kappa", "g", "g_aff", "l_c", "l_over_lc"].map(|c| f64s(df, c));
+    let [real, kappa, g, gaff, lc, llc] =
+        ["realization", "kappa", "g", "g_aff", "l_c", "l_over_lc"].map(|c| f64s(df, c));
     let (real, kappa, g, gaff, lc, llc) = (real?, kappa?, g?, gaff?, lc?, llc?);
     Ok((0..df.height())
         .map(|i| LinearPoint {

@@ -22,12 +22,24 @@ pub struct Plateau {
 pub fn linear_modulus(gamma: &[f64], k: &[f64], rel_tol: f64) -> Result<Plateau, AnalysisError> {
     same_len("k", k.len(), gamma.len())?;
     if !(rel_tol > 0.0 && rel_tol < 1.0) {
-        return Err(AnalysisError::Range { name: "rel_tol", value: rel_tol, allowed: "0 < rel_tol < 1" });
+        return Err(AnalysisError::Range {
+            name: "rel_tol",
+            value: rel_tol,
+            allowed: "0 < rel_tol < 1",
+        });
     }
-    let pts: Vec<(f64, f64)> =
-        gamma.iter().zip(k).filter(|(g, k)| g.is_finite() && k.is_finite()).map(|(g, k)| (*g, *k)).collect();
+    let pts: Vec<(f64, f64)> = gamma
+        .iter()
+        .zip(k)
+        .filter(|(g, k)| g.is_finite() && k.is_finite())
+        .map(|(g, k)| (*g, *k))
+        .collect();
     if pts.is_empty() {
-        return Err(AnalysisError::TooFew { name: "k", have: 0, need: 1 });
+        return Err(AnalysisError::TooFew {
+            name: "k",
+            have: 0,
+            need: 1,
+        });
     }
     let seed = pts.len().min(3);
     let mut plateau: Vec<f64> = pts[..seed].iter().map(|p| p.1).collect();
@@ -41,33 +53,66 @@ pub fn linear_modulus(gamma: &[f64], k: &[f64], rel_tol: f64) -> Result<Plateau,
         gamma_max = g;
     }
     let g = median(&plateau).unwrap_or(plateau[0]);
-    Ok(Plateau { g, n: plateau.len(), gamma_max })
+    Ok(Plateau {
+        g,
+        n: plateau.len(),
+        gamma_max,
+    })
 }
 
 /// Softening dip (Fig. 10): 1 − min K/G over the strains before K first exceeds 2G, clipped
 /// at 0. A curve that never dips gives 0.
 pub fn softening_dip(k: &[f64], g: f64) -> Result<f64, AnalysisError> {
     if !(g.is_finite() && g > 0.0) {
-        return Err(AnalysisError::Range { name: "g", value: g, allowed: "finite and > 0" });
+        return Err(AnalysisError::Range {
+            name: "g",
+            value: g,
+            allowed: "finite and > 0",
+        });
     }
     let min_ratio = k
         .iter()
         .filter(|v| v.is_finite())
         .take_while(|v| **v <= 2.0 * g)
         .fold(f64::INFINITY, |m, v| m.min(v / g));
-    Ok(if min_ratio.is_finite() { (1.0 - min_ratio).max(0.0) } else { 0.0 })
+    Ok(if min_ratio.is_finite() {
+        (1.0 - min_ratio).max(0.0)
+    } else {
+        0.0
+    })
 }
 
 /// The largest K/G over strains γ < `gamma_end` (free normal boundaries: the paper finds K
 /// clamped near G below γ_c). Errors when no step lies below `gamma_end`.
-pub fn max_stiffening_below(gamma: &[f64], k: &[f64], g: f64, gamma_end: f64) -> Result<f64, AnalysisError> {
+pub fn max_stiffening_below(
+    gamma: &[f64],
+    k: &[f64],
+    g: f64,
+    gamma_end: f64,
+) -> Result<f64, AnalysisError> {
     same_len("k", k.len(), gamma.len())?;
     if !(g.is_finite() && g > 0.0) {
-        return Err(AnalysisError::Range { name: "g", value: g, allowed: "finite and > 0" });
+        return Err(AnalysisError::Range {
+            name: "g",
+            value: g,
+            allowed: "finite and > 0",
+        });
     }
-    let ratios: Vec<f64> =
-        gamma.iter().zip(k).filter(|(x, v)| **x < gamma_end && v.is_finite()).map(|(_, v)| v / g).collect();
-    ratios.iter().copied().reduce(f64::max).ok_or(AnalysisError::TooFew { name: "gamma < gamma_end", have: 0, need: 1 })
+    let ratios: Vec<f64> = gamma
+        .iter()
+        .zip(k)
+        .filter(|(x, v)| **x < gamma_end && v.is_finite())
+        .map(|(_, v)| v / g)
+        .collect();
+    ratios
+        .iter()
+        .copied()
+        .reduce(f64::max)
+        .ok_or(AnalysisError::TooFew {
+            name: "gamma < gamma_end",
+            have: 0,
+            need: 1,
+        })
 }
 
 #[cfg(test)]
@@ -75,7 +120,9 @@ mod tests {
     use super::*;
 
     fn grid() -> Vec<f64> {
-        (0..40).map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0)).collect()
+        (0..40)
+            .map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0))
+            .collect()
     }
 
     #[test]
@@ -90,7 +137,9 @@ mod tests {
     #[test]
     fn noisy_plateau_and_an_outlier() {
         let g: Vec<f64> = grid()[..15].to_vec();
-        let mut k: Vec<f64> = (0..15).map(|i| 1.0 + 0.01 * ((i * 7 % 5) as f64 - 2.0)).collect();
+        let mut k: Vec<f64> = (0..15)
+            .map(|i| 1.0 + 0.01 * ((i * 7 % 5) as f64 - 2.0))
+            .collect();
         k[1] = 5.0;
         let p = linear_modulus(&g, &k, 0.1).unwrap();
         assert!((p.g - 1.0).abs() < 0.02, "G = {}", p.g);
@@ -111,7 +160,10 @@ mod tests {
         assert!((softening_dip(&k, 1.0).unwrap() - 0.03).abs() < 1e-12);
         assert_eq!(softening_dip(&[1.0, 1.1, 4.0], 1.0).unwrap(), 0.0);
         let gm = [0.01, 0.1, 0.2, 0.5];
-        assert_eq!(max_stiffening_below(&gm, &[1.0, 1.2, 1.1, 9.0], 1.0, 0.3).unwrap(), 1.2);
+        assert_eq!(
+            max_stiffening_below(&gm, &[1.0, 1.2, 1.1, 9.0], 1.0, 0.3).unwrap(),
+            1.2
+        );
         assert!(max_stiffening_below(&gm, &[1.0; 4], 1.0, 0.001).is_err());
         assert!(softening_dip(&k, 0.0).is_err());
     }

@@ -29,17 +29,38 @@ pub struct CurveObservables {
 
 /// Extract everything from one ensemble curve (strains increasing); `gamma_c` from the κ = 0
 /// curve of the same network family, if there is one; `opts` are the γ₀ rule thresholds.
-pub fn observe(curve: &[CurvePoint], gamma_c: Option<f64>, opts: &OnsetOptions) -> Result<CurveObservables, AnalysisError> {
+pub fn observe(
+    curve: &[CurvePoint],
+    gamma_c: Option<f64>,
+    opts: &OnsetOptions,
+) -> Result<CurveObservables, AnalysisError> {
     let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
-    let (gamma, sigma, tau, k) = (col(|p| p.gamma), col(|p| p.sigma), col(|p| p.tau), col(|p| p.k));
+    let (gamma, sigma, tau, k) = (
+        col(|p| p.gamma),
+        col(|p| p.sigma),
+        col(|p| p.tau),
+        col(|p| p.k),
+    );
     let plateau = linear_modulus(&gamma, &k, PLATEAU_REL_TOL)?;
     let onset = extract_onset(&gamma, &sigma, &tau, &k, plateau.g, opts)?;
     let small_strain = small_strain_slopes(&gamma, &sigma, &tau, plateau.gamma_max).ok();
-    let regime_ii = onset.at.map(|p| p.gamma_0).zip(gamma_c).filter(|(g0, gc)| gc > g0);
+    let regime_ii = onset
+        .at
+        .map(|p| p.gamma_0)
+        .zip(gamma_c)
+        .filter(|(g0, gc)| gc > g0);
     let chi = regime_ii.and_then(|(g0, gc)| fit_chi(&gamma, &tau, &k, plateau.g, g0, gc).ok());
     let alpha = regime_ii.and_then(|(g0, gc)| stiffening_exponent(&gamma, &sigma, &k, g0, gc).ok());
-    let k_sigma_exponent = gamma_c.and_then(|gc| large_strain_exponent(&gamma, &sigma, &k, LARGE_STRAIN_FACTOR * gc).ok());
-    Ok(CurveObservables { plateau, onset, small_strain, chi, alpha, k_sigma_exponent })
+    let k_sigma_exponent = gamma_c
+        .and_then(|gc| large_strain_exponent(&gamma, &sigma, &k, LARGE_STRAIN_FACTOR * gc).ok());
+    Ok(CurveObservables {
+        plateau,
+        onset,
+        small_strain,
+        chi,
+        alpha,
+        k_sigma_exponent,
+    })
 }
 
 #[cfg(test)]
@@ -48,7 +69,21 @@ mod tests {
     use crate::analysis::onset::OnsetRule;
 
     fn point(gamma: f64, sigma: f64, tau: f64, k: f64) -> CurvePoint {
-        CurvePoint { gamma, n: 1, sigma, sigma_sem: 0.0, tau, tau_sem: 0.0, k, k_sem: 0.0, u_stretch: 0.0, u_bend: 0.0, bend_fraction: None, excess_length: 0.0, excess_length_sem: 0.0 }
+        CurvePoint {
+            gamma,
+            n: 1,
+            sigma,
+            sigma_sem: 0.0,
+            tau,
+            tau_sem: 0.0,
+            k,
+            k_sem: 0.0,
+            u_stretch: 0.0,
+            u_bend: 0.0,
+            bend_fraction: None,
+            excess_length: 0.0,
+            excess_length_sem: 0.0,
+        }
     }
 
     #[test]
@@ -66,7 +101,10 @@ mod tests {
         assert!((o.plateau.g - g).abs() / g < 0.05);
         assert_eq!(o.onset.rule, OnsetRule::Crossing);
         let (s, t) = o.small_strain.unwrap();
-        assert!((s.slope - 1.0).abs() < 0.03 && (t.slope - 2.0).abs() < 0.05, "{s:?} {t:?}");
+        assert!(
+            (s.slope - 1.0).abs() < 0.03 && (t.slope - 2.0).abs() < 0.05,
+            "{s:?} {t:?}"
+        );
         // χ inherits the small bias of the plateau median G (K already rises within 5%).
         let chi = o.chi.unwrap().chi;
         println!("G = {}, chi = {chi}", o.plateau.g);
@@ -76,9 +114,14 @@ mod tests {
 
     #[test]
     fn without_gamma_c_or_stiffening_the_regime_ii_quantities_are_none() {
-        let curve: Vec<CurvePoint> = (1..20).map(|i| point(0.01 * i as f64, 0.01 * i as f64, 0.0, 1.0)).collect();
+        let curve: Vec<CurvePoint> = (1..20)
+            .map(|i| point(0.01 * i as f64, 0.01 * i as f64, 0.0, 1.0))
+            .collect();
         let o = observe(&curve, None, &OnsetOptions::default()).unwrap();
-        assert_eq!((o.onset.rule, o.chi, o.alpha, o.k_sigma_exponent), (OnsetRule::None, None, None, None));
+        assert_eq!(
+            (o.onset.rule, o.chi, o.alpha, o.k_sigma_exponent),
+            (OnsetRule::None, None, None, None)
+        );
         assert!(o.small_strain.is_none(), "τ = 0 has no −τ ∼ γ² slope");
     }
 }

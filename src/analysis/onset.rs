@@ -47,7 +47,11 @@ pub struct OnsetOptions {
 
 impl Default for OnsetOptions {
     fn default() -> Self {
-        OnsetOptions { min_log_slope: 0.25, peak_threshold: 0.7, k_ratio: 2.0 }
+        OnsetOptions {
+            min_log_slope: 0.25,
+            peak_threshold: 0.7,
+            k_ratio: 2.0,
+        }
     }
 }
 
@@ -83,19 +87,36 @@ pub fn extract_onset(
     same_len("sigma", sigma.len(), n)?;
     same_len("tau", tau.len(), n)?;
     same_len("k", k.len(), n)?;
-    if gamma.iter().any(|x| !(x.is_finite() && *x > 0.0)) || gamma.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(AnalysisError::Degenerate { name: "gamma", why: "strains must be finite, positive and increasing" });
+    if gamma.iter().any(|x| !(x.is_finite() && *x > 0.0)) || gamma.windows(2).any(|w| w[1] <= w[0])
+    {
+        return Err(AnalysisError::Degenerate {
+            name: "gamma",
+            why: "strains must be finite, positive and increasing",
+        });
     }
     let ratio: Vec<f64> = sigma
         .iter()
         .zip(tau)
-        .map(|(s, t)| if s.abs() > 0.0 && s.is_finite() && t.is_finite() { t.abs() / s.abs() } else { 0.0 })
+        .map(|(s, t)| {
+            if s.abs() > 0.0 && s.is_finite() && t.is_finite() {
+                t.abs() / s.abs()
+            } else {
+                0.0
+            }
+        })
         .collect();
-    let (imax, ratio_max) = ratio.iter().copied().enumerate().fold((0, 0.0), |b, (i, r)| if r > b.1 { (i, r) } else { b });
+    let (imax, ratio_max) = ratio
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, 0.0), |b, (i, r)| if r > b.1 { (i, r) } else { b });
     let (rule, gamma_0) = if let Some(g0) = crossing(gamma, &ratio, opts.min_log_slope) {
         (OnsetRule::Crossing, Some(g0))
     } else if ratio_max >= opts.peak_threshold && imax > 0 && imax + 1 < n {
-        (OnsetRule::RatioPeak, Some(log_parabola_peak(gamma, &ratio, imax)))
+        (
+            OnsetRule::RatioPeak,
+            Some(log_parabola_peak(gamma, &ratio, imax)),
+        )
     } else if let Some(g0) = k_doubling(gamma, k, opts.k_ratio * g) {
         (OnsetRule::KDoubling, Some(g0))
     } else {
@@ -107,12 +128,17 @@ pub fn extract_onset(
         tau_0: value_at(gamma, tau, g0),
         k_0: value_at(gamma, k, g0),
     });
-    Ok(Onset { rule, ratio_max, at })
+    Ok(Onset {
+        rule,
+        ratio_max,
+        at,
+    })
 }
 
 /// First upward crossing of ratio = 1 with a log–log slope ≥ `min_slope`.
 fn crossing(gamma: &[f64], ratio: &[f64], min_slope: f64) -> Option<f64> {
-    let i = (0..gamma.len().saturating_sub(1)).find(|&i| ratio[i] > 0.0 && ratio[i] < 1.0 && ratio[i + 1] >= 1.0)?;
+    let i = (0..gamma.len().saturating_sub(1))
+        .find(|&i| ratio[i] > 0.0 && ratio[i] < 1.0 && ratio[i + 1] >= 1.0)?;
     let (l0, l1) = (ratio[i].ln(), ratio[i + 1].ln());
     let (x0, x1) = (gamma[i].ln(), gamma[i + 1].ln());
     if (l1 - l0) / (x1 - x0) < min_slope {
@@ -136,7 +162,9 @@ fn k_doubling(gamma: &[f64], k: &[f64], level: f64) -> Option<f64> {
 
 /// y at strain `at` by log–log interpolation between the bracketing steps.
 fn value_at(gamma: &[f64], y: &[f64], at: f64) -> f64 {
-    let j = gamma.partition_point(|g| *g < at).clamp(1, gamma.len().max(2) - 1);
+    let j = gamma
+        .partition_point(|g| *g < at)
+        .clamp(1, gamma.len().max(2) - 1);
     if gamma.len() == 1 {
         return y[0];
     }
@@ -149,11 +177,22 @@ mod tests {
 
     /// σ = G γ (1 + (γ/γs)²), τ = −c γ² (1 + (γ/γs)²) so that |τ|/σ = cγ/G crosses 1 at G/c.
     fn curve(g0: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
-        let gm: Vec<f64> = (0..50).map(|i| 1e-3 * 10f64.powf(i as f64 / 12.0)).collect();
+        let gm: Vec<f64> = (0..50)
+            .map(|i| 1e-3 * 10f64.powf(i as f64 / 12.0))
+            .collect();
         let (g, c) = (0.01, 0.01 / g0);
-        let s: Vec<f64> = gm.iter().map(|x| g * x * (1.0 + (x / g0).powi(2))).collect();
-        let t: Vec<f64> = gm.iter().map(|x| -c * x * x * (1.0 + (x / g0).powi(2))).collect();
-        let k: Vec<f64> = gm.iter().map(|x| g * (1.0 + 3.0 * (x / g0).powi(2))).collect();
+        let s: Vec<f64> = gm
+            .iter()
+            .map(|x| g * x * (1.0 + (x / g0).powi(2)))
+            .collect();
+        let t: Vec<f64> = gm
+            .iter()
+            .map(|x| -c * x * x * (1.0 + (x / g0).powi(2)))
+            .collect();
+        let k: Vec<f64> = gm
+            .iter()
+            .map(|x| g * (1.0 + 3.0 * (x / g0).powi(2)))
+            .collect();
         (gm, s, t, k)
     }
 
@@ -163,49 +202,102 @@ mod tests {
         let o = extract_onset(&gm, &s, &t, &k, 0.01, &OnsetOptions::default()).unwrap();
         assert_eq!(o.rule, OnsetRule::Crossing);
         let p = o.at.unwrap();
-        assert!((p.gamma_0 - 0.137).abs() / 0.137 < 1e-9, "γ0 = {}", p.gamma_0);
-        assert!((p.sigma_0 + p.tau_0).abs() / p.sigma_0 < 1e-6, "σ0 = {}, τ0 = {}", p.sigma_0, p.tau_0);
+        assert!(
+            (p.gamma_0 - 0.137).abs() / 0.137 < 1e-9,
+            "γ0 = {}",
+            p.gamma_0
+        );
+        assert!(
+            (p.sigma_0 + p.tau_0).abs() / p.sigma_0 < 1e-6,
+            "σ0 = {}, τ0 = {}",
+            p.sigma_0,
+            p.tau_0
+        );
         assert!((p.k_0 - 0.04).abs() / 0.04 < 0.05);
     }
 
     #[test]
     fn peak_below_one_uses_ratio_peak() {
-        let gm: Vec<f64> = (0..40).map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0)).collect();
+        let gm: Vec<f64> = (0..40)
+            .map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0))
+            .collect();
         let s: Vec<f64> = gm.clone();
         // |τ|/σ = 0.87 exp(−(ln(γ/0.3))²): peak 0.87 at γ = 0.3.
-        let t: Vec<f64> = gm.iter().map(|x| -x * 0.87 * (-(x / 0.3).ln().powi(2)).exp()).collect();
+        let t: Vec<f64> = gm
+            .iter()
+            .map(|x| -x * 0.87 * (-(x / 0.3).ln().powi(2)).exp())
+            .collect();
         let k = vec![1.0; gm.len()];
         let o = extract_onset(&gm, &s, &t, &k, 1.0, &OnsetOptions::default()).unwrap();
         assert_eq!(o.rule, OnsetRule::RatioPeak);
         assert!((o.ratio_max - 0.87).abs() < 0.01);
-        assert!((o.at.unwrap().gamma_0 - 0.3).abs() / 0.3 < 0.02, "{:?}", o.at);
+        assert!(
+            (o.at.unwrap().gamma_0 - 0.3).abs() / 0.3 < 0.02,
+            "{:?}",
+            o.at
+        );
     }
 
     #[test]
     fn grazing_crossing_is_ill_conditioned_and_falls_back_to_the_peak() {
-        let gm: Vec<f64> = (0..40).map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0)).collect();
-        let t: Vec<f64> = gm.iter().map(|x| -x * 1.03 * (-(x / 0.3).ln().powi(2) / 0.02).exp()).collect();
+        let gm: Vec<f64> = (0..40)
+            .map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0))
+            .collect();
+        let t: Vec<f64> = gm
+            .iter()
+            .map(|x| -x * 1.03 * (-(x / 0.3).ln().powi(2) / 0.02).exp())
+            .collect();
         let o = extract_onset(&gm, &gm, &t, &vec![1.0; 40], 1.0, &OnsetOptions::default()).unwrap();
         assert_eq!(o.rule, OnsetRule::RatioPeak);
     }
 
     #[test]
     fn no_crossing_small_tau_uses_k_doubling_or_none() {
-        let gm: Vec<f64> = (0..40).map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0)).collect();
+        let gm: Vec<f64> = (0..40)
+            .map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0))
+            .collect();
         let t: Vec<f64> = gm.iter().map(|x| -0.1 * x * x).collect();
         // |τ|/σ = 0.1 γ rises to 0.79 at the last step: above the threshold, but no peak.
         let k: Vec<f64> = gm.iter().map(|x| 1.0 + (x / 0.2).powi(2)).collect();
         let o = extract_onset(&gm, &gm, &t, &k, 1.0, &OnsetOptions::default()).unwrap();
         assert_eq!(o.rule, OnsetRule::KDoubling);
         assert!((o.at.unwrap().gamma_0 - 0.2).abs() / 0.2 < 0.05);
-        let flat = extract_onset(&gm, &gm, &vec![0.0; 40], &vec![1.0; 40], 1.0, &OnsetOptions::default()).unwrap();
-        assert_eq!((flat.rule, flat.at, flat.ratio_max), (OnsetRule::None, None, 0.0));
+        let flat = extract_onset(
+            &gm,
+            &gm,
+            &vec![0.0; 40],
+            &vec![1.0; 40],
+            1.0,
+            &OnsetOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            (flat.rule, flat.at, flat.ratio_max),
+            (OnsetRule::None, None, 0.0)
+        );
     }
 
     #[test]
     fn bad_strains_are_rejected() {
-        let e = extract_onset(&[0.1, 0.05], &[1.0; 2], &[1.0; 2], &[1.0; 2], 1.0, &OnsetOptions::default());
+        let e = extract_onset(
+            &[0.1, 0.05],
+            &[1.0; 2],
+            &[1.0; 2],
+            &[1.0; 2],
+            1.0,
+            &OnsetOptions::default(),
+        );
         assert!(e.is_err());
-        assert!(extract_onset(&[0.1], &[1.0; 2], &[1.0], &[1.0], 1.0, &OnsetOptions::default()).is_err());
+        assert!(
+            extract_onset(
+                &[0.1],
+                &[1.0; 2],
+                &[1.0],
+                &[1.0],
+                1.0,
+                &OnsetOptions::default()
+            )
+            .is_err()
+        );
     }
 }

@@ -30,7 +30,11 @@ pub fn fit_gamma_g(l_over_lc: &[f64], gamma_g: &[f64]) -> Result<GammaGFit, Anal
     let n = ln_a.len() as f64;
     let m = ln_a.iter().sum::<f64>() / n;
     let sd = (ln_a.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    Ok(GammaGFit { a: m.exp(), a_se: m.exp() * sd / n.sqrt(), free })
+    Ok(GammaGFit {
+        a: m.exp(),
+        a_se: m.exp() * sd / n.sqrt(),
+        free,
+    })
 }
 
 /// One network at one κ̃ with its onset strain.
@@ -55,37 +59,79 @@ pub struct OnsetFit {
 /// κ̃ while rigid fibers saturate at γ₀ → 1, which it does not describe (fibernet uses 0.5).
 pub fn fit_onset(samples: &[OnsetSample], gamma_max: f64) -> Result<OnsetFit, AnalysisError> {
     if gamma_max.is_nan() || gamma_max <= 0.0 {
-        return Err(AnalysisError::Range { name: "gamma_max", value: gamma_max, allowed: "> 0" });
+        return Err(AnalysisError::Range {
+            name: "gamma_max",
+            value: gamma_max,
+            allowed: "> 0",
+        });
     }
     let rows: Vec<(f64, f64)> = samples
         .iter()
-        .filter(|s| s.l_over_lc > 0.0 && s.kappa_tilde >= 0.0 && s.gamma_0 > 0.0 && s.gamma_0 <= gamma_max)
-        .map(|s| (1.0 / (s.l_over_lc * s.l_over_lc * s.gamma_0), s.kappa_tilde / s.gamma_0))
+        .filter(|s| {
+            s.l_over_lc > 0.0 && s.kappa_tilde >= 0.0 && s.gamma_0 > 0.0 && s.gamma_0 <= gamma_max
+        })
+        .map(|s| {
+            (
+                1.0 / (s.l_over_lc * s.l_over_lc * s.gamma_0),
+                s.kappa_tilde / s.gamma_0,
+            )
+        })
         .collect();
     let n = rows.len();
     if n < 3 {
-        return Err(AnalysisError::TooFew { name: "onset samples with gamma_0 <= gamma_max", have: n, need: 3 });
+        return Err(AnalysisError::TooFew {
+            name: "onset samples with gamma_0 <= gamma_max",
+            have: n,
+            need: 3,
+        });
     }
     // Relative residual: 1 − A u − B v with u = (l_c/L)²/γ₀, v = κ̃/γ₀.
-    let (suu, suv, svv) = rows.iter().fold((0.0, 0.0, 0.0), |a, (u, v)| (a.0 + u * u, a.1 + u * v, a.2 + v * v));
+    let (suu, suv, svv) = rows.iter().fold((0.0, 0.0, 0.0), |a, (u, v)| {
+        (a.0 + u * u, a.1 + u * v, a.2 + v * v)
+    });
     let (su, sv) = rows.iter().fold((0.0, 0.0), |a, (u, v)| (a.0 + u, a.1 + v));
     let det = suu * svv - suv * suv;
     if det <= 1e-12 * suu * svv {
-        return Err(AnalysisError::Degenerate { name: "onset samples", why: "L/l_c and kappa_tilde do not vary independently" });
+        return Err(AnalysisError::Degenerate {
+            name: "onset samples",
+            why: "L/l_c and kappa_tilde do not vary independently",
+        });
     }
     let a = (su * svv - sv * suv) / det;
     let b = (sv * suu - su * suv) / det;
-    let rss: f64 = rows.iter().map(|(u, v)| (1.0 - a * u - b * v).powi(2)).sum();
+    let rss: f64 = rows
+        .iter()
+        .map(|(u, v)| (1.0 - a * u - b * v).powi(2))
+        .sum();
     let s2 = rss / (n as f64 - 2.0);
-    Ok(OnsetFit { a, a_se: (s2 * svv / det).sqrt(), b, b_se: (s2 * suu / det).sqrt(), n })
+    Ok(OnsetFit {
+        a,
+        a_se: (s2 * svv / det).sqrt(),
+        b,
+        b_se: (s2 * suu / det).sqrt(),
+        n,
+    })
 }
 
 /// σ₀ ∼ κ̃^slope (Fig. 2a inset: slope 1), and the median of σ₀/(−τ₀) (paper: ≈ 1).
-pub fn onset_stress_scaling(kappa_tilde: &[f64], sigma_0: &[f64], tau_0: &[f64]) -> Result<(LineFit, f64), AnalysisError> {
+pub fn onset_stress_scaling(
+    kappa_tilde: &[f64],
+    sigma_0: &[f64],
+    tau_0: &[f64],
+) -> Result<(LineFit, f64), AnalysisError> {
     same_len("tau_0", tau_0.len(), sigma_0.len())?;
     let fit = power_law("sigma_0 vs kappa_tilde", kappa_tilde, sigma_0)?;
-    let ratios: Vec<f64> = sigma_0.iter().zip(tau_0).filter(|(_, t)| **t < 0.0).map(|(s, t)| s / -t).collect();
-    let ratio = median(&ratios).ok_or(AnalysisError::TooFew { name: "tau_0 < 0", have: 0, need: 1 })?;
+    let ratios: Vec<f64> = sigma_0
+        .iter()
+        .zip(tau_0)
+        .filter(|(_, t)| **t < 0.0)
+        .map(|(s, t)| s / -t)
+        .collect();
+    let ratio = median(&ratios).ok_or(AnalysisError::TooFew {
+        name: "tau_0 < 0",
+        have: 0,
+        need: 1,
+    })?;
     Ok((fit, ratio))
 }
 
@@ -108,19 +154,42 @@ mod tests {
             for j in 0..8 {
                 let kt = 1e-6 * 10f64.powi(j);
                 let g0 = 0.9 / (l * l) + 28.0 * kt;
-                s.push(OnsetSample { l_over_lc: l, kappa_tilde: kt, gamma_0: g0.min(1.0) });
+                s.push(OnsetSample {
+                    l_over_lc: l,
+                    kappa_tilde: kt,
+                    gamma_0: g0.min(1.0),
+                });
             }
         }
         let f = fit_onset(&s, 0.5).unwrap();
-        assert!((f.a - 0.9).abs() < 1e-9 && (f.b - 28.0).abs() < 1e-7, "{f:?}");
-        let noisy: Vec<OnsetSample> = s.iter().enumerate().map(|(i, p)| OnsetSample { gamma_0: p.gamma_0 * (1.0 + 0.05 * ((i % 3) as f64 - 1.0)), ..*p }).collect();
+        assert!(
+            (f.a - 0.9).abs() < 1e-9 && (f.b - 28.0).abs() < 1e-7,
+            "{f:?}"
+        );
+        let noisy: Vec<OnsetSample> = s
+            .iter()
+            .enumerate()
+            .map(|(i, p)| OnsetSample {
+                gamma_0: p.gamma_0 * (1.0 + 0.05 * ((i % 3) as f64 - 1.0)),
+                ..*p
+            })
+            .collect();
         let g = fit_onset(&noisy, 0.5).unwrap();
-        assert!((g.b - 28.0).abs() < 3.0 * g.b_se + 1.0 && g.b_se > 0.0, "{g:?}");
+        assert!(
+            (g.b - 28.0).abs() < 3.0 * g.b_se + 1.0 && g.b_se > 0.0,
+            "{g:?}"
+        );
     }
 
     #[test]
     fn degenerate_onset_samples() {
-        let same: Vec<OnsetSample> = (0..4).map(|_| OnsetSample { l_over_lc: 3.0, kappa_tilde: 1e-4, gamma_0: 0.1 }).collect();
+        let same: Vec<OnsetSample> = (0..4)
+            .map(|_| OnsetSample {
+                l_over_lc: 3.0,
+                kappa_tilde: 1e-4,
+                gamma_0: 0.1,
+            })
+            .collect();
         assert!(fit_onset(&same, 0.5).is_err());
         assert!(fit_onset(&same, 0.0).is_err());
         assert!(fit_gamma_g(&[3.0], &[0.1]).is_err());

@@ -17,11 +17,19 @@ pub struct LineFit {
 /// Ordinary least squares on the finite pairs of (x, y).
 pub fn ols(name: &'static str, x: &[f64], y: &[f64]) -> Result<LineFit, AnalysisError> {
     super::error::same_len(name, y.len(), x.len())?;
-    let pts: Vec<(f64, f64)> =
-        x.iter().zip(y).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| (*a, *b)).collect();
+    let pts: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .collect();
     let n = pts.len();
     if n < 2 {
-        return Err(AnalysisError::TooFew { name, have: n, need: 2 });
+        return Err(AnalysisError::TooFew {
+            name,
+            have: n,
+            need: 2,
+        });
     }
     let nf = n as f64;
     let mx = pts.iter().map(|p| p.0).sum::<f64>() / nf;
@@ -29,26 +37,42 @@ pub fn ols(name: &'static str, x: &[f64], y: &[f64]) -> Result<LineFit, Analysis
     let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
     let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     if sxx <= 1e-300 * nf.max(1.0) || sxx <= 1e-24 * pts.iter().map(|p| p.0 * p.0).sum::<f64>() {
-        return Err(AnalysisError::Degenerate { name, why: "all abscissae are equal" });
+        return Err(AnalysisError::Degenerate {
+            name,
+            why: "all abscissae are equal",
+        });
     }
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
     let (slope_se, intercept_se) = if n > 2 {
-        let rss: f64 = pts.iter().map(|p| (p.1 - intercept - slope * p.0).powi(2)).sum();
+        let rss: f64 = pts
+            .iter()
+            .map(|p| (p.1 - intercept - slope * p.0).powi(2))
+            .sum();
         let s2 = rss / (nf - 2.0);
         ((s2 / sxx).sqrt(), (s2 * (1.0 / nf + mx * mx / sxx)).sqrt())
     } else {
         (0.0, 0.0)
     };
-    Ok(LineFit { slope, intercept, slope_se, intercept_se, n })
+    Ok(LineFit {
+        slope,
+        intercept,
+        slope_se,
+        intercept_se,
+        n,
+    })
 }
 
 /// Power law y = c · x^slope fitted by least squares in log–log; only pairs with x > 0 and
 /// y > 0 are used. The intercept is ln c.
 pub fn power_law(name: &'static str, x: &[f64], y: &[f64]) -> Result<LineFit, AnalysisError> {
     super::error::same_len(name, y.len(), x.len())?;
-    let (lx, ly): (Vec<f64>, Vec<f64>) =
-        x.iter().zip(y).filter(|(a, b)| **a > 0.0 && **b > 0.0).map(|(a, b)| (a.ln(), b.ln())).unzip();
+    let (lx, ly): (Vec<f64>, Vec<f64>) = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| **a > 0.0 && **b > 0.0)
+        .map(|(a, b)| (a.ln(), b.ln()))
+        .unzip();
     ols(name, &lx, &ly)
 }
 
@@ -112,7 +136,11 @@ pub fn log_parabola_peak(x: &[f64], y: &[f64], i: usize) -> f64 {
     let den = (x0 - x1) * (x0 - x2) * (x1 - x2);
     let a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den;
     let b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den;
-    if a < 0.0 { (-b / (2.0 * a)).clamp(x0, x2).exp() } else { x[i] }
+    if a < 0.0 {
+        (-b / (2.0 * a)).clamp(x0, x2).exp()
+    } else {
+        x[i]
+    }
 }
 
 #[cfg(test)]
@@ -126,16 +154,29 @@ mod tests {
         let f = ols("y", &x, &y).unwrap();
         assert!((f.slope + 0.5).abs() < 1e-12 && (f.intercept - 3.0).abs() < 1e-12);
         assert!(f.slope_se < 1e-12);
-        let yn: Vec<f64> = y.iter().enumerate().map(|(i, v)| v + if i % 2 == 0 { 0.1 } else { -0.1 }).collect();
+        let yn: Vec<f64> = y
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + if i % 2 == 0 { 0.1 } else { -0.1 })
+            .collect();
         let g = ols("y", &x, &yn).unwrap();
         assert!(g.slope_se > 1e-4 && (g.slope + 0.5).abs() < 3.0 * g.slope_se + 1e-3);
     }
 
     #[test]
     fn ols_rejects_degenerate_and_short_input() {
-        assert!(matches!(ols("y", &[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]), Err(AnalysisError::Degenerate { .. })));
-        assert!(matches!(ols("y", &[1.0], &[1.0]), Err(AnalysisError::TooFew { .. })));
-        assert!(matches!(ols("y", &[1.0, 2.0], &[1.0]), Err(AnalysisError::Length { .. })));
+        assert!(matches!(
+            ols("y", &[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]),
+            Err(AnalysisError::Degenerate { .. })
+        ));
+        assert!(matches!(
+            ols("y", &[1.0], &[1.0]),
+            Err(AnalysisError::TooFew { .. })
+        ));
+        assert!(matches!(
+            ols("y", &[1.0, 2.0], &[1.0]),
+            Err(AnalysisError::Length { .. })
+        ));
     }
 
     #[test]

@@ -28,23 +28,40 @@ pub fn fit_chi(
     same_len("tau", tau.len(), gamma.len())?;
     same_len("k", k.len(), gamma.len())?;
     if !(gamma_0 > 0.0 && gamma_c > gamma_0) {
-        return Err(AnalysisError::Range { name: "gamma_c", value: gamma_c, allowed: "gamma_c > gamma_0 > 0" });
+        return Err(AnalysisError::Range {
+            name: "gamma_c",
+            value: gamma_c,
+            allowed: "gamma_c > gamma_0 > 0",
+        });
     }
     let window: Vec<(f64, f64)> = (0..gamma.len())
-        .filter(|&i| gamma[i] >= gamma_0 && gamma[i] <= gamma_c && tau[i].is_finite() && k[i].is_finite())
+        .filter(|&i| {
+            gamma[i] >= gamma_0 && gamma[i] <= gamma_c && tau[i].is_finite() && k[i].is_finite()
+        })
         .map(|i| (tau[i].abs(), k[i]))
         .collect();
     let usable: Vec<&(f64, f64)> = window.iter().filter(|p| p.0 > 0.0).collect();
     if usable.len() < 2 {
-        return Err(AnalysisError::TooFew { name: "steps with gamma_0 <= gamma <= gamma_c and tau != 0", have: usable.len(), need: 2 });
+        return Err(AnalysisError::TooFew {
+            name: "steps with gamma_0 <= gamma <= gamma_c and tau != 0",
+            have: usable.len(),
+            need: 2,
+        });
     }
     let ratios: Vec<f64> = usable.iter().map(|p| (p.1 - g) / p.0).collect();
     let weights: Vec<f64> = usable.iter().map(|p| p.0).collect();
     let chi = weighted_median(&ratios, &weights).expect("weights are positive");
-    let devs: Vec<f64> =
-        window.iter().filter(|p| p.1 != 0.0).map(|p| (p.1 - g - chi * p.0).abs() / p.1.abs()).collect();
+    let devs: Vec<f64> = window
+        .iter()
+        .filter(|p| p.1 != 0.0)
+        .map(|p| (p.1 - g - chi * p.0).abs() / p.1.abs())
+        .collect();
     let median_rel_dev = median(&devs).unwrap_or(0.0);
-    Ok(Susceptibility { chi, median_rel_dev, n: window.len() })
+    Ok(Susceptibility {
+        chi,
+        median_rel_dev,
+        n: window.len(),
+    })
 }
 
 /// The exponent of χ ∼ (L/l_c)^e (Eq. 18 predicts 2), log–log least squares over networks.
@@ -55,12 +72,22 @@ pub fn chi_exponent(l_over_lc: &[f64], chi: &[f64]) -> Result<LineFit, AnalysisE
 /// The spread max/min of χ·γ₀ over networks (Eq. 18: χ ∼ 1/γ₀ makes it constant).
 pub fn chi_gamma0_spread(chi: &[f64], gamma_0: &[f64]) -> Result<f64, AnalysisError> {
     same_len("gamma_0", gamma_0.len(), chi.len())?;
-    let prod: Vec<f64> =
-        chi.iter().zip(gamma_0).map(|(c, g)| c * g).filter(|p| p.is_finite() && *p > 0.0).collect();
+    let prod: Vec<f64> = chi
+        .iter()
+        .zip(gamma_0)
+        .map(|(c, g)| c * g)
+        .filter(|p| p.is_finite() && *p > 0.0)
+        .collect();
     if prod.len() < 2 {
-        return Err(AnalysisError::TooFew { name: "chi * gamma_0 > 0", have: prod.len(), need: 2 });
+        return Err(AnalysisError::TooFew {
+            name: "chi * gamma_0 > 0",
+            have: prod.len(),
+            need: 2,
+        });
     }
-    let (lo, hi) = prod.iter().fold((f64::INFINITY, 0.0f64), |(l, h), p| (l.min(*p), h.max(*p)));
+    let (lo, hi) = prod
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), p| (l.min(*p), h.max(*p)));
     Ok(hi / lo)
 }
 
@@ -69,7 +96,9 @@ mod tests {
     use super::*;
 
     fn stiffening(chi: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-        let gm: Vec<f64> = (0..40).map(|i| 1e-2 * 10f64.powf(i as f64 / 20.0)).collect();
+        let gm: Vec<f64> = (0..40)
+            .map(|i| 1e-2 * 10f64.powf(i as f64 / 20.0))
+            .collect();
         let tau: Vec<f64> = gm.iter().map(|x| -1e-3 * (x / 0.05).powi(3)).collect();
         let k: Vec<f64> = tau.iter().map(|t| 1e-3 + chi * t.abs()).collect();
         (gm, tau, k)
@@ -85,7 +114,9 @@ mod tests {
     #[test]
     fn chi_is_robust_to_outlying_steps() {
         let (gm, tau, mut k) = stiffening(9.0);
-        let idx: Vec<usize> = (0..gm.len()).filter(|&i| gm[i] >= 0.05 && gm[i] <= 0.3).collect();
+        let idx: Vec<usize> = (0..gm.len())
+            .filter(|&i| gm[i] >= 0.05 && gm[i] <= 0.3)
+            .collect();
         k[idx[2]] *= 5.0;
         k[idx[5]] *= 0.1;
         let s = fit_chi(&gm, &tau, &k, 1e-3, 0.05, 0.3).unwrap();

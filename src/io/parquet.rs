@@ -10,14 +10,19 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use polars::prelude::{DataFrame, FileMetadataRef, KeyValueMetadata, ParquetReader, ParquetWriter, SerReader};
+use polars::prelude::{
+    DataFrame, FileMetadataRef, KeyValueMetadata, ParquetReader, ParquetWriter, SerReader,
+};
 
 /// File-level key-value metadata, sorted by key so that files are byte-reproducible.
 pub type Metadata = BTreeMap<String, String>;
 
 /// Write `df` with `meta` to `path` atomically (temp file + fsync + rename).
 pub fn write_atomic(path: &Path, df: &mut DataFrame, meta: &Metadata) -> Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     fs::create_dir_all(dir).with_context(|| format!("creating directory {}", dir.display()))?;
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("table");
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
@@ -45,8 +50,14 @@ pub fn write_atomic(path: &Path, df: &mut DataFrame, meta: &Metadata) -> Result<
 pub fn read(path: &Path) -> Result<(DataFrame, Metadata)> {
     let file = File::open(path).with_context(|| format!("opening {}", path.display()))?;
     let mut reader = ParquetReader::new(file);
-    let meta = metadata_of(reader.get_metadata().with_context(|| format!("reading {}", path.display()))?);
-    let df = reader.finish().with_context(|| format!("reading {}", path.display()))?;
+    let meta = metadata_of(
+        reader
+            .get_metadata()
+            .with_context(|| format!("reading {}", path.display()))?,
+    );
+    let df = reader
+        .finish()
+        .with_context(|| format!("reading {}", path.display()))?;
     Ok((df, meta))
 }
 
@@ -54,7 +65,11 @@ pub fn read(path: &Path) -> Result<(DataFrame, Metadata)> {
 pub fn read_metadata(path: &Path) -> Result<Metadata> {
     let file = File::open(path).with_context(|| format!("opening {}", path.display()))?;
     let mut reader = ParquetReader::new(file);
-    Ok(metadata_of(reader.get_metadata().with_context(|| format!("reading {}", path.display()))?))
+    Ok(metadata_of(
+        reader
+            .get_metadata()
+            .with_context(|| format!("reading {}", path.display()))?,
+    ))
 }
 
 fn metadata_of(m: &FileMetadataRef) -> Metadata {

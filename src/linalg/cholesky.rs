@@ -13,7 +13,9 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
-use faer::sparse::linalg::cholesky::{SymbolicCholeskyRaw, LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
+use faer::sparse::linalg::cholesky::{
+    LltRef, SymbolicCholesky, SymbolicCholeskyRaw, factorize_symbolic_cholesky,
+};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -102,7 +104,9 @@ impl SparseCholesky {
             match d {
                 Some(k) => self.shifted[*k] += shift,
                 None if shift != 0.0 => {
-                    return Err(CholeskyError::PatternMismatch("a diagonal entry is missing"));
+                    return Err(CholeskyError::PatternMismatch(
+                        "a diagonal entry is missing",
+                    ));
                 }
                 None => {}
             }
@@ -110,7 +114,8 @@ impl SparseCholesky {
         let a = SparseColMatRef::new(sym, &self.shifted);
         let par = Par::Seq;
         let mut buf = MemBuffer::new(
-            self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+            self.symbolic
+                .factorize_numeric_llt_scratch::<f64>(par, Default::default()),
         );
         let n = self.n;
         self.symbolic
@@ -240,7 +245,12 @@ mod tests {
                         e.push((id(i, j), id(a, b), -1.0));
                     }
                 }
-                for (a, b) in [(i.wrapping_sub(1), j), (i + 1, j), (i, j.wrapping_sub(1)), (i, j + 1)] {
+                for (a, b) in [
+                    (i.wrapping_sub(1), j),
+                    (i + 1, j),
+                    (i, j.wrapping_sub(1)),
+                    (i, j + 1),
+                ] {
                     if a < m && b < m {
                         deg += 1.0;
                     }
@@ -270,7 +280,11 @@ mod tests {
         crate::linalg::sym_upper_mul_sub(shifted.as_ref(), &x_true, &mut b);
         b.iter_mut().for_each(|v| *v = -*v);
         c.solve_in_place(&mut b);
-        let err = b.iter().zip(&x_true).map(|(a, t)| (a - t).abs()).fold(0.0, f64::max);
+        let err = b
+            .iter()
+            .zip(&x_true)
+            .map(|(a, t)| (a - t).abs())
+            .fold(0.0, f64::max);
         assert!(err < 1e-9, "max error {err:e}");
     }
 }

@@ -19,7 +19,11 @@ pub struct Criterion {
 
 impl Default for Criterion {
     fn default() -> Self {
-        Criterion { tol: 1e-10, abs_floor: 1e-14, max_iter: 10_000 }
+        Criterion {
+            tol: 1e-10,
+            abs_floor: 1e-14,
+            max_iter: 10_000,
+        }
     }
 }
 
@@ -48,7 +52,11 @@ mod tests {
 
     #[test]
     fn floor_replaces_a_vanishing_scale() {
-        let c = Criterion { tol: 1e-10, abs_floor: 1e-14, max_iter: 1 };
+        let c = Criterion {
+            tol: 1e-10,
+            abs_floor: 1e-14,
+            max_iter: 1,
+        };
         assert!(c.is_met(1e-25, 0.0));
         assert!(!c.is_met(1e-20, 0.0));
     }

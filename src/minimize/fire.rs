@@ -61,8 +61,22 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// A gradient-only solver's report (no Hessians, no linear solves).
-pub(crate) fn gradient_report(status: Status, iterations: usize, grad_evals: usize, residual: f64, energy: f64) -> Report {
-    Report { status, iterations, grad_evals, hessian_evals: 0, linear_solves: 0, residual, energy }
+pub(crate) fn gradient_report(
+    status: Status,
+    iterations: usize,
+    grad_evals: usize,
+    residual: f64,
+    energy: f64,
+) -> Report {
+    Report {
+        status,
+        iterations,
+        grad_evals,
+        hessian_evals: 0,
+        linear_solves: 0,
+        residual,
+        energy,
+    }
 }
 
 /// The test at the top of every iteration of FIRE and L-BFGS: `Err` with the final report
@@ -77,14 +91,32 @@ pub(crate) fn stopping_test(
     grad_evals: usize,
 ) -> Result<f64, Report> {
     if !energy.is_finite() || !g_norm.is_finite() {
-        return Err(gradient_report(Status::NonFinite, it, grad_evals, f64::NAN, energy));
+        return Err(gradient_report(
+            Status::NonFinite,
+            it,
+            grad_evals,
+            f64::NAN,
+            energy,
+        ));
     }
     let residual = c.residual(g_norm, p.force_scale(x));
     if residual <= c.tol {
-        return Err(gradient_report(Status::Converged, it, grad_evals, residual, energy));
+        return Err(gradient_report(
+            Status::Converged,
+            it,
+            grad_evals,
+            residual,
+            energy,
+        ));
     }
     if it == c.max_iter {
-        return Err(gradient_report(Status::MaxIterations, it, grad_evals, residual, energy));
+        return Err(gradient_report(
+            Status::MaxIterations,
+            it,
+            grad_evals,
+            residual,
+            energy,
+        ));
     }
     Ok(residual)
 }
@@ -171,7 +203,10 @@ mod tests {
     #[test]
     fn finds_the_rosenbrock_minimum() {
         // λ_max of the Rosenbrock Hessian near the valley is about 1000.
-        eprintln!("fire rosenbrock: {:?}", check_rosenbrock(&mut Fire::for_max_curvature(1e3), 1_000_000));
+        eprintln!(
+            "fire rosenbrock: {:?}",
+            check_rosenbrock(&mut Fire::for_max_curvature(1e3), 1_000_000)
+        );
     }
 
     #[test]
@@ -194,7 +229,11 @@ mod tests {
         // Δt three times the stability limit 2/√λ_max: P < 0 halves Δt until motion is stable.
         let p = Quadratic::new(10, 1e2);
         let mut x = vec![0.0; 10];
-        let c = Criterion { tol: 1e-10, abs_floor: 1e-14, max_iter: 100_000 };
+        let c = Criterion {
+            tol: 1e-10,
+            abs_floor: 1e-14,
+            max_iter: 100_000,
+        };
         let r = Fire::new(6.0).minimize(&p, &mut x, &c);
         assert_eq!(r.status, Status::Converged, "{r:?}");
     }

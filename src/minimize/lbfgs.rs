@@ -27,7 +27,12 @@ pub struct Lbfgs {
 
 impl Default for Lbfgs {
     fn default() -> Self {
-        Lbfgs { memory: 10, c1: 1e-4, c2: 0.9, max_line_evals: 40 }
+        Lbfgs {
+            memory: 10,
+            c1: 1e-4,
+            c2: 0.9,
+            max_line_evals: 40,
+        }
     }
 }
 
@@ -60,7 +65,11 @@ impl Line<'_> {
         }
         let f = self.p.energy_gradient(&self.xt, &mut self.gt);
         self.evals += 1;
-        Trial { a, f, df: dot(&self.gt, self.d) }
+        Trial {
+            a,
+            f,
+            df: dot(&self.gt, self.d),
+        }
     }
 }
 
@@ -77,7 +86,11 @@ fn cubic_step(lo: Trial, hi: Trial) -> f64 {
     }
     let d2 = (hi.a - lo.a).signum() * disc.sqrt();
     let a = hi.a - (hi.a - lo.a) * (hi.df + d2 - d1) / (hi.df - lo.df + 2.0 * d2);
-    if a.is_finite() { a.clamp(left + margin, right - margin) } else { mid }
+    if a.is_finite() {
+        a.clamp(left + margin, right - margin)
+    } else {
+        mid
+    }
 }
 
 impl Lbfgs {
@@ -85,7 +98,9 @@ impl Lbfgs {
     /// Returns the accepted trial (its point and gradient are left in `line`), or None.
     fn line_search(&self, line: &mut Line, t0: Trial, a1: f64) -> Option<Trial> {
         let eps_f = 1e3 * f64::EPSILON * t0.f.abs();
-        let decreases = |t: Trial| t.f.is_finite() && (t.f <= t0.f + self.c1 * t.a * t0.df || t.f <= t0.f + eps_f);
+        let decreases = |t: Trial| {
+            t.f.is_finite() && (t.f <= t0.f + self.c1 * t.a * t0.df || t.f <= t0.f + eps_f)
+        };
         let curvature = |t: Trial| t.df.abs() <= -self.c2 * t0.df;
         let mut prev = t0;
         let mut a = a1;
@@ -113,7 +128,14 @@ impl Lbfgs {
 
     /// Nocedal & Wright Alg. 3.6: `lo` satisfies sufficient decrease, the minimizer lies
     /// between `lo` and `hi`.
-    fn zoom(&self, line: &mut Line, t0: Trial, mut lo: Trial, mut hi: Trial, eps_f: f64) -> Option<Trial> {
+    fn zoom(
+        &self,
+        line: &mut Line,
+        t0: Trial,
+        mut lo: Trial,
+        mut hi: Trial,
+        eps_f: f64,
+    ) -> Option<Trial> {
         while line.evals < self.max_line_evals {
             let t = line.eval(cubic_step(lo, hi));
             let sufficient = t.f <= t0.f + self.c1 * t.a * t0.df || t.f <= t0.f + eps_f;
@@ -185,9 +207,24 @@ impl Minimizer for Lbfgs {
                 slope = -g_norm * g_norm;
             }
             // Without curvature information the first step moves x by at most 1 (units of ℓ₀).
-            let a1 = if pairs.is_empty() { (1.0 / g_norm).min(1.0) } else { 1.0 };
-            let t0 = Trial { a: 0.0, f: energy, df: slope };
-            let mut line = Line { p, x, d: &d, xt: vec![0.0; n], gt: vec![0.0; n], evals: 0 };
+            let a1 = if pairs.is_empty() {
+                (1.0 / g_norm).min(1.0)
+            } else {
+                1.0
+            };
+            let t0 = Trial {
+                a: 0.0,
+                f: energy,
+                df: slope,
+            };
+            let mut line = Line {
+                p,
+                x,
+                d: &d,
+                xt: vec![0.0; n],
+                gt: vec![0.0; n],
+                evals: 0,
+            };
             let accepted = self.line_search(&mut line, t0, a1);
             grad_evals += line.evals;
             let Some(t) = accepted else {
@@ -225,7 +262,11 @@ pub(crate) mod test_problems {
     use crate::minimize::{Criterion, Minimizer, Problem, Report, Status};
 
     fn diagonal(d: &[f64]) -> SparseColMat<usize, f64> {
-        let t: Vec<_> = d.iter().enumerate().map(|(i, &v)| Triplet::new(i, i, v)).collect();
+        let t: Vec<_> = d
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| Triplet::new(i, i, v))
+            .collect();
         SparseColMat::try_new_from_triplets(d.len(), d.len(), &t).unwrap()
     }
 
@@ -236,7 +277,9 @@ pub(crate) mod test_problems {
 
     impl Quadratic {
         pub fn new(n: usize, condition: f64) -> Self {
-            let lambda = (0..n).map(|i| condition.powf(-(i as f64) / (n - 1) as f64)).collect();
+            let lambda = (0..n)
+                .map(|i| condition.powf(-(i as f64) / (n - 1) as f64))
+                .collect();
             Quadratic { lambda }
         }
     }
@@ -246,7 +289,10 @@ pub(crate) mod test_problems {
             self.lambda.len()
         }
         fn energy(&self, x: &[f64]) -> f64 {
-            x.iter().zip(&self.lambda).map(|(x, l)| 0.5 * l * (x - 1.0) * (x - 1.0)).sum()
+            x.iter()
+                .zip(&self.lambda)
+                .map(|(x, l)| 0.5 * l * (x - 1.0) * (x - 1.0))
+                .sum()
         }
         fn energy_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
             for ((g, x), l) in g.iter_mut().zip(x).zip(&self.lambda) {
@@ -300,8 +346,12 @@ pub(crate) mod test_problems {
 
     impl Chain {
         pub fn new(n_springs: usize) -> Self {
-            let k = (0..n_springs).map(|i| 1.0 + 99.0 * ((i * 7) % n_springs) as f64 / n_springs as f64).collect();
-            let d = (0..n_springs).map(|i| ((i * 3) % 5) as f64 * 0.1 - 0.2).collect();
+            let k = (0..n_springs)
+                .map(|i| 1.0 + 99.0 * ((i * 7) % n_springs) as f64 / n_springs as f64)
+                .collect();
+            let d = (0..n_springs)
+                .map(|i| ((i * 3) % 5) as f64 * 0.1 - 0.2)
+                .collect();
             Chain { k, d }
         }
         pub fn extension(&self, x: &[f64], i: usize) -> f64 {
@@ -314,7 +364,9 @@ pub(crate) mod test_problems {
             self.k.len() + 1
         }
         fn energy(&self, x: &[f64]) -> f64 {
-            (0..self.k.len()).map(|i| 0.5 * self.k[i] * self.extension(x, i).powi(2)).sum()
+            (0..self.k.len())
+                .map(|i| 0.5 * self.k[i] * self.extension(x, i).powi(2))
+                .sum()
         }
         fn energy_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
             g.fill(0.0);
@@ -328,7 +380,11 @@ pub(crate) mod test_problems {
         fn hessian(&self, _x: &[f64]) -> SparseColMat<usize, f64> {
             let mut t = Vec::new();
             for (i, &k) in self.k.iter().enumerate() {
-                t.extend([Triplet::new(i, i, k), Triplet::new(i + 1, i + 1, k), Triplet::new(i, i + 1, -k)]);
+                t.extend([
+                    Triplet::new(i, i, k),
+                    Triplet::new(i + 1, i + 1, k),
+                    Triplet::new(i, i + 1, -k),
+                ]);
             }
             SparseColMat::try_new_from_triplets(self.n_dof(), self.n_dof(), &t).unwrap()
         }
@@ -367,7 +423,11 @@ pub(crate) mod test_problems {
     }
 
     fn crit(tol: f64, max_iter: usize) -> Criterion {
-        Criterion { tol, abs_floor: 1e-14, max_iter }
+        Criterion {
+            tol,
+            abs_floor: 1e-14,
+            max_iter,
+        }
     }
 
     /// The quadratic with condition number 1e8 is solved to |g| ≤ 1e-10, honestly reported.
@@ -389,7 +449,10 @@ pub(crate) mod test_problems {
         let mut x = vec![-1.2, 1.0];
         let r = m.minimize(&Rosenbrock, &mut x, &crit(1e-10, max_iter));
         assert_eq!(r.status, Status::Converged, "{r:?}");
-        assert!((x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8, "{x:?}");
+        assert!(
+            (x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8,
+            "{x:?}"
+        );
         r
     }
 
@@ -420,7 +483,10 @@ pub(crate) mod test_problems {
     /// A NaN energy is `NonFinite`.
     pub fn check_non_finite(m: &mut dyn Minimizer) {
         let mut x = vec![0.0];
-        assert_eq!(m.minimize(&NotFinite, &mut x, &crit(1e-10, 10)).status, Status::NonFinite);
+        assert_eq!(
+            m.minimize(&NotFinite, &mut x, &crit(1e-10, 10)).status,
+            Status::NonFinite
+        );
     }
 }
 
@@ -431,12 +497,18 @@ mod tests {
 
     #[test]
     fn converges_on_a_quadratic_with_condition_number_1e8() {
-        eprintln!("lbfgs quadratic 1e8: {:?}", check_ill_conditioned_quadratic(&mut Lbfgs::default(), 100_000));
+        eprintln!(
+            "lbfgs quadratic 1e8: {:?}",
+            check_ill_conditioned_quadratic(&mut Lbfgs::default(), 100_000)
+        );
     }
 
     #[test]
     fn finds_the_rosenbrock_minimum() {
-        eprintln!("lbfgs rosenbrock: {:?}", check_rosenbrock(&mut Lbfgs::default(), 10_000));
+        eprintln!(
+            "lbfgs rosenbrock: {:?}",
+            check_rosenbrock(&mut Lbfgs::default(), 10_000)
+        );
     }
 
     #[test]

@@ -44,7 +44,11 @@ struct Damping {
 
 impl Damping {
     fn raise(&mut self) {
-        self.lambda = if self.lambda == 0.0 { LAMBDA_START_REL } else { self.lambda * self.nu };
+        self.lambda = if self.lambda == 0.0 {
+            LAMBDA_START_REL
+        } else {
+            self.lambda * self.nu
+        };
         self.nu *= 2.0;
     }
 
@@ -100,8 +104,19 @@ impl Minimizer for Newton {
         let n = p.n_dof();
         let mut g = vec![0.0; n];
         let mut e = p.energy_gradient(x, &mut g);
-        let mut rep = Report { status: Status::MaxIterations, iterations: 0, grad_evals: 1, hessian_evals: 0, linear_solves: 0, residual: f64::NAN, energy: e };
-        let mut damp = Damping { lambda: 0.0, nu: 2.0 };
+        let mut rep = Report {
+            status: Status::MaxIterations,
+            iterations: 0,
+            grad_evals: 1,
+            hessian_evals: 0,
+            linear_solves: 0,
+            residual: f64::NAN,
+            energy: e,
+        };
+        let mut damp = Damping {
+            lambda: 0.0,
+            nu: 2.0,
+        };
         let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
         let (mut trial, mut g_trial, mut step) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         loop {
@@ -158,7 +173,8 @@ impl Minimizer for Newton {
                 rep.linear_solves += 1;
                 let slope: f64 = step.iter().zip(&g).map(|(s, gi)| s * gi).sum();
                 // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
-                let predicted = 0.5 * (damp.lambda * scale * step.iter().map(|s| s * s).sum::<f64>() - slope);
+                let predicted =
+                    0.5 * (damp.lambda * scale * step.iter().map(|s| s * s).sum::<f64>() - slope);
                 let mut alpha = 1.0;
                 for _ in 0..MAX_HALVINGS {
                     trial
@@ -195,12 +211,17 @@ impl Minimizer for Newton {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::minimize::lbfgs::test_problems::{check_ill_conditioned_quadratic, check_max_iterations, check_rosenbrock};
+    use crate::minimize::lbfgs::test_problems::{
+        check_ill_conditioned_quadratic, check_max_iterations, check_rosenbrock,
+    };
 
     #[test]
     fn converges_through_the_indefinite_region_of_rosenbrock() {
         let r = check_rosenbrock(&mut Newton::new(), 200);
-        assert!(r.iterations < 100 && r.linear_solves >= r.iterations, "{r:?}");
+        assert!(
+            r.iterations < 100 && r.linear_solves >= r.iterations,
+            "{r:?}"
+        );
     }
 
     #[test]

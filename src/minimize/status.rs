@@ -24,9 +24,14 @@ impl Status {
     }
 
     pub fn parse(s: &str) -> Option<Self> {
-        [Status::Converged, Status::MaxIterations, Status::Stalled, Status::NonFinite]
-            .into_iter()
-            .find(|st| st.as_str() == s)
+        [
+            Status::Converged,
+            Status::MaxIterations,
+            Status::Stalled,
+            Status::NonFinite,
+        ]
+        .into_iter()
+        .find(|st| st.as_str() == s)
     }
 }
 

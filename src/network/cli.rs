@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
+use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 
 use super::error::NetworkError;
@@ -44,7 +44,11 @@ pub struct GenerateArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub z: Option<f64>,
     /// Target cross-linking density L/l_c, dimensionless in (1, 1000]; solves for p or nL².
-    #[arg(long = "l-over-lc", value_name = "L_OVER_LC", allow_negative_numbers = true)]
+    #[arg(
+        long = "l-over-lc",
+        value_name = "L_OVER_LC",
+        allow_negative_numbers = true
+    )]
     pub l_over_lc: Option<f64>,
     /// Random seed (any u64); the same flags and seed give byte-identical files.
     #[arg(long, default_value_t = 0)]
@@ -67,22 +71,36 @@ impl GenerateArgs {
         .flatten()
         .collect();
         let [target] = targets[..] else {
-            bail!("give exactly one of --p, --density, --z, --l-over-lc (got {})", targets.len());
+            bail!(
+                "give exactly one of --p, --density, --z, --l-over-lc (got {})",
+                targets.len()
+            );
         };
         let arch = match self.arch {
             ArchName::Triangular => {
-                let Some(w) = self.w else { bail!("--W is required for --arch triangular (even integer in [4, 4096])") };
+                let Some(w) = self.w else {
+                    bail!("--W is required for --arch triangular (even integer in [4, 4096])")
+                };
                 if w.fract() != 0.0 || w < 0.0 {
-                    return Err(NetworkError::range("W", w, "an even integer in [4, 4096] (triangular lattice)").into());
+                    return Err(NetworkError::range(
+                        "W",
+                        w,
+                        "an even integer in [4, 4096] (triangular lattice)",
+                    )
+                    .into());
                 }
                 Architecture::Triangular { w: w as usize }
             }
             ArchName::Fcc => {
-                let Some(n) = self.n else { bail!("--n is required for --arch fcc (integer in [2, 256])") };
+                let Some(n) = self.n else {
+                    bail!("--n is required for --arch fcc (integer in [2, 256])")
+                };
                 Architecture::Fcc { n }
             }
             ArchName::Mikado => {
-                let Some(w) = self.w else { bail!("--W is required for --arch mikado (real in [1, 1000])") };
+                let Some(w) = self.w else {
+                    bail!("--W is required for --arch mikado (real in [1, 1000])")
+                };
                 Architecture::Mikado { w }
             }
         };
@@ -111,7 +129,10 @@ pub fn run_generate(a: &GenerateArgs) -> Result<()> {
         ("fibernet.arch".to_string(), spec.arch.name().to_string()),
         ("fibernet.params".to_string(), format!("{params},{target}")),
         ("fibernet.seed".to_string(), a.seed.to_string()),
-        ("fibernet.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+        (
+            "fibernet.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
     ];
     write_network(&a.out, &g, &extra)?;
     let s = &g.stats;

@@ -8,7 +8,14 @@ use rand_chacha::ChaCha8Rng;
 
 use super::lattice::Lattice;
 
-const DIRS: [[i64; 3]; 6] = [[1, 1, 0], [1, -1, 0], [1, 0, 1], [1, 0, -1], [0, 1, 1], [0, 1, -1]];
+const DIRS: [[i64; 3]; 6] = [
+    [1, 1, 0],
+    [1, -1, 0],
+    [1, 0, 1],
+    [1, 0, -1],
+    [0, 1, 1],
+    [0, 1, -1],
+];
 
 /// Vertices on the grid of half cells: integer (i, j, k) ∈ [0, 2n)³ with i + j + k even.
 pub(crate) fn lattice(n: usize) -> Lattice {
@@ -26,12 +33,18 @@ pub(crate) fn lattice(n: usize) -> Lattice {
             }
         }
     }
-    let vertices = coords.iter().map(|c| [c[0] as f64 * half, c[1] as f64 * half, c[2] as f64 * half]).collect();
+    let vertices = coords
+        .iter()
+        .map(|c| [c[0] as f64 * half, c[1] as f64 * half, c[2] as f64 * half])
+        .collect();
     let step = |v: usize, dir: usize| {
         let (c, d) = (coords[v], DIRS[dir]);
         let w = |x: usize| (c[x] + d[x]).rem_euclid(m);
         let next = grid[((w(2) * m + w(1)) * m + w(0)) as usize] as usize;
-        (next, [d[0] as f64 * half, d[1] as f64 * half, d[2] as f64 * half])
+        (
+            next,
+            [d[0] as f64 * half, d[1] as f64 * half, d[2] as f64 * half],
+        )
     };
     let side = n as f64 * std::f64::consts::SQRT_2;
     Lattice::new(3, [side; 3], vertices, 6, 3, step)

@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::generate::Generated;
 use super::graph::{Hinge, Network, NodeKind, Segment};
-use crate::io::parquet::{read, write_atomic, Metadata};
+use crate::io::parquet::{Metadata, read, write_atomic};
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 const SHIFTS: [&str; 3] = ["sx", "sy", "sz"];
@@ -22,7 +22,10 @@ fn ids(n: usize) -> Vec<u32> {
 pub fn metadata(g: &Generated, extra: &[(String, String)]) -> Metadata {
     let net = &g.network;
     let s = &g.stats;
-    let boxl: Vec<String> = net.box_lengths[..net.dim].iter().map(|l| format!("{l:?}")).collect();
+    let boxl: Vec<String> = net.box_lengths[..net.dim]
+        .iter()
+        .map(|l| format!("{l:?}"))
+        .collect();
     let mut m = Metadata::new();
     let mut put = |k: &str, v: String| m.insert(format!("fibernet.{k}"), v);
     put("dim", net.dim.to_string());
@@ -61,31 +64,73 @@ pub fn write_network(dir: &Path, g: &Generated, extra: &[(String, String)]) -> R
     let net = &g.network;
     let mut nodes = vec![Column::new("id".into(), ids(net.n_nodes()))];
     for (k, axis) in AXES.iter().enumerate().take(net.dim) {
-        nodes.push(Column::new((*axis).into(), net.positions.iter().map(|x| x[k]).collect::<Vec<f64>>()));
+        nodes.push(Column::new(
+            (*axis).into(),
+            net.positions.iter().map(|x| x[k]).collect::<Vec<f64>>(),
+        ));
     }
-    nodes.push(Column::new("kind".into(), net.kinds.iter().map(|k| k.as_str()).collect::<Vec<&str>>()));
+    nodes.push(Column::new(
+        "kind".into(),
+        net.kinds.iter().map(|k| k.as_str()).collect::<Vec<&str>>(),
+    ));
     let segs = &net.segments;
     let mut seg_cols = vec![
         Column::new("id".into(), ids(segs.len())),
-        Column::new("fiber".into(), segs.iter().map(|s| s.fiber).collect::<Vec<u32>>()),
-        Column::new("node_a".into(), segs.iter().map(|s| s.a).collect::<Vec<u32>>()),
-        Column::new("node_b".into(), segs.iter().map(|s| s.b).collect::<Vec<u32>>()),
+        Column::new(
+            "fiber".into(),
+            segs.iter().map(|s| s.fiber).collect::<Vec<u32>>(),
+        ),
+        Column::new(
+            "node_a".into(),
+            segs.iter().map(|s| s.a).collect::<Vec<u32>>(),
+        ),
+        Column::new(
+            "node_b".into(),
+            segs.iter().map(|s| s.b).collect::<Vec<u32>>(),
+        ),
     ];
     for (k, name) in SHIFTS.iter().enumerate().take(net.dim) {
-        seg_cols.push(Column::new((*name).into(), segs.iter().map(|s| s.shift[k]).collect::<Vec<i32>>()));
+        seg_cols.push(Column::new(
+            (*name).into(),
+            segs.iter().map(|s| s.shift[k]).collect::<Vec<i32>>(),
+        ));
     }
-    seg_cols.push(Column::new("rest_length".into(), segs.iter().map(|s| s.rest_length).collect::<Vec<f64>>()));
+    seg_cols.push(Column::new(
+        "rest_length".into(),
+        segs.iter().map(|s| s.rest_length).collect::<Vec<f64>>(),
+    ));
     let h = &net.hinges;
     let hinge_cols = vec![
-        Column::new("node".into(), h.iter().map(|h| h.node).collect::<Vec<u32>>()),
-        Column::new("segment_in".into(), h.iter().map(|h| h.seg_in).collect::<Vec<u32>>()),
-        Column::new("segment_out".into(), h.iter().map(|h| h.seg_out).collect::<Vec<u32>>()),
+        Column::new(
+            "node".into(),
+            h.iter().map(|h| h.node).collect::<Vec<u32>>(),
+        ),
+        Column::new(
+            "segment_in".into(),
+            h.iter().map(|h| h.seg_in).collect::<Vec<u32>>(),
+        ),
+        Column::new(
+            "segment_out".into(),
+            h.iter().map(|h| h.seg_out).collect::<Vec<u32>>(),
+        ),
     ];
     let meta = metadata(g, extra);
     let table = |n, cols| DataFrame::new(n, cols).context("building a network table");
-    write_atomic(&dir.join("nodes.parquet"), &mut table(net.n_nodes(), nodes)?, &meta)?;
-    write_atomic(&dir.join("segments.parquet"), &mut table(segs.len(), seg_cols)?, &Metadata::new())?;
-    write_atomic(&dir.join("hinges.parquet"), &mut table(h.len(), hinge_cols)?, &Metadata::new())?;
+    write_atomic(
+        &dir.join("nodes.parquet"),
+        &mut table(net.n_nodes(), nodes)?,
+        &meta,
+    )?;
+    write_atomic(
+        &dir.join("segments.parquet"),
+        &mut table(segs.len(), seg_cols)?,
+        &Metadata::new(),
+    )?;
+    write_atomic(
+        &dir.join("hinges.parquet"),
+        &mut table(h.len(), hinge_cols)?,
+        &Metadata::new(),
+    )?;
     Ok(())
 }
 
@@ -98,7 +143,10 @@ pub fn read_network(dir: &Path) -> Result<Network> {
     let (nodes, meta) = read(&dir.join("nodes.parquet"))?;
     let (segs, _) = read(&dir.join("segments.parquet"))?;
     let (hinges, _) = read(&dir.join("hinges.parquet"))?;
-    let get = |k: &str| meta.get(&format!("fibernet.{k}")).with_context(|| format!("metadata fibernet.{k} missing"));
+    let get = |k: &str| {
+        meta.get(&format!("fibernet.{k}"))
+            .with_context(|| format!("metadata fibernet.{k} missing"))
+    };
     let dim: usize = get("dim")?.parse().context("fibernet.dim")?;
     if !(2..=3).contains(&dim) {
         bail!("fibernet.dim = {dim}: must be 2 or 3");
@@ -109,7 +157,10 @@ pub fn read_network(dir: &Path) -> Result<Network> {
     }
     let mut positions = vec![[0.0; 3]; nodes.height()];
     for (k, axis) in AXES.iter().enumerate().take(dim) {
-        for (p, x) in positions.iter_mut().zip(nodes.column(axis)?.f64()?.into_no_null_iter()) {
+        for (p, x) in positions
+            .iter_mut()
+            .zip(nodes.column(axis)?.f64()?.into_no_null_iter())
+        {
             p[k] = x;
         }
     }
@@ -117,22 +168,59 @@ pub fn read_network(dir: &Path) -> Result<Network> {
         .column("kind")?
         .str()?
         .iter()
-        .map(|s| s.and_then(NodeKind::parse).with_context(|| format!("unknown node kind {s:?}")))
+        .map(|s| {
+            s.and_then(NodeKind::parse)
+                .with_context(|| format!("unknown node kind {s:?}"))
+        })
         .collect::<Result<Vec<_>>>()?;
     let mut shifts = vec![[0i32; 3]; segs.height()];
     for (k, name) in SHIFTS.iter().enumerate().take(dim) {
-        for (s, v) in shifts.iter_mut().zip(segs.column(name)?.i32()?.into_no_null_iter()) {
+        for (s, v) in shifts
+            .iter_mut()
+            .zip(segs.column(name)?.i32()?.into_no_null_iter())
+        {
             s[k] = v;
         }
     }
-    let rest: Vec<f64> = segs.column("rest_length")?.f64()?.into_no_null_iter().collect();
-    let (fiber, a, b) = (u32s(&segs, "fiber")?, u32s(&segs, "node_a")?, u32s(&segs, "node_b")?);
-    let segments = (0..segs.height())
-        .map(|i| Segment { fiber: fiber[i], a: a[i], b: b[i], shift: shifts[i], rest_length: rest[i] })
+    let rest: Vec<f64> = segs
+        .column("rest_length")?
+        .f64()?
+        .into_no_null_iter()
         .collect();
-    let (hn, hi, ho) = (u32s(&hinges, "node")?, u32s(&hinges, "segment_in")?, u32s(&hinges, "segment_out")?);
-    let hinges = (0..hn.len()).map(|i| Hinge { node: hn[i], seg_in: hi[i], seg_out: ho[i] }).collect();
-    let net = Network { dim, box_lengths, positions, kinds, segments, hinges };
+    let (fiber, a, b) = (
+        u32s(&segs, "fiber")?,
+        u32s(&segs, "node_a")?,
+        u32s(&segs, "node_b")?,
+    );
+    let segments = (0..segs.height())
+        .map(|i| Segment {
+            fiber: fiber[i],
+            a: a[i],
+            b: b[i],
+            shift: shifts[i],
+            rest_length: rest[i],
+        })
+        .collect();
+    let (hn, hi, ho) = (
+        u32s(&hinges, "node")?,
+        u32s(&hinges, "segment_in")?,
+        u32s(&hinges, "segment_out")?,
+    );
+    let hinges = (0..hn.len())
+        .map(|i| Hinge {
+            node: hn[i],
+            seg_in: hi[i],
+            seg_out: ho[i],
+        })
+        .collect();
+    let net = Network {
+        dim,
+        box_lengths,
+        positions,
+        kinds,
+        segments,
+        hinges,
+    };
     check_indices(&net).with_context(|| format!("reading network {}", dir.display()))?;
     Ok(net)
 }
@@ -149,9 +237,15 @@ fn check_indices(net: &Network) -> Result<()> {
         if h.seg_in >= m || h.seg_out >= m {
             bail!("hinge {k} refers to a segment beyond the {m} segments");
         }
-        let (i, o) = (net.segments[h.seg_in as usize], net.segments[h.seg_out as usize]);
+        let (i, o) = (
+            net.segments[h.seg_in as usize],
+            net.segments[h.seg_out as usize],
+        );
         if i.b != h.node || o.a != h.node || i.fiber != o.fiber {
-            bail!("hinge {k} does not join two consecutive segments of one fiber at node {}", h.node);
+            bail!(
+                "hinge {k} does not join two consecutive segments of one fiber at node {}",
+                h.node
+            );
         }
     }
     Ok(())

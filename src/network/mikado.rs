@@ -11,7 +11,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::pruning::find;
-use super::topology::{image_shift, wrap, Chain, Draft};
+use super::topology::{Chain, Draft, image_shift, wrap};
 
 /// Crossings closer than this along a rod (in units of L) are merged into one node.
 pub const COINCIDENT: f64 = 1e-9;
@@ -34,15 +34,25 @@ pub struct Deposit {
 
 impl Deposit {
     pub fn new(w: f64, rng: ChaCha8Rng) -> Self {
-        Deposit { w, rng, rods: Vec::new() }
+        Deposit {
+            w,
+            rng,
+            rods: Vec::new(),
+        }
     }
 
     /// The first `n` rods, drawing more from the stream if needed.
     pub fn first(&mut self, n: usize) -> &[Rod] {
         while self.rods.len() < n {
-            let (x, y) = (self.w * self.rng.random::<f64>(), self.w * self.rng.random::<f64>());
+            let (x, y) = (
+                self.w * self.rng.random::<f64>(),
+                self.w * self.rng.random::<f64>(),
+            );
             let th = std::f64::consts::PI * self.rng.random::<f64>();
-            self.rods.push(Rod { center: [x, y], dir: [th.cos(), th.sin()] });
+            self.rods.push(Rod {
+                center: [x, y],
+                dir: [th.cos(), th.sin()],
+            });
         }
         &self.rods[..n]
     }
@@ -76,10 +86,19 @@ fn crossings_of(rods: &[Rod], i: usize, j: usize, w: f64, out: &mut Vec<Crossing
     for kx in range(d[0]) {
         for ky in range(d[1]) {
             let p = [a.center[0] - 0.5 * a.dir[0], a.center[1] - 0.5 * a.dir[1]];
-            let q = [b.center[0] + kx as f64 * w - 0.5 * b.dir[0], b.center[1] + ky as f64 * w - 0.5 * b.dir[1]];
+            let q = [
+                b.center[0] + kx as f64 * w - 0.5 * b.dir[0],
+                b.center[1] + ky as f64 * w - 0.5 * b.dir[1],
+            ];
             let r = [q[0] - p[0], q[1] - p[1]];
             let (ns, nt) = (cross(r, b.dir), cross(r, a.dir));
-            let inside = |num: f64| if den > 0.0 { (0.0..=den).contains(&num) } else { (den..=0.0).contains(&num) };
+            let inside = |num: f64| {
+                if den > 0.0 {
+                    (0.0..=den).contains(&num)
+                } else {
+                    (den..=0.0).contains(&num)
+                }
+            };
             if inside(ns) && inside(nt) {
                 let (s, t) = (ns / den, nt / den);
                 out.push(Crossing {
@@ -116,7 +135,11 @@ fn all_crossings(rods: &[Rod], w: f64) -> Vec<Crossing> {
         near.clear();
         for dy in [nc - 1, 0, 1] {
             for dx in [nc - 1, 0, 1] {
-                near.extend(cells[((cy + dy) % nc) * nc + (cx + dx) % nc].iter().filter(|&&j| j as usize > i));
+                near.extend(
+                    cells[((cy + dy) % nc) * nc + (cx + dx) % nc]
+                        .iter()
+                        .filter(|&&j| j as usize > i),
+                );
             }
         }
         near.sort_unstable();
@@ -135,7 +158,10 @@ pub(crate) fn draft(rods: &[Rod], w: f64) -> Draft {
     // On every rod: (arc, crossing, point unwrapped in the rod's frame).
     let mut along: Vec<Vec<(f64, u32, [f64; 2])>> = vec![Vec::new(); rods.len()];
     for (k, c) in xs.iter().enumerate() {
-        let pj = [c.point_i[0] - c.image[0] as f64 * w, c.point_i[1] - c.image[1] as f64 * w];
+        let pj = [
+            c.point_i[0] - c.image[0] as f64 * w,
+            c.point_i[1] - c.image[1] as f64 * w,
+        ];
         along[c.rods[0]].push((c.arc[0], k as u32, c.point_i));
         along[c.rods[1]].push((c.arc[1], k as u32, pj));
     }
@@ -149,11 +175,18 @@ pub(crate) fn draft(rods: &[Rod], w: f64) -> Draft {
             }
         }
     }
-    let positions: Vec<[f64; 3]> =
-        xs.iter().map(|c| wrap([c.point_i[0], c.point_i[1], 0.0], box_lengths, 2).0).collect();
+    let positions: Vec<[f64; 3]> = xs
+        .iter()
+        .map(|c| wrap([c.point_i[0], c.point_i[1], 0.0], box_lengths, 2).0)
+        .collect();
     let mut chains = Vec::new();
     for (rod, list) in along.iter().enumerate() {
-        let mut chain = Chain { line: rod as u32, nodes: Vec::new(), shifts: Vec::new(), closed: false };
+        let mut chain = Chain {
+            line: rod as u32,
+            nodes: Vec::new(),
+            shifts: Vec::new(),
+            closed: false,
+        };
         let mut prev: Option<(u32, [f64; 2])> = None;
         for &(_, k, pt) in list {
             let node = find(&mut parent, k);
@@ -161,7 +194,13 @@ pub(crate) fn draft(rods: &[Rod], w: f64) -> Draft {
                 Some((pn, _)) if pn == node => continue,
                 Some((pn, pp)) => {
                     let d = [pt[0] - pp[0], pt[1] - pp[1], 0.0];
-                    chain.shifts.push(image_shift(positions[pn as usize], positions[node as usize], d, box_lengths, 2));
+                    chain.shifts.push(image_shift(
+                        positions[pn as usize],
+                        positions[node as usize],
+                        d,
+                        box_lengths,
+                        2,
+                    ));
                 }
                 None => {}
             }
@@ -172,7 +211,12 @@ pub(crate) fn draft(rods: &[Rod], w: f64) -> Draft {
             chains.push(chain);
         }
     }
-    Draft { dim: 2, box_lengths, positions, chains }
+    Draft {
+        dim: 2,
+        box_lengths,
+        positions,
+        chains,
+    }
 }
 
 #[cfg(test)]
@@ -181,15 +225,23 @@ mod tests {
     use rand::SeedableRng;
 
     fn rod(cx: f64, cy: f64, th: f64) -> Rod {
-        Rod { center: [cx, cy], dir: [th.cos(), th.sin()] }
+        Rod {
+            center: [cx, cy],
+            dir: [th.cos(), th.sin()],
+        }
     }
 
     #[test]
     fn cell_list_finds_the_same_crossings_as_all_pairs() {
         let w = 7.0;
-        let rods = Deposit::new(w, ChaCha8Rng::seed_from_u64(5)).first(300).to_vec();
+        let rods = Deposit::new(w, ChaCha8Rng::seed_from_u64(5))
+            .first(300)
+            .to_vec();
         let key = |xs: Vec<Crossing>| {
-            let mut k: Vec<(usize, usize, i32, i32)> = xs.iter().map(|c| (c.rods[0], c.rods[1], c.image[0], c.image[1])).collect();
+            let mut k: Vec<(usize, usize, i32, i32)> = xs
+                .iter()
+                .map(|c| (c.rods[0], c.rods[1], c.image[0], c.image[1]))
+                .collect();
             k.sort();
             k
         };
@@ -220,7 +272,10 @@ mod tests {
     #[test]
     fn crossing_at_a_box_corner_is_found_once() {
         let w = 4.0;
-        let rods = [rod(0.1, 0.1, std::f64::consts::FRAC_PI_4), rod(3.9, 0.1, 3.0 * std::f64::consts::FRAC_PI_4)];
+        let rods = [
+            rod(0.1, 0.1, std::f64::consts::FRAC_PI_4),
+            rod(3.9, 0.1, 3.0 * std::f64::consts::FRAC_PI_4),
+        ];
         let xs = all_crossings(&rods, w);
         assert_eq!(xs.len(), 1);
         let (x, _) = wrap([xs[0].point_i[0], xs[0].point_i[1], 0.0], [w, w, 1.0], 2);
@@ -239,13 +294,22 @@ mod tests {
         images.sort();
         assert_eq!(images, vec![[0, 0], [1, 0]]);
         let d = draft(&rods, w);
-        assert!(d.chains.iter().all(|c| c.n_bonds() == 1 && c.nodes[0] != c.nodes[1]));
+        assert!(
+            d.chains
+                .iter()
+                .all(|c| c.n_bonds() == 1 && c.nodes[0] != c.nodes[1])
+        );
     }
 
     #[test]
     fn coincident_crossings_merge_into_one_node() {
         // Three rods through (2, 2): the three crossings are one cross-link.
-        let rods = [rod(2.0, 2.0, 0.0), rod(2.0, 2.0, 1.0), rod(2.0, 2.0, 2.0), rod(2.3, 2.0, 1.5)];
+        let rods = [
+            rod(2.0, 2.0, 0.0),
+            rod(2.0, 2.0, 1.0),
+            rod(2.0, 2.0, 2.0),
+            rod(2.3, 2.0, 1.5),
+        ];
         let d = draft(&rods, 5.0);
         let on0 = &d.chains.iter().find(|c| c.line == 0).unwrap().nodes;
         assert_eq!(on0.len(), 2, "{on0:?}");

@@ -14,8 +14,8 @@ pub mod stats;
 mod topology;
 mod triangular;
 
-pub use cli::{run_generate, GenerateArgs};
+pub use cli::{GenerateArgs, run_generate};
 pub use error::NetworkError;
-pub use generate::{generate, Generated};
+pub use generate::{Generated, generate};
 pub use spec::{Architecture, NetworkSpec, Target};
 pub use stats::NetworkStats;

@@ -61,7 +61,12 @@ pub(crate) fn prune_dangling(d: &mut Draft) {
             if c.closed {
                 return c;
             }
-            Chain { line: c.line, nodes: c.nodes[lo..=hi].to_vec(), shifts: c.shifts[lo..hi].to_vec(), closed: false }
+            Chain {
+                line: c.line,
+                nodes: c.nodes[lo..=hi].to_vec(),
+                shifts: c.shifts[lo..hi].to_vec(),
+                closed: false,
+            }
         })
         .collect();
 }
@@ -94,8 +99,11 @@ pub(crate) fn keep_largest_component(d: &mut Draft) {
         bonds[r as usize] += c.n_bonds();
     }
     // max_by_key returns the last maximum; scan in reverse so the lowest root wins ties.
-    let Some(best) = (0..bonds.len()).rev().max_by_key(|&r| bonds[r]) else { return };
-    d.chains.retain(|c| find(&mut parent, c.nodes[0]) as usize == best);
+    let Some(best) = (0..bonds.len()).rev().max_by_key(|&r| bonds[r]) else {
+        return;
+    };
+    d.chains
+        .retain(|c| find(&mut parent, c.nodes[0]) as usize == best);
 }
 
 /// Number of distinct lines (fibers of the original lattice or rods) through every node.
@@ -117,7 +125,16 @@ fn lines_through(d: &Draft) -> Vec<u8> {
 
 /// Lattices: a node that no longer joins two lines is a phantom node of its fiber.
 pub(crate) fn lattice_kinds(d: &Draft) -> Vec<NodeKind> {
-    lines_through(d).into_iter().map(|n| if n >= 2 { NodeKind::Crosslink } else { NodeKind::Phantom }).collect()
+    lines_through(d)
+        .into_iter()
+        .map(|n| {
+            if n >= 2 {
+                NodeKind::Crosslink
+            } else {
+                NodeKind::Phantom
+            }
+        })
+        .collect()
 }
 
 /// Mikado: a crossing whose partner rod was removed stops being a cross-link; its two bonds
@@ -126,7 +143,9 @@ pub(crate) fn merge_single_rod_nodes(d: &mut Draft) -> Vec<NodeKind> {
     let count = lines_through(d);
     for c in &mut d.chains {
         let n = c.nodes.len();
-        let keep: Vec<bool> = (0..n).map(|k| k == 0 || k == n - 1 || count[c.nodes[k] as usize] >= 2).collect();
+        let keep: Vec<bool> = (0..n)
+            .map(|k| k == 0 || k == n - 1 || count[c.nodes[k] as usize] >= 2)
+            .collect();
         let (mut nodes, mut shifts) = (vec![c.nodes[0]], Vec::new());
         let mut acc = [0i32; 3];
         for k in 1..n {
@@ -149,17 +168,36 @@ mod tests {
     use super::*;
 
     fn open(line: u32, nodes: &[u32]) -> Chain {
-        Chain { line, nodes: nodes.to_vec(), shifts: vec![[0; 3]; nodes.len() - 1], closed: false }
+        Chain {
+            line,
+            nodes: nodes.to_vec(),
+            shifts: vec![[0; 3]; nodes.len() - 1],
+            closed: false,
+        }
     }
 
     fn draft(n: usize, chains: Vec<Chain>) -> Draft {
-        Draft { dim: 2, box_lengths: [10.0, 10.0, 1.0], positions: vec![[0.0; 3]; n], chains }
+        Draft {
+            dim: 2,
+            box_lengths: [10.0, 10.0, 1.0],
+            positions: vec![[0.0; 3]; n],
+            chains,
+        }
     }
 
     #[test]
     fn pruning_cascades_across_fibers() {
         // A triangle 0-1-2 (three fibers) with a tail 2-3-4 and a side branch 3-5.
-        let mut d = draft(6, vec![open(0, &[0, 1]), open(1, &[1, 2]), open(2, &[2, 0]), open(3, &[2, 3, 4]), open(4, &[3, 5])]);
+        let mut d = draft(
+            6,
+            vec![
+                open(0, &[0, 1]),
+                open(1, &[1, 2]),
+                open(2, &[2, 0]),
+                open(3, &[2, 3, 4]),
+                open(4, &[3, 5]),
+            ],
+        );
         prune_dangling(&mut d);
         assert_eq!(d.chains.len(), 3);
         assert!(degrees(&d).iter().all(|&k| k != 1));
@@ -167,7 +205,19 @@ mod tests {
 
     #[test]
     fn a_lone_chain_vanishes_and_the_largest_component_stays() {
-        let mut d = draft(9, vec![open(0, &[0, 1, 2]), open(1, &[3, 4]), open(2, &[4, 5]), open(3, &[5, 3]), open(4, &[6, 7]), open(5, &[7, 8]), open(6, &[8, 6]), open(7, &[6, 8])]);
+        let mut d = draft(
+            9,
+            vec![
+                open(0, &[0, 1, 2]),
+                open(1, &[3, 4]),
+                open(2, &[4, 5]),
+                open(3, &[5, 3]),
+                open(4, &[6, 7]),
+                open(5, &[7, 8]),
+                open(6, &[8, 6]),
+                open(7, &[6, 8]),
+            ],
+        );
         prune_dangling(&mut d);
         keep_largest_component(&mut d);
         let lines: Vec<u32> = d.chains.iter().map(|c| c.line).collect();
@@ -176,7 +226,18 @@ mod tests {
 
     #[test]
     fn merging_a_lost_crossing_sums_the_shifts() {
-        let mut d = draft(4, vec![Chain { line: 0, nodes: vec![0, 1, 2, 3], shifts: vec![[1, 0, 0], [0, 1, 0], [0, 0, 0]], closed: false }, open(1, &[3, 0])]);
+        let mut d = draft(
+            4,
+            vec![
+                Chain {
+                    line: 0,
+                    nodes: vec![0, 1, 2, 3],
+                    shifts: vec![[1, 0, 0], [0, 1, 0], [0, 0, 0]],
+                    closed: false,
+                },
+                open(1, &[3, 0]),
+            ],
+        );
         let kinds = merge_single_rod_nodes(&mut d);
         assert_eq!(d.chains[0].nodes, vec![0, 3]);
         assert_eq!(d.chains[0].shifts, vec![[1, 1, 0]]);

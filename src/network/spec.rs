@@ -81,32 +81,60 @@ impl NetworkSpec {
         match self.arch {
             Architecture::Triangular { w } => {
                 if w < 4 || w % 2 != 0 || w > 4096 {
-                    return Err(NetworkError::range("W", w, "an even integer in [4, 4096] (triangular lattice)"));
+                    return Err(NetworkError::range(
+                        "W",
+                        w,
+                        "an even integer in [4, 4096] (triangular lattice)",
+                    ));
                 }
             }
             Architecture::Fcc { n } => {
                 if !(2..=256).contains(&n) {
-                    return Err(NetworkError::range("n", n, "an integer in [2, 256] (FCC cells per side)"));
+                    return Err(NetworkError::range(
+                        "n",
+                        n,
+                        "an integer in [2, 256] (FCC cells per side)",
+                    ));
                 }
             }
             Architecture::Mikado { w } => {
                 if !(w.is_finite() && (1.0..=1000.0).contains(&w)) {
-                    return Err(NetworkError::range("W", w, "a box side in [1, 1000] rod lengths (Mikado)"));
+                    return Err(NetworkError::range(
+                        "W",
+                        w,
+                        "a box side in [1, 1000] rod lengths (Mikado)",
+                    ));
                 }
             }
         }
         let lattice = self.arch.is_lattice();
         match self.target {
-            Target::P(p) if !lattice => Err(NetworkError::range("p", p, "p is for lattices only; use density for Mikado")),
-            Target::P(p) if !(p > 0.0 && p <= 1.0) => Err(NetworkError::range("p", p, "a bond probability in (0, 1]")),
-            Target::Density(d) if lattice => Err(NetworkError::range("density", d, "density is for Mikado only; use p for lattices")),
-            Target::Density(d) if !(d > 0.0 && d <= MAX_DENSITY) => {
-                Err(NetworkError::range("density", d, "a rod density nL^2 in (0, 100]"))
+            Target::P(p) if !lattice => Err(NetworkError::range(
+                "p",
+                p,
+                "p is for lattices only; use density for Mikado",
+            )),
+            Target::P(p) if !(p > 0.0 && p <= 1.0) => {
+                Err(NetworkError::range("p", p, "a bond probability in (0, 1]"))
             }
-            Target::Z(z) if !(z > 2.0 && z < 4.0) => Err(NetworkError::range("z", z, "a mean connectivity in (2, 4)")),
-            Target::LOverLc(x) if !(x > 1.0 && x <= 1000.0) => {
-                Err(NetworkError::range("L/l_c", x, "a cross-linking density in (1, 1000]"))
+            Target::Density(d) if lattice => Err(NetworkError::range(
+                "density",
+                d,
+                "density is for Mikado only; use p for lattices",
+            )),
+            Target::Density(d) if !(d > 0.0 && d <= MAX_DENSITY) => Err(NetworkError::range(
+                "density",
+                d,
+                "a rod density nL^2 in (0, 100]",
+            )),
+            Target::Z(z) if !(z > 2.0 && z < 4.0) => {
+                Err(NetworkError::range("z", z, "a mean connectivity in (2, 4)"))
             }
+            Target::LOverLc(x) if !(x > 1.0 && x <= 1000.0) => Err(NetworkError::range(
+                "L/l_c",
+                x,
+                "a cross-linking density in (1, 1000]",
+            )),
             _ => Ok(()),
         }
     }
@@ -117,13 +145,19 @@ mod tests {
     use super::*;
 
     fn err(arch: Architecture, target: Target) -> String {
-        NetworkSpec { arch, target }.validate().unwrap_err().to_string()
+        NetworkSpec { arch, target }
+            .validate()
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
     fn bad_input_names_parameter_and_range() {
         let tri = Architecture::Triangular { w: 16 };
-        assert!(err(tri, Target::P(0.0)).contains("p = 0") && err(tri, Target::P(0.0)).contains("(0, 1]"));
+        assert!(
+            err(tri, Target::P(0.0)).contains("p = 0")
+                && err(tri, Target::P(0.0)).contains("(0, 1]")
+        );
         assert!(err(tri, Target::P(1.5)).contains("(0, 1]"));
         assert!(err(tri, Target::P(f64::NAN)).contains("p = NaN"));
         assert!(err(Architecture::Triangular { w: 15 }, Target::P(0.8)).contains("W = 15"));
@@ -134,6 +168,13 @@ mod tests {
         assert!(err(Architecture::Mikado { w: 8.0 }, Target::P(0.5)).contains("lattices only"));
         assert!(err(tri, Target::Density(5.0)).contains("Mikado only"));
         assert!(err(tri, Target::Z(4.5)).contains("(2, 4)"));
-        assert!(NetworkSpec { arch: tri, target: Target::P(1.0) }.validate().is_ok());
+        assert!(
+            NetworkSpec {
+                arch: tri,
+                target: Target::P(1.0)
+            }
+            .validate()
+            .is_ok()
+        );
     }
 }

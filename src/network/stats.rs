@@ -43,8 +43,12 @@ pub fn fiber_totals(net: &Network) -> Vec<(f64, usize)> {
         .chunk_by(|x, y| x.fiber == y.fiber)
         .map(|segs| {
             let closed = segs[segs.len() - 1].b == segs[0].a;
-            let nodes = std::iter::once(segs[0].a).chain(segs.iter().map(|s| s.b)).skip(closed as usize);
-            let crosslinks = nodes.filter(|&v| net.kinds[v as usize] == NodeKind::Crosslink).count();
+            let nodes = std::iter::once(segs[0].a)
+                .chain(segs.iter().map(|s| s.b))
+                .skip(closed as usize);
+            let crosslinks = nodes
+                .filter(|&v| net.kinds[v as usize] == NodeKind::Crosslink)
+                .count();
             (segs.iter().map(|s| s.rest_length).sum(), crosslinks)
         })
         .collect()
@@ -75,13 +79,19 @@ pub fn measure(net: &Network, lattice_bonds: Option<usize>, density: Option<f64>
         degree[s.b as usize] += 1;
     }
     let n_crosslinks = count(NodeKind::Crosslink);
-    let strands: usize = (0..net.n_nodes()).filter(|&v| net.kinds[v] == NodeKind::Crosslink).map(|v| degree[v]).sum();
+    let strands: usize = (0..net.n_nodes())
+        .filter(|&v| net.kinds[v] == NodeKind::Crosslink)
+        .map(|v| degree[v])
+        .sum();
     let fibers = fiber_totals(net);
     let total_length: f64 = fibers.iter().map(|f| f.0).sum();
     let (fiber_length, l_c) = match density {
         None => {
             let n_strands: usize = fibers.iter().map(|f| f.1.saturating_sub(1)).sum();
-            (total_length / fibers.len() as f64, total_length / n_strands as f64)
+            (
+                total_length / fibers.len() as f64,
+                total_length / n_strands as f64,
+            )
         }
         Some(_) => {
             let per_rod = fibers.iter().map(|f| f.1).sum::<usize>() as f64 / fibers.len() as f64;

@@ -27,7 +27,10 @@ impl Chain {
     /// The bonds as (node_a, node_b, shift).
     pub fn bonds(&self) -> impl Iterator<Item = (u32, u32, [i32; 3])> + '_ {
         let n = self.nodes.len();
-        self.shifts.iter().enumerate().map(move |(k, &s)| (self.nodes[k], self.nodes[(k + 1) % n], s))
+        self.shifts
+            .iter()
+            .enumerate()
+            .map(move |(k, &s)| (self.nodes[k], self.nodes[(k + 1) % n], s))
     }
 }
 
@@ -55,7 +58,13 @@ pub(crate) fn wrap(x: [f64; 3], box_lengths: [f64; 3], dim: usize) -> ([f64; 3],
 }
 
 /// Integer image shift s with `xb − xa + s·L ≈ d` for a bond whose true vector is `d`.
-pub(crate) fn image_shift(xa: [f64; 3], xb: [f64; 3], d: [f64; 3], box_lengths: [f64; 3], dim: usize) -> [i32; 3] {
+pub(crate) fn image_shift(
+    xa: [f64; 3],
+    xb: [f64; 3],
+    d: [f64; 3],
+    box_lengths: [f64; 3],
+    dim: usize,
+) -> [i32; 3] {
     let mut s = [0i32; 3];
     for k in 0..dim {
         s[k] = ((d[k] - (xb[k] - xa[k])) / box_lengths[k]).round() as i32;
@@ -65,17 +74,32 @@ pub(crate) fn image_shift(xa: [f64; 3], xb: [f64; 3], d: [f64; 3], box_lengths: 
 
 /// Split a periodic lattice line into chains of consecutive present bonds.
 /// `nodes[k] → nodes[k+1 mod n]` is bond k with shift `shifts[k]`.
-pub(crate) fn runs_of_line(line: u32, nodes: &[u32], shifts: &[[i32; 3]], present: &[bool]) -> Vec<Chain> {
+pub(crate) fn runs_of_line(
+    line: u32,
+    nodes: &[u32],
+    shifts: &[[i32; 3]],
+    present: &[bool],
+) -> Vec<Chain> {
     let n = nodes.len();
     let Some(first_gap) = present.iter().position(|&b| !b) else {
-        return vec![Chain { line, nodes: nodes.to_vec(), shifts: shifts.to_vec(), closed: true }];
+        return vec![Chain {
+            line,
+            nodes: nodes.to_vec(),
+            shifts: shifts.to_vec(),
+            closed: true,
+        }];
     };
     let mut out = Vec::new();
     let mut current: Option<Chain> = None;
     for step in 1..=n {
         let k = (first_gap + step) % n;
         if present[k] {
-            let c = current.get_or_insert_with(|| Chain { line, nodes: vec![nodes[k]], shifts: vec![], closed: false });
+            let c = current.get_or_insert_with(|| Chain {
+                line,
+                nodes: vec![nodes[k]],
+                shifts: vec![],
+                closed: false,
+            });
             c.nodes.push(nodes[(k + 1) % n]);
             c.shifts.push(shifts[k]);
         } else if let Some(c) = current.take() {
@@ -118,14 +142,26 @@ pub(crate) fn build_network(d: &Draft, kinds: &[NodeKind]) -> Network {
             let (a, b) = (new_id[a as usize], new_id[b as usize]);
             let m = add_midpoint(&mut net, fiber as u32, a, b, shift);
             let s = net.segments.len() as u32;
-            net.hinges.push(Hinge { node: m, seg_in: s - 2, seg_out: s - 1 });
+            net.hinges.push(Hinge {
+                node: m,
+                seg_in: s - 2,
+                seg_out: s - 1,
+            });
             if s - 2 > first_seg {
-                net.hinges.push(Hinge { node: a, seg_in: s - 3, seg_out: s - 2 });
+                net.hinges.push(Hinge {
+                    node: a,
+                    seg_in: s - 3,
+                    seg_out: s - 2,
+                });
             }
         }
         if c.closed {
             let last = net.segments.len() as u32 - 1;
-            net.hinges.push(Hinge { node: net.segments[first_seg as usize].a, seg_in: last, seg_out: first_seg });
+            net.hinges.push(Hinge {
+                node: net.segments[first_seg as usize].a,
+                seg_in: last,
+                seg_out: first_seg,
+            });
         }
     }
     net
@@ -133,7 +169,13 @@ pub(crate) fn build_network(d: &Draft, kinds: &[NodeKind]) -> Network {
 
 /// Split bond a → b (image shift `shift`) at its midpoint; pushes the two segments.
 fn add_midpoint(net: &mut Network, fiber: u32, a: u32, b: u32, shift: [i32; 3]) -> u32 {
-    let d = net.reference_vector(&Segment { fiber, a, b, shift, rest_length: 0.0 });
+    let d = net.reference_vector(&Segment {
+        fiber,
+        a,
+        b,
+        shift,
+        rest_length: 0.0,
+    });
     let xa = net.positions[a as usize];
     let half = [xa[0] + 0.5 * d[0], xa[1] + 0.5 * d[1], xa[2] + 0.5 * d[2]];
     let (xm, s1) = wrap(half, net.box_lengths, net.dim);
@@ -142,7 +184,13 @@ fn add_midpoint(net: &mut Network, fiber: u32, a: u32, b: u32, shift: [i32; 3]) 
     net.kinds.push(NodeKind::Midpoint);
     let s2 = [shift[0] - s1[0], shift[1] - s1[1], shift[2] - s1[2]];
     for (p, q, s) in [(a, m, s1), (m, b, s2)] {
-        let mut seg = Segment { fiber, a: p, b: q, shift: s, rest_length: 0.0 };
+        let mut seg = Segment {
+            fiber,
+            a: p,
+            b: q,
+            shift: s,
+            rest_length: 0.0,
+        };
         let v = net.reference_vector(&seg);
         seg.rest_length = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
         net.segments.push(seg);
@@ -163,7 +211,10 @@ mod tests {
         assert_eq!(r[0].nodes, vec![2, 3, 4, 0, 1]);
         assert!(!r[0].closed && r[0].line == 7);
         let r = runs_of_line(0, &nodes, &shifts, &[true, false, true, false, false]);
-        assert_eq!(r.iter().map(|c| c.nodes.clone()).collect::<Vec<_>>(), vec![vec![2, 3], vec![0, 1]]);
+        assert_eq!(
+            r.iter().map(|c| c.nodes.clone()).collect::<Vec<_>>(),
+            vec![vec![2, 3], vec![0, 1]]
+        );
         assert!(runs_of_line(0, &nodes, &shifts, &[true; 5])[0].closed);
     }
 
@@ -182,7 +233,12 @@ mod tests {
             dim: 2,
             box_lengths: [3.0, 3.0, 1.0],
             positions: vec![[0.5, 0.5, 0.0], [1.5, 0.5, 0.0], [2.5, 0.5, 0.0]],
-            chains: vec![Chain { line: 0, nodes: vec![0, 1, 2], shifts: vec![[0; 3], [0; 3], [1, 0, 0]], closed: true }],
+            chains: vec![Chain {
+                line: 0,
+                nodes: vec![0, 1, 2],
+                shifts: vec![[0; 3], [0; 3], [1, 0, 0]],
+                closed: true,
+            }],
         };
         let net = build_network(&d, &[NodeKind::Phantom; 3]);
         assert_eq!(net.segments.len(), 6);

@@ -25,7 +25,14 @@ pub(crate) fn lattice(w: usize) -> Lattice {
             _ => (idx(i + w - 1 + odd, j + 1), [-0.5, H, 0.0]),
         }
     };
-    Lattice::new(2, [w as f64, w as f64 * H, 1.0], vertices.collect(), 3, 2, step)
+    Lattice::new(
+        2,
+        [w as f64, w as f64 * H, 1.0],
+        vertices.collect(),
+        3,
+        2,
+        step,
+    )
 }
 
 /// One uniformly chosen fiber of the three passes as a phantom; the other two cross-link.
@@ -41,7 +48,13 @@ mod tests {
     #[test]
     fn line_counts_and_lengths() {
         let lat = lattice(8);
-        let by_dir = |d| lat.lines.iter().filter(|l| l.dir == d).map(|l| l.vertices.len()).collect::<Vec<_>>();
+        let by_dir = |d| {
+            lat.lines
+                .iter()
+                .filter(|l| l.dir == d)
+                .map(|l| l.vertices.len())
+                .collect::<Vec<_>>()
+        };
         assert_eq!(by_dir(0), vec![8; 8]);
         assert_eq!(by_dir(1), vec![16; 4]);
         assert_eq!(by_dir(2), vec![16; 4]);

@@ -250,7 +250,10 @@ pub enum Need {
     /// Strain sweeps of `network` under `protocol` (at all its κ̃), extraction and fit.
     Sweep { network: String, protocol: String },
     /// Linear modulus G of `network` at these κ̃ only (no sweep).
-    Linear { network: String, kappa_tilde: Vec<f64> },
+    Linear {
+        network: String,
+        kappa_tilde: Vec<f64>,
+    },
     /// Realization 0 of `network` drawn undeformed and relaxed at shear `gamma` (κ̃ = 1e-3).
     View { network: String, gamma: f64 },
 }

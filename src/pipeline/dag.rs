@@ -71,7 +71,13 @@ impl Dag {
             let inputs: Vec<usize> = task.inputs.iter().map(|n| position[index[n]]).collect();
             let input_keys: Vec<String> = inputs.iter().map(|&j| nodes[j].key.clone()).collect();
             let key = task_key(&task.stage, version, &task.params, &input_keys);
-            nodes.push(Node { task, version, key, inputs, input_keys });
+            nodes.push(Node {
+                task,
+                version,
+                key,
+                inputs,
+                input_keys,
+            });
         }
         Ok(Dag { nodes })
     }
@@ -101,7 +107,14 @@ impl Dag {
     pub fn render(&self) -> String {
         let mut out = String::new();
         for n in &self.nodes {
-            let _ = writeln!(out, "{}  [{} v{}] {}", n.task.name, n.task.stage, n.version, &n.key[..12]);
+            let _ = writeln!(
+                out,
+                "{}  [{} v{}] {}",
+                n.task.name,
+                n.task.stage,
+                n.version,
+                &n.key[..12]
+            );
             for i in &n.task.inputs {
                 let _ = writeln!(out, "    <- {i}");
             }
@@ -110,7 +123,13 @@ impl Dag {
     }
 }
 
-fn visit(i: usize, tasks: &[Task], index: &HashMap<String, usize>, mark: &mut [u8], order: &mut Vec<usize>) -> Result<()> {
+fn visit(
+    i: usize,
+    tasks: &[Task],
+    index: &HashMap<String, usize>,
+    mark: &mut [u8],
+    order: &mut Vec<usize>,
+) -> Result<()> {
     match mark[i] {
         2 => return Ok(()),
         1 => bail!("the task graph has a cycle through `{}`", tasks[i].name),
@@ -119,7 +138,10 @@ fn visit(i: usize, tasks: &[Task], index: &HashMap<String, usize>, mark: &mut [u
     mark[i] = 1;
     for input in &tasks[i].inputs {
         let Some(&j) = index.get(input) else {
-            bail!("task `{}` needs `{input}`, which no task provides", tasks[i].name);
+            bail!(
+                "task `{}` needs `{input}`, which no task provides",
+                tasks[i].name
+            );
         };
         visit(j, tasks, index, mark, order)?;
     }
@@ -148,7 +170,12 @@ mod tests {
     }
 
     fn task(name: &str, inputs: &[&str]) -> Task {
-        Task { name: name.into(), stage: "noop".into(), params: Params::new(), inputs: inputs.iter().map(|s| s.to_string()).collect() }
+        Task {
+            name: name.into(),
+            stage: "noop".into(),
+            params: Params::new(),
+            inputs: inputs.iter().map(|s| s.to_string()).collect(),
+        }
     }
 
     fn registry() -> Registry {
@@ -159,7 +186,11 @@ mod tests {
 
     #[test]
     fn inputs_come_first_and_keys_chain() {
-        let dag = Dag::new(vec![task("c", &["b"]), task("b", &["a"]), task("a", &[])], &registry()).unwrap();
+        let dag = Dag::new(
+            vec![task("c", &["b"]), task("b", &["a"]), task("a", &[])],
+            &registry(),
+        )
+        .unwrap();
         let names: Vec<_> = dag.nodes.iter().map(|n| n.task.name.as_str()).collect();
         assert_eq!(names, ["a", "b", "c"]);
         assert_eq!(dag.nodes[2].input_keys, [dag.nodes[1].key.clone()]);
@@ -169,17 +200,41 @@ mod tests {
     #[test]
     fn cycles_missing_inputs_and_duplicates_are_errors() {
         let r = registry();
-        assert!(Dag::new(vec![task("a", &["b"]), task("b", &["a"])], &r).unwrap_err().to_string().contains("cycle"));
-        assert!(Dag::new(vec![task("a", &["z"])], &r).unwrap_err().to_string().contains("`z`"));
-        assert!(Dag::new(vec![task("a", &[]), task("a", &[])], &r).unwrap_err().to_string().contains("two tasks"));
+        assert!(
+            Dag::new(vec![task("a", &["b"]), task("b", &["a"])], &r)
+                .unwrap_err()
+                .to_string()
+                .contains("cycle")
+        );
+        assert!(
+            Dag::new(vec![task("a", &["z"])], &r)
+                .unwrap_err()
+                .to_string()
+                .contains("`z`")
+        );
+        assert!(
+            Dag::new(vec![task("a", &[]), task("a", &[])], &r)
+                .unwrap_err()
+                .to_string()
+                .contains("two tasks")
+        );
         let mut t = task("a", &[]);
         t.stage = "missing".into();
-        assert!(Dag::new(vec![t], &r).unwrap_err().to_string().contains("not available"));
+        assert!(
+            Dag::new(vec![t], &r)
+                .unwrap_err()
+                .to_string()
+                .contains("not available")
+        );
     }
 
     #[test]
     fn closure_takes_ancestors_only() {
-        let dag = Dag::new(vec![task("a", &[]), task("b", &["a"]), task("c", &["a"])], &registry()).unwrap();
+        let dag = Dag::new(
+            vec![task("a", &[]), task("b", &["a"]), task("c", &["a"])],
+            &registry(),
+        )
+        .unwrap();
         assert_eq!(dag.closure(|n| n.task.name == "b"), [true, true, false]);
     }
 }

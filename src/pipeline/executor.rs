@@ -49,12 +49,23 @@ pub fn stale(dag: &Dag, store: &Store, selected: &[bool], force: bool) -> Vec<(u
 }
 
 /// Run the stale tasks among `selected`, then publish the tidy tables.
-pub fn run(dag: &Dag, registry: &Registry, store: &Store, selected: &[bool], opts: &RunOptions) -> Result<RunSummary> {
+pub fn run(
+    dag: &Dag,
+    registry: &Registry,
+    store: &Store,
+    selected: &[bool],
+    opts: &RunOptions,
+) -> Result<RunSummary> {
     let todo = stale(dag, store, selected, opts.force);
     let mut wave_of = vec![None::<usize>; dag.nodes.len()];
     let mut waves: Vec<Vec<usize>> = Vec::new();
     for &(i, _) in &todo {
-        let w = dag.nodes[i].inputs.iter().filter_map(|&j| wave_of[j].map(|w| w + 1)).max().unwrap_or(0);
+        let w = dag.nodes[i]
+            .inputs
+            .iter()
+            .filter_map(|&j| wave_of[j].map(|w| w + 1))
+            .max()
+            .unwrap_or(0);
         wave_of[i] = Some(w);
         if waves.len() <= w {
             waves.resize(w + 1, Vec::new());
@@ -85,7 +96,10 @@ pub fn run(dag: &Dag, registry: &Registry, store: &Store, selected: &[bool], opt
     }
     progress.finish();
     tidy::publish(dag, registry, store)?;
-    let executed = todo.iter().map(|&(i, _)| dag.nodes[i].task.name.clone()).collect();
+    let executed = todo
+        .iter()
+        .map(|&(i, _)| dag.nodes[i].task.name.clone())
+        .collect();
     let cached = selected.iter().filter(|&&s| s).count() - todo.len();
     Ok(RunSummary { executed, cached })
 }
@@ -111,7 +125,14 @@ where
             });
         }
     });
-    slots.into_iter().map(|m| m.into_inner().expect("a task panicked").expect("every task ran")).collect()
+    slots
+        .into_iter()
+        .map(|m| {
+            m.into_inner()
+                .expect("a task panicked")
+                .expect("every task ran")
+        })
+        .collect()
 }
 
 /// Run one task whose inputs are in the store, and store its output.
@@ -122,11 +143,21 @@ pub fn run_one(dag: &Dag, registry: &Registry, store: &Store, node: &Node) -> Re
         .iter()
         .map(|&j| {
             let n = &dag.nodes[j];
-            store.load(&n.task.stage, &n.key).with_context(|| format!("input `{}` of `{name}`", n.task.name))
+            store
+                .load(&n.task.stage, &n.key)
+                .with_context(|| format!("input `{}` of `{name}`", n.task.name))
         })
         .collect::<Result<Vec<_>>>()?;
-    let input_files: Vec<PathBuf> = node.inputs.iter().map(|&j| store.files_dir(&dag.nodes[j].task.stage, &dag.nodes[j].key)).collect();
-    let input_stages: Vec<&str> = node.inputs.iter().map(|&j| dag.nodes[j].task.stage.as_str()).collect();
+    let input_files: Vec<PathBuf> = node
+        .inputs
+        .iter()
+        .map(|&j| store.files_dir(&dag.nodes[j].task.stage, &dag.nodes[j].key))
+        .collect();
+    let input_stages: Vec<&str> = node
+        .inputs
+        .iter()
+        .map(|&j| dag.nodes[j].task.stage.as_str())
+        .collect();
     let staging = store.staging_dir(node)?;
     let ctx = TaskCtx {
         name,
@@ -141,5 +172,7 @@ pub fn run_one(dag: &Dag, registry: &Registry, store: &Store, node: &Node) -> Re
         .get(&node.task.stage)?
         .run(&ctx, &inputs)
         .map_err(|e| anyhow!("task `{name}` failed: {e:#}"))?;
-    store.save(node, &mut df, &staging).with_context(|| format!("storing `{name}`"))
+    store
+        .save(node, &mut df, &staging)
+        .with_context(|| format!("storing `{name}`"))
 }

@@ -12,7 +12,10 @@ pub fn canonical(params: &Params) -> String {
 
 /// Lower-case hex sha256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// The key of a task: a pure function of what determines its result.
@@ -20,7 +23,10 @@ pub fn task_key(stage: &str, version: u32, params: &Params, input_keys: &[String
     let mut doc = Params::new();
     doc.insert("stage".into(), stage.into());
     doc.insert("version".into(), i64::from(version).into());
-    doc.insert("inputs".into(), toml::Value::Array(input_keys.iter().map(|k| k.as_str().into()).collect()));
+    doc.insert(
+        "inputs".into(),
+        toml::Value::Array(input_keys.iter().map(|k| k.as_str().into()).collect()),
+    );
     doc.insert("params".into(), toml::Value::Table(params.clone()));
     sha256_hex(canonical(&doc).as_bytes())
 }
@@ -30,7 +36,10 @@ mod tests {
     use super::*;
 
     fn params(pairs: &[(&str, f64)]) -> Params {
-        pairs.iter().map(|(k, v)| (k.to_string(), toml::Value::Float(*v))).collect()
+        pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), toml::Value::Float(*v)))
+            .collect()
     }
 
     #[test]
@@ -46,13 +55,19 @@ mod tests {
         let base = task_key("s", 1, &p, &["k1".into()]);
         assert_ne!(base, task_key("t", 1, &p, &["k1".into()]));
         assert_ne!(base, task_key("s", 2, &p, &["k1".into()]));
-        assert_ne!(base, task_key("s", 1, &params(&[("p", 0.61)]), &["k1".into()]));
+        assert_ne!(
+            base,
+            task_key("s", 1, &params(&[("p", 0.61)]), &["k1".into()])
+        );
         assert_ne!(base, task_key("s", 1, &p, &["k2".into()]));
         assert_eq!(base.len(), 64);
     }
 
     #[test]
     fn sha256_matches_known_vector() {
-        assert_eq!(sha256_hex(b"abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
     }
 }

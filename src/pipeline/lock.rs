@@ -31,12 +31,18 @@ pub fn acquire(results: &Path, wait: bool) -> Result<RunLock> {
         Ok(()) => {}
         Err(TryLockError::WouldBlock) if wait => {
             eprintln!("waiting: another fibernet run holds {}", path.display());
-            file.lock().with_context(|| format!("locking {}", path.display()))?;
+            file.lock()
+                .with_context(|| format!("locking {}", path.display()))?;
         }
         Err(TryLockError::WouldBlock) => {
-            bail!("another fibernet run holds {}; not waiting (--no-wait)", path.display())
+            bail!(
+                "another fibernet run holds {}; not waiting (--no-wait)",
+                path.display()
+            )
         }
-        Err(TryLockError::Error(e)) => return Err(e).with_context(|| format!("locking {}", path.display())),
+        Err(TryLockError::Error(e)) => {
+            return Err(e).with_context(|| format!("locking {}", path.display()));
+        }
     }
     Ok(RunLock { _file: file })
 }

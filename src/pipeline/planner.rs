@@ -41,7 +41,12 @@ struct Builder {
 impl Builder {
     fn add(&mut self, name: String, stage: &str, params: Params, inputs: Vec<String>) -> String {
         if self.seen.insert(name.clone()) {
-            self.tasks.push(Task { name: name.clone(), stage: stage.into(), params, inputs });
+            self.tasks.push(Task {
+                name: name.clone(),
+                stage: stage.into(),
+                params,
+                inputs,
+            });
         }
         name
     }
@@ -63,7 +68,10 @@ struct SweepFamily {
 
 /// The tasks of a profile, in a deterministic order.
 pub fn plan(cfg: &Config) -> Vec<Task> {
-    let mut b = Builder { tasks: Vec::new(), seen: HashSet::new() };
+    let mut b = Builder {
+        tasks: Vec::new(),
+        seen: HashSet::new(),
+    };
     let generate = |b: &mut Builder, net: &str, r: u32| {
         let n = &cfg.networks[net];
         let (kind, value) = n.target.parts();
@@ -101,7 +109,12 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                         ("max_iter", (pr.max_iter as i64).into()),
                     ]);
                     let sign = if d > 0 { "+1" } else { "-1" };
-                    sweeps.push(b.add(format!("sweep/{network}/r{r}/{protocol}/k{k}/{sign}"), "sweep", p, vec![g.clone()]));
+                    sweeps.push(b.add(
+                        format!("sweep/{network}/r{r}/{protocol}/k{k}/{sign}"),
+                        "sweep",
+                        p,
+                        vec![g.clone()],
+                    ));
                 }
             }
             sweeps_by_k.push((k, sweeps));
@@ -116,10 +129,21 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         };
         let curves: Vec<String> = sweeps_by_k
             .iter()
-            .map(|(k, sweeps)| b.add(format!("curves/{network}/{protocol}/k{k}"), "curves", curve_params(*k), sweeps.clone()))
+            .map(|(k, sweeps)| {
+                b.add(
+                    format!("curves/{network}/{protocol}/k{k}"),
+                    "curves",
+                    curve_params(*k),
+                    sweeps.clone(),
+                )
+            })
             .collect();
         // The κ = 0 curve, when the protocol has one, gives γ_c to every finite-κ̃ extraction.
-        let floppy = pr.kappa_tilde.iter().position(|&k| k == 0.0).map(|i| curves[i].clone());
+        let floppy = pr
+            .kappa_tilde
+            .iter()
+            .position(|&k| k == 0.0)
+            .map(|i| curves[i].clone());
         let mut extracts = Vec::new();
         for ((k, sweeps), c) in sweeps_by_k.iter().zip(&curves) {
             let mut p = cfg.extract.clone();
@@ -127,13 +151,34 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
             let mut inputs = vec![c.clone()];
             inputs.extend(floppy.iter().filter(|f| *f != c).cloned());
             inputs.extend(sweeps.iter().cloned());
-            p.insert("has_floppy".into(), (inputs.len() > sweeps.len() + 1).into());
-            extracts.push(b.add(format!("extract/{network}/{protocol}/k{k}"), "extract", p, inputs));
+            p.insert(
+                "has_floppy".into(),
+                (inputs.len() > sweeps.len() + 1).into(),
+            );
+            extracts.push(b.add(
+                format!("extract/{network}/{protocol}/k{k}"),
+                "extract",
+                p,
+                inputs,
+            ));
         }
         let mut p = cfg.fit.clone();
-        p.extend(params(vec![("set", network.into()), ("protocol", protocol.into()), ("mode", pr.mode.as_str().into())]));
-        let fit = b.add(format!("fit/{network}/{protocol}"), "fit", p, extracts.iter().chain(&curves).cloned().collect());
-        SweepFamily { curves, extracts, fit }
+        p.extend(params(vec![
+            ("set", network.into()),
+            ("protocol", protocol.into()),
+            ("mode", pr.mode.as_str().into()),
+        ]));
+        let fit = b.add(
+            format!("fit/{network}/{protocol}"),
+            "fit",
+            p,
+            extracts.iter().chain(&curves).cloned().collect(),
+        );
+        SweepFamily {
+            curves,
+            extracts,
+            fit,
+        }
     };
     let mut fits = Vec::new();
     let mut global_inputs = Vec::new();
@@ -142,13 +187,25 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         let mut fig_inputs = Vec::new();
         for need in &fig.needs {
             match need {
-                Need::Linear { network, kappa_tilde } => {
+                Need::Linear {
+                    network,
+                    kappa_tilde,
+                } => {
                     for r in 0..cfg.networks[network].realizations {
                         let g = generate(&mut b, network, r);
                         fig_inputs.push(g.clone());
                         for &k in kappa_tilde {
-                            let p = params(vec![("set", network.as_str().into()), ("realization", i64::from(r).into()), ("kappa_tilde", k.into())]);
-                            let t = b.add(format!("linear/{network}/r{r}/k{k}"), "linear", p, vec![g.clone()]);
+                            let p = params(vec![
+                                ("set", network.as_str().into()),
+                                ("realization", i64::from(r).into()),
+                                ("kappa_tilde", k.into()),
+                            ]);
+                            let t = b.add(
+                                format!("linear/{network}/r{r}/k{k}"),
+                                "linear",
+                                p,
+                                vec![g.clone()],
+                            );
                             fig_inputs.push(t.clone());
                             global_inputs.push(t);
                         }
@@ -156,7 +213,11 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                 }
                 Need::View { network, gamma } => {
                     let g = generate(&mut b, network, 0);
-                    let p = params(vec![("set", network.as_str().into()), ("gamma", (*gamma).into()), ("kappa_tilde", VIEW_KAPPA_TILDE.into())]);
+                    let p = params(vec![
+                        ("set", network.as_str().into()),
+                        ("gamma", (*gamma).into()),
+                        ("kappa_tilde", VIEW_KAPPA_TILDE.into()),
+                    ]);
                     fig_inputs.push(b.add(format!("view/{network}"), "view", p, vec![g]));
                 }
                 Need::Sweep { network, protocol } => {
@@ -182,10 +243,17 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         let global = b.add("fit/global".into(), "globalfit", p, inputs);
         let mut claim_inputs = vec![global];
         claim_inputs.extend(fits.iter().cloned());
-        let p = params(vec![("profile", cfg.profile.as_str().into()), ("ci", toml::Value::Table(cfg.claims.clone()))]);
+        let p = params(vec![
+            ("profile", cfg.profile.as_str().into()),
+            ("ci", toml::Value::Table(cfg.claims.clone())),
+        ]);
         b.add("claims".into(), "claims", p, claim_inputs);
     }
-    let linears: Vec<String> = global_inputs.iter().filter(|n| n.starts_with("linear/")).cloned().collect();
+    let linears: Vec<String> = global_inputs
+        .iter()
+        .filter(|n| n.starts_with("linear/"))
+        .cloned()
+        .collect();
     if plots.iter().any(|(_, f, _)| f.collapse) && !linears.is_empty() {
         let mut p = cfg.fit.clone();
         p.insert("profile".into(), cfg.profile.as_str().into());
@@ -200,13 +268,21 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         }
         let mut seen = HashSet::new();
         inputs.retain(|n| seen.insert(n.clone()));
-        let p = params(vec![("figure", fig_name.as_str().into()), ("stem", fig.stem.as_str().into()), ("plot", toml::Value::Table(fig.plot.clone()))]);
+        let p = params(vec![
+            ("figure", fig_name.as_str().into()),
+            ("stem", fig.stem.as_str().into()),
+            ("plot", toml::Value::Table(fig.plot.clone())),
+        ]);
         b.add(format!("plot/{fig_name}"), "plot", p, inputs);
     }
     if let Some(bench) = &cfg.bench {
         let pr = &cfg.protocols[&bench.protocol];
         let setting = |s: &BenchSetting| {
-            toml::Value::Table(params(vec![("solver", s.solver.as_str().into()), ("tol", s.tol.into()), ("per_decade", i64::from(s.per_decade).into())]))
+            toml::Value::Table(params(vec![
+                ("solver", s.solver.as_str().into()),
+                ("tol", s.tol.into()),
+                ("per_decade", i64::from(s.per_decade).into()),
+            ]))
         };
         let common = params(vec![
             ("gamma_min", pr.gamma_min.into()),
@@ -226,9 +302,25 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                     ("series", "case".into()),
                     ("set", net.as_str().into()),
                     ("kappa_tilde", k.into()),
-                    ("solvers", bench.solvers.iter().map(|s| toml::Value::from(s.as_str())).collect::<Vec<_>>().into()),
+                    (
+                        "solvers",
+                        bench
+                            .solvers
+                            .iter()
+                            .map(|s| toml::Value::from(s.as_str()))
+                            .collect::<Vec<_>>()
+                            .into(),
+                    ),
                     ("tols", bench.tols.clone().into()),
-                    ("per_decade", bench.per_decade.iter().map(|&n| i64::from(n)).collect::<Vec<_>>().into()),
+                    (
+                        "per_decade",
+                        bench
+                            .per_decade
+                            .iter()
+                            .map(|&n| i64::from(n))
+                            .collect::<Vec<_>>()
+                            .into(),
+                    ),
                     ("reference", setting(&bench.reference)),
                 ]));
                 b.add(format!("bench/{net}/k{k}"), "bench", p, vec![g.clone()]);

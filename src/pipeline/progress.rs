@@ -6,7 +6,10 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 /// Reports task completions. Shared by the executor's worker threads.
 pub enum Progress {
-    Bars { bars: Vec<(String, ProgressBar)>, _multi: MultiProgress },
+    Bars {
+        bars: Vec<(String, ProgressBar)>,
+        _multi: MultiProgress,
+    },
     Log,
 }
 
@@ -17,17 +20,25 @@ impl Progress {
             return Progress::Log;
         }
         let multi = MultiProgress::new();
-        let style = ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} eta {eta} {msg}")
-            .expect("static template")
-            .progress_chars("=> ");
+        let style =
+            ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} eta {eta} {msg}")
+                .expect("static template")
+                .progress_chars("=> ");
         let bars = stages
             .iter()
             .map(|(name, n)| {
-                let bar = multi.add(ProgressBar::new(*n).with_style(style.clone()).with_prefix(name.clone()));
+                let bar = multi.add(
+                    ProgressBar::new(*n)
+                        .with_style(style.clone())
+                        .with_prefix(name.clone()),
+                );
                 (name.clone(), bar)
             })
             .collect();
-        Progress::Bars { bars, _multi: multi }
+        Progress::Bars {
+            bars,
+            _multi: multi,
+        }
     }
 
     /// A task finished.

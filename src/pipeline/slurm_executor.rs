@@ -14,7 +14,10 @@ use anyhow::{Context, Result, bail};
 
 use super::dag::Dag;
 use super::executor::{RunSummary, stale};
-use super::slurm::{DryRun, PlannedTask, SlurmClient, SlurmSettings, Submission, TaskCommand, plan_array, submit_and_wait};
+use super::slurm::{
+    DryRun, PlannedTask, SlurmClient, SlurmSettings, Submission, TaskCommand, plan_array,
+    submit_and_wait,
+};
 use super::stage::Registry;
 use super::status::Reason;
 use super::store::{Entry, Store};
@@ -38,7 +41,13 @@ pub fn waves(dag: &Dag, todo: &[(usize, Reason)]) -> Vec<Vec<usize>> {
     let mut level: HashMap<usize, usize> = HashMap::new();
     let mut out: Vec<Vec<usize>> = Vec::new();
     for &(i, _) in todo {
-        let w = dag.nodes[i].inputs.iter().filter_map(|j| level.get(j)).map(|w| w + 1).max().unwrap_or(0);
+        let w = dag.nodes[i]
+            .inputs
+            .iter()
+            .filter_map(|j| level.get(j))
+            .map(|w| w + 1)
+            .max()
+            .unwrap_or(0);
         level.insert(i, w);
         if out.len() == w {
             out.push(Vec::new());
@@ -61,15 +70,28 @@ impl SlurmExecutor {
     /// environment) whose elements run `BINARY --results RESULTS run-task --config CONFIG
     /// --profile PROFILE --key K`, BINARY being `slurm.binary` or else this process's binary.
     /// Relative paths are made absolute here, since the compute nodes may start elsewhere.
-    pub fn new(settings: &SlurmSettings, results: &Path, config: &Path, profile: &str) -> Result<Self> {
+    pub fn new(
+        settings: &SlurmSettings,
+        results: &Path,
+        config: &Path,
+        profile: &str,
+    ) -> Result<Self> {
         settings.validate()?;
         let binary = match &settings.binary {
             Some(b) => b.clone(),
-            None => std::env::current_exe().context("locating the fibernet binary for the array elements")?,
+            None => std::env::current_exe()
+                .context("locating the fibernet binary for the array elements")?,
         };
-        let abs = |p: &Path| std::path::absolute(p).with_context(|| format!("making {} absolute", p.display()));
-        let command = TaskCommand::fibernet_run_task(&binary, &abs(results)?, &abs(config)?, profile);
-        Ok(SlurmExecutor { settings: settings.clone(), client: SlurmClient::default(), command })
+        let abs = |p: &Path| {
+            std::path::absolute(p).with_context(|| format!("making {} absolute", p.display()))
+        };
+        let command =
+            TaskCommand::fibernet_run_task(&binary, &abs(results)?, &abs(config)?, profile);
+        Ok(SlurmExecutor {
+            settings: settings.clone(),
+            client: SlurmClient::default(),
+            command,
+        })
     }
 
     /// The array job of one wave.
@@ -78,36 +100,72 @@ impl SlurmExecutor {
             .iter()
             .map(|&i| {
                 let t = &dag.nodes[i].task;
-                PlannedTask { key: dag.nodes[i].key.clone(), name: t.name.clone(), est_seconds: estimate_seconds(&t.stage) }
+                PlannedTask {
+                    key: dag.nodes[i].key.clone(),
+                    name: t.name.clone(),
+                    est_seconds: estimate_seconds(&t.stage),
+                }
             })
             .collect();
-        Submission::new(&plan_array(&tasks, &self.settings)?, &self.settings, &self.command)
+        Submission::new(
+            &plan_array(&tasks, &self.settings)?,
+            &self.settings,
+            &self.command,
+        )
     }
 
     /// What `--dry-run` prints: per wave its stages, the sbatch command and the array size;
     /// then the totals. Writes and submits nothing.
-    pub fn dry_run(&self, dag: &Dag, store: &Store, selected: &[bool], force: bool) -> Result<String> {
+    pub fn dry_run(
+        &self,
+        dag: &Dag,
+        store: &Store,
+        selected: &[bool],
+        force: bool,
+    ) -> Result<String> {
         let todo = stale(dag, store, selected, force);
         let waves = waves(dag, &todo);
         let mut out = String::new();
         for (w, wave) in waves.iter().enumerate() {
             let sub = self.submission(dag, wave)?;
-            let _ = writeln!(out, "wave {}/{}: {}", w + 1, waves.len(), stage_counts(dag, wave));
+            let _ = writeln!(
+                out,
+                "wave {}/{}: {}",
+                w + 1,
+                waves.len(),
+                stage_counts(dag, wave)
+            );
             let _ = writeln!(out, "{}", DryRun::new(&sub, &self.settings));
         }
         let total = selected.iter().filter(|&&s| s).count();
-        let _ = writeln!(out, "{} tasks would run in {} array jobs, {} cached", todo.len(), waves.len(), total - todo.len());
+        let _ = writeln!(
+            out,
+            "{} tasks would run in {} array jobs, {} cached",
+            todo.len(),
+            waves.len(),
+            total - todo.len()
+        );
         Ok(out)
     }
 
     /// Runs the stale tasks among `selected` wave by wave on Slurm, then publishes the tidy
     /// tables. Stops at the first wave with a failed task, naming every failed task of it.
-    pub fn run(&self, dag: &Dag, registry: &Registry, store: &Store, selected: &[bool], force: bool) -> Result<RunSummary> {
+    pub fn run(
+        &self,
+        dag: &Dag,
+        registry: &Registry,
+        store: &Store,
+        selected: &[bool],
+        force: bool,
+    ) -> Result<RunSummary> {
         let todo = stale(dag, store, selected, force);
         let waves = waves(dag, &todo);
         for (w, wave) in waves.iter().enumerate() {
             let sub = self.submission(dag, wave)?;
-            let stage_of: HashMap<&str, &str> = wave.iter().map(|&i| (dag.nodes[i].key.as_str(), dag.nodes[i].task.stage.as_str())).collect();
+            let stage_of: HashMap<&str, &str> = wave
+                .iter()
+                .map(|&i| (dag.nodes[i].key.as_str(), dag.nodes[i].task.stage.as_str()))
+                .collect();
             eprintln!(
                 "wave {}/{}: {} as {} array elements ({})",
                 w + 1,
@@ -116,8 +174,11 @@ impl SlurmExecutor {
                 sub.n_elements,
                 sub.dir.display()
             );
-            let exited_ok = |key: &str| std::fs::read_to_string(sub.task_exit_file(key)).is_ok_and(|c| c.trim() == "0");
-            let is_done = |key: &str| exited_ok(key) && store.check(stage_of[key], key) == Entry::Valid;
+            let exited_ok = |key: &str| {
+                std::fs::read_to_string(sub.task_exit_file(key)).is_ok_and(|c| c.trim() == "0")
+            };
+            let is_done =
+                |key: &str| exited_ok(key) && store.check(stage_of[key], key) == Entry::Valid;
             let outcome = submit_and_wait(&sub, &self.settings, &self.client, &is_done)?;
             if !outcome.failed.is_empty() {
                 let lines: Vec<String> = outcome.failed.iter().map(|f| format!("  {f}")).collect();
@@ -133,7 +194,10 @@ impl SlurmExecutor {
             }
         }
         tidy::publish(dag, registry, store)?;
-        let executed = todo.iter().map(|&(i, _)| dag.nodes[i].task.name.clone()).collect();
+        let executed = todo
+            .iter()
+            .map(|&(i, _)| dag.nodes[i].task.name.clone())
+            .collect();
         let cached = selected.iter().filter(|&&s| s).count() - todo.len();
         Ok(RunSummary { executed, cached })
     }
@@ -184,7 +248,9 @@ mod tests {
         let t = |name: &str, stage: &str, inputs: &[&str]| Task {
             name: name.into(),
             stage: stage.into(),
-            params: [("name".to_string(), toml::Value::from(name))].into_iter().collect::<Params>(),
+            params: [("name".to_string(), toml::Value::from(name))]
+                .into_iter()
+                .collect::<Params>(),
             inputs: inputs.iter().map(|s| s.to_string()).collect(),
         };
         let tasks = vec![
@@ -201,7 +267,10 @@ mod tests {
     }
 
     fn names(dag: &Dag, waves: &[Vec<usize>]) -> Vec<Vec<String>> {
-        waves.iter().map(|w| w.iter().map(|&i| dag.nodes[i].task.name.clone()).collect()).collect()
+        waves
+            .iter()
+            .map(|w| w.iter().map(|&i| dag.nodes[i].task.name.clone()).collect())
+            .collect()
     }
 
     #[test]
@@ -219,7 +288,10 @@ mod tests {
         );
         // With the networks and sweep r0 stored, the stale sweeps come first, then fit, then plot.
         let rest: Vec<(usize, Reason)> = [4, 5, 6, 7].iter().map(|&i| (i, Reason::New)).collect();
-        assert_eq!(names(&dag, &waves(&dag, &rest)), [vec!["sweep/r1", "sweep/r2"], vec!["fit"], vec!["plot"]]);
+        assert_eq!(
+            names(&dag, &waves(&dag, &rest)),
+            [vec!["sweep/r1", "sweep/r2"], vec!["fit"], vec!["plot"]]
+        );
         assert!(waves(&dag, &[]).is_empty());
     }
 
@@ -235,23 +307,54 @@ mod tests {
             binary: Some("/opt/fibernet".into()),
             ..Default::default()
         };
-        let ex = SlurmExecutor::new(&settings, store.results(), &tmp.path().join("pipeline.toml"), "ci").unwrap();
-        assert_eq!(ex.command.args[..3], ["--results".to_string(), store.results().display().to_string(), "run-task".into()]);
+        let ex = SlurmExecutor::new(
+            &settings,
+            store.results(),
+            &tmp.path().join("pipeline.toml"),
+            "ci",
+        )
+        .unwrap();
+        assert_eq!(
+            ex.command.args[..3],
+            [
+                "--results".to_string(),
+                store.results().display().to_string(),
+                "run-task".into()
+            ]
+        );
         // Store generate/r0 so that it is cached and not part of any wave.
         let n = &dag.nodes[0];
         let staging = store.staging_dir(n).unwrap();
-        store.save(n, &mut df!("name" => ["generate/r0"]).unwrap(), &staging).unwrap();
-        let out = ex.dry_run(&dag, &store, &vec![true; dag.nodes.len()], false).unwrap();
+        store
+            .save(n, &mut df!("name" => ["generate/r0"]).unwrap(), &staging)
+            .unwrap();
+        let out = ex
+            .dry_run(&dag, &store, &vec![true; dag.nodes.len()], false)
+            .unwrap();
         let lines: Vec<&str> = out.lines().collect();
         assert_eq!(lines.len(), 4 * 3 + 1, "{out}");
         // sweep/r0's network is stored, so it joins the first wave.
         assert_eq!(lines[0], "wave 1/4: 3 tasks: generate 2, sweep 1");
-        assert!(lines[1].starts_with("sbatch --parsable --job-name=fibernet --array=0-1%8 --time=01:00:00 --mem=2G"), "{out}");
-        assert!(lines[1].contains("--partition=short") && lines[1].ends_with("/job.sh"), "{out}");
-        assert_eq!(lines[2], "array size: 2 elements running 3 tasks", "the short tasks share an element, the sweep runs alone");
+        assert!(
+            lines[1].starts_with(
+                "sbatch --parsable --job-name=fibernet --array=0-1%8 --time=01:00:00 --mem=2G"
+            ),
+            "{out}"
+        );
+        assert!(
+            lines[1].contains("--partition=short") && lines[1].ends_with("/job.sh"),
+            "{out}"
+        );
+        assert_eq!(
+            lines[2], "array size: 2 elements running 3 tasks",
+            "the short tasks share an element, the sweep runs alone"
+        );
         assert_eq!(lines[3], "wave 2/4: 2 tasks: sweep 2");
         assert!(lines[4].contains("--array=0-1%8"), "{out}");
-        assert_eq!(lines[5], "array size: 2 elements running 2 tasks", "long tasks run alone");
+        assert_eq!(
+            lines[5], "array size: 2 elements running 2 tasks",
+            "long tasks run alone"
+        );
         assert_eq!(lines[6], "wave 3/4: 1 tasks: fit 1");
         assert_eq!(lines[9], "wave 4/4: 1 tasks: plot 1");
         assert_eq!(lines[12], "7 tasks would run in 4 array jobs, 1 cached");
@@ -260,8 +363,16 @@ mod tests {
 
     #[test]
     fn invalid_settings_are_refused_before_anything_runs() {
-        let s = SlurmSettings { mem: "lots".into(), ..Default::default() };
-        let e = SlurmExecutor::new(&s, Path::new("results"), Path::new("pipeline.toml"), "ci").err().unwrap();
-        assert!(e.to_string().starts_with("slurm.mem = \"lots\" is invalid"), "{e}");
+        let s = SlurmSettings {
+            mem: "lots".into(),
+            ..Default::default()
+        };
+        let e = SlurmExecutor::new(&s, Path::new("results"), Path::new("pipeline.toml"), "ci")
+            .err()
+            .unwrap();
+        assert!(
+            e.to_string().starts_with("slurm.mem = \"lots\" is invalid"),
+            "{e}"
+        );
     }
 }

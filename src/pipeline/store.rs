@@ -67,7 +67,10 @@ pub struct Store {
 impl Store {
     /// The store below `results` (usually `results/`); nothing is created until a write.
     pub fn new(results: &Path) -> Store {
-        Store { results: results.to_path_buf(), git: git_revision() }
+        Store {
+            results: results.to_path_buf(),
+            git: git_revision(),
+        }
     }
 
     /// The results directory.
@@ -111,17 +114,29 @@ impl Store {
     }
 
     fn name_path(&self, name: &str) -> PathBuf {
-        self.root().join("names").join(format!("{}.toml", &sha256_hex(name.as_bytes())[..24]))
+        self.root()
+            .join("names")
+            .join(format!("{}.toml", &sha256_hex(name.as_bytes())[..24]))
     }
 
     /// Check a stored entry by hashing the table's bytes.
     pub fn check(&self, stage: &str, key: &str) -> Entry {
-        let (Ok(bytes), Ok(side)) = (fs::read(self.table_path(stage, key)), self.sidecar(stage, key)) else {
+        let (Ok(bytes), Ok(side)) = (
+            fs::read(self.table_path(stage, key)),
+            self.sidecar(stage, key),
+        ) else {
             return Entry::Missing;
         };
         let files = self.files_dir(stage, key);
-        let files_ok = side.files.iter().all(|(rel, h)| fs::read(files.join(rel)).is_ok_and(|b| &sha256_hex(&b) == h));
-        if sha256_hex(&bytes) == side.sha256 && side.key == key && files_ok { Entry::Valid } else { Entry::Corrupt }
+        let files_ok = side
+            .files
+            .iter()
+            .all(|(rel, h)| fs::read(files.join(rel)).is_ok_and(|b| &sha256_hex(&b) == h));
+        if sha256_hex(&bytes) == side.sha256 && side.key == key && files_ok {
+            Entry::Valid
+        } else {
+            Entry::Corrupt
+        }
     }
 
     fn sidecar(&self, stage: &str, key: &str) -> Result<Sidecar> {
@@ -134,7 +149,10 @@ impl Store {
         match self.check(stage, key) {
             Entry::Valid => Ok(parquet::read(&path)?.0),
             Entry::Missing => bail!("{} is not in the store", path.display()),
-            Entry::Corrupt => bail!("{} does not match its recorded sha256 (corrupt)", path.display()),
+            Entry::Corrupt => bail!(
+                "{} does not match its recorded sha256 (corrupt)",
+                path.display()
+            ),
         }
     }
 
@@ -151,9 +169,11 @@ impl Store {
         let mut hashes = BTreeMap::new();
         hash_tree(staging, staging, &mut hashes)?;
         if hashes.is_empty() {
-            fs::remove_dir_all(staging).with_context(|| format!("removing {}", staging.display()))?;
+            fs::remove_dir_all(staging)
+                .with_context(|| format!("removing {}", staging.display()))?;
         } else {
-            fs::rename(staging, &files).with_context(|| format!("moving files into {}", files.display()))?;
+            fs::rename(staging, &files)
+                .with_context(|| format!("moving files into {}", files.display()))?;
         }
         parquet::write_atomic(&path, df, &self.metadata(&node.key, &node.params_text()))?;
         let bytes = fs::read(&path).with_context(|| format!("reading back {}", path.display()))?;
@@ -187,7 +207,9 @@ impl Store {
 
     /// What this task name last ran with, if anything.
     pub fn last_run(&self, name: &str) -> Option<NameRecord> {
-        read_toml(&self.name_path(name)).ok().filter(|r: &NameRecord| r.name == name)
+        read_toml(&self.name_path(name))
+            .ok()
+            .filter(|r: &NameRecord| r.name == name)
     }
 
     /// Parquet metadata for a file the pipeline writes (see docs/tables.md).
@@ -205,7 +227,9 @@ impl Store {
     /// Remove the whole store (tidy tables and figures beside it are kept).
     pub fn clean(&self) -> Result<()> {
         match fs::remove_dir_all(self.root()) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e).context("removing the store"),
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(e).context("removing the store")
+            }
             _ => Ok(()),
         }
     }
@@ -218,16 +242,30 @@ fn hash_tree(base: &Path, dir: &Path, out: &mut BTreeMap<String, String>) -> Res
         if path.is_dir() {
             hash_tree(base, &path, out)?;
         } else {
-            let rel = path.strip_prefix(base).expect("below base").to_string_lossy().replace('\\', "/");
-            out.insert(rel, sha256_hex(&fs::read(&path).with_context(|| format!("reading {}", path.display()))?));
+            let rel = path
+                .strip_prefix(base)
+                .expect("below base")
+                .to_string_lossy()
+                .replace('\\', "/");
+            out.insert(
+                rel,
+                sha256_hex(
+                    &fs::read(&path).with_context(|| format!("reading {}", path.display()))?,
+                ),
+            );
         }
     }
     Ok(())
 }
 
 fn git_revision() -> Option<String> {
-    let out = Command::new("git").args(["rev-parse", "HEAD"]).output().ok()?;
-    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+    let out = Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
@@ -245,7 +283,8 @@ pub fn write_toml<T: Serialize>(path: &Path, value: &T) -> Result<()> {
         std::process::id(),
         std::thread::current().id()
     ));
-    fs::write(&tmp, toml::to_string(value)?).with_context(|| format!("writing {}", tmp.display()))?;
+    fs::write(&tmp, toml::to_string(value)?)
+        .with_context(|| format!("writing {}", tmp.display()))?;
     fs::File::open(&tmp)?.sync_all()?;
     fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))
 }
@@ -258,8 +297,19 @@ mod tests {
     use polars::df;
 
     fn node() -> Node {
-        let task = Task { name: "make/a".into(), stage: "make".into(), params: Params::new(), inputs: vec![] };
-        Node { task, version: 1, key: "k".repeat(64), inputs: vec![], input_keys: vec![] }
+        let task = Task {
+            name: "make/a".into(),
+            stage: "make".into(),
+            params: Params::new(),
+            inputs: vec![],
+        };
+        Node {
+            task,
+            version: 1,
+            key: "k".repeat(64),
+            inputs: vec![],
+            input_keys: vec![],
+        }
     }
 
     #[test]
@@ -270,12 +320,18 @@ mod tests {
         assert_eq!(store.check("make", &n.key), Entry::Missing);
         let staging = store.staging_dir(&n).unwrap();
         fs::write(staging.join("extra.txt"), "network").unwrap();
-        store.save(&n, &mut df!("x" => [1.0f64, 2.0]).unwrap(), &staging).unwrap();
+        store
+            .save(&n, &mut df!("x" => [1.0f64, 2.0]).unwrap(), &staging)
+            .unwrap();
         assert_eq!(store.check("make", &n.key), Entry::Valid);
         assert_eq!(store.last_run("make/a").unwrap().key, n.key);
         let extra = store.files_dir("make", &n.key).join("extra.txt");
         fs::write(&extra, "netwark").unwrap();
-        assert_eq!(store.check("make", &n.key), Entry::Corrupt, "extra files are verified too");
+        assert_eq!(
+            store.check("make", &n.key),
+            Entry::Corrupt,
+            "extra files are verified too"
+        );
         fs::write(&extra, "network").unwrap();
         assert_eq!(store.check("make", &n.key), Entry::Valid);
         let path = store.table_path("make", &n.key);
@@ -284,6 +340,12 @@ mod tests {
         bytes[mid] ^= 1;
         fs::write(&path, &bytes).unwrap();
         assert_eq!(store.check("make", &n.key), Entry::Corrupt);
-        assert!(store.load("make", &n.key).unwrap_err().to_string().contains("corrupt"));
+        assert!(
+            store
+                .load("make", &n.key)
+                .unwrap_err()
+                .to_string()
+                .contains("corrupt")
+        );
     }
 }

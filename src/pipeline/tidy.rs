@@ -19,9 +19,19 @@ pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<Path
     let mut written = Vec::new();
     for stage_name in registry.names() {
         let stage = registry.get(stage_name)?;
-        let Some(table) = stage.tidy_table() else { continue };
-        let members: Vec<_> = dag.nodes.iter().filter(|n| n.task.stage == stage_name).collect();
-        if members.is_empty() || members.iter().any(|n| store.check(stage_name, &n.key) != Entry::Valid) {
+        let Some(table) = stage.tidy_table() else {
+            continue;
+        };
+        let members: Vec<_> = dag
+            .nodes
+            .iter()
+            .filter(|n| n.task.stage == stage_name)
+            .collect();
+        if members.is_empty()
+            || members
+                .iter()
+                .any(|n| store.check(stage_name, &n.key) != Entry::Valid)
+        {
             continue;
         }
         let keys: Vec<&str> = members.iter().map(|n| n.key.as_str()).collect();
@@ -36,7 +46,8 @@ pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<Path
             match df.as_mut() {
                 None => df = Some(part),
                 Some(d) => {
-                    d.vstack_mut(&part).with_context(|| format!("appending `{}` to {table}", n.task.name))?;
+                    d.vstack_mut(&part)
+                        .with_context(|| format!("appending `{}` to {table}", n.task.name))?;
                 }
             }
         }

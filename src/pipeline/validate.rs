@@ -25,7 +25,11 @@ pub struct ConfigError {
 
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(f, "{}:{}:{}: key `{}`: {}", self.file, self.line, self.col, self.key, self.message)
+        write!(
+            f,
+            "{}:{}:{}: key `{}`: {}",
+            self.file, self.line, self.col, self.key, self.message
+        )
     }
 }
 
@@ -49,14 +53,28 @@ pub fn parse(file: &str, src: &str, profile: &str) -> Result<Config, ConfigError
     let at = At { file, src };
     let raw: RawFile = toml::from_str(src).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        at.err(span.clone(), key_at(src, span.start), e.message().trim().to_string())
+        at.err(
+            span.clone(),
+            key_at(src, span.start),
+            e.message().trim().to_string(),
+        )
     })?;
     let Some(p) = raw.profile.get(profile) else {
         let known: Vec<_> = raw.profile.keys().map(String::as_str).collect();
-        return Err(at.err(0..0, "profile".into(), format!("no profile `{profile}`; the file defines: {}", known.join(", "))));
+        return Err(at.err(
+            0..0,
+            "profile".into(),
+            format!(
+                "no profile `{profile}`; the file defines: {}",
+                known.join(", ")
+            ),
+        ));
     };
     let slurm = at.slurm(raw.slurm.as_ref())?;
-    Ok(Config { slurm, ..at.profile(profile, p)? })
+    Ok(Config {
+        slurm,
+        ..at.profile(profile, p)?
+    })
 }
 
 struct At<'a> {
@@ -69,13 +87,33 @@ type R<T> = Result<T, ConfigError>;
 impl At<'_> {
     fn err(&self, span: Range<usize>, key: String, message: String) -> ConfigError {
         let (line, col) = line_col(self.src, span.start);
-        ConfigError { file: self.file.into(), line, col, key, message }
+        ConfigError {
+            file: self.file.into(),
+            line,
+            col,
+            key,
+            message,
+        }
     }
 
     /// `v` must satisfy `ok`; otherwise an error saying `allowed`.
-    fn check<T: Copy + fmt::Display>(&self, v: &Spanned<T>, key: &str, ok: impl Fn(T) -> bool, allowed: &str) -> R<T> {
+    fn check<T: Copy + fmt::Display>(
+        &self,
+        v: &Spanned<T>,
+        key: &str,
+        ok: impl Fn(T) -> bool,
+        allowed: &str,
+    ) -> R<T> {
         let x = *v.get_ref();
-        if ok(x) { Ok(x) } else { Err(self.err(v.span(), key.into(), format!("{x} is out of range; allowed: {allowed}"))) }
+        if ok(x) {
+            Ok(x)
+        } else {
+            Err(self.err(
+                v.span(),
+                key.into(),
+                format!("{x} is out of range; allowed: {allowed}"),
+            ))
+        }
     }
 
     fn profile(&self, name: &str, p: &Spanned<RawProfile>) -> R<Config> {
@@ -87,21 +125,39 @@ impl At<'_> {
         }
         let mut protocols = BTreeMap::new();
         for (n, v) in &raw.protocols {
-            protocols.insert(n.clone(), self.protocol(&format!("{pre}.protocols.{n}"), v)?);
+            protocols.insert(
+                n.clone(),
+                self.protocol(&format!("{pre}.protocols.{n}"), v)?,
+            );
         }
         let mut extract = Params::new();
         if let Some(r) = raw.extract.as_ref().and_then(|e| e.gamma_0_ratio.as_ref()) {
-            let v = self.check(r, &format!("{pre}.extract.gamma_0_ratio"), |x| x > 1.0 && x.is_finite(), "> 1 (γ0 is where K/G first exceeds it)")?;
+            let v = self.check(
+                r,
+                &format!("{pre}.extract.gamma_0_ratio"),
+                |x| x > 1.0 && x.is_finite(),
+                "> 1 (γ0 is where K/G first exceeds it)",
+            )?;
             extract.insert("gamma_0_ratio".into(), v.into());
         }
         let mut fit = Params::new();
         if let Some(f) = &raw.fit {
             if let Some(r) = &f.kappa_tilde_max {
-                let v = self.check(r, &format!("{pre}.fit.kappa_tilde_max"), |x| x > 0.0 && x.is_finite(), "> 0")?;
+                let v = self.check(
+                    r,
+                    &format!("{pre}.fit.kappa_tilde_max"),
+                    |x| x > 0.0 && x.is_finite(),
+                    "> 0",
+                )?;
                 fit.insert("kappa_tilde_max".into(), v.into());
             }
             if let Some(r) = &f.bootstrap {
-                let v = self.check(r, &format!("{pre}.fit.bootstrap"), |x| (0..=100_000).contains(&x), "0 ..= 100000")?;
+                let v = self.check(
+                    r,
+                    &format!("{pre}.fit.bootstrap"),
+                    |x| (0..=100_000).contains(&x),
+                    "0 ..= 100000",
+                )?;
                 fit.insert("bootstrap".into(), v.into());
             }
             if let Some(r) = &f.seed {
@@ -111,34 +167,60 @@ impl At<'_> {
         }
         let mut figures = BTreeMap::new();
         for (n, v) in &raw.figures {
-            figures.insert(n.clone(), self.figure(&format!("{pre}.figures.{n}"), n, v, &networks, &protocols)?);
+            figures.insert(
+                n.clone(),
+                self.figure(&format!("{pre}.figures.{n}"), n, v, &networks, &protocols)?,
+            );
         }
         let bench = match &raw.bench {
             None => None,
-            Some(b) => Some(self.bench(&format!("{pre}.bench"), b.get_ref(), &networks, &protocols)?),
+            Some(b) => {
+                Some(self.bench(&format!("{pre}.bench"), b.get_ref(), &networks, &protocols)?)
+            }
         };
         let claims = raw.claims.clone().unwrap_or_default();
-        Ok(Config { profile: name.into(), networks, protocols, extract, fit, figures, bench, claims, slurm: SlurmSettings::default() })
+        Ok(Config {
+            profile: name.into(),
+            networks,
+            protocols,
+            extract,
+            fit,
+            figures,
+            bench,
+            claims,
+            slurm: SlurmSettings::default(),
+        })
     }
 
     /// The `[slurm]` table, checked; an error points at the offending `key = …` line (or at
     /// the table when the field has its default).
     fn slurm(&self, raw: Option<&Spanned<SlurmSettings>>) -> R<SlurmSettings> {
-        let Some(s) = raw else { return Ok(SlurmSettings::default()) };
+        let Some(s) = raw else {
+            return Ok(SlurmSettings::default());
+        };
         s.get_ref().validate().map_err(|e| {
             // The table runs from its span's start to the next header (its span may be the header only).
             let start = s.span().start;
-            let body_start = self.src[start..].find('\n').map_or(self.src.len(), |n| start + n + 1);
-            let end = self.src[body_start..].find("\n[").map_or(self.src.len(), |n| body_start + n);
+            let body_start = self.src[start..]
+                .find('\n')
+                .map_or(self.src.len(), |n| start + n + 1);
+            let end = self.src[body_start..]
+                .find("\n[")
+                .map_or(self.src.len(), |n| body_start + n);
             let at = self.src[start..end]
                 .match_indices(e.name)
                 .map(|(i, _)| start + i)
                 .find(|&i| {
                     let line_start = self.src[..i].rfind('\n').map_or(0, |n| n + 1);
-                    self.src[line_start..i].trim().is_empty() && self.src[i + e.name.len()..].trim_start().starts_with('=')
+                    self.src[line_start..i].trim().is_empty()
+                        && self.src[i + e.name.len()..].trim_start().starts_with('=')
                 })
                 .unwrap_or(start);
-            self.err(at..at, format!("slurm.{}", e.name), format!("{} is invalid; allowed: {}", e.value, e.allowed))
+            self.err(
+                at..at,
+                format!("slurm.{}", e.name),
+                format!("{} is invalid; allowed: {}", e.value, e.allowed),
+            )
         })?;
         Ok(s.get_ref().clone())
     }
@@ -147,48 +229,133 @@ impl At<'_> {
         let n = v.get_ref();
         let arch = *n.arch.get_ref();
         let size = if arch == Arch::Mikado {
-            self.check(&n.size, &format!("{pre}.size"), |x| x > 0.0 && x <= 1e4, "0 < size ≤ 10000 (box width in rod lengths)")?
+            self.check(
+                &n.size,
+                &format!("{pre}.size"),
+                |x| x > 0.0 && x <= 1e4,
+                "0 < size ≤ 10000 (box width in rod lengths)",
+            )?
         } else if arch == Arch::Fcc {
-            self.check(&n.size, &format!("{pre}.size"), |x| x.fract() == 0.0 && (2.0..=256.0).contains(&x), "an integer 2 ..= 256 (conventional cells per side)")?
+            self.check(
+                &n.size,
+                &format!("{pre}.size"),
+                |x| x.fract() == 0.0 && (2.0..=256.0).contains(&x),
+                "an integer 2 ..= 256 (conventional cells per side)",
+            )?
         } else {
-            self.check(&n.size, &format!("{pre}.size"), |x| x.fract() == 0.0 && x % 2.0 == 0.0 && (4.0..=4096.0).contains(&x), "an even integer 4 ..= 4096 (vertices per side)")?
+            self.check(
+                &n.size,
+                &format!("{pre}.size"),
+                |x| x.fract() == 0.0 && x % 2.0 == 0.0 && (4.0..=4096.0).contains(&x),
+                "an even integer 4 ..= 4096 (vertices per side)",
+            )?
         };
-        let given: Vec<(&str, &Spanned<f64>)> =
-            [("p", &n.p), ("z", &n.z), ("l_over_lc", &n.l_over_lc), ("density", &n.density)]
-                .into_iter()
-                .filter_map(|(k, x)| x.as_ref().map(|x| (k, x)))
-                .collect();
+        let given: Vec<(&str, &Spanned<f64>)> = [
+            ("p", &n.p),
+            ("z", &n.z),
+            ("l_over_lc", &n.l_over_lc),
+            ("density", &n.density),
+        ]
+        .into_iter()
+        .filter_map(|(k, x)| x.as_ref().map(|x| (k, x)))
+        .collect();
         let [(kind, x)] = given[..] else {
             let span = given.get(1).map_or(v.span(), |g| g.1.span());
-            return Err(self.err(span, pre.into(), "give exactly one of p | z | l_over_lc | density".into()));
+            return Err(self.err(
+                span,
+                pre.into(),
+                "give exactly one of p | z | l_over_lc | density".into(),
+            ));
         };
         let key = format!("{pre}.{kind}");
-        let z_max = if arch == Arch::Fcc { 12.0 } else if arch == Arch::Triangular { 6.0 } else { 4.0 };
-        let target = match kind {
-            "p" if arch == Arch::Mikado => return Err(self.err(x.span(), key, "p is for lattices; use density or l_over_lc for mikado".into())),
-            "density" if arch != Arch::Mikado => return Err(self.err(x.span(), key, "density is for mikado; use p, z or l_over_lc for lattices".into())),
-            "p" => Target::P(self.check(x, &key, |p| p > 0.0 && p <= 1.0, "0 < p ≤ 1")?),
-            "z" => Target::Z(self.check(x, &key, |z| z > 2.0 && z <= z_max, &format!("2 < z ≤ {z_max} for {}", arch.as_str()))?),
-            "l_over_lc" => Target::LOverLc(self.check(x, &key, |l| l > 1.0 && l.is_finite(), "> 1")?),
-            _ => Target::Density(self.check(x, &key, |d| d > 0.0 && d.is_finite(), "> 0 (n L²)")?),
+        let z_max = if arch == Arch::Fcc {
+            12.0
+        } else if arch == Arch::Triangular {
+            6.0
+        } else {
+            4.0
         };
-        let realizations = self.check(&n.realizations, &format!("{pre}.realizations"), |r| (1..=10_000).contains(&r), "1 ..= 10000")?;
+        let target = match kind {
+            "p" if arch == Arch::Mikado => {
+                return Err(self.err(
+                    x.span(),
+                    key,
+                    "p is for lattices; use density or l_over_lc for mikado".into(),
+                ));
+            }
+            "density" if arch != Arch::Mikado => {
+                return Err(self.err(
+                    x.span(),
+                    key,
+                    "density is for mikado; use p, z or l_over_lc for lattices".into(),
+                ));
+            }
+            "p" => Target::P(self.check(x, &key, |p| p > 0.0 && p <= 1.0, "0 < p ≤ 1")?),
+            "z" => Target::Z(self.check(
+                x,
+                &key,
+                |z| z > 2.0 && z <= z_max,
+                &format!("2 < z ≤ {z_max} for {}", arch.as_str()),
+            )?),
+            "l_over_lc" => {
+                Target::LOverLc(self.check(x, &key, |l| l > 1.0 && l.is_finite(), "> 1")?)
+            }
+            _ => {
+                Target::Density(self.check(x, &key, |d| d > 0.0 && d.is_finite(), "> 0 (n L²)")?)
+            }
+        };
+        let realizations = self.check(
+            &n.realizations,
+            &format!("{pre}.realizations"),
+            |r| (1..=10_000).contains(&r),
+            "1 ..= 10000",
+        )?;
         let seed = self.check(&n.seed, &format!("{pre}.seed"), |s| s >= 0, "≥ 0")?;
-        Ok(Network { arch, size, target, realizations: realizations as u32, seed: seed as u64 })
+        Ok(Network {
+            arch,
+            size,
+            target,
+            realizations: realizations as u32,
+            seed: seed as u64,
+        })
     }
 
     fn protocol(&self, pre: &str, v: &Spanned<RawProtocol>) -> R<Protocol> {
         let p = v.get_ref();
-        let gamma_min = self.check(&p.gamma_min, &format!("{pre}.gamma_min"), |g| g > 0.0 && g.is_finite(), "> 0 (steps are log-spaced)")?;
-        let gamma_max = self.check(&p.gamma_max, &format!("{pre}.gamma_max"), |g| g > gamma_min && g <= 1e3, &format!("gamma_min ({gamma_min}) < gamma_max ≤ 1000"))?;
-        let per_decade = self.check(&p.per_decade, &format!("{pre}.per_decade"), |n| (1..=1000).contains(&n), "1 ..= 1000")?;
+        let gamma_min = self.check(
+            &p.gamma_min,
+            &format!("{pre}.gamma_min"),
+            |g| g > 0.0 && g.is_finite(),
+            "> 0 (steps are log-spaced)",
+        )?;
+        let gamma_max = self.check(
+            &p.gamma_max,
+            &format!("{pre}.gamma_max"),
+            |g| g > gamma_min && g <= 1e3,
+            &format!("gamma_min ({gamma_min}) < gamma_max ≤ 1000"),
+        )?;
+        let per_decade = self.check(
+            &p.per_decade,
+            &format!("{pre}.per_decade"),
+            |n| (1..=1000).contains(&n),
+            "1 ..= 1000",
+        )?;
         let key = format!("{pre}.kappa_tilde");
         if p.kappa_tilde.get_ref().is_empty() {
-            return Err(self.err(p.kappa_tilde.span(), key, "empty list; give at least one κ̃ ≥ 0".into()));
+            return Err(self.err(
+                p.kappa_tilde.span(),
+                key,
+                "empty list; give at least one κ̃ ≥ 0".into(),
+            ));
         }
         let mut kappa_tilde = Vec::new();
         for k in p.kappa_tilde.get_ref() {
-            let x = self.check(k, &key, |x| x >= 0.0 && x.is_finite(), "κ̃ ≥ 0 (0 is the stretching-only limit κ = 0)")?;
+            let x = self.check(
+                k,
+                &key,
+                |x| x >= 0.0 && x.is_finite(),
+                "κ̃ ≥ 0 (0 is the stretching-only limit κ = 0)",
+            )?;
             if kappa_tilde.contains(&x) {
                 return Err(self.err(k.span(), key, format!("{x} is listed twice")));
             }
@@ -196,53 +363,129 @@ impl At<'_> {
         }
         let mode = *p.mode.get_ref();
         let eps0 = match (&p.eps0, mode) {
-            (Some(e), Mode::Prestrain) => self.check(e, &format!("{pre}.eps0"), |x| x > -1.0 && x < 1.0 && x != 0.0, "-1 < eps0 < 1, eps0 ≠ 0")?,
-            (None, Mode::Prestrain) => return Err(self.err(p.mode.span(), format!("{pre}.eps0"), "mode = \"prestrain\" needs eps0 (-1 < eps0 < 1)".into())),
-            (Some(e), _) => return Err(self.err(e.span(), format!("{pre}.eps0"), "eps0 is only allowed with mode = \"prestrain\"".into())),
+            (Some(e), Mode::Prestrain) => self.check(
+                e,
+                &format!("{pre}.eps0"),
+                |x| x > -1.0 && x < 1.0 && x != 0.0,
+                "-1 < eps0 < 1, eps0 ≠ 0",
+            )?,
+            (None, Mode::Prestrain) => {
+                return Err(self.err(
+                    p.mode.span(),
+                    format!("{pre}.eps0"),
+                    "mode = \"prestrain\" needs eps0 (-1 < eps0 < 1)".into(),
+                ));
+            }
+            (Some(e), _) => {
+                return Err(self.err(
+                    e.span(),
+                    format!("{pre}.eps0"),
+                    "eps0 is only allowed with mode = \"prestrain\"".into(),
+                ));
+            }
             (None, _) => 0.0,
         };
         let mut directions = Vec::new();
         if let Some(d) = &p.directions {
             if d.get_ref().is_empty() {
-                return Err(self.err(d.span(), format!("{pre}.directions"), "empty list; allowed: [1], [-1] or [1, -1]".into()));
+                return Err(self.err(
+                    d.span(),
+                    format!("{pre}.directions"),
+                    "empty list; allowed: [1], [-1] or [1, -1]".into(),
+                ));
             }
             for x in d.get_ref() {
-                let s = self.check(x, &format!("{pre}.directions"), |s| s == 1 || s == -1, "1 or -1")?;
+                let s = self.check(
+                    x,
+                    &format!("{pre}.directions"),
+                    |s| s == 1 || s == -1,
+                    "1 or -1",
+                )?;
                 if directions.contains(&s) {
-                    return Err(self.err(x.span(), format!("{pre}.directions"), format!("{s} is listed twice")));
+                    return Err(self.err(
+                        x.span(),
+                        format!("{pre}.directions"),
+                        format!("{s} is listed twice"),
+                    ));
                 }
                 directions.push(s);
             }
         } else {
             directions.push(1);
         }
-        let tol = self.check(&p.tol, &format!("{pre}.tol"), |t| t > 0.0 && t <= 1e-2, "0 < tol ≤ 1e-2")?;
+        let tol = self.check(
+            &p.tol,
+            &format!("{pre}.tol"),
+            |t| t > 0.0 && t <= 1e-2,
+            "0 < tol ≤ 1e-2",
+        )?;
         let max_iter = match &p.max_iter {
-            Some(m) => self.check(m, &format!("{pre}.max_iter"), |m| (1..=100_000_000).contains(&m), "1 ..= 100000000")? as u64,
+            Some(m) => self.check(
+                m,
+                &format!("{pre}.max_iter"),
+                |m| (1..=100_000_000).contains(&m),
+                "1 ..= 100000000",
+            )? as u64,
             None => 100_000,
         };
-        Ok(Protocol { gamma_min, gamma_max, per_decade: per_decade as u32, kappa_tilde, mode, eps0, directions, solver: *p.solver.get_ref(), tol, max_iter })
+        Ok(Protocol {
+            gamma_min,
+            gamma_max,
+            per_decade: per_decade as u32,
+            kappa_tilde,
+            mode,
+            eps0,
+            directions,
+            solver: *p.solver.get_ref(),
+            tol,
+            max_iter,
+        })
     }
 
-    fn figure(&self, pre: &str, name: &str, v: &Spanned<RawFigure>, nets: &BTreeMap<String, Network>, protos: &BTreeMap<String, Protocol>) -> R<Figure> {
+    fn figure(
+        &self,
+        pre: &str,
+        name: &str,
+        v: &Spanned<RawFigure>,
+        nets: &BTreeMap<String, Network>,
+        protos: &BTreeMap<String, Protocol>,
+    ) -> R<Figure> {
         let f = v.get_ref();
         let stem = match &f.stem {
-            Some(s) if s.get_ref().is_empty() || !s.get_ref().chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') => {
-                return Err(self.err(s.span(), format!("{pre}.stem"), "allowed: a non-empty file stem of letters, digits, _ and -".into()));
+            Some(s)
+                if s.get_ref().is_empty()
+                    || !s
+                        .get_ref()
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') =>
+            {
+                return Err(self.err(
+                    s.span(),
+                    format!("{pre}.stem"),
+                    "allowed: a non-empty file stem of letters, digits, _ and -".into(),
+                ));
             }
             Some(s) => s.get_ref().clone(),
             None => name.to_string(),
         };
         let key = format!("{pre}.needs");
         if f.needs.get_ref().is_empty() {
-            return Err(self.err(f.needs.span(), key, "empty list; a figure needs at least one { network, protocol | linear }".into()));
+            return Err(self.err(
+                f.needs.span(),
+                key,
+                "empty list; a figure needs at least one { network, protocol | linear }".into(),
+            ));
         }
         let mut needs = Vec::new();
         for n in f.needs.get_ref() {
             let r = n.get_ref();
             let net = r.network.get_ref();
             if !nets.contains_key(net) {
-                return Err(self.err(r.network.span(), format!("{key}.network"), format!("undefined network `{net}`; defined: {}", names(nets))));
+                return Err(self.err(
+                    r.network.span(),
+                    format!("{key}.network"),
+                    format!("undefined network `{net}`; defined: {}", names(nets)),
+                ));
             }
             needs.push(match (&r.protocol, &r.linear) {
                 (None, None) if r.view.is_some() => {
@@ -274,34 +517,86 @@ impl At<'_> {
         }
         let global = f.global.as_ref().is_some_and(|g| *g.get_ref());
         let collapse = f.collapse.as_ref().is_some_and(|g| *g.get_ref());
-        Ok(Figure { stem, needs, plot: f.plot.clone().unwrap_or_default(), global, collapse })
+        Ok(Figure {
+            stem,
+            needs,
+            plot: f.plot.clone().unwrap_or_default(),
+            global,
+            collapse,
+        })
     }
 
-    fn bench(&self, pre: &str, b: &RawBench, nets: &BTreeMap<String, Network>, protos: &BTreeMap<String, Protocol>) -> R<Bench> {
+    fn bench(
+        &self,
+        pre: &str,
+        b: &RawBench,
+        nets: &BTreeMap<String, Network>,
+        protos: &BTreeMap<String, Protocol>,
+    ) -> R<Bench> {
         let network = |n: &Spanned<String>, key: String| -> R<String> {
             if nets.contains_key(n.get_ref()) {
                 Ok(n.get_ref().clone())
             } else {
-                Err(self.err(n.span(), key, format!("undefined network `{}`; defined: {}", n.get_ref(), names(nets))))
+                Err(self.err(
+                    n.span(),
+                    key,
+                    format!(
+                        "undefined network `{}`; defined: {}",
+                        n.get_ref(),
+                        names(nets)
+                    ),
+                ))
             }
         };
-        let networks = b.networks.get_ref().iter().map(|n| network(n, format!("{pre}.networks"))).collect::<R<Vec<_>>>()?;
+        let networks = b
+            .networks
+            .get_ref()
+            .iter()
+            .map(|n| network(n, format!("{pre}.networks")))
+            .collect::<R<Vec<_>>>()?;
         if !protos.contains_key(b.protocol.get_ref()) {
-            return Err(self.err(b.protocol.span(), format!("{pre}.protocol"), format!("undefined protocol `{}`; defined: {}", b.protocol.get_ref(), names(protos))));
+            return Err(self.err(
+                b.protocol.span(),
+                format!("{pre}.protocol"),
+                format!(
+                    "undefined protocol `{}`; defined: {}",
+                    b.protocol.get_ref(),
+                    names(protos)
+                ),
+            ));
         }
-        let kappa_tilde = self.list(&b.kappa_tilde, &format!("{pre}.kappa_tilde"), |k| k >= 0.0 && k.is_finite(), "each a finite κ̃ ≥ 0")?;
+        let kappa_tilde = self.list(
+            &b.kappa_tilde,
+            &format!("{pre}.kappa_tilde"),
+            |k| k >= 0.0 && k.is_finite(),
+            "each a finite κ̃ ≥ 0",
+        )?;
         let tol_ok = |t: f64| t > 0.0 && t < 1.0;
         let tols = self.list(&b.tols, &format!("{pre}.tols"), tol_ok, "each 0 < tol < 1")?;
         let per_decade: Vec<u32> = self
-            .list(&b.per_decade, &format!("{pre}.per_decade"), |n| (1..=100).contains(&n), "each 1 ..= 100")?
+            .list(
+                &b.per_decade,
+                &format!("{pre}.per_decade"),
+                |n| (1..=100).contains(&n),
+                "each 1 ..= 100",
+            )?
             .into_iter()
             .map(|n| n as u32)
             .collect();
         let solvers: Vec<Solver> = b.solvers.get_ref().iter().map(|s| *s.get_ref()).collect();
         if solvers.is_empty() {
-            return Err(self.err(b.solvers.span(), format!("{pre}.solvers"), "at least one of newton | lbfgs | fire".into()));
+            return Err(self.err(
+                b.solvers.span(),
+                format!("{pre}.solvers"),
+                "at least one of newton | lbfgs | fire".into(),
+            ));
         }
-        let ref_tol = self.check(&b.reference_tol, &format!("{pre}.reference_tol"), tol_ok, "0 < reference_tol < 1")?;
+        let ref_tol = self.check(
+            &b.reference_tol,
+            &format!("{pre}.reference_tol"),
+            tol_ok,
+            "0 < reference_tol < 1",
+        )?;
         if tols.iter().any(|&t| t < ref_tol) {
             return Err(self.err(b.reference_tol.span(), format!("{pre}.reference_tol"), format!("{ref_tol} is out of range; allowed: ≤ every entry of tols (the reference is the tightest)")));
         }
@@ -309,42 +604,115 @@ impl At<'_> {
             n >= 1 && per_decade.iter().all(|&p| n % i64::from(p) == 0)
         }, "a multiple of every per_decade (the coarser grids must be subsets of the reference grid)")? as u32;
         let d = b.default.get_ref();
-        let default = BenchSetting { solver: *d.solver.get_ref(), tol: *d.tol.get_ref(), per_decade: *d.per_decade.get_ref() as u32 };
-        let reference = BenchSetting { solver: Solver::Newton, tol: ref_tol, per_decade: ref_pd };
-        let in_ladder = solvers.contains(&default.solver) && tols.contains(&default.tol) && per_decade.contains(&default.per_decade);
+        let default = BenchSetting {
+            solver: *d.solver.get_ref(),
+            tol: *d.tol.get_ref(),
+            per_decade: *d.per_decade.get_ref() as u32,
+        };
+        let reference = BenchSetting {
+            solver: Solver::Newton,
+            tol: ref_tol,
+            per_decade: ref_pd,
+        };
+        let in_ladder = solvers.contains(&default.solver)
+            && tols.contains(&default.tol)
+            && per_decade.contains(&default.per_decade);
         if !in_ladder && default != reference {
             return Err(self.err(b.default.span(), format!("{pre}.default"), "must be one of the settings: solver in solvers, tol in tols, per_decade in per_decade (or the reference)".into()));
         }
-        let samples = self.check(&b.samples, &format!("{pre}.samples"), |s| (1..=1000).contains(&s), "1 ..= 1000")? as u32;
-        let max_iter = self.check(&b.max_iter, &format!("{pre}.max_iter"), |m| (1..=10_000_000).contains(&m), "1 ..= 10000000")? as u64;
-        let step_budget_s = self.check(&b.step_budget_s, &format!("{pre}.step_budget_s"), |t| t > 0.0 && t.is_finite(), "a finite time > 0 (seconds)")?;
+        let samples = self.check(
+            &b.samples,
+            &format!("{pre}.samples"),
+            |s| (1..=1000).contains(&s),
+            "1 ..= 1000",
+        )? as u32;
+        let max_iter = self.check(
+            &b.max_iter,
+            &format!("{pre}.max_iter"),
+            |m| (1..=10_000_000).contains(&m),
+            "1 ..= 10000000",
+        )? as u64;
+        let step_budget_s = self.check(
+            &b.step_budget_s,
+            &format!("{pre}.step_budget_s"),
+            |t| t > 0.0 && t.is_finite(),
+            "a finite time > 0 (seconds)",
+        )?;
         let mut scaling = Vec::new();
         for (i, s) in b.scaling.iter().enumerate() {
             let key = format!("{pre}.scaling[{i}]");
             let s = s.get_ref();
             let network = network(&s.network, format!("{key}.network"))?;
-            let sizes = self.list(&s.sizes, &format!("{key}.sizes"), |w| w >= 1.0 && w.is_finite(), "each a network size ≥ 1")?;
+            let sizes = self.list(
+                &s.sizes,
+                &format!("{key}.sizes"),
+                |w| w >= 1.0 && w.is_finite(),
+                "each a network size ≥ 1",
+            )?;
             if sizes.len() < 2 {
-                return Err(self.err(s.sizes.span(), format!("{key}.sizes"), "at least two sizes (the exponent is a fit)".into()));
+                return Err(self.err(
+                    s.sizes.span(),
+                    format!("{key}.sizes"),
+                    "at least two sizes (the exponent is a fit)".into(),
+                ));
             }
-            let kappa_tilde = self.check(&s.kappa_tilde, &format!("{key}.kappa_tilde"), |k| k >= 0.0 && k.is_finite(), "a finite κ̃ ≥ 0")?;
-            scaling.push(Scaling { network, sizes, kappa_tilde });
+            let kappa_tilde = self.check(
+                &s.kappa_tilde,
+                &format!("{key}.kappa_tilde"),
+                |k| k >= 0.0 && k.is_finite(),
+                "a finite κ̃ ≥ 0",
+            )?;
+            scaling.push(Scaling {
+                network,
+                sizes,
+                kappa_tilde,
+            });
         }
         let protocol = b.protocol.get_ref().clone();
-        Ok(Bench { networks, protocol, kappa_tilde, solvers, tols, per_decade, reference, default, samples, max_iter, step_budget_s, scaling })
+        Ok(Bench {
+            networks,
+            protocol,
+            kappa_tilde,
+            solvers,
+            tols,
+            per_decade,
+            reference,
+            default,
+            samples,
+            max_iter,
+            step_budget_s,
+            scaling,
+        })
     }
 
     /// A non-empty list whose every entry satisfies `ok`.
-    fn list<T: Copy + fmt::Display>(&self, v: &Spanned<Vec<Spanned<T>>>, key: &str, ok: impl Fn(T) -> bool, allowed: &str) -> R<Vec<T>> {
+    fn list<T: Copy + fmt::Display>(
+        &self,
+        v: &Spanned<Vec<Spanned<T>>>,
+        key: &str,
+        ok: impl Fn(T) -> bool,
+        allowed: &str,
+    ) -> R<Vec<T>> {
         if v.get_ref().is_empty() {
-            return Err(self.err(v.span(), key.into(), format!("an empty list; allowed: {allowed}")));
+            return Err(self.err(
+                v.span(),
+                key.into(),
+                format!("an empty list; allowed: {allowed}"),
+            ));
         }
-        v.get_ref().iter().map(|x| self.check(x, key, &ok, allowed)).collect()
+        v.get_ref()
+            .iter()
+            .map(|x| self.check(x, key, &ok, allowed))
+            .collect()
     }
 }
 
 fn names<T>(m: &BTreeMap<String, T>) -> String {
-    if m.is_empty() { "none".into() } else { m.keys().map(String::as_str).collect::<Vec<_>>().join(", ") }
+    if m.is_empty() {
+        "none".into()
+    } else {
+        m.keys().map(String::as_str).collect::<Vec<_>>().join(", ")
+    }
 }
 
 #[cfg(test)]
@@ -359,21 +727,58 @@ mod tests {
         assert_eq!(cfg.networks["m"].target, Target::Density(7.0));
         let err = parse("f.toml", &NET.replace("density = 7.0", "p = 0.5"), "x").unwrap_err();
         assert_eq!((err.line, err.key.as_str()), (4, "profile.x.networks.m.p"));
-        assert!(err.to_string().starts_with("f.toml:4:5: key `profile.x.networks.m.p`: p is for lattices"), "{err}");
+        assert!(
+            err.to_string()
+                .starts_with("f.toml:4:5: key `profile.x.networks.m.p`: p is for lattices"),
+            "{err}"
+        );
     }
 
     #[test]
     fn slurm_table_is_optional_strict_and_errors_name_its_line() {
-        assert_eq!(parse("f.toml", NET, "x").unwrap().slurm, SlurmSettings::default());
-        let cfg = parse("f.toml", &format!("{NET}[slurm]\npartition = \"short\"\nthrottle = 4\n"), "x").unwrap();
-        assert_eq!((cfg.slurm.partition.as_deref(), cfg.slurm.throttle), (Some("short"), Some(4)));
-        let err = parse("f.toml", &format!("{NET}[slurm]\npartition = \"short\"\ntime = \"1 hour\"\n"), "x").unwrap_err();
+        assert_eq!(
+            parse("f.toml", NET, "x").unwrap().slurm,
+            SlurmSettings::default()
+        );
+        let cfg = parse(
+            "f.toml",
+            &format!("{NET}[slurm]\npartition = \"short\"\nthrottle = 4\n"),
+            "x",
+        )
+        .unwrap();
+        assert_eq!(
+            (cfg.slurm.partition.as_deref(), cfg.slurm.throttle),
+            (Some("short"), Some(4))
+        );
+        let err = parse(
+            "f.toml",
+            &format!("{NET}[slurm]\npartition = \"short\"\ntime = \"1 hour\"\n"),
+            "x",
+        )
+        .unwrap_err();
         assert_eq!((err.line, err.col, err.key.as_str()), (9, 1, "slurm.time"));
-        assert!(err.to_string().contains("\"1 hour\" is invalid; allowed: a positive Slurm time"), "{err}");
-        let err = parse("f.toml", &format!("{NET}[slurm]\nparititon = \"short\"\n"), "x").unwrap_err();
-        assert_eq!((err.line, err.key.as_str()), (8, "slurm.parititon"), "{err}");
+        assert!(
+            err.to_string()
+                .contains("\"1 hour\" is invalid; allowed: a positive Slurm time"),
+            "{err}"
+        );
+        let err = parse(
+            "f.toml",
+            &format!("{NET}[slurm]\nparititon = \"short\"\n"),
+            "x",
+        )
+        .unwrap_err();
+        assert_eq!(
+            (err.line, err.key.as_str()),
+            (8, "slurm.parititon"),
+            "{err}"
+        );
         assert!(err.to_string().contains("unknown field"), "{err}");
         let err = parse("f.toml", &format!("{NET}[slurm]\ntime = \"1:00\"\n"), "x").unwrap_err();
-        assert_eq!((err.line, err.key.as_str()), (7, "slurm.pack_seconds"), "a defaulted field points at the table: {err}");
+        assert_eq!(
+            (err.line, err.key.as_str()),
+            (7, "slurm.pack_seconds"),
+            "a defaulted field points at the table: {err}"
+        );
     }
 }

@@ -34,15 +34,27 @@ pub fn parse_rich(s: &str) -> Vec<Piece> {
             chars.next();
             let inner: String = chars.by_ref().take_while(|&c| c != '}').collect();
             if !plain.is_empty() {
-                out.push(Piece { text: std::mem::take(&mut plain), level: 0, tilde: false });
+                out.push(Piece {
+                    text: std::mem::take(&mut plain),
+                    level: 0,
+                    tilde: false,
+                });
             }
-            out.push(Piece { text: inner, level, tilde });
+            out.push(Piece {
+                text: inner,
+                level,
+                tilde,
+            });
         } else {
             plain.push(c);
         }
     }
     if !plain.is_empty() {
-        out.push(Piece { text: plain, level: 0, tilde: false });
+        out.push(Piece {
+            text: plain,
+            level: 0,
+            tilde: false,
+        });
     }
     out
 }
@@ -72,7 +84,11 @@ fn font(size: f64) -> TextStyle<'static> {
 pub fn rich_width<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &str, size: f64) -> f64 {
     parse_rich(s)
         .iter()
-        .map(|p| area.estimate_text_size(&p.text, &font(piece_size(p, size))).map(|(w, _)| w as f64).unwrap_or(0.0))
+        .map(|p| {
+            area.estimate_text_size(&p.text, &font(piece_size(p, size)))
+                .map(|(w, _)| w as f64)
+                .unwrap_or(0.0)
+        })
         .sum()
 }
 
@@ -90,17 +106,26 @@ pub fn draw_rich<DB: DrawingBackend>(
     let total = rich_width(area, s, size);
     // local (advance, raise) → screen
     let map = |a: f64, r: f64| -> (i32, i32) {
-        if vertical { ((at.0 - r).round() as i32, (at.1 - a).round() as i32) } else { ((at.0 + a).round() as i32, (at.1 - r).round() as i32) }
+        if vertical {
+            ((at.0 - r).round() as i32, (at.1 - a).round() as i32)
+        } else {
+            ((at.0 + a).round() as i32, (at.1 - r).round() as i32)
+        }
     };
     let mut adv = -h * total;
     for p in parse_rich(s) {
         let sz = piece_size(&p, size);
         let r = piece_raise(&p, size);
-        let mut st = font(sz).color(color).pos(Pos::new(HPos::Left, VPos::Center));
+        let mut st = font(sz)
+            .color(color)
+            .pos(Pos::new(HPos::Left, VPos::Center));
         if vertical {
             st = st.transform(FontTransform::Rotate270);
         }
-        let w = area.estimate_text_size(&p.text, &font(sz)).map(|(w, _)| w as f64).unwrap_or(0.0);
+        let w = area
+            .estimate_text_size(&p.text, &font(sz))
+            .map(|(w, _)| w as f64)
+            .unwrap_or(0.0);
         area.draw(&Text::new(p.text.clone(), map(adv, r), st))?;
         if p.tilde {
             let pts: Vec<(i32, i32)> = (0..=12)
@@ -111,7 +136,10 @@ pub fn draw_rich<DB: DrawingBackend>(
                     map(a, rr)
                 })
                 .collect();
-            area.draw(&PathElement::new(pts, color.stroke_width((sz / 14.0).max(1.5) as u32)))?;
+            area.draw(&PathElement::new(
+                pts,
+                color.stroke_width((sz / 14.0).max(1.5) as u32),
+            ))?;
         }
         adv += w;
     }
@@ -131,7 +159,10 @@ impl Scale {
     /// `None` when no value is usable.
     pub fn covering(values: impl IntoIterator<Item = f64>, log: bool) -> Option<Scale> {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in values.into_iter().filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        for v in values
+            .into_iter()
+            .filter(|v| v.is_finite() && (!log || *v > 0.0))
+        {
             lo = lo.min(v);
             hi = hi.max(v);
         }
@@ -141,25 +172,48 @@ impl Scale {
         if log {
             let (a, b) = (lo.log10(), hi.log10());
             let pad = ((b - a) * 0.06).max(0.15);
-            Some(Scale { lo: 10f64.powf(a - pad), hi: 10f64.powf(b + pad), log })
+            Some(Scale {
+                lo: 10f64.powf(a - pad),
+                hi: 10f64.powf(b + pad),
+                log,
+            })
         } else {
-            let pad = if hi > lo { (hi - lo) * 0.06 } else { lo.abs().max(1.0) * 0.1 };
-            Some(Scale { lo: lo - pad, hi: hi + pad, log })
+            let pad = if hi > lo {
+                (hi - lo) * 0.06
+            } else {
+                lo.abs().max(1.0) * 0.1
+            };
+            Some(Scale {
+                lo: lo - pad,
+                hi: hi + pad,
+                log,
+            })
         }
     }
 
     /// Position of `v` in [0, 1] across the axis (outside for values out of range).
     pub fn frac(&self, v: f64) -> f64 {
-        if self.log { (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10()) } else { (v - self.lo) / (self.hi - self.lo) }
+        if self.log {
+            (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10())
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        }
     }
 
     /// Major ticks (value, rich label) and minor tick values.
     pub fn ticks(&self) -> (Vec<(f64, String)>, Vec<f64>) {
-        if self.log { self.log_ticks() } else { self.linear_ticks() }
+        if self.log {
+            self.log_ticks()
+        } else {
+            self.linear_ticks()
+        }
     }
 
     fn log_ticks(&self) -> (Vec<(f64, String)>, Vec<f64>) {
-        let (a, b) = (self.lo.log10().ceil() as i32, self.hi.log10().floor() as i32);
+        let (a, b) = (
+            self.lo.log10().ceil() as i32,
+            self.hi.log10().floor() as i32,
+        );
         let every = if b - a > 4 { 2 } else { 1 };
         let mut major = Vec::new();
         let mut minor = Vec::new();
@@ -194,11 +248,19 @@ impl Scale {
         let span = self.hi - self.lo;
         let raw = span / 5.0;
         let p = 10f64.powf(raw.log10().floor());
-        let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * p).find(|s| span / s <= 6.5).unwrap_or(10.0 * p);
+        let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+            .iter()
+            .map(|m| m * p)
+            .find(|s| span / s <= 6.5)
+            .unwrap_or(10.0 * p);
         let first = (self.lo / step).ceil() as i64;
         let last = (self.hi / step).floor() as i64;
-        let major = (first..=last).map(|k| k as f64 * step).map(|v| (v, number_label(v, step))).collect();
-        let minor = ((self.lo / (step / 2.0)).ceil() as i64..=(self.hi / (step / 2.0)).floor() as i64)
+        let major = (first..=last)
+            .map(|k| k as f64 * step)
+            .map(|v| (v, number_label(v, step)))
+            .collect();
+        let minor = ((self.lo / (step / 2.0)).ceil() as i64
+            ..=(self.hi / (step / 2.0)).floor() as i64)
             .filter(|k| k % 2 != 0)
             .map(|k| k as f64 * step / 2.0)
             .collect();
@@ -215,7 +277,12 @@ fn decade_label(e: i32) -> String {
 }
 
 fn number_label(v: f64, step: f64) -> String {
-    let digits = if step >= 1.0 { 0 } else { (-step.log10()).ceil() as usize + usize::from((step / 10f64.powf(step.log10().floor()) - 2.5).abs() < 1e-9) };
+    let digits = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10()).ceil() as usize
+            + usize::from((step / 10f64.powf(step.log10().floor()) - 2.5).abs() < 1e-9)
+    };
     let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
     format!("{v:.digits$}").replace('-', "−")
 }
@@ -234,11 +301,17 @@ pub struct Frame {
 impl Frame {
     /// Pixel position of a data point.
     pub fn px(&self, x: f64, y: f64) -> (f64, f64) {
-        (self.left + self.x.frac(x) * (self.right - self.left), self.bottom - self.y.frac(y) * (self.bottom - self.top))
+        (
+            self.left + self.x.frac(x) * (self.right - self.left),
+            self.bottom - self.y.frac(y) * (self.bottom - self.top),
+        )
     }
 
     pub fn contains(&self, p: (f64, f64)) -> bool {
-        p.0 >= self.left - 0.5 && p.0 <= self.right + 0.5 && p.1 >= self.top - 0.5 && p.1 <= self.bottom + 0.5
+        p.0 >= self.left - 0.5
+            && p.0 <= self.right + 0.5
+            && p.1 >= self.top - 0.5
+            && p.1 <= self.bottom + 0.5
     }
 
     /// Draw the box, inward ticks, tick labels and both axis labels; `scale` shrinks the text
@@ -253,37 +326,86 @@ impl Frame {
         let tick_px = style::TICK_PX * scale;
         let stroke = BLACK.stroke_width(2);
         let r = |v: f64| v.round() as i32;
-        area.draw(&Rectangle::new([(r(self.left), r(self.top)), (r(self.right), r(self.bottom))], stroke))?;
+        area.draw(&Rectangle::new(
+            [(r(self.left), r(self.top)), (r(self.right), r(self.bottom))],
+            stroke,
+        ))?;
         let (major_len, minor_len) = (14.0 * scale, 7.0 * scale);
         let (xmaj, xmin) = self.x.ticks();
-        for (v, len) in xmaj.iter().map(|t| (t.0, major_len)).chain(xmin.iter().map(|&v| (v, minor_len))) {
+        for (v, len) in xmaj
+            .iter()
+            .map(|t| (t.0, major_len))
+            .chain(xmin.iter().map(|&v| (v, minor_len)))
+        {
             let px = self.left + self.x.frac(v) * (self.right - self.left);
             for (y, d) in [(self.bottom, -len), (self.top, len)] {
-                area.draw(&PathElement::new(vec![(r(px), r(y)), (r(px), r(y + d))], stroke))?;
+                area.draw(&PathElement::new(
+                    vec![(r(px), r(y)), (r(px), r(y + d))],
+                    stroke,
+                ))?;
             }
         }
         for (v, label) in &xmaj {
             let px = self.left + self.x.frac(*v) * (self.right - self.left);
-            draw_rich(area, label, (px, self.bottom + 0.75 * tick_px), tick_px, 0.5, false, &BLACK)?;
+            draw_rich(
+                area,
+                label,
+                (px, self.bottom + 0.75 * tick_px),
+                tick_px,
+                0.5,
+                false,
+                &BLACK,
+            )?;
         }
         let (ymaj, ymin) = self.y.ticks();
-        for (v, len) in ymaj.iter().map(|t| (t.0, major_len)).chain(ymin.iter().map(|&v| (v, minor_len))) {
+        for (v, len) in ymaj
+            .iter()
+            .map(|t| (t.0, major_len))
+            .chain(ymin.iter().map(|&v| (v, minor_len)))
+        {
             let py = self.bottom - self.y.frac(v) * (self.bottom - self.top);
             for (x, d) in [(self.left, len), (self.right, -len)] {
-                area.draw(&PathElement::new(vec![(r(x), r(py)), (r(x + d), r(py))], stroke))?;
+                area.draw(&PathElement::new(
+                    vec![(r(x), r(py)), (r(x + d), r(py))],
+                    stroke,
+                ))?;
             }
         }
         let mut widest: f64 = 0.0;
         for (v, label) in &ymaj {
             let py = self.bottom - self.y.frac(*v) * (self.bottom - self.top);
             widest = widest.max(rich_width(area, label, tick_px));
-            draw_rich(area, label, (self.left - 0.35 * tick_px, py), tick_px, 1.0, false, &BLACK)?;
+            draw_rich(
+                area,
+                label,
+                (self.left - 0.35 * tick_px, py),
+                tick_px,
+                1.0,
+                false,
+                &BLACK,
+            )?;
         }
         let label_px = style::LABEL_PX * scale;
         let xc = 0.5 * (self.left + self.right);
-        draw_rich(area, x_label, (xc, self.bottom + 1.6 * tick_px + 0.7 * label_px), label_px, 0.5, false, &BLACK)?;
+        draw_rich(
+            area,
+            x_label,
+            (xc, self.bottom + 1.6 * tick_px + 0.7 * label_px),
+            label_px,
+            0.5,
+            false,
+            &BLACK,
+        )?;
         let yc = 0.5 * (self.top + self.bottom);
-        draw_rich(area, y_label, (self.left - 0.35 * tick_px - widest - 0.75 * label_px, yc), label_px, 0.5, true, &BLACK)?;
+        draw_rich(
+            area,
+            y_label,
+            (self.left - 0.35 * tick_px - widest - 0.75 * label_px, yc),
+            label_px,
+            0.5,
+            true,
+            &BLACK,
+        )?;
         Ok(())
     }
 }
@@ -295,14 +417,30 @@ mod tests {
     #[test]
     fn markup_splits_sub_sup_and_tilde() {
         let p = parse_rich("G/~{κ}^{2}_{0}x");
-        let t: Vec<(&str, i8, bool)> = p.iter().map(|p| (p.text.as_str(), p.level, p.tilde)).collect();
-        assert_eq!(t, vec![("G/", 0, false), ("κ", 0, true), ("2", 1, false), ("0", -1, false), ("x", 0, false)]);
+        let t: Vec<(&str, i8, bool)> = p
+            .iter()
+            .map(|p| (p.text.as_str(), p.level, p.tilde))
+            .collect();
+        assert_eq!(
+            t,
+            vec![
+                ("G/", 0, false),
+                ("κ", 0, true),
+                ("2", 1, false),
+                ("0", -1, false),
+                ("x", 0, false)
+            ]
+        );
         assert_eq!(plain("γ_{0}"), "γ0");
     }
 
     #[test]
     fn log_ticks_are_decades() {
-        let s = Scale { lo: 2e-4, hi: 3.0, log: true };
+        let s = Scale {
+            lo: 2e-4,
+            hi: 3.0,
+            log: true,
+        };
         let (major, minor) = s.ticks();
         let v: Vec<f64> = major.iter().map(|m| m.0).collect();
         assert_eq!(v, vec![1e-3, 1e-2, 1e-1, 1.0]);
@@ -313,7 +451,12 @@ mod tests {
 
     #[test]
     fn linear_ticks_use_round_steps() {
-        let (major, _) = Scale { lo: -0.03, hi: 1.03, log: false }.ticks();
+        let (major, _) = Scale {
+            lo: -0.03,
+            hi: 1.03,
+            log: false,
+        }
+        .ticks();
         let labels: Vec<&str> = major.iter().map(|m| m.1.as_str()).collect();
         assert_eq!(labels, vec!["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
     }

@@ -34,16 +34,32 @@ pub struct Rows {
 
 impl Rows {
     fn panel(&mut self, name: &str, p: &Panel) {
-        let series = p.series.iter().map(|s| (s, false)).chain(p.guides.iter().map(|s| (s, true)));
+        let series = p
+            .series
+            .iter()
+            .map(|s| (s, false))
+            .chain(p.guides.iter().map(|s| (s, true)));
         for (s, guide) in series {
-            let label = if s.label.is_empty() && guide { "guide".to_string() } else { plain(&s.label) };
+            let label = if s.label.is_empty() && guide {
+                "guide".to_string()
+            } else {
+                plain(&s.label)
+            };
             for (&x, &y) in s.x.iter().zip(&s.y) {
                 self.push(name, &label, x, y, &plain(&p.x_label), &plain(&p.y_label));
             }
         }
     }
 
-    pub fn push(&mut self, panel: &str, series: &str, x: f64, y: f64, x_label: &str, y_label: &str) {
+    pub fn push(
+        &mut self,
+        panel: &str,
+        series: &str,
+        x: f64,
+        y: f64,
+        x_label: &str,
+        y_label: &str,
+    ) {
         self.panel.push(panel.into());
         self.series.push(series.into());
         self.x.push(x);
@@ -69,7 +85,10 @@ pub fn write(data_dir: &Path, stem: &str, df: &mut DataFrame) -> Result<std::pat
     let path = data_dir.join(format!("{stem}.parquet"));
     let meta = Metadata::from([
         ("fibernet.figure".to_string(), stem.to_string()),
-        ("fibernet.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+        (
+            "fibernet.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
     ]);
     write_atomic(&path, df, &meta)?;
     Ok(path)

@@ -10,17 +10,29 @@ use super::tables::{Table, TableSet};
 
 /// Colour of κ̃ = kappa_tilde: viridis position by log₁₀ κ̃ over [10⁻⁶, 10⁻¹]; κ̃ = 0 is black.
 pub fn kappa_color(kt: f64) -> RGBColor {
-    if kt <= 0.0 { style::BLACK } else { style::viridis(0.85 * ((kt.log10() + 6.0) / 5.0).clamp(0.0, 1.0)) }
+    if kt <= 0.0 {
+        style::BLACK
+    } else {
+        style::viridis(0.85 * ((kt.log10() + 6.0) / 5.0).clamp(0.0, 1.0))
+    }
 }
 
 /// Marker of κ̃: by decade, so one κ̃ has one marker everywhere.
 pub fn kappa_marker(kt: f64) -> Marker {
-    if kt <= 0.0 { Marker::Plus } else { style::marker((-kt.log10()).round().max(0.0) as usize) }
+    if kt <= 0.0 {
+        Marker::Plus
+    } else {
+        style::marker((-kt.log10()).round().max(0.0) as usize)
+    }
 }
 
 /// Line style of κ̃, paired with its marker.
 pub fn kappa_dash(kt: f64) -> Dash {
-    if kt <= 0.0 { Dash::Dashed } else { style::dash((-kt.log10()).round().max(0.0) as usize) }
+    if kt <= 0.0 {
+        Dash::Dashed
+    } else {
+        style::dash((-kt.log10()).round().max(0.0) as usize)
+    }
 }
 
 /// Colour of L/l_c: viridis position by log L/l_c over [2, 20].
@@ -56,27 +68,45 @@ pub fn number(v: f64) -> String {
         return exp;
     }
     let mantissa = format!("{m:.2}");
-    format!("{}×{exp}", mantissa.trim_end_matches('0').trim_end_matches('.'))
+    format!(
+        "{}×{exp}",
+        mantissa.trim_end_matches('0').trim_end_matches('.')
+    )
 }
 
 /// Legend text "κ̃ = value".
 pub fn kappa_label(kt: f64) -> String {
-    if kt <= 0.0 { "κ = 0".into() } else { format!("~{{κ}} = {}", number(kt)) }
+    if kt <= 0.0 {
+        "κ = 0".into()
+    } else {
+        format!("~{{κ}} = {}", number(kt))
+    }
 }
 
 /// `curves` of one set and boundary mode.
 pub fn curves(t: &TableSet, set: &str, mode: &str) -> Result<Table> {
-    t.table("curves")?.eq("set", set)?.eq("mode", mode)?.nonempty()
+    t.table("curves")?
+        .eq("set", set)?
+        .eq("mode", mode)?
+        .nonempty()
 }
 
 /// `observables` ensemble rows (realization −1) of one set and mode.
 pub fn observables(t: &TableSet, set: &str, mode: &str) -> Result<Table> {
-    t.table("observables")?.eq("set", set)?.eq("mode", mode)?.eq("realization", "-1")?.nonempty()
+    t.table("observables")?
+        .eq("set", set)?
+        .eq("mode", mode)?
+        .eq("realization", "-1")?
+        .nonempty()
 }
 
 /// One series per κ̃ of `table` with `f` giving (x, y) of the rows of that κ̃; κ̃ = 0 becomes a
 /// dashed line when `with_zero`, and is skipped otherwise.
-pub fn per_kappa(table: &Table, with_zero: bool, f: impl Fn(&Table) -> Result<(Vec<f64>, Vec<f64>)>) -> Result<Vec<Series>> {
+pub fn per_kappa(
+    table: &Table,
+    with_zero: bool,
+    f: impl Fn(&Table) -> Result<(Vec<f64>, Vec<f64>)>,
+) -> Result<Vec<Series>> {
     let mut out = Vec::new();
     for kt in table.distinct("kappa_tilde")? {
         if kt <= 0.0 && !with_zero {
@@ -86,7 +116,14 @@ pub fn per_kappa(table: &Table, with_zero: bool, f: impl Fn(&Table) -> Result<(V
         out.push(if kt <= 0.0 {
             Series::line(kappa_label(kt), x, y, style::BLACK, Dash::Dashed)
         } else {
-            Series::points(kappa_label(kt), x, y, kappa_color(kt), kappa_marker(kt), kappa_dash(kt))
+            Series::points(
+                kappa_label(kt),
+                x,
+                y,
+                kappa_color(kt),
+                kappa_marker(kt),
+                kappa_dash(kt),
+            )
         });
     }
     Ok(out)
@@ -98,25 +135,43 @@ pub fn legend_entry(label: &str, marker: Marker, filled: bool) -> Series {
 }
 
 /// A power-law guide y = a x^p across [x0, x1].
-pub fn power_guide(label: &str, a: f64, p: f64, x0: f64, x1: f64, dash: Dash, color: RGBColor) -> Series {
-    let xs: Vec<f64> = (0..=20).map(|i| x0 * (x1 / x0).powf(i as f64 / 20.0)).collect();
+pub fn power_guide(
+    label: &str,
+    a: f64,
+    p: f64,
+    x0: f64,
+    x1: f64,
+    dash: Dash,
+    color: RGBColor,
+) -> Series {
+    let xs: Vec<f64> = (0..=20)
+        .map(|i| x0 * (x1 / x0).powf(i as f64 / 20.0))
+        .collect();
     let ys = xs.iter().map(|x| a * x.powf(p)).collect();
     Series::line(label, xs, ys, color, dash)
 }
 
 /// A vertical guide line at x across the positive y extent of the panel's series.
 pub fn vertical(p: &super::chart::Panel, x: f64, label: &str) -> Series {
-    let ys = p.series.iter().flat_map(|s| s.y.iter().copied()).filter(|y| y.is_finite() && (!p.y_log || *y > 0.0));
-    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |a, y| (a.0.min(y), a.1.max(y)));
+    let ys = p
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .filter(|y| y.is_finite() && (!p.y_log || *y > 0.0));
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |a, y| {
+        (a.0.min(y), a.1.max(y))
+    });
     Series::line(label, vec![x, x], vec![lo, hi], style::BLUE, Dash::Dotted)
 }
 
 /// Finite positive extent of some values.
 pub fn extent(v: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
-    v.into_iter().filter(|x| x.is_finite() && *x > 0.0).fold(None, |acc, x| match acc {
-        None => Some((x, x)),
-        Some((a, b)) => Some((a.min(x), b.max(x))),
-    })
+    v.into_iter()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .fold(None, |acc, x| match acc {
+            None => Some((x, x)),
+            Some((a, b)) => Some((a.min(x), b.max(x))),
+        })
 }
 
 #[cfg(test)]

@@ -6,7 +6,9 @@
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
-use super::families::{self, curves, kappa_marker, legend_entry, observables, per_kappa, power_guide};
+use super::families::{
+    self, curves, kappa_marker, legend_entry, observables, per_kappa, power_guide,
+};
 use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::TableSet;
@@ -35,7 +37,14 @@ fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> R
 fn onsets(t: &TableSet, set: &str, norm: f64, label: &str) -> Result<Series> {
     let o = observables(t, set, "fixed")?;
     let (x, k0) = o.xy("gamma_0", "k_0")?;
-    Ok(Series::scatter(label, x, k0.into_iter().map(|k| k / norm).collect(), style::GREEN, Marker::Diamond, true))
+    Ok(Series::scatter(
+        label,
+        x,
+        k0.into_iter().map(|k| k / norm).collect(),
+        style::GREEN,
+        Marker::Diamond,
+        true,
+    ))
 }
 
 fn rho_tilde(t: &TableSet, set: &str) -> Result<f64> {
@@ -44,12 +53,16 @@ fn rho_tilde(t: &TableSet, set: &str) -> Result<f64> {
 
 pub fn fig1a(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new(GAMMA, K_LABEL, true, true);
-    main.series.extend(stiffening(t, sets::TRI_Z32, 1.0, false, true)?);
-    main.series.extend(stiffening(t, sets::TRI_Z38, 1.0, true, false)?);
+    main.series
+        .extend(stiffening(t, sets::TRI_Z32, 1.0, false, true)?);
+    main.series
+        .extend(stiffening(t, sets::TRI_Z38, 1.0, true, false)?);
     main.series.push(onsets(t, sets::TRI_Z32, 1.0, "γ_{0}")?);
     main.series.push(onsets(t, sets::TRI_Z38, 1.0, "")?);
-    main.guides.push(legend_entry("z = 3.2", Marker::Circle, true));
-    main.guides.push(legend_entry("z = 3.8", Marker::Circle, false));
+    main.guides
+        .push(legend_entry("z = 3.2", Marker::Circle, true));
+    main.guides
+        .push(legend_entry("z = 3.8", Marker::Circle, false));
     let mut inset = Panel::new("~{κ}", "G", true, true).without_legend();
     for set in [sets::TRI_Z32, sets::TRI_Z38] {
         let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
@@ -57,39 +70,86 @@ pub fn fig1a(t: &TableSet) -> Result<Figure> {
         let l = lin.scalar("l_over_lc")?;
         let (x0, x1) = families::extent(x.iter().copied()).unwrap_or((1e-6, 1e-1));
         let g_max = y.iter().copied().fold(f64::NAN, f64::max);
-        inset.guides.push(power_guide("", y[0] / x[0], 1.0, x0, x1, Dash::Dashed, style::GREY));
-        inset.guides.push(Series::line("", vec![x0, x1], vec![g_max, g_max], style::GREY, Dash::Solid));
-        inset.series.push(Series::points(format!("L/l_{{c}} = {l}"), x, y, families::l_color(l), Marker::Circle, Dash::Solid));
+        inset.guides.push(power_guide(
+            "",
+            y[0] / x[0],
+            1.0,
+            x0,
+            x1,
+            Dash::Dashed,
+            style::GREY,
+        ));
+        inset.guides.push(Series::line(
+            "",
+            vec![x0, x1],
+            vec![g_max, g_max],
+            style::GREY,
+            Dash::Solid,
+        ));
+        inset.series.push(Series::points(
+            format!("L/l_{{c}} = {l}"),
+            x,
+            y,
+            families::l_color(l),
+            Marker::Circle,
+            Dash::Solid,
+        ));
     }
-    Ok(Figure { main, insets: vec![inset] })
+    Ok(Figure {
+        main,
+        insets: vec![inset],
+    })
 }
 
 /// Two sets compared, K/ρ̃ vs γ; the second in open symbols.
 fn compare(t: &TableSet, a: (&str, &str), b: (&str, &str)) -> Result<Panel> {
     let mut p = Panel::new(GAMMA, "K/~{ρ}", true, true);
-    p.series.extend(stiffening(t, a.0, rho_tilde(t, a.0)?, false, true)?);
-    p.series.extend(stiffening(t, b.0, rho_tilde(t, b.0)?, true, false)?);
+    p.series
+        .extend(stiffening(t, a.0, rho_tilde(t, a.0)?, false, true)?);
+    p.series
+        .extend(stiffening(t, b.0, rho_tilde(t, b.0)?, true, false)?);
     p.guides.push(legend_entry(a.1, kappa_marker(1e-4), true));
     p.guides.push(legend_entry(b.1, kappa_marker(1e-4), false));
     Ok(p)
 }
 
 pub fn fig1b(t: &TableSet) -> Result<Figure> {
-    let main = compare(t, (sets::MIKADO, "Mikado, z = 3.6"), (sets::TRI_Z36, "lattice, z = 3.6"))?;
-    Ok(Figure { main, insets: vec![] })
+    let main = compare(
+        t,
+        (sets::MIKADO, "Mikado, z = 3.6"),
+        (sets::TRI_Z36, "lattice, z = 3.6"),
+    )?;
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }
 
 pub fn fig1c(t: &TableSet) -> Result<Figure> {
-    let main = compare(t, (sets::FCC, "3D FCC, z = 3.2"), (sets::TRI_Z32, "2D lattice, z = 3.2"))?;
+    let main = compare(
+        t,
+        (sets::FCC, "3D FCC, z = 3.2"),
+        (sets::TRI_Z32, "2D lattice, z = 3.2"),
+    )?;
     let mut inset = Panel::new("κ/μl_{c}^{2}", "G/~{ρ}", true, true).without_legend();
     for (i, set) in [sets::FCC, sets::TRI_Z32].into_iter().enumerate() {
         let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
-        let (kappa, g, lc, rho) = (lin.f64("kappa")?, lin.f64("g")?, lin.f64("l_c")?, lin.f64("rho_tilde")?);
-        let mut pts: Vec<(f64, f64)> = (0..kappa.len()).map(|j| (kappa[j] / (lc[j] * lc[j]), g[j] / rho[j])).collect();
+        let (kappa, g, lc, rho) = (
+            lin.f64("kappa")?,
+            lin.f64("g")?,
+            lin.f64("l_c")?,
+            lin.f64("rho_tilde")?,
+        );
+        let mut pts: Vec<(f64, f64)> = (0..kappa.len())
+            .map(|j| (kappa[j] / (lc[j] * lc[j]), g[j] / rho[j]))
+            .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let (x, y) = pts.into_iter().unzip();
         let s = Series::points("", x, y, style::categorical(i), Marker::Circle, Dash::Solid);
         inset.series.push(if i == 0 { s } else { s.open() });
     }
-    Ok(Figure { main, insets: vec![inset] })
+    Ok(Figure {
+        main,
+        insets: vec![inset],
+    })
 }

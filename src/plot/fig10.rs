@@ -11,23 +11,67 @@ use super::style::{self, Dash, Marker};
 use super::tables::TableSet;
 
 fn k_over_g(t: &TableSet, set: &str, mode: &str, kt: f64) -> Result<(Vec<f64>, Vec<f64>)> {
-    let g = observables(t, set, mode)?.near("kappa_tilde", kt)?.nonempty()?.scalar("g")?;
-    let (x, k) = curves(t, set, mode)?.near("kappa_tilde", kt)?.nonempty()?.xy("gamma", "k")?;
+    let g = observables(t, set, mode)?
+        .near("kappa_tilde", kt)?
+        .nonempty()?
+        .scalar("g")?;
+    let (x, k) = curves(t, set, mode)?
+        .near("kappa_tilde", kt)?
+        .nonempty()?
+        .xy("gamma", "k")?;
     Ok((x, k.into_iter().map(|k| k / g).collect()))
 }
 
 pub fn fig10(t: &TableSet) -> Result<Figure> {
     let ks = observables(t, sets::TRI_Z38, "prestrain")?.distinct("kappa_tilde")?;
-    let kt = ks.iter().copied().min_by(|a, b| (a.log10() + 4.0).abs().total_cmp(&(b.log10() + 4.0).abs())).unwrap_or(1e-4);
+    let kt = ks
+        .iter()
+        .copied()
+        .min_by(|a, b| (a.log10() + 4.0).abs().total_cmp(&(b.log10() + 4.0).abs()))
+        .unwrap_or(1e-4);
     let mut main = Panel::new("γ", "K/G", true, false);
     let (x, y) = k_over_g(t, sets::TRI_Z38, "fixed", kt)?;
-    main.series.push(Series::points("z = 3.8", x, y, l_color(9.0), Marker::Diamond, Dash::Solid));
+    main.series.push(Series::points(
+        "z = 3.8",
+        x,
+        y,
+        l_color(9.0),
+        Marker::Diamond,
+        Dash::Solid,
+    ));
     let (x, y) = k_over_g(t, sets::TRI_Z38, "prestrain", kt)?;
-    main.series.push(Series::points("with undulations (ε < 0)", x, y, l_color(9.0), Marker::Diamond, Dash::Dashed).open());
+    main.series.push(
+        Series::points(
+            "with undulations (ε < 0)",
+            x,
+            y,
+            l_color(9.0),
+            Marker::Diamond,
+            Dash::Dashed,
+        )
+        .open(),
+    );
     let (x, y) = k_over_g(t, sets::TRI_Z32, "fixed", kt)?;
-    main.series.push(Series::points("z = 3.2", x, y, style::BLACK, Marker::Circle, Dash::DashDot));
-    let (x0, x1) = super::families::extent(main.series.iter().flat_map(|s| s.x.iter().copied())).unwrap_or((1e-3, 1.0));
-    main.guides.push(Series::line(kappa_label(kt), vec![x0, x1], vec![1.0, 1.0], style::GREY, Dash::Dotted));
+    main.series.push(Series::points(
+        "z = 3.2",
+        x,
+        y,
+        style::BLACK,
+        Marker::Circle,
+        Dash::DashDot,
+    ));
+    let (x0, x1) = super::families::extent(main.series.iter().flat_map(|s| s.x.iter().copied()))
+        .unwrap_or((1e-3, 1.0));
+    main.guides.push(Series::line(
+        kappa_label(kt),
+        vec![x0, x1],
+        vec![1.0, 1.0],
+        style::GREY,
+        Dash::Dotted,
+    ));
     main.y_range = Some((0.85, 1.6));
-    Ok(Figure { main, insets: vec![] })
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }

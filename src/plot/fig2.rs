@@ -16,42 +16,82 @@ fn collapse(t: &TableSet, x_label: &str, x_of: impl Fn(f64, f64) -> f64) -> Resu
     let mut p = Panel::new(x_label, "G/G_{aff}", true, true);
     for set in lin.distinct_str("set")? {
         let r = lin.eq("set", &set)?;
-        let (l, kt, g, ga) = (r.f64("l_over_lc")?, r.f64("kappa_tilde")?, r.f64("g")?, r.f64("g_aff")?);
+        let (l, kt, g, ga) = (
+            r.f64("l_over_lc")?,
+            r.f64("kappa_tilde")?,
+            r.f64("g")?,
+            r.f64("g_aff")?,
+        );
         let arch = r.str("arch")?.first().cloned().unwrap_or_default();
-        let mut pts: Vec<(f64, f64)> = (0..l.len()).map(|i| (x_of(l[i], kt[i]), g[i] / ga[i])).collect();
+        let mut pts: Vec<(f64, f64)> = (0..l.len())
+            .map(|i| (x_of(l[i], kt[i]), g[i] / ga[i]))
+            .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let (x, y) = pts.into_iter().unzip();
         let label = format!("{arch}, L/l_{{c}} = {:.1}", l[0]);
-        p.series.push(Series::scatter(label, x, y, l_color(l[0]), set_marker(&arch, l[0]), true));
+        p.series.push(Series::scatter(
+            label,
+            x,
+            y,
+            l_color(l[0]),
+            set_marker(&arch, l[0]),
+            true,
+        ));
     }
     Ok(p)
 }
 
 /// Slope-2/ζ guide through the geometric middle of the bend-dominated points (G/G_aff < 0.1).
 fn slope_guide(p: &mut Panel, zeta: f64) {
-    let pts: Vec<(f64, f64)> = p.series.iter().flat_map(|s| s.x.iter().copied().zip(s.y.iter().copied())).filter(|&(x, y)| x > 0.0 && y > 0.0 && y < 0.1).collect();
+    let pts: Vec<(f64, f64)> = p
+        .series
+        .iter()
+        .flat_map(|s| s.x.iter().copied().zip(s.y.iter().copied()))
+        .filter(|&(x, y)| x > 0.0 && y > 0.0 && y < 0.1)
+        .collect();
     if pts.is_empty() {
         return;
     }
     let n = pts.len() as f64;
-    let (lx, ly) = pts.iter().fold((0.0, 0.0), |a, &(x, y)| (a.0 + x.log10() / n, a.1 + y.log10() / n));
-    let (x0, x1) = pts.iter().fold((f64::INFINITY, 0.0f64), |a, &(x, _)| (a.0.min(x), a.1.max(x)));
+    let (lx, ly) = pts.iter().fold((0.0, 0.0), |a, &(x, y)| {
+        (a.0 + x.log10() / n, a.1 + y.log10() / n)
+    });
+    let (x0, x1) = pts.iter().fold((f64::INFINITY, 0.0f64), |a, &(x, _)| {
+        (a.0.min(x), a.1.max(x))
+    });
     let a = 10f64.powf(ly - 2.0 / zeta * lx);
-    p.guides.push(power_guide(&format!("slope 2/ζ = {:.1}", 2.0 / zeta), a, 2.0 / zeta, x0, x1, Dash::Dashed, style::BLACK));
+    p.guides.push(power_guide(
+        &format!("slope 2/ζ = {:.1}", 2.0 / zeta),
+        a,
+        2.0 / zeta,
+        x0,
+        x1,
+        Dash::Dashed,
+        style::BLACK,
+    ));
 }
 
 pub fn fig2a(t: &TableSet) -> Result<Figure> {
     let zeta = fit_value(t, "zeta", "triangular")?;
     let mut main = collapse(t, "L/λ_{NA}", |l, kt| l * kt.powf(zeta / 2.0))?;
     slope_guide(&mut main, zeta);
-    Ok(Figure { main, insets: vec![] })
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }
 
 pub fn fig2b(t: &TableSet) -> Result<Figure> {
     let zeta = fit_value(t, "zeta_lr", "triangular")?;
     let l_r = fit_value(t, "l_r", "triangular")?;
-    let mut main = collapse(t, "(L − L_{r})/λ_{NA}", |l, kt| (l - l_r) * kt.powf(zeta / 2.0))?;
+    let mut main = collapse(t, "(L − L_{r})/λ_{NA}", |l, kt| {
+        (l - l_r) * kt.powf(zeta / 2.0)
+    })?;
     slope_guide(&mut main, zeta);
-    let inset = collapse(t, "~{κ}(L − L_{r})^{2}", |l, kt| kt * (l - l_r).powi(2))?.without_legend();
-    Ok(Figure { main, insets: vec![inset] })
+    let inset =
+        collapse(t, "~{κ}(L − L_{r})^{2}", |l, kt| kt * (l - l_r).powi(2))?.without_legend();
+    Ok(Figure {
+        main,
+        insets: vec![inset],
+    })
 }

@@ -6,7 +6,10 @@
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
-use super::families::{curves, vertical, kappa_color, kappa_label, kappa_marker, legend_entry, observables, per_kappa, power_guide};
+use super::families::{
+    curves, kappa_color, kappa_label, kappa_marker, legend_entry, observables, per_kappa,
+    power_guide, vertical,
+};
 use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::TableSet;
@@ -18,28 +21,58 @@ fn neg(v: Vec<f64>) -> Vec<f64> {
 pub fn fig3a(t: &TableSet) -> Result<Figure> {
     let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("γ", "σ,  −τ", true, true);
-    main.series.extend(per_kappa(&c, false, |r| r.xy("gamma", "sigma"))?);
-    let mut taus = per_kappa(&c, false, |r| r.xy("gamma", "tau").map(|(x, y)| (x, neg(y))))?;
+    main.series
+        .extend(per_kappa(&c, false, |r| r.xy("gamma", "sigma"))?);
+    let mut taus = per_kappa(&c, false, |r| {
+        r.xy("gamma", "tau").map(|(x, y)| (x, neg(y)))
+    })?;
     for s in &mut taus {
         s.label.clear();
         s.filled = false;
     }
     main.series.extend(taus);
     let mk = curves(t, sets::MIKADO, "fixed")?;
-    let kt = mk.distinct("kappa_tilde")?.into_iter().filter(|k| *k > 0.0).next_back();
+    let kt = mk
+        .distinct("kappa_tilde")?
+        .into_iter()
+        .filter(|k| *k > 0.0)
+        .next_back();
     if let Some(kt) = kt {
         let r = mk.near("kappa_tilde", kt)?;
         let (x, s) = r.xy("gamma", "sigma")?;
         let (_, tau) = r.xy("gamma", "tau")?;
-        main.series.push(Series::points(format!("Mikado, {}", kappa_label(kt)), x.clone(), s, style::RED, Marker::Plus, Dash::Solid));
-        main.series.push(Series::points("", x, neg(tau), style::RED, Marker::Cross, Dash::Dashed));
+        main.series.push(Series::points(
+            format!("Mikado, {}", kappa_label(kt)),
+            x.clone(),
+            s,
+            style::RED,
+            Marker::Plus,
+            Dash::Solid,
+        ));
+        main.series.push(Series::points(
+            "",
+            x,
+            neg(tau),
+            style::RED,
+            Marker::Cross,
+            Dash::Dashed,
+        ));
     }
     let o = observables(t, sets::TRI_Z32, "fixed")?;
     let (g0, s0) = o.xy("gamma_0", "sigma_0")?;
     let (_, t0) = o.xy("gamma_0", "tau_0")?;
-    main.series.push(Series::points("(γ_{0}, σ_{0}), (γ_{0}, −τ_{0})", g0.clone(), s0, style::GREEN, Marker::Diamond, Dash::Dashed));
-    main.series.push(Series::points("", g0, neg(t0), style::GREEN, Marker::Diamond, Dash::Dashed).open());
-    main.guides.push(legend_entry("σ (filled), −τ (open)", Marker::Circle, true));
+    main.series.push(Series::points(
+        "(γ_{0}, σ_{0}), (γ_{0}, −τ_{0})",
+        g0.clone(),
+        s0,
+        style::GREEN,
+        Marker::Diamond,
+        Dash::Dashed,
+    ));
+    main.series
+        .push(Series::points("", g0, neg(t0), style::GREEN, Marker::Diamond, Dash::Dashed).open());
+    main.guides
+        .push(legend_entry("σ (filled), −τ (open)", Marker::Circle, true));
     let gc = o.f64("gamma_c")?.into_iter().find(|g| g.is_finite());
     if let Some(gc) = gc {
         main.guides.push(vertical(&main, gc, "γ_{c}"));
@@ -47,36 +80,102 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
     let mut inset = Panel::new("~{κ}", "σ_{0},  −τ_{0}", true, true);
     let (kt, s0) = o.xy("kappa_tilde", "sigma_0")?;
     let (_, t0) = o.xy("kappa_tilde", "tau_0")?;
-    inset.series.push(Series::points("σ_{0}", kt.clone(), s0, style::BLACK, Marker::Circle, Dash::Solid));
-    inset.series.push(Series::points("−τ_{0}", kt, neg(t0), style::BLACK, Marker::Square, Dash::Dashed).open());
-    Ok(Figure { main, insets: vec![inset] })
+    inset.series.push(Series::points(
+        "σ_{0}",
+        kt.clone(),
+        s0,
+        style::BLACK,
+        Marker::Circle,
+        Dash::Solid,
+    ));
+    inset.series.push(
+        Series::points(
+            "−τ_{0}",
+            kt,
+            neg(t0),
+            style::BLACK,
+            Marker::Square,
+            Dash::Dashed,
+        )
+        .open(),
+    );
+    Ok(Figure {
+        main,
+        insets: vec![inset],
+    })
 }
 
 pub fn fig3b(t: &TableSet) -> Result<Figure> {
     let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("σ", "K", true, true);
-    main.series.extend(per_kappa(&c, false, |r| r.xy("sigma", "k"))?);
+    main.series
+        .extend(per_kappa(&c, false, |r| r.xy("sigma", "k"))?);
     let o = observables(t, sets::TRI_Z32, "fixed")?;
     let (s0, k0) = o.xy("sigma_0", "k_0")?;
-    main.series.push(Series::scatter("(σ_{0}, K_{0})", s0, k0, style::GREEN, Marker::Diamond, true));
+    main.series.push(Series::scatter(
+        "(σ_{0}, K_{0})",
+        s0,
+        k0,
+        style::GREEN,
+        Marker::Diamond,
+        true,
+    ));
     // σ^α from the onset of the most floppy network, σ^{1/2} through the end of the stiffest.
-    let (kt, alpha, s0, k0) = (o.f64("kappa_tilde")?, o.f64("alpha")?, o.f64("sigma_0")?, o.f64("k_0")?);
+    let (kt, alpha, s0, k0) = (
+        o.f64("kappa_tilde")?,
+        o.f64("alpha")?,
+        o.f64("sigma_0")?,
+        o.f64("k_0")?,
+    );
     if let Some(i) = (0..kt.len()).min_by(|&a, &b| kt[a].total_cmp(&kt[b])) {
         if alpha[i].is_finite() && s0[i] > 0.0 {
-            main.guides.push(power_guide(&format!("σ^{{α}}, α = {:.2}", alpha[i]), k0[i] / s0[i].powf(alpha[i]), alpha[i], s0[i], 30.0 * s0[i], Dash::Dashed, style::GREEN));
+            main.guides.push(power_guide(
+                &format!("σ^{{α}}, α = {:.2}", alpha[i]),
+                k0[i] / s0[i].powf(alpha[i]),
+                alpha[i],
+                s0[i],
+                30.0 * s0[i],
+                Dash::Dashed,
+                style::GREEN,
+            ));
         }
     }
     if let Some(last) = main.series.iter().filter(|s| !s.x.is_empty()).nth_back(1) {
         let (sx, ky) = (*last.x.last().unwrap(), *last.y.last().unwrap());
-        main.guides.push(power_guide("σ^{1/2}", ky / sx.sqrt(), 0.5, sx / 100.0, sx, Dash::Dashed, style::BLUE));
+        main.guides.push(power_guide(
+            "σ^{1/2}",
+            ky / sx.sqrt(),
+            0.5,
+            sx / 100.0,
+            sx,
+            Dash::Dashed,
+            style::BLUE,
+        ));
     }
     let mut top = Panel::new("σ_{0}", "K_{0}", true, true).without_legend();
     let (s0, k0) = o.xy("sigma_0", "k_0")?;
-    top.series.push(Series::points("", s0, k0, style::GREEN, Marker::Diamond, Dash::Solid));
+    top.series.push(Series::points(
+        "",
+        s0,
+        k0,
+        style::GREEN,
+        Marker::Diamond,
+        Dash::Solid,
+    ));
     let mut bottom = Panel::new("~{κ}", "α", true, false).without_legend();
     let (kt, alpha) = o.xy("kappa_tilde", "alpha")?;
     for (k, a) in kt.iter().zip(&alpha) {
-        bottom.series.push(Series::scatter("", vec![*k], vec![*a], kappa_color(*k), kappa_marker(*k), true));
+        bottom.series.push(Series::scatter(
+            "",
+            vec![*k],
+            vec![*a],
+            kappa_color(*k),
+            kappa_marker(*k),
+            true,
+        ));
     }
-    Ok(Figure { main, insets: vec![top, bottom] })
+    Ok(Figure {
+        main,
+        insets: vec![top, bottom],
+    })
 }

@@ -23,16 +23,41 @@ pub fn fig5a(t: &TableSet) -> Result<Figure> {
     let o = observables(t, sets::TRI_Z32, "fixed")?;
     let (kt, g0, gc) = (o.f64("kappa_tilde")?, o.f64("gamma_0")?, o.f64("gamma_c")?);
     if let Some(i) = (0..kt.len()).min_by(|&a, &b| kt[a].total_cmp(&kt[b])) {
-        let (lo, hi) = (main.series.iter().flat_map(|s| s.x.iter().copied()).fold(f64::INFINITY, f64::min), main.series.iter().flat_map(|s| s.x.iter().copied()).fold(0.0, f64::max));
-        let top = main.series.iter().flat_map(|s| s.y.iter().copied()).filter(|y| y.is_finite()).fold(0.0, f64::max);
+        let (lo, hi) = (
+            main.series
+                .iter()
+                .flat_map(|s| s.x.iter().copied())
+                .fold(f64::INFINITY, f64::min),
+            main.series
+                .iter()
+                .flat_map(|s| s.x.iter().copied())
+                .fold(0.0, f64::max),
+        );
+        let top = main
+            .series
+            .iter()
+            .flat_map(|s| s.y.iter().copied())
+            .filter(|y| y.is_finite())
+            .fold(0.0, f64::max);
         let y = top * 1.25;
         main.guides.push(vertical(&main, g0[i], ""));
         main.guides.push(vertical(&main, gc[i], ""));
-        for (x, text) in [((lo * g0[i]).sqrt(), "I"), ((g0[i] * gc[i]).sqrt(), "II"), ((gc[i] * hi).sqrt(), "III")] {
-            main.notes.push(Note { x, y, text: text.into() });
+        for (x, text) in [
+            ((lo * g0[i]).sqrt(), "I"),
+            ((g0[i] * gc[i]).sqrt(), "II"),
+            ((gc[i] * hi).sqrt(), "III"),
+        ] {
+            main.notes.push(Note {
+                x,
+                y,
+                text: text.into(),
+            });
         }
     }
-    Ok(Figure { main, insets: vec![] })
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }
 
 fn fraction(t: &TableSet, label: &str, bend: bool) -> Result<Panel> {
@@ -40,14 +65,22 @@ fn fraction(t: &TableSet, label: &str, bend: bool) -> Result<Panel> {
     let mut p = Panel::new("γ", label, true, false);
     p.series.extend(per_kappa(&c, false, |r| {
         let (g, f) = r.xy("gamma", "bend_fraction")?;
-        Ok((g, f.into_iter().map(|f| if bend { f } else { 1.0 - f }).collect()))
+        Ok((
+            g,
+            f.into_iter()
+                .map(|f| if bend { f } else { 1.0 - f })
+                .collect(),
+        ))
     })?);
     p.y_range = Some((-0.05, 1.05));
     Ok(p)
 }
 
 pub fn fig5b(t: &TableSet) -> Result<Figure> {
-    Ok(Figure { main: fraction(t, "U_{b}/U", true)?, insets: vec![] })
+    Ok(Figure {
+        main: fraction(t, "U_{b}/U", true)?,
+        insets: vec![],
+    })
 }
 
 pub fn fig5c(t: &TableSet) -> Result<Figure> {
@@ -56,12 +89,43 @@ pub fn fig5c(t: &TableSet) -> Result<Figure> {
     let mut inset = Panel::new("~{κ}", "U_{b},  U_{s}", true, true);
     let (kt, ub) = o.xy("kappa_tilde", "u_b_linear")?;
     let (_, us) = o.xy("kappa_tilde", "u_s_linear")?;
-    let (k0, k1) = (kt.first().copied().unwrap_or(1e-5), kt.last().copied().unwrap_or(1e-2));
+    let (k0, k1) = (
+        kt.first().copied().unwrap_or(1e-5),
+        kt.last().copied().unwrap_or(1e-2),
+    );
     if let (Some(&b), Some(&s)) = (ub.first(), us.first()) {
-        inset.guides.push(power_guide("", b / k0, 1.0, k0, k1, Dash::Dashed, style::GREY));
-        inset.guides.push(power_guide("", s / (k0 * k0), 2.0, k0, k1, Dash::Dotted, style::GREY));
+        inset.guides.push(power_guide(
+            "",
+            b / k0,
+            1.0,
+            k0,
+            k1,
+            Dash::Dashed,
+            style::GREY,
+        ));
+        inset.guides.push(power_guide(
+            "",
+            s / (k0 * k0),
+            2.0,
+            k0,
+            k1,
+            Dash::Dotted,
+            style::GREY,
+        ));
     }
-    inset.series.push(Series::points("U_{b}", kt.clone(), ub, style::BLACK, Marker::Circle, Dash::Solid));
-    inset.series.push(Series::points("U_{s}", kt, us, style::RED, Marker::Square, Dash::Solid).open());
-    Ok(Figure { main, insets: vec![inset] })
+    inset.series.push(Series::points(
+        "U_{b}",
+        kt.clone(),
+        ub,
+        style::BLACK,
+        Marker::Circle,
+        Dash::Solid,
+    ));
+    inset
+        .series
+        .push(Series::points("U_{s}", kt, us, style::RED, Marker::Square, Dash::Solid).open());
+    Ok(Figure {
+        main,
+        insets: vec![inset],
+    })
 }

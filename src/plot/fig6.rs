@@ -12,7 +12,14 @@ use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::{TableSet, fit_value};
 
-const ALL: [&str; 6] = [sets::TRI_Z32, sets::TRI_Z36, sets::TRI_Z38, sets::TRI_LC15, sets::FCC, sets::MIKADO];
+const ALL: [&str; 6] = [
+    sets::TRI_Z32,
+    sets::TRI_Z36,
+    sets::TRI_Z38,
+    sets::TRI_LC15,
+    sets::FCC,
+    sets::MIKADO,
+];
 
 /// Legend name, L/l_c, marker and colour of a set.
 fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::style::RGBColor)> {
@@ -39,16 +46,40 @@ pub fn fig6a(t: &TableSet) -> Result<Figure> {
         }
     }
     let a = fit_value(t, "a_gamma_g", "global")?;
-    let (x0, x1) = (x.iter().copied().fold(f64::INFINITY, f64::min), x.iter().copied().fold(0.0, f64::max));
-    main.guides.push(power_guide(&format!("{a:.2}(l_{{c}}/L)^{{2}}"), a, -2.0, x0 / 1.3, x1 * 1.3, Dash::Dashed, style::BLACK));
-    main.series.push(Series::scatter("γ_{0}, smallest ~{κ}", x, y, style::BLACK, Marker::Circle, true));
-    Ok(Figure { main, insets: vec![] })
+    let (x0, x1) = (
+        x.iter().copied().fold(f64::INFINITY, f64::min),
+        x.iter().copied().fold(0.0, f64::max),
+    );
+    main.guides.push(power_guide(
+        &format!("{a:.2}(l_{{c}}/L)^{{2}}"),
+        a,
+        -2.0,
+        x0 / 1.3,
+        x1 * 1.3,
+        Dash::Dashed,
+        style::BLACK,
+    ));
+    main.series.push(Series::scatter(
+        "γ_{0}, smallest ~{κ}",
+        x,
+        y,
+        style::BLACK,
+        Marker::Circle,
+        true,
+    ));
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }
 
 /// γ_g = A (l_c/L)² of family `set` and the global B of Eq. 13.
 fn onset_law(t: &TableSet, set: &str) -> Result<(f64, f64)> {
     let l = observables(t, set, "fixed")?.scalar("l_over_lc")?;
-    Ok((fit_value(t, "a_gamma_g", "global")? / (l * l), fit_value(t, "b_onset", "global")?))
+    Ok((
+        fit_value(t, "a_gamma_g", "global")? / (l * l),
+        fit_value(t, "b_onset", "global")?,
+    ))
 }
 
 pub fn fig6b(t: &TableSet) -> Result<Figure> {
@@ -58,11 +89,28 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
         let (kt, g0) = observables(t, set, "fixed")?.xy("kappa_tilde", "gamma_0")?;
         let (gg, b) = onset_law(t, set)?;
         let fit: Vec<f64> = kt.iter().map(|k| gg + b * k).collect();
-        main.guides.push(Series::line("", kt.clone(), fit, color, Dash::Dashed));
-        main.series.push(Series::scatter(name, kt, g0, color, marker, marker != Marker::Circle));
+        main.guides
+            .push(Series::line("", kt.clone(), fit, color, Dash::Dashed));
+        main.series.push(Series::scatter(
+            name,
+            kt,
+            g0,
+            color,
+            marker,
+            marker != Marker::Circle,
+        ));
     }
-    main.guides.push(Series::line("γ_{g} + B~{κ}", vec![], vec![], style::GREY, Dash::Dashed));
-    Ok(Figure { main, insets: vec![] })
+    main.guides.push(Series::line(
+        "γ_{g} + B~{κ}",
+        vec![],
+        vec![],
+        style::GREY,
+        Dash::Dashed,
+    ));
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }
 
 pub fn fig6c(t: &TableSet) -> Result<Figure> {
@@ -78,10 +126,28 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
             lo = lo.min(v);
             hi = hi.max(v);
         });
-        main.series.push(Series::scatter(name, x, y, color, marker, marker != Marker::Circle));
+        main.series.push(Series::scatter(
+            name,
+            x,
+            y,
+            color,
+            marker,
+            marker != Marker::Circle,
+        ));
     }
     if hi > 0.0 {
-        main.guides.push(power_guide("y = x", 1.0, 1.0, lo, hi, Dash::Dashed, style::BLACK));
+        main.guides.push(power_guide(
+            "y = x",
+            1.0,
+            1.0,
+            lo,
+            hi,
+            Dash::Dashed,
+            style::BLACK,
+        ));
     }
-    Ok(Figure { main, insets: vec![] })
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }

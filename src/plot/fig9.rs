@@ -5,7 +5,9 @@
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
-use super::families::{curves, kappa_label, l_color, legend_entry, observables, per_kappa, set_marker};
+use super::families::{
+    curves, kappa_label, l_color, legend_entry, observables, per_kappa, set_marker,
+};
 use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::TableSet;
@@ -21,7 +23,12 @@ fn common_kappa(t: &TableSet, sets_: &[&str]) -> Result<f64> {
         .into_iter()
         .filter(|k| *k > 0.0)
         .min_by(|a, b| (a.log10() + 4.0).abs().total_cmp(&(b.log10() + 4.0).abs()))
-        .ok_or_else(|| anyhow::anyhow!("sets {} have no common κ̃ > 0 in table `curves`", sets_.join(", ")))
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "sets {} have no common κ̃ > 0 in table `curves`",
+                sets_.join(", ")
+            )
+        })
 }
 
 pub fn fig9a(t: &TableSet) -> Result<Figure> {
@@ -29,35 +36,82 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
     let kt = common_kappa(t, &compared)?;
     let mut main = Panel::new("σ", "K,  G + χ|τ|", true, true);
     for set in compared {
-        let o = observables(t, set, "fixed")?.near("kappa_tilde", kt)?.nonempty()?;
+        let o = observables(t, set, "fixed")?
+            .near("kappa_tilde", kt)?
+            .nonempty()?;
         let (g, chi, l) = (o.scalar("g")?, o.scalar("chi")?, o.scalar("l_over_lc")?);
         let arch = o.str("arch")?.first().cloned().unwrap_or_default();
         let c = curves(t, set, "fixed")?.near("kappa_tilde", kt)?;
         let (s, k) = c.xy("sigma", "k")?;
         let (_, tau) = c.xy("sigma", "tau")?;
         let hyp = tau.iter().map(|tau| g + chi * tau.abs()).collect();
-        let color = if arch == "mikado" { style::BLACK } else { l_color(l) };
-        let name = if arch == "mikado" { format!("Mikado, L/l_{{c}} = {l}") } else { format!("L/l_{{c}} = {l}") };
+        let color = if arch == "mikado" {
+            style::BLACK
+        } else {
+            l_color(l)
+        };
+        let name = if arch == "mikado" {
+            format!("Mikado, L/l_{{c}} = {l}")
+        } else {
+            format!("L/l_{{c}} = {l}")
+        };
         let marker = set_marker(&arch, l);
-        main.series.push(Series::scatter(name, s.clone(), k, color, marker, true));
-        main.series.push(Series::scatter("", s, hyp, color, if marker == Marker::Plus { Marker::Square } else { marker }, false));
+        main.series
+            .push(Series::scatter(name, s.clone(), k, color, marker, true));
+        main.series.push(Series::scatter(
+            "",
+            s,
+            hyp,
+            color,
+            if marker == Marker::Plus {
+                Marker::Square
+            } else {
+                marker
+            },
+            false,
+        ));
     }
-    main.guides.push(legend_entry("K (filled)", Marker::Circle, true));
-    main.guides.push(legend_entry(&format!("G + χ|τ| (open), {}", kappa_label(kt)), Marker::Circle, false));
-    Ok(Figure { main, insets: vec![] })
+    main.guides
+        .push(legend_entry("K (filled)", Marker::Circle, true));
+    main.guides.push(legend_entry(
+        &format!("G + χ|τ| (open), {}", kappa_label(kt)),
+        Marker::Circle,
+        false,
+    ));
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }
 
 pub fn fig9b(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("σ", "K", true, true);
-    main.series.extend(per_kappa(&curves(t, sets::TRI_Z32, "fixed")?, false, |r| r.xy("sigma", "k"))?);
-    let mut free = per_kappa(&curves(t, sets::TRI_Z32, "free")?, false, |r| r.xy("sigma", "k"))?;
+    main.series.extend(per_kappa(
+        &curves(t, sets::TRI_Z32, "fixed")?,
+        false,
+        |r| r.xy("sigma", "k"),
+    )?);
+    let mut free = per_kappa(&curves(t, sets::TRI_Z32, "free")?, false, |r| {
+        r.xy("sigma", "k")
+    })?;
     for s in &mut free {
         s.label.clear();
         s.filled = false;
         s.line = Some(Dash::Dotted);
     }
     main.series.extend(free);
-    main.guides.push(legend_entry("fixed normal boundaries", Marker::Circle, true));
-    main.guides.push(legend_entry("free normal boundaries", Marker::Circle, false));
-    Ok(Figure { main, insets: vec![] })
+    main.guides.push(legend_entry(
+        "fixed normal boundaries",
+        Marker::Circle,
+        true,
+    ));
+    main.guides.push(legend_entry(
+        "free normal boundaries",
+        Marker::Circle,
+        false,
+    ));
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
 }

@@ -55,7 +55,9 @@ struct Curve {
 
 /// K(γ) = G (1 + (γ/γ₀)²) + K_s(γ) with the κ̃-independent stretching part K_s; σ = ∫K dγ.
 fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
-    let gamma: Vec<f64> = (0..41).map(|i| 10f64.powf(-3.0 + 4.0 * i as f64 / 40.0)).collect();
+    let gamma: Vec<f64> = (0..41)
+        .map(|i| 10f64.powf(-3.0 + 4.0 * i as f64 / 40.0))
+        .collect();
     let (g, g0, gc) = (g_linear(l, rho, kt), gamma_0(l, kt), gamma_c(l));
     let k: Vec<f64> = gamma
         .iter()
@@ -65,7 +67,11 @@ fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
                 "free" => g,
                 _ => g * (1.0 + (x / g0).powi(2)),
             };
-            let soft = if dip { 1.0 - 0.08 * (-((x / (0.4 * g0)).ln()).powi(2)).exp() } else { 1.0 };
+            let soft = if dip {
+                1.0 - 0.08 * (-((x / (0.4 * g0)).ln()).powi(2)).exp()
+            } else {
+                1.0
+            };
             bend * soft + ks
         })
         .collect();
@@ -76,10 +82,28 @@ fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
         sigma.push(sigma[i - 1] + 0.5 * (k[i] + k[i - 1]) * dg);
         energy.push(energy[i - 1] + 0.5 * (sigma[i] + sigma[i - 1]) * dg);
     }
-    let tau = gamma.iter().zip(&sigma).map(|(&x, &s)| -0.8 * s * x / (x + g0)).collect();
-    let bend = gamma.iter().map(|&x| 1.0 / (1.0 + (x / gc).powi(2))).collect();
-    let excess = gamma.iter().map(|&x| 0.05 * x * x * (1.0 + (x / g0).powi(2)) / (1.0 + (x / gc).powi(4))).collect();
-    Curve { gamma, k, sigma, tau, energy, bend, excess }
+    let tau = gamma
+        .iter()
+        .zip(&sigma)
+        .map(|(&x, &s)| -0.8 * s * x / (x + g0))
+        .collect();
+    let bend = gamma
+        .iter()
+        .map(|&x| 1.0 / (1.0 + (x / gc).powi(2)))
+        .collect();
+    let excess = gamma
+        .iter()
+        .map(|&x| 0.05 * x * x * (1.0 + (x / g0).powi(2)) / (1.0 + (x / gc).powi(4)))
+        .collect();
+    Curve {
+        gamma,
+        k,
+        sigma,
+        tau,
+        energy,
+        bend,
+        excess,
+    }
 }
 
 fn curves_and_observables() -> (DataFrame, DataFrame) {
@@ -104,7 +128,21 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
                     ca.push(arch);
                     cm.push(mode);
                     let u = cv.energy[i];
-                    let vals = [kt, cv.gamma[i], 4.0, cv.sigma[i], 0.05 * cv.sigma[i], cv.tau[i], 0.05 * cv.tau[i].abs(), cv.k[i], 0.05 * cv.k[i], u * (1.0 - cv.bend[i]), u * cv.bend[i], cv.bend[i], cv.excess[i]];
+                    let vals = [
+                        kt,
+                        cv.gamma[i],
+                        4.0,
+                        cv.sigma[i],
+                        0.05 * cv.sigma[i],
+                        cv.tau[i],
+                        0.05 * cv.tau[i].abs(),
+                        cv.k[i],
+                        0.05 * cv.k[i],
+                        u * (1.0 - cv.bend[i]),
+                        u * cv.bend[i],
+                        cv.bend[i],
+                        cv.excess[i],
+                    ];
                     for (col, v) in c.iter_mut().zip(vals) {
                         col.push(v);
                     }
@@ -116,8 +154,26 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
                 let s0 = 4.0 / 3.0 * g * g0;
                 let alpha = 1.0 + 0.6 / (1.0 + kt / 1e-3);
                 let vals = [
-                    kt, -1.0, z, l, lc, rho, g, g_aff(rho), g0, s0, -0.4 * s0, 2.0 * g, gamma_c(l), 1.1 * gamma_c(l), 1.0 / g0, alpha, alpha,
-                    0.5 * g, 40.0 * kt * kt * l.powi(4), 0.0,
+                    kt,
+                    -1.0,
+                    z,
+                    l,
+                    lc,
+                    rho,
+                    g,
+                    g_aff(rho),
+                    g0,
+                    s0,
+                    -0.4 * s0,
+                    2.0 * g,
+                    gamma_c(l),
+                    1.1 * gamma_c(l),
+                    1.0 / g0,
+                    alpha,
+                    alpha,
+                    0.5 * g,
+                    40.0 * kt * kt * l.powi(4),
+                    0.0,
                 ];
                 for (col, v) in o.iter_mut().zip(vals) {
                     col.push(v);
@@ -130,23 +186,67 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
         }
     }
     let n = |s: &str| s.to_string();
-    let mut cols: Vec<Column> = vec![Column::new(n("set").into(), cs), Column::new(n("arch").into(), ca)];
-    let cnames = ["kappa_tilde", "gamma", "n", "sigma", "sigma_sem", "tau", "tau_sem", "k", "k_sem", "u_stretch", "u_bend", "bend_fraction", "excess_length"];
+    let mut cols: Vec<Column> = vec![
+        Column::new(n("set").into(), cs),
+        Column::new(n("arch").into(), ca),
+    ];
+    let cnames = [
+        "kappa_tilde",
+        "gamma",
+        "n",
+        "sigma",
+        "sigma_sem",
+        "tau",
+        "tau_sem",
+        "k",
+        "k_sem",
+        "u_stretch",
+        "u_bend",
+        "bend_fraction",
+        "excess_length",
+    ];
     cols.insert(2, Column::new("mode".into(), cm));
     for (name, v) in cnames.iter().zip(c) {
         cols.push(Column::new((*name).into(), v));
     }
-    cols.push(Column::new("excess_length_sem".into(), vec![0.0; cols[0].len()]));
+    cols.push(Column::new(
+        "excess_length_sem".into(),
+        vec![0.0; cols[0].len()],
+    ));
     let curves = DataFrame::new_infer_height(cols).expect("curves columns have equal length");
     let onames = [
-        "kappa_tilde", "realization", "z", "l_over_lc", "l_c", "rho_tilde", "g", "g_aff", "gamma_0", "sigma_0", "tau_0", "k_0", "gamma_c", "gamma_c_alt",
-        "chi", "alpha", "k_sigma_exponent", "u_b_linear", "u_s_linear", "unused",
+        "kappa_tilde",
+        "realization",
+        "z",
+        "l_over_lc",
+        "l_c",
+        "rho_tilde",
+        "g",
+        "g_aff",
+        "gamma_0",
+        "sigma_0",
+        "tau_0",
+        "k_0",
+        "gamma_c",
+        "gamma_c_alt",
+        "chi",
+        "alpha",
+        "k_sigma_exponent",
+        "u_b_linear",
+        "u_s_linear",
+        "unused",
     ];
-    let mut cols: Vec<Column> = vec![Column::new("set".into(), os), Column::new("arch".into(), oa), Column::new("mode".into(), om), Column::new("gamma_0_rule".into(), orule)];
+    let mut cols: Vec<Column> = vec![
+        Column::new("set".into(), os),
+        Column::new("arch".into(), oa),
+        Column::new("mode".into(), om),
+        Column::new("gamma_0_rule".into(), orule),
+    ];
     for (name, v) in onames.iter().zip(o).filter(|(n, _)| **n != "unused") {
         cols.push(Column::new((*name).into(), v));
     }
-    let observables = DataFrame::new_infer_height(cols).expect("observables columns have equal length");
+    let observables =
+        DataFrame::new_infer_height(cols).expect("observables columns have equal length");
     (curves, observables)
 }
 
@@ -157,7 +257,17 @@ fn linear() -> DataFrame {
         for i in 0..11 {
             let kt = 10f64.powf(-6.0 + 0.5 * i as f64);
             let kappa = if a == "mikado" { kt * lc * lc } else { kt };
-            let vals = [0.0, kt, kappa, g_linear(l, rho, kt), g_aff(rho), rho, lc, l, z];
+            let vals = [
+                0.0,
+                kt,
+                kappa,
+                g_linear(l, rho, kt),
+                g_aff(rho),
+                rho,
+                lc,
+                l,
+                z,
+            ];
             for (col, x) in v.iter_mut().zip(vals) {
                 col.push(x);
             }
@@ -166,8 +276,22 @@ fn linear() -> DataFrame {
             status.push("converged");
         }
     }
-    let names = ["realization", "kappa_tilde", "kappa", "g", "g_aff", "rho_tilde", "l_c", "l_over_lc", "z"];
-    let mut cols = vec![Column::new("set".into(), set.clone()), Column::new("network".into(), set), Column::new("arch".into(), arch)];
+    let names = [
+        "realization",
+        "kappa_tilde",
+        "kappa",
+        "g",
+        "g_aff",
+        "rho_tilde",
+        "l_c",
+        "l_over_lc",
+        "z",
+    ];
+    let mut cols = vec![
+        Column::new("set".into(), set.clone()),
+        Column::new("network".into(), set),
+        Column::new("arch".into(), arch),
+    ];
     for (n, x) in names.iter().zip(v) {
         cols.push(Column::new((*n).into(), x));
     }
@@ -199,8 +323,13 @@ fn fits() -> DataFrame {
 
 /// Speed report: error of K against a reference vs cost, per minimizer, size and tolerance.
 fn speed() -> DataFrame {
-    let (mut solver, mut nodes, mut tol, mut err, mut cost) = (vec![], vec![], vec![], vec![], vec![]);
-    for (s, p, c0, e0) in [("fire", 1.5, 2e-5, 3.0), ("lbfgs", 1.3, 1e-5, 1.0), ("newton", 1.2, 4e-5, 0.1)] {
+    let (mut solver, mut nodes, mut tol, mut err, mut cost) =
+        (vec![], vec![], vec![], vec![], vec![]);
+    for (s, p, c0, e0) in [
+        ("fire", 1.5, 2e-5, 3.0),
+        ("lbfgs", 1.3, 1e-5, 1.0),
+        ("newton", 1.2, 4e-5, 0.1),
+    ] {
         for n in [400.0, 1600.0, 6400.0, 25600.0] {
             for k in 4..=10 {
                 let t = 10f64.powi(-k);
@@ -208,12 +337,17 @@ fn speed() -> DataFrame {
                 nodes.push(n);
                 tol.push(t);
                 err.push(e0 * t.sqrt());
-                let iters = if s == "newton" { (k as f64).ln() + 1.0 } else { k as f64 };
+                let iters = if s == "newton" {
+                    (k as f64).ln() + 1.0
+                } else {
+                    k as f64
+                };
                 cost.push(c0 * f64::powf(n, p) * iters);
             }
         }
     }
-    df!("solver" => solver, "n_nodes" => nodes, "tol" => tol, "error" => err, "cost_s" => cost).expect("speed columns have equal length")
+    df!("solver" => solver, "n_nodes" => nodes, "tol" => tol, "error" => err, "cost_s" => cost)
+        .expect("speed columns have equal length")
 }
 
 /// A network view: segments of a w×w lattice (or random sticks for Mikado) undeformed and
@@ -224,7 +358,11 @@ fn view(arch: &str) -> DataFrame {
     let w = 12;
     if arch == "mikado" {
         for _ in 0..120 {
-            let (x, y, t) = (rng.random::<f64>() * w as f64, rng.random::<f64>() * w as f64, rng.random::<f64>() * std::f64::consts::PI);
+            let (x, y, t) = (
+                rng.random::<f64>() * w as f64,
+                rng.random::<f64>() * w as f64,
+                rng.random::<f64>() * std::f64::consts::PI,
+            );
             segs.push((x, y, x + 3.0 * t.cos(), y + 3.0 * t.sin()));
         }
     } else {
@@ -245,8 +383,12 @@ fn view(arch: &str) -> DataFrame {
     for (name, gamma) in [("undeformed", 0.0), ("strained", 0.5)] {
         for &(x0, y0, x1, y1) in &segs {
             let (dx, dy) = (x1 - x0, y1 - y0);
-            let tension = gamma * dx * dy / (dx * dx + dy * dy).sqrt() + gamma * 0.05 * (rng.random::<f64>() - 0.5);
-            for (c, v) in cols.iter_mut().zip([gamma, x0 + gamma * y0, y0, x1 + gamma * y1, y1, tension]) {
+            let tension = gamma * dx * dy / (dx * dx + dy * dy).sqrt()
+                + gamma * 0.05 * (rng.random::<f64>() - 0.5);
+            for (c, v) in
+                cols.iter_mut()
+                    .zip([gamma, x0 + gamma * y0, y0, x1 + gamma * y1, y1, tension])
+            {
                 c.push(v);
             }
             state.push(name);

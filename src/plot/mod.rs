@@ -11,13 +11,13 @@ pub mod chart;
 pub mod data;
 pub mod families;
 pub mod fig1;
+pub mod fig10;
 pub mod fig2;
 pub mod fig3;
 pub mod fig5;
 pub mod fig6;
 pub mod fig8;
 pub mod fig9;
-pub mod fig10;
 pub mod fixture;
 pub mod network_view;
 pub mod readme;
@@ -36,18 +36,43 @@ pub use tables::{Table, TableSet};
 
 /// Every figure stem, in the order of figures/README.md.
 pub const STEMS: &[&str] = &[
-    "fig1a", "fig1b", "fig1c", "fig2a", "fig2b", "fig3a", "fig3b", "fig5a", "fig5b", "fig5c", "fig6a", "fig6b", "fig6c", "fig8",
-    "fig9a", "fig9b", "fig10", "network_triangular", "network_fcc", "network_mikado", "speed_vs_error",
+    "fig1a",
+    "fig1b",
+    "fig1c",
+    "fig2a",
+    "fig2b",
+    "fig3a",
+    "fig3b",
+    "fig5a",
+    "fig5b",
+    "fig5c",
+    "fig6a",
+    "fig6b",
+    "fig6c",
+    "fig8",
+    "fig9a",
+    "fig9b",
+    "fig10",
+    "network_triangular",
+    "network_fcc",
+    "network_mikado",
+    "speed_vs_error",
 ];
 
 /// Something that can be drawn on either backend.
 pub trait Drawable {
-    fn draw_on<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
     fn data(&self) -> Result<polars::prelude::DataFrame>;
 }
 
 impl Drawable for chart::Figure {
-    fn draw_on<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         chart::draw(area, self)
     }
     fn data(&self) -> Result<polars::prelude::DataFrame> {
@@ -76,7 +101,10 @@ fn chart_of(stem: &str, t: &TableSet) -> Result<chart::Figure> {
         "fig9b" => fig9::fig9b(t),
         "fig10" => fig10::fig10(t),
         "speed_vs_error" => speed::speed_vs_error(t),
-        _ => Err(anyhow!("unknown figure `{stem}`; known: {}", STEMS.join(", "))),
+        _ => Err(anyhow!(
+            "unknown figure `{stem}`; known: {}",
+            STEMS.join(", ")
+        )),
     }
 }
 
@@ -85,7 +113,9 @@ fn chart_of(stem: &str, t: &TableSet) -> Result<chart::Figure> {
 pub fn render(stem: &str, tables: &TableSet, out_dir: &Path) -> Result<Vec<PathBuf>> {
     style::ensure_font();
     let result = match stem.strip_prefix("network_") {
-        Some(arch) if STEMS.contains(&stem) => network_view::view(tables, arch).and_then(|v| write_all(stem, &v, out_dir)),
+        Some(arch) if STEMS.contains(&stem) => {
+            network_view::view(tables, arch).and_then(|v| write_all(stem, &v, out_dir))
+        }
         _ => chart_of(stem, tables).and_then(|f| write_all(stem, &f, out_dir)),
     };
     result.with_context(|| format!("figure `{stem}`"))
@@ -97,13 +127,17 @@ fn write_all<F: Drawable>(stem: &str, fig: &F, out_dir: &Path) -> Result<Vec<Pat
     let svg = out_dir.join(format!("{stem}.svg"));
     {
         let root = BitMapBackend::new(&png, style::SIZE).into_drawing_area();
-        fig.draw_on(&root).map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
-        root.present().map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
+        fig.draw_on(&root)
+            .map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
+        root.present()
+            .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
     }
     {
         let root = SVGBackend::new(&svg, style::SIZE).into_drawing_area();
-        fig.draw_on(&root).map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
-        root.present().map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
+        fig.draw_on(&root)
+            .map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
+        root.present()
+            .map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
     }
     let mut df = fig.data()?;
     if df.height() == 0 {
@@ -125,7 +159,11 @@ pub fn render_all(tables: &TableSet, out_dir: &Path) -> Result<Vec<PathBuf>> {
     }
     readme::write(out_dir)?;
     if !failures.is_empty() {
-        bail!("{} figure(s) failed:\n{}", failures.len(), failures.join("\n"));
+        bail!(
+            "{} figure(s) failed:\n{}",
+            failures.len(),
+            failures.join("\n")
+        );
     }
     Ok(paths)
 }

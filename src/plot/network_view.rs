@@ -8,10 +8,10 @@ use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::Drawable;
 use super::axes::draw_rich;
 use super::style;
 use super::tables::TableSet;
-use super::Drawable;
 
 /// One state of the network.
 #[derive(Clone, Debug)]
@@ -35,32 +35,62 @@ pub fn view(t: &TableSet, arch: &str) -> Result<NetworkView> {
     let state = |name: &str| -> Result<State> {
         let r = table.eq("state", name)?.nonempty()?;
         let (x0, y0, x1, y1) = (r.f64("x0")?, r.f64("y0")?, r.f64("x1")?, r.f64("y1")?);
-        Ok(State { gamma: r.scalar("gamma")?, segments: (0..x0.len()).map(|i| [x0[i], y0[i], x1[i], y1[i]]).collect(), tension: r.f64("tension")? })
+        Ok(State {
+            gamma: r.scalar("gamma")?,
+            segments: (0..x0.len())
+                .map(|i| [x0[i], y0[i], x1[i], y1[i]])
+                .collect(),
+            tension: r.f64("tension")?,
+        })
     };
     let states = [state("undeformed")?, state("strained")?];
-    let t_max = states.iter().flat_map(|s| s.tension.iter()).filter(|v| v.is_finite()).fold(0.0f64, |a, v| a.max(v.abs()));
-    Ok(NetworkView { arch: arch.to_string(), states, t_max: if t_max > 0.0 { t_max } else { 1.0 } })
+    let t_max = states
+        .iter()
+        .flat_map(|s| s.tension.iter())
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    Ok(NetworkView {
+        arch: arch.to_string(),
+        states,
+        t_max: if t_max > 0.0 { t_max } else { 1.0 },
+    })
 }
 
 /// Diverging colour: blue (−1) — light grey (0) — red (+1).
 pub fn tension_color(f: f64) -> RGBColor {
     let f = f.clamp(-1.0, 1.0);
     let grey = (190.0, 190.0, 190.0);
-    let end = if f < 0.0 { (30.0, 70.0, 200.0) } else { (200.0, 30.0, 30.0) };
+    let end = if f < 0.0 {
+        (30.0, 70.0, 200.0)
+    } else {
+        (200.0, 30.0, 30.0)
+    };
     let a = f.abs();
     let mix = |g: f64, e: f64| (g + a * (e - g)).round() as u8;
     RGBColor(mix(grey.0, end.0), mix(grey.1, end.1), mix(grey.2, end.2))
 }
 
 impl Drawable for NetworkView {
-    fn draw_on<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         area.fill(&WHITE)?;
         let (w, h) = area.dim_in_pixel();
         let (w, h) = (w as f64, h as f64);
         let bar_w = 120.0;
         let panel_w = (w - bar_w) / 2.0;
-        let pts = self.states.iter().flat_map(|s| s.segments.iter()).flat_map(|s| [(s[0], s[1]), (s[2], s[3])]);
-        let (mut xl, mut xh, mut yl, mut yh) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        let pts = self
+            .states
+            .iter()
+            .flat_map(|s| s.segments.iter())
+            .flat_map(|s| [(s[0], s[1]), (s[2], s[3])]);
+        let (mut xl, mut xh, mut yl, mut yh) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
         for (x, y) in pts.filter(|p| p.0.is_finite() && p.1.is_finite()) {
             (xl, xh, yl, yh) = (xl.min(x), xh.max(x), yl.min(y), yh.max(y));
         }
@@ -68,13 +98,33 @@ impl Drawable for NetworkView {
         let scale = ((panel_w - 30.0) / (xh - xl)).min((h - top - 20.0) / (yh - yl));
         for (k, s) in self.states.iter().enumerate() {
             let ox = k as f64 * panel_w + 15.0;
-            let title = if s.gamma == 0.0 { "undeformed".to_string() } else { format!("γ = {}", s.gamma) };
-            draw_rich(area, &title, (ox + 0.5 * (panel_w - 30.0), 35.0), style::LABEL_PX, 0.5, false, &BLACK)?;
+            let title = if s.gamma == 0.0 {
+                "undeformed".to_string()
+            } else {
+                format!("γ = {}", s.gamma)
+            };
+            draw_rich(
+                area,
+                &title,
+                (ox + 0.5 * (panel_w - 30.0), 35.0),
+                style::LABEL_PX,
+                0.5,
+                false,
+                &BLACK,
+            )?;
             let oy = top + 0.5 * (h - top - 20.0 + (yh - yl) * scale);
-            let px = |x: f64, y: f64| ((ox + (x - xl) * scale).round() as i32, (oy - (y - yl) * scale).round() as i32);
+            let px = |x: f64, y: f64| {
+                (
+                    (ox + (x - xl) * scale).round() as i32,
+                    (oy - (y - yl) * scale).round() as i32,
+                )
+            };
             for (seg, t) in s.segments.iter().zip(&s.tension) {
                 let c = tension_color(t / self.t_max);
-                area.draw(&PathElement::new(vec![px(seg[0], seg[1]), px(seg[2], seg[3])], c.stroke_width(3)))?;
+                area.draw(&PathElement::new(
+                    vec![px(seg[0], seg[1]), px(seg[2], seg[3])],
+                    c.stroke_width(3),
+                ))?;
             }
         }
         // colour bar
@@ -83,25 +133,66 @@ impl Drawable for NetworkView {
             let f = 1.0 - 2.0 * i as f64 / 99.0;
             let y = b0 + (b1 - b0) * i as f64 / 100.0;
             let y2 = b0 + (b1 - b0) * (i + 1) as f64 / 100.0;
-            area.draw(&Rectangle::new([(bx as i32, y as i32), ((bx + 28.0) as i32, y2.ceil() as i32)], tension_color(f).filled()))?;
+            area.draw(&Rectangle::new(
+                [
+                    (bx as i32, y as i32),
+                    ((bx + 28.0) as i32, y2.ceil() as i32),
+                ],
+                tension_color(f).filled(),
+            ))?;
         }
         let lab = |v: f64| super::families::number(v);
-        draw_rich(area, &lab(self.t_max), (bx + 14.0, b0 - 22.0), style::LEGEND_PX, 0.5, false, &BLACK)?;
-        draw_rich(area, &lab(-self.t_max), (bx + 14.0, b1 + 22.0), style::LEGEND_PX, 0.5, false, &BLACK)?;
-        draw_rich(area, "tension", (bx + 14.0, top - 25.0), style::LEGEND_PX, 0.5, false, &BLACK)?;
+        draw_rich(
+            area,
+            &lab(self.t_max),
+            (bx + 14.0, b0 - 22.0),
+            style::LEGEND_PX,
+            0.5,
+            false,
+            &BLACK,
+        )?;
+        draw_rich(
+            area,
+            &lab(-self.t_max),
+            (bx + 14.0, b1 + 22.0),
+            style::LEGEND_PX,
+            0.5,
+            false,
+            &BLACK,
+        )?;
+        draw_rich(
+            area,
+            "tension",
+            (bx + 14.0, top - 25.0),
+            style::LEGEND_PX,
+            0.5,
+            false,
+            &BLACK,
+        )?;
         Ok(())
     }
 
     fn data(&self) -> Result<polars::prelude::DataFrame> {
-        let rows = self.states.iter().flat_map(|s| s.segments.iter().zip(&s.tension).map(move |(g, t)| (s.gamma, g, *t)));
+        let rows = self.states.iter().flat_map(|s| {
+            s.segments
+                .iter()
+                .zip(&s.tension)
+                .map(move |(g, t)| (s.gamma, g, *t))
+        });
         let (mut state, mut cols): (Vec<&str>, [Vec<f64>; 6]) = (vec![], Default::default());
         for (gamma, g, t) in rows {
-            state.push(if gamma == 0.0 { "undeformed" } else { "strained" });
+            state.push(if gamma == 0.0 {
+                "undeformed"
+            } else {
+                "strained"
+            });
             for (c, v) in cols.iter_mut().zip([gamma, g[0], g[1], g[2], g[3], t]) {
                 c.push(v);
             }
         }
         let [gamma, x0, y0, x1, y1, tension] = cols;
-        Ok(polars::prelude::df!("state" => state, "gamma" => gamma, "x0" => x0, "y0" => y0, "x1" => x1, "y1" => y1, "tension" => tension)?)
+        Ok(
+            polars::prelude::df!("state" => state, "gamma" => gamma, "x0" => x0, "y0" => y0, "x1" => x1, "y1" => y1, "tension" => tension)?,
+        )
     }
 }

@@ -11,7 +11,11 @@ use super::tables::TableSet;
 
 /// Points not dominated by any other (lower cost and lower error), by increasing cost.
 pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    let mut p: Vec<(f64, f64)> = points.iter().copied().filter(|(c, e)| c.is_finite() && e.is_finite()).collect();
+    let mut p: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|(c, e)| c.is_finite() && e.is_finite())
+        .collect();
     p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut front: Vec<(f64, f64)> = Vec::new();
     for q in p {
@@ -24,10 +28,19 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 
 /// Slope of log y against log x (least squares).
 pub fn loglog_slope(x: &[f64], y: &[f64]) -> f64 {
-    let pts: Vec<(f64, f64)> = x.iter().zip(y).filter(|(a, b)| **a > 0.0 && **b > 0.0).map(|(a, b)| (a.ln(), b.ln())).collect();
+    let pts: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| **a > 0.0 && **b > 0.0)
+        .map(|(a, b)| (a.ln(), b.ln()))
+        .collect();
     let n = pts.len() as f64;
-    let (mx, my) = pts.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n));
-    let (sxy, sxx) = pts.iter().fold((0.0, 0.0), |s, p| (s.0 + (p.0 - mx) * (p.1 - my), s.1 + (p.0 - mx).powi(2)));
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n));
+    let (sxy, sxx) = pts.iter().fold((0.0, 0.0), |s, p| {
+        (s.0 + (p.0 - mx) * (p.1 - my), s.1 + (p.0 - mx).powi(2))
+    });
     sxy / sxx
 }
 
@@ -40,15 +53,38 @@ pub fn speed_vs_error(t: &TableSet) -> Result<Figure> {
         let r = table.eq("solver", solver)?;
         let (cost, err) = r.xy("cost_s", "error")?;
         all.extend(cost.iter().copied().zip(err.iter().copied()));
-        main.series.push(Series::scatter(solver.as_str(), cost, err, style::categorical(i + 1), style::marker(i), true));
+        main.series.push(Series::scatter(
+            solver.as_str(),
+            cost,
+            err,
+            style::categorical(i + 1),
+            style::marker(i),
+            true,
+        ));
         let tight = r.f64("tol")?.into_iter().fold(f64::INFINITY, f64::min);
         let (n, c) = r.near("tol", tight)?.xy("n_nodes", "cost_s")?;
         let p = loglog_slope(&n, &c);
-        inset.series.push(Series::points(format!("∝ N^{{{p:.2}}}"), n, c, style::categorical(i + 1), style::marker(i), style::dash(i)));
+        inset.series.push(Series::points(
+            format!("∝ N^{{{p:.2}}}"),
+            n,
+            c,
+            style::categorical(i + 1),
+            style::marker(i),
+            style::dash(i),
+        ));
     }
     let (x, y) = pareto(&all).into_iter().unzip();
-    main.guides.push(Series::line("Pareto front", x, y, style::BLACK, Dash::Dashed));
-    Ok(Figure { main, insets: vec![inset] })
+    main.guides.push(Series::line(
+        "Pareto front",
+        x,
+        y,
+        style::BLACK,
+        Dash::Dashed,
+    ));
+    Ok(Figure {
+        main,
+        insets: vec![inset],
+    })
 }
 
 #[cfg(test)]

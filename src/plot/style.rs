@@ -63,7 +63,11 @@ pub fn viridis(t: f64) -> RGBColor {
 /// Colour of the `i`-th of `n` ordered values (κ̃ or L/l_c): the whole figure set uses this one
 /// map, stopping at t = 0.85 so the lightest colour stays visible on white.
 pub fn sequential(i: usize, n: usize) -> RGBColor {
-    if n <= 1 { viridis(0.0) } else { viridis(0.85 * i as f64 / (n - 1) as f64) }
+    if n <= 1 {
+        viridis(0.0)
+    } else {
+        viridis(0.85 * i as f64 / (n - 1) as f64)
+    }
 }
 
 /// Fixed colours for categorical data sets (architectures, solvers) and guide lines.
@@ -94,7 +98,15 @@ pub enum Marker {
 /// Marker `i` (cycled).
 pub fn marker(i: usize) -> Marker {
     use Marker::*;
-    [Circle, Square, TriangleUp, Diamond, TriangleDown, Cross, Plus][i % 7]
+    [
+        Circle,
+        Square,
+        TriangleUp,
+        Diamond,
+        TriangleDown,
+        Cross,
+        Plus,
+    ][i % 7]
 }
 
 /// Line styles.

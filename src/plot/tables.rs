@@ -30,11 +30,16 @@ impl TableSet {
     /// Every `*.parquet` directly in `dir`, named by file stem.
     pub fn load(dir: &Path) -> Result<Self> {
         let mut set = TableSet::new();
-        let entries = std::fs::read_dir(dir).with_context(|| format!("reading results directory {}", dir.display()))?;
+        let entries = std::fs::read_dir(dir)
+            .with_context(|| format!("reading results directory {}", dir.display()))?;
         for e in entries {
             let path = e?.path();
             if path.extension().is_some_and(|x| x == "parquet") {
-                let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or_default().to_string();
+                let stem = path
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .unwrap_or_default()
+                    .to_string();
                 let (df, _) = crate::io::parquet::read(&path)?;
                 set.insert(&stem, df);
             }
@@ -44,8 +49,14 @@ impl TableSet {
 
     /// The table `name`, or an error naming it and the file it comes from.
     pub fn table(&self, name: &str) -> Result<Table> {
-        let df = self.tables.get(name).ok_or_else(|| anyhow!("missing table `{name}` (results/{name}.parquet)"))?;
-        Ok(Table { what: name.to_string(), df: df.clone() })
+        let df = self
+            .tables
+            .get(name)
+            .ok_or_else(|| anyhow!("missing table `{name}` (results/{name}.parquet)"))?;
+        Ok(Table {
+            what: name.to_string(),
+            df: df.clone(),
+        })
     }
 }
 
@@ -58,7 +69,9 @@ pub struct Table {
 
 impl Table {
     fn column(&self, col: &str) -> Result<&Column> {
-        self.df.column(col).map_err(|_| anyhow!("table `{}` has no column `{col}`", self.what))
+        self.df
+            .column(col)
+            .map_err(|_| anyhow!("table `{}` has no column `{col}`", self.what))
     }
 
     pub fn len(&self) -> usize {
@@ -71,14 +84,20 @@ impl Table {
 
     /// A numeric column as f64 (nulls become NaN).
     pub fn f64(&self, col: &str) -> Result<Vec<f64>> {
-        let c = self.column(col)?.cast(&DataType::Float64).map_err(|_| anyhow!("column `{col}` of `{}` is not numeric", self.what))?;
+        let c = self
+            .column(col)?
+            .cast(&DataType::Float64)
+            .map_err(|_| anyhow!("column `{col}` of `{}` is not numeric", self.what))?;
         Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
     }
 
     /// A string column (nulls become "").
     pub fn str(&self, col: &str) -> Result<Vec<String>> {
         let c = self.column(col)?.cast(&DataType::String)?;
-        Ok(c.str()?.iter().map(|v| v.unwrap_or_default().to_string()).collect())
+        Ok(c.str()?
+            .iter()
+            .map(|v| v.unwrap_or_default().to_string())
+            .collect())
     }
 
     /// `what` with one more filter condition.
@@ -91,7 +110,10 @@ impl Table {
 
     fn filter(&self, mask: Vec<bool>, what: String) -> Result<Table> {
         let mask = BooleanChunked::from_slice("mask".into(), &mask);
-        Ok(Table { what, df: self.df.filter(&mask)? })
+        Ok(Table {
+            what,
+            df: self.df.filter(&mask)?,
+        })
     }
 
     /// Rows whose column `col` equals `value` (string or number compared as text).
@@ -99,7 +121,9 @@ impl Table {
         let what = self.refined(&format!("{col}={value}"));
         let v = self.column(col)?;
         let mask: Vec<bool> = if v.dtype().is_primitive_numeric() {
-            let x: f64 = value.parse().map_err(|_| anyhow!("`{value}` is not a number for column `{col}`"))?;
+            let x: f64 = value
+                .parse()
+                .map_err(|_| anyhow!("`{value}` is not a number for column `{col}`"))?;
             self.f64(col)?.iter().map(|&y| y == x).collect()
         } else {
             self.str(col)?.iter().map(|s| s == value).collect()
@@ -109,7 +133,11 @@ impl Table {
 
     /// Rows where `col` is within a relative 1e-6 of `value` (κ̃ values from floats).
     pub fn near(&self, col: &str, value: f64) -> Result<Table> {
-        let mask = self.f64(col)?.iter().map(|&y| (y - value).abs() <= 1e-6 * value.abs().max(1e-300)).collect();
+        let mask = self
+            .f64(col)?
+            .iter()
+            .map(|&y| (y - value).abs() <= 1e-6 * value.abs().max(1e-300))
+            .collect();
         self.filter(mask, self.refined(&format!("{col}≈{value}")))
     }
 
@@ -123,7 +151,11 @@ impl Table {
 
     /// Sorted distinct finite values of a numeric column.
     pub fn distinct(&self, col: &str) -> Result<Vec<f64>> {
-        let mut v: Vec<f64> = self.f64(col)?.into_iter().filter(|x| x.is_finite()).collect();
+        let mut v: Vec<f64> = self
+            .f64(col)?
+            .into_iter()
+            .filter(|x| x.is_finite())
+            .collect();
         v.sort_by(f64::total_cmp);
         v.dedup();
         Ok(v)
@@ -147,13 +179,21 @@ impl Table {
 
     /// The single value of `col` (first row), failing on an empty table.
     pub fn scalar(&self, col: &str) -> Result<f64> {
-        self.f64(col)?.first().copied().ok_or_else(|| anyhow!("table `{}` has no rows (needed `{col}`)", self.what))
+        self.f64(col)?
+            .first()
+            .copied()
+            .ok_or_else(|| anyhow!("table `{}` has no rows (needed `{col}`)", self.what))
     }
 }
 
 /// `fits` value of `quantity` in `scope`.
 pub fn fit_value(tables: &TableSet, quantity: &str, scope: &str) -> Result<f64> {
-    tables.table("fits")?.eq("quantity", quantity)?.eq("scope", scope)?.nonempty()?.scalar("value")
+    tables
+        .table("fits")?
+        .eq("quantity", quantity)?
+        .eq("scope", scope)?
+        .nonempty()?
+        .scalar("value")
 }
 
 #[cfg(test)]
@@ -162,7 +202,11 @@ mod tests {
 
     fn set() -> TableSet {
         let mut s = TableSet::new();
-        s.insert("curves", df!("set" => ["a", "a", "b"], "gamma" => [0.2, 0.1, 0.3], "k" => [2.0, 1.0, 3.0]).unwrap());
+        s.insert(
+            "curves",
+            df!("set" => ["a", "a", "b"], "gamma" => [0.2, 0.1, 0.3], "k" => [2.0, 1.0, 3.0])
+                .unwrap(),
+        );
         s
     }
 
@@ -170,15 +214,30 @@ mod tests {
     fn missing_table_and_column_are_named() {
         let e = set().table("fits").unwrap_err().to_string();
         assert!(e.contains("`fits`"), "{e}");
-        let e = set().table("curves").unwrap().eq("set", "a").unwrap().f64("sigma").unwrap_err().to_string();
+        let e = set()
+            .table("curves")
+            .unwrap()
+            .eq("set", "a")
+            .unwrap()
+            .f64("sigma")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`sigma`") && e.contains("curves[set=a]"), "{e}");
     }
 
     #[test]
     fn filters_and_sorts() {
         let t = set().table("curves").unwrap().eq("set", "a").unwrap();
-        assert_eq!(t.xy("gamma", "k").unwrap(), (vec![0.1, 0.2], vec![1.0, 2.0]));
-        let e = t.eq("set", "b").unwrap().nonempty().unwrap_err().to_string();
+        assert_eq!(
+            t.xy("gamma", "k").unwrap(),
+            (vec![0.1, 0.2], vec![1.0, 2.0])
+        );
+        let e = t
+            .eq("set", "b")
+            .unwrap()
+            .nonempty()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no rows"), "{e}");
     }
 }

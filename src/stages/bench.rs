@@ -18,8 +18,8 @@ use crate::analysis::onset::{OnsetOptions, extract_onset};
 use crate::analysis::regression::{median, power_law};
 use crate::analysis::susceptibility::fit_chi;
 use crate::minimize::Status;
-use crate::network::graph::Network;
 use crate::network::generate;
+use crate::network::graph::Network;
 use crate::pipeline::key::Params;
 use crate::pipeline::planner::strain_steps;
 use crate::pipeline::stage::{Stage, TaskCtx};
@@ -50,16 +50,29 @@ fn solver_of(name: &str) -> Result<SolverKind> {
 }
 
 fn setting_of(p: &Params, key: &str) -> Result<Setting> {
-    let t = p.get(key).and_then(toml::Value::as_table).with_context(|| format!("task parameter `{key}`: expected a table"))?;
-    Ok(Setting { solver: solver_of(str_of(t, "solver")?)?, tol: f64_of(t, "tol")?, per_decade: i64_of(t, "per_decade")? as u32 })
+    let t = p
+        .get(key)
+        .and_then(toml::Value::as_table)
+        .with_context(|| format!("task parameter `{key}`: expected a table"))?;
+    Ok(Setting {
+        solver: solver_of(str_of(t, "solver")?)?,
+        tol: f64_of(t, "tol")?,
+        per_decade: i64_of(t, "per_decade")? as u32,
+    })
 }
 
 fn array_of<'a>(p: &'a Params, key: &str) -> Result<&'a Vec<toml::Value>> {
-    p.get(key).and_then(toml::Value::as_array).with_context(|| format!("task parameter `{key}`: expected an array"))
+    p.get(key)
+        .and_then(toml::Value::as_array)
+        .with_context(|| format!("task parameter `{key}`: expected an array"))
 }
 
 fn f64s_of(p: &Params, key: &str) -> Result<Vec<f64>> {
-    array_of(p, key)?.iter().map(|v| v.as_float().or(v.as_integer().map(|i| i as f64))).collect::<Option<_>>().with_context(|| format!("task parameter `{key}`: expected numbers"))
+    array_of(p, key)?
+        .iter()
+        .map(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+        .collect::<Option<_>>()
+        .with_context(|| format!("task parameter `{key}`: expected numbers"))
 }
 
 /// Every setting of a case: the default first, then solvers × tols × per_decade and the
@@ -67,16 +80,27 @@ fn f64s_of(p: &Params, key: &str) -> Result<Vec<f64>> {
 fn settings_of(p: &Params, default: Setting, reference: Setting) -> Result<Vec<Setting>> {
     let mut out = vec![default];
     for s in array_of(p, "solvers")? {
-        let solver = solver_of(s.as_str().context("task parameter `solvers`: expected names")?)?;
+        let solver = solver_of(
+            s.as_str()
+                .context("task parameter `solvers`: expected names")?,
+        )?;
         for &tol in &f64s_of(p, "tols")? {
             for pd in f64s_of(p, "per_decade")? {
-                out.push(Setting { solver, tol, per_decade: pd as u32 });
+                out.push(Setting {
+                    solver,
+                    tol,
+                    per_decade: pd as u32,
+                });
             }
         }
     }
     out.push(reference);
     let mut unique: Vec<Setting> = Vec::new();
-    out.into_iter().for_each(|s| if !unique.contains(&s) { unique.push(s) });
+    out.into_iter().for_each(|s| {
+        if !unique.contains(&s) {
+            unique.push(s)
+        }
+    });
     Ok(unique)
 }
 
@@ -94,11 +118,19 @@ impl Sweeps {
         let mode = match str_of(p, "mode")? {
             "fixed" => BoundaryMode::Fixed,
             "free" => BoundaryMode::FreeNormal,
-            "prestrain" => BoundaryMode::Prestrain { eps0: f64_of(p, "eps0")? },
+            "prestrain" => BoundaryMode::Prestrain {
+                eps0: f64_of(p, "eps0")?,
+            },
             other => bail!("task parameter `mode` = {other:?}: expected fixed | free | prestrain"),
         };
         let max_iter = i64_of(p, "max_iter")? as usize;
-        Ok(Sweeps { gamma_min: f64_of(p, "gamma_min")?, gamma_max: f64_of(p, "gamma_max")?, mode, kappa, max_iter })
+        Ok(Sweeps {
+            gamma_min: f64_of(p, "gamma_min")?,
+            gamma_max: f64_of(p, "gamma_max")?,
+            mode,
+            kappa,
+            max_iter,
+        })
     }
 
     fn gammas(&self, s: &Setting) -> Vec<f64> {
@@ -132,10 +164,20 @@ struct Extracted {
 /// (a bench case has no κ = 0 companion sweep), χ over γ₀ ≤ γ ≤ γ_c.
 fn extract(rows: &[SweepRow], kappa_tilde: f64) -> Extracted {
     let col = |f: fn(&SweepRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
-    let (gamma, sigma, tau, k) = (col(|r| r.gamma.abs()), col(|r| r.sigma), col(|r| r.tau), col(|r| r.k));
+    let (gamma, sigma, tau, k) = (
+        col(|r| r.gamma.abs()),
+        col(|r| r.sigma),
+        col(|r| r.tau),
+        col(|r| r.k),
+    );
     if kappa_tilde == 0.0 {
         let gamma_c = gamma_c_rigidity(&gamma, &k, GAMMA_C_FRACTION).unwrap_or(f64::NAN);
-        return Extracted { g: f64::NAN, gamma_0: f64::NAN, gamma_c, chi: f64::NAN };
+        return Extracted {
+            g: f64::NAN,
+            gamma_0: f64::NAN,
+            gamma_c,
+            chi: f64::NAN,
+        };
     }
     let g = linear_modulus(&gamma, &k, G_PLATEAU_TOL).map_or(f64::NAN, |p| p.g);
     let gamma_0 = extract_onset(&gamma, &sigma, &tau, &k, g, &OnsetOptions::default())
@@ -144,7 +186,12 @@ fn extract(rows: &[SweepRow], kappa_tilde: f64) -> Extracted {
         .map_or(f64::NAN, |a| a.gamma_0);
     let gamma_c = gamma_c_excess_peak(&gamma, &col(|r| r.excess_length)).unwrap_or(f64::NAN);
     let chi = fit_chi(&gamma, &tau, &k, g, gamma_0, gamma_c).map_or(f64::NAN, |s| s.chi);
-    Extracted { g, gamma_0, gamma_c, chi }
+    Extracted {
+        g,
+        gamma_0,
+        gamma_c,
+        chi,
+    }
 }
 
 /// |x − ref| / |ref|: infinite when x is not finite but ref is, NaN when ref is 0 or not finite.
@@ -163,10 +210,18 @@ fn rel_err(x: f64, reference: f64) -> f64 {
 fn curve_err(run: &[SweepRow], reference: &[SweepRow], f: fn(&SweepRow) -> f64) -> (f64, f64) {
     let errs: Vec<f64> = run
         .iter()
-        .filter_map(|r| reference.iter().find(|q| (q.gamma - r.gamma).abs() <= 1e-12 * r.gamma.abs()).map(|q| rel_err(f(r), f(q))))
+        .filter_map(|r| {
+            reference
+                .iter()
+                .find(|q| (q.gamma - r.gamma).abs() <= 1e-12 * r.gamma.abs())
+                .map(|q| rel_err(f(r), f(q)))
+        })
         .filter(|e| !e.is_nan())
         .collect();
-    (errs.iter().copied().fold(f64::NAN, f64::max), median(&errs).unwrap_or(f64::NAN))
+    (
+        errs.iter().copied().fold(f64::NAN, f64::max),
+        median(&errs).unwrap_or(f64::NAN),
+    )
 }
 
 /// One row of `speed_vs_error` (docs/tables.md).
@@ -209,7 +264,15 @@ const ERROR_COLUMNS: [&str; 10] = [
 
 impl BenchRow {
     /// A row of costs for a finished sweep; errors NaN until compared.
-    fn measured(series: &'static str, n_nodes: u64, kappa_tilde: f64, setting: Setting, repeat: i64, rows: &[SweepRow], wall: f64) -> Self {
+    fn measured(
+        series: &'static str,
+        n_nodes: u64,
+        kappa_tilde: f64,
+        setting: Setting,
+        repeat: i64,
+        rows: &[SweepRow],
+        wall: f64,
+    ) -> Self {
         let sum = |f: fn(&SweepRow) -> usize| rows.iter().map(f).sum::<usize>() as u64;
         BenchRow {
             series,
@@ -226,7 +289,10 @@ impl BenchRow {
             grad_evals: sum(|r| r.grad_evals),
             linear_solves: sum(|r| r.linear_solves),
             steps: rows.len() as u64,
-            n_unconverged: rows.iter().filter(|r| r.status != Status::Converged).count() as u64,
+            n_unconverged: rows
+                .iter()
+                .filter(|r| r.status != Status::Converged)
+                .count() as u64,
             errors: [f64::NAN; 10],
             scaling_exponent: f64::NAN,
             scaling_exponent_se: f64::NAN,
@@ -234,28 +300,52 @@ impl BenchRow {
     }
 
     fn cost_per_step_s(&self) -> f64 {
-        if self.steps > 0 { self.wall_time_s / self.steps as f64 } else { f64::NAN }
+        if self.steps > 0 {
+            self.wall_time_s / self.steps as f64
+        } else {
+            f64::NAN
+        }
     }
 }
 
 fn to_dataframe(rows: &[BenchRow], set: &str, arch: &str) -> Result<DataFrame> {
     let n = rows.len();
-    let f = |name: &str, g: &dyn Fn(&BenchRow) -> f64| Column::new(name.into(), rows.iter().map(g).collect::<Vec<f64>>());
-    let u = |name: &str, g: &dyn Fn(&BenchRow) -> u64| Column::new(name.into(), rows.iter().map(g).collect::<Vec<u64>>());
-    let b = |name: &str, g: &dyn Fn(&BenchRow) -> bool| Column::new(name.into(), rows.iter().map(g).collect::<Vec<bool>>());
+    let f = |name: &str, g: &dyn Fn(&BenchRow) -> f64| {
+        Column::new(name.into(), rows.iter().map(g).collect::<Vec<f64>>())
+    };
+    let u = |name: &str, g: &dyn Fn(&BenchRow) -> u64| {
+        Column::new(name.into(), rows.iter().map(g).collect::<Vec<u64>>())
+    };
+    let b = |name: &str, g: &dyn Fn(&BenchRow) -> bool| {
+        Column::new(name.into(), rows.iter().map(g).collect::<Vec<bool>>())
+    };
     let mut cols = vec![
-        Column::new("series".into(), rows.iter().map(|r| r.series).collect::<Vec<&str>>()),
+        Column::new(
+            "series".into(),
+            rows.iter().map(|r| r.series).collect::<Vec<&str>>(),
+        ),
         Column::new("set".into(), vec![set; n]),
         Column::new("arch".into(), vec![arch; n]),
         u("n_nodes", &|r| r.n_nodes),
         f("kappa_tilde", &|r| r.kappa_tilde),
-        Column::new("solver".into(), rows.iter().map(|r| r.setting.solver.to_string()).collect::<Vec<String>>()),
+        Column::new(
+            "solver".into(),
+            rows.iter()
+                .map(|r| r.setting.solver.to_string())
+                .collect::<Vec<String>>(),
+        ),
         f("tol", &|r| r.setting.tol),
         u("per_decade", &|r| u64::from(r.setting.per_decade)),
-        Column::new("repeat".into(), rows.iter().map(|r| r.repeat).collect::<Vec<i64>>()),
+        Column::new(
+            "repeat".into(),
+            rows.iter().map(|r| r.repeat).collect::<Vec<i64>>(),
+        ),
         b("is_reference", &|r| r.is_reference),
         b("is_default", &|r| r.is_default),
-        Column::new("note".into(), rows.iter().map(|r| r.note.as_str()).collect::<Vec<&str>>()),
+        Column::new(
+            "note".into(),
+            rows.iter().map(|r| r.note.as_str()).collect::<Vec<&str>>(),
+        ),
         f("wall_time_ratio", &|r| r.wall_time_ratio),
         f("wall_time_s", &|r| r.wall_time_s),
         u("iterations", &|r| r.iterations),
@@ -277,7 +367,12 @@ fn to_dataframe(rows: &[BenchRow], set: &str, arch: &str) -> Result<DataFrame> {
 fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let p = ctx.params;
     let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
-    let n_nodes = inputs[0].column("n_nodes")?.cast(&DataType::UInt64)?.u64()?.get(0).unwrap_or(0);
+    let n_nodes = inputs[0]
+        .column("n_nodes")?
+        .cast(&DataType::UInt64)?
+        .u64()?
+        .get(0)
+        .unwrap_or(0);
     let kappa_tilde = f64_of(p, "kappa_tilde")?;
     let sweeps = Sweeps::of(p, info.kappa(kappa_tilde))?;
     let (default, reference) = (setting_of(p, "default")?, setting_of(p, "reference")?);
@@ -288,7 +383,12 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     for s in settings.iter().filter(|s| s.solver != SolverKind::Newton) {
         let (_, wall) = sweeps.run(&net, s, vec![sweeps.gamma_min])?;
         if wall > budget {
-            skipped.push((*s, format!("skipped: the first strain step took {wall:.3} s > step_budget_s = {budget} s")));
+            skipped.push((
+                *s,
+                format!(
+                    "skipped: the first strain step took {wall:.3} s > step_budget_s = {budget} s"
+                ),
+            ));
         }
     }
     let note_of = |s: &Setting| skipped.iter().find(|(t, _)| t == s).map(|(_, n)| n.clone());
@@ -299,7 +399,8 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         for s in &settings {
             let mut row = match note_of(s) {
                 Some(note) => {
-                    let mut r = BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &[], f64::NAN);
+                    let mut r =
+                        BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &[], f64::NAN);
                     r.note = note;
                     r
                 }
@@ -308,7 +409,8 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
                     if *s == default {
                         default_wall = wall;
                     }
-                    let r = BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &rows, wall);
+                    let r =
+                        BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &rows, wall);
                     if repeat == 0 {
                         curves.push((*s, rows));
                     }
@@ -321,20 +423,36 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
             out.push(row);
         }
     }
-    let ref_rows = &curves.iter().find(|(s, _)| *s == reference).context("the reference sweep did not run")?.1;
+    let ref_rows = &curves
+        .iter()
+        .find(|(s, _)| *s == reference)
+        .context("the reference sweep did not run")?
+        .1;
     let ref_x = extract(ref_rows, kappa_tilde);
     for (s, rows) in &curves {
         let (sm, sd) = curve_err(rows, ref_rows, |r| r.sigma);
         let (tm, td) = curve_err(rows, ref_rows, |r| r.tau);
         let (km, kd) = curve_err(rows, ref_rows, |r| r.k);
         let x = extract(rows, kappa_tilde);
-        let errors = [sm, sd, tm, td, km, kd, rel_err(x.g, ref_x.g), rel_err(x.gamma_0, ref_x.gamma_0), rel_err(x.gamma_c, ref_x.gamma_c), rel_err(x.chi, ref_x.chi)];
+        let errors = [
+            sm,
+            sd,
+            tm,
+            td,
+            km,
+            kd,
+            rel_err(x.g, ref_x.g),
+            rel_err(x.gamma_0, ref_x.gamma_0),
+            rel_err(x.gamma_c, ref_x.gamma_c),
+            rel_err(x.chi, ref_x.chi),
+        ];
         // Sweeps are deterministic, so the errors of repeat 0 hold for every repeat.
-        out.iter_mut().filter(|r| r.setting == *s).for_each(|r| r.errors = errors);
+        out.iter_mut()
+            .filter(|r| r.setting == *s)
+            .for_each(|r| r.errors = errors);
     }
     to_dataframe(&out, &info.set, &info.arch)
 }
-
 
 /// A scaling task: the default setting at each size, `samples` repeats, and the log–log OLS
 /// exponent of cost per strain step against the number of nodes.
@@ -348,7 +466,8 @@ fn run_scaling(ctx: &TaskCtx) -> Result<DataFrame> {
     for size in f64s_of(p, "sizes")? {
         let (spec, _) = super::generate::spec_of(p, Some(size))?;
         arch = spec.arch.name().to_string();
-        let g = generate(&spec, i64_of(p, "seed")? as u64).map_err(|e| anyhow::anyhow!("scaling network `{set}` at size {size}: {e}"))?;
+        let g = generate(&spec, i64_of(p, "seed")? as u64)
+            .map_err(|e| anyhow::anyhow!("scaling network `{set}` at size {size}: {e}"))?;
         let st = &g.stats;
         let info = NetworkInfo {
             set: set.into(),
@@ -364,15 +483,25 @@ fn run_scaling(ctx: &TaskCtx) -> Result<DataFrame> {
         let sweeps = Sweeps::of(p, info.kappa(kappa_tilde))?;
         for repeat in 0..i64_of(p, "samples")? {
             let (rows, wall) = sweeps.run(&g.network, &default, sweeps.gammas(&default))?;
-            let mut r = BenchRow::measured("scaling", g.stats.n_nodes as u64, kappa_tilde, default, repeat, &rows, wall);
+            let mut r = BenchRow::measured(
+                "scaling",
+                g.stats.n_nodes as u64,
+                kappa_tilde,
+                default,
+                repeat,
+                &rows,
+                wall,
+            );
             r.is_default = true;
             out.push(r);
         }
     }
     let n: Vec<f64> = out.iter().map(|r| r.n_nodes as f64).collect();
     let c: Vec<f64> = out.iter().map(BenchRow::cost_per_step_s).collect();
-    let (e, se) = power_law("cost_per_step_s", &n, &c).map_or((f64::NAN, f64::NAN), |f| (f.slope, f.slope_se));
-    out.iter_mut().for_each(|r| (r.scaling_exponent, r.scaling_exponent_se) = (e, se));
+    let (e, se) = power_law("cost_per_step_s", &n, &c)
+        .map_or((f64::NAN, f64::NAN), |f| (f.slope, f.slope_se));
+    out.iter_mut()
+        .for_each(|r| (r.scaling_exponent, r.scaling_exponent_se) = (e, se));
     to_dataframe(&out, set, &arch)
 }
 

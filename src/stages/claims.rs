@@ -12,33 +12,54 @@ use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::params::str_of;
-use crate::analysis::claims::{CLAIMS, Measurement, Status, Tolerance, render_markdown, scorecard, spec};
+use crate::analysis::claims::{
+    CLAIMS, Measurement, Status, Tolerance, render_markdown, scorecard, spec,
+};
 use crate::analysis::frames::{FitRow, claims_frame, fits_from_frame};
 use crate::pipeline::stage::{Stage, TaskCtx};
 
 /// Fit quantities that measure a claim under another name: (claim id, quantity, scope).
-const ALIASES: &[(&str, &str, &str)] = &[("zeta_lattice", "zeta_lr", "triangular"), ("l_r", "l_r", "triangular"), ("zeta_mikado", "zeta", "mikado")];
+const ALIASES: &[(&str, &str, &str)] = &[
+    ("zeta_lattice", "zeta_lr", "triangular"),
+    ("l_r", "l_r", "triangular"),
+    ("zeta_mikado", "zeta", "mikado"),
+];
 
 /// What is known to keep a claim from being reproduced in fibernet (shown when it is not).
 fn why(id: &str) -> &'static str {
     match id {
-        "zeta_lattice" | "l_r" | "zeta_mikado" => "finite size: the collapse needs several L/l_c decades on the bend branch",
-        "tau_gamma2" => "finite networks: the odd part of tau is removed only to leading order by the ±gamma average",
-        "gamma0_rigid" | "b_onset" | "a_gamma_g" | "gamma_g_exponent" => "gamma_0 convention: |tau| = sigma rarely crosses cleanly on finite lattices (see gamma_0_rule)",
+        "zeta_lattice" | "l_r" | "zeta_mikado" => {
+            "finite size: the collapse needs several L/l_c decades on the bend branch"
+        }
+        "tau_gamma2" => {
+            "finite networks: the odd part of tau is removed only to leading order by the ±gamma average"
+        }
+        "gamma0_rigid" | "b_onset" | "a_gamma_g" | "gamma_g_exponent" => {
+            "gamma_0 convention: |tau| = sigma rarely crosses cleanly on finite lattices (see gamma_0_rule)"
+        }
         "k_sigma_half" => "the sweep must reach gamma >= 3 gamma_c with enough steps",
-        "gamma_c_2d_3d" | "gamma_c_mikado_2d" => "gamma_c from a finite kappa = 0 sweep is resolved to one strain step",
+        "gamma_c_2d_3d" | "gamma_c_mikado_2d" => {
+            "gamma_c from a finite kappa = 0 sweep is resolved to one strain step"
+        }
         _ => "",
     }
 }
 
 /// The CI tolerances of the `ci` parameter: claim id = { min, max } (either may be left out).
 pub fn ci_tolerances(ci: Option<&toml::Value>) -> Result<BTreeMap<String, Tolerance>> {
-    let Some(ci) = ci else { return Ok(BTreeMap::new()) };
-    let table = ci.as_table().context("task parameter `ci`: expected a table of claim id = { min, max }")?;
+    let Some(ci) = ci else {
+        return Ok(BTreeMap::new());
+    };
+    let table = ci
+        .as_table()
+        .context("task parameter `ci`: expected a table of claim id = { min, max }")?;
     let mut out = BTreeMap::new();
     for (id, v) in table {
         if spec(id).is_none() {
-            bail!("claims.{id}: unknown claim id (known: {})", CLAIMS.iter().map(|c| c.id).collect::<Vec<_>>().join(", "));
+            bail!(
+                "claims.{id}: unknown claim id (known: {})",
+                CLAIMS.iter().map(|c| c.id).collect::<Vec<_>>().join(", ")
+            );
         }
         let bound = |k: &str| -> Result<Option<f64>> {
             match v.get(k) {
@@ -50,7 +71,9 @@ pub fn ci_tolerances(ci: Option<&toml::Value>) -> Result<BTreeMap<String, Tolera
         };
         let t = match (bound("min")?, bound("max")?) {
             (Some(lo), Some(hi)) if lo <= hi => Tolerance::Between { lo, hi },
-            (Some(lo), Some(hi)) => bail!("claims.{id}: min = {lo} > max = {hi}; allowed: min <= max"),
+            (Some(lo), Some(hi)) => {
+                bail!("claims.{id}: min = {lo} > max = {hi}; allowed: min <= max")
+            }
             (Some(lo), None) => Tolerance::AtLeast(lo),
             (None, Some(hi)) => Tolerance::AtMost(hi),
             (None, None) => bail!("claims.{id}: give min, max or both"),
@@ -68,10 +91,18 @@ pub fn measurements(fits: &[FitRow]) -> BTreeMap<String, Measurement> {
             .iter()
             .filter(|(_, q, s)| *q == f.quantity && *s == f.scope)
             .map(|(id, _, _)| *id)
-            .chain(spec(&f.quantity).map(|s| s.id).filter(|id| !ALIASES.iter().any(|a| a.0 == *id)))
+            .chain(
+                spec(&f.quantity)
+                    .map(|s| s.id)
+                    .filter(|id| !ALIASES.iter().any(|a| a.0 == *id)),
+            )
             .collect();
         for id in ids {
-            out.entry(id.to_string()).or_insert_with(|| Measurement { value: f.value, error: f.stderr, note: format!("{}: {}", f.scope, f.method) });
+            out.entry(id.to_string()).or_insert_with(|| Measurement {
+                value: f.value,
+                error: f.stderr,
+                note: format!("{}: {}", f.scope, f.method),
+            });
         }
     }
     out
@@ -98,14 +129,32 @@ impl Stage for Claims {
         }
         let measured = measurements(&fits);
         let mut rows = scorecard(&measured, &ci, profile);
-        for r in rows.iter_mut().filter(|r| r.status == Status::NotReproduced) {
+        for r in rows
+            .iter_mut()
+            .filter(|r| r.status == Status::NotReproduced)
+        {
             r.why = why(r.id).to_string();
         }
-        let ci_pass: Vec<Option<bool>> = rows.iter().map(|r| ci.get(r.id).map(|t| r.measured.is_some_and(|v| t.contains(v)))).collect();
+        let ci_pass: Vec<Option<bool>> = rows
+            .iter()
+            .map(|r| {
+                ci.get(r.id)
+                    .map(|t| r.measured.is_some_and(|v| t.contains(v)))
+            })
+            .collect();
         let mut df = claims_frame(&rows)?;
-        df.insert_column(0, Column::new("id".into(), rows.iter().map(|r| r.id).collect::<Vec<&str>>()))?;
+        df.insert_column(
+            0,
+            Column::new(
+                "id".into(),
+                rows.iter().map(|r| r.id).collect::<Vec<&str>>(),
+            ),
+        )?;
         df.with_column(Column::new("ci_pass".into(), ci_pass))?;
-        df.with_column(Column::new("why".into(), rows.iter().map(|r| r.why.as_str()).collect::<Vec<&str>>()))?;
+        df.with_column(Column::new(
+            "why".into(),
+            rows.iter().map(|r| r.why.as_str()).collect::<Vec<&str>>(),
+        ))?;
         write_atomic(&ctx.results.join("CLAIMS.md"), &render_markdown(&rows))?;
         Ok(df)
     }
@@ -116,13 +165,15 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let tmp = dir.join(format!(".CLAIMS.md.{}.tmp", std::process::id()));
     std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
 }
 
 /// The CI gate on `results/claims.parquet`: an error listing every claim with a CI tolerance
 /// that failed it, with the measured value and the CI range.
 pub fn check_claims(path: &Path) -> Result<()> {
-    let (df, _) = crate::io::parquet::read(path).with_context(|| format!("reading {}", path.display()))?;
+    let (df, _) =
+        crate::io::parquet::read(path).with_context(|| format!("reading {}", path.display()))?;
     let ids = df.column("id")?.str()?.clone();
     let pass = df.column("ci_pass")?.bool()?.clone();
     let measured = df.column("measured")?.f64()?.clone();
@@ -130,13 +181,23 @@ pub fn check_claims(path: &Path) -> Result<()> {
     let failed: Vec<String> = (0..df.height())
         .filter(|&i| pass.get(i) == Some(false))
         .map(|i| {
-            let m = measured.get(i).map_or("not measured".to_string(), |v| format!("measured {v}"));
-            format!("{}: {m}, CI range {}", ids.get(i).unwrap_or("?"), ci.get(i).unwrap_or("?"))
+            let m = measured
+                .get(i)
+                .map_or("not measured".to_string(), |v| format!("measured {v}"));
+            format!(
+                "{}: {m}, CI range {}",
+                ids.get(i).unwrap_or("?"),
+                ci.get(i).unwrap_or("?")
+            )
         })
         .collect();
     if failed.is_empty() {
         Ok(())
     } else {
-        bail!("{} claim(s) fail their CI tolerance:\n  {}", failed.len(), failed.join("\n  "))
+        bail!(
+            "{} claim(s) fail their CI tolerance:\n  {}",
+            failed.len(),
+            failed.join("\n  ")
+        )
     }
 }

@@ -23,13 +23,25 @@ impl Stage for Curves {
         Some("curves")
     }
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
-        let (set, kappa_tilde) = (str_of(ctx.params, "set")?, f64_of(ctx.params, "kappa_tilde")?);
+        let (set, kappa_tilde) = (
+            str_of(ctx.params, "set")?,
+            f64_of(ctx.params, "kappa_tilde")?,
+        );
         let keyed = series_from_sweeps(&concat(inputs)?)?;
         let [(key, series)] = keyed.as_slice() else {
-            bail!("curves {}: the sweep inputs hold {} curve keys (set, arch, κ̃, mode), expected one", ctx.name, keyed.len());
+            bail!(
+                "curves {}: the sweep inputs hold {} curve keys (set, arch, κ̃, mode), expected one",
+                ctx.name,
+                keyed.len()
+            );
         };
         if key.set != set || key.kappa_tilde != kappa_tilde {
-            bail!("curves {}: sweeps are of set {} at kappa_tilde {}, the task is of {set} at {kappa_tilde}", ctx.name, key.set, key.kappa_tilde);
+            bail!(
+                "curves {}: sweeps are of set {} at kappa_tilde {}, the task is of {set} at {kappa_tilde}",
+                ctx.name,
+                key.set,
+                key.kappa_tilde
+            );
         }
         let curve = ensemble_curve(series)?;
         curves_frame(&[(key.clone(), curve)])

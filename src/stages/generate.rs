@@ -28,7 +28,10 @@ pub fn spec_of(p: &Params, size: Option<f64>) -> Result<(NetworkSpec, u64)> {
         .iter()
         .find_map(|k| f64_of(p, k).ok().and_then(|v| Target::from_parts(k, v)))
         .context("task parameter: one of `p`, `z`, `l_over_lc`, `density` is required")?;
-    Ok((NetworkSpec { arch, target }, i64_of(p, "seed").unwrap_or(0) as u64))
+    Ok((
+        NetworkSpec { arch, target },
+        i64_of(p, "seed").unwrap_or(0) as u64,
+    ))
 }
 
 impl Stage for Generate {

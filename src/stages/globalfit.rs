@@ -13,7 +13,10 @@ use polars::prelude::DataFrame;
 use super::fit::{FitSettings, plain, se_row, slope_row};
 use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
 use crate::analysis::critical::relative_difference;
-use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow, concat, fits_frame, has_column, linear_from_frame, observables_from_frame};
+use crate::analysis::frames::{
+    FitRow, LinearPoint, ObservableRow, concat, fits_frame, has_column, linear_from_frame,
+    observables_from_frame,
+};
 use crate::analysis::onset_fit::{OnsetSample, fit_gamma_g, fit_onset};
 use crate::analysis::susceptibility::{chi_exponent, chi_gamma0_spread};
 use crate::pipeline::stage::{Stage, TaskCtx};
@@ -39,10 +42,27 @@ impl Stage for GlobalFit {
     }
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let s = FitSettings::from_params(ctx.params)?;
-        let pick = |col: &str, not: &str| -> Vec<DataFrame> { inputs.iter().filter(|d| has_column(d, col) && !has_column(d, not)).cloned().collect() };
-        let (extracts, linears) = (pick("gamma_0_rule", "quantity"), pick("kappa", "gamma_0_rule"));
-        let obs = if extracts.is_empty() { Vec::new() } else { observables_from_frame(&concat(&extracts)?)? };
-        let lin = if linears.is_empty() { Vec::new() } else { linear_from_frame(&concat(&linears)?)? };
+        let pick = |col: &str, not: &str| -> Vec<DataFrame> {
+            inputs
+                .iter()
+                .filter(|d| has_column(d, col) && !has_column(d, not))
+                .cloned()
+                .collect()
+        };
+        let (extracts, linears) = (
+            pick("gamma_0_rule", "quantity"),
+            pick("kappa", "gamma_0_rule"),
+        );
+        let obs = if extracts.is_empty() {
+            Vec::new()
+        } else {
+            observables_from_frame(&concat(&extracts)?)?
+        };
+        let lin = if linears.is_empty() {
+            Vec::new()
+        } else {
+            linear_from_frame(&concat(&linears)?)?
+        };
         let mut rows = collapse_rows(&lin, &obs, &s);
         rows.extend(onset_rows(&obs));
         rows.extend(gamma_c_rows(&obs));
@@ -54,34 +74,96 @@ impl Stage for GlobalFit {
 /// fixed-boundary extractions (l_b/l_c = √κ̃/l_c on lattices, √κ̃ for Mikado, docs/model.md).
 fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) -> Vec<FitRow> {
     let mut by_arch: BTreeMap<String, Vec<CollapsePoint>> = BTreeMap::new();
-    for p in lin.iter().filter(|p| p.converged && p.g_aff > 0.0 && p.l_c > 0.0) {
-        by_arch.entry(p.arch.clone()).or_default().push(CollapsePoint { realization: p.realization, l_over_lc: p.l_over_lc, lb_over_lc: p.kappa.sqrt() / p.l_c, g_over_gaff: p.g / p.g_aff });
+    for p in lin
+        .iter()
+        .filter(|p| p.converged && p.g_aff > 0.0 && p.l_c > 0.0)
+    {
+        by_arch
+            .entry(p.arch.clone())
+            .or_default()
+            .push(CollapsePoint {
+                realization: p.realization,
+                l_over_lc: p.l_over_lc,
+                lb_over_lc: p.kappa.sqrt() / p.l_c,
+                g_over_gaff: p.g / p.g_aff,
+            });
     }
-    for o in obs.iter().filter(|o| o.realization >= 0 && o.mode == "fixed" && o.kappa_tilde > 0.0 && o.g_aff > 0.0 && o.l_c > 0.0) {
+    for o in obs.iter().filter(|o| {
+        o.realization >= 0
+            && o.mode == "fixed"
+            && o.kappa_tilde > 0.0
+            && o.g_aff > 0.0
+            && o.l_c > 0.0
+    }) {
         let Some(g) = o.g else { continue };
-        let lb = if o.arch == "mikado" { o.kappa_tilde.sqrt() } else { o.kappa_tilde.sqrt() / o.l_c };
-        by_arch.entry(o.arch.clone()).or_default().push(CollapsePoint { realization: o.realization, l_over_lc: o.l_over_lc, lb_over_lc: lb, g_over_gaff: g / o.g_aff });
+        let lb = if o.arch == "mikado" {
+            o.kappa_tilde.sqrt()
+        } else {
+            o.kappa_tilde.sqrt() / o.l_c
+        };
+        by_arch
+            .entry(o.arch.clone())
+            .or_default()
+            .push(CollapsePoint {
+                realization: o.realization,
+                l_over_lc: o.l_over_lc,
+                lb_over_lc: lb,
+                g_over_gaff: g / o.g_aff,
+            });
     }
     let mut out = Vec::new();
     for (arch, pts) in by_arch {
         let branch = bend_branch(&pts, BEND_BRANCH_TOL);
         for fit_l_r in [false, true] {
-            let Ok(f) = fit_collapse(&branch, fit_l_r) else { continue };
-            let method = format!("collapse of G/G_aff vs L/lambda_NA on the bend branch{}", if fit_l_r { ", L -> L - L_r" } else { ", L_r = 0" });
+            let Ok(f) = fit_collapse(&branch, fit_l_r) else {
+                continue;
+            };
+            let method = format!(
+                "collapse of G/G_aff vs L/lambda_NA on the bend branch{}",
+                if fit_l_r {
+                    ", L -> L - L_r"
+                } else {
+                    ", L_r = 0"
+                }
+            );
             let zeta_q = if fit_l_r { "zeta_lr" } else { "zeta" };
-            let boot = (s.resamples >= 2).then(|| bootstrap_collapse(&branch, fit_l_r, s.resamples, s.seed).ok()).flatten().filter(|(z, _)| z.n_groups >= 2);
+            let boot = (s.resamples >= 2)
+                .then(|| bootstrap_collapse(&branch, fit_l_r, s.resamples, s.seed).ok())
+                .flatten()
+                .filter(|(z, _)| z.n_groups >= 2);
             match boot {
                 Some((z, l)) => {
-                    let row = |q: &str, v: f64, e: crate::analysis::bootstrap::Estimate| FitRow { quantity: q.into(), scope: arch.clone(), value: v, stderr: e.stderr, ci_low: e.ci_low, ci_high: e.ci_high, n: f.n, method: format!("{method}; bootstrap over realizations") };
+                    let row = |q: &str, v: f64, e: crate::analysis::bootstrap::Estimate| FitRow {
+                        quantity: q.into(),
+                        scope: arch.clone(),
+                        value: v,
+                        stderr: e.stderr,
+                        ci_low: e.ci_low,
+                        ci_high: e.ci_high,
+                        n: f.n,
+                        method: format!("{method}; bootstrap over realizations"),
+                    };
                     out.push(row(zeta_q, f.zeta, z));
                     if fit_l_r {
                         out.push(row("l_r", f.l_r, l));
                     }
                 }
                 None => {
-                    out.push(plain(zeta_q, &arch, f.zeta, f.n, &format!("{method}; error not estimated")));
+                    out.push(plain(
+                        zeta_q,
+                        &arch,
+                        f.zeta,
+                        f.n,
+                        &format!("{method}; error not estimated"),
+                    ));
                     if fit_l_r {
-                        out.push(plain("l_r", &arch, f.l_r, f.n, &format!("{method}; error not estimated")));
+                        out.push(plain(
+                            "l_r",
+                            &arch,
+                            f.l_r,
+                            f.n,
+                            &format!("{method}; error not estimated"),
+                        ));
                     }
                 }
             }
@@ -93,43 +175,86 @@ fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) ->
 /// Ensemble rows of fixed-boundary families, per set, sorted by κ̃.
 fn families(obs: &[ObservableRow]) -> BTreeMap<String, Vec<&ObservableRow>> {
     let mut fams: BTreeMap<String, Vec<&ObservableRow>> = BTreeMap::new();
-    for o in obs.iter().filter(|o| o.realization < 0 && o.mode == "fixed") {
+    for o in obs
+        .iter()
+        .filter(|o| o.realization < 0 && o.mode == "fixed")
+    {
         fams.entry(o.set.clone()).or_default().push(o);
     }
-    fams.values_mut().for_each(|v| v.sort_by(|a, b| a.kappa_tilde.total_cmp(&b.kappa_tilde)));
+    fams.values_mut()
+        .for_each(|v| v.sort_by(|a, b| a.kappa_tilde.total_cmp(&b.kappa_tilde)));
     fams
 }
 
 /// γ_g (γ₀ at the smallest κ̃ > 0 of each family), Eq. 13 over all κ̃, and χ in the floppy limit.
 fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let fams = families(obs);
-    let floppy: Vec<&ObservableRow> = fams.values().filter_map(|v| v.iter().find(|o| o.kappa_tilde > 0.0 && o.gamma_0.is_some()).copied()).collect();
+    let floppy: Vec<&ObservableRow> = fams
+        .values()
+        .filter_map(|v| {
+            v.iter()
+                .find(|o| o.kappa_tilde > 0.0 && o.gamma_0.is_some())
+                .copied()
+        })
+        .collect();
     let mut out = Vec::new();
     let l: Vec<f64> = floppy.iter().map(|o| o.l_over_lc).collect();
     let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0).collect();
     if let Ok(f) = fit_gamma_g(&l, &gg) {
         let se = if gg.len() > 1 { f.a_se } else { f64::NAN };
         out.push(se_row("a_gamma_g", "global", f.a, se, gg.len(), "geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde"));
-        out.push(slope_row("gamma_g_exponent", "global", &f.free, "log-log OLS of gamma_g vs L/l_c over families"));
+        out.push(slope_row(
+            "gamma_g_exponent",
+            "global",
+            &f.free,
+            "log-log OLS of gamma_g vs L/l_c over families",
+        ));
     }
     let samples: Vec<OnsetSample> = fams
         .values()
         .flatten()
         .filter(|o| o.kappa_tilde > 0.0)
-        .filter_map(|o| o.gamma_0.map(|g| OnsetSample { l_over_lc: o.l_over_lc, kappa_tilde: o.kappa_tilde, gamma_0: g }))
+        .filter_map(|o| {
+            o.gamma_0.map(|g| OnsetSample {
+                l_over_lc: o.l_over_lc,
+                kappa_tilde: o.kappa_tilde,
+                gamma_0: g,
+            })
+        })
         .collect();
     if let Ok(f) = fit_onset(&samples, ONSET_GAMMA_MAX) {
         out.push(se_row("b_onset", "global", f.b, f.b_se, f.n, &format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}")));
     }
-    let with_chi: Vec<&ObservableRow> = fams.values().filter_map(|v| v.iter().find(|o| o.kappa_tilde > 0.0 && o.chi.is_some()).copied()).collect();
+    let with_chi: Vec<&ObservableRow> = fams
+        .values()
+        .filter_map(|v| {
+            v.iter()
+                .find(|o| o.kappa_tilde > 0.0 && o.chi.is_some())
+                .copied()
+        })
+        .collect();
     let l: Vec<f64> = with_chi.iter().map(|o| o.l_over_lc).collect();
     let chi: Vec<f64> = with_chi.iter().filter_map(|o| o.chi).collect();
     if let Ok(f) = chi_exponent(&l, &chi) {
-        out.push(slope_row("chi_l_exponent", "global", &f, "log-log OLS of chi vs L/l_c over families at the smallest kappa_tilde"));
+        out.push(slope_row(
+            "chi_l_exponent",
+            "global",
+            &f,
+            "log-log OLS of chi vs L/l_c over families at the smallest kappa_tilde",
+        ));
     }
-    let g0: Vec<f64> = with_chi.iter().map(|o| o.gamma_0.unwrap_or(f64::NAN)).collect();
+    let g0: Vec<f64> = with_chi
+        .iter()
+        .map(|o| o.gamma_0.unwrap_or(f64::NAN))
+        .collect();
     if let Ok(v) = chi_gamma0_spread(&chi, &g0) {
-        out.push(plain("chi_gamma0", "global", v, chi.len(), "max/min of chi gamma_0 over families at the smallest kappa_tilde"));
+        out.push(plain(
+            "chi_gamma0",
+            "global",
+            v,
+            chi.len(),
+            "max/min of chi gamma_0 over families at the smallest kappa_tilde",
+        ));
     }
     out
 }
@@ -138,18 +263,30 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
 fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, f64)> {
     families(obs)
         .into_iter()
-        .find(|(_, rows)| rows.first().is_some_and(|o| o.arch == arch && (o.z - z).abs() <= Z_MATCH))
+        .find(|(_, rows)| {
+            rows.first()
+                .is_some_and(|o| o.arch == arch && (o.z - z).abs() <= Z_MATCH)
+        })
         .and_then(|(set, rows)| rows.iter().find_map(|o| o.gamma_c).map(|g| (set, g)))
 }
 
 /// Relative γ_c differences of the Fig. 1 pairs.
 fn gamma_c_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
-    let pairs = [("gamma_c_2d_3d", ("triangular", "fcc"), 3.2), ("gamma_c_mikado_2d", ("mikado", "triangular"), 3.6)];
+    let pairs = [
+        ("gamma_c_2d_3d", ("triangular", "fcc"), 3.2),
+        ("gamma_c_mikado_2d", ("mikado", "triangular"), 3.6),
+    ];
     pairs
         .iter()
         .filter_map(|(q, (a, b), z)| {
             let ((sa, ga), (sb, gb)) = (gamma_c_at(obs, a, *z)?, gamma_c_at(obs, b, *z)?);
-            Some(plain(q, "global", relative_difference(ga, gb), 2, &format!("|gamma_c({sa}) - gamma_c({sb})| / mean, z = {z}")))
+            Some(plain(
+                q,
+                "global",
+                relative_difference(ga, gb),
+                2,
+                &format!("|gamma_c({sa}) - gamma_c({sb})| / mean, z = {z}"),
+            ))
         })
         .collect()
 }

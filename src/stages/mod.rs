@@ -2,11 +2,11 @@
 //! sweep, analysis, plot) to the engine's `Stage` trait. The task shapes and their inputs are
 //! laid out in `pipeline::planner`.
 
+mod bench;
 pub mod claims;
 mod curves;
 mod extract;
 mod fit;
-mod bench;
 mod generate;
 mod globalfit;
 mod linear;

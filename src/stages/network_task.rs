@@ -27,10 +27,19 @@ impl NetworkInfo {
     /// Read the descriptors from a generate row.
     pub fn from_row(row: &DataFrame) -> Result<Self> {
         let s = |c: &str| -> Result<String> {
-            Ok(row.column(c)?.str()?.get(0).with_context(|| format!("generate row: `{c}` is null"))?.to_string())
+            Ok(row
+                .column(c)?
+                .str()?
+                .get(0)
+                .with_context(|| format!("generate row: `{c}` is null"))?
+                .to_string())
         };
         let f = |c: &str| -> Result<f64> {
-            row.column(c)?.cast(&DataType::Float64)?.f64()?.get(0).with_context(|| format!("generate row: `{c}` is null"))
+            row.column(c)?
+                .cast(&DataType::Float64)?
+                .f64()?
+                .get(0)
+                .with_context(|| format!("generate row: `{c}` is null"))
         };
         Ok(NetworkInfo {
             set: s("set")?,
@@ -48,13 +57,18 @@ impl NetworkInfo {
     /// κ from κ̃ (Eq. 2, docs/model.md): lattices κ = κ̃ μ ℓ₀², Mikado κ = κ̃ μ l_c² with the
     /// measured l_c (μ = ℓ₀ = 1).
     pub fn kappa(&self, kappa_tilde: f64) -> f64 {
-        if self.arch == "mikado" { kappa_tilde * self.l_c * self.l_c } else { kappa_tilde }
+        if self.arch == "mikado" {
+            kappa_tilde * self.l_c * self.l_c
+        } else {
+            kappa_tilde
+        }
     }
 }
 
 /// The network and its descriptors from a generate task's row and stored files.
 pub fn load(row: &DataFrame, files: &Path) -> Result<(Network, NetworkInfo)> {
     let info = NetworkInfo::from_row(row)?;
-    let net = read_network(files).with_context(|| format!("reading the stored network {}", info.network))?;
+    let net = read_network(files)
+        .with_context(|| format!("reading the stored network {}", info.network))?;
     Ok((net, info))
 }

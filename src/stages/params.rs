@@ -14,9 +14,13 @@ pub fn f64_of(p: &Params, key: &str) -> Result<f64> {
 }
 
 pub fn i64_of(p: &Params, key: &str) -> Result<i64> {
-    p.get(key).and_then(toml::Value::as_integer).with_context(|| format!("task parameter `{key}`: expected an integer"))
+    p.get(key)
+        .and_then(toml::Value::as_integer)
+        .with_context(|| format!("task parameter `{key}`: expected an integer"))
 }
 
 pub fn str_of<'a>(p: &'a Params, key: &str) -> Result<&'a str> {
-    p.get(key).and_then(toml::Value::as_str).with_context(|| format!("task parameter `{key}`: expected a string"))
+    p.get(key)
+        .and_then(toml::Value::as_str)
+        .with_context(|| format!("task parameter `{key}`: expected a string"))
 }

@@ -26,7 +26,12 @@ fn table_name(stage: &str, df: &DataFrame) -> Result<String> {
         "fit" | "globalfit" => "fits".into(),
         "bench" => "speed_vs_error".into(),
         "view" => {
-            let arch = df.column("arch")?.str()?.get(0).context("view table without rows")?.to_string();
+            let arch = df
+                .column("arch")?
+                .str()?
+                .get(0)
+                .context("view table without rows")?
+                .to_string();
             format!("view_{arch}")
         }
         other => bail!("a figure cannot read the output of stage `{other}`"),
@@ -40,7 +45,8 @@ fn table_set(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<TableSet> {
         let name = table_name(stage, df)?;
         match stacked.iter_mut().find(|(n, _)| *n == name) {
             Some((_, t)) => {
-                t.vstack_mut(df).with_context(|| format!("stacking the `{name}` tables of figure inputs"))?;
+                t.vstack_mut(df)
+                    .with_context(|| format!("stacking the `{name}` tables of figure inputs"))?;
             }
             None => stacked.push((name, df.clone())),
         }
@@ -55,7 +61,8 @@ fn table_set(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<TableSet> {
 /// Copy `src` to `dst` atomically (temp file + rename).
 fn publish(src: &Path, dst: &Path) -> Result<()> {
     let tmp = dst.with_extension(format!("{}.tmp", std::process::id()));
-    fs::copy(src, &tmp).with_context(|| format!("copying {} to {}", src.display(), tmp.display()))?;
+    fs::copy(src, &tmp)
+        .with_context(|| format!("copying {} to {}", src.display(), tmp.display()))?;
     fs::rename(&tmp, dst).with_context(|| format!("renaming into {}", dst.display()))
 }
 
@@ -73,8 +80,13 @@ impl Stage for Plot {
         let tables = table_set(ctx, inputs)?;
         let written = plot::render(stem, &tables, ctx.files)?;
         let (df, _) = parquet::read(&ctx.files.join("data").join(format!("{stem}.parquet")))?;
-        let figures = ctx.results.parent().unwrap_or(Path::new(".")).join("figures");
-        fs::create_dir_all(figures.join("data")).with_context(|| format!("creating {}", figures.display()))?;
+        let figures = ctx
+            .results
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("figures");
+        fs::create_dir_all(figures.join("data"))
+            .with_context(|| format!("creating {}", figures.display()))?;
         for path in &written {
             let rel = path.strip_prefix(ctx.files).unwrap_or(path);
             publish(path, &figures.join(rel))?;

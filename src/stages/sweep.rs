@@ -18,11 +18,17 @@ pub struct Sweep;
 
 /// The sweep protocol of a task's parameters, with κ from κ̃ for this network.
 pub fn protocol_of(p: &Params, info: &NetworkInfo, seed: u64) -> Result<SweepProtocol> {
-    let gammas = strain_steps(f64_of(p, "gamma_min")?, f64_of(p, "gamma_max")?, i64_of(p, "per_decade")? as u32);
+    let gammas = strain_steps(
+        f64_of(p, "gamma_min")?,
+        f64_of(p, "gamma_max")?,
+        i64_of(p, "per_decade")? as u32,
+    );
     let mode = match str_of(p, "mode")? {
         "fixed" => BoundaryMode::Fixed,
         "free" => BoundaryMode::FreeNormal,
-        "prestrain" => BoundaryMode::Prestrain { eps0: f64_of(p, "eps0")? },
+        "prestrain" => BoundaryMode::Prestrain {
+            eps0: f64_of(p, "eps0")?,
+        },
         other => bail!("task parameter `mode` = {other:?}: expected fixed | free | prestrain"),
     };
     let solver = match str_of(p, "solver")? {
@@ -56,13 +62,28 @@ impl Stage for Sweep {
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
-        let seed = inputs[0].column("seed")?.cast(&DataType::UInt64)?.u64()?.get(0).unwrap_or(0);
+        let seed = inputs[0]
+            .column("seed")?
+            .cast(&DataType::UInt64)?
+            .u64()?
+            .get(0)
+            .unwrap_or(0);
         let kappa_tilde = f64_of(ctx.params, "kappa_tilde")?;
         let pr = protocol_of(ctx.params, &info, seed)?;
         let rows = run_sweep(&net, &pr, &mut |_, _| {})?;
         let mut df = rows_to_dataframe(&rows, &pr)?;
-        let mut timing = DataFrame::new(rows.len(), vec![df.column("step")?.clone(), df.column("wall_time_s")?.clone()])?;
-        write_atomic(&ctx.files.join("timing.parquet"), &mut timing, &Metadata::new())?;
+        let mut timing = DataFrame::new(
+            rows.len(),
+            vec![
+                df.column("step")?.clone(),
+                df.column("wall_time_s")?.clone(),
+            ],
+        )?;
+        write_atomic(
+            &ctx.files.join("timing.parquet"),
+            &mut timing,
+            &Metadata::new(),
+        )?;
         df.drop_in_place("wall_time_s")?;
         let n = df.height();
         let s = |name: &str, v: &str| Column::new(name.into(), vec![v; n]);

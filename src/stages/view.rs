@@ -38,7 +38,10 @@ fn segment_rows(net: &Network, def: &Deformation, u: &[f64], state: &str, rows: 
     };
     for i in (0..net.segments.len()).filter(|&i| drawn(net, i)) {
         let s = &net.segments[i];
-        let (xa, d0) = (def.apply(net.positions[s.a as usize]), def.apply(net.reference_vector(s)));
+        let (xa, d0) = (
+            def.apply(net.positions[s.a as usize]),
+            def.apply(net.reference_vector(s)),
+        );
         let (ua, ub) = (disp(s.a as usize), disp(s.b as usize));
         let a: Vec<f64> = (0..3).map(|k| xa[k] + ua[k]).collect();
         let seg: Vec<f64> = (0..3).map(|k| d0[k] + ub[k] - ua[k]).collect();
@@ -77,14 +80,28 @@ impl Stage for View {
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
         let gamma = f64_of(ctx.params, "gamma")?;
         let kappa_tilde = f64_of(ctx.params, "kappa_tilde")?;
-        let seed = inputs[0].column("seed")?.cast(&DataType::UInt64)?.u64()?.get(0).unwrap_or(0);
+        let seed = inputs[0]
+            .column("seed")?
+            .cast(&DataType::UInt64)?
+            .u64()?
+            .get(0)
+            .unwrap_or(0);
         let mut pr = SweepProtocol::new(info.kappa(kappa_tilde), strain_steps(1e-3, gamma, 4));
         pr.seed = seed;
         pr.tol = 1e-8;
         let (_, last) = run_sweep_to_state(&net, &pr, &mut |_, _| {})?;
         let mut rows = Rows::default();
         segment_rows(&net, &Deformation::shear(0.0), &[], "undeformed", &mut rows);
-        segment_rows(&net, &Deformation { gamma: last.gamma, eps: last.eps }, &last.u, "strained", &mut rows);
+        segment_rows(
+            &net,
+            &Deformation {
+                gamma: last.gamma,
+                eps: last.eps,
+            },
+            &last.u,
+            "strained",
+            &mut rows,
+        );
         let n = rows.state.len();
         let f = |name: &str, v: Vec<f64>| Column::new(name.into(), v);
         let cols = vec![

@@ -86,14 +86,23 @@ impl SweepArgs {
 /// Runs the sweep of `a.network` and writes `a.out`.
 pub fn run_sweep_cmd(a: &SweepArgs) -> Result<()> {
     let protocol = a.protocol()?;
-    let net = read_network(&a.network).with_context(|| format!("reading network {}", a.network.display()))?;
+    let net = read_network(&a.network)
+        .with_context(|| format!("reading network {}", a.network.display()))?;
     let bar = ProgressBar::new(protocol.gammas.len() as u64);
-    let rows = run_sweep(&net, &protocol, &mut |done, _| bar.set_position(done as u64))?;
+    let rows = run_sweep(&net, &protocol, &mut |done, _| {
+        bar.set_position(done as u64)
+    })?;
     bar.finish_and_clear();
     let mut df = rows_to_dataframe(&rows, &protocol)?;
     let meta = Metadata::from([
-        ("fibernet.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-        ("fibernet.network".to_string(), a.network.display().to_string()),
+        (
+            "fibernet.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        (
+            "fibernet.network".to_string(),
+            a.network.display().to_string(),
+        ),
         ("fibernet.params".to_string(), format!("{protocol:?}")),
     ]);
     write_atomic(&a.out, &mut df, &meta)

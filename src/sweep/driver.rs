@@ -46,7 +46,11 @@ fn norm(v: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// Runs `p` on `net`; `on_step(done, total)` after every recorded strain.
-pub fn run_sweep(net: &Network, p: &SweepProtocol, on_step: &mut dyn FnMut(usize, usize)) -> Result<Vec<SweepRow>> {
+pub fn run_sweep(
+    net: &Network,
+    p: &SweepProtocol,
+    on_step: &mut dyn FnMut(usize, usize),
+) -> Result<Vec<SweepRow>> {
     run_sweep_to_state(net, p, on_step).map(|(rows, _)| rows)
 }
 
@@ -60,21 +64,39 @@ pub struct FinalState {
 }
 
 /// Like [`run_sweep`], and also returns the relaxed state at the last strain.
-pub fn run_sweep_to_state(net: &Network, p: &SweepProtocol, on_step: &mut dyn FnMut(usize, usize)) -> Result<(Vec<SweepRow>, FinalState)> {
+pub fn run_sweep_to_state(
+    net: &Network,
+    p: &SweepProtocol,
+    on_step: &mut dyn FnMut(usize, usize),
+) -> Result<(Vec<SweepRow>, FinalState)> {
     p.validate()?;
     let eps_start = -p.mode.eps0();
-    let problem = FiberProblem::new(net, Material::new(1.0, p.kappa)?, Deformation { gamma: 0.0, eps: eps_start })?;
+    let problem = FiberProblem::new(
+        net,
+        Material::new(1.0, p.kappa)?,
+        Deformation {
+            gamma: 0.0,
+            eps: eps_start,
+        },
+    )?;
     let mut u0 = vec![0.0; problem.n_dof()];
     if let BoundaryMode::Prestrain { .. } = p.mode {
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
-        u0.iter_mut().for_each(|x| *x = BUCKLING_SEED_AMPLITUDE * (2.0 * rng.random::<f64>() - 1.0));
+        u0.iter_mut()
+            .for_each(|x| *x = BUCKLING_SEED_AMPLITUDE * (2.0 * rng.random::<f64>() - 1.0));
     }
-    let mut sweep = Sweep { rx: Relaxer::new(problem, p), p, normal_modulus: affine_normal_modulus(net, 1.0) };
+    let mut sweep = Sweep {
+        rx: Relaxer::new(problem, p),
+        p,
+        normal_modulus: affine_normal_modulus(net, 1.0),
+    };
     let mut cost = Cost::default();
     // Unprestrained, the reference state is the exact minimum (u = 0, every segment at rest).
     let start = match p.mode {
         BoundaryMode::Prestrain { .. } => sweep.settle(0.0, eps_start, u0, &mut cost)?,
-        _ => sweep.rx.measure(0.0, 0.0, u0, Status::Converged, 0.0, &mut cost)?,
+        _ => sweep
+            .rx
+            .measure(0.0, 0.0, u0, Status::Converged, 0.0, &mut cost)?,
     };
     let mut rows = Vec::with_capacity(p.gammas.len());
     let mut current = start.clone();
@@ -82,15 +104,30 @@ pub fn run_sweep_to_state(net: &Network, p: &SweepProtocol, on_step: &mut dyn Fn
         let clock = Instant::now();
         let mut cost = Cost::default();
         let next = sweep.advance(&current, p.direction * g, 0, &mut cost)?;
-        rows.push(row(&next, sweep.path_k(&next), cost, clock.elapsed().as_secs_f64()));
+        rows.push(row(
+            &next,
+            sweep.path_k(&next),
+            cost,
+            clock.elapsed().as_secs_f64(),
+        ));
         current = next;
         on_step(i + 1, p.gammas.len());
     }
     let points: Vec<_> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
-    for (r, k) in rows.iter_mut().zip(finite_difference_k((start.gamma, start.obs.sigma), &points)) {
+    for (r, k) in rows
+        .iter_mut()
+        .zip(finite_difference_k((start.gamma, start.obs.sigma), &points))
+    {
         r.k_fd = k;
     }
-    Ok((rows, FinalState { gamma: current.gamma, eps: current.eps, u: current.u }))
+    Ok((
+        rows,
+        FinalState {
+            gamma: current.gamma,
+            eps: current.eps,
+            u: current.u,
+        },
+    ))
 }
 
 fn row(s: &State, k: f64, c: Cost, wall_time_s: f64) -> SweepRow {
@@ -130,33 +167,65 @@ impl Sweep<'_> {
     fn eps_rate(&self, s: &State) -> f64 {
         let r = &s.response;
         let rate = -r.dtau_dgamma / r.dtau_deps;
-        if self.free() && rate.is_finite() { rate } else { 0.0 }
+        if self.free() && rate.is_finite() {
+            rate
+        } else {
+            0.0
+        }
     }
 
     /// du/dγ along the path (zero where the linear response failed).
     fn path_tangent(&self, s: &State) -> Vec<f64> {
         let rate = self.eps_rate(s);
         let r = &s.response;
-        let t: Vec<f64> = r.tangent.iter().zip(&r.tangent_eps).map(|(g, e)| g + e * rate).collect();
-        if t.iter().all(|x| x.is_finite()) { t } else { vec![0.0; t.len()] }
+        let t: Vec<f64> = r
+            .tangent
+            .iter()
+            .zip(&r.tangent_eps)
+            .map(|(g, e)| g + e * rate)
+            .collect();
+        if t.iter().all(|x| x.is_finite()) {
+            t
+        } else {
+            vec![0.0; t.len()]
+        }
     }
 
     /// dσ/dγ along the path: K at fixed ε, plus (dσ/dε)(dε/dγ) with free boundaries.
     fn path_k(&self, s: &State) -> f64 {
         let r = &s.response;
-        if self.free() { r.k + r.dsigma_deps * self.eps_rate(s) } else { r.k }
+        if self.free() {
+            r.k + r.dsigma_deps * self.eps_rate(s)
+        } else {
+            r.k
+        }
     }
 
     /// Steps from `from` to the applied shear `target`, refining if the step fails its check.
-    fn advance(&mut self, from: &State, target: f64, depth: usize, cost: &mut Cost) -> Result<State> {
+    fn advance(
+        &mut self,
+        from: &State,
+        target: f64,
+        depth: usize,
+        cost: &mut Cost,
+    ) -> Result<State> {
         let dg = target - from.gamma;
-        let predicted: Vec<f64> = from.u.iter().zip(self.path_tangent(from)).map(|(u, t)| u + t * dg).collect();
+        let predicted: Vec<f64> = from
+            .u
+            .iter()
+            .zip(self.path_tangent(from))
+            .map(|(u, t)| u + t * dg)
+            .collect();
         let eps_guess = from.eps + (self.eps_rate(from) * dg).clamp(-MAX_EPS_STEP, MAX_EPS_STEP);
         let s = self.settle(target, eps_guess, predicted.clone(), cost)?;
         if !self.p.refine || depth >= MAX_DEPTH || !self.needs_refinement(from, &predicted, &s) {
             return Ok(s);
         }
-        let mid = if from.gamma == 0.0 { 0.5 * target } else { target.signum() * (from.gamma * target).abs().sqrt() };
+        let mid = if from.gamma == 0.0 {
+            0.5 * target
+        } else {
+            target.signum() * (from.gamma * target).abs().sqrt()
+        };
         let m = self.advance(from, mid, depth + 1, cost)?;
         self.advance(&m, target, depth + 1, cost)
     }
@@ -183,20 +252,31 @@ impl Sweep<'_> {
                 return Ok(State { status, ..s });
             }
             let r = &s.response;
-            let slope = if r.dtau_deps < 0.0 { r.dtau_deps } else { -self.normal_modulus };
+            let slope = if r.dtau_deps < 0.0 {
+                r.dtau_deps
+            } else {
+                -self.normal_modulus
+            };
             let de = (-s.obs.tau / slope).clamp(-MAX_EPS_STEP, MAX_EPS_STEP);
             if s.eps + de <= MIN_EPS {
                 break;
             }
             let u: Vec<f64> = if r.tangent_eps.iter().all(|x| x.is_finite()) {
-                s.u.iter().zip(&r.tangent_eps).map(|(u, t)| u + t * de).collect()
+                s.u.iter()
+                    .zip(&r.tangent_eps)
+                    .map(|(u, t)| u + t * de)
+                    .collect()
             } else {
                 s.u.clone()
             };
             s = self.rx.relax(gamma, s.eps + de, u, cost)?;
             status = worse(status, s.status);
         }
-        let status = if done(&s) { status } else { worse(status, Status::Stalled) };
+        let status = if done(&s) {
+            status
+        } else {
+            worse(status, Status::Stalled)
+        };
         Ok(State { status, ..s })
     }
 

@@ -3,8 +3,8 @@
 
 use anyhow::Result;
 
-use super::row::LinearRow;
 use super::relax::response_status;
+use super::row::LinearRow;
 use crate::mechanics::{Deformation, FiberProblem, Material, linear_response};
 use crate::minimize::Problem;
 use crate::network::graph::Network;
@@ -12,8 +12,19 @@ use crate::network::stats::g_aff;
 
 /// G = K(γ = 0) and G_aff of `net` with μ = 1 and bending rigidity `kappa`.
 pub fn linear_modulus(net: &Network, kappa: f64) -> Result<LinearRow> {
-    let p = FiberProblem::new(net, Material::new(1.0, kappa)?, Deformation { gamma: 0.0, eps: 0.0 })?;
+    let p = FiberProblem::new(
+        net,
+        Material::new(1.0, kappa)?,
+        Deformation {
+            gamma: 0.0,
+            eps: 0.0,
+        },
+    )?;
     let u = vec![0.0; p.n_dof()];
     let r = linear_response(&p, &u);
-    Ok(LinearRow { g: r.k, g_aff: g_aff(net), status: response_status(r.status) })
+    Ok(LinearRow {
+        g: r.k,
+        g_aff: g_aff(net),
+        status: response_status(r.status),
+    })
 }

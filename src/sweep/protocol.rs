@@ -94,7 +94,11 @@ impl SweepProtocol {
     /// Checks every parameter against its allowed range.
     pub fn validate(&self) -> Result<(), ProtocolError> {
         let bad = |parameter: &'static str, value: String, allowed: &'static str| {
-            Err(ProtocolError { parameter, value, allowed })
+            Err(ProtocolError {
+                parameter,
+                value,
+                allowed,
+            })
         };
         if !(self.kappa >= 0.0 && self.kappa.is_finite()) {
             return bad("kappa", self.kappa.to_string(), "a finite number ≥ 0");
@@ -102,15 +106,25 @@ impl SweepProtocol {
         if self.gammas.is_empty() {
             return bad("gammas", "[]".into(), "at least one strain");
         }
-        if self.gammas.iter().any(|g| !(*g > 0.0 && g.is_finite())) || self.gammas.windows(2).any(|w| w[1] <= w[0]) {
-            return bad("gammas", format!("{:?}", self.gammas), "finite, positive and strictly increasing");
+        if self.gammas.iter().any(|g| !(*g > 0.0 && g.is_finite()))
+            || self.gammas.windows(2).any(|w| w[1] <= w[0])
+        {
+            return bad(
+                "gammas",
+                format!("{:?}", self.gammas),
+                "finite, positive and strictly increasing",
+            );
         }
         if self.direction != 1.0 && self.direction != -1.0 {
             return bad("direction", self.direction.to_string(), "+1 or −1");
         }
         if let BoundaryMode::Prestrain { eps0 } = self.mode {
             if !(eps0 > 0.0 && eps0 < 0.01) {
-                return bad("eps0", eps0.to_string(), "0 < eps0 < 0.01 (a compression below 1%)");
+                return bad(
+                    "eps0",
+                    eps0.to_string(),
+                    "0 < eps0 < 0.01 (a compression below 1%)",
+                );
             }
         }
         if !(self.tol > 0.0 && self.tol < 1.0) {
@@ -134,8 +148,18 @@ pub struct ProtocolError {
 
 /// The log grid γ_min · 10^{k/n}, k = 0, 1, …, up to γ_max: `per_decade` points per decade,
 /// γ_max included (and the last step shortened if the decades are not whole).
-pub fn log_grid(gamma_min: f64, gamma_max: f64, per_decade: usize) -> Result<Vec<f64>, ProtocolError> {
-    let bad = |parameter, value: f64, allowed| Err(ProtocolError { parameter, value: value.to_string(), allowed });
+pub fn log_grid(
+    gamma_min: f64,
+    gamma_max: f64,
+    per_decade: usize,
+) -> Result<Vec<f64>, ProtocolError> {
+    let bad = |parameter, value: f64, allowed| {
+        Err(ProtocolError {
+            parameter,
+            value: value.to_string(),
+            allowed,
+        })
+    };
     if !(gamma_min > 0.0 && gamma_min.is_finite()) {
         return bad("gamma_min", gamma_min, "a finite number > 0");
     }
@@ -147,7 +171,9 @@ pub fn log_grid(gamma_min: f64, gamma_max: f64, per_decade: usize) -> Result<Vec
     }
     let decades = (gamma_max / gamma_min).log10();
     let steps = (decades * per_decade as f64 - 1e-9).ceil() as usize;
-    let mut g: Vec<f64> = (0..steps).map(|k| gamma_min * 10f64.powf(k as f64 / per_decade as f64)).collect();
+    let mut g: Vec<f64> = (0..steps)
+        .map(|k| gamma_min * 10f64.powf(k as f64 / per_decade as f64))
+        .collect();
     g.push(gamma_max);
     Ok(g)
 }

@@ -97,9 +97,19 @@ pub struct Relaxer<'a> {
 
 impl<'a> Relaxer<'a> {
     pub fn new(problem: FiberProblem<'a>, p: &SweepProtocol) -> Self {
-        let criterion = Criterion { tol: p.tol, max_iter: p.max_iter, ..Criterion::default() };
+        let criterion = Criterion {
+            tol: p.tol,
+            max_iter: p.max_iter,
+            ..Criterion::default()
+        };
         let response = ResponseSolver::new(&problem);
-        Relaxer { problem, solver: p.solver, criterion, newton: Newton::new(), response }
+        Relaxer {
+            problem,
+            solver: p.solver,
+            criterion,
+            newton: Newton::new(),
+            response,
+        }
     }
 
     /// The criterion of one relaxation at (γ, ε) from `u`. Its absolute floor makes the
@@ -110,31 +120,59 @@ impl<'a> Relaxer<'a> {
     /// machine precision at κ̃ ~ 1e-8). Above it the test is the shared `Criterion`.
     fn criterion_for(&self, gamma: f64, eps: f64, u: &[f64]) -> Criterion {
         let s = gamma.abs() + eps.abs() + u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let g_round = ROUNDING * f64::EPSILON * self.problem.material().mu * s * (u.len() as f64).sqrt();
-        Criterion { abs_floor: self.criterion.abs_floor.max(g_round / self.criterion.tol), ..self.criterion }
+        let g_round =
+            ROUNDING * f64::EPSILON * self.problem.material().mu * s * (u.len() as f64).sqrt();
+        Criterion {
+            abs_floor: self.criterion.abs_floor.max(g_round / self.criterion.tol),
+            ..self.criterion
+        }
     }
 
     /// Relaxes from `u` at (γ, ε) and measures the state.
-    pub fn relax(&mut self, gamma: f64, eps: f64, mut u: Vec<f64>, cost: &mut Cost) -> Result<State> {
+    pub fn relax(
+        &mut self,
+        gamma: f64,
+        eps: f64,
+        mut u: Vec<f64>,
+        cost: &mut Cost,
+    ) -> Result<State> {
         self.problem.set_deformation(Deformation { gamma, eps })?;
         let c = self.criterion_for(gamma, eps, &u);
         let (p, c) = (&self.problem, &c);
         let report = match self.solver {
             SolverKind::Newton => self.newton.minimize(p, &mut u, c),
             SolverKind::Lbfgs => Lbfgs::default().minimize(p, &mut u, c),
-            SolverKind::Fire => Fire::for_max_curvature(gershgorin_bound(p, &u)).minimize(p, &mut u, c),
+            SolverKind::Fire => {
+                Fire::for_max_curvature(gershgorin_bound(p, &u)).minimize(p, &mut u, c)
+            }
         };
         cost.add_report(&report);
         self.measure(gamma, eps, u, report.status, report.residual, cost)
     }
 
     /// Measures the state (γ, ε, u) without relaxing it, e.g. the stress-free reference state.
-    pub fn measure(&mut self, gamma: f64, eps: f64, u: Vec<f64>, status: Status, residual: f64, cost: &mut Cost) -> Result<State> {
+    pub fn measure(
+        &mut self,
+        gamma: f64,
+        eps: f64,
+        u: Vec<f64>,
+        status: Status,
+        residual: f64,
+        cost: &mut Cost,
+    ) -> Result<State> {
         self.problem.set_deformation(Deformation { gamma, eps })?;
         let response = self.response.solve(&self.problem, &u);
         cost.linear_solves += 1;
         let obs = self.problem.observables(&u);
         let status = worse(status, response_status(response.status));
-        Ok(State { gamma, eps, u, obs, response, status, residual })
+        Ok(State {
+            gamma,
+            eps,
+            u,
+            obs,
+            response,
+            status,
+            residual,
+        })
     }
 }

@@ -66,9 +66,14 @@ pub fn finite_difference_k(start: (f64, f64), points: &[(f64, f64)]) -> Vec<f64>
 /// The rows with the protocol columns kappa, mode, eps0, direction and step.
 pub fn rows_to_dataframe(rows: &[SweepRow], p: &SweepProtocol) -> PolarsResult<DataFrame> {
     let n = rows.len();
-    let f = |name: &str, get: fn(&SweepRow) -> f64| Column::new(name.into(), rows.iter().map(get).collect::<Vec<_>>());
+    let f = |name: &str, get: fn(&SweepRow) -> f64| {
+        Column::new(name.into(), rows.iter().map(get).collect::<Vec<_>>())
+    };
     let u = |name: &str, get: fn(&SweepRow) -> usize| {
-        Column::new(name.into(), rows.iter().map(|r| get(r) as u64).collect::<Vec<_>>())
+        Column::new(
+            name.into(),
+            rows.iter().map(|r| get(r) as u64).collect::<Vec<_>>(),
+        )
     };
     DataFrame::new(
         n,
@@ -88,7 +93,10 @@ pub fn rows_to_dataframe(rows: &[SweepRow], p: &SweepProtocol) -> PolarsResult<D
             f("k", |r| r.k),
             f("k_fd", |r| r.k_fd),
             f("excess_length", |r| r.excess_length),
-            Column::new("status".into(), rows.iter().map(|r| r.status.as_str()).collect::<Vec<_>>()),
+            Column::new(
+                "status".into(),
+                rows.iter().map(|r| r.status.as_str()).collect::<Vec<_>>(),
+            ),
             f("residual", |r| r.residual),
             u("iterations", |r| r.iterations),
             u("grad_evals", |r| r.grad_evals),
@@ -109,7 +117,12 @@ mod tests {
         let pts: Vec<_> = xs.iter().map(|&x| (x, f(x))).collect();
         let k = finite_difference_k((0.0, 0.0), &pts);
         for (i, &x) in xs[..3].iter().enumerate() {
-            assert!((k[i] - (6.0 * x - 2.0)).abs() < 1e-12, "{} vs {}", k[i], 6.0 * x - 2.0);
+            assert!(
+                (k[i] - (6.0 * x - 2.0)).abs() < 1e-12,
+                "{} vs {}",
+                k[i],
+                6.0 * x - 2.0
+            );
         }
         // One-sided at the end: the secant slope.
         assert!((k[3] - (f(0.1) - f(0.0464)) / (0.1 - 0.0464)).abs() < 1e-12);

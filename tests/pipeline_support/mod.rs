@@ -39,11 +39,18 @@ impl Stage for Synth {
 }
 
 fn f64_param(p: &Params, k: &str) -> f64 {
-    p[k].as_float().or_else(|| p[k].as_integer().map(|i| i as f64)).unwrap()
+    p[k].as_float()
+        .or_else(|| p[k].as_integer().map(|i| i as f64))
+        .unwrap()
 }
 
 fn col_sum(df: &DataFrame, c: &str) -> f64 {
-    df.column(c).unwrap().f64().unwrap().into_no_null_iter().sum()
+    df.column(c)
+        .unwrap()
+        .f64()
+        .unwrap()
+        .into_no_null_iter()
+        .sum()
 }
 
 fn generate(ctx: &TaskCtx, _: &[DataFrame]) -> Result<DataFrame> {
@@ -56,19 +63,39 @@ fn generate(ctx: &TaskCtx, _: &[DataFrame]) -> Result<DataFrame> {
 /// Reads the network file its generate input stored, to exercise task file directories.
 fn linear(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let text = std::fs::read_to_string(ctx.input_files[0].join("network.txt"))?;
-    anyhow::ensure!(text == format!("{:?}", inputs[0].column("x")?.f64()?.into_no_null_iter().collect::<Vec<_>>()));
+    anyhow::ensure!(
+        text == format!(
+            "{:?}",
+            inputs[0]
+                .column("x")?
+                .f64()?
+                .into_no_null_iter()
+                .collect::<Vec<_>>()
+        )
+    );
     let g = col_sum(&inputs[0], "x") * f64_param(ctx.params, "kappa_tilde");
     Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "g" => [g])?)
 }
 
 /// Sleeps FIBERNET_TEST_SLOW_MS per task when set (for the kill and lock tests).
 fn sweep(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
-    if let Some(ms) = std::env::var("FIBERNET_TEST_SLOW_MS").ok().and_then(|s| s.parse().ok()) {
+    if let Some(ms) = std::env::var("FIBERNET_TEST_SLOW_MS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
         std::thread::sleep(Duration::from_millis(ms));
     }
     let p = ctx.params;
-    let gammas = strain_steps(f64_param(p, "gamma_min"), f64_param(p, "gamma_max"), f64_param(p, "per_decade") as u32);
-    let (k, d, s) = (f64_param(p, "kappa_tilde"), f64_param(p, "direction"), col_sum(&inputs[0], "x"));
+    let gammas = strain_steps(
+        f64_param(p, "gamma_min"),
+        f64_param(p, "gamma_max"),
+        f64_param(p, "per_decade") as u32,
+    );
+    let (k, d, s) = (
+        f64_param(p, "kappa_tilde"),
+        f64_param(p, "direction"),
+        col_sum(&inputs[0], "x"),
+    );
     let sigma: Vec<f64> = gammas.iter().map(|g| d * s * (k + g * g)).collect();
     let n = gammas.len();
     Ok(df!(
@@ -84,7 +111,9 @@ fn sweep(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
 /// Ensemble curve: the summed σ of its sweeps (and no `mean_abs_sigma` weight for fits).
 fn curves(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let total: f64 = inputs.iter().map(|d| col_sum(d, "sigma")).sum();
-    Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "sigma" => [total], "mean_abs_sigma" => [0.0])?)
+    Ok(
+        df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "sigma" => [total], "mean_abs_sigma" => [0.0])?,
+    )
 }
 
 fn global(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
@@ -93,7 +122,9 @@ fn global(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
 
 fn extract(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let total: f64 = inputs.iter().map(|d| col_sum(d, "sigma").abs()).sum();
-    Ok(df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "mean_abs_sigma" => [total / inputs.len() as f64])?)
+    Ok(
+        df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "mean_abs_sigma" => [total / inputs.len() as f64])?,
+    )
 }
 
 fn fit(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
@@ -103,8 +134,13 @@ fn fit(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
 
 /// Fails when FIBERNET_TEST_FAIL_CLAIMS is set, standing in for a failed exponent check.
 fn claims(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
-    anyhow::ensure!(std::env::var_os("FIBERNET_TEST_FAIL_CLAIMS").is_none(), "check `zeta` failed: measured 0.9, allowed 0.75 ± 0.05");
-    Ok(df!("profile" => [ctx.params["profile"].as_str().unwrap()], "n_inputs" => [inputs.len() as i64])?)
+    anyhow::ensure!(
+        std::env::var_os("FIBERNET_TEST_FAIL_CLAIMS").is_none(),
+        "check `zeta` failed: measured 0.9, allowed 0.75 ± 0.05"
+    );
+    Ok(
+        df!("profile" => [ctx.params["profile"].as_str().unwrap()], "n_inputs" => [inputs.len() as i64])?,
+    )
 }
 
 /// "Plots" as text: writes results/figures/<stem>.txt.
@@ -113,7 +149,10 @@ fn plot(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let dir = ctx.results.join("figures");
     std::fs::create_dir_all(&dir)?;
     let text: String = inputs.iter().map(|d| format!("{d}\n")).collect();
-    std::fs::write(dir.join(format!("{stem}.txt")), format!("{}\n{text}", ctx.params))?;
+    std::fs::write(
+        dir.join(format!("{stem}.txt")),
+        format!("{}\n{text}", ctx.params),
+    )?;
     Ok(df!("file" => [format!("figures/{stem}.txt")])?)
 }
 
@@ -121,15 +160,60 @@ fn plot(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
 pub fn registry(sweep_version: u32) -> Registry {
     let mut r = Registry::new();
     for s in [
-        Synth { name: "generate", version: 1, tidy: None, f: generate },
-        Synth { name: "linear", version: 1, tidy: Some("linear"), f: linear },
-        Synth { name: "sweep", version: sweep_version, tidy: Some("sweeps"), f: sweep },
-        Synth { name: "curves", version: 1, tidy: Some("curves"), f: curves },
-        Synth { name: "extract", version: 1, tidy: Some("observables"), f: extract },
-        Synth { name: "globalfit", version: 1, tidy: Some("fits_global"), f: global },
-        Synth { name: "fit", version: 1, tidy: Some("fits"), f: fit },
-        Synth { name: "claims", version: 1, tidy: Some("claims"), f: claims },
-        Synth { name: "plot", version: 1, tidy: None, f: plot },
+        Synth {
+            name: "generate",
+            version: 1,
+            tidy: None,
+            f: generate,
+        },
+        Synth {
+            name: "linear",
+            version: 1,
+            tidy: Some("linear"),
+            f: linear,
+        },
+        Synth {
+            name: "sweep",
+            version: sweep_version,
+            tidy: Some("sweeps"),
+            f: sweep,
+        },
+        Synth {
+            name: "curves",
+            version: 1,
+            tidy: Some("curves"),
+            f: curves,
+        },
+        Synth {
+            name: "extract",
+            version: 1,
+            tidy: Some("observables"),
+            f: extract,
+        },
+        Synth {
+            name: "globalfit",
+            version: 1,
+            tidy: Some("fits_global"),
+            f: global,
+        },
+        Synth {
+            name: "fit",
+            version: 1,
+            tidy: Some("fits"),
+            f: fit,
+        },
+        Synth {
+            name: "claims",
+            version: 1,
+            tidy: Some("claims"),
+            f: claims,
+        },
+        Synth {
+            name: "plot",
+            version: 1,
+            tidy: None,
+            f: plot,
+        },
     ] {
         r.register(Box::new(s));
     }

@@ -1,14 +1,22 @@
 //! Small networks and protocols shared by the sweep integration tests.
 #![allow(dead_code)]
 
+use fibernet::network::generate::generate;
 use fibernet::network::graph::Network;
 use fibernet::network::spec::{Architecture, NetworkSpec, Target};
-use fibernet::network::generate::generate;
 use fibernet::sweep::{SweepProtocol, log_grid};
 
 /// A diluted 2D phantom triangular lattice of W × W vertices at connectivity z.
 pub fn lattice(w: usize, z: f64, seed: u64) -> Network {
-    generate(&NetworkSpec { arch: Architecture::Triangular { w }, target: Target::Z(z) }, seed).unwrap().network
+    generate(
+        &NetworkSpec {
+            arch: Architecture::Triangular { w },
+            target: Target::Z(z),
+        },
+        seed,
+    )
+    .unwrap()
+    .network
 }
 
 /// A fixed-boundary protocol on the log grid.
