@@ -156,26 +156,31 @@ pub fn curves_frame(curves: &[(CurveKey, Vec<CurvePoint>)]) -> Result<DataFrame>
     Ok(DataFrame::new(rows.len(), cols)?)
 }
 
+/// The numeric columns of `results/curves.parquet` after set, arch and mode, in table order.
+pub const CURVE_VALUE_COLUMNS: [&str; 14] = [
+    "kappa_tilde",
+    "gamma",
+    "n",
+    "sigma",
+    "sigma_sem",
+    "tau",
+    "tau_sem",
+    "k",
+    "k_sem",
+    "u_stretch",
+    "u_bend",
+    "bend_fraction",
+    "excess_length",
+    "excess_length_sem",
+];
+
 /// Ensemble curves back from `results/curves.parquet`, rows in table order within a key.
 pub fn curves_from_frame(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<CurvePoint>)>> {
     let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
-    let names = [
-        "kappa_tilde",
-        "gamma",
-        "n",
-        "sigma",
-        "sigma_sem",
-        "tau",
-        "tau_sem",
-        "k",
-        "k_sem",
-        "u_stretch",
-        "u_bend",
-        "bend_fraction",
-        "excess_length",
-        "excess_length_sem",
-    ];
-    let c: Vec<Vec<f64>> = names.iter().map(|n| f64s(df, n)).collect::<Result<_>>()?;
+    let c: Vec<Vec<f64>> = CURVE_VALUE_COLUMNS
+        .iter()
+        .map(|n| f64s(df, n))
+        .collect::<Result<_>>()?;
     let mut out: BTreeMap<MapKey, (CurveKey, Vec<CurvePoint>)> = BTreeMap::new();
     for i in 0..df.height() {
         let key = CurveKey {

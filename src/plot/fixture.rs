@@ -3,6 +3,7 @@
 //! so that every figure can be drawn and tested without running physics. Not physics: the
 //! numbers only have to look like the paper's.
 
+use crate::analysis::frames::CURVE_VALUE_COLUMNS;
 use polars::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -190,29 +191,15 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
         Column::new(n("set").into(), cs),
         Column::new(n("arch").into(), ca),
     ];
-    let cnames = [
-        "kappa_tilde",
-        "gamma",
-        "n",
-        "sigma",
-        "sigma_sem",
-        "tau",
-        "tau_sem",
-        "k",
-        "k_sem",
-        "u_stretch",
-        "u_bend",
-        "bend_fraction",
-        "excess_length",
-    ];
     cols.insert(2, Column::new("mode".into(), cm));
-    for (name, v) in cnames.iter().zip(c) {
+    let rows = cols[0].len();
+    // The fixture has no standard error of the excess length: zero.
+    for (name, v) in CURVE_VALUE_COLUMNS
+        .iter()
+        .zip(c.into_iter().chain([vec![0.0; rows]]))
+    {
         cols.push(Column::new((*name).into(), v));
     }
-    cols.push(Column::new(
-        "excess_length_sem".into(),
-        vec![0.0; cols[0].len()],
-    ));
     let curves = DataFrame::new_infer_height(cols).expect("curves columns have equal length");
     let onames = [
         "kappa_tilde",
