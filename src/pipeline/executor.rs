@@ -57,21 +57,7 @@ pub fn run(
     opts: &RunOptions,
 ) -> Result<RunSummary> {
     let todo = stale(dag, store, selected, opts.force);
-    let mut wave_of = vec![None::<usize>; dag.nodes.len()];
-    let mut waves: Vec<Vec<usize>> = Vec::new();
-    for &(i, _) in &todo {
-        let w = dag.nodes[i]
-            .inputs
-            .iter()
-            .filter_map(|&j| wave_of[j].map(|w| w + 1))
-            .max()
-            .unwrap_or(0);
-        wave_of[i] = Some(w);
-        if waves.len() <= w {
-            waves.resize(w + 1, Vec::new());
-        }
-        waves[w].push(i);
-    }
+    let waves = waves(dag, &todo);
     let mut per_stage: Vec<(String, u64)> = Vec::new();
     for &(i, _) in &todo {
         let stage = &dag.nodes[i].task.stage;
@@ -102,6 +88,27 @@ pub fn run(
         .collect();
     let cached = selected.iter().filter(|&&s| s).count() - todo.len();
     Ok(RunSummary { executed, cached })
+}
+
+/// The stale tasks `todo` (in plan order) grouped into waves: a task's wave is one after the
+/// latest wave of its stale inputs, so every wave's inputs are stored before it starts.
+pub fn waves(dag: &Dag, todo: &[(usize, Reason)]) -> Vec<Vec<usize>> {
+    let mut wave_of = vec![None::<usize>; dag.nodes.len()];
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for &(i, _) in todo {
+        let w = dag.nodes[i]
+            .inputs
+            .iter()
+            .filter_map(|&j| wave_of[j].map(|w| w + 1))
+            .max()
+            .unwrap_or(0);
+        wave_of[i] = Some(w);
+        if out.len() <= w {
+            out.resize(w + 1, Vec::new());
+        }
+        out[w].push(i);
+    }
+    out
 }
 
 /// Run `f` on every task of a wave with `jobs` worker threads pulling the next task from a

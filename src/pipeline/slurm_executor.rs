@@ -13,13 +13,12 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 
 use super::dag::Dag;
-use super::executor::{RunSummary, stale};
+use super::executor::{RunSummary, stale, waves};
 use super::slurm::{
     DryRun, PlannedTask, SlurmClient, SlurmSettings, Submission, TaskCommand, plan_array,
     submit_and_wait,
 };
 use super::stage::Registry;
-use super::status::Reason;
 use super::store::{Entry, Store};
 use super::tidy;
 
@@ -32,29 +31,6 @@ pub fn estimate_seconds(stage: &str) -> f64 {
         "linear" => 60.0,
         _ => 5.0,
     }
-}
-
-/// The tasks of `todo` (stale tasks, in plan order) grouped into waves: a task's wave is one
-/// after the latest wave of its stale inputs, 0 if all its inputs are stored. Plan order is kept
-/// inside a wave.
-pub fn waves(dag: &Dag, todo: &[(usize, Reason)]) -> Vec<Vec<usize>> {
-    let mut level: HashMap<usize, usize> = HashMap::new();
-    let mut out: Vec<Vec<usize>> = Vec::new();
-    for &(i, _) in todo {
-        let w = dag.nodes[i]
-            .inputs
-            .iter()
-            .filter_map(|j| level.get(j))
-            .map(|w| w + 1)
-            .max()
-            .unwrap_or(0);
-        level.insert(i, w);
-        if out.len() == w {
-            out.push(Vec::new());
-        }
-        out[w].push(i);
-    }
-    out
 }
 
 /// Everything the Slurm executor needs besides the plan.
@@ -223,6 +199,7 @@ mod tests {
     use crate::pipeline::dag::Task;
     use crate::pipeline::key::Params;
     use crate::pipeline::stage::{Stage, TaskCtx};
+    use crate::pipeline::status::Reason;
     use polars::prelude::{DataFrame, df};
 
     /// A stage whose table is its task name.
