@@ -205,6 +205,20 @@ fn cases() -> Vec<(
             24,
         ),
         (
+            "zero sweep realizations",
+            "tol = 1e-8",
+            "tol = 1e-8\nrealizations = 0",
+            "profile.tiny.protocols.fixed.realizations",
+            18,
+        ),
+        (
+            "refine not a boolean",
+            "tol = 1e-8",
+            "tol = 1e-8\nrefine = \"yes\"",
+            "profile.tiny.protocols.fixed.refine",
+            18,
+        ),
+        (
             "duplicate key",
             "seed = 11",
             "seed = 11\nseed = 12",

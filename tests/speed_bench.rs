@@ -32,6 +32,7 @@ protocol = "short"
 solvers = ["newton"]
 tols = [0.001, 1e-05, 1e-07]
 per_decade = [2]
+refine = [false, true]
 reference_tol = 1e-10
 reference_per_decade = 4
 default = { solver = "newton", tol = 1e-05, per_decade = 2 }
@@ -41,7 +42,7 @@ step_budget_s = 10.0
 scaling = [{ network = "tri", sizes = [8, 10], kappa_tilde = 0.001 }]
 "#;
 
-const COLUMNS: [&str; 26] = [
+const COLUMNS: [&str; 27] = [
     "set",
     "arch",
     "n_nodes",
@@ -49,6 +50,7 @@ const COLUMNS: [&str; 26] = [
     "solver",
     "tol",
     "per_decade",
+    "refine",
     "repeat",
     "is_reference",
     "is_default",
@@ -133,8 +135,9 @@ fn bench_table_has_zero_reference_error_and_errors_shrink_with_tol() {
         f64s(&df, "wall_time_ratio"),
     );
     let cases: Vec<usize> = (0..df.height()).filter(|&i| series[i] == "case").collect();
-    // 1 solver × 3 tols × 1 grid (the default among them) + the reference.
-    assert_eq!(cases.len(), 4);
+    // 1 solver × 3 tols × 1 grid × refine off/on (the default among them) + the reference.
+    assert_eq!(cases.len(), 7);
+    let refine = bools(&df, "refine");
     assert_eq!(cases.iter().filter(|&&i| is_ref[i]).count(), 1);
     assert_eq!(cases.iter().filter(|&&i| is_def[i]).count(), 1);
     let r = *cases.iter().find(|&&i| is_ref[i]).unwrap();
@@ -153,7 +156,7 @@ fn bench_table_has_zero_reference_error_and_errors_shrink_with_tol() {
     let newton = |t: f64| {
         *cases
             .iter()
-            .find(|&&i| solver[i] == "newton" && tol[i] == t && !is_ref[i])
+            .find(|&&i| solver[i] == "newton" && tol[i] == t && !refine[i] && !is_ref[i])
             .unwrap()
     };
     let (loose, tight) = (newton(1e-3), newton(1e-7));

@@ -18,6 +18,8 @@
 //! directions = [1, -1]               # shear directions, each ±1
 //! solver = "newton"                  # newton | lbfgs | fire
 //! tol = 1e-10
+//! refine = false                     # adaptive substeps (sweep::driver); default true
+//! realizations = 2                   # sweep only the first n realizations (default all)
 //!
 //! [profile.ci.figures.fig2a]         # what a figure needs decides which tasks exist
 //! needs = [{ network = "tri", protocol = "fixed" },          # sweeps → extract → fit
@@ -34,9 +36,10 @@
 //! solvers = ["newton", "lbfgs", "fire"]
 //! tols = [1e-4, 1e-6, 1e-8]
 //! per_decade = [2, 4]                # strain-grid densities, each dividing reference_per_decade
+//! refine = [false, true]             # adaptive substeps off / on (default both)
 //! reference_tol = 1e-10              # the reference: Newton at reference_tol, densest grid
 //! reference_per_decade = 8
-//! default = { solver = "newton", tol = 1e-6, per_decade = 4 }   # one of the settings above
+//! default = { solver = "newton", tol = 1e-6, per_decade = 4, refine = false }   # one of the settings above
 //! samples = 2                        # repeats (wall-time spread)
 //! max_iter = 20000                   # iteration cap of one relaxation
 //! step_budget_s = 2.0                # skip FIRE/L-BFGS where one step takes longer
@@ -144,6 +147,8 @@ pub struct RawProtocol {
     pub solver: Spanned<Solver>,
     pub tol: Spanned<f64>,
     pub max_iter: Option<Spanned<i64>>,
+    pub refine: Option<Spanned<bool>>,
+    pub realizations: Option<Spanned<i64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -191,6 +196,7 @@ pub struct RawBench {
     pub solvers: Spanned<Vec<Spanned<Solver>>>,
     pub tols: Spanned<Vec<Spanned<f64>>>,
     pub per_decade: Spanned<Vec<Spanned<i64>>>,
+    pub refine: Option<Spanned<Vec<Spanned<bool>>>>,
     pub reference_tol: Spanned<f64>,
     pub reference_per_decade: Spanned<i64>,
     pub default: Spanned<RawBenchSetting>,
@@ -207,6 +213,7 @@ pub struct RawBenchSetting {
     pub solver: Spanned<Solver>,
     pub tol: Spanned<f64>,
     pub per_decade: Spanned<i64>,
+    pub refine: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -242,6 +249,10 @@ pub struct Protocol {
     pub solver: Solver,
     pub tol: f64,
     pub max_iter: u64,
+    /// Adaptive substeps where a step fails its check (`sweep::driver::needs_refinement`).
+    pub refine: bool,
+    /// Sweep at most this many realizations of each network (None: all of them).
+    pub realizations: Option<u32>,
 }
 
 /// What a figure needs.
@@ -270,12 +281,14 @@ pub struct Figure {
     pub collapse: bool,
 }
 
-/// One solver setting of the speed report: minimizer, tolerance, strain-grid density.
+/// One solver setting of the speed report: minimizer, tolerance, strain-grid density and
+/// whether the sweep refines adaptively.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BenchSetting {
     pub solver: Solver,
     pub tol: f64,
     pub per_decade: u32,
+    pub refine: bool,
 }
 
 /// A scaling series: one network family generated at several sizes (first realization's seed).
@@ -288,8 +301,9 @@ pub struct Scaling {
 
 /// The speed-against-error report (issue 7, docs/speed.md). Cases are `networks` (first
 /// realization) × `kappa_tilde`, swept over `protocol`'s strain range and boundary mode; every
-/// case runs `solvers` × `tols` × `per_decade` plus the reference (Newton at `reference_tol`
-/// on `reference_per_decade`, a multiple of every `per_decade` so that the grids nest),
+/// case runs `solvers` × `tols` × `per_decade` × `refine` plus the reference (Newton at
+/// `reference_tol` on `reference_per_decade`, a multiple of every `per_decade` so that the
+/// grids nest, refining),
 /// `samples` times with `default` first in each repeat.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bench {
@@ -299,6 +313,7 @@ pub struct Bench {
     pub solvers: Vec<Solver>,
     pub tols: Vec<f64>,
     pub per_decade: Vec<u32>,
+    pub refine: Vec<bool>,
     pub reference: BenchSetting,
     pub default: BenchSetting,
     pub samples: u32,

@@ -90,7 +90,8 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         let mut sweeps_by_k = Vec::new();
         for &k in &pr.kappa_tilde {
             let mut sweeps = Vec::new();
-            for r in 0..cfg.networks[network].realizations {
+            let n = cfg.networks[network].realizations;
+            for r in 0..pr.realizations.map_or(n, |m| m.min(n)) {
                 let g = generate(b, network, r);
                 for &d in &pr.directions {
                     let p = params(vec![
@@ -107,6 +108,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                         ("solver", pr.solver.as_str().into()),
                         ("tol", pr.tol.into()),
                         ("max_iter", (pr.max_iter as i64).into()),
+                        ("refine", pr.refine.into()),
                     ]);
                     let sign = if d > 0 { "+1" } else { "-1" };
                     sweeps.push(b.add(
@@ -282,6 +284,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                 ("solver", s.solver.as_str().into()),
                 ("tol", s.tol.into()),
                 ("per_decade", i64::from(s.per_decade).into()),
+                ("refine", s.refine.into()),
             ]))
         };
         let common = params(vec![
@@ -321,6 +324,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                             .collect::<Vec<_>>()
                             .into(),
                     ),
+                    ("refine", bench.refine.clone().into()),
                     ("reference", setting(&bench.reference)),
                 ]));
                 b.add(format!("bench/{net}/k{k}"), "bench", p, vec![g.clone()]);

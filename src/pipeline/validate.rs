@@ -428,6 +428,15 @@ impl At<'_> {
             )? as u64,
             None => 100_000,
         };
+        let realizations = match &p.realizations {
+            Some(r) => Some(self.check(
+                r,
+                &format!("{pre}.realizations"),
+                |n| (1..=1_000_000).contains(&n),
+                "1 ..= 1000000 (at most the network's realizations are swept)",
+            )? as u32),
+            None => None,
+        };
         Ok(Protocol {
             gamma_min,
             gamma_max,
@@ -439,6 +448,8 @@ impl At<'_> {
             solver: *p.solver.get_ref(),
             tol,
             max_iter,
+            refine: p.refine.as_ref().is_none_or(|r| *r.get_ref()),
+            realizations,
         })
     }
 
@@ -603,22 +614,36 @@ impl At<'_> {
         let ref_pd = self.check(&b.reference_per_decade, &format!("{pre}.reference_per_decade"), |n| {
             n >= 1 && per_decade.iter().all(|&p| n % i64::from(p) == 0)
         }, "a multiple of every per_decade (the coarser grids must be subsets of the reference grid)")? as u32;
+        let refine: Vec<bool> = match &b.refine {
+            Some(r) if r.get_ref().is_empty() => {
+                return Err(self.err(
+                    r.span(),
+                    format!("{pre}.refine"),
+                    "empty list; allowed: [false], [true] or [false, true]".into(),
+                ));
+            }
+            Some(r) => r.get_ref().iter().map(|x| *x.get_ref()).collect(),
+            None => vec![false, true],
+        };
         let d = b.default.get_ref();
         let default = BenchSetting {
             solver: *d.solver.get_ref(),
             tol: *d.tol.get_ref(),
             per_decade: *d.per_decade.get_ref() as u32,
+            refine: d.refine.as_ref().is_some_and(|r| *r.get_ref()),
         };
         let reference = BenchSetting {
             solver: Solver::Newton,
             tol: ref_tol,
             per_decade: ref_pd,
+            refine: true,
         };
         let in_ladder = solvers.contains(&default.solver)
             && tols.contains(&default.tol)
-            && per_decade.contains(&default.per_decade);
+            && per_decade.contains(&default.per_decade)
+            && refine.contains(&default.refine);
         if !in_ladder && default != reference {
-            return Err(self.err(b.default.span(), format!("{pre}.default"), "must be one of the settings: solver in solvers, tol in tols, per_decade in per_decade (or the reference)".into()));
+            return Err(self.err(b.default.span(), format!("{pre}.default"), "must be one of the settings: solver in solvers, tol in tols, per_decade in per_decade, refine in refine (or the reference)".into()));
         }
         let samples = self.check(
             &b.samples,
@@ -676,6 +701,7 @@ impl At<'_> {
             solvers,
             tols,
             per_decade,
+            refine,
             reference,
             default,
             samples,

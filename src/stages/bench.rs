@@ -11,7 +11,7 @@ use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame, DataType};
 
 use super::network_task::{NetworkInfo, load};
-use super::params::{f64_of, i64_of, str_of};
+use super::params::{bool_of, f64_of, i64_of, str_of};
 use crate::analysis::critical::{gamma_c_excess_peak, gamma_c_rigidity};
 use crate::analysis::linear::linear_modulus;
 use crate::analysis::onset::{OnsetOptions, extract_onset};
@@ -32,12 +32,14 @@ const G_PLATEAU_TOL: f64 = 0.05;
 /// γ_c of a κ = 0 case: K reaches this fraction of its maximum (docs/model.md, "γ_c").
 const GAMMA_C_FRACTION: f64 = 1e-3;
 
-/// One solver setting: minimizer, convergence tolerance, strain points per decade.
+/// One solver setting: minimizer, convergence tolerance, strain points per decade, adaptive
+/// substeps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Setting {
     solver: SolverKind,
     tol: f64,
     per_decade: u32,
+    refine: bool,
 }
 
 fn solver_of(name: &str) -> Result<SolverKind> {
@@ -58,6 +60,7 @@ fn setting_of(p: &Params, key: &str) -> Result<Setting> {
         solver: solver_of(str_of(t, "solver")?)?,
         tol: f64_of(t, "tol")?,
         per_decade: i64_of(t, "per_decade")? as u32,
+        refine: bool_of(t, "refine")?,
     })
 }
 
@@ -75,8 +78,8 @@ fn f64s_of(p: &Params, key: &str) -> Result<Vec<f64>> {
         .with_context(|| format!("task parameter `{key}`: expected numbers"))
 }
 
-/// Every setting of a case: the default first, then solvers × tols × per_decade and the
-/// reference, each once.
+/// Every setting of a case: the default first, then solvers × tols × per_decade × refine and
+/// the reference, each once.
 fn settings_of(p: &Params, default: Setting, reference: Setting) -> Result<Vec<Setting>> {
     let mut out = vec![default];
     for s in array_of(p, "solvers")? {
@@ -86,11 +89,16 @@ fn settings_of(p: &Params, default: Setting, reference: Setting) -> Result<Vec<S
         )?;
         for &tol in &f64s_of(p, "tols")? {
             for pd in f64s_of(p, "per_decade")? {
-                out.push(Setting {
-                    solver,
-                    tol,
-                    per_decade: pd as u32,
-                });
+                for r in array_of(p, "refine")? {
+                    out.push(Setting {
+                        solver,
+                        tol,
+                        per_decade: pd as u32,
+                        refine: r
+                            .as_bool()
+                            .context("task parameter `refine`: expected booleans")?,
+                    });
+                }
             }
         }
     }
@@ -144,6 +152,7 @@ impl Sweeps {
         pr.solver = s.solver;
         pr.tol = s.tol;
         pr.max_iter = self.max_iter;
+        pr.refine = s.refine;
         let clock = Instant::now();
         let rows = run_sweep(net, &pr, &mut |_, _| {})?;
         Ok((rows, clock.elapsed().as_secs_f64()))
@@ -336,6 +345,7 @@ fn to_dataframe(rows: &[BenchRow], set: &str, arch: &str) -> Result<DataFrame> {
         ),
         f("tol", &|r| r.setting.tol),
         u("per_decade", &|r| u64::from(r.setting.per_decade)),
+        b("refine", &|r| r.setting.refine),
         Column::new(
             "repeat".into(),
             rows.iter().map(|r| r.repeat).collect::<Vec<i64>>(),

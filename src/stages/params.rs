@@ -19,6 +19,12 @@ pub fn i64_of(p: &Params, key: &str) -> Result<i64> {
         .with_context(|| format!("task parameter `{key}`: expected an integer"))
 }
 
+pub fn bool_of(p: &Params, key: &str) -> Result<bool> {
+    p.get(key)
+        .and_then(toml::Value::as_bool)
+        .with_context(|| format!("task parameter `{key}`: expected true or false"))
+}
+
 pub fn str_of<'a>(p: &'a Params, key: &str) -> Result<&'a str> {
     p.get(key)
         .and_then(toml::Value::as_str)

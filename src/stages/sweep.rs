@@ -7,7 +7,7 @@ use anyhow::{Result, bail};
 use polars::prelude::{Column, DataFrame, DataType};
 
 use super::network_task::{NetworkInfo, load};
-use super::params::{f64_of, i64_of, str_of};
+use super::params::{bool_of, f64_of, i64_of, str_of};
 use crate::io::parquet::{Metadata, write_atomic};
 use crate::pipeline::key::Params;
 use crate::pipeline::planner::strain_steps;
@@ -43,6 +43,7 @@ pub fn protocol_of(p: &Params, info: &NetworkInfo, seed: u64) -> Result<SweepPro
     pr.solver = solver;
     pr.tol = f64_of(p, "tol")?;
     pr.max_iter = i64_of(p, "max_iter")? as usize;
+    pr.refine = bool_of(p, "refine")?;
     pr.seed = seed;
     Ok(pr)
 }
