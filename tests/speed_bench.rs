@@ -39,6 +39,7 @@ default = { solver = "newton", tol = 1e-05, per_decade = 2 }
 samples = 1
 max_iter = 20000
 step_budget_s = 10.0
+max_cost_ratio = 50.0
 scaling = [{ network = "tri", sizes = [8, 10], kappa_tilde = 0.001 }]
 "#;
 

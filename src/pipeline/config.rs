@@ -43,6 +43,7 @@
 //! samples = 2                        # repeats (wall-time spread)
 //! max_iter = 20000                   # iteration cap of one relaxation
 //! step_budget_s = 2.0                # skip FIRE/L-BFGS where one step takes longer
+//! max_cost_ratio = 20.0              # stop a setting's sweep at 20 × the default's wall time
 //! scaling = [{ network = "tri", sizes = [16, 24, 32], kappa_tilde = 1e-4 }]
 //! ```
 //!
@@ -203,6 +204,7 @@ pub struct RawBench {
     pub samples: Spanned<i64>,
     pub max_iter: Spanned<i64>,
     pub step_budget_s: Spanned<f64>,
+    pub max_cost_ratio: Spanned<f64>,
     #[serde(default)]
     pub scaling: Vec<Spanned<RawScaling>>,
 }
@@ -320,6 +322,8 @@ pub struct Bench {
     pub max_iter: u64,
     /// FIRE/L-BFGS are skipped on a case where their first strain step takes longer (seconds).
     pub step_budget_s: f64,
+    /// A setting's sweep starts no step after this multiple of the default's wall time.
+    pub max_cost_ratio: f64,
     pub scaling: Vec<Scaling>,
 }
 

@@ -296,6 +296,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
             ("samples", i64::from(bench.samples).into()),
             ("max_iter", (bench.max_iter as i64).into()),
             ("step_budget_s", bench.step_budget_s.into()),
+            ("max_cost_ratio", bench.max_cost_ratio.into()),
         ]);
         for net in &bench.networks {
             let g = generate(&mut b, net, 0);

@@ -663,6 +663,12 @@ impl At<'_> {
             |t| t > 0.0 && t.is_finite(),
             "a finite time > 0 (seconds)",
         )?;
+        let max_cost_ratio = self.check(
+            &b.max_cost_ratio,
+            &format!("{pre}.max_cost_ratio"),
+            |t| t > 1.0 && t.is_finite(),
+            "a finite ratio > 1",
+        )?;
         let mut scaling = Vec::new();
         for (i, s) in b.scaling.iter().enumerate() {
             let key = format!("{pre}.scaling[{i}]");
@@ -707,6 +713,7 @@ impl At<'_> {
             samples,
             max_iter,
             step_budget_s,
+            max_cost_ratio,
             scaling,
         })
     }

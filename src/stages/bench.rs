@@ -78,8 +78,10 @@ fn f64s_of(p: &Params, key: &str) -> Result<Vec<f64>> {
         .with_context(|| format!("task parameter `{key}`: expected numbers"))
 }
 
-/// Every setting of a case: the default first, then solvers × tols × per_decade × refine and
-/// the reference, each once.
+/// Every setting of a case, each once: the default first, then Newton on tols × per_decade ×
+/// refine, L-BFGS and FIRE on tols at the default's grid without refinement (grid density and
+/// refinement shape the strain path, not the minimizer: measured with Newton alone), and the
+/// reference.
 fn settings_of(p: &Params, default: Setting, reference: Setting) -> Result<Vec<Setting>> {
     let mut out = vec![default];
     for s in array_of(p, "solvers")? {
@@ -87,9 +89,17 @@ fn settings_of(p: &Params, default: Setting, reference: Setting) -> Result<Vec<S
             s.as_str()
                 .context("task parameter `solvers`: expected names")?,
         )?;
+        let (grids, refines) = if solver == SolverKind::Newton {
+            (f64s_of(p, "per_decade")?, array_of(p, "refine")?.clone())
+        } else {
+            (
+                vec![f64::from(default.per_decade)],
+                vec![toml::Value::Boolean(false)],
+            )
+        };
         for &tol in &f64s_of(p, "tols")? {
-            for pd in f64s_of(p, "per_decade")? {
-                for r in array_of(p, "refine")? {
+            for &pd in &grids {
+                for r in &refines {
                     out.push(Setting {
                         solver,
                         tol,
@@ -145,8 +155,15 @@ impl Sweeps {
         strain_steps(self.gamma_min, self.gamma_max, s.per_decade)
     }
 
-    /// Sweep `net` with setting `s` over `gammas`; the rows and the wall time of the whole sweep.
-    fn run(&self, net: &Network, s: &Setting, gammas: Vec<f64>) -> Result<(Vec<SweepRow>, f64)> {
+    /// Sweep `net` with setting `s` over `gammas`, starting no step after `limit_s` seconds; the
+    /// rows and the wall time of the whole sweep.
+    fn run(
+        &self,
+        net: &Network,
+        s: &Setting,
+        gammas: Vec<f64>,
+        limit_s: Option<f64>,
+    ) -> Result<(Vec<SweepRow>, f64)> {
         let mut pr = SweepProtocol::new(self.kappa, gammas);
         pr.mode = self.mode;
         pr.solver = s.solver;
@@ -154,6 +171,7 @@ impl Sweeps {
         pr.max_iter = self.max_iter;
         pr.refine = s.refine;
         let clock = Instant::now();
+        pr.deadline = limit_s.map(|t| clock + std::time::Duration::from_secs_f64(t));
         let rows = run_sweep(net, &pr, &mut |_, _| {})?;
         Ok((rows, clock.elapsed().as_secs_f64()))
     }
@@ -391,7 +409,7 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     // FIRE/L-BFGS probe: the first strain step alone; slower than the budget ⇒ skipped.
     let mut skipped: Vec<(Setting, String)> = Vec::new();
     for s in settings.iter().filter(|s| s.solver != SolverKind::Newton) {
-        let (_, wall) = sweeps.run(&net, s, vec![sweeps.gamma_min])?;
+        let (_, wall) = sweeps.run(&net, s, vec![sweeps.gamma_min], None)?;
         if wall > budget {
             skipped.push((
                 *s,
@@ -402,37 +420,56 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         }
     }
     let note_of = |s: &Setting| skipped.iter().find(|(t, _)| t == s).map(|(_, n)| n.clone());
+    let case_row = |s: &Setting, repeat: i64, rows: &[SweepRow], wall: f64| {
+        let mut r = BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, rows, wall);
+        r.is_default = *s == default;
+        r.is_reference = *s == reference;
+        r
+    };
+    // An untimed warm-up (caches, allocator, symbolic analyses), then the default `samples`
+    // times: its spread is the noise floor of every ratio; the baseline is its median.
+    sweeps.run(&net, &default, sweeps.gammas(&default), None)?;
     let mut out = Vec::new();
     let mut curves: Vec<(Setting, Vec<SweepRow>)> = Vec::new();
+    let mut default_walls = Vec::new();
     for repeat in 0..i64_of(p, "samples")? {
-        let mut default_wall = f64::NAN;
-        for s in &settings {
-            let mut row = match note_of(s) {
-                Some(note) => {
-                    let mut r =
-                        BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &[], f64::NAN);
-                    r.note = note;
-                    r
-                }
-                None => {
-                    let (rows, wall) = sweeps.run(&net, s, sweeps.gammas(s))?;
-                    if *s == default {
-                        default_wall = wall;
-                    }
-                    let r =
-                        BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, &rows, wall);
-                    if repeat == 0 {
-                        curves.push((*s, rows));
-                    }
-                    r
-                }
-            };
-            row.wall_time_ratio = row.wall_time_s / default_wall;
-            row.is_default = *s == default;
-            row.is_reference = *s == reference;
-            out.push(row);
+        let (rows, wall) = sweeps.run(&net, &default, sweeps.gammas(&default), None)?;
+        default_walls.push(wall);
+        out.push(case_row(&default, repeat, &rows, wall));
+        if repeat == 0 {
+            curves.push((default, rows));
         }
     }
+    let default_wall = median(&default_walls).unwrap_or(f64::NAN);
+    let cap = f64_of(p, "max_cost_ratio")?;
+    for s in settings.iter().filter(|s| **s != default) {
+        let row = match note_of(s) {
+            Some(note) => BenchRow {
+                note,
+                ..case_row(s, 0, &[], f64::NAN)
+            },
+            None => {
+                // Every setting but the reference stops starting steps at cap × the default.
+                let limit = (*s != reference).then_some(cap * default_wall);
+                let gammas = sweeps.gammas(s);
+                let (rows, wall) = sweeps.run(&net, s, gammas.clone(), limit)?;
+                let mut r = case_row(s, 0, &rows, wall);
+                if rows.len() < gammas.len() {
+                    r.note = format!(
+                        "aborted after {} of {} strain steps: wall time > max_cost_ratio = {cap} × the default's",
+                        rows.len(),
+                        gammas.len()
+                    );
+                } else {
+                    curves.push((*s, rows));
+                }
+                r
+            }
+        };
+        out.push(row);
+    }
+    out.iter_mut()
+        .for_each(|r| r.wall_time_ratio = r.wall_time_s / default_wall);
     let ref_rows = &curves
         .iter()
         .find(|(s, _)| *s == reference)
@@ -456,7 +493,7 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
             rel_err(x.gamma_c, ref_x.gamma_c),
             rel_err(x.chi, ref_x.chi),
         ];
-        // Sweeps are deterministic, so the errors of repeat 0 hold for every repeat.
+        // Sweeps are deterministic, so the errors of repeat 0 hold for every repeat of the default.
         out.iter_mut()
             .filter(|r| r.setting == *s)
             .for_each(|r| r.errors = errors);
@@ -492,7 +529,7 @@ fn run_scaling(ctx: &TaskCtx) -> Result<DataFrame> {
         };
         let sweeps = Sweeps::of(p, info.kappa(kappa_tilde))?;
         for repeat in 0..i64_of(p, "samples")? {
-            let (rows, wall) = sweeps.run(&g.network, &default, sweeps.gammas(&default))?;
+            let (rows, wall) = sweeps.run(&g.network, &default, sweeps.gammas(&default), None)?;
             let mut r = BenchRow::measured(
                 "scaling",
                 g.stats.n_nodes as u64,

@@ -77,6 +77,7 @@ impl SweepArgs {
             max_iter: self.max_iter,
             refine: !self.no_refine,
             seed: self.seed,
+            deadline: None,
         };
         p.validate()?;
         Ok(p)

@@ -45,7 +45,8 @@ fn norm(v: impl Iterator<Item = f64>) -> f64 {
     v.map(|x| x * x).sum::<f64>().sqrt()
 }
 
-/// Runs `p` on `net`; `on_step(done, total)` after every recorded strain.
+/// Runs `p` on `net`; `on_step(done, total)` after every recorded strain. With a
+/// `p.deadline`, the rows of the steps started before it.
 pub fn run_sweep(
     net: &Network,
     p: &SweepProtocol,
@@ -101,6 +102,9 @@ pub fn run_sweep_to_state(
     let mut rows = Vec::with_capacity(p.gammas.len());
     let mut current = start.clone();
     for (i, &g) in p.gammas.iter().enumerate() {
+        if p.deadline.is_some_and(|d| Instant::now() > d) {
+            break;
+        }
         let clock = Instant::now();
         let mut cost = Cost::default();
         let next = sweep.advance(&current, p.direction * g, 0, &mut cost)?;

@@ -73,6 +73,9 @@ pub struct SweepProtocol {
     pub refine: bool,
     /// Seed of the random perturbation that lets a prestrained network buckle.
     pub seed: u64,
+    /// Wall-clock limit: no strain step starts after it, so fewer rows than `gammas` come back
+    /// (the speed report's cap; a pipeline sweep has none).
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl SweepProtocol {
@@ -88,6 +91,7 @@ impl SweepProtocol {
             max_iter: 10_000,
             refine: true,
             seed: 0,
+            deadline: None,
         }
     }
 
