@@ -101,6 +101,13 @@ seed = 7
 sigma_gamma = { min = 0.9, max = 1.1 }
 chi_l_exponent = { min = 1.5, max = 2.5 }
 
+[profile.t.claims.families]
+g_kappa_bend = "lin4"
+sigma_gamma = "tri32/fixed"
+onset_stress_kappa = "tri32/fixed"
+u_b_kappa = "tri32/fixed"
+u_s_kappa = "tri32/fixed"
+
 [profile.t.figures.fig]
 needs = [{ network = "tri32", protocol = "fixed" }, { network = "fcc32", protocol = "fixed" },
          { network = "one", protocol = "flat" },
@@ -498,6 +505,34 @@ fn the_five_stages_recover_the_built_in_physics() {
     ] {
         assert!(names(claims).iter().any(|n| n == c), "claims column {c}");
     }
+    // Claims measured by the claims stage itself from the linear, observables and curves tables.
+    let ids = claims.column("id").unwrap().str().unwrap().clone();
+    let measured = claims.column("measured").unwrap().f64().unwrap().clone();
+    let claim = |id: &str| {
+        (0..claims.height())
+            .find(|&i| ids.get(i) == Some(id))
+            .and_then(|i| measured.get(i))
+            .unwrap_or_else(|| panic!("{id} not measured"))
+    };
+    // lin4's scan (κ̃ ≤ 1e-4) never reaches the stretch plateau: only κ̃ = 1e-6 has G ≤ 0.05 max G.
+    let i = (0..claims.height())
+        .find(|&i| ids.get(i) == Some("g_kappa_bend"))
+        .unwrap();
+    let note = claims
+        .column("note")
+        .unwrap()
+        .str()
+        .unwrap()
+        .get(i)
+        .unwrap()
+        .to_string();
+    assert!(
+        measured.get(i).is_none() && note.contains("bend branch): 1 usable points"),
+        "{note}"
+    );
+    assert!((claim("u_b_kappa") - 1.0).abs() < 0.02 && (claim("u_s_kappa") - 2.0).abs() < 0.02);
+    assert!((claim("chi_l_exponent") - 2.0).abs() < 0.1 && claim("stiffening_relation") < 0.05);
+    assert!(claim("onset_stress_kappa").is_finite());
     let md = std::fs::read_to_string(dir.path().join("CLAIMS.md")).unwrap();
     assert!(md.contains("| claim |") && md.contains("ζ ≈ 2/5 for Mikado"));
     let mut c = claims.clone();

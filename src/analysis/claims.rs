@@ -277,6 +277,30 @@ pub const CLAIMS: &[ClaimSpec] = &[
     ),
 ];
 
+/// What a single-family claim is measured on, declared per profile in
+/// `[profile.<p>.claims.families]` (claim id = "set" or "set/protocol").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FamilyKind {
+    /// The linear responses at γ = 0 of one network set: "set".
+    Linear,
+    /// One sweep protocol of a set, whose boundary mode must be `mode`: "set/protocol".
+    Sweep { mode: &'static str },
+}
+
+/// The family kind of a single-family claim; `None` for claims across families.
+pub fn family_kind(id: &str) -> Option<FamilyKind> {
+    match id {
+        "g_kappa_bend" | "g_kappa_stretch" => Some(FamilyKind::Linear),
+        "sigma_gamma" | "tau_gamma2" | "gamma0_rigid" | "onset_stress_kappa"
+        | "onset_stress_ratio" | "k_sigma_half" | "softening_dip" | "u_b_kappa" | "u_s_kappa" => {
+            Some(FamilyKind::Sweep { mode: "fixed" })
+        }
+        "free_normal" => Some(FamilyKind::Sweep { mode: "free" }),
+        "softening_undulated" => Some(FamilyKind::Sweep { mode: "prestrain" }),
+        _ => None,
+    }
+}
+
 /// The spec of claim `id`.
 pub fn spec(id: &str) -> Option<&'static ClaimSpec> {
     CLAIMS.iter().find(|s| s.id == id)
@@ -539,6 +563,11 @@ mod tests {
         ids.sort();
         ids.dedup();
         assert_eq!(ids.len(), CLAIMS.len(), "claim ids are unique");
+        assert_eq!(
+            family_kind("free_normal"),
+            Some(FamilyKind::Sweep { mode: "free" })
+        );
+        assert_eq!(family_kind("chi_gamma0"), None);
         assert_eq!(sig(28.04), "28.0");
         assert_eq!(sig(1.234e-5), "1.23e-5");
     }

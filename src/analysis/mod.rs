@@ -4,6 +4,7 @@
 //! Conventions are written down in `docs/model.md`, section "Sweeps, ensembles and extraction".
 
 pub mod bootstrap;
+pub mod branches;
 pub mod claims;
 pub mod collapse;
 pub mod critical;

@@ -2,7 +2,7 @@
 //! regime γ₀ ≤ γ ≤ γ_c, K ≃ G + χ|τ| (Eq. 17), and χ = (L/l_c)² ∼ 1/γ₀ (Eq. 18).
 
 use super::error::{AnalysisError, same_len};
-use super::regression::{LineFit, median, power_law, weighted_median};
+use super::regression::{LineFit, interp_loglog, median, power_law, weighted_median};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Susceptibility {
@@ -40,6 +40,12 @@ pub fn fit_chi(
         })
         .map(|i| (tau[i].abs(), k[i]))
         .collect();
+    chi_of_window(&window, g)
+}
+
+/// χ of Eq. 17 and its check on window points (|τ|, K): the |τ|-weighted median of
+/// (K − G)/|τ| over the points with τ ≠ 0, and the median of |K − G − χ|τ||/K.
+fn chi_of_window(window: &[(f64, f64)], g: f64) -> Result<Susceptibility, AnalysisError> {
     let usable: Vec<&(f64, f64)> = window.iter().filter(|p| p.0 > 0.0).collect();
     if usable.len() < 2 {
         return Err(AnalysisError::TooFew {
@@ -62,6 +68,54 @@ pub fn fit_chi(
         median_rel_dev,
         n: window.len(),
     })
+}
+
+/// The state at the onset of stiffening, as extracted (`onset::OnsetPoint` without σ₀).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OnsetState {
+    pub gamma_0: f64,
+    pub tau_0: f64,
+    pub k_0: f64,
+}
+
+/// χ as in [`fit_chi`], on a window that also holds both of its ends: the onset state
+/// (γ₀, τ₀, K₀) and K, τ interpolated at γ_c (log–log between the bracketing steps, unless a
+/// step lies at γ_c). A coarse strain grid with no step, or one, inside γ₀ ≤ γ ≤ γ_c (the ci
+/// profile's 4 per decade) still gives χ from at least two points.
+pub fn fit_chi_with_ends(
+    gamma: &[f64],
+    tau: &[f64],
+    k: &[f64],
+    g: f64,
+    onset: OnsetState,
+    gamma_c: f64,
+) -> Result<Susceptibility, AnalysisError> {
+    same_len("tau", tau.len(), gamma.len())?;
+    same_len("k", k.len(), gamma.len())?;
+    let gamma_0 = onset.gamma_0;
+    if !(gamma_0 > 0.0 && gamma_c > gamma_0) {
+        return Err(AnalysisError::Range {
+            name: "gamma_c",
+            value: gamma_c,
+            allowed: "gamma_c > gamma_0 > 0",
+        });
+    }
+    let ok = |i: usize| gamma[i].is_finite() && tau[i].is_finite() && k[i].is_finite();
+    let mut window = vec![(onset.tau_0.abs(), onset.k_0)];
+    window.extend(
+        (0..gamma.len())
+            .filter(|&i| ok(i) && gamma[i] > gamma_0 && gamma[i] <= gamma_c)
+            .map(|i| (tau[i].abs(), k[i])),
+    );
+    if !gamma.iter().any(|x| *x == gamma_c)
+        && let Some(i) = (1..gamma.len())
+            .find(|&i| ok(i - 1) && ok(i) && gamma[i - 1] < gamma_c && gamma[i] > gamma_c)
+    {
+        let at = |y: &[f64]| interp_loglog(gamma[i - 1], y[i - 1], gamma[i], y[i], gamma_c);
+        window.push((at(tau).abs(), at(k)));
+    }
+    window.retain(|p| p.0.is_finite() && p.1.is_finite());
+    chi_of_window(&window, g)
 }
 
 /// The exponent of χ ∼ (L/l_c)^e (Eq. 18 predicts 2), log–log least squares over networks.
@@ -128,6 +182,35 @@ mod tests {
         let (gm, _, k) = stiffening(9.0);
         assert!(fit_chi(&gm, &vec![0.0; gm.len()], &k, 1e-3, 0.05, 0.3).is_err());
         assert!(fit_chi(&gm, &k, &k, 1e-3, 0.3, 0.05).is_err());
+    }
+
+    #[test]
+    fn chi_with_ends_on_a_coarse_grid() {
+        // Four steps per decade: no step inside [γ₀, γ_c] = [0.06, 0.09].
+        let gm: Vec<f64> = (0..12).map(|i| 1e-3 * 10f64.powf(i as f64 / 4.0)).collect();
+        let tau: Vec<f64> = gm.iter().map(|x| -1e-3 * (x / 0.05).powi(2)).collect();
+        let k: Vec<f64> = tau.iter().map(|t| 1e-3 + 9.0 * t.abs()).collect();
+        assert!(fit_chi(&gm, &tau, &k, 1e-3, 0.06, 0.09).is_err());
+        let t0 = -1e-3 * (0.06f64 / 0.05).powi(2);
+        let onset = OnsetState {
+            gamma_0: 0.06,
+            tau_0: t0,
+            k_0: 1e-3 + 9.0 * t0.abs(),
+        };
+        let s = fit_chi_with_ends(&gm, &tau, &k, 1e-3, onset, 0.09).unwrap();
+        // The γ_c end is interpolated in log–log: exact for the power law τ ∝ γ², close for K.
+        assert!((s.chi - 9.0).abs() < 0.2, "chi = {}", s.chi);
+        assert_eq!(s.n, 2);
+        assert!(s.median_rel_dev < 0.02, "{s:?}");
+        let flat = OnsetState {
+            tau_0: 0.0,
+            ..onset
+        };
+        assert!(
+            fit_chi_with_ends(&gm, &vec![0.0; 12], &k, 1e-3, flat, 0.09).is_err(),
+            "τ = 0 everywhere: no χ"
+        );
+        assert!(fit_chi_with_ends(&gm, &tau, &k, 1e-3, onset, 0.05).is_err());
     }
 
     #[test]

@@ -117,7 +117,8 @@ pub struct RawProfile {
     #[serde(default)]
     pub figures: BTreeMap<String, Spanned<RawFigure>>,
     pub bench: Option<Spanned<RawBench>>,
-    /// CI tolerances of the claims scorecard: claim id = { min = …, max = … } (see analysis::claims).
+    /// CI tolerances of the claims scorecard: claim id = { min = …, max = … } (see analysis::claims),
+    /// and the sub-table `families`: claim id = "set" | "set/protocol".
     pub claims: Option<Params>,
 }
 
@@ -255,6 +256,14 @@ pub struct Protocol {
     pub realizations: Option<u32>,
 }
 
+/// The family a single-family claim is measured on: a network set, and for sweep-based claims
+/// one of its protocols (see `analysis::claims::FamilyKind`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClaimFamily {
+    pub network: String,
+    pub protocol: Option<String>,
+}
+
 /// What a figure needs.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Need {
@@ -337,6 +346,8 @@ pub struct Config {
     pub bench: Option<Bench>,
     /// CI tolerances per claim id, passed to the claims task (checked there against the claim list).
     pub claims: Params,
+    /// The network family of each single-family claim (`[profile.<p>.claims.families]`).
+    pub claim_families: BTreeMap<String, ClaimFamily>,
     /// The file's `[slurm]` table (defaults when absent); never part of a task key.
     pub slurm: SlurmSettings,
 }

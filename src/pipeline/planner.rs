@@ -11,7 +11,7 @@
 //! fit/{net}/{protocol}                     fits over κ̃ of one network family     <- extracts, curves
 //! fit/global                               fits across families (ζ, L_r, A, B, χ) <- fits, extracts, linears
 //! fit/collapse                             ζ, L_r only (figures 2a, 2b)            <- linears
-//! claims                                   the claims scorecard                    <- fit/global, fits
+//! claims                                   the claims scorecard                    <- fit/global, fits, linears, extracts, curves
 //! view/{net}                               r0 undeformed + relaxed at large γ     <- generate r0
 //! plot/{figure}                            one figure                              <- its needs (+ fit/global)
 //! bench/{net}/k{κ̃}                        one speed-against-error case (only with --stage bench) <- generate r0
@@ -184,6 +184,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
     };
     let mut fits = Vec::new();
     let mut global_inputs = Vec::new();
+    let mut curves = Vec::new();
     let mut plots = Vec::new();
     for (fig_name, fig) in &cfg.figures {
         let mut fig_inputs = Vec::new();
@@ -228,6 +229,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                     fig_inputs.extend(fam.curves.iter().chain(&fam.extracts).cloned());
                     fig_inputs.push(fam.fit.clone());
                     global_inputs.extend(fam.extracts);
+                    curves.extend(fam.curves);
                     fits.push(fam.fit);
                 }
             }
@@ -243,12 +245,28 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         p.insert("profile".into(), cfg.profile.as_str().into());
         let inputs = fits.iter().chain(&global_inputs).cloned().collect();
         let global = b.add("fit/global".into(), "globalfit", p, inputs);
+        // The scorecard measures some claims from the linear, observables and curves tables.
         let mut claim_inputs = vec![global];
-        claim_inputs.extend(fits.iter().cloned());
-        let p = params(vec![
+        claim_inputs.extend(fits.iter().chain(&global_inputs).cloned());
+        claim_inputs.extend(curves.iter().filter(|c| seen.insert((*c).clone())).cloned());
+        let families: toml::Table = cfg
+            .claim_families
+            .iter()
+            .map(|(id, f)| {
+                let mut t = params(vec![("set", f.network.as_str().into())]);
+                if let Some(pr) = &f.protocol {
+                    t.insert("protocol".into(), pr.as_str().into());
+                    t.insert("mode".into(), cfg.protocols[pr].mode.as_str().into());
+                }
+                (id.clone(), toml::Value::Table(t))
+            })
+            .collect();
+        let mut p = cfg.fit.clone();
+        p.extend(params(vec![
             ("profile", cfg.profile.as_str().into()),
             ("ci", toml::Value::Table(cfg.claims.clone())),
-        ]);
+            ("families", toml::Value::Table(families)),
+        ]));
         b.add("claims".into(), "claims", p, claim_inputs);
     }
     let linears: Vec<String> = global_inputs

@@ -6,12 +6,14 @@ use std::fmt;
 use std::ops::Range;
 use std::path::Path;
 
+use serde::Deserialize;
 use toml::Spanned;
 
 use super::config::*;
 use super::key::Params;
 use super::location::{key_at, line_col};
 use super::slurm::SlurmSettings;
+use crate::analysis::claims::{CLAIMS, FamilyKind, family_kind};
 
 /// A configuration error at a place in a file.
 #[derive(Clone, Debug, PartialEq)]
@@ -178,7 +180,9 @@ impl At<'_> {
                 Some(self.bench(&format!("{pre}.bench"), b.get_ref(), &networks, &protocols)?)
             }
         };
-        let claims = raw.claims.clone().unwrap_or_default();
+        let mut claims = raw.claims.clone().unwrap_or_default();
+        claims.remove("families");
+        let claim_families = self.claim_families(name, &networks, &protocols)?;
         Ok(Config {
             profile: name.into(),
             networks,
@@ -188,8 +192,116 @@ impl At<'_> {
             figures,
             bench,
             claims,
+            claim_families,
             slurm: SlurmSettings::default(),
         })
+    }
+
+    /// `[profile.<name>.claims.families]`, checked: each key a single-family claim id, each
+    /// value "set" (linear-response claims) or "set/protocol" with the mode the claim needs.
+    /// Read by a second, narrow parse of the file so that every entry keeps its span.
+    fn claim_families(
+        &self,
+        name: &str,
+        nets: &BTreeMap<String, Network>,
+        protos: &BTreeMap<String, Protocol>,
+    ) -> R<BTreeMap<String, ClaimFamily>> {
+        #[derive(Deserialize)]
+        struct File {
+            #[serde(default)]
+            profile: BTreeMap<String, Profile>,
+        }
+        #[derive(Deserialize)]
+        struct Profile {
+            claims: Option<Claims>,
+        }
+        #[derive(Deserialize)]
+        struct Claims {
+            #[serde(default)]
+            families: BTreeMap<String, Spanned<String>>,
+        }
+        let pre = format!("profile.{name}.claims.families");
+        let file: File = toml::from_str(self.src).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            self.err(
+                span.clone(),
+                pre.clone(),
+                format!(
+                    "{}; allowed: claim id = \"set\" or \"set/protocol\"",
+                    e.message().trim()
+                ),
+            )
+        })?;
+        let Some(fams) = file
+            .profile
+            .get(name)
+            .and_then(|p| p.claims.as_ref())
+            .map(|c| &c.families)
+        else {
+            return Ok(BTreeMap::new());
+        };
+        let mut out = BTreeMap::new();
+        for (id, v) in fams {
+            let key = format!("{pre}.{id}");
+            let err = |m: String| Err(self.err(v.span(), key.clone(), m));
+            let Some(kind) = family_kind(id) else {
+                let single: Vec<&str> = CLAIMS
+                    .iter()
+                    .map(|c| c.id)
+                    .filter(|c| family_kind(c).is_some())
+                    .collect();
+                return err(format!(
+                    "not a single-family claim id; allowed: {}",
+                    single.join(", ")
+                ));
+            };
+            let (net, protocol) = match v.get_ref().split_once('/') {
+                Some((n, p)) => (n, Some(p)),
+                None => (v.get_ref().as_str(), None),
+            };
+            if !nets.contains_key(net) {
+                return err(format!(
+                    "undefined network `{net}`; defined: {}",
+                    names(nets)
+                ));
+            }
+            match (kind, protocol) {
+                (FamilyKind::Linear, None) => {}
+                (FamilyKind::Linear, Some(_)) => {
+                    return err(format!(
+                        "`{id}` is measured on linear responses: give a network set, not set/protocol"
+                    ));
+                }
+                (FamilyKind::Sweep { .. }, None) => {
+                    return err(format!(
+                        "`{id}` is measured on sweeps: give \"set/protocol\""
+                    ));
+                }
+                (FamilyKind::Sweep { mode }, Some(p)) => match protos.get(p) {
+                    None => {
+                        return err(format!(
+                            "undefined protocol `{p}`; defined: {}",
+                            names(protos)
+                        ));
+                    }
+                    Some(pr) if pr.mode.as_str() != mode => {
+                        return err(format!(
+                            "protocol `{p}` has mode {}; `{id}` needs a {mode}-mode protocol",
+                            pr.mode.as_str()
+                        ));
+                    }
+                    Some(_) => {}
+                },
+            }
+            out.insert(
+                id.clone(),
+                ClaimFamily {
+                    network: net.to_string(),
+                    protocol: protocol.map(str::to_string),
+                },
+            );
+        }
+        Ok(out)
     }
 
     /// The `[slurm]` table, checked; an error points at the offending `key = …` line (or at
@@ -756,6 +868,46 @@ mod tests {
         assert!(
             err.to_string()
                 .starts_with("f.toml:4:5: key `profile.x.networks.m.p`: p is for lattices"),
+            "{err}"
+        );
+    }
+
+    const TRI: &str = "[profile.x.networks.t]\narch = \"triangular\"\nsize = 8\nz = 3.2\nrealizations = 1\nseed = 0\n[profile.x.protocols.fixed]\ngamma_min = 0.001\ngamma_max = 1.0\nper_decade = 2\nkappa_tilde = [0.001]\nmode = \"fixed\"\ndirections = [1]\nsolver = \"newton\"\ntol = 1e-8\n";
+
+    #[test]
+    fn claim_families_are_checked_and_errors_name_their_line() {
+        let ok = format!(
+            "{TRI}[profile.x.claims]\nsigma_gamma = {{ min = 0.9, max = 1.1 }}\n[profile.x.claims.families]\nsigma_gamma = \"t/fixed\"\ng_kappa_bend = \"t\"\n"
+        );
+        let cfg = parse("f.toml", &ok, "x").unwrap();
+        assert_eq!(
+            cfg.claim_families["sigma_gamma"].protocol.as_deref(),
+            Some("fixed")
+        );
+        assert_eq!(cfg.claim_families["g_kappa_bend"].network, "t");
+        assert!(!cfg.claims.contains_key("families") && cfg.claims.contains_key("sigma_gamma"));
+        let line = ok.lines().count();
+        for (bad, msg) in [
+            ("g_kappa_bend = \"t/fixed\"", "linear responses"),
+            ("g_kappa_bend = \"u\"", "undefined network `u`"),
+            ("free_normal = \"t/fixed\"", "needs a free-mode protocol"),
+            ("tau_gamma2 = \"t\"", "set/protocol"),
+            ("tau_gamma2 = \"t/slow\"", "undefined protocol `slow`"),
+            ("chi_gamma0 = \"t\"", "not a single-family claim id"),
+        ] {
+            let src = ok.replace("g_kappa_bend = \"t\"", bad);
+            let err = parse("f.toml", &src, "x").unwrap_err();
+            let id = bad.split(' ').next().unwrap();
+            assert_eq!(
+                (err.line, err.key.clone()),
+                (line, format!("profile.x.claims.families.{id}")),
+                "{err}"
+            );
+            assert!(err.to_string().contains(msg), "{err}");
+        }
+        let err = parse("f.toml", &ok.replace("\"t\"\n", "3\n"), "x").unwrap_err();
+        assert!(
+            err.to_string().starts_with(&format!("f.toml:{line}:")),
             "{err}"
         );
     }

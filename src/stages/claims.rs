@@ -1,9 +1,13 @@
 //! Stage `claims`: the claims scorecard (docs/tables.md "claims", `analysis::claims`) from the
-//! global and per-family fits, with the CI tolerances of `[profile.<p>.claims]`, and
-//! results/CLAIMS.md. `check_claims` is the CI gate on results/claims.parquet.
+//! global and per-family fits and the linear, observables and curves tables, with the CI
+//! tolerances of `[profile.<p>.claims]`, and results/CLAIMS.md. `check_claims` is the CI gate
+//! on results/claims.parquet.
 //!
-//! A fit quantity named like a claim id measures it. A claim measured in several families takes
-//! the first in input order (fit/global, then the families in plan order); the note names the scope.
+//! A single-family claim is measured on the family `[profile.<p>.claims.families]` declares
+//! (task parameter `families`); the cross-family χ and Eq. 17 claims and the linear-response,
+//! onset-stress, energy and free-normal claims are measured here from the tables
+//! (`claim_measures`). Any other claim takes the fit quantity named like it, the first in
+//! input order (fit/global, then the families in plan order); the note names the scope.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -11,11 +15,16 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
+use super::claim_measures::{
+    BendQuantity, Family, Tables, bend_regime, chi_claims, free_normal, from_fit, modulus_slope,
+    not_measured, stiffening_relation,
+};
+use super::fit::FitSettings;
 use super::params::str_of;
 use crate::analysis::claims::{
-    CLAIMS, Measurement, Status, Tolerance, render_markdown, scorecard, spec,
+    CLAIMS, Measurement, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
 };
-use crate::analysis::frames::{FitRow, claims_frame, fits_from_frame};
+use crate::analysis::frames::{FitRow, claims_frame};
 use crate::pipeline::stage::{Stage, TaskCtx};
 
 /// Fit quantities that measure a claim under another name: (claim id, quantity, scope).
@@ -108,6 +117,70 @@ pub fn measurements(fits: &[FitRow]) -> BTreeMap<String, Measurement> {
     out
 }
 
+/// The `families` task parameter: claim id = { set, protocol, mode } (protocol and mode only
+/// for sweep-based claims), as the planner resolves `[profile.<p>.claims.families]`.
+pub fn families(v: Option<&toml::Value>) -> Result<BTreeMap<String, Family>> {
+    let Some(v) = v else {
+        return Ok(BTreeMap::new());
+    };
+    let table = v.as_table().context(
+        "task parameter `families`: expected a table of claim id = { set, protocol, mode }",
+    )?;
+    let mut out = BTreeMap::new();
+    for (id, f) in table {
+        if family_kind(id).is_none() {
+            bail!("families.{id}: not a single-family claim id");
+        }
+        let field = |k: &str| f.get(k).and_then(toml::Value::as_str).map(str::to_string);
+        let set = field("set").with_context(|| format!("families.{id}.set: expected a string"))?;
+        out.insert(
+            id.clone(),
+            Family {
+                set,
+                protocol: field("protocol"),
+                mode: field("mode"),
+            },
+        );
+    }
+    Ok(out)
+}
+
+/// Claim `id` measured on the declared family `fam`.
+fn measure_family(t: &Tables, id: &str, fam: &Family, s: &FitSettings) -> Measurement {
+    let bend = |q| bend_regime(t, fam, q, s);
+    match id {
+        "g_kappa_bend" => modulus_slope(t, &fam.set, true, s),
+        "g_kappa_stretch" => modulus_slope(t, &fam.set, false, s),
+        "onset_stress_kappa" => bend(BendQuantity::OnsetStressSlope),
+        "onset_stress_ratio" => bend(BendQuantity::OnsetStressRatio),
+        "u_b_kappa" => bend(BendQuantity::BendEnergySlope),
+        "u_s_kappa" => bend(BendQuantity::StretchEnergySlope),
+        "free_normal" => free_normal(t, fam),
+        _ => from_fit(t, id, fam),
+    }
+}
+
+/// Every measurement of the scorecard (see the module doc for which rule wins).
+pub fn measure_all(
+    t: &Tables,
+    fams: &BTreeMap<String, Family>,
+    s: &FitSettings,
+) -> BTreeMap<String, Measurement> {
+    let mut out = measurements(&t.fits);
+    for (id, fam) in fams {
+        out.insert(id.clone(), measure_family(t, id, fam, s));
+    }
+    for c in CLAIMS.iter().filter(|c| family_kind(c.id).is_some()) {
+        out.entry(c.id.to_string())
+            .or_insert_with(|| not_measured("no family declared in [profile.<p>.claims.families]"));
+    }
+    let (exponent, spread) = chi_claims(t);
+    out.insert("chi_l_exponent".into(), exponent);
+    out.insert("chi_gamma0".into(), spread);
+    out.insert("stiffening_relation".into(), stiffening_relation(t));
+    out
+}
+
 pub struct Claims;
 
 impl Stage for Claims {
@@ -115,7 +188,7 @@ impl Stage for Claims {
         "claims"
     }
     fn version(&self) -> u32 {
-        1
+        2
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
@@ -123,11 +196,10 @@ impl Stage for Claims {
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let profile = str_of(ctx.params, "profile")?;
         let ci = ci_tolerances(ctx.params.get("ci"))?;
-        let mut fits = Vec::new();
-        for t in inputs {
-            fits.extend(fits_from_frame(t)?);
-        }
-        let measured = measurements(&fits);
+        let fams = families(ctx.params.get("families"))?;
+        let settings = FitSettings::from_params(ctx.params)?;
+        let tables = Tables::read(inputs)?;
+        let measured = measure_all(&tables, &fams, &settings);
         let mut rows = scorecard(&measured, &ci, profile);
         for r in rows
             .iter_mut()

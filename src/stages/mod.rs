@@ -3,6 +3,7 @@
 //! laid out in `pipeline::planner`.
 
 mod bench;
+mod claim_measures;
 pub mod claims;
 mod curves;
 mod extract;

@@ -1,0 +1,763 @@
+//! The claims the scorecard measures from the tables themselves rather than from one fit row
+//! (docs/model.md "Claims"): G ∼ κ̃ and ∼ κ̃⁰ from the linear responses, σ₀ ∝ κ̃, σ₀ ≈ −τ₀,
+//! U_b ∼ κ̃ and U_s ∼ κ̃² from the observables, χ vs L/l_c, χ·γ₀, K ≈ G + χ|τ| and the
+//! free-normal K/G from the ensemble curves. Each result is a `Measurement` whose note says the
+//! rule; one that cannot be made is NaN with the reason (shown as "not measured").
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use anyhow::Result;
+use polars::prelude::DataFrame;
+
+use super::fit::{BEND_BELOW, FitSettings, STRETCH_ABOVE};
+use super::globalfit::BEND_BRANCH_TOL;
+use crate::analysis::bootstrap::bootstrap;
+use crate::analysis::branches::{
+    ModulusBranch, modulus_branch_slope, proportional_branch, slope_on,
+};
+use crate::analysis::claims::Measurement;
+use crate::analysis::ensemble::CurvePoint;
+use crate::analysis::error::AnalysisError;
+use crate::analysis::frames::{
+    CurveKey, FitRow, LinearPoint, ObservableRow, curves_from_frame, fits_from_frame, has_column,
+    linear_from_frame, observables_from_frame,
+};
+use crate::analysis::linear::max_stiffening_below;
+use crate::analysis::regression::median;
+use crate::analysis::susceptibility::{
+    OnsetState, Susceptibility, chi_exponent, chi_gamma0_spread, fit_chi_with_ends,
+};
+
+/// The network family a single-family claim is measured on (`[profile.<p>.claims.families]`):
+/// a set, and for sweep-based claims its protocol and that protocol's boundary mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Family {
+    pub set: String,
+    pub protocol: Option<String>,
+    pub mode: Option<String>,
+}
+
+impl Family {
+    /// `set` or `set/protocol`, as in fit scopes.
+    pub fn scope(&self) -> String {
+        match &self.protocol {
+            Some(p) => format!("{}/{p}", self.set),
+            None => self.set.clone(),
+        }
+    }
+}
+
+/// The claims task's input tables, told apart by their columns.
+#[derive(Default)]
+pub struct Tables {
+    pub fits: Vec<FitRow>,
+    pub observables: Vec<ObservableRow>,
+    pub linear: Vec<LinearPoint>,
+    pub curves: Vec<(CurveKey, Vec<CurvePoint>)>,
+}
+
+impl Tables {
+    pub fn read(inputs: &[DataFrame]) -> Result<Self> {
+        let mut t = Tables::default();
+        for df in inputs {
+            if has_column(df, "quantity") {
+                t.fits.extend(fits_from_frame(df)?);
+            } else if has_column(df, "gamma_0_rule") {
+                t.observables.extend(observables_from_frame(df)?);
+            } else if has_column(df, "excess_length_sem") {
+                t.curves.extend(curves_from_frame(df)?);
+            } else if has_column(df, "kappa") && !has_column(df, "step") {
+                t.linear.extend(linear_from_frame(df)?);
+            }
+        }
+        Ok(t)
+    }
+}
+
+/// A value that cannot be measured, with the reason.
+pub fn not_measured(reason: impl std::fmt::Display) -> Measurement {
+    Measurement {
+        value: f64::NAN,
+        error: f64::NAN,
+        note: format!("not measured: {reason}"),
+    }
+}
+
+/// Values per realization and κ̃ (NaN where not measured): the unit of the bootstrap.
+pub struct Scan {
+    realizations: Vec<i64>,
+    /// (realization, κ̃, one value per field).
+    rows: Vec<(i64, f64, Vec<f64>)>,
+}
+
+impl Scan {
+    pub fn new(rows: Vec<(i64, f64, Vec<f64>)>) -> Self {
+        let realizations: BTreeSet<i64> = rows.iter().map(|r| r.0).collect();
+        Scan {
+            realizations: realizations.into_iter().collect(),
+            rows,
+        }
+    }
+
+    /// κ̃ (increasing) and, per field, the mean over the realizations `idx` picks (repeats
+    /// count again) of its finite values at that κ̃ (NaN if none).
+    pub fn mean_by_kappa(&self, idx: &[usize]) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let fields = self.rows.first().map_or(0, |r| r.2.len());
+        let mut at: BTreeMap<u64, (f64, Vec<(f64, usize)>)> = BTreeMap::new();
+        for &i in idx {
+            let r = self.realizations[i];
+            for (_, k, v) in self.rows.iter().filter(|row| row.0 == r) {
+                let e = at
+                    .entry(k.to_bits())
+                    .or_insert_with(|| (*k, vec![(0.0, 0); fields]));
+                for (acc, x) in e.1.iter_mut().zip(v) {
+                    if x.is_finite() {
+                        acc.0 += x;
+                        acc.1 += 1;
+                    }
+                }
+            }
+        }
+        let mut rows: Vec<(f64, Vec<f64>)> = at
+            .into_values()
+            .map(|(k, acc)| {
+                let means = acc
+                    .iter()
+                    .map(|(s, n)| if *n > 0 { s / *n as f64 } else { f64::NAN })
+                    .collect();
+                (k, means)
+            })
+            .collect();
+        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let kt = rows.iter().map(|r| r.0).collect();
+        let cols = (0..fields)
+            .map(|f| rows.iter().map(|r| r.1[f]).collect())
+            .collect();
+        (kt, cols)
+    }
+
+    /// `stat` of the realization means, with its bootstrap error over realizations; the note
+    /// is `rule` and how the error was (or was not) estimated.
+    pub fn estimate(
+        &self,
+        s: &FitSettings,
+        rule: &str,
+        stat: impl Fn(&[f64], &[Vec<f64>]) -> Result<f64, AnalysisError>,
+    ) -> Measurement {
+        let n = self.realizations.len();
+        if n == 0 {
+            return not_measured(format!("{rule}: no rows"));
+        }
+        let all: Vec<usize> = (0..n).collect();
+        let (kt, cols) = self.mean_by_kappa(&all);
+        let value = match stat(&kt, &cols) {
+            Ok(v) if v.is_finite() => v,
+            Ok(v) => return not_measured(format!("{rule}: {v}")),
+            Err(e) => return not_measured(format!("{rule}: {e}")),
+        };
+        let boot = (n >= 2 && s.resamples >= 2)
+            .then(|| {
+                bootstrap(n, s.resamples, s.seed, |idx| {
+                    let (kt, cols) = self.mean_by_kappa(idx);
+                    stat(&kt, &cols).ok()
+                })
+                .ok()
+            })
+            .flatten();
+        match boot {
+            Some(e) => Measurement {
+                value,
+                error: e.stderr,
+                note: format!("{rule}; bootstrap over {n} realizations"),
+            },
+            None => Measurement {
+                value,
+                error: f64::NAN,
+                note: format!("{rule}; error not estimated ({n} realization(s))"),
+            },
+        }
+    }
+}
+
+/// G ∼ κ̃ (`bend`) or ∼ κ̃⁰ of one set's linear responses at γ = 0 (converged rows, κ̃ > 0).
+pub fn modulus_slope(t: &Tables, set: &str, bend: bool, s: &FitSettings) -> Measurement {
+    let rows = t
+        .linear
+        .iter()
+        .filter(|p| p.set == set && p.converged && p.kappa > 0.0)
+        .map(|p| (p.realization, p.kappa, vec![p.g]))
+        .collect();
+    let (branch, rule) = if bend {
+        (
+            ModulusBranch::Bend { below: BEND_BELOW },
+            format!(
+                "{set}: log-log OLS of the linear-response G (gamma = 0) over kappa_tilde with G <= {BEND_BELOW} max G"
+            ),
+        )
+    } else {
+        (
+            ModulusBranch::Stretch {
+                above: STRETCH_ABOVE,
+            },
+            format!(
+                "{set}: log-log OLS of the linear-response G (gamma = 0) over kappa_tilde with G >= {STRETCH_ABOVE} max G"
+            ),
+        )
+    };
+    Scan::new(rows).estimate(s, &rule, |kt, c| {
+        modulus_branch_slope(kt, &c[0], branch).map(|f| f.slope)
+    })
+}
+
+/// Which observable of the bend-dominated κ̃ a claim uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BendQuantity {
+    /// Slope of ln σ₀ vs ln κ̃.
+    OnsetStressSlope,
+    /// Median of σ₀/(−τ₀) over the κ̃ with τ₀ < 0.
+    OnsetStressRatio,
+    /// Slope of ln U_b vs ln κ̃ at the smallest strain.
+    BendEnergySlope,
+    /// Slope of ln U_s vs ln κ̃ at the smallest strain.
+    StretchEnergySlope,
+}
+
+/// A claim over the bend-dominated κ̃ of one family's observables: the κ̃ > 0, from the
+/// smallest up, whose G/κ̃ stays within `BEND_BRANCH_TOL` of its value at the smallest κ̃
+/// (G ∝ κ̃, as on the collapse's bend branch).
+pub fn bend_regime(t: &Tables, fam: &Family, q: BendQuantity, s: &FitSettings) -> Measurement {
+    let mode = fam.mode.as_deref().unwrap_or("fixed");
+    let rows = t
+        .observables
+        .iter()
+        .filter(|o| o.set == fam.set && o.mode == mode && o.realization >= 0 && o.kappa_tilde > 0.0)
+        .map(|o| {
+            let v = |x: Option<f64>| x.unwrap_or(f64::NAN);
+            (
+                o.realization,
+                o.kappa_tilde,
+                vec![
+                    v(o.g),
+                    v(o.sigma_0),
+                    v(o.tau_0),
+                    v(o.u_b_linear),
+                    v(o.u_s_linear),
+                ],
+            )
+        })
+        .collect();
+    let what = match q {
+        BendQuantity::OnsetStressSlope => "log-log OLS of sigma_0 over kappa_tilde",
+        BendQuantity::OnsetStressRatio => {
+            "median of sigma_0/(-tau_0) (= 1 by construction where gamma_0_rule = crossing)"
+        }
+        BendQuantity::BendEnergySlope => {
+            "log-log OLS of U_b at the smallest strain over kappa_tilde"
+        }
+        BendQuantity::StretchEnergySlope => {
+            "log-log OLS of U_s at the smallest strain over kappa_tilde"
+        }
+    };
+    let rule = format!(
+        "{}: {what}, on the kappa_tilde where G/kappa_tilde is within {BEND_BRANCH_TOL} of its value at the smallest kappa_tilde",
+        fam.scope()
+    );
+    Scan::new(rows).estimate(s, &rule, |kt, c| {
+        let idx = proportional_branch(kt, &c[0], BEND_BRANCH_TOL);
+        if idx.len() < 2 {
+            return Err(AnalysisError::TooFew {
+                name: "kappa_tilde with G proportional to kappa_tilde",
+                have: idx.len(),
+                need: 2,
+            });
+        }
+        let slope = |name, y: &[f64]| slope_on(name, kt, y, &idx).map(|f| f.slope);
+        match q {
+            BendQuantity::OnsetStressSlope => slope("sigma_0 vs kappa_tilde", &c[1]),
+            BendQuantity::BendEnergySlope => slope("U_b vs kappa_tilde", &c[3]),
+            BendQuantity::StretchEnergySlope => slope("U_s vs kappa_tilde", &c[4]),
+            BendQuantity::OnsetStressRatio => {
+                let r: Vec<f64> = idx
+                    .iter()
+                    .filter(|&&i| c[2][i] < 0.0)
+                    .map(|&i| c[1][i] / -c[2][i])
+                    .collect();
+                median(&r).ok_or(AnalysisError::TooFew {
+                    name: "tau_0 < 0",
+                    have: 0,
+                    need: 1,
+                })
+            }
+        }
+    })
+}
+
+/// The ensemble observables row and curve of a set × mode at κ̃.
+fn ensemble_at<'a>(
+    t: &'a Tables,
+    set: &str,
+    mode: &str,
+    kappa_tilde: f64,
+) -> Option<(&'a ObservableRow, &'a [CurvePoint])> {
+    let o = t.observables.iter().find(|o| {
+        o.set == set && o.mode == mode && o.realization < 0 && o.kappa_tilde == kappa_tilde
+    })?;
+    let c = t
+        .curves
+        .iter()
+        .find(|(k, _)| k.set == set && k.mode == mode && k.kappa_tilde == kappa_tilde)?;
+    Some((o, &c.1))
+}
+
+/// χ of Eq. 17 on one ensemble curve, with the row's G, onset state and γ_c
+/// (`fit_chi_with_ends`).
+fn chi_of(o: &ObservableRow, curve: &[CurvePoint]) -> Result<Susceptibility, String> {
+    let (Some(g), Some(gamma_0), Some(tau_0), Some(k_0), Some(gamma_c)) =
+        (o.g, o.gamma_0, o.tau_0, o.k_0, o.gamma_c)
+    else {
+        return Err("G, gamma_0, tau_0, K_0 or gamma_c not measured".into());
+    };
+    let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
+    fit_chi_with_ends(
+        &col(|p| p.gamma),
+        &col(|p| p.tau),
+        &col(|p| p.k),
+        g,
+        OnsetState {
+            gamma_0,
+            tau_0,
+            k_0,
+        },
+        gamma_c,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Sets with fixed-boundary ensemble rows, in set order, with their κ̃ > 0 (increasing).
+fn fixed_families(t: &Tables) -> BTreeMap<&str, Vec<&ObservableRow>> {
+    let mut fams: BTreeMap<&str, Vec<&ObservableRow>> = BTreeMap::new();
+    for o in t
+        .observables
+        .iter()
+        .filter(|o| o.mode == "fixed" && o.realization < 0 && o.kappa_tilde > 0.0)
+    {
+        fams.entry(o.set.as_str()).or_default().push(o);
+    }
+    fams.values_mut()
+        .for_each(|v| v.sort_by(|a, b| a.kappa_tilde.total_cmp(&b.kappa_tilde)));
+    fams
+}
+
+/// χ in the floppy limit (the smallest κ̃ > 0) of every fixed-boundary family:
+/// (set, L/l_c, γ₀, χ) and the sets where it could not be measured, with why.
+fn floppy_chi(t: &Tables) -> (Vec<(String, f64, f64, f64)>, Vec<String>) {
+    let mut ok = Vec::new();
+    let mut skipped = Vec::new();
+    for (set, rows) in fixed_families(t) {
+        let Some(o) = rows.first() else {
+            continue;
+        };
+        match ensemble_at(t, set, "fixed", o.kappa_tilde)
+            .ok_or("no ensemble curve".to_string())
+            .and_then(|(o, c)| chi_of(o, c))
+        {
+            Ok(x) => ok.push((
+                set.to_string(),
+                o.l_over_lc,
+                o.gamma_0.unwrap_or(f64::NAN),
+                x.chi,
+            )),
+            Err(e) => skipped.push(format!("{set}: {e}")),
+        }
+    }
+    (ok, skipped)
+}
+
+fn chi_note(ok: &[(String, f64, f64, f64)], skipped: &[String]) -> String {
+    let used: Vec<String> = ok
+        .iter()
+        .map(|(s, l, g0, c)| format!("{s} (L/l_c = {l:.3}, gamma_0 = {g0:.3}, chi = {c:.3})"))
+        .collect();
+    let mut note = format!(
+        "chi = |tau|-weighted median of (K - G)/|tau| over the onset state, the steps in gamma_0 < gamma <= gamma_c and the curve interpolated at gamma_c, on the ensemble curve of the smallest kappa_tilde > 0 of each fixed-boundary family: {}; error not estimated (ensemble curves only)",
+        used.join(", ")
+    );
+    if !skipped.is_empty() {
+        note.push_str(&format!("; left out: {}", skipped.join(", ")));
+    }
+    note
+}
+
+/// χ = (L/l_c)² (exponent of χ vs L/l_c) and χ ∼ 1/γ₀ (max/min of χ·γ₀), floppy limit.
+pub fn chi_claims(t: &Tables) -> (Measurement, Measurement) {
+    let (ok, skipped) = floppy_chi(t);
+    let note = chi_note(&ok, &skipped);
+    let l: Vec<f64> = ok.iter().map(|r| r.1).collect();
+    let g0: Vec<f64> = ok.iter().map(|r| r.2).collect();
+    let chi: Vec<f64> = ok.iter().map(|r| r.3).collect();
+    let measured = |r: Result<f64, AnalysisError>, rule: &str| match r {
+        Ok(v) => Measurement {
+            value: v,
+            error: f64::NAN,
+            note: format!("{rule}; {note}"),
+        },
+        Err(e) => not_measured(format!("{rule}: {e}; {note}")),
+    };
+    (
+        measured(
+            chi_exponent(&l, &chi).map(|f| f.slope),
+            "log-log OLS of chi vs L/l_c over families",
+        ),
+        measured(
+            chi_gamma0_spread(&chi, &g0),
+            "max/min of chi gamma_0 over families",
+        ),
+    )
+}
+
+/// K ≈ G + χ|τ| (Eq. 17): per fixed-boundary family, the median over κ̃ > 0 of the median
+/// |K − G − χ|τ||/K on the window of `fit_chi_with_ends` with that curve's G and χ; the claim
+/// is the median over families.
+pub fn stiffening_relation(t: &Tables) -> Measurement {
+    let mut per_family = Vec::new();
+    let mut used = Vec::new();
+    for (set, rows) in fixed_families(t) {
+        let devs: Vec<f64> = rows
+            .iter()
+            .filter_map(|o| ensemble_at(t, set, "fixed", o.kappa_tilde))
+            .filter_map(|(o, c)| chi_of(o, c).ok())
+            .map(|x| x.median_rel_dev)
+            .collect();
+        if let Some(m) = median(&devs) {
+            per_family.push(m);
+            used.push(format!("{set} {m:.3} ({} kappa_tilde)", devs.len()));
+        }
+    }
+    let rule = "median over fixed-boundary families of the median over kappa_tilde > 0 of median |K - G - chi|tau||/K over the onset state, the steps in gamma_0 < gamma <= gamma_c and the curve at gamma_c (each curve's own G and chi)";
+    match median(&per_family) {
+        Some(v) => Measurement {
+            value: v,
+            error: f64::NAN,
+            note: format!(
+                "{rule}: {}; error not estimated (ensemble curves only)",
+                used.join(", ")
+            ),
+        },
+        None => not_measured(format!(
+            "{rule}: no family with gamma_c > gamma_0 and |tau| > 0 in the window"
+        )),
+    }
+}
+
+/// Free normal boundaries (Fig. 9b): the largest K/G for γ < γ_c over the family's κ̃ > 0,
+/// with G of its own curve and γ_c of the same set's fixed-boundary κ = 0 curve.
+pub fn free_normal(t: &Tables, fam: &Family) -> Measurement {
+    let mode = fam.mode.as_deref().unwrap_or("free");
+    let Some(gamma_c) = t
+        .observables
+        .iter()
+        .filter(|o| o.set == fam.set && o.mode == "fixed")
+        .find_map(|o| o.gamma_c)
+    else {
+        return not_measured(format!(
+            "{}: no gamma_c (no fixed-boundary kappa = 0 curve of {})",
+            fam.scope(),
+            fam.set
+        ));
+    };
+    let mut ratios = Vec::new();
+    for o in t
+        .observables
+        .iter()
+        .filter(|o| o.set == fam.set && o.mode == mode && o.realization < 0 && o.kappa_tilde > 0.0)
+    {
+        let Some((o, c)) = ensemble_at(t, &fam.set, mode, o.kappa_tilde) else {
+            continue;
+        };
+        let col = |f: fn(&CurvePoint) -> f64| c.iter().map(f).collect::<Vec<f64>>();
+        if let Some(g) = o.g
+            && let Ok(r) = max_stiffening_below(&col(|p| p.gamma), &col(|p| p.k), g, gamma_c)
+        {
+            ratios.push(r);
+        }
+    }
+    let rule = format!(
+        "{}: max over kappa_tilde > 0 of max K/G for gamma < gamma_c = {gamma_c:.4} (gamma_c of {}/fixed, G of the free curve)",
+        fam.scope(),
+        fam.set
+    );
+    match ratios.iter().copied().reduce(f64::max) {
+        Some(v) => Measurement {
+            value: v,
+            error: f64::NAN,
+            note: format!(
+                "{rule}; {} curve(s); error not estimated (ensemble curves only)",
+                ratios.len()
+            ),
+        },
+        None => not_measured(format!(
+            "{rule}: no curve with G > 0 and a step below gamma_c"
+        )),
+    }
+}
+
+/// The fit row `quantity` of the family's scope (`set/protocol`).
+pub fn from_fit(t: &Tables, quantity: &str, fam: &Family) -> Measurement {
+    let scope = fam.scope();
+    t.fits
+        .iter()
+        .find(|f| f.quantity == quantity && f.scope == scope && f.value.is_finite())
+        .map_or_else(
+            || not_measured(format!("no `{quantity}` in the fits of {scope}")),
+            |f| Measurement {
+                value: f.value,
+                error: f.stderr,
+                note: format!("{scope}: {}", f.method),
+            },
+        )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings() -> FitSettings {
+        FitSettings {
+            resamples: 200,
+            seed: 3,
+            kappa_tilde_max: f64::INFINITY,
+        }
+    }
+
+    fn lin(set: &str, r: i64, kappa: f64, g: f64) -> LinearPoint {
+        LinearPoint {
+            set: set.into(),
+            arch: "triangular".into(),
+            realization: r,
+            kappa,
+            g,
+            g_aff: 1.0,
+            l_c: 1.4,
+            l_over_lc: 4.0,
+            converged: true,
+        }
+    }
+
+    fn scan_kt() -> Vec<f64> {
+        (0..7).map(|i| 1e-6 * 10f64.powi(i)).collect()
+    }
+
+    #[test]
+    fn g_proportional_to_kappa_has_slope_one() {
+        let mut t = Tables::default();
+        for r in 0..3 {
+            for k in scan_kt() {
+                // G = c κ̃ exactly, c differing per realization; the stretch plateau at κ̃ = 1.
+                let c = 2.0 + r as f64;
+                t.linear.push(lin("a", r, k, c * k / (1.0 + k * 1e-9)));
+            }
+        }
+        let m = modulus_slope(&t, "a", true, &settings());
+        assert!((m.value - 1.0).abs() < 1e-9 && m.error < 1e-9, "{m:?}");
+        assert!(
+            m.note.contains("bootstrap over 3 realizations"),
+            "{}",
+            m.note
+        );
+    }
+
+    #[test]
+    fn noisy_stretch_plateau_and_single_realization() {
+        let mut t = Tables::default();
+        for r in 0..4 {
+            for (i, k) in scan_kt().into_iter().enumerate() {
+                let wiggle = 1.0 + 0.02 * (((i + r as usize) % 3) as f64 - 1.0);
+                t.linear.push(lin("b", r, k, wiggle * k / (k + 1e-3)));
+            }
+        }
+        let m = modulus_slope(&t, "b", false, &settings());
+        assert!(
+            m.value.abs() < 0.1 && m.error > 0.0 && m.error < 0.1,
+            "{m:?}"
+        );
+        t.linear.retain(|p| p.realization == 0);
+        let one = modulus_slope(&t, "b", false, &settings());
+        assert!(one.value.is_finite() && one.error.is_nan());
+        assert!(one.note.contains("error not estimated (1 realization(s))"));
+        let none = modulus_slope(&t, "missing", true, &settings());
+        assert!(none.value.is_nan() && none.note.starts_with("not measured"));
+    }
+
+    fn obs(set: &str, r: i64, kt: f64) -> ObservableRow {
+        ObservableRow {
+            set: set.into(),
+            arch: "triangular".into(),
+            kappa_tilde: kt,
+            mode: "fixed".into(),
+            realization: r,
+            l_over_lc: 4.0,
+            gamma_0_rule: "ratio_peak".into(),
+            ..ObservableRow::default()
+        }
+    }
+
+    fn fam(set: &str, protocol: &str, mode: &str) -> Family {
+        Family {
+            set: set.into(),
+            protocol: Some(protocol.into()),
+            mode: Some(mode.into()),
+        }
+    }
+
+    #[test]
+    fn onset_stresses_and_energies_on_the_bend_branch() {
+        let mut t = Tables::default();
+        for r in 0..2 {
+            for k in [1e-5, 1e-4, 1e-3, 1e-1] {
+                // G ∝ κ̃ up to 1e-3, then stretch-dominated (left out of the fits).
+                let g = if k < 1e-2 { 9.0 * k } else { 0.1 };
+                let s0 = 3.0 * k * (1.0 + 0.1 * r as f64);
+                t.observables.push(ObservableRow {
+                    g: Some(g),
+                    sigma_0: Some(s0),
+                    tau_0: Some(-s0 / 1.2),
+                    u_b_linear: Some(5.0 * k),
+                    u_s_linear: Some(70.0 * k * k),
+                    ..obs("a", r, k)
+                });
+            }
+        }
+        let f = fam("a", "fixed", "fixed");
+        let s = settings();
+        let m = |q| bend_regime(&t, &f, q, &s);
+        let slope = m(BendQuantity::OnsetStressSlope);
+        assert!(
+            (slope.value - 1.0).abs() < 1e-9 && slope.error < 1e-9,
+            "{slope:?}"
+        );
+        assert!((m(BendQuantity::OnsetStressRatio).value - 1.2).abs() < 1e-9);
+        assert!((m(BendQuantity::BendEnergySlope).value - 1.0).abs() < 1e-9);
+        assert!((m(BendQuantity::StretchEnergySlope).value - 2.0).abs() < 1e-9);
+        // One bend-dominated κ̃ only: not measured, with the reason.
+        t.observables
+            .retain(|o| o.kappa_tilde != 1e-4 && o.kappa_tilde != 1e-5);
+        let one = bend_regime(&t, &f, BendQuantity::OnsetStressSlope, &s);
+        assert!(
+            one.value.is_nan() && one.note.contains("proportional"),
+            "{}",
+            one.note
+        );
+    }
+
+    fn point(gamma: f64, tau: f64, k: f64) -> CurvePoint {
+        CurvePoint {
+            gamma,
+            n: 2,
+            sigma: 0.0,
+            sigma_sem: 0.0,
+            tau,
+            tau_sem: 0.0,
+            k,
+            k_sem: 0.0,
+            u_stretch: 0.0,
+            u_bend: 0.0,
+            bend_fraction: None,
+            excess_length: 0.0,
+            excess_length_sem: 0.0,
+        }
+    }
+
+    /// A family whose curve obeys K = G + χ|τ| exactly, −τ ∝ γ², on 4 steps per decade, with
+    /// γ₀ = 1/χ and γ_c on the first step beyond 3γ₀ (no interpolated end).
+    fn stiffening_family(t: &mut Tables, set: &str, l: f64, chi: f64, g: f64) {
+        let gamma_0 = 1.0 / chi;
+        let tau = |x: f64| -g * gamma_0 * (x / gamma_0).powi(2);
+        let grid: Vec<f64> = (0..16).map(|i| 1e-3 * 10f64.powf(i as f64 / 4.0)).collect();
+        let gamma_c = *grid.iter().find(|x| **x >= 3.0 * gamma_0).unwrap();
+        let curve: Vec<CurvePoint> = grid
+            .iter()
+            .map(|&x| point(x, tau(x), g + chi * tau(x).abs()))
+            .collect();
+        let kt = 1e-4;
+        t.curves.push((
+            CurveKey {
+                set: set.into(),
+                arch: "triangular".into(),
+                kappa_tilde: kt,
+                mode: "fixed".into(),
+            },
+            curve,
+        ));
+        t.observables.push(ObservableRow {
+            g: Some(g),
+            gamma_0: Some(gamma_0),
+            tau_0: Some(tau(gamma_0)),
+            k_0: Some(g + chi * tau(gamma_0).abs()),
+            gamma_c: Some(gamma_c),
+            l_over_lc: l,
+            ..obs(set, -1, kt)
+        });
+    }
+
+    #[test]
+    fn exact_stiffening_relation_gives_zero_deviation_and_chi_exponent_two() {
+        let mut t = Tables::default();
+        for (set, l) in [("a", 3.0), ("b", 6.0), ("c", 9.0)] {
+            stiffening_family(&mut t, set, l, l * l, 1e-3);
+        }
+        let dev = stiffening_relation(&t);
+        assert!(dev.value.abs() < 1e-9, "{dev:?}");
+        let (exponent, spread) = chi_claims(&t);
+        assert!((exponent.value - 2.0).abs() < 1e-6, "{exponent:?}");
+        assert!((spread.value - 1.0).abs() < 1e-6, "{spread:?}");
+        assert!(
+            exponent.note.contains("a (L/l_c = 3.000"),
+            "{}",
+            exponent.note
+        );
+    }
+
+    #[test]
+    fn chi_claims_without_families_or_gamma_c_are_not_measured() {
+        let mut t = Tables::default();
+        let (e, s) = chi_claims(&t);
+        assert!(e.value.is_nan() && s.value.is_nan());
+        assert!(stiffening_relation(&t).value.is_nan());
+        stiffening_family(&mut t, "a", 3.0, 9.0, 1e-3);
+        t.observables[0].gamma_c = None;
+        let (e, _) = chi_claims(&t);
+        assert!(
+            e.value.is_nan() && e.note.contains("a: G, gamma_0"),
+            "{}",
+            e.note
+        );
+    }
+
+    #[test]
+    fn free_normal_ratio_below_gamma_c() {
+        let mut t = Tables::default();
+        stiffening_family(&mut t, "a", 3.0, 9.0, 1e-3);
+        let curve: Vec<CurvePoint> = [0.01, 0.1, 0.2, 0.5, 1.0]
+            .iter()
+            .zip([1e-3, 1.2e-3, 1.1e-3, 1.15e-3, 1.0])
+            .map(|(x, k)| point(*x, 0.0, k))
+            .collect();
+        let key = CurveKey {
+            set: "a".into(),
+            arch: "triangular".into(),
+            kappa_tilde: 1e-4,
+            mode: "free".into(),
+        };
+        t.curves.push((key, curve));
+        t.observables.push(ObservableRow {
+            g: Some(1e-3),
+            mode: "free".into(),
+            ..obs("a", -1, 1e-4)
+        });
+        // γ_c ≈ 0.56 from the fixed family: steps 0.01, 0.1, 0.2, 0.5 lie below it.
+        let m = free_normal(&t, &fam("a", "free", "free"));
+        assert!((m.value - 1.2).abs() < 1e-12, "{m:?}");
+        let none = free_normal(&t, &fam("b", "free", "free"));
+        assert!(none.value.is_nan() && none.note.contains("no gamma_c"));
+    }
+}
