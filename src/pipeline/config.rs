@@ -118,7 +118,7 @@ pub struct RawProfile {
     pub figures: BTreeMap<String, Spanned<RawFigure>>,
     pub bench: Option<Spanned<RawBench>>,
     /// CI tolerances of the claims scorecard: claim id = { min = …, max = … } (see analysis::claims),
-    /// and the sub-table `families`: claim id = "set" | "set/protocol".
+    /// the sub-table `families`: claim id = "set" | "set/protocol", and `needs`: linear needs.
     pub claims: Option<Params>,
 }
 
@@ -348,6 +348,9 @@ pub struct Config {
     pub claims: Params,
     /// The network family of each single-family claim (`[profile.<p>.claims.families]`).
     pub claim_families: BTreeMap<String, ClaimFamily>,
+    /// Linear-response tasks only the claims task reads (`[profile.<p>.claims] needs`: the Mikado
+    /// collapse of ζ ≈ 2/5); every entry is a `Need::Linear`.
+    pub claim_needs: Vec<Need>,
     /// The file's `[slurm]` table (defaults when absent); never part of a task key.
     pub slurm: SlurmSettings,
 }

@@ -182,6 +182,31 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
             fit,
         }
     };
+    // Per realization of `network`: its generate task and its linear tasks at `kappa_tilde`.
+    let linear_family = |b: &mut Builder, network: &str, kappa_tilde: &[f64]| {
+        (0..cfg.networks[network].realizations)
+            .map(|r| {
+                let g = generate(b, network, r);
+                let ts = kappa_tilde
+                    .iter()
+                    .map(|&k| {
+                        let p = params(vec![
+                            ("set", network.into()),
+                            ("realization", i64::from(r).into()),
+                            ("kappa_tilde", k.into()),
+                        ]);
+                        b.add(
+                            format!("linear/{network}/r{r}/k{k}"),
+                            "linear",
+                            p,
+                            vec![g.clone()],
+                        )
+                    })
+                    .collect::<Vec<String>>();
+                (g, ts)
+            })
+            .collect::<Vec<(String, Vec<String>)>>()
+    };
     let mut fits = Vec::new();
     let mut global_inputs = Vec::new();
     let mut curves = Vec::new();
@@ -194,24 +219,10 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                     network,
                     kappa_tilde,
                 } => {
-                    for r in 0..cfg.networks[network].realizations {
-                        let g = generate(&mut b, network, r);
-                        fig_inputs.push(g.clone());
-                        for &k in kappa_tilde {
-                            let p = params(vec![
-                                ("set", network.as_str().into()),
-                                ("realization", i64::from(r).into()),
-                                ("kappa_tilde", k.into()),
-                            ]);
-                            let t = b.add(
-                                format!("linear/{network}/r{r}/k{k}"),
-                                "linear",
-                                p,
-                                vec![g.clone()],
-                            );
-                            fig_inputs.push(t.clone());
-                            global_inputs.push(t);
-                        }
+                    for (g, ts) in linear_family(&mut b, network, kappa_tilde) {
+                        fig_inputs.push(g);
+                        fig_inputs.extend(ts.iter().cloned());
+                        global_inputs.extend(ts);
                     }
                 }
                 Need::View { network, gamma } => {
@@ -249,6 +260,16 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         let mut claim_inputs = vec![global];
         claim_inputs.extend(fits.iter().chain(&global_inputs).cloned());
         claim_inputs.extend(curves.iter().filter(|c| seen.insert((*c).clone())).cloned());
+        for need in &cfg.claim_needs {
+            if let Need::Linear {
+                network,
+                kappa_tilde,
+            } = need
+            {
+                let ts = linear_family(&mut b, network, kappa_tilde).into_iter();
+                claim_inputs.extend(ts.flat_map(|(_, ts)| ts).filter(|t| seen.insert(t.clone())));
+            }
+        }
         let families: toml::Table = cfg
             .claim_families
             .iter()

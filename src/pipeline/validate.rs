@@ -182,7 +182,8 @@ impl At<'_> {
         };
         let mut claims = raw.claims.clone().unwrap_or_default();
         claims.remove("families");
-        let claim_families = self.claim_families(name, &networks, &protocols)?;
+        claims.remove("needs");
+        let (claim_families, claim_needs) = self.claim_families(name, &networks, &protocols)?;
         Ok(Config {
             profile: name.into(),
             networks,
@@ -193,19 +194,21 @@ impl At<'_> {
             bench,
             claims,
             claim_families,
+            claim_needs,
             slurm: SlurmSettings::default(),
         })
     }
 
     /// `[profile.<name>.claims.families]`, checked: each key a single-family claim id, each
-    /// value "set" (linear-response claims) or "set/protocol" with the mode the claim needs.
-    /// Read by a second, narrow parse of the file so that every entry keeps its span.
+    /// value "set" (linear-response claims) or "set/protocol" with the mode the claim needs;
+    /// and `[profile.<name>.claims] needs = [{ network, linear = [κ̃, …] }, …]`. Read by a second,
+    /// narrow parse of the file so that every entry keeps its span.
     fn claim_families(
         &self,
         name: &str,
         nets: &BTreeMap<String, Network>,
         protos: &BTreeMap<String, Protocol>,
-    ) -> R<BTreeMap<String, ClaimFamily>> {
+    ) -> R<(BTreeMap<String, ClaimFamily>, Vec<Need>)> {
         #[derive(Deserialize)]
         struct File {
             #[serde(default)]
@@ -219,9 +222,10 @@ impl At<'_> {
         struct Claims {
             #[serde(default)]
             families: BTreeMap<String, Spanned<String>>,
+            needs: Option<Spanned<Vec<Spanned<RawNeed>>>>,
         }
         let pre = format!("profile.{name}.claims.families");
-        let file: File = toml::from_str(self.src).map_err(|e| {
+        let mut file: File = toml::from_str(self.src).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             self.err(
                 span.clone(),
@@ -232,14 +236,36 @@ impl At<'_> {
                 ),
             )
         })?;
-        let Some(fams) = file
-            .profile
-            .get(name)
-            .and_then(|p| p.claims.as_ref())
-            .map(|c| &c.families)
-        else {
-            return Ok(BTreeMap::new());
+        let Some(claims) = file.profile.remove(name).and_then(|p| p.claims) else {
+            return Ok((BTreeMap::new(), Vec::new()));
         };
+        let needs = match claims.needs {
+            None => Vec::new(),
+            Some(n) => {
+                let key = format!("profile.{name}.claims.needs");
+                for need in n.get_ref() {
+                    let r = need.get_ref();
+                    if r.linear.is_none() || r.protocol.is_some() || r.view.is_some() {
+                        return Err(self.err(
+                            need.span(),
+                            key,
+                            "the claims task needs linear responses only: { network = \"…\", linear = [κ̃, …] }".into(),
+                        ));
+                    }
+                }
+                let raw = RawFigure {
+                    stem: None,
+                    needs: n,
+                    plot: None,
+                    global: None,
+                    collapse: None,
+                };
+                let pre = format!("profile.{name}.claims");
+                self.figure(&pre, "claims", &Spanned::new(0..0, raw), nets, protos)?
+                    .needs
+            }
+        };
+        let fams = &claims.families;
         let mut out = BTreeMap::new();
         for (id, v) in fams {
             let key = format!("{pre}.{id}");
@@ -301,7 +327,7 @@ impl At<'_> {
                 },
             );
         }
-        Ok(out)
+        Ok((out, needs))
     }
 
     /// The `[slurm]` table, checked; an error points at the offending `key = …` line (or at
@@ -904,6 +930,37 @@ mod tests {
                 "{err}"
             );
             assert!(err.to_string().contains(msg), "{err}");
+        }
+        let with_needs = ok.replace(
+            "[profile.x.claims]\n",
+            "[profile.x.claims]\nneeds = [{ network = \"t\", linear = [1e-5, 1e-4] }]\n",
+        );
+        let cfg = parse("f.toml", &with_needs, "x").unwrap();
+        assert_eq!(
+            cfg.claim_needs,
+            [Need::Linear {
+                network: "t".into(),
+                kappa_tilde: vec![1e-5, 1e-4]
+            }]
+        );
+        assert!(!cfg.claims.contains_key("needs"));
+        let need = "network = \"t\", linear = [1e-5, 1e-4]";
+        let need_line = with_needs
+            .lines()
+            .position(|l| l.starts_with("needs"))
+            .unwrap()
+            + 1;
+        for (to, msg) in [
+            ("network = \"u\", linear = [1e-5]", "undefined network `u`"),
+            (
+                "network = \"t\", protocol = \"fixed\"",
+                "linear responses only",
+            ),
+        ] {
+            let err = parse("f.toml", &with_needs.replace(need, to), "x").unwrap_err();
+            assert_eq!(err.line, need_line, "{err}");
+            assert!(err.to_string().contains(msg), "{err}");
+            assert!(err.key.starts_with("profile.x.claims.needs"), "{err}");
         }
         let err = parse("f.toml", &ok.replace("\"t\"\n", "3\n"), "x").unwrap_err();
         assert!(

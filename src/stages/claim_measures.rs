@@ -16,6 +16,7 @@ use crate::analysis::branches::{
     ModulusBranch, modulus_branch_slope, proportional_branch, slope_on,
 };
 use crate::analysis::claims::Measurement;
+use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::error::AnalysisError;
 use crate::analysis::frames::{
@@ -501,6 +502,58 @@ pub fn free_normal(t: &Tables, fam: &Family) -> Measurement {
     }
 }
 
+/// ζ of the Mikado collapse (Eqs. 5–6 with L_r = 0, as Head et al.'s mean-field ζ ≈ 2/5): the
+/// converged linear responses of every Mikado set in the inputs (l_b/l_c = √κ/l_c), on the bend
+/// branch (G/κ within `BEND_BRANCH_TOL` of its smallest-κ value), with the bootstrap over
+/// realization indices (jointly across sets, as the lattice collapse of fit/global). The lattice
+/// collapse stays in fit/global.
+pub fn mikado_zeta(t: &Tables, s: &FitSettings) -> Measurement {
+    let pts: Vec<CollapsePoint> = t
+        .linear
+        .iter()
+        .filter(|p| p.arch == "mikado" && p.converged && p.g_aff > 0.0 && p.l_c > 0.0)
+        .map(|p| CollapsePoint {
+            realization: p.realization,
+            l_over_lc: p.l_over_lc,
+            lb_over_lc: p.kappa.sqrt() / p.l_c,
+            g_over_gaff: p.g / p.g_aff,
+        })
+        .collect();
+    let sets: BTreeSet<&str> = t
+        .linear
+        .iter()
+        .filter(|p| p.arch == "mikado")
+        .map(|p| p.set.as_str())
+        .collect();
+    let branch = bend_branch(&pts, BEND_BRANCH_TOL);
+    let rule = format!(
+        "collapse of G/G_aff vs L/lambda_NA, L_r = 0, on the bend branch of the Mikado linear responses ({}: {} of {} points)",
+        sets.into_iter().collect::<Vec<_>>().join(", "),
+        branch.len(),
+        pts.len()
+    );
+    let f = match fit_collapse(&branch, false) {
+        Ok(f) => f,
+        Err(e) => return not_measured(format!("{rule}: {e}")),
+    };
+    let boot = (s.resamples >= 2)
+        .then(|| bootstrap_collapse(&branch, false, s.resamples, s.seed).ok())
+        .flatten()
+        .filter(|(z, _)| z.n_groups >= 2);
+    match boot {
+        Some((z, _)) => Measurement {
+            value: f.zeta,
+            error: z.stderr,
+            note: format!("{rule}; bootstrap over {} realizations", z.n_groups),
+        },
+        None => Measurement {
+            value: f.zeta,
+            error: f64::NAN,
+            note: format!("{rule}; error not estimated"),
+        },
+    }
+}
+
 /// The fit row `quantity` of the family's scope (`set/protocol`).
 pub fn from_fit(t: &Tables, quantity: &str, fam: &Family) -> Measurement {
     let scope = fam.scope();
@@ -730,6 +783,47 @@ mod tests {
             e.value.is_nan() && e.note.contains("a: G, gamma_0"),
             "{}",
             e.note
+        );
+    }
+
+    #[test]
+    fn mikado_collapse_recovers_zeta_two_fifths() {
+        let zeta = 0.4;
+        let mut t = Tables::default();
+        for (set, l) in [("m6", 6.0), ("m9", 9.0), ("m14", 14.0)] {
+            for r in 0..3 {
+                for j in 0..4 {
+                    let kappa = 1e-7 * 10f64.powi(j);
+                    // G/G_aff = 0.2 (L/λ_NA)^{2/ζ}, λ_NA = l_c (l_c/l_b)^ζ, l_c = 1: G ∝ κ.
+                    let x = l * kappa.sqrt().powf(zeta);
+                    let noise = 1.0 + 0.01 * r as f64;
+                    t.linear.push(LinearPoint {
+                        set: set.into(),
+                        arch: "mikado".into(),
+                        realization: r,
+                        kappa,
+                        g: 0.2 * x.powf(2.0 / zeta) * noise,
+                        g_aff: 1.0,
+                        l_c: 1.0,
+                        l_over_lc: l,
+                        converged: true,
+                    });
+                }
+            }
+        }
+        let m = mikado_zeta(&t, &settings());
+        assert!((m.value - zeta).abs() < 1e-6 && m.error < 0.01, "{m:?}");
+        assert!(
+            m.note.contains("m14, m6, m9: 36 of 36 points"),
+            "{}",
+            m.note
+        );
+        t.linear.retain(|p| p.set == "m6");
+        let one = mikado_zeta(&t, &settings());
+        assert!(
+            one.value.is_nan() && one.note.contains("distinct L/l_c"),
+            "{}",
+            one.note
         );
     }
 

@@ -4,8 +4,8 @@
 //! on results/claims.parquet.
 //!
 //! A single-family claim is measured on the family `[profile.<p>.claims.families]` declares
-//! (task parameter `families`); the cross-family χ and Eq. 17 claims and the linear-response,
-//! onset-stress, energy and free-normal claims are measured here from the tables
+//! (task parameter `families`); the cross-family χ, Eq. 17 and Mikado-ζ claims and the
+//! linear-response, onset-stress, energy and free-normal claims are measured here from the tables
 //! (`claim_measures`). Any other claim takes the fit quantity named like it, the first in
 //! input order (fit/global, then the families in plan order); the note names the scope.
 
@@ -16,8 +16,8 @@ use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::claim_measures::{
-    BendQuantity, Family, Tables, bend_regime, chi_claims, free_normal, from_fit, modulus_slope,
-    not_measured, stiffening_relation,
+    BendQuantity, Family, Tables, bend_regime, chi_claims, free_normal, from_fit, mikado_zeta,
+    modulus_slope, not_measured, stiffening_relation,
 };
 use super::fit::FitSettings;
 use super::params::str_of;
@@ -31,7 +31,6 @@ use crate::pipeline::stage::{Stage, TaskCtx};
 const ALIASES: &[(&str, &str, &str)] = &[
     ("zeta_lattice", "zeta_lr", "triangular"),
     ("l_r", "l_r", "triangular"),
-    ("zeta_mikado", "zeta", "mikado"),
 ];
 
 /// What is known to keep a claim from being reproduced in fibernet (shown when it is not).
@@ -47,6 +46,9 @@ fn why(id: &str) -> &'static str {
             "gamma_0 convention: |tau| = sigma rarely crosses cleanly on finite lattices (see gamma_0_rule)"
         }
         "k_sigma_half" => "the sweep must reach gamma >= 3 gamma_c with enough steps",
+        "chi_l_exponent" | "chi_gamma0" => {
+            "floppy limit: at the smallest kappa_tilde swept the long-fiber families are not yet bend-dominated (G not proportional to kappa_tilde)"
+        }
         "gamma_c_2d_3d" | "gamma_c_mikado_2d" => {
             "gamma_c from a finite kappa = 0 sweep is resolved to one strain step"
         }
@@ -178,6 +180,7 @@ pub fn measure_all(
     out.insert("chi_l_exponent".into(), exponent);
     out.insert("chi_gamma0".into(), spread);
     out.insert("stiffening_relation".into(), stiffening_relation(t));
+    out.insert("zeta_mikado".into(), mikado_zeta(t, s));
     out
 }
 
