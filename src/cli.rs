@@ -200,7 +200,22 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
             }
             dag.closure(|n| n.task.name == name)
         }
-        (None, None) => dag.closure(|n| n.task.stage != "bench"),
+        (None, None) => {
+            // The speed report and the figures drawn from it run only when asked for
+            // (--stage bench, --only <figure>).
+            let mut on_bench = vec![false; dag.nodes.len()];
+            for (i, n) in dag.nodes.iter().enumerate() {
+                on_bench[i] = n.task.stage == "bench" || n.inputs.iter().any(|&j| on_bench[j]);
+            }
+            let skip: std::collections::HashSet<&str> = dag
+                .nodes
+                .iter()
+                .zip(&on_bench)
+                .filter(|(_, b)| **b)
+                .map(|(n, _)| n.task.name.as_str())
+                .collect();
+            dag.closure(|n| !skip.contains(n.task.name.as_str()))
+        }
     };
     if a.executor == ExecutorKind::Slurm {
         let slurm =

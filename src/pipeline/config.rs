@@ -26,6 +26,9 @@
 //!          { network = "tri", linear = [1e-3, 1e-2] }]       # G at γ = 0 only
 //! plot = { xscale = "log" }          # free-form plot settings: change one, rerun one figure
 //!
+//! [profile.ci.figures.speed_vs_error] # a figure of the speed report: depends on every bench task
+//! needs = [{ bench = true }]         # (requires [profile.ci.bench])
+//!
 //! [slurm]                            # top level, optional: the Slurm executor (docs/cluster.md)
 //! partition = "short"                # every field optional; see pipeline::slurm::SlurmSettings
 //!
@@ -182,11 +185,13 @@ pub struct RawFigure {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawNeed {
-    pub network: Spanned<String>,
+    pub network: Option<Spanned<String>>,
     pub protocol: Option<Spanned<String>>,
     pub linear: Option<Spanned<Vec<Spanned<f64>>>>,
     /// Draw the network undeformed and relaxed at this shear strain (network figures).
     pub view: Option<Spanned<f64>>,
+    /// The figure reads the speed report: it depends on every bench task (needs `[bench]`).
+    pub bench: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -278,6 +283,8 @@ pub enum Need {
     },
     /// Realization 0 of `network` drawn undeformed and relaxed at shear `gamma` (κ̃ = 1e-3).
     View { network: String, gamma: f64 },
+    /// Every task of the speed report (`[bench]`): its cases and scaling series.
+    Bench,
 }
 
 /// A checked figure.

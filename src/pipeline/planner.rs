@@ -13,7 +13,7 @@
 //! fit/collapse                             ζ, L_r only (figures 2a, 2b)            <- linears
 //! claims                                   the claims scorecard                    <- fit/global, fits, linears, extracts, curves
 //! view/{net}                               r0 undeformed + relaxed at large γ     <- generate r0
-//! plot/{figure}                            one figure                              <- its needs (+ fit/global)
+//! plot/{figure}                            one figure                              <- its needs (+ fit/global; every bench task for a bench need)
 //! bench/{net}/k{κ̃}                        one speed-against-error case (only with --stage bench) <- generate r0
 //! bench/scaling/{net}                      cost per strain step vs size (networks made in the task)
 //! ```
@@ -234,6 +234,8 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                     ]);
                     fig_inputs.push(b.add(format!("view/{network}"), "view", p, vec![g]));
                 }
+                // added below, once the bench tasks exist
+                Need::Bench => {}
                 Need::Sweep { network, protocol } => {
                     fig_inputs.push(generate(&mut b, network, 0));
                     let fam = sweep_family(&mut b, network, protocol);
@@ -300,22 +302,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         p.insert("profile".into(), cfg.profile.as_str().into());
         b.add("fit/collapse".into(), "globalfit", p, linears);
     }
-    for (fig_name, fig, mut inputs) in plots {
-        if fig.global && has_global {
-            inputs.push("fit/global".into());
-        }
-        if fig.collapse && b.seen.contains("fit/collapse") {
-            inputs.push("fit/collapse".into());
-        }
-        let mut seen = HashSet::new();
-        inputs.retain(|n| seen.insert(n.clone()));
-        let p = params(vec![
-            ("figure", fig_name.as_str().into()),
-            ("stem", fig.stem.as_str().into()),
-            ("plot", toml::Value::Table(fig.plot.clone())),
-        ]);
-        b.add(format!("plot/{fig_name}"), "plot", p, inputs);
-    }
+    let mut bench_tasks = Vec::new();
     if let Some(bench) = &cfg.bench {
         let pr = &cfg.protocols[&bench.protocol];
         let setting = |s: &BenchSetting| {
@@ -367,7 +354,7 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                     ("refine", bench.refine.clone().into()),
                     ("reference", setting(&bench.reference)),
                 ]));
-                b.add(format!("bench/{net}/k{k}"), "bench", p, vec![g.clone()]);
+                bench_tasks.push(b.add(format!("bench/{net}/k{k}"), "bench", p, vec![g.clone()]));
             }
         }
         for sc in &bench.scaling {
@@ -383,8 +370,27 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
                 ("sizes", sc.sizes.clone().into()),
                 ("kappa_tilde", sc.kappa_tilde.into()),
             ]));
-            b.add(format!("bench/scaling/{}", sc.network), "bench", p, vec![]);
+            bench_tasks.push(b.add(format!("bench/scaling/{}", sc.network), "bench", p, vec![]));
         }
+    }
+    for (fig_name, fig, mut inputs) in plots {
+        if fig.global && has_global {
+            inputs.push("fit/global".into());
+        }
+        if fig.collapse && b.seen.contains("fit/collapse") {
+            inputs.push("fit/collapse".into());
+        }
+        if fig.needs.contains(&Need::Bench) {
+            inputs.extend(bench_tasks.iter().cloned());
+        }
+        let mut seen = HashSet::new();
+        inputs.retain(|n| seen.insert(n.clone()));
+        let p = params(vec![
+            ("figure", fig_name.as_str().into()),
+            ("stem", fig.stem.as_str().into()),
+            ("plot", toml::Value::Table(fig.plot.clone())),
+        ]);
+        b.add(format!("plot/{fig_name}"), "plot", p, inputs);
     }
     b.tasks
 }

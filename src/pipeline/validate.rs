@@ -171,7 +171,14 @@ impl At<'_> {
         for (n, v) in &raw.figures {
             figures.insert(
                 n.clone(),
-                self.figure(&format!("{pre}.figures.{n}"), n, v, &networks, &protocols)?,
+                self.figure(
+                    &format!("{pre}.figures.{n}"),
+                    n,
+                    v,
+                    &networks,
+                    &protocols,
+                    raw.bench.is_some(),
+                )?,
             );
         }
         let bench = match &raw.bench {
@@ -598,6 +605,7 @@ impl At<'_> {
         v: &Spanned<RawFigure>,
         nets: &BTreeMap<String, Network>,
         protos: &BTreeMap<String, Protocol>,
+        has_bench: bool,
     ) -> R<Figure> {
         let f = v.get_ref();
         let stem = match &f.stem {
@@ -628,10 +636,49 @@ impl At<'_> {
         let mut needs = Vec::new();
         for n in f.needs.get_ref() {
             let r = n.get_ref();
-            let net = r.network.get_ref();
+            if let Some(b) = &r.bench {
+                if r.network.is_some()
+                    || r.protocol.is_some()
+                    || r.linear.is_some()
+                    || r.view.is_some()
+                {
+                    return Err(self.err(
+                        n.span(),
+                        key.clone(),
+                        "a bench need stands alone: { bench = true }".into(),
+                    ));
+                }
+                if !*b.get_ref() {
+                    return Err(self.err(
+                        b.span(),
+                        format!("{key}.bench"),
+                        "allowed: true (leave the need out otherwise)".into(),
+                    ));
+                }
+                if !has_bench {
+                    return Err(self.err(
+                        b.span(),
+                        format!("{key}.bench"),
+                        format!(
+                            "the profile has no [{}.bench] table to depend on",
+                            pre.rsplit_once(".figures.").map_or(pre, |p| p.0)
+                        ),
+                    ));
+                }
+                needs.push(Need::Bench);
+                continue;
+            }
+            let Some(network) = &r.network else {
+                return Err(self.err(
+                    n.span(),
+                    key.clone(),
+                    "each need names a network (or is { bench = true })".into(),
+                ));
+            };
+            let net = network.get_ref();
             if !nets.contains_key(net) {
                 return Err(self.err(
-                    r.network.span(),
+                    network.span(),
                     format!("{key}.network"),
                     format!("undefined network `{net}`; defined: {}", names(nets)),
                 ));

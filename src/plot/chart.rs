@@ -18,6 +18,10 @@ pub struct Series {
     pub marker: Option<Marker>,
     pub filled: bool,
     pub line: Option<Dash>,
+    /// Horizontal error bars (low, high) per point; empty: none.
+    pub x_err: Vec<(f64, f64)>,
+    /// Marker size relative to `style::MARKER_PX`.
+    pub size: f64,
 }
 
 impl Series {
@@ -38,6 +42,8 @@ impl Series {
             marker: Some(marker),
             filled: true,
             line: Some(dash),
+            x_err: vec![],
+            size: 1.0,
         }
     }
 
@@ -58,6 +64,8 @@ impl Series {
             marker: Some(marker),
             filled,
             line: None,
+            x_err: vec![],
+            size: 1.0,
         }
     }
 
@@ -77,11 +85,23 @@ impl Series {
             marker: None,
             filled: false,
             line: Some(dash),
+            x_err: vec![],
+            size: 1.0,
         }
     }
 
     pub fn open(mut self) -> Self {
         self.filled = false;
+        self
+    }
+
+    pub fn with_x_err(mut self, x_err: Vec<(f64, f64)>) -> Self {
+        self.x_err = x_err;
+        self
+    }
+
+    pub fn sized(mut self, size: f64) -> Self {
+        self.size = size;
         self
     }
 }
@@ -174,24 +194,88 @@ pub struct Figure {
     pub insets: Vec<Panel>,
 }
 
-/// Pixel margins (left, top, right, bottom) of the main panel.
-const MARGIN: (f64, f64, f64, f64) = (190.0, 24.0, 28.0, 150.0);
+/// Figures stacked vertically in one image (one journal column wide), with footnote lines
+/// under them (e.g. what was left out and why).
+#[derive(Clone, Debug)]
+pub struct Stacked {
+    pub panels: Vec<Figure>,
+    pub footnote: Vec<String>,
+    /// Extra caption text for figures/README.md (plain text, may be empty).
+    pub caption_note: String,
+}
 
-/// Draw `fig` onto `area`.
-pub fn draw<DB: DrawingBackend>(
+/// Height (px) of each figure of a stack of several, and of one footnote line.
+const STACK_PANEL_H: u32 = 640;
+const FOOTNOTE_ROW: u32 = 40;
+
+impl Stacked {
+    /// One panel keeps the usual size; more get `STACK_PANEL_H` each.
+    pub fn size(&self) -> (u32, u32) {
+        let n = self.panels.len() as u32;
+        let h = if n <= 1 {
+            style::SIZE.1
+        } else {
+            n * STACK_PANEL_H
+        };
+        (style::SIZE.0, h + FOOTNOTE_ROW * self.footnote.len() as u32)
+    }
+}
+
+/// Draw a stack: each figure in its own horizontal band, then the footnote.
+pub fn draw_stacked<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    fig: &Figure,
+    st: &Stacked,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     area.fill(&WHITE)?;
-    let (w, h) = area.dim_in_pixel();
-    let rect = (MARGIN.0, MARGIN.1, w as f64 - MARGIN.2, h as f64 - MARGIN.3);
+    let (_, h) = area.dim_in_pixel();
+    let foot = FOOTNOTE_ROW * st.footnote.len() as u32;
+    let (top, bottom) = area.split_vertically(h - foot);
+    for (band, fig) in top
+        .split_evenly((st.panels.len().max(1), 1))
+        .iter()
+        .zip(&st.panels)
+    {
+        draw(band, fig)?;
+    }
+    for (i, line) in st.footnote.iter().enumerate() {
+        let y = (FOOTNOTE_ROW as f64) * (i as f64 + 0.5);
+        draw_rich(
+            &bottom,
+            line,
+            (24.0, y),
+            style::LEGEND_PX,
+            0.0,
+            false,
+            &BLACK,
+        )?;
+    }
+    Ok(())
+}
+
+/// Pixel margins (left, top, right, bottom) of the main panel.
+const MARGIN: (f64, f64, f64, f64) = (190.0, 24.0, 28.0, 150.0);
+/// Gap (px) between the frame and a legend placed outside it, on the right.
+const OUTSIDE_GAP: f64 = 14.0;
+
+/// A box in pixels: (left, top, right, bottom).
+type Bx = (f64, f64, f64, f64);
+
+/// Where the main frame, the insets (outer box, inner frame) and the main legend go.
+struct Layout {
+    frame: Frame,
+    insets: Vec<(Bx, Frame)>,
+    /// The emptiest free corner for the legend and how many data samples it covers.
+    legend: Option<(Bx, usize)>,
+}
+
+fn layout(fig: &Figure, rect: Bx, legend: Option<(f64, f64)>) -> Layout {
     let frame = fig.main.frame(rect);
-    let mut blocked: Vec<(f64, f64, f64, f64)> = Vec::new();
-    let mut inset_frames = Vec::new();
+    let mut blocked: Vec<Bx> = Vec::new();
+    let mut insets = Vec::new();
     for inset in &fig.insets {
         // An inset takes the emptiest free corner; its own axes labels need room inside it.
         let (iw, ih) = (0.46 * (rect.2 - rect.0), 0.46 * (rect.3 - rect.1));
-        let outer = best_corner(&frame, &fig.main, (iw, ih), &blocked);
+        let (outer, _) = best_box(&frame, &fig.main, (iw, ih), &blocked, CORNERS);
         blocked.push(outer);
         let s = style::INSET_SCALE;
         let inner = (
@@ -200,16 +284,46 @@ pub fn draw<DB: DrawingBackend>(
             outer.2 - 14.0,
             outer.3 - 115.0 * s,
         );
-        inset_frames.push((outer, inset.frame(inner), inset));
+        insets.push((outer, inset.frame(inner)));
     }
-    draw_panel(area, &frame, &fig.main, 1.0, &blocked)?;
-    for (outer, f, inset) in inset_frames {
+    let legend = legend.map(|size| best_box(&frame, &fig.main, size, &blocked, ANYWHERE));
+    Layout {
+        frame,
+        insets,
+        legend,
+    }
+}
+
+/// Draw `fig` onto `area`. The main legend takes a corner that covers no data (nor an inset);
+/// when every corner does, the frame narrows and the legend goes outside it, on the right.
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    area.fill(&WHITE)?;
+    let (w, h) = area.dim_in_pixel();
+    let rect = (MARGIN.0, MARGIN.1, w as f64 - MARGIN.2, h as f64 - MARGIN.3);
+    let size = legend_size(area, &fig.main, 1.0);
+    let mut lay = layout(fig, rect, size);
+    let mut legend_box = lay.legend.map(|l| l.0);
+    if let (Some(size), Some((_, covered))) = (size, lay.legend)
+        && covered > 0
+    {
+        let right = w as f64 - 8.0 - size.0 - OUTSIDE_GAP;
+        lay = layout(fig, (rect.0, rect.1, right, rect.3), None);
+        let left = lay.frame.right + OUTSIDE_GAP;
+        legend_box = Some((left, rect.1, left + size.0, rect.1 + size.1));
+    }
+    draw_panel(area, &lay.frame, &fig.main, 1.0, legend_box)?;
+    for ((outer, f), inset) in lay.insets.iter().zip(&fig.insets) {
         let r = |v: f64| v.round() as i32;
         area.draw(&Rectangle::new(
             [(r(outer.0), r(outer.1)), (r(outer.2), r(outer.3))],
             WHITE.filled(),
         ))?;
-        draw_panel(area, &f, inset, style::INSET_SCALE, &[])?;
+        let s = style::INSET_SCALE;
+        let at = legend_size(area, inset, s).map(|sz| best_box(f, inset, sz, &[], ANYWHERE).0);
+        draw_panel(area, f, inset, s, at)?;
     }
     Ok(())
 }
@@ -219,7 +333,7 @@ fn draw_panel<DB: DrawingBackend>(
     frame: &Frame,
     p: &Panel,
     scale: f64,
-    blocked: &[(f64, f64, f64, f64)],
+    legend_at: Option<Bx>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     for s in p.guides.iter().chain(&p.series) {
         draw_series(area, frame, s, scale)?;
@@ -239,8 +353,8 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
     frame.draw_axes(area, &p.x_label, &p.y_label, scale)?;
-    if p.legend {
-        draw_legend(area, frame, p, scale, blocked)?;
+    if let Some(bx) = legend_at {
+        draw_legend(area, p, scale, bx)?;
     }
     Ok(())
 }
@@ -270,6 +384,19 @@ fn draw_series<DB: DrawingBackend>(
     scale: f64,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let width = ((style::LINE_PX as f64) * scale).max(2.0) as u32;
+    for (a, b) in error_bars(frame, s) {
+        area.draw(&PathElement::new(
+            vec![ipt(a), ipt(b)],
+            s.color.stroke_width(2),
+        ))?;
+        let cap = 0.6 * style::MARKER_PX * scale;
+        for end in [a, b].into_iter().filter(|e| frame.contains(*e)) {
+            area.draw(&PathElement::new(
+                vec![ipt((end.0, end.1 - cap)), ipt((end.0, end.1 + cap))],
+                s.color.stroke_width(2),
+            ))?;
+        }
+    }
     for run in pixel_runs(frame, s) {
         if let Some(d) = s.line {
             for seg in run.windows(2) {
@@ -285,11 +412,63 @@ fn draw_series<DB: DrawingBackend>(
         }
         if let Some(m) = s.marker {
             for &p in run.iter().filter(|p| frame.contains(**p)) {
-                draw_marker(area, p, m, style::MARKER_PX * scale, &s.color, s.filled)?;
+                let r = style::MARKER_PX * scale * s.size;
+                draw_marker(area, p, m, r, &s.color, s.filled)?;
             }
         }
     }
     Ok(())
+}
+
+/// The horizontal error bars of a series in pixels, clipped to the frame.
+fn error_bars(frame: &Frame, s: &Series) -> Vec<((f64, f64), (f64, f64))> {
+    let usable = |x: f64| x.is_finite() && (!frame.x.log || x > 0.0);
+    s.x_err
+        .iter()
+        .zip(&s.y)
+        .filter(|((lo, hi), y)| {
+            usable(*lo) && usable(*hi) && y.is_finite() && (!frame.y.log || **y > 0.0)
+        })
+        .filter_map(|(&(lo, hi), &y)| clip(frame, frame.px(lo, y), frame.px(hi, y)))
+        .collect()
+}
+
+/// Pixel samples of everything drawn in a panel: markers, points every few px along lines
+/// and error bars, and note anchors (what a legend or an inset must not cover).
+fn occupied(frame: &Frame, p: &Panel) -> Vec<(f64, f64)> {
+    let step = 5.0;
+    let mut out = Vec::new();
+    let mut sample = |a: (f64, f64), b: (f64, f64)| {
+        let n = ((b.0 - a.0).hypot(b.1 - a.1) / step).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            out.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+        }
+    };
+    for s in p.series.iter().chain(&p.guides) {
+        for run in pixel_runs(frame, s) {
+            if s.line.is_some() {
+                for seg in run.windows(2) {
+                    if let Some((a, b)) = clip(frame, seg[0], seg[1]) {
+                        sample(a, b);
+                    }
+                }
+            }
+            for q in run.into_iter().filter(|q| frame.contains(*q)) {
+                sample(q, q);
+            }
+        }
+        for (a, b) in error_bars(frame, s) {
+            sample(a, b);
+        }
+    }
+    for n in &p.notes {
+        let at = frame.px(n.x, n.y);
+        if frame.contains(at) {
+            sample(at, at);
+        }
+    }
+    out
 }
 
 fn ipt(p: (f64, f64)) -> (i32, i32) {
@@ -371,6 +550,7 @@ fn draw_marker<DB: DrawingBackend>(
         closed
     };
     match m {
+        Marker::Ring => area.draw(&Circle::new(ipt(c), r as i32, color.stroke_width(3)))?,
         Marker::Circle => {
             if !filled {
                 area.draw(&Circle::new(ipt(c), r as i32, WHITE.filled()))?;
@@ -410,35 +590,39 @@ fn draw_marker<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Choose the corner box of size `size` inside the frame covering the fewest data points and
-/// no `blocked` box.
-fn best_corner(
+/// Where a box may go, as fractions of the free width and height, in order of preference.
+const CORNERS: &[(f64, f64)] = &[(1.0, 0.0), (0.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+/// The corners, then the middles of the edges, then the centre (legends).
+const ANYWHERE: &[(f64, f64)] = &[
+    (1.0, 0.0),
+    (0.0, 0.0),
+    (1.0, 1.0),
+    (0.0, 1.0),
+    (0.5, 0.0),
+    (0.5, 1.0),
+    (0.0, 0.5),
+    (1.0, 0.5),
+    (0.5, 0.5),
+];
+
+/// The box of size `size` inside the frame, at one of `positions`, covering the fewest drawn
+/// samples and no `blocked` box (the first such position wins ties), and how many samples it
+/// covers.
+fn best_box(
     frame: &Frame,
     p: &Panel,
     size: (f64, f64),
-    blocked: &[(f64, f64, f64, f64)],
-) -> (f64, f64, f64, f64) {
+    blocked: &[Bx],
+    positions: &[(f64, f64)],
+) -> (Bx, usize) {
     let pad = 16.0;
-    let (l, t, r, b) = (
-        frame.left + pad,
-        frame.top + pad,
-        frame.right - pad,
-        frame.bottom - pad,
+    let (l, t) = (frame.left + pad, frame.top + pad);
+    let (free_w, free_h) = (
+        frame.right - pad - l - size.0,
+        frame.bottom - pad - t - size.1,
     );
-    let corners = [
-        (r - size.0, t),
-        (l, t),
-        (r - size.0, b - size.1),
-        (l, b - size.1),
-    ];
-    let pts: Vec<(f64, f64)> = p
-        .series
-        .iter()
-        .chain(&p.guides)
-        .flat_map(|s| pixel_runs(frame, s))
-        .flatten()
-        .collect();
-    let cost = |bx: (f64, f64, f64, f64)| -> f64 {
+    let pts = occupied(frame, p);
+    let cost = |bx: Bx| -> usize {
         let overlap = blocked
             .iter()
             .any(|o| bx.0 < o.2 && o.0 < bx.2 && bx.1 < o.3 && o.1 < bx.3);
@@ -448,49 +632,67 @@ fn best_corner(
                 q.0 >= bx.0 - 8.0 && q.0 <= bx.2 + 8.0 && q.1 >= bx.1 - 8.0 && q.1 <= bx.3 + 8.0
             })
             .count();
-        inside as f64 + if overlap { 1e9 } else { 0.0 }
+        inside + if overlap { 1_000_000_000 } else { 0 }
     };
-    corners
+    positions
         .iter()
-        .map(|&(x, y)| (x, y, x + size.0, y + size.1))
-        .min_by(|a, b| cost(*a).total_cmp(&cost(*b)))
-        .expect("four corners")
+        .map(|&(fx, fy)| {
+            let (x, y) = (l + fx * free_w, t + fy * free_h);
+            let bx = (x, y, x + size.0, y + size.1);
+            (bx, cost(bx))
+        })
+        .min_by_key(|c| c.1)
+        .expect("at least one position")
 }
 
-fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    frame: &Frame,
-    p: &Panel,
-    scale: f64,
-    blocked: &[(f64, f64, f64, f64)],
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let entries: Vec<&Series> = p
-        .series
+/// The legend entries of a panel: labelled series, then labelled guides.
+fn legend_entries(p: &Panel) -> Vec<&Series> {
+    if !p.legend {
+        return vec![];
+    }
+    p.series
         .iter()
         .chain(&p.guides)
         .filter(|s| !s.label.is_empty())
-        .collect();
+        .collect()
+}
+
+/// Size (px) of a panel's legend box; `None` without entries.
+fn legend_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    scale: f64,
+) -> Option<(f64, f64)> {
+    let entries = legend_entries(p);
     if entries.is_empty() {
-        return Ok(());
+        return None;
     }
     let fs = style::LEGEND_PX * scale;
-    let row = 1.3 * fs;
-    let sample = 2.2 * fs;
     let text_w = entries
         .iter()
         .map(|s| rich_width(area, &s.label, fs))
         .fold(0.0, f64::max);
-    let size = (
-        sample + 0.5 * fs + text_w + 0.6 * fs,
-        row * entries.len() as f64 + 0.4 * fs,
-    );
-    let bx = best_corner(frame, p, size, blocked);
+    Some((
+        2.2 * fs + 0.5 * fs + text_w + 0.6 * fs,
+        1.3 * fs * entries.len() as f64 + 0.4 * fs,
+    ))
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    scale: f64,
+    bx: Bx,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let fs = style::LEGEND_PX * scale;
+    let row = 1.3 * fs;
+    let sample = 2.2 * fs;
     let r = |v: f64| v.round() as i32;
     area.draw(&Rectangle::new(
         [(r(bx.0), r(bx.1)), (r(bx.2), r(bx.3))],
         WHITE.mix(0.85).filled(),
     ))?;
-    for (i, s) in entries.iter().enumerate() {
+    for (i, s) in legend_entries(p).iter().enumerate() {
         let y = bx.1 + 0.2 * fs + row * (i as f64 + 0.5);
         let (x0, x1) = (bx.0 + 0.3 * fs, bx.0 + 0.3 * fs + sample);
         if let Some(d) = s.line {
@@ -507,7 +709,7 @@ fn draw_legend<DB: DrawingBackend>(
                 area,
                 (0.5 * (x0 + x1), y),
                 m,
-                style::MARKER_PX * scale,
+                style::MARKER_PX * scale * s.size.min(1.6),
                 &s.color,
                 s.filled,
             )?;
@@ -574,7 +776,7 @@ mod tests {
             },
             ..frame()
         };
-        let bx = best_corner(&f, &p, (30.0, 30.0), &[]);
-        assert!(bx.1 > 50.0, "{bx:?}");
+        let (bx, covered) = best_box(&f, &p, (30.0, 30.0), &[], CORNERS);
+        assert!(bx.1 > 50.0 && covered == 0, "{bx:?}");
     }
 }

@@ -8,7 +8,7 @@ use anyhow::Result;
 use polars::prelude::*;
 
 use super::axes::plain;
-use super::chart::{Figure, Panel};
+use super::chart::{Figure, Panel, Stacked};
 use crate::io::parquet::{Metadata, write_atomic};
 
 /// Long-format table of a chart figure.
@@ -17,6 +17,18 @@ pub fn figure_frame(fig: &Figure) -> Result<DataFrame> {
     rows.panel("main", &fig.main);
     for (i, p) in fig.insets.iter().enumerate() {
         rows.panel(&format!("inset{}", i + 1), p);
+    }
+    rows.frame()
+}
+
+/// Long-format table of stacked figures: panels `a.main`, `a.inset1`, `b.main`, …
+pub fn stacked_frame(st: &Stacked) -> Result<DataFrame> {
+    let mut rows = Rows::default();
+    for (fig, letter) in st.panels.iter().zip('a'..='z') {
+        rows.panel(&format!("{letter}.main"), &fig.main);
+        for (i, p) in fig.insets.iter().enumerate() {
+            rows.panel(&format!("{letter}.inset{}", i + 1), p);
+        }
     }
     rows.frame()
 }
@@ -80,16 +92,28 @@ impl Rows {
     }
 }
 
-/// Write `df` as `data_dir/<stem>.parquet` with the figure stem in the metadata.
-pub fn write(data_dir: &Path, stem: &str, df: &mut DataFrame) -> Result<std::path::PathBuf> {
+/// Metadata key of a figure's extra caption text (read back by the README generator).
+pub const CAPTION_NOTE: &str = "fibernet.caption_note";
+
+/// Write `df` as `data_dir/<stem>.parquet` with the figure stem (and a non-empty extra caption
+/// `note`) in the metadata.
+pub fn write(
+    data_dir: &Path,
+    stem: &str,
+    df: &mut DataFrame,
+    note: &str,
+) -> Result<std::path::PathBuf> {
     let path = data_dir.join(format!("{stem}.parquet"));
-    let meta = Metadata::from([
+    let mut meta = Metadata::from([
         ("fibernet.figure".to_string(), stem.to_string()),
         (
             "fibernet.version".to_string(),
             env!("CARGO_PKG_VERSION").to_string(),
         ),
     ]);
+    if !note.is_empty() {
+        meta.insert(CAPTION_NOTE.to_string(), note.to_string());
+    }
     write_atomic(&path, df, &meta)?;
     Ok(path)
 }

@@ -308,33 +308,194 @@ fn fits() -> DataFrame {
     .expect("fits columns have equal length")
 }
 
-/// Speed report: error of K against a reference vs cost, per minimizer, size and tolerance.
+/// Speed report (docs/tables.md, "speed_vs_error"): two cases (Newton, L-BFGS, FIRE ×
+/// tol × per_decade × refine, 2 repeats, FIRE at tol 1e-8 skipped by the time budget) and two
+/// scaling series. Errors fall as √tol and 1/per_decade; cost grows with both.
 fn speed() -> DataFrame {
-    let (mut solver, mut nodes, mut tol, mut err, mut cost) =
-        (vec![], vec![], vec![], vec![], vec![]);
-    for (s, p, c0, e0) in [
-        ("fire", 1.5, 2e-5, 3.0),
-        ("lbfgs", 1.3, 1e-5, 1.0),
-        ("newton", 1.2, 4e-5, 0.1),
-    ] {
-        for n in [400.0, 1600.0, 6400.0, 25600.0] {
-            for k in 4..=10 {
-                let t = 10f64.powi(-k);
-                solver.push(s);
-                nodes.push(n);
-                tol.push(t);
-                err.push(e0 * t.sqrt());
-                let iters = if s == "newton" {
-                    (k as f64).ln() + 1.0
-                } else {
-                    k as f64
-                };
-                cost.push(c0 * f64::powf(n, p) * iters);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut c = SpeedColumns::default();
+    for (set, kt, n) in [("tri_z32", 1e-4, 256u64), ("tri_z32", 1e-6, 256)] {
+        for repeat in 0..2i64 {
+            c.row(
+                set,
+                "case",
+                n,
+                kt,
+                ("newton", 1e-6, 4, false),
+                repeat,
+                (false, true),
+            );
+            c.row(
+                set,
+                "case",
+                n,
+                kt,
+                ("newton", 1e-10, 8, true),
+                repeat,
+                (true, false),
+            );
+            for (si, solver) in ["newton", "lbfgs", "fire"].into_iter().enumerate() {
+                for tol in [1e-4, 1e-6, 1e-8] {
+                    for pd in [2u64, 4] {
+                        for refine in [false, true] {
+                            if (solver, tol, pd, refine) == ("newton", 1e-6, 4, false) {
+                                continue;
+                            }
+                            let i = c.row(
+                                set,
+                                "case",
+                                n,
+                                kt,
+                                (solver, tol, pd, refine),
+                                repeat,
+                                (false, false),
+                            );
+                            if solver == "fire" && tol < 1e-7 {
+                                c.skip(i, "skipped: the first strain step took 9.1 s > step_budget_s = 5 s");
+                                continue;
+                            }
+                            let err = (0.5 * tol.sqrt() + 0.02 / pd as f64)
+                                * if refine { 0.4 } else { 1.0 }
+                                / (1.0 + kt * 1e4);
+                            let ratio = (1.0 + si as f64 * 2.5)
+                                * (pd as f64 / 4.0)
+                                * (1.0 - 0.1 * tol.log10())
+                                / 1.6
+                                * if refine { 1.5 } else { 1.0 }
+                                * (1.0 + 0.1 * rng.random::<f64>());
+                            c.measure(i, ratio, err);
+                        }
+                    }
+                }
             }
         }
     }
-    df!("solver" => solver, "n_nodes" => nodes, "tol" => tol, "error" => err, "cost_s" => cost)
+    for (set, p, sizes) in [
+        ("tri_z32", 1.15, [64u64, 256, 1024, 4096]),
+        ("fcc_z32", 1.4, [108, 256, 500, 864]),
+    ] {
+        for repeat in 0..2i64 {
+            for n in sizes {
+                let i = c.row(
+                    set,
+                    "scaling",
+                    n,
+                    1e-4,
+                    ("newton", 1e-6, 4, false),
+                    repeat,
+                    (false, true),
+                );
+                c.ratio[i] = f64::NAN;
+                c.cost[i] = 2e-5 * (n as f64).powf(p) * (1.0 + 0.1 * rng.random::<f64>());
+                c.exponent[i] = p;
+                c.exponent_se[i] = 0.03;
+            }
+        }
+    }
+    c.frame()
+}
+
+/// Columns of the synthetic speed table, filled row by row.
+#[derive(Default)]
+struct SpeedColumns {
+    series: Vec<&'static str>,
+    set: Vec<&'static str>,
+    n_nodes: Vec<u64>,
+    kappa_tilde: Vec<f64>,
+    solver: Vec<&'static str>,
+    tol: Vec<f64>,
+    per_decade: Vec<u64>,
+    refine: Vec<bool>,
+    repeat: Vec<i64>,
+    is_reference: Vec<bool>,
+    is_default: Vec<bool>,
+    note: Vec<&'static str>,
+    ratio: Vec<f64>,
+    cost: Vec<f64>,
+    err: Vec<f64>,
+    exponent: Vec<f64>,
+    exponent_se: Vec<f64>,
+}
+
+impl SpeedColumns {
+    /// A row of a reference (zero error, cost 4×) or default (cost 1) setting, or a placeholder
+    /// for [`measure`](Self::measure); returns its index.
+    #[allow(clippy::too_many_arguments)]
+    fn row(
+        &mut self,
+        set: &'static str,
+        series: &'static str,
+        n: u64,
+        kt: f64,
+        (solver, tol, pd, refine): (&'static str, f64, u64, bool),
+        repeat: i64,
+        (reference, default): (bool, bool),
+    ) -> usize {
+        self.series.push(series);
+        self.set.push(set);
+        self.n_nodes.push(n);
+        self.kappa_tilde.push(kt);
+        self.solver.push(solver);
+        self.tol.push(tol);
+        self.per_decade.push(pd);
+        self.refine.push(refine);
+        self.repeat.push(repeat);
+        self.is_reference.push(reference);
+        self.is_default.push(default);
+        self.note.push("");
+        self.ratio.push(if reference {
+            4.0 + 0.2 * repeat as f64
+        } else {
+            1.0
+        });
+        self.cost.push(0.01);
+        self.err.push(if reference { 0.0 } else { 3e-3 });
+        self.exponent.push(f64::NAN);
+        self.exponent_se.push(f64::NAN);
+        self.series.len() - 1
+    }
+
+    fn measure(&mut self, i: usize, ratio: f64, err: f64) {
+        (self.ratio[i], self.err[i]) = (ratio, err);
+    }
+
+    fn skip(&mut self, i: usize, note: &'static str) {
+        (self.note[i], self.ratio[i], self.cost[i], self.err[i]) =
+            (note, f64::NAN, f64::NAN, f64::NAN);
+    }
+
+    fn frame(self) -> DataFrame {
+        let n = self.series.len();
+        let arch: Vec<&str> = self
+            .set
+            .iter()
+            .map(|s| {
+                if s.starts_with("fcc") {
+                    "fcc"
+                } else {
+                    "triangular"
+                }
+            })
+            .collect();
+        let steps: Vec<u64> = vec![14; n];
+        let wall: Vec<f64> = self.cost.iter().map(|c| c * 14.0).collect();
+        let err = |f: f64| -> Vec<f64> { self.err.iter().map(|e| e * f).collect() };
+        df!(
+            "series" => self.series, "set" => self.set, "arch" => arch, "n_nodes" => self.n_nodes,
+            "kappa_tilde" => self.kappa_tilde, "solver" => self.solver, "tol" => self.tol,
+            "per_decade" => self.per_decade, "refine" => self.refine, "repeat" => self.repeat,
+            "is_reference" => self.is_reference, "is_default" => self.is_default, "note" => self.note,
+            "wall_time_ratio" => self.ratio, "wall_time_s" => wall, "iterations" => vec![100u64; n],
+            "grad_evals" => vec![120u64; n], "linear_solves" => vec![30u64; n], "steps" => steps,
+            "n_unconverged" => vec![0u64; n], "cost_per_step_s" => self.cost,
+            "err_sigma_max" => err(1.3), "err_sigma_median" => err(0.4), "err_tau_max" => err(2.0),
+            "err_tau_median" => err(0.6), "err_k_max" => err(1.0), "err_k_median" => err(0.3),
+            "err_g" => err(0.1), "err_gamma_0" => err(0.5), "err_gamma_c" => err(0.5),
+            "err_chi" => err(0.8), "scaling_exponent" => self.exponent,
+            "scaling_exponent_se" => self.exponent_se,
+        )
         .expect("speed columns have equal length")
+    }
 }
 
 /// A network view: segments of a w×w lattice (or random sticks for Mikado) undeformed and

@@ -57,6 +57,7 @@ pub const STEMS: &[&str] = &[
     "network_fcc",
     "network_mikado",
     "speed_vs_error",
+    "speed_scaling",
 ];
 
 /// Something that can be drawn on either backend.
@@ -66,6 +67,14 @@ pub trait Drawable {
         area: &DrawingArea<DB, Shift>,
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
     fn data(&self) -> Result<polars::prelude::DataFrame>;
+    /// Image size in px (PNG) and user units (SVG).
+    fn size(&self) -> (u32, u32) {
+        style::SIZE
+    }
+    /// Extra caption text for figures/README.md (e.g. left-out rows).
+    fn caption_note(&self) -> String {
+        String::new()
+    }
 }
 
 impl Drawable for chart::Figure {
@@ -77,6 +86,24 @@ impl Drawable for chart::Figure {
     }
     fn data(&self) -> Result<polars::prelude::DataFrame> {
         data::figure_frame(self)
+    }
+}
+
+impl Drawable for chart::Stacked {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        chart::draw_stacked(area, self)
+    }
+    fn data(&self) -> Result<polars::prelude::DataFrame> {
+        data::stacked_frame(self)
+    }
+    fn size(&self) -> (u32, u32) {
+        chart::Stacked::size(self)
+    }
+    fn caption_note(&self) -> String {
+        self.caption_note.clone()
     }
 }
 
@@ -100,7 +127,6 @@ fn chart_of(stem: &str, t: &TableSet) -> Result<chart::Figure> {
         "fig9a" => fig9::fig9a(t),
         "fig9b" => fig9::fig9b(t),
         "fig10" => fig10::fig10(t),
-        "speed_vs_error" => speed::speed_vs_error(t),
         _ => Err(anyhow!(
             "unknown figure `{stem}`; known: {}",
             STEMS.join(", ")
@@ -112,9 +138,15 @@ fn chart_of(stem: &str, t: &TableSet) -> Result<chart::Figure> {
 /// Returns the written paths. Fails, naming the table or column, when data are missing.
 pub fn render(stem: &str, tables: &TableSet, out_dir: &Path) -> Result<Vec<PathBuf>> {
     style::ensure_font();
-    let result = match stem.strip_prefix("network_") {
-        Some(arch) if STEMS.contains(&stem) => {
+    let result = match (stem, stem.strip_prefix("network_")) {
+        (_, Some(arch)) if STEMS.contains(&stem) => {
             network_view::view(tables, arch).and_then(|v| write_all(stem, &v, out_dir))
+        }
+        ("speed_vs_error", _) => {
+            speed::speed_vs_error(tables).and_then(|f| write_all(stem, &f, out_dir))
+        }
+        ("speed_scaling", _) => {
+            speed::speed_scaling(tables).and_then(|f| write_all(stem, &f, out_dir))
         }
         _ => chart_of(stem, tables).and_then(|f| write_all(stem, &f, out_dir)),
     };
@@ -126,14 +158,14 @@ fn write_all<F: Drawable>(stem: &str, fig: &F, out_dir: &Path) -> Result<Vec<Pat
     let png = out_dir.join(format!("{stem}.png"));
     let svg = out_dir.join(format!("{stem}.svg"));
     {
-        let root = BitMapBackend::new(&png, style::SIZE).into_drawing_area();
+        let root = BitMapBackend::new(&png, fig.size()).into_drawing_area();
         fig.draw_on(&root)
             .map_err(|e| anyhow!("drawing {}: {e}", png.display()))?;
         root.present()
             .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
     }
     {
-        let root = SVGBackend::new(&svg, style::SIZE).into_drawing_area();
+        let root = SVGBackend::new(&svg, fig.size()).into_drawing_area();
         fig.draw_on(&root)
             .map_err(|e| anyhow!("drawing {}: {e}", svg.display()))?;
         root.present()
@@ -143,7 +175,7 @@ fn write_all<F: Drawable>(stem: &str, fig: &F, out_dir: &Path) -> Result<Vec<Pat
     if df.height() == 0 {
         bail!("figure `{stem}` has no data to plot");
     }
-    let data = data::write(&out_dir.join("data"), stem, &mut df)?;
+    let data = data::write(&out_dir.join("data"), stem, &mut df, &fig.caption_note())?;
     Ok(vec![png, svg, data])
 }
 

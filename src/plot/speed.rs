@@ -1,13 +1,51 @@
-//! `speed_vs_error`: error of K against a reference vs cost, one curve per minimizer, with the
-//! Pareto front of all runs; inset: cost vs number of nodes at the tightest tolerance per
-//! minimizer with its fitted exponent (least squares in log–log).
-//! Table `speed_vs_error`: solver (str), n_nodes, tol, error, cost_s.
+//! The speed report (stage `bench`, docs/speed.md), from the table `speed_vs_error`
+//! (docs/tables.md):
+//! - `speed_vs_error`: max relative error of K (top) and of σ (bottom) against the reference vs
+//!   cost (wall time / the default setting's, same task and repeat), one marker and colour per
+//!   solver (colour per case when there are several cases), filled without and open with
+//!   adaptive refinement, bars min–max of the cost over repeats, the default ringed, the
+//!   reference's cost a dotted line, the Pareto front of each case dashed.
+//! - `speed_scaling`: wall time per strain step vs number of nodes per network set, with the
+//!   fitted power law (exponent ± standard error) in the legend.
+//!
+//! Rows with a `note` (settings the time budget skipped) are not plotted; they are listed in the
+//! caption (figures/README.md) and counted under the figure.
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 
-use super::chart::{Figure, Panel, Series};
-use super::style::{self, Dash};
-use super::tables::TableSet;
+use super::chart::{Figure, Panel, Series, Stacked};
+use super::families::number;
+use super::style::{self, Dash, Marker};
+use super::tables::{Table, TableSet};
+
+/// Columns the case figure reads.
+const CASE_COLUMNS: &[&str] = &[
+    "series",
+    "set",
+    "kappa_tilde",
+    "solver",
+    "tol",
+    "per_decade",
+    "refine",
+    "repeat",
+    "is_reference",
+    "is_default",
+    "note",
+    "wall_time_ratio",
+    "err_k_max",
+    "err_sigma_max",
+];
+
+/// Columns the scaling figure reads.
+const SCALING_COLUMNS: &[&str] = &[
+    "series",
+    "set",
+    "n_nodes",
+    "note",
+    "cost_per_step_s",
+    "scaling_exponent",
+    "scaling_exponent_se",
+];
 
 /// Points not dominated by any other (lower cost and lower error), by increasing cost.
 pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
@@ -26,64 +64,358 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     front
 }
 
-/// Slope of log y against log x (least squares).
-pub fn loglog_slope(x: &[f64], y: &[f64]) -> f64 {
-    let pts: Vec<(f64, f64)> = x
+/// One bench setting of one case, its repeats merged.
+#[derive(Clone, Debug)]
+struct Setting {
+    case: String,
+    solver: String,
+    tol: f64,
+    per_decade: f64,
+    refine: bool,
+    reference: bool,
+    default: bool,
+    note: String,
+    /// wall_time_ratio of each repeat.
+    ratios: Vec<f64>,
+    err_k: f64,
+    err_sigma: f64,
+}
+
+impl Setting {
+    fn same(&self, o: &Setting) -> bool {
+        (&self.case, &self.solver, self.refine, self.reference)
+            == (&o.case, &o.solver, o.refine, o.reference)
+            && self.tol == o.tol
+            && self.per_decade == o.per_decade
+    }
+
+    /// Median, min and max cost over the repeats (finite ones).
+    fn cost(&self) -> Option<(f64, f64, f64)> {
+        let mut r: Vec<f64> = self
+            .ratios
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .collect();
+        r.sort_by(f64::total_cmp);
+        let n = r.len();
+        (n > 0).then(|| (0.5 * (r[(n - 1) / 2] + r[n / 2]), r[0], r[n - 1]))
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "{}: {} tol {} at {}/decade, refine {}",
+            self.case,
+            self.solver,
+            self.tol,
+            self.per_decade,
+            if self.refine { "on" } else { "off" }
+        )
+    }
+}
+
+/// The case rows of the table, merged over repeats.
+fn settings(table: &Table) -> Result<Vec<Setting>> {
+    let (set, kt) = (table.str("set")?, table.f64("kappa_tilde")?);
+    let (solver, tol, pd) = (
+        table.str("solver")?,
+        table.f64("tol")?,
+        table.f64("per_decade")?,
+    );
+    let flag =
+        |c: &str| -> Result<Vec<bool>> { Ok(table.f64(c)?.into_iter().map(|v| v > 0.5).collect()) };
+    let (refine, reference, default) =
+        (flag("refine")?, flag("is_reference")?, flag("is_default")?);
+    let note = table.str("note")?;
+    let (ratio, ek, es) = (
+        table.f64("wall_time_ratio")?,
+        table.f64("err_k_max")?,
+        table.f64("err_sigma_max")?,
+    );
+    let mut out: Vec<Setting> = Vec::new();
+    for i in 0..table.len() {
+        let s = Setting {
+            case: format!("{}, ~{{κ}} = {}", set[i], number(kt[i])),
+            solver: solver[i].clone(),
+            tol: tol[i],
+            per_decade: pd[i],
+            refine: refine[i],
+            reference: reference[i],
+            default: default[i],
+            note: note[i].clone(),
+            ratios: vec![ratio[i]],
+            err_k: ek[i],
+            err_sigma: es[i],
+        };
+        match out.iter_mut().find(|o| o.same(&s)) {
+            Some(o) => {
+                o.ratios.push(ratio[i]);
+                if o.note.is_empty() {
+                    o.note = s.note;
+                }
+            }
+            None => out.push(s),
+        }
+    }
+    Ok(out)
+}
+
+fn distinct(v: impl Iterator<Item = String>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for s in v {
+        if !out.contains(&s) {
+            out.push(s);
+        }
+    }
+    out
+}
+
+/// One panel: `err` of each plotted setting against its cost.
+fn error_panel(
+    plotted: &[&Setting],
+    cases: &[String],
+    solvers: &[String],
+    y_label: &str,
+    err: fn(&Setting) -> f64,
+) -> Panel {
+    let mut p = Panel::new("wall time / default's", y_label, true, true);
+    let per_case_colour = cases.len() > 1;
+    let colour = |case: usize, solver: usize| {
+        if per_case_colour {
+            style::sequential(case, cases.len())
+        } else {
+            style::categorical(solver + 1)
+        }
+    };
+    for (ci, case) in cases.iter().enumerate() {
+        let mut front = Vec::new();
+        for (si, solver) in solvers.iter().enumerate() {
+            for refine in [false, true] {
+                let pts: Vec<(f64, (f64, f64), f64)> = plotted
+                    .iter()
+                    .filter(|s| {
+                        &s.case == case && &s.solver == solver && s.refine == refine && !s.reference
+                    })
+                    .filter_map(|s| s.cost().map(|(m, lo, hi)| (m, (lo, hi), err(s))))
+                    .collect();
+                if pts.is_empty() {
+                    continue;
+                }
+                front.extend(pts.iter().map(|q| (q.0, q.2)));
+                let series = Series::scatter(
+                    "",
+                    pts.iter().map(|q| q.0).collect(),
+                    pts.iter().map(|q| q.2).collect(),
+                    colour(ci, si),
+                    style::marker(si),
+                    !refine,
+                );
+                p.series
+                    .push(series.with_x_err(pts.iter().map(|q| q.1).collect()));
+            }
+        }
+        let (x, y) = pareto(&front).into_iter().unzip();
+        let c = if per_case_colour {
+            style::sequential(ci, cases.len())
+        } else {
+            style::BLACK
+        };
+        let label = if ci == 0 { "Pareto front" } else { "" };
+        p.guides.push(Series::line(label, x, y, c, Dash::Dashed));
+    }
+    let ys = p.series.iter().flat_map(|s| s.y.iter().copied());
+    let (lo, hi) = super::families::extent(ys).unwrap_or((1e-12, 1.0));
+    for s in plotted.iter().filter(|s| s.reference) {
+        if let Some((m, _, _)) = s.cost() {
+            let label = format!("reference (Newton, tol = {})", number(s.tol));
+            let first = !p.guides.iter().any(|g| g.label == label);
+            p.guides.push(Series::line(
+                if first { label } else { String::new() },
+                vec![m, m],
+                vec![lo / 10.0, hi * 10.0],
+                style::GREY,
+                Dash::Dotted,
+            ));
+        }
+    }
+    let defaults: Vec<(f64, f64)> = plotted
+        .iter()
+        .filter(|s| s.default)
+        .filter_map(|s| s.cost().map(|c| (c.0, err(s))))
+        .collect();
+    let (dx, dy) = defaults.into_iter().unzip();
+    p.series
+        .push(Series::scatter("default", dx, dy, style::BLACK, Marker::Ring, false).sized(1.9));
+    for (si, solver) in solvers.iter().enumerate() {
+        let c = if per_case_colour {
+            style::GREY
+        } else {
+            colour(0, si)
+        };
+        p.series.push(Series::scatter(
+            solver.as_str(),
+            vec![],
+            vec![],
+            c,
+            style::marker(si),
+            true,
+        ));
+    }
+    if plotted.iter().any(|s| s.refine) {
+        p.series.push(Series::scatter(
+            "open: refine on",
+            vec![],
+            vec![],
+            style::GREY,
+            Marker::Circle,
+            false,
+        ));
+    }
+    if per_case_colour {
+        for (ci, case) in cases.iter().enumerate() {
+            let c = style::sequential(ci, cases.len());
+            p.series
+                .push(Series::line(case.as_str(), vec![], vec![], c, Dash::Solid));
+        }
+    }
+    p
+}
+
+/// Footnote and caption text for left-out settings.
+fn left_out(skipped: &[&Setting], what: &str) -> (Vec<String>, String) {
+    if skipped.is_empty() {
+        return (vec![], String::new());
+    }
+    let foot = vec![format!(
+        "{} {what} not plotted (time budget; listed in the caption)",
+        skipped.len()
+    )];
+    let list: Vec<String> = skipped
+        .iter()
+        .map(|s| format!("{} ({})", s.describe(), s.note))
+        .collect();
+    (foot, format!("Not plotted: {}.", list.join("; ")))
+}
+
+pub fn speed_vs_error(t: &TableSet) -> Result<Stacked> {
+    let table = t
+        .table("speed_vs_error")?
+        .nonempty()?
+        .require(CASE_COLUMNS)?
+        .eq("series", "case")?
+        .nonempty()?;
+    let all = settings(&table)?;
+    let (skipped, plotted): (Vec<&Setting>, Vec<&Setting>) =
+        all.iter().partition(|s| !s.note.is_empty());
+    if plotted.is_empty() {
+        bail!("table `{}`: every setting was skipped", table.what);
+    }
+    let cases = distinct(plotted.iter().map(|s| s.case.clone()));
+    let solvers = distinct(plotted.iter().map(|s| s.solver.clone()));
+    let panels = [
+        (
+            "max relative error of K",
+            (|s: &Setting| s.err_k) as fn(&Setting) -> f64,
+        ),
+        ("max relative error of σ", |s: &Setting| s.err_sigma),
+    ]
+    .into_iter()
+    .map(|(label, err)| Figure {
+        main: error_panel(&plotted, &cases, &solvers, label, err),
+        insets: vec![],
+    })
+    .collect();
+    let (footnote, caption_note) = left_out(&skipped, "settings");
+    Ok(Stacked {
+        panels,
+        footnote,
+        caption_note,
+    })
+}
+
+/// Prefactor a of y = a x^p through the points (least squares in log–log at fixed p).
+fn prefactor(x: &[f64], y: &[f64], p: f64) -> f64 {
+    let logs: Vec<f64> = x
         .iter()
         .zip(y)
         .filter(|(a, b)| **a > 0.0 && **b > 0.0)
-        .map(|(a, b)| (a.ln(), b.ln()))
+        .map(|(a, b)| b.ln() - p * a.ln())
         .collect();
-    let n = pts.len() as f64;
-    let (mx, my) = pts
-        .iter()
-        .fold((0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n));
-    let (sxy, sxx) = pts.iter().fold((0.0, 0.0), |s, p| {
-        (s.0 + (p.0 - mx) * (p.1 - my), s.1 + (p.0 - mx).powi(2))
-    });
-    sxy / sxx
+    (logs.iter().sum::<f64>() / logs.len() as f64).exp()
 }
 
-pub fn speed_vs_error(t: &TableSet) -> Result<Figure> {
-    let table = t.table("speed_vs_error")?.nonempty()?;
-    let mut main = Panel::new("cost (s)", "relative error of K", true, true);
-    let mut inset = Panel::new("nodes", "cost (s)", true, true);
-    let mut all = Vec::new();
-    for (i, solver) in table.distinct_str("solver")?.iter().enumerate() {
-        let r = table.eq("solver", solver)?;
-        let (cost, err) = r.xy("cost_s", "error")?;
-        all.extend(cost.iter().copied().zip(err.iter().copied()));
-        main.series.push(Series::scatter(
-            solver.as_str(),
-            cost,
-            err,
-            style::categorical(i + 1),
+pub fn speed_scaling(t: &TableSet) -> Result<Stacked> {
+    let table = t
+        .table("speed_vs_error")?
+        .nonempty()?
+        .require(SCALING_COLUMNS)?
+        .eq("series", "scaling")?
+        .nonempty()?;
+    let mut p = Panel::new(
+        "number of nodes N",
+        "wall time per strain step (s)",
+        true,
+        true,
+    );
+    let mut skipped = 0;
+    for (i, set) in table.distinct_str("set")?.iter().enumerate() {
+        let rows = table.eq("set", set)?;
+        let all = rows.len();
+        let rows = rows.eq("note", "")?;
+        skipped += all - rows.len();
+        if rows.is_empty() {
+            continue;
+        }
+        let (n, c) = rows.xy("n_nodes", "cost_per_step_s")?;
+        let (e, se) = (
+            rows.scalar("scaling_exponent")?,
+            rows.scalar("scaling_exponent_se")?,
+        );
+        let colour = style::categorical(i + 1);
+        p.series.push(Series::scatter(
+            "",
+            n.clone(),
+            c.clone(),
+            colour,
             style::marker(i),
             true,
         ));
-        let tight = r.f64("tol")?.into_iter().fold(f64::INFINITY, f64::min);
-        let (n, c) = r.near("tol", tight)?.xy("n_nodes", "cost_s")?;
-        let p = loglog_slope(&n, &c);
-        inset.series.push(Series::points(
-            format!("∝ N^{{{p:.2}}}"),
-            n,
-            c,
-            style::categorical(i + 1),
-            style::marker(i),
-            style::dash(i),
-        ));
+        if let Some((lo, hi)) = super::families::extent(n.iter().copied())
+            && e.is_finite()
+        {
+            let a = prefactor(&n, &c, e);
+            let fit = super::families::power_guide("", a, e, lo, hi, style::dash(i), colour);
+            p.guides.push(fit);
+            // legend entry: marker and fit line together
+            p.series.push(Series::points(
+                format!("{set}: ∝ N^{{{e:.2} ± {se:.2}}}"),
+                vec![],
+                vec![],
+                colour,
+                style::marker(i),
+                style::dash(i),
+            ));
+        }
     }
-    let (x, y) = pareto(&all).into_iter().unzip();
-    main.guides.push(Series::line(
-        "Pareto front",
-        x,
-        y,
-        style::BLACK,
-        Dash::Dashed,
-    ));
-    Ok(Figure {
-        main,
-        insets: vec![inset],
+    if p.series.is_empty() {
+        bail!("table `{}`: every row was skipped", table.what);
+    }
+    let footnote = if skipped > 0 {
+        vec![format!("{skipped} rows with a note not plotted")]
+    } else {
+        vec![]
+    };
+    Ok(Stacked {
+        panels: vec![Figure {
+            main: p,
+            insets: vec![],
+        }],
+        caption_note: footnote
+            .first()
+            .cloned()
+            .map(|f| f + ".")
+            .unwrap_or_default(),
+        footnote,
     })
 }
 
@@ -98,9 +430,9 @@ mod tests {
     }
 
     #[test]
-    fn slope_of_an_exact_power_law() {
+    fn prefactor_of_an_exact_power_law() {
         let x = [10.0, 100.0, 1000.0];
         let y: Vec<f64> = x.iter().map(|v: &f64| 3.0 * v.powf(1.37)).collect();
-        assert!((loglog_slope(&x, &y) - 1.37).abs() < 1e-12);
+        assert!((prefactor(&x, &y, 1.37) - 3.0).abs() < 1e-9);
     }
 }

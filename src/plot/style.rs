@@ -93,6 +93,8 @@ pub enum Marker {
     TriangleDown,
     Cross,
     Plus,
+    /// An unfilled ring drawn around another marker (e.g. the default setting).
+    Ring,
 }
 
 /// Marker `i` (cycled).

@@ -74,6 +74,14 @@ impl Table {
             .map_err(|_| anyhow!("table `{}` has no column `{col}`", self.what))
     }
 
+    /// The same table, failing with the first of `cols` it lacks.
+    pub fn require(self, cols: &[&str]) -> Result<Table> {
+        for c in cols {
+            self.column(c)?;
+        }
+        Ok(self)
+    }
+
     pub fn len(&self) -> usize {
         self.df.height()
     }
