@@ -202,19 +202,28 @@ impl Scale {
 
     /// Major ticks (value, rich label) and minor tick values.
     pub fn ticks(&self) -> (Vec<(f64, String)>, Vec<f64>) {
+        self.ticks_at_most(5)
+    }
+
+    /// Like [`ticks`](Self::ticks), with at most `max` labelled decades on a log scale (every
+    /// 1, 2, 3, 5, 10 … decades; only decade minor ticks when decades are skipped).
+    pub fn ticks_at_most(&self, max: usize) -> (Vec<(f64, String)>, Vec<f64>) {
         if self.log {
-            self.log_ticks()
+            self.log_ticks(max.max(2))
         } else {
             self.linear_ticks()
         }
     }
 
-    fn log_ticks(&self) -> (Vec<(f64, String)>, Vec<f64>) {
+    fn log_ticks(&self, max: usize) -> (Vec<(f64, String)>, Vec<f64>) {
         let (a, b) = (
             self.lo.log10().ceil() as i32,
             self.hi.log10().floor() as i32,
         );
-        let every = if b - a > 4 { 2 } else { 1 };
+        let every = [1, 2, 3, 5, 10, 20, 50]
+            .into_iter()
+            .find(|e| ((b - a) / e + 1) as usize <= max)
+            .unwrap_or(100);
         let mut major = Vec::new();
         let mut minor = Vec::new();
         for e in (self.lo.log10().floor() as i32)..=(self.hi.log10().ceil() as i32) {
@@ -224,7 +233,7 @@ impl Scale {
             } else if e >= a && e <= b {
                 minor.push(d);
             }
-            for m in 2..10 {
+            for m in (2..10).filter(|_| every <= 2) {
                 let v = m as f64 * d;
                 if v > self.lo && v < self.hi {
                     minor.push(v);
@@ -331,7 +340,9 @@ impl Frame {
             stroke,
         ))?;
         let (major_len, minor_len) = (14.0 * scale, 7.0 * scale);
-        let (xmaj, xmin) = self.x.ticks();
+        // room for a label ~2.6 font sizes wide (x) and 1.5 high (y)
+        let fit = |len: f64, per: f64| (len / (per * tick_px)) as usize;
+        let (xmaj, xmin) = self.x.ticks_at_most(fit(self.right - self.left, 2.6));
         for (v, len) in xmaj
             .iter()
             .map(|t| (t.0, major_len))
@@ -357,7 +368,7 @@ impl Frame {
                 &BLACK,
             )?;
         }
-        let (ymaj, ymin) = self.y.ticks();
+        let (ymaj, ymin) = self.y.ticks_at_most(fit(self.bottom - self.top, 1.5));
         for (v, len) in ymaj
             .iter()
             .map(|t| (t.0, major_len))

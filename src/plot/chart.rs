@@ -147,14 +147,32 @@ impl Panel {
         }
     }
 
+    /// Whether any series has a point drawable on these axes (empty insets are not drawn).
+    pub fn has_data(&self) -> bool {
+        let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
+        self.series.iter().any(|s| {
+            s.x.iter()
+                .zip(&s.y)
+                .any(|(&x, &y)| ok(x, self.x_log) && ok(y, self.y_log))
+        })
+    }
+
     pub fn without_legend(mut self) -> Self {
         self.legend = false;
         self
     }
 
     fn frame(&self, rect: (f64, f64, f64, f64)) -> Frame {
-        let xs = self.series.iter().flat_map(|s| s.x.iter().copied());
-        let ys = self.series.iter().flat_map(|s| s.y.iter().copied());
+        // only points drawable on both axes set the ranges
+        let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
+        let pts: Vec<(f64, f64)> = self
+            .series
+            .iter()
+            .flat_map(|s| s.x.iter().copied().zip(s.y.iter().copied()))
+            .filter(|&(x, y)| ok(x, self.x_log) && ok(y, self.y_log))
+            .collect();
+        let xs = pts.iter().map(|p| p.0);
+        let ys = pts.iter().map(|p| p.1);
         let fallback = |log| Scale {
             lo: if log { 0.1 } else { 0.0 },
             hi: 1.0,
@@ -268,14 +286,15 @@ struct Layout {
     legend: Option<(Bx, usize)>,
 }
 
-fn layout(fig: &Figure, rect: Bx, legend: Option<(f64, f64)>) -> Layout {
+/// `inset_size` is the size of an inset box, fixed by the full plot area so that insets stay
+/// legible when the frame narrows.
+fn layout(fig: &Figure, rect: Bx, legend: Option<(f64, f64)>, inset_size: (f64, f64)) -> Layout {
     let frame = fig.main.frame(rect);
     let mut blocked: Vec<Bx> = Vec::new();
     let mut insets = Vec::new();
-    for inset in &fig.insets {
+    for inset in fig.insets.iter().filter(|i| i.has_data()) {
         // An inset takes the emptiest free corner; its own axes labels need room inside it.
-        let (iw, ih) = (0.46 * (rect.2 - rect.0), 0.46 * (rect.3 - rect.1));
-        let (outer, _) = best_box(&frame, &fig.main, (iw, ih), &blocked, CORNERS);
+        let (outer, _) = best_box(&frame, &fig.main, inset_size, &blocked, CORNERS);
         blocked.push(outer);
         let s = style::INSET_SCALE;
         let inner = (
@@ -304,18 +323,20 @@ pub fn draw<DB: DrawingBackend>(
     let (w, h) = area.dim_in_pixel();
     let rect = (MARGIN.0, MARGIN.1, w as f64 - MARGIN.2, h as f64 - MARGIN.3);
     let size = legend_size(area, &fig.main, 1.0);
-    let mut lay = layout(fig, rect, size);
+    let inset = (0.46 * (rect.2 - rect.0), 0.46 * (rect.3 - rect.1));
+    let mut lay = layout(fig, rect, size, inset);
     let mut legend_box = lay.legend.map(|l| l.0);
     if let (Some(size), Some((_, covered))) = (size, lay.legend)
         && covered > 0
     {
         let right = w as f64 - 8.0 - size.0 - OUTSIDE_GAP;
-        lay = layout(fig, (rect.0, rect.1, right, rect.3), None);
+        lay = layout(fig, (rect.0, rect.1, right, rect.3), None, inset);
         let left = lay.frame.right + OUTSIDE_GAP;
         legend_box = Some((left, rect.1, left + size.0, rect.1 + size.1));
     }
     draw_panel(area, &lay.frame, &fig.main, 1.0, legend_box)?;
-    for ((outer, f), inset) in lay.insets.iter().zip(&fig.insets) {
+    let shown = fig.insets.iter().filter(|i| i.has_data());
+    for ((outer, f), inset) in lay.insets.iter().zip(shown) {
         let r = |v: f64| v.round() as i32;
         area.draw(&Rectangle::new(
             [(r(outer.0), r(outer.1)), (r(outer.2), r(outer.3))],

@@ -1,5 +1,9 @@
 //! `network_<arch>`: the network undeformed (left) and at a large strain (right), segments
-//! coloured by tension (blue compression, grey zero, red tension) with a colour bar.
+//! coloured by tension (blue compression, grey zero, red tension) with a colour bar. Large
+//! networks are drawn through a square window ([`window`]: 16 lattice spacings of the
+//! triangular lattice, 3 rod lengths of Mikado; the FCC slab whole) at the centre of the
+//! undeformed network, the same segments in both states, so that single segments stay
+//! readable; the caption states the window.
 //! Table `view_<arch>`: one row per segment and state: state (undeformed | strained),
 //! gamma, x0, y0, x1, y1 (segment end points, deformed, unwrapped; 3D networks as a slab
 //! projected on the shear plane), tension (f64, the segment's axial force).
@@ -27,6 +31,52 @@ pub struct NetworkView {
     pub arch: String,
     pub states: [State; 2],
     pub t_max: f64,
+    /// Side of the drawn window over the side of the whole network (1: all of it).
+    pub window: (f64, f64),
+}
+
+/// Side of the zoom window of an architecture and its unit (lengths are in lattice spacings,
+/// Mikado in rod lengths); `None`: drawn whole.
+pub fn window(arch: &str) -> Option<(f64, &'static str)> {
+    match arch {
+        "triangular" => Some((16.0, "lattice spacings")),
+        "mikado" => Some((3.0, "rod lengths")),
+        _ => None,
+    }
+}
+
+/// Keep the segments whose undeformed midpoint lies in a centred square of side `w`, in both
+/// states; returns (drawn side, network side) in length units.
+fn zoom(states: &mut [State; 2], w: Option<f64>) -> (f64, f64) {
+    let u = &states[0].segments;
+    let mid = |s: &[f64; 4]| (0.5 * (s[0] + s[2]), 0.5 * (s[1] + s[3]));
+    let (mut xl, mut xh, mut yl, mut yh) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for m in u
+        .iter()
+        .map(mid)
+        .filter(|m| m.0.is_finite() && m.1.is_finite())
+    {
+        (xl, xh, yl, yh) = (xl.min(m.0), xh.max(m.0), yl.min(m.1), yh.max(m.1));
+    }
+    let side = (xh - xl).max(yh - yl);
+    let Some(w) = w.filter(|&w| w < 0.8 * side && states[1].segments.len() == u.len()) else {
+        return (side, side);
+    };
+    let c = (0.5 * (xl + xh), 0.5 * (yl + yh));
+    let keep: Vec<bool> = u
+        .iter()
+        .map(|s| {
+            let m = mid(s);
+            (m.0 - c.0).abs() <= 0.5 * w && (m.1 - c.1).abs() <= 0.5 * w
+        })
+        .collect();
+    for st in states.iter_mut() {
+        let mut k = keep.iter();
+        st.segments.retain(|_| *k.next().expect("same length"));
+        let mut k = keep.iter();
+        st.tension.retain(|_| *k.next().expect("same length"));
+    }
+    (w, side)
 }
 
 /// Read `view_<arch>`.
@@ -43,7 +93,8 @@ pub fn view(t: &TableSet, arch: &str) -> Result<NetworkView> {
             tension: r.f64("tension")?,
         })
     };
-    let states = [state("undeformed")?, state("strained")?];
+    let mut states = [state("undeformed")?, state("strained")?];
+    let window = zoom(&mut states, window(arch).map(|w| w.0));
     let t_max = states
         .iter()
         .flat_map(|s| s.tension.iter())
@@ -53,7 +104,26 @@ pub fn view(t: &TableSet, arch: &str) -> Result<NetworkView> {
         arch: arch.to_string(),
         states,
         t_max: if t_max > 0.0 { t_max } else { 1.0 },
+        window,
     })
+}
+
+/// (x min, x max, y min, y max) of the finite segment end points.
+fn bounds(segments: &[[f64; 4]]) -> [f64; 4] {
+    let mut b = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for s in segments {
+        for (x, y) in [(s[0], s[1]), (s[2], s[3])] {
+            if x.is_finite() && y.is_finite() {
+                b = [b[0].min(x), b[1].max(x), b[2].min(y), b[3].max(y)];
+            }
+        }
+    }
+    b
 }
 
 /// Diverging colour: blue (−1) — light grey (0) — red (+1).
@@ -80,24 +150,18 @@ impl Drawable for NetworkView {
         let (w, h) = (w as f64, h as f64);
         let bar_w = 120.0;
         let panel_w = (w - bar_w) / 2.0;
-        let pts = self
-            .states
-            .iter()
-            .flat_map(|s| s.segments.iter())
-            .flat_map(|s| [(s[0], s[1]), (s[2], s[3])]);
-        let (mut xl, mut xh, mut yl, mut yh) = (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for (x, y) in pts.filter(|p| p.0.is_finite() && p.1.is_finite()) {
-            (xl, xh, yl, yh) = (xl.min(x), xh.max(x), yl.min(y), yh.max(y));
-        }
+        // each state centred in its own panel, one scale for both
+        let boxes: Vec<[f64; 4]> = self.states.iter().map(|s| bounds(&s.segments)).collect();
         let top = 70.0;
-        let scale = ((panel_w - 30.0) / (xh - xl)).min((h - top - 20.0) / (yh - yl));
-        for (k, s) in self.states.iter().enumerate() {
-            let ox = k as f64 * panel_w + 15.0;
+        let scale = boxes
+            .iter()
+            .map(|b| ((panel_w - 30.0) / (b[1] - b[0])).min((h - top - 20.0) / (b[3] - b[2])))
+            .fold(f64::INFINITY, f64::min);
+        // thicker segments when few are drawn (a zoomed window)
+        let width = if self.window.0 < self.window.1 { 4 } else { 3 };
+        for (k, (s, b)) in self.states.iter().zip(&boxes).enumerate() {
+            let [xl, xh, yl, yh] = *b;
+            let ox = k as f64 * panel_w + 15.0 + 0.5 * (panel_w - 30.0 - (xh - xl) * scale);
             let title = if s.gamma == 0.0 {
                 "undeformed".to_string()
             } else {
@@ -106,7 +170,7 @@ impl Drawable for NetworkView {
             draw_rich(
                 area,
                 &title,
-                (ox + 0.5 * (panel_w - 30.0), 35.0),
+                (k as f64 * panel_w + 15.0 + 0.5 * (panel_w - 30.0), 35.0),
                 style::LABEL_PX,
                 0.5,
                 false,
@@ -123,7 +187,7 @@ impl Drawable for NetworkView {
                 let c = tension_color(t / self.t_max);
                 area.draw(&PathElement::new(
                     vec![px(seg[0], seg[1]), px(seg[2], seg[3])],
-                    c.stroke_width(3),
+                    c.stroke_width(width),
                 ))?;
             }
         }
@@ -170,6 +234,16 @@ impl Drawable for NetworkView {
             &BLACK,
         )?;
         Ok(())
+    }
+
+    fn caption_note(&self) -> String {
+        let (w, side) = self.window;
+        match window(&self.arch) {
+            Some((_, unit)) if w < side => format!(
+                "Drawn: the central {w} × {w} {unit} of the undeformed network (about {side:.0} wide), the same segments in both states."
+            ),
+            _ => String::new(),
+        }
     }
 
     fn data(&self) -> Result<polars::prelude::DataFrame> {

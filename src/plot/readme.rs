@@ -112,12 +112,27 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "speed_vs_error",
         "beyond the paper",
-        "Relative error of K vs cost per minimizer with the Pareto front (dashed). Inset: cost vs number of nodes at the tightest tolerance, fitted exponent in the legend.",
+        "Speed report (docs/speed.md): max relative error of K (top) and of σ (bottom) against the reference vs wall time relative to the default setting (same task and repeat), one marker per solver (colour per solver, or per case when there are several), filled without and open with adaptive refinement; bars: min–max over repeats; ringed: the default setting; dotted grey: the reference's cost; dashed: the Pareto front.",
+    ),
+    (
+        "speed_scaling",
+        "beyond the paper",
+        "Wall time per strain step of the default setting vs number of nodes N, per network set (all repeats), with the fitted power law N^p (exponent ± standard error in the legend).",
     ),
 ];
 
-/// The README text.
-pub fn text() -> String {
+/// The extra caption a figure stored in its data file's metadata (empty if none).
+fn caption_note(dir: &Path, stem: &str) -> String {
+    let path = dir.join("data").join(format!("{stem}.parquet"));
+    crate::io::parquet::read(&path)
+        .ok()
+        .and_then(|(_, meta)| meta.get(super::data::CAPTION_NOTE).cloned())
+        .map(|n| format!(" {n}"))
+        .unwrap_or_default()
+}
+
+/// The README text for the figures in `dir`.
+pub fn text(dir: &Path) -> String {
     let mut s = String::from(
         "# Figures\n\nReproductions of the data figures of Licup, Sharma & MacKintosh, *Elastic regimes of sub-isostatic \
          athermal fiber networks*, Phys. Rev. E 93, 012407 (2016), drawn from the tables in `results/`. Each figure is \
@@ -129,7 +144,8 @@ pub fn text() -> String {
             .find(|c| c.0 == *stem)
             .map(|c| (c.1, c.2))
             .unwrap_or(("", ""));
-        s.push_str(&format!("## {stem} — {panel}\n\n![{stem}]({stem}.png)\n\n{caption} ([SVG]({stem}.svg), [data](data/{stem}.parquet))\n\n"));
+        let note = caption_note(dir, stem);
+        s.push_str(&format!("## {stem} — {panel}\n\n![{stem}]({stem}.png)\n\n{caption}{note} ([SVG]({stem}.svg), [data](data/{stem}.parquet))\n\n"));
     }
     s
 }
@@ -137,7 +153,7 @@ pub fn text() -> String {
 /// Write `out_dir/README.md`.
 pub fn write(out_dir: &Path) -> Result<()> {
     let path = out_dir.join("README.md");
-    std::fs::write(&path, text()).with_context(|| format!("writing {}", path.display()))
+    std::fs::write(&path, text(out_dir)).with_context(|| format!("writing {}", path.display()))
 }
 
 #[cfg(test)]
