@@ -50,7 +50,11 @@ fn every_stem_is_drawn_as_png_svg_and_data() {
     let dir = dir_path;
     for stem in STEMS {
         let png = image::open(dir.join(format!("{stem}.png"))).unwrap();
-        assert_eq!((png.width(), png.height()), style::SIZE, "{stem}.png size");
+        // the stacked speed report is taller; every figure is one column wide
+        assert_eq!(png.width(), style::SIZE.0, "{stem}.png width");
+        if !stem.starts_with("speed_") {
+            assert_eq!(png.height(), style::SIZE.1, "{stem}.png height");
+        }
         let texts = svg_texts(&dir.join(format!("{stem}.svg")));
         assert!(
             texts.len() >= 3,
@@ -102,4 +106,31 @@ fn missing_table_or_column_is_named_not_panicked() {
         render("fig4", &TableSet::new(), dir.path()).unwrap_err()
     );
     assert!(e.contains("unknown figure `fig4`"), "{e}");
+}
+
+#[test]
+fn speed_figures_read_the_bench_table_and_name_a_missing_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let tables = fixture::synthetic();
+    for stem in ["speed_vs_error", "speed_scaling"] {
+        render(stem, &tables, dir.path()).unwrap();
+        let (df, _) =
+            fibernet::io::parquet::read(&dir.path().join("data").join(format!("{stem}.parquet")))
+                .unwrap();
+        assert!(df.height() > 0, "{stem} data is empty");
+    }
+    // the skipped FIRE settings are left out and listed in the caption
+    fibernet::plot::readme::write(dir.path()).unwrap();
+    let readme = std::fs::read_to_string(dir.path().join("README.md")).unwrap();
+    assert!(readme.contains("Not plotted: tri_z32"), "{readme}");
+    for (stem, col) in [
+        ("speed_vs_error", "err_k_max"),
+        ("speed_scaling", "cost_per_step_s"),
+    ] {
+        let mut tables = fixture::synthetic();
+        let t = tables.remove("speed_vs_error").unwrap().drop(col).unwrap();
+        tables.insert("speed_vs_error", t);
+        let e = format!("{:#}", render(stem, &tables, dir.path()).unwrap_err());
+        assert!(e.contains(&format!("`{col}`")) && e.contains(stem), "{e}");
+    }
 }

@@ -400,6 +400,26 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_bench_need_makes_the_figure_depend_on_every_bench_task() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline.toml");
+        let tasks = plan(&super::super::validate::load(&path, "ci").unwrap());
+        let bench: Vec<&str> = tasks
+            .iter()
+            .filter(|t| t.stage == "bench")
+            .map(|t| t.name.as_str())
+            .collect();
+        assert!(bench.len() >= 2, "{bench:?}");
+        for fig in ["plot/speed_vs_error", "plot/speed_scaling"] {
+            let t = tasks.iter().find(|t| t.name == fig).unwrap();
+            assert!(
+                bench.iter().all(|b| t.inputs.iter().any(|i| i == b)),
+                "{fig}: {:?}",
+                t.inputs
+            );
+        }
+    }
+
+    #[test]
     fn strain_steps_are_log_spaced_and_reach_gamma_max() {
         let g = strain_steps(1e-3, 1.0, 2);
         assert_eq!(g.len(), 7);

@@ -940,6 +940,26 @@ mod tests {
     const NET: &str = "[profile.x.networks.m]\narch = \"mikado\"\nsize = 10\ndensity = 7.0\nrealizations = 1\nseed = 0\n";
 
     #[test]
+    fn bench_need_requires_a_bench_table_and_stands_alone() {
+        let fig = "[profile.x.figures.s]\nneeds = [{ bench = true }]\n";
+        let err = parse("f.toml", &format!("{NET}{fig}"), "x").unwrap_err();
+        assert_eq!(
+            (err.line, err.key.as_str()),
+            (8, "profile.x.figures.s.needs.bench")
+        );
+        assert!(
+            err.to_string().contains("no [profile.x.bench] table"),
+            "{err}"
+        );
+        let fig = "[profile.x.figures.s]\nneeds = [{ bench = true, network = \"m\" }]\n";
+        let err = parse("f.toml", &format!("{NET}{fig}"), "x").unwrap_err();
+        assert_eq!(
+            (err.line, err.key.as_str()),
+            (8, "profile.x.figures.s.needs")
+        );
+    }
+
+    #[test]
     fn valid_network_parses_and_wrong_target_names_place() {
         let cfg = parse("f.toml", NET, "x").unwrap();
         assert_eq!(cfg.networks["m"].target, Target::Density(7.0));

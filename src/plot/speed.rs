@@ -227,7 +227,7 @@ fn error_panel(
     let (lo, hi) = super::families::extent(ys).unwrap_or((1e-12, 1.0));
     for s in plotted.iter().filter(|s| s.reference) {
         if let Some((m, _, _)) = s.cost() {
-            let label = format!("reference (Newton, tol = {})", number(s.tol));
+            let label = "reference".to_string();
             let first = !p.guides.iter().any(|g| g.label == label);
             p.guides.push(Series::line(
                 if first { label } else { String::new() },
@@ -263,7 +263,7 @@ fn error_panel(
     }
     if plotted.iter().any(|s| s.refine) {
         p.series.push(Series::scatter(
-            "open: refine on",
+            "refine on",
             vec![],
             vec![],
             style::GREY,
