@@ -87,7 +87,7 @@ pub fn fig1a(t: &TableSet) -> Result<Figure> {
             Dash::Solid,
         ));
         inset.series.push(Series::points(
-            format!("L/l_{{c}} = {l}"),
+            format!("L/l_{{c}} = {l:.1}"),
             x,
             y,
             families::l_color(l),

@@ -27,9 +27,9 @@ fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::s
     let arch = o.str("arch")?.first().cloned().unwrap_or_default();
     let l = o.scalar("l_over_lc")?;
     let name = match arch.as_str() {
-        "fcc" => format!("3D lattice, L/l_{{c}} ≈ {l}"),
-        "mikado" => format!("Mikado, L/l_{{c}} ≈ {l}"),
-        _ => format!("L/l_{{c}} = {l}"),
+        "fcc" => format!("3D lattice, L/l_{{c}} ≈ {l:.1}"),
+        "mikado" => format!("Mikado, L/l_{{c}} ≈ {l:.1}"),
+        _ => format!("L/l_{{c}} = {l:.1}"),
     };
     Ok((name, l, set_marker(&arch, l), l_color(l)))
 }

@@ -51,9 +51,9 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
             l_color(l)
         };
         let name = if arch == "mikado" {
-            format!("Mikado, L/l_{{c}} = {l}")
+            format!("Mikado, L/l_{{c}} = {l:.1}")
         } else {
-            format!("L/l_{{c}} = {l}")
+            format!("L/l_{{c}} = {l:.1}")
         };
         let marker = set_marker(&arch, l);
         main.series
