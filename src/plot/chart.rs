@@ -778,6 +778,28 @@ mod tests {
     }
 
     #[test]
+    fn a_line_between_far_points_blocks_the_corners_it_crosses() {
+        let mut p = Panel::new("x", "y", false, false);
+        // one diagonal line from bottom left to top right, only its end points are markers
+        p.series.push(Series::line(
+            "a",
+            vec![0.0, 1.0],
+            vec![0.0, 1.0],
+            style::BLACK,
+            Dash::Solid,
+        ));
+        let f = Frame {
+            right: 400.0,
+            bottom: 400.0,
+            ..frame()
+        };
+        let (bx, covered) = best_box(&f, &p, (60.0, 60.0), &[], CORNERS);
+        assert_eq!(covered, 0, "{bx:?}");
+        // the free corners are top left and bottom right (pixel y grows downwards)
+        assert!((bx.0 < 200.0) == (bx.1 < 200.0), "{bx:?}");
+    }
+
+    #[test]
     fn legend_avoids_the_data() {
         let mut p = Panel::new("x", "y", false, false);
         // data fill the upper half: the legend must go to a lower corner

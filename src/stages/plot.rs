@@ -72,7 +72,8 @@ impl Stage for Plot {
     }
 
     fn version(&self) -> u32 {
-        2
+        // 3: legends off the data, zoomed network views, speed figures
+        3
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
