@@ -268,8 +268,15 @@ impl At<'_> {
                     collapse: None,
                 };
                 let pre = format!("profile.{name}.claims");
-                self.figure(&pre, "claims", &Spanned::new(0..0, raw), nets, protos)?
-                    .needs
+                self.figure(
+                    &pre,
+                    "claims",
+                    &Spanned::new(0..0, raw),
+                    nets,
+                    protos,
+                    false,
+                )?
+                .needs
             }
         };
         let fams = &claims.families;
