@@ -25,8 +25,9 @@ test: build                    ## unit + integration tests, then the ci checks
 bench:                         ## criterion benchmarks
 	$(CARGO) bench
 
-speed-report: build            ## benchmark cases of pipeline.toml's [bench] as a table
-	$(RUN) --stage bench
+speed-report: build            ## the bench stage (speed against error) and its two figures
+	$(RUN) --only speed_vs_error
+	$(RUN) --only speed_scaling
 
 $(STAGES): build               ## one stage and what it needs, e.g. `make sweep PROFILE=ci`
 	$(RUN) --stage $@
