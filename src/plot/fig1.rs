@@ -15,11 +15,21 @@ use super::tables::TableSet;
 
 const K_LABEL: &str = "K";
 const GAMMA: &str = "γ";
+/// K below this fraction of a curve's largest K is zero to rounding (a floppy κ = 0 network
+/// below γ_c): not drawn on the log axis.
+const K_ROUNDING: f64 = 1e-10;
+
+/// The points of (x, k) with k above the rounding floor of the curve.
+fn above_rounding(x: Vec<f64>, k: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
+    let floor = K_ROUNDING * k.iter().copied().fold(0.0, f64::max);
+    x.into_iter().zip(k).filter(|&(_, k)| k > floor).unzip()
+}
 
 /// K vs γ per κ̃ of a set, K divided by `norm`; `open` marks the second set of a comparison.
 fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> Result<Vec<Series>> {
     let mut s = per_kappa(&curves(t, set, "fixed")?, true, |r| {
         let (x, y) = r.xy("gamma", "k")?;
+        let (x, y) = above_rounding(x, y);
         Ok((x, y.into_iter().map(|k| k / norm).collect()))
     })?;
     for series in &mut s {
@@ -33,10 +43,18 @@ fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> R
     Ok(s)
 }
 
-/// Onset points (γ₀, K₀/norm) of a set, in green as in the paper.
+/// Onset points (γ₀, K₀/norm) of a set at κ̃ > 0 (a κ = 0 network has no onset), in green
+/// as in the paper.
 fn onsets(t: &TableSet, set: &str, norm: f64, label: &str) -> Result<Series> {
     let o = observables(t, set, "fixed")?;
-    let (x, k0) = o.xy("gamma_0", "k_0")?;
+    let (x, k0): (Vec<f64>, Vec<f64>) = o
+        .f64("gamma_0")?
+        .into_iter()
+        .zip(o.f64("k_0")?)
+        .zip(o.f64("kappa_tilde")?)
+        .filter(|&(_, kt)| kt > 0.0)
+        .map(|(p, _)| p)
+        .unzip();
     Ok(Series::scatter(
         label,
         x,

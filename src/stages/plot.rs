@@ -72,8 +72,8 @@ impl Stage for Plot {
     }
 
     fn version(&self) -> u32 {
-        // 3: legends off the data, zoomed network views, speed figures
-        3
+        // 4: K at rounding level (floppy κ = 0) and κ = 0 onsets not drawn in fig. 1
+        4
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
