@@ -286,6 +286,9 @@ struct Layout {
     legend: Option<(Bx, usize)>,
 }
 
+/// Inset sizes tried, as fractions of the full inset size, largest first.
+const INSET_SHRINK: [f64; 4] = [1.0, 0.88, 0.78, 0.7];
+
 /// `inset_size` is the size of an inset box, fixed by the full plot area so that insets stay
 /// legible when the frame narrows.
 fn layout(fig: &Figure, rect: Bx, legend: Option<(f64, f64)>, inset_size: (f64, f64)) -> Layout {
@@ -293,8 +296,17 @@ fn layout(fig: &Figure, rect: Bx, legend: Option<(f64, f64)>, inset_size: (f64, 
     let mut blocked: Vec<Bx> = Vec::new();
     let mut insets = Vec::new();
     for inset in fig.insets.iter().filter(|i| i.has_data()) {
-        // An inset takes the emptiest free corner; its own axes labels need room inside it.
-        let (outer, _) = best_box(&frame, &fig.main, inset_size, &blocked, CORNERS);
+        // An inset takes the emptiest free corner at the largest of `INSET_SHRINK` × its size
+        // that covers no data (else the least covering one); its axes labels need room inside.
+        let candidates = INSET_SHRINK.iter().map(|f| {
+            let size = (f * inset_size.0, f * inset_size.1);
+            best_box(&frame, &fig.main, size, &blocked, CORNERS)
+        });
+        let (outer, _) = candidates
+            .clone()
+            .find(|&(_, covered)| covered == 0)
+            .or_else(|| candidates.min_by_key(|&(_, covered)| covered))
+            .expect("INSET_SHRINK is not empty");
         blocked.push(outer);
         let s = style::INSET_SCALE;
         let inner = (

@@ -46,15 +46,8 @@ fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> R
 /// Onset points (γ₀, K₀/norm) of a set at κ̃ > 0 (a κ = 0 network has no onset), in green
 /// as in the paper.
 fn onsets(t: &TableSet, set: &str, norm: f64, label: &str) -> Result<Series> {
-    let o = observables(t, set, "fixed")?;
-    let (x, k0): (Vec<f64>, Vec<f64>) = o
-        .f64("gamma_0")?
-        .into_iter()
-        .zip(o.f64("k_0")?)
-        .zip(o.f64("kappa_tilde")?)
-        .filter(|&(_, kt)| kt > 0.0)
-        .map(|(p, _)| p)
-        .unzip();
+    let o = observables(t, set, "fixed")?.above("kappa_tilde", 0.0)?;
+    let (x, k0) = o.xy("gamma_0", "k_0")?;
     Ok(Series::scatter(
         label,
         x,

@@ -58,7 +58,8 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
             Dash::Dashed,
         ));
     }
-    let o = observables(t, sets::TRI_Z32, "fixed")?;
+    // A κ = 0 network has no onset (its σ₀ is rounding noise).
+    let o = observables(t, sets::TRI_Z32, "fixed")?.above("kappa_tilde", 0.0)?;
     let (g0, s0) = o.xy("gamma_0", "sigma_0")?;
     let (_, t0) = o.xy("gamma_0", "tau_0")?;
     main.series.push(Series::points(

@@ -139,6 +139,12 @@ impl Table {
         self.filter(mask, what)
     }
 
+    /// Rows where `col` is above `value`.
+    pub fn above(&self, col: &str, value: f64) -> Result<Table> {
+        let mask = self.f64(col)?.iter().map(|&y| y > value).collect();
+        self.filter(mask, self.refined(&format!("{col}>{value}")))
+    }
+
     /// Rows where `col` is within a relative 1e-6 of `value` (κ̃ values from floats).
     pub fn near(&self, col: &str, value: f64) -> Result<Table> {
         let mask = self

@@ -72,8 +72,8 @@ impl Stage for Plot {
     }
 
     fn version(&self) -> u32 {
-        // 4: K at rounding level (floppy κ = 0) and κ = 0 onsets not drawn in fig. 1
-        4
+        // 6: insets shrink (to 0.7) rather than cover data; no κ = 0 onsets in fig. 3a
+        6
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
