@@ -35,7 +35,8 @@ impl Stage for GlobalFit {
         "globalfit"
     }
     fn version(&self) -> u32 {
-        2
+        // 3: the γ_c pairs take the family closest in z (tri_z36, not tri_lc15, at z = 3.6)
+        3
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
@@ -259,15 +260,19 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     out
 }
 
-/// γ_c of the first family of `arch` whose mean measured z is within `Z_MATCH` of `z`.
+/// γ_c of the family of `arch` whose measured z is closest to `z` (within `Z_MATCH`) and
+/// that has a γ_c.
 fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, f64)> {
     families(obs)
         .into_iter()
-        .find(|(_, rows)| {
-            rows.first()
-                .is_some_and(|o| o.arch == arch && (o.z - z).abs() <= Z_MATCH)
+        .filter_map(|(set, rows)| {
+            let first = rows.first()?;
+            let dz = (first.z - z).abs();
+            let g = rows.iter().find_map(|o| o.gamma_c)?;
+            (first.arch == arch && dz <= Z_MATCH).then_some((dz, set, g))
         })
-        .and_then(|(set, rows)| rows.iter().find_map(|o| o.gamma_c).map(|g| (set, g)))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, set, g)| (set, g))
 }
 
 /// Relative γ_c differences of the Fig. 1 pairs.
