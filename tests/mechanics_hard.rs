@@ -38,6 +38,9 @@ fn tiny_kappa_converges_and_k_matches_fd() {
     let net = floppy_lattice();
     let mat = Material::new(1.0, 1e-8).unwrap();
     let c = Criterion::default();
+    // γ = 1e-3 ≫ the Euler buckling strain ~ κ/(μℓ²) = 1e-8: the relaxed state carries
+    // buckled fibers and K, a bending-scale number, need not be positive (a strain-controlled
+    // minimum may soften); what must hold is that it is far below affine and exact.
     let gamma = 1e-3;
     let mut u = vec![0.0; 2 * (net.n_nodes() - 1)];
     let r = solve(&net, mat, gamma, &mut u, &c);
@@ -61,7 +64,7 @@ fn tiny_kappa_converges_and_k_matches_fd() {
     };
     let k_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
     assert!(
-        resp.k > 0.0 && resp.k < 1e-3 * affine_modulus(&net, 1.0),
+        resp.k.abs() < 1e-3 * affine_modulus(&net, 1.0),
         "bending-dominated K = {}",
         resp.k
     );
@@ -188,4 +191,29 @@ fn singular_hessian_in_linear_response_is_regularized_not_garbage() {
         // them is amplified by 1/shift, so only finiteness and the residual are asserted.
         assert!(r.tangent.iter().all(|t| t.is_finite()));
     }
+}
+
+#[test]
+fn compressed_lattice_is_indefinite_but_its_convex_stand_in_is_not_and_newton_relaxes_it() {
+    // Uniform 5% normal compression buckles the fibers of a stiff-bending-poor lattice.
+    let net = triangular(8, 8, 0.9, 4);
+    let mat = Material::new(1.0, 1e-5).unwrap();
+    let d = Deformation {
+        gamma: 0.0,
+        eps: -0.05,
+    };
+    let p = FiberProblem::new(&net, mat, d).unwrap();
+    let u = vec![0.0; p.n_dof()];
+    let exact = p.hessian(&u);
+    let convex = p.convex_hessian(&u).unwrap();
+    let mut chol = SparseCholesky::new(exact.symbolic()).unwrap();
+    assert!(chol.factorize(exact.as_ref(), 0.0).is_err(), "compression makes H indefinite");
+    let scale = fibernet::linalg::mean_abs_diag(convex.as_ref());
+    chol.factorize(convex.as_ref(), 1e-12 * scale)
+        .expect("the convex stand-in is positive semi-definite");
+    // From a slightly perturbed start (the straight state is a saddle), Newton converges.
+    let mut x: Vec<f64> = (0..p.n_dof()).map(|i| 1e-4 * ((i * 7919) % 13) as f64 / 13.0).collect();
+    let r = Newton::new().minimize(&p, &mut x, &Criterion::default());
+    assert_eq!(r.status, Status::Converged, "{r:?}");
+    assert!(p.energy(&x) < p.energy(&u), "buckling lowers the energy");
 }

@@ -67,3 +67,26 @@ fn sweep_reaches_gamma_ten() {
     // Stress keeps rising with strain on the stretching-dominated branch.
     assert!(rows.windows(2).all(|w| w[1].sigma > w[0].sigma));
 }
+
+#[test]
+fn mikado_sweep_at_kappa_tilde_1e3_converges_with_finite_k() {
+    // Segment lengths here span 1e-5 … 0.4 L: the gradient's rounding floor and the
+    // ill-conditioned response solve must both be handled (docs/model.md).
+    let net = fibernet::network::generate::generate(
+        &fibernet::network::spec::NetworkSpec {
+            arch: fibernet::network::spec::Architecture::Mikado { w: 3.0 },
+            target: fibernet::network::spec::Target::Z(3.6),
+        },
+        6000,
+    )
+    .unwrap()
+    .network;
+    // κ̃ = κ/(μ l_c²) = 1e-3 with l_c ≈ L/10 at z = 3.6.
+    let mut p = protocol(1e-5, 1e-2, 0.3, 2);
+    p.tol = 1e-8;
+    let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
+    for r in &rows {
+        assert_eq!(r.status, Status::Converged, "γ {}: {:?}", r.gamma, r.status);
+        assert!(r.k.is_finite() && r.k > 0.0, "γ {}: K {}", r.gamma, r.k);
+    }
+}

@@ -1,5 +1,5 @@
 //! Sparse linear algebra: the Cholesky factorization the Newton solver and the linear
-//! response share, and two helpers on symmetric matrices stored as their upper triangle.
+//! response share, and three helpers on symmetric matrices stored as their upper triangle.
 
 pub mod cholesky;
 
@@ -19,6 +19,18 @@ pub fn sym_upper_mul_sub(h: SparseColMatRef<'_, usize, f64>, z: &[f64], out: &mu
             }
         }
     }
+}
+
+/// Frobenius norm of a symmetric H given by its upper triangle.
+pub fn sym_upper_frobenius(h: SparseColMatRef<'_, usize, f64>) -> f64 {
+    let (s, v) = (h.symbolic(), h.val());
+    let mut sum = 0.0;
+    for c in 0..s.ncols() {
+        for k in s.col_ptr()[c]..s.col_ptr()[c + 1] {
+            sum += if s.row_idx()[k] == c { 1.0 } else { 2.0 } * v[k] * v[k];
+        }
+    }
+    sum.sqrt()
 }
 
 /// Mean |H_ii| over all columns (missing diagonal entries count as 0) — the scale that

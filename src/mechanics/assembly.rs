@@ -6,6 +6,7 @@
 //! segment, 2×2 blocks per hinge) gives the node Hessian Bᵀ H_bond B, Hessian-vector products,
 //! and the strain derivatives used by the linear response.
 
+use super::convex::{bend_hessian_convex, stretch_hessian_convex};
 use super::energy::{Block, bend, bend_hessian, dot, stretch, stretch_hessian};
 use super::pattern::for_each_upper;
 use super::problem::{FiberProblem, term_slices};
@@ -29,6 +30,13 @@ fn add<const D: usize>(v: &mut [f64], j: usize, x: &[f64; D]) {
     for (o, a) in v[j * D..j * D + D].iter_mut().zip(x) {
         *o += a;
     }
+}
+
+/// The curvature a Hessian is assembled from: exact, or the PSD stand-in of `convex.rs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Curvature {
+    Exact,
+    Convex,
 }
 
 const NONE: u8 = 0;
@@ -209,6 +217,7 @@ impl FiberProblem<'_> {
     fn bond_blocks<const D: usize>(
         &self,
         x: &[f64],
+        curvature: Curvature,
         mut seg: impl FnMut(usize, &Block<D>),
         mut hinge: impl FnMut(usize, usize, &[Block<D>; 3]),
     ) {
@@ -226,7 +235,13 @@ impl FiberProblem<'_> {
             );
             tr[j * (D + 1)..j * (D + 1) + D].copy_from_slice(&st.t);
             tr[j * (D + 1) + D] = st.inv_r;
-            seg(j, &stretch_hessian(&st, ks));
+            seg(
+                j,
+                &match curvature {
+                    Curvature::Exact => stretch_hessian(&st, ks),
+                    Curvature::Convex => stretch_hessian_convex(&st, ks),
+                },
+            );
         }
         let kappa = self.mat.kappa;
         if kappa > 0.0 {
@@ -236,10 +251,14 @@ impl FiberProblem<'_> {
                 let b = &tr[o * (D + 1)..(o + 1) * (D + 1)];
                 let t1: [f64; D] = a[..D].try_into().unwrap();
                 let t2: [f64; D] = b[..D].try_into().unwrap();
+                let k = kappa * self.hinge_inv_l[h];
                 hinge(
                     i,
                     o,
-                    &bend_hessian(&t1, a[D], &t2, b[D], kappa * self.hinge_inv_l[h]),
+                    &match curvature {
+                        Curvature::Exact => bend_hessian(&t1, a[D], &t2, b[D], k),
+                        Curvature::Convex => bend_hessian_convex(&t1, a[D], &t2, b[D], k),
+                    },
                 );
             }
         }
@@ -259,6 +278,7 @@ impl FiberProblem<'_> {
         let mut yh = vec![0.0; v.len()];
         self.bond_blocks::<D>(
             x,
+            Curvature::Exact,
             |j, h| {
                 let r = mv(h, &load(v, j), false);
                 y[j * D..j * D + D].copy_from_slice(&r);
@@ -292,7 +312,7 @@ impl FiberProblem<'_> {
         out
     }
 
-    fn fill_hessian<const D: usize>(&self, x: &[f64]) -> Vec<f64> {
+    fn fill_hessian<const D: usize>(&self, x: &[f64], curvature: Curvature) -> Vec<f64> {
         let nseg = self.seg_nodes.len();
         // Per-term local node-space matrices are accumulated through the slot map, in the
         // order `HessianPattern::new` used.
@@ -300,6 +320,7 @@ impl FiberProblem<'_> {
         let mut hinge_blocks: Vec<[Block<D>; 3]> = Vec::with_capacity(self.hinge_segs.len());
         self.bond_blocks::<D>(
             x,
+            curvature,
             |j, h| seg_blocks[j] = *h,
             |_, _, hb| hinge_blocks.push(*hb),
         );
@@ -335,7 +356,7 @@ impl FiberProblem<'_> {
     }
 
     /// Values of the upper-triangular Hessian in the order of the cached pattern.
-    pub fn hessian_values(&self, x: &[f64]) -> Vec<f64> {
-        by_dim!(self.fill_hessian(x))
+    pub fn hessian_values(&self, x: &[f64], curvature: Curvature) -> Vec<f64> {
+        by_dim!(self.fill_hessian(x, curvature))
     }
 }

@@ -66,11 +66,16 @@ pub fn stretch<const D: usize>(
 /// ∂²E/∂d² of a stretched segment with k = μ/ℓ: k[t̂t̂ᵀ + (δ/|d|)(I − t̂t̂ᵀ)].
 #[inline(always)]
 pub fn stretch_hessian<const D: usize>(s: &Stretch<D>, k: f64) -> Block<D> {
-    let q = s.delta * s.inv_r;
+    tangent_block(&s.t, k, s.delta * s.inv_r)
+}
+
+/// k[t̂t̂ᵀ + q(I − t̂t̂ᵀ)].
+#[inline(always)]
+pub(super) fn tangent_block<const D: usize>(t: &[f64; D], k: f64, q: f64) -> Block<D> {
     let mut h = [[0.0; D]; D];
     for i in 0..D {
         for j in 0..D {
-            let tt = s.t[i] * s.t[j];
+            let tt = t[i] * t[j];
             h[i][j] = k * (tt + q * ((i == j) as u8 as f64 - tt));
         }
     }

@@ -2,6 +2,7 @@
 //! the exact linear response. Conventions: docs/model.md.
 
 pub mod assembly;
+pub mod convex;
 pub mod deformation;
 pub mod energy;
 pub mod fixtures;

@@ -8,6 +8,7 @@
 use faer::sparse::SparseColMat;
 
 use super::MechanicsError;
+use super::assembly::Curvature;
 use super::deformation::{Deformation, Material, Strain};
 use super::pattern::HessianPattern;
 use crate::minimize::Problem;
@@ -232,7 +233,17 @@ impl Problem for FiberProblem<'_> {
     }
 
     fn hessian(&self, x: &[f64]) -> SparseColMat<usize, f64> {
-        SparseColMat::new(self.pattern.symbolic.clone(), self.hessian_values(x))
+        SparseColMat::new(
+            self.pattern.symbolic.clone(),
+            self.hessian_values(x, Curvature::Exact),
+        )
+    }
+
+    fn convex_hessian(&self, x: &[f64]) -> Option<SparseColMat<usize, f64>> {
+        Some(SparseColMat::new(
+            self.pattern.symbolic.clone(),
+            self.hessian_values(x, Curvature::Convex),
+        ))
     }
 
     fn force_scale(&self, x: &[f64]) -> f64 {

@@ -13,13 +13,18 @@
 //! Hessian is positive semi-definite, so this is H⁺Ξ, not a guess. The status says which
 //! path was taken, and the relative residual |Hz − Ξ|/|Ξ| is returned; if it stays above
 //! 1e-8 (Ξ couples to a zero or negative mode: not a stable minimum) the status is `Failed`
-//! and K is NaN.
+//! and K is NaN. One exception: an unshifted (positive definite) solve whose relative
+//! residual is above 1e-8 only because H is very ill-conditioned (Mikado: segments of
+//! length 1e-5 L give hinge stiffnesses ‖H‖_F ~ 1e11) is accepted when it is backward stable,
+//! |Hz − Ξ| ≤ 1e-12 (‖H‖_F |z| + |Ξ|), and its relaxation is physical,
+//! 0 ≤ ΞᵀH⁻¹Ξ ≤ ∂²E/∂γ² (likewise for ε); a rounding-level pivot that blows z up fails
+//! the second test.
 
 use faer::sparse::SparseColMatRef;
 
 use super::deformation::Strain;
 use super::problem::FiberProblem;
-use crate::linalg::{SparseCholesky, mean_abs_diag, sym_upper_mul_sub};
+use crate::linalg::{SparseCholesky, mean_abs_diag, sym_upper_frobenius, sym_upper_mul_sub};
 use crate::minimize::Problem;
 
 /// How the linear-response solve went.
@@ -70,6 +75,8 @@ pub struct ResponseSolver {
 
 const REFINE_STEPS: usize = 4;
 const RESIDUAL_OK: f64 = 1e-8;
+/// Accepted normwise backward error of an unshifted solve (module doc).
+const BACKWARD_OK: f64 = 1e-12;
 
 impl ResponseSolver {
     pub fn new(p: &FiberProblem) -> Self {
@@ -95,7 +102,13 @@ impl ResponseSolver {
         let (zg, rg) = self.refined_solve(h.as_ref(), &xg, norm(&yg), status);
         let (ze, re) = self.refined_solve(h.as_ref(), &xe, norm(&ye), status);
         let residual = rg.max(re);
-        let status = if status == ResponseStatus::Failed || !(residual <= RESIDUAL_OK) {
+        let accurate = residual <= RESIDUAL_OK
+            || (status == ResponseStatus::Exact
+                && backward_error(h.as_ref(), &zg, &xg) <= BACKWARD_OK
+                && backward_error(h.as_ref(), &ze, &xe) <= BACKWARD_OK
+                && within_affine(dot(&xg, &zg), egg)
+                && within_affine(dot(&xe, &ze), eee));
+        let status = if status == ResponseStatus::Failed || !accurate {
             ResponseStatus::Failed
         } else {
             status
@@ -184,6 +197,18 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
+}
+
+/// Normwise backward error |b − Hz| / (‖H‖_F |z| + |b|) of a solve.
+fn backward_error(h: SparseColMatRef<'_, usize, f64>, z: &[f64], b: &[f64]) -> f64 {
+    let r = norm(&residual(h, z, b));
+    r / (sym_upper_frobenius(h) * norm(z) + norm(b)).max(f64::MIN_POSITIVE)
+}
+
+/// 0 ≤ ΞᵀH⁻¹Ξ ≤ ∂²E/∂γ²: at a stable state the non-affine relaxation lowers the modulus
+/// without making it negative (the Hessian of E in (u, γ) is positive semi-definite).
+fn within_affine(relaxation: f64, affine: f64) -> bool {
+    relaxation >= 0.0 && relaxation <= affine * (1.0 + 1e-6)
 }
 
 /// b − H z for H stored as its upper triangle.

@@ -6,6 +6,7 @@ pub mod fire;
 pub mod lbfgs;
 pub mod newton;
 pub mod problem;
+mod saddle;
 pub mod status;
 
 pub use criterion::Criterion;

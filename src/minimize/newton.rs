@@ -1,7 +1,11 @@
 //! Damped Newton with a Levenberg–Marquardt shift, on the sparse Cholesky of `linalg`.
 //!
-//! Each iteration factorizes H + λI (λ = 0 while H is positive definite; compressed, buckling
-//! states with indefinite H get the shift that makes it definite, a descent direction). The
+//! Each iteration factorizes H + λI (λ = 0 while H is positive definite). Where H is
+//! indefinite (compressed, buckling states) the iteration switches to the problem's convex
+//! stand-in (`Problem::convex_hessian`, a projected Newton step) and raises λ only if that
+//! does not factorize either; either way the step is a descent direction. A state such
+//! steps bring below the tolerance is checked for negative curvature and, at a saddle,
+//! moved off it (`saddle.rs`) before the run goes on. The
 //! step p = −(H + λI)⁻¹ g is taken with a backtracking Armijo line search; where
 //! energy differences are below rounding (ΔE ≤ 1e-13 |E|) a step is accepted when it does not
 //! raise E beyond that and lowers |g|.
@@ -14,8 +18,8 @@
 //! stopped improving (a rounding floor above the tolerance), never reporting an unconverged
 //! state as converged.
 
-use super::{Criterion, Minimizer, Problem, Report, Status};
-use crate::linalg::{CholeskyError, SparseCholesky, mean_abs_diag};
+use super::{Criterion, Minimizer, Problem, Report, Status, saddle};
+use crate::linalg::{CholeskyError, SparseCholesky, mean_abs_diag, sym_upper_mul_sub};
 use faer::sparse::SparseColMatRef;
 
 /// Newton–LM minimizer; keeps the symbolic factorization between calls on one pattern.
@@ -35,6 +39,10 @@ const ROUNDING_REL: f64 = 1e-13;
 /// Stalled after this many iterations without progress (neither the residual dropped by 10%
 /// nor the energy beyond rounding): the rounding floor of the gradient has been reached.
 const STAGNATION_ITERS: usize = 20;
+/// Saddle escapes per `minimize`; a saddle left after them ends the run as `Stalled`.
+const MAX_ESCAPES: usize = 10;
+/// Relative shift of the convex stand-in in the saddle test (its floppy modes).
+const CONVEX_SHIFT_REL: f64 = 1e-12;
 
 /// The relative LM shift and its growth factor ν.
 struct Damping {
@@ -91,6 +99,47 @@ impl Newton {
     }
 }
 
+impl Newton {
+    /// A direction of negative curvature at x, if H is not positive definite there and the
+    /// convex stand-in factorizes (saddle.rs).
+    fn saddle_direction(
+        &mut self,
+        p: &dyn Problem,
+        x: &[f64],
+        g: &[f64],
+    ) -> Option<(Vec<f64>, f64)> {
+        let h = p.hessian(x);
+        if self.factorize(h.as_ref(), 0.0).is_ok() {
+            return None;
+        }
+        let hc = p.convex_hessian(x)?;
+        let scale = mean_abs_diag(hc.as_ref()).max(f64::MIN_POSITIVE);
+        self.factorize(hc.as_ref(), CONVEX_SHIFT_REL * scale).ok()?;
+        let chol = self.chol.as_ref().expect("factorized above");
+        saddle::negative_curvature(h.as_ref(), hc.as_ref(), chol, g)
+    }
+
+    /// Solves (m + shift·I) p = −g with the current factorization, plus one step of
+    /// iterative refinement: the Hessians of Mikado networks (segment lengths spanning 10⁴)
+    /// are ill-conditioned enough that a plain Cholesky solve loses the digits the last
+    /// Newton steps need.
+    fn solve_refined(
+        &self,
+        m: SparseColMatRef<'_, usize, f64>,
+        shift: f64,
+        g: &[f64],
+        p: &mut [f64],
+    ) {
+        let chol = self.chol.as_ref().expect("factorized before solving");
+        p.iter_mut().zip(g).for_each(|(s, gi)| *s = -gi);
+        chol.solve_in_place(p);
+        let mut r: Vec<f64> = g.iter().zip(p.iter()).map(|(gi, pi)| -gi - shift * pi).collect();
+        sym_upper_mul_sub(m, p, &mut r);
+        chol.solve_in_place(&mut r);
+        p.iter_mut().zip(&r).for_each(|(pi, ri)| *pi += ri);
+    }
+}
+
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
@@ -119,6 +168,7 @@ impl Minimizer for Newton {
         };
         let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
         let (mut trial, mut g_trial, mut step) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut last_convex, mut escapes) = (false, 0usize);
         loop {
             let gn = norm(&g);
             rep.energy = e;
@@ -128,8 +178,32 @@ impl Minimizer for Newton {
                 return rep;
             }
             if rep.residual <= c.tol {
-                rep.status = Status::Converged;
-                return rep;
+                // A state reached by convex steps may be a saddle: escape it (saddle.rs).
+                let Some(dir) = last_convex.then(|| self.saddle_direction(p, x, &g)).flatten()
+                else {
+                    rep.status = Status::Converged;
+                    return rep;
+                };
+                rep.hessian_evals += 2;
+                rep.linear_solves += 1;
+                last_convex = false;
+                escapes += 1;
+                let descended = (escapes <= MAX_ESCAPES)
+                    .then(|| {
+                        let d = (dir.0.as_slice(), dir.1);
+                        saddle::descend(p, x, &mut g, e, d, ROUNDING_REL, &mut rep.grad_evals)
+                    })
+                    .flatten();
+                match descended {
+                    Some(et) => {
+                        e = et;
+                        continue;
+                    }
+                    None => {
+                        rep.status = Status::Stalled;
+                        return rep;
+                    }
+                }
             }
             // Progress is a 10% lower residual or a lower energy beyond rounding.
             let progress = rep.residual < 0.9 * best || e < best_e - ROUNDING_REL * best_e.abs();
@@ -148,28 +222,38 @@ impl Minimizer for Newton {
             let h = p.hessian(x);
             rep.hessian_evals += 1;
             let scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
+            // The problem's convex stand-in, once the Hessian proves indefinite.
+            let mut convex = None;
             let mut accepted = false;
             while !accepted {
-                // Raise λ until H + λI factorizes.
+                // Raise λ until H + λI factorizes (H: the Hessian or, once that fails, its
+                // convex stand-in).
                 loop {
                     if damp.lambda > LAMBDA_MAX_REL {
                         rep.status = Status::Stalled;
                         return rep;
                     }
-                    match self.factorize(h.as_ref(), damp.lambda * scale) {
+                    let m = convex.as_ref().unwrap_or(&h);
+                    match self.factorize(m.as_ref(), damp.lambda * scale) {
                         Ok(()) => break,
-                        Err(CholeskyError::NotPositiveDefinite { .. }) => damp.raise(),
+                        Err(CholeskyError::NotPositiveDefinite { .. }) => {
+                            if convex.is_none()
+                                && let Some(c) = p.convex_hessian(x)
+                            {
+                                convex = Some(c);
+                                rep.hessian_evals += 1;
+                            } else {
+                                damp.raise();
+                            }
+                        }
                         Err(_) => {
                             rep.status = Status::Stalled;
                             return rep;
                         }
                     }
                 }
-                step.iter_mut().zip(&g).for_each(|(s, gi)| *s = -gi);
-                self.chol
-                    .as_ref()
-                    .expect("factorized above")
-                    .solve_in_place(&mut step);
+                let m = convex.as_ref().unwrap_or(&h);
+                self.solve_refined(m.as_ref(), damp.lambda * scale, &g, &mut step);
                 rep.linear_solves += 1;
                 let slope: f64 = step.iter().zip(&g).map(|(s, gi)| s * gi).sum();
                 // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
@@ -204,6 +288,7 @@ impl Minimizer for Newton {
                     damp.raise();
                 }
             }
+            last_convex = convex.is_some();
         }
     }
 }

@@ -17,6 +17,12 @@ pub trait Problem: Sync {
     /// with a sparsity pattern that does not depend on `x`.
     fn hessian(&self, x: &[f64]) -> SparseColMat<usize, f64>;
 
+    /// A positive semi-definite approximation of the Hessian on the same pattern, for steps
+    /// where the Hessian is indefinite (projected Newton); `None` if the problem has none.
+    fn convex_hessian(&self, _x: &[f64]) -> Option<SparseColMat<usize, f64>> {
+        None
+    }
+
     /// The force scale the convergence test compares the residual against
     /// (see `Criterion`). Must be positive or zero.
     fn force_scale(&self, x: &[f64]) -> f64;

@@ -17,7 +17,7 @@ impl Stage for Linear {
     }
 
     fn version(&self) -> u32 {
-        1
+        2
     }
 
     fn tidy_table(&self) -> Option<&str> {

@@ -2,6 +2,7 @@
 //! the linear response (exact moduli and the tangents du/dγ, du/dε for the next warm start).
 
 use anyhow::Result;
+use crate::linalg::sym_upper_frobenius;
 
 use super::protocol::{SolverKind, SweepProtocol};
 use crate::mechanics::response::{Response, ResponseSolver, ResponseStatus};
@@ -114,14 +115,16 @@ impl<'a> Relaxer<'a> {
 
     /// The criterion of one relaxation at (γ, ε) from `u`. Its absolute floor makes the
     /// test |g| ≤ max(tol · force_scale, g_round) with the rounding level of the gradient
-    /// g_round = ROUNDING · ε_mach · μ · s · √n_dof, s = |γ| + |ε| + max|u| the size of the
-    /// displacements the segment vectors carry: below g_round no solver can lower |g|
-    /// (a floppy κ = 0 state relaxing to zero energy, or a requested tolerance finer than
-    /// machine precision at κ̃ ~ 1e-8). Above it the test is the shared `Criterion`.
+    /// g_round = ROUNDING · ε_mach · s · ‖H(u)‖_F: s = |γ| + |ε| + max|u| is the size of the
+    /// displacements the segment vectors carry, whose rounding (~ ε_mach s per coordinate)
+    /// the Hessian maps onto the node forces. Below g_round no solver can lower |g| (a floppy
+    /// κ = 0 state relaxing to zero energy, a tolerance finer than machine precision at
+    /// κ̃ ~ 1e-8, or the stiff short segments and hinges of a Mikado network, ℓ_j down to
+    /// 1e-5 L). Above it the test is the shared `Criterion`.
     fn criterion_for(&self, gamma: f64, eps: f64, u: &[f64]) -> Criterion {
         let s = gamma.abs() + eps.abs() + u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let g_round =
-            ROUNDING * f64::EPSILON * self.problem.material().mu * s * (u.len() as f64).sqrt();
+        let h = self.problem.hessian(u);
+        let g_round = ROUNDING * f64::EPSILON * s * sym_upper_frobenius(h.as_ref());
         Criterion {
             abs_floor: self.criterion.abs_floor.max(g_round / self.criterion.tol),
             ..self.criterion
