@@ -1,7 +1,8 @@
 //! Fig. 1: stiffening curves K(γ) (Eq. 4: K = dσ/dγ) and the linear modulus G(κ̃).
-//! (a) 2D lattice L/l_c = 3 and 9, κ = 0 dashed, onset γ₀ marked; inset G vs κ̃ with slopes 1
-//! and 0. (b) 2D Mikado (L/l_c = 11) vs 2D lattice (L/l_c = 6), K/ρ̃. (c) 3D FCC vs 2D lattice
-//! at z = 3.2, K/ρ̃; inset G/ρ̃ vs κ/(μ l_c²) with the measured l_c of each.
+//! (a) 2D lattice L/l_c = 3 and 9, κ = 0 dashed, onset γ₀ marked; its inset (own stem
+//! `fig1a_inset`, so that it never covers data) G vs κ̃ with slopes 1 and 0. (b) 2D Mikado
+//! (L/l_c = 11) vs 2D lattice (L/l_c = 6), K/ρ̃. (c) 3D FCC vs 2D lattice at z = 3.2, K/ρ̃; its
+//! inset (`fig1c_inset`) G/ρ̃ vs κ/(μ l_c²) with the measured l_c of each.
 
 use anyhow::Result;
 
@@ -74,41 +75,58 @@ pub fn fig1a(t: &TableSet) -> Result<Figure> {
         .push(legend_entry("z = 3.2", Marker::Circle, true));
     main.guides
         .push(legend_entry("z = 3.8", Marker::Circle, false));
-    let mut inset = Panel::new("~{κ}", "G", true, true).without_legend();
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
+}
+
+/// Inset of Fig. 1(a): G vs κ̃ of L/l_c = 3 and 9, with slope 1 (dashed) through the smallest
+/// κ̃ and slope 0 (solid) at the largest G of each.
+pub fn fig1a_inset(t: &TableSet) -> Result<Figure> {
+    let mut main = Panel::new("~{κ}", "G", true, true);
     for set in [sets::TRI_Z32, sets::TRI_Z38] {
         let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
         let (x, y) = lin.xy("kappa_tilde", "g")?;
         let l = lin.scalar("l_over_lc")?;
+        let color = families::l_color(l);
         let (x0, x1) = families::extent(x.iter().copied()).unwrap_or((1e-6, 1e-1));
         let g_max = y.iter().copied().fold(f64::NAN, f64::max);
-        inset.guides.push(power_guide(
-            "",
-            y[0] / x[0],
-            1.0,
-            x0,
-            x1,
-            Dash::Dashed,
-            style::GREY,
-        ));
-        inset.guides.push(Series::line(
+        main.guides
+            .push(power_guide("", y[0] / x[0], 1.0, x0, x1, Dash::Dashed, color));
+        main.guides.push(Series::line(
             "",
             vec![x0, x1],
             vec![g_max, g_max],
-            style::GREY,
+            color,
             Dash::Solid,
         ));
-        inset.series.push(Series::points(
+        main.series.push(Series::scatter(
             format!("L/l_{{c}} = {l:.1}"),
             x,
             y,
-            families::l_color(l),
-            Marker::Circle,
-            Dash::Solid,
+            color,
+            families::set_marker("triangular", l),
+            true,
         ));
     }
+    main.guides.push(Series::line(
+        "G ∼ ~{κ}",
+        vec![],
+        vec![],
+        style::GREY,
+        Dash::Dashed,
+    ));
+    main.guides.push(Series::line(
+        "G ∼ ~{κ}^{0}",
+        vec![],
+        vec![],
+        style::GREY,
+        Dash::Solid,
+    ));
     Ok(Figure {
         main,
-        insets: vec![inset],
+        insets: vec![],
     })
 }
 
@@ -142,8 +160,20 @@ pub fn fig1c(t: &TableSet) -> Result<Figure> {
         (sets::FCC, "3D FCC, z = 3.2"),
         (sets::TRI_Z32, "2D lattice, z = 3.2"),
     )?;
-    let mut inset = Panel::new("κ/μl_{c}^{2}", "G/~{ρ}", true, true).without_legend();
-    for (i, set) in [sets::FCC, sets::TRI_Z32].into_iter().enumerate() {
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
+}
+
+/// Inset of Fig. 1(c): G/ρ̃ vs κ/(μ l_c²) with the measured l_c of the 3D (filled) and 2D
+/// (open) lattice.
+pub fn fig1c_inset(t: &TableSet) -> Result<Figure> {
+    let mut main = Panel::new("κ/μl_{c}^{2}", "G/~{ρ}", true, true);
+    for (i, (set, name)) in [(sets::FCC, "3D FCC"), (sets::TRI_Z32, "2D lattice")]
+        .into_iter()
+        .enumerate()
+    {
         let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
         let (kappa, g, lc, rho) = (
             lin.f64("kappa")?,
@@ -151,16 +181,23 @@ pub fn fig1c(t: &TableSet) -> Result<Figure> {
             lin.f64("l_c")?,
             lin.f64("rho_tilde")?,
         );
-        let mut pts: Vec<(f64, f64)> = (0..kappa.len())
+        let (x, y) = (0..kappa.len())
             .map(|j| (kappa[j] / (lc[j] * lc[j]), g[j] / rho[j]))
-            .collect();
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let (x, y) = pts.into_iter().unzip();
-        let s = Series::points("", x, y, style::categorical(i), Marker::Circle, Dash::Solid);
-        inset.series.push(if i == 0 { s } else { s.open() });
+            .unzip();
+        // l_c in units of the lattice spacing ℓ₀, mean over realizations
+        let l_c = lc.iter().sum::<f64>() / lc.len() as f64;
+        let label = format!("{name}, l_{{c}} = {l_c:.2}ℓ_{{0}}");
+        main.series.push(Series::scatter(
+            label,
+            x,
+            y,
+            style::categorical(i),
+            Marker::Circle,
+            i == 0,
+        ));
     }
     Ok(Figure {
         main,
-        insets: vec![inset],
+        insets: vec![],
     })
 }

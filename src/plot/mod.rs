@@ -37,8 +37,10 @@ pub use tables::{Table, TableSet};
 /// Every figure stem, in the order of figures/README.md.
 pub const STEMS: &[&str] = &[
     "fig1a",
+    "fig1a_inset",
     "fig1b",
     "fig1c",
+    "fig1c_inset",
     "fig2a",
     "fig2b",
     "fig3a",
@@ -111,8 +113,10 @@ impl Drawable for chart::Stacked {
 fn chart_of(stem: &str, t: &TableSet) -> Result<chart::Figure> {
     match stem {
         "fig1a" => fig1::fig1a(t),
+        "fig1a_inset" => fig1::fig1a_inset(t),
         "fig1b" => fig1::fig1b(t),
         "fig1c" => fig1::fig1c(t),
+        "fig1c_inset" => fig1::fig1c_inset(t),
         "fig2a" => fig2::fig2a(t),
         "fig2b" => fig2::fig2b(t),
         "fig3a" => fig3::fig3a(t),
