@@ -5,6 +5,7 @@
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
+use super::fig8::chi_with_ends;
 use super::families::{
     curves, kappa_label, l_color, legend_entry, observables, per_kappa, set_marker,
 };
@@ -39,12 +40,19 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
         let o = observables(t, set, "fixed")?
             .near("kappa_tilde", kt)?
             .nonempty()?;
-        let (g, chi, l) = (o.scalar("g")?, o.scalar("chi")?, o.scalar("l_over_lc")?);
+        let (g, l, gamma_c) = (o.scalar("g")?, o.scalar("l_over_lc")?, o.scalar("gamma_c")?);
         let arch = o.str("arch")?.first().cloned().unwrap_or_default();
         let c = curves(t, set, "fixed")?.near("kappa_tilde", kt)?;
         let (s, k) = c.xy("sigma", "k")?;
         let (_, tau) = c.xy("sigma", "tau")?;
-        let hyp = tau.iter().map(|tau| g + chi * tau.abs()).collect();
+        let (_, gamma) = c.xy("sigma", "gamma")?;
+        // Eq. 17 in its window γ ≤ γ_c (χ as the claims fit it; none: no open symbols)
+        let chi = chi_with_ends(t, set, kt)?.unwrap_or(f64::NAN);
+        let hyp = tau
+            .iter()
+            .zip(&gamma)
+            .map(|(tau, &gm)| if gm <= gamma_c { g + chi * tau.abs() } else { f64::NAN })
+            .collect();
         let color = if arch == "mikado" {
             style::BLACK
         } else {
@@ -94,9 +102,11 @@ pub fn fig9b(t: &TableSet) -> Result<Figure> {
     let mut free = per_kappa(&curves(t, sets::TRI_Z32, "free")?, false, |r| {
         r.xy("sigma", "k")
     })?;
+    // open circles: the κ̃ markers (× +) have no open form
     for s in &mut free {
         s.label.clear();
         s.filled = false;
+        s.marker = Some(Marker::Circle);
         s.line = Some(Dash::Dotted);
     }
     main.series.extend(free);
