@@ -40,15 +40,15 @@ pub fn l_color(l: f64) -> RGBColor {
     style::viridis(0.85 * ((l / 2.0).log10() / 1.0).clamp(0.0, 1.0))
 }
 
-/// Marker of a set, as in the caption of Fig. 6: ○ △ ◇ □ for L/l_c = 3, 6, 9, 15, × FCC,
-/// + Mikado.
+/// Marker of a set, in the order of the caption of Fig. 6 (○ △ ◇ □ for increasing L/l_c),
+/// by the measured L/l_c of fibernet's 2D lattices (≈ 4, 9, 15, 19); × FCC, + Mikado.
 pub fn set_marker(arch: &str, l: f64) -> Marker {
     match arch {
         "fcc" => Marker::Cross,
         "mikado" => Marker::Plus,
-        _ if l < 4.5 => Marker::Circle,
-        _ if l < 7.5 => Marker::TriangleUp,
-        _ if l < 12.0 => Marker::Diamond,
+        _ if l < 6.0 => Marker::Circle,
+        _ if l < 12.0 => Marker::TriangleUp,
+        _ if l < 17.0 => Marker::Diamond,
         _ => Marker::Square,
     }
 }

@@ -32,7 +32,7 @@ pub fn fig10(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("γ", "K/G", true, false);
     let (x, y) = k_over_g(t, sets::TRI_Z38, "fixed", kt)?;
     main.series.push(Series::points(
-        "z = 3.8",
+        format!("z = 3.8, {}", kappa_label(kt)),
         x,
         y,
         l_color(9.0),
@@ -63,7 +63,7 @@ pub fn fig10(t: &TableSet) -> Result<Figure> {
     let (x0, x1) = super::families::extent(main.series.iter().flat_map(|s| s.x.iter().copied()))
         .unwrap_or((1e-3, 1.0));
     main.guides.push(Series::line(
-        kappa_label(kt),
+        "K = G",
         vec![x0, x1],
         vec![1.0, 1.0],
         style::GREY,

@@ -6,29 +6,44 @@
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
+use crate::analysis::collapse::RIGID_FLOOR;
 use super::families::{l_color, power_guide, set_marker};
 use super::style::{self, Dash};
 use super::tables::{TableSet, fit_value};
 
-/// Points (x(L/l_c, κ̃), G/G_aff), one series per set.
+/// Points (x(L/l_c, κ̃), G/G_aff), one series per set. A floppy network (a realization with
+/// any G/G_aff below the analysis' `RIGID_FLOOR`: G is zero to rounding, at every κ̃) is left
+/// out, and a set of floppy networks only too.
 fn collapse(t: &TableSet, x_label: &str, x_of: impl Fn(f64, f64) -> f64) -> Result<Panel> {
     let lin = t.table("linear")?.nonempty()?;
     let mut p = Panel::new(x_label, "G/G_{aff}", true, true);
     for set in lin.distinct_str("set")? {
         let r = lin.eq("set", &set)?;
-        let (l, kt, g, ga) = (
+        let (l, kt, g, ga, real) = (
             r.f64("l_over_lc")?,
             r.f64("kappa_tilde")?,
             r.f64("g")?,
             r.f64("g_aff")?,
+            r.f64("realization")?,
         );
         let arch = r.str("arch")?.first().cloned().unwrap_or_default();
+        let floppy: Vec<f64> = (0..l.len())
+            .filter(|&i| !(g[i] / ga[i] >= RIGID_FLOOR))
+            .map(|i| real[i])
+            .collect();
         let mut pts: Vec<(f64, f64)> = (0..l.len())
+            .filter(|&i| !floppy.contains(&real[i]))
             .map(|i| (x_of(l[i], kt[i]), g[i] / ga[i]))
             .collect();
+        if pts.is_empty() {
+            continue;
+        }
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let (x, y) = pts.into_iter().unzip();
-        let label = format!("{arch}, L/l_{{c}} = {:.1}", l[0]);
+        let label = match arch.as_str() {
+            "triangular" => format!("L/l_{{c}} = {:.1}", l[0]),
+            _ => format!("{arch}, L/l_{{c}} = {:.1}", l[0]),
+        };
         p.series.push(Series::scatter(
             label,
             x,

@@ -81,24 +81,20 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
     let mut inset = Panel::new("~{κ}", "σ_{0},  −τ_{0}", true, true);
     let (kt, s0) = o.xy("kappa_tilde", "sigma_0")?;
     let (_, t0) = o.xy("kappa_tilde", "tau_0")?;
-    inset.series.push(Series::points(
-        "σ_{0}",
-        kt.clone(),
-        s0,
-        style::BLACK,
-        Marker::Circle,
-        Dash::Solid,
-    ));
+    // σ₀ = −τ₀ at the crossing rule's onset: small filled circles inside the open squares
     inset.series.push(
         Series::points(
             "−τ_{0}",
-            kt,
+            kt.clone(),
             neg(t0),
             style::BLACK,
             Marker::Square,
             Dash::Dashed,
         )
         .open(),
+    );
+    inset.series.push(
+        Series::points("σ_{0}", kt, s0, style::BLACK, Marker::Circle, Dash::Solid).sized(0.6),
     );
     Ok(Figure {
         main,
@@ -111,7 +107,8 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("σ", "K", true, true);
     main.series
         .extend(per_kappa(&c, false, |r| r.xy("sigma", "k"))?);
-    let o = observables(t, sets::TRI_Z32, "fixed")?;
+    // A κ = 0 network has no onset (its σ₀, K₀ are rounding noise).
+    let o = observables(t, sets::TRI_Z32, "fixed")?.above("kappa_tilde", 0.0)?;
     let (s0, k0) = o.xy("sigma_0", "k_0")?;
     main.series.push(Series::scatter(
         "(σ_{0}, K_{0})",
@@ -121,15 +118,19 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
         Marker::Diamond,
         true,
     ));
-    // σ^α from the onset of the most floppy network, σ^{1/2} through the end of the stiffest.
+    // σ^α from the onset of the most floppy network with a measured α, σ^{1/2} through the
+    // end of the stiffest.
     let (kt, alpha, s0, k0) = (
         o.f64("kappa_tilde")?,
         o.f64("alpha")?,
         o.f64("sigma_0")?,
         o.f64("k_0")?,
     );
-    if let Some(i) = (0..kt.len()).min_by(|&a, &b| kt[a].total_cmp(&kt[b])) {
-        if alpha[i].is_finite() && s0[i] > 0.0 {
+    if let Some(i) = (0..kt.len())
+        .filter(|&i| alpha[i].is_finite())
+        .min_by(|&a, &b| kt[a].total_cmp(&kt[b]))
+    {
+        if s0[i] > 0.0 {
             main.guides.push(power_guide(
                 &format!("σ^{{α}}, α = {:.2}", alpha[i]),
                 k0[i] / s0[i].powf(alpha[i]),

@@ -12,11 +12,12 @@ use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::{TableSet, fit_value};
 
+/// In order of measured L/l_c (≈ 4, 9, 15, 19), then the 3D lattice and Mikado.
 const ALL: [&str; 6] = [
     sets::TRI_Z32,
     sets::TRI_Z36,
-    sets::TRI_Z38,
     sets::TRI_LC15,
+    sets::TRI_Z38,
     sets::FCC,
     sets::MIKADO,
 ];
@@ -37,8 +38,9 @@ fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::s
 pub fn fig6a(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("L/l_{c}", "γ_{0}", true, true);
     let (mut x, mut y) = (vec![], vec![]);
+    // the floppy limit is the smallest κ̃ > 0 (a κ = 0 network has no onset)
     for set in sets::LATTICES {
-        let o = observables(t, set, "fixed")?;
+        let o = observables(t, set, "fixed")?.above("kappa_tilde", 0.0)?;
         let (kt, g0) = o.xy("kappa_tilde", "gamma_0")?;
         if !kt.is_empty() {
             x.push(o.scalar("l_over_lc")?);
@@ -86,18 +88,26 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("~{κ}", "γ_{0}", true, true);
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
-        let (kt, g0) = observables(t, set, "fixed")?.xy("kappa_tilde", "gamma_0")?;
+        let (kt, g0) = observables(t, set, "fixed")?
+            .above("kappa_tilde", 0.0)?
+            .xy("kappa_tilde", "gamma_0")?;
         let (gg, b) = onset_law(t, set)?;
-        let fit: Vec<f64> = kt.iter().map(|k| gg + b * k).collect();
-        main.guides
-            .push(Series::line("", kt.clone(), fit, color, Dash::Dashed));
+        // γ_g + Bκ̃ sampled densely: a straight line would cut the curve's knee on log axes
+        if let Some((k0, k1)) = super::families::extent(kt.iter().copied()) {
+            let ks: Vec<f64> = (0..=40)
+                .map(|i| k0 * (k1 / k0).powf(i as f64 / 40.0))
+                .collect();
+            let fit = ks.iter().map(|k| gg + b * k).collect();
+            main.guides
+                .push(Series::line("", ks, fit, color, Dash::Dashed));
+        }
         main.series.push(Series::scatter(
             name,
             kt,
             g0,
             color,
             marker,
-            marker != Marker::Circle,
+            false,
         ));
     }
     main.guides.push(Series::line(
@@ -132,7 +142,7 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
             y,
             color,
             marker,
-            marker != Marker::Circle,
+            false,
         ));
     }
     if hi > 0.0 {

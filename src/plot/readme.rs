@@ -11,8 +11,13 @@ use super::STEMS;
 pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "fig1a",
-        "Fig. 1(a) and inset",
-        "Stiffness K vs shear strain γ of the 2D lattice, L/l_c = 3 (z = 3.2, filled) and L/l_c = 9 (z = 3.8, open), one colour per κ̃; κ = 0 dashed; green diamonds: onset (γ₀, K₀). Inset: linear modulus G vs κ̃ with slope 1 (dashed) and slope 0 (solid).",
+        "Fig. 1(a)",
+        "Stiffness K vs shear strain γ of the 2D lattice, L/l_c = 3 (z = 3.2, filled) and L/l_c = 9 (z = 3.8, open), one colour per κ̃; κ = 0 dashed; green diamonds: onset (γ₀, K₀). The inset is `fig1a_inset`. (L/l_c are the paper's nominal values; the measured ones are about 4 and 19.)",
+    ),
+    (
+        "fig1a_inset",
+        "Fig. 1(a), inset",
+        "Linear modulus G vs κ̃ of the 2D lattice, L/l_c = 3 (z = 3.2) and 9 (z = 3.8), all realizations, with G ∼ κ̃ (dashed, through the smallest κ̃) and G ∼ κ̃⁰ (solid, at the largest G) per network, in its colour.",
     ),
     (
         "fig1b",
@@ -21,28 +26,33 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     ),
     (
         "fig1c",
-        "Fig. 1(c) and inset",
-        "K/ρ̃ vs γ: 3D FCC lattice (filled) against the 2D lattice (open), both z = 3.2. Inset: G/ρ̃ vs κ/(μ l_c²) with the measured l_c of each network.",
+        "Fig. 1(c)",
+        "K/ρ̃ vs γ: 3D FCC lattice (filled) against the 2D lattice (open), both z = 3.2. The inset is `fig1c_inset`.",
+    ),
+    (
+        "fig1c_inset",
+        "Fig. 1(c), inset",
+        "Linear modulus G/ρ̃ vs κ/(μ l_c²) of the 3D FCC (filled) and 2D (open) lattice at z = 3.2, all realizations, each with its measured l_c (mean over realizations in the legend, in lattice spacings ℓ₀).",
     ),
     (
         "fig2a",
         "Fig. 2(a)",
-        "G/G_aff vs L/λ_NA, λ_NA = l_c (l_c/l_b)^ζ, all sets; dashed: slope 2/ζ.",
+        "G/G_aff vs L/λ_NA, λ_NA = l_c (l_c/l_b)^ζ, all sets; dashed: slope 2/ζ. Floppy networks (G/G_aff below 10⁻¹², i.e. zero to rounding, at some κ̃) are left out.",
     ),
     (
         "fig2b",
         "Fig. 2(b) and inset",
-        "G/G_aff vs (L − L_r)/λ_NA with the fitted L_r; dashed: slope 2/ζ. Inset: G/G_aff vs κ̃ (L − L_r)².",
+        "G/G_aff vs (L − L_r)/λ_NA with the fitted L_r; dashed: slope 2/ζ. Inset: G/G_aff vs κ̃ (L − L_r)². Floppy networks left out as in fig2a.",
     ),
     (
         "fig3a",
         "Fig. 3(a) and inset",
-        "Shear stress σ (filled) and −τ (open) vs γ per κ̃, 2D lattice L/l_c = 3, and one Mikado curve (red); green: onset stresses; dotted blue: γ_c. Inset: σ₀ and −τ₀ vs κ̃.",
+        "Shear stress σ (filled) and −τ (open) vs γ per κ̃, 2D lattice L/l_c = 3, and one Mikado curve (red); green: onset stresses; dotted blue: γ_c. Inset: σ₀ (small filled circles) and −τ₀ (open squares) vs κ̃; they coincide, as the onset is where σ = −τ.",
     ),
     (
         "fig3b",
         "Fig. 3(b) and insets",
-        "K vs σ per κ̃ (2D lattice, L/l_c = 3); green: (σ₀, K₀); dashed guides K ∼ σ^α and K ∼ σ^{1/2}. Insets: K₀ vs σ₀, and α vs κ̃.",
+        "K vs σ per κ̃ (2D lattice, L/l_c = 3); green: (σ₀, K₀) at κ̃ > 0; dashed guides K ∼ σ^α (from the smallest κ̃ with a measured α) and K ∼ σ^{1/2}. Insets: K₀ vs σ₀, and α vs κ̃. α is drawn only where the tables measure it (a fit over γ₀ ≤ γ ≤ γ_c); when no κ̃ > 0 has α, the σ^α guide and the α inset are absent.",
     ),
     (
         "fig5a",
@@ -62,12 +72,12 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "fig6a",
         "Fig. 6(a)",
-        "Onset strain γ₀ of floppy 2D lattices (smallest κ̃) vs L/l_c; dashed: A (l_c/L)² with the fitted A.",
+        "Onset strain γ₀ of floppy 2D lattices (smallest κ̃ > 0) vs measured L/l_c; dashed: A (l_c/L)² with the globally fitted A.",
     ),
     (
         "fig6b",
         "Fig. 6(b)",
-        "γ₀ vs κ̃ for the 2D lattices L/l_c = 3 (○), 6 (△), 9 (◇), 15 (□), the 3D lattice (×) and Mikado (+); dashed: fitted γ_g + Bκ̃.",
+        "γ₀ vs κ̃ for the 2D lattices (paper: L/l_c = 3, 6, 9, 15; measured here ≈ 4 ○, 9 △, 15 ◇, 19 □ — z = 3.8 gives 19), the 3D lattice (×) and Mikado (+); dashed, same colour: γ_g + Bκ̃ with the global A and B, γ_g = A (l_c/L)².",
     ),
     (
         "fig6c",
@@ -77,22 +87,22 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "fig8",
         "Fig. 8",
-        "Susceptibility χ vs L/l_c per κ̃; dashed: (L/l_c)²; dotted, same colour: 1/γ₀.",
+        "Susceptibility χ vs L/l_c per κ̃ > 0, fitted as the claims do (`fit_chi_with_ends`: onset state, steps in γ₀ < γ ≤ γ_c and the curve at γ_c); no χ where γ₀ ≥ γ_c (large κ̃); dashed: (L/l_c)²; dotted, same colour: 1/γ₀.",
     ),
     (
         "fig9a",
         "Fig. 9(a)",
-        "K vs σ (filled) against G + χ|τ| vs σ (open) for L/l_c = 3, 9 and Mikado at one κ̃.",
+        "K vs σ (filled) against G + χ|τ| vs σ (open, for γ ≤ γ_c, χ fitted as in fig8) for L/l_c = 3, 9 and Mikado at one κ̃. Mikado has no γ_c (its κ = 0 network is not floppy), hence no χ and no open symbols.",
     ),
     (
         "fig9b",
         "Fig. 9(b)",
-        "K vs σ of the 2D lattice L/l_c = 3 with fixed (filled) and free (open, dotted) normal boundaries, per κ̃.",
+        "K vs σ of the 2D lattice L/l_c = 3 with fixed (filled) and free (open circles, dotted) normal boundaries, per κ̃ (free boundaries were run at the κ̃ of the free protocol only).",
     ),
     (
         "fig10",
         "Fig. 10",
-        "K/G vs γ: softening dip of the 2D lattice at z = 3.8, L/l_c = 9 (filled), absent with undulations from a small normal pre-compression (open) and at z = 3.2 (black).",
+        "K/G vs γ: softening dip of the 2D lattice at z = 3.8, L/l_c = 9 (filled), absent with undulations from a small normal pre-compression (open) and at z = 3.2 (black); dotted grey: K = G.",
     ),
     (
         "network_triangular",

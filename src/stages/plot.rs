@@ -72,8 +72,9 @@ impl Stage for Plot {
     }
 
     fn version(&self) -> u32 {
-        // 6: insets shrink (to 0.7) rather than cover data; no κ = 0 onsets in fig. 3a
-        6
+        // 7: fig1a/fig1c insets are own stems; χ of figs. 8, 9a by `fit_chi_with_ends`; no κ = 0
+        // onsets in figs. 3b, 6; floppy networks out of fig. 2; fig6 markers by measured L/l_c
+        7
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
