@@ -4,6 +4,7 @@
 //! energy split U_b ∼ κ̃, U_s ∼ κ̃² in the linear regime (Fig. 5c inset, Eqs. 14–15).
 
 use super::error::{AnalysisError, same_len};
+use super::regime_ii::window_with_ends;
 use super::regression::{LineFit, power_law};
 
 /// Fit y ∼ x^slope over the steps whose strain lies in [lo, hi].
@@ -25,22 +26,19 @@ fn windowed(
     power_law(name, &xs, &ys)
 }
 
-/// α of K ∼ σ^α over γ₀ ≤ γ ≤ γ_c (regime II).
+/// α of K ∼ σ^α over regime II, γ₀ ≤ γ ≤ γ_c, on the window of
+/// `regime_ii::window_with_ends` (from the onset point (σ₀, K₀) to (σ, K) at γ_c).
 pub fn stiffening_exponent(
     gamma: &[f64],
     sigma: &[f64],
     k: &[f64],
+    onset: (f64, f64),
     gamma_0: f64,
     gamma_c: f64,
 ) -> Result<LineFit, AnalysisError> {
-    windowed(
-        "alpha (K vs sigma, gamma_0..gamma_c)",
-        gamma,
-        sigma,
-        k,
-        gamma_0,
-        gamma_c,
-    )
+    let window = window_with_ends(gamma, sigma, k, onset, gamma_0, gamma_c)?;
+    let (xs, ys): (Vec<f64>, Vec<f64>) = window.into_iter().unzip();
+    power_law("alpha (K vs sigma, gamma_0..gamma_c)", &xs, &ys)
 }
 
 /// The exponent of K ∼ σ^e for γ ≥ `gamma_min` (the paper: 1/2 for γ ≫ γ_c; fibernet uses
@@ -148,8 +146,10 @@ mod tests {
         // σ ∝ γ^4 in regime II (0.05..0.3) with K ∝ σ^0.75 ⇔ K ∝ γ^3.
         let sigma: Vec<f64> = g.iter().map(|x| x.powi(4)).collect();
         let k: Vec<f64> = g.iter().map(|x| 4.0 * x.powi(3)).collect();
-        let a = stiffening_exponent(&g, &sigma, &k, 0.05, 0.3).unwrap();
-        assert!((a.slope - 0.75).abs() < 1e-10);
+        // The onset point on the same law, γ₀ = 0.05; the γ_c end interpolated at 0.3.
+        let onset = (0.05f64.powi(4), 4.0 * 0.05f64.powi(3));
+        let a = stiffening_exponent(&g, &sigma, &k, onset, 0.05, 0.3).unwrap();
+        assert!((a.slope - 0.75).abs() < 1e-10, "{a:?}");
         let s2: Vec<f64> = g.iter().map(|x| x * x).collect();
         let k2: Vec<f64> = g.iter().map(|x| 2.0 * x).collect();
         assert!((large_strain_exponent(&g, &s2, &k2, 1.0).unwrap().slope - 0.5).abs() < 1e-10);

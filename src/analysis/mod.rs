@@ -16,6 +16,7 @@ pub mod linear;
 pub mod observe;
 pub mod onset;
 pub mod onset_fit;
+pub mod regime_ii;
 pub mod regression;
 pub mod susceptibility;
 

@@ -44,13 +44,12 @@ pub fn observe(
     let plateau = linear_modulus(&gamma, &k, PLATEAU_REL_TOL)?;
     let onset = extract_onset(&gamma, &sigma, &tau, &k, plateau.g, opts)?;
     let small_strain = small_strain_slopes(&gamma, &sigma, &tau, plateau.gamma_max).ok();
-    let regime_ii = onset
-        .at
-        .map(|p| p.gamma_0)
-        .zip(gamma_c)
-        .filter(|(g0, gc)| gc > g0);
-    let chi = regime_ii.and_then(|(g0, gc)| fit_chi(&gamma, &tau, &k, plateau.g, g0, gc).ok());
-    let alpha = regime_ii.and_then(|(g0, gc)| stiffening_exponent(&gamma, &sigma, &k, g0, gc).ok());
+    let regime_ii = onset.at.zip(gamma_c).filter(|(p, gc)| *gc > p.gamma_0);
+    let chi = regime_ii
+        .and_then(|(p, gc)| fit_chi(&gamma, &tau, &k, plateau.g, p.gamma_0, gc).ok());
+    let alpha = regime_ii.and_then(|(p, gc)| {
+        stiffening_exponent(&gamma, &sigma, &k, (p.sigma_0, p.k_0), p.gamma_0, gc).ok()
+    });
     let k_sigma_exponent = gamma_c
         .and_then(|gc| large_strain_exponent(&gamma, &sigma, &k, LARGE_STRAIN_FACTOR * gc).ok());
     Ok(CurveObservables {

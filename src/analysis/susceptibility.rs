@@ -2,7 +2,8 @@
 //! regime γ₀ ≤ γ ≤ γ_c, K ≃ G + χ|τ| (Eq. 17), and χ = (L/l_c)² ∼ 1/γ₀ (Eq. 18).
 
 use super::error::{AnalysisError, same_len};
-use super::regression::{LineFit, interp_loglog, median, power_law, weighted_median};
+use super::regime_ii::window_with_ends;
+use super::regression::{LineFit, median, power_law, weighted_median};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Susceptibility {
@@ -78,10 +79,8 @@ pub struct OnsetState {
     pub k_0: f64,
 }
 
-/// χ as in [`fit_chi`], on a window that also holds both of its ends: the onset state
-/// (γ₀, τ₀, K₀) and K, τ interpolated at γ_c (log–log between the bracketing steps, unless a
-/// step lies at γ_c). A coarse strain grid with no step, or one, inside γ₀ ≤ γ ≤ γ_c (the ci
-/// profile's 4 per decade) still gives χ from at least two points.
+/// χ as in [`fit_chi`], on the window of `regime_ii::window_with_ends`: the onset state
+/// (γ₀, τ₀, K₀), the steps inside, and K, τ interpolated at γ_c.
 pub fn fit_chi_with_ends(
     gamma: &[f64],
     tau: &[f64],
@@ -90,31 +89,9 @@ pub fn fit_chi_with_ends(
     onset: OnsetState,
     gamma_c: f64,
 ) -> Result<Susceptibility, AnalysisError> {
-    same_len("tau", tau.len(), gamma.len())?;
-    same_len("k", k.len(), gamma.len())?;
-    let gamma_0 = onset.gamma_0;
-    if !(gamma_0 > 0.0 && gamma_c > gamma_0) {
-        return Err(AnalysisError::Range {
-            name: "gamma_c",
-            value: gamma_c,
-            allowed: "gamma_c > gamma_0 > 0",
-        });
-    }
-    let ok = |i: usize| gamma[i].is_finite() && tau[i].is_finite() && k[i].is_finite();
-    let mut window = vec![(onset.tau_0.abs(), onset.k_0)];
-    window.extend(
-        (0..gamma.len())
-            .filter(|&i| ok(i) && gamma[i] > gamma_0 && gamma[i] <= gamma_c)
-            .map(|i| (tau[i].abs(), k[i])),
-    );
-    if !gamma.iter().any(|x| *x == gamma_c)
-        && let Some(i) = (1..gamma.len())
-            .find(|&i| ok(i - 1) && ok(i) && gamma[i - 1] < gamma_c && gamma[i] > gamma_c)
-    {
-        let at = |y: &[f64]| interp_loglog(gamma[i - 1], y[i - 1], gamma[i], y[i], gamma_c);
-        window.push((at(tau).abs(), at(k)));
-    }
-    window.retain(|p| p.0.is_finite() && p.1.is_finite());
+    let tau_abs: Vec<f64> = tau.iter().map(|t| t.abs()).collect();
+    let start = (onset.tau_0.abs(), onset.k_0);
+    let window = window_with_ends(gamma, &tau_abs, k, start, onset.gamma_0, gamma_c)?;
     chi_of_window(&window, g)
 }
 

@@ -116,7 +116,8 @@ impl Newton {
         let scale = mean_abs_diag(hc.as_ref()).max(f64::MIN_POSITIVE);
         self.factorize(hc.as_ref(), CONVEX_SHIFT_REL * scale).ok()?;
         let chol = self.chol.as_ref().expect("factorized above");
-        saddle::negative_curvature(h.as_ref(), hc.as_ref(), chol, g)
+        let h_scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
+        saddle::negative_curvature(h.as_ref(), hc.as_ref(), chol, g, h_scale)
     }
 
     /// Solves (m + shift·I) p = −g with the current factorization, plus one step of
@@ -188,19 +189,20 @@ impl Minimizer for Newton {
                 rep.linear_solves += 1;
                 last_convex = false;
                 escapes += 1;
-                let descended = (escapes <= MAX_ESCAPES)
-                    .then(|| {
-                        let d = (dir.0.as_slice(), dir.1);
-                        saddle::descend(p, x, &mut g, e, d, ROUNDING_REL, &mut rep.grad_evals)
-                    })
-                    .flatten();
-                match descended {
+                if escapes > MAX_ESCAPES {
+                    rep.status = Status::Stalled;
+                    return rep;
+                }
+                let d = (dir.0.as_slice(), dir.1);
+                match saddle::descend(p, x, &mut g, e, d, ROUNDING_REL, &mut rep.grad_evals) {
                     Some(et) => {
                         e = et;
                         continue;
                     }
+                    // Curvature too weak to lower E beyond rounding: a minimum to within
+                    // what the arithmetic resolves.
                     None => {
-                        rep.status = Status::Stalled;
+                        rep.status = Status::Converged;
                         return rep;
                     }
                 }

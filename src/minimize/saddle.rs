@@ -6,15 +6,18 @@
 //! state that meets the tolerance is checked: if H is not positive definite, inverse
 //! iteration v ← H_c⁻¹(H − H_c)v finds the most negative generalized eigenvalue θ − 1 of
 //! H v = θ H_c v (|θ − 1| > 1 only where vᵀHv < 0, so negative curvature dominates), and an
-//! expanding search along ±v (the sign that does not raise E to first order) lowers E.
+//! expanding search along ±v (the sign that does not raise E to first order) lowers E. If no
+//! step lowers E beyond rounding, the curvature is too weak to matter and the state stands.
 
 use super::Problem;
 use crate::linalg::{SparseCholesky, sym_upper_mul_sub};
 use faer::sparse::SparseColMatRef;
 
 const ITERATIONS: usize = 30;
-/// vᵀHv below −NEGATIVE · vᵀH_c v counts as negative curvature.
-const NEGATIVE: f64 = 1e-8;
+/// vᵀHv below −NEGATIVE · mean|diag H| (|v| = 1) counts as negative curvature: far above
+/// the rounding of vᵀHv (~1e-14 of it), below the bending scale κ/ℓ³ at κ̃ = 1e-8. (Relative
+/// to vᵀH_c v the test would read noise along floppy modes, where both vanish.)
+const NEGATIVE: f64 = 1e-10;
 /// The search starts where the quadratic model predicts a decrease of START · |E|.
 const START: f64 = 1e-12;
 const MAX_DOUBLINGS: usize = 80;
@@ -32,12 +35,14 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// A unit direction d with dᵀHd < 0 and gᵀd ≤ 0, and its curvature dᵀHd, by inverse
-/// iteration with `chol` (a factorization of `hc`, the convex stand-in at the same state).
+/// iteration with `chol` (a factorization of `hc`, the convex stand-in at the same state);
+/// `h_scale` = mean|diag H|.
 pub(super) fn negative_curvature(
     h: SparseColMatRef<'_, usize, f64>,
     hc: SparseColMatRef<'_, usize, f64>,
     chol: &SparseCholesky,
     g: &[f64],
+    h_scale: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let n = g.len();
     // A fixed, deterministic start with components on every mode.
@@ -52,8 +57,8 @@ pub(super) fn negative_curvature(
         }
         v = y.iter().map(|x| x / norm).collect();
     }
-    let (curv, convex) = (dot(&v, &apply(h, &v)), dot(&v, &apply(hc, &v)));
-    if !(curv < -NEGATIVE * convex.abs()) {
+    let curv = dot(&v, &apply(h, &v));
+    if !(curv < -NEGATIVE * h_scale) {
         return None;
     }
     if dot(g, &v) > 0.0 {

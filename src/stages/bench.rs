@@ -558,7 +558,7 @@ impl Stage for Bench {
     }
 
     fn version(&self) -> u32 {
-        2
+        3
     }
 
     fn tidy_table(&self) -> Option<&str> {

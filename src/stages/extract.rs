@@ -27,7 +27,8 @@ impl Stage for Extract {
         "extract"
     }
     fn version(&self) -> u32 {
-        1
+        // 2: α on the regime-II window with its ends (analysis/regime_ii.rs).
+        2
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("observables")

@@ -54,7 +54,7 @@ impl Stage for Sweep {
     }
 
     fn version(&self) -> u32 {
-        2
+        3
     }
 
     fn tidy_table(&self) -> Option<&str> {

@@ -73,7 +73,7 @@ impl Stage for View {
     }
 
     fn version(&self) -> u32 {
-        2
+        3
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
