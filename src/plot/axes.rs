@@ -178,8 +178,9 @@ impl Scale {
                 log,
             })
         } else {
+            // Wider than the log margin: markers keep their pixel size in small insets.
             let pad = if hi > lo {
-                (hi - lo) * 0.06
+                (hi - lo) * 0.12
             } else {
                 lo.abs().max(1.0) * 0.1
             };

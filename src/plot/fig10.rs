@@ -69,7 +69,7 @@ pub fn fig10(t: &TableSet) -> Result<Figure> {
         style::GREY,
         Dash::Dotted,
     ));
-    main.y_range = Some((0.85, 1.6));
+    main.y_range = Some((0.8, 1.6));
     Ok(Figure {
         main,
         insets: vec![],

@@ -92,7 +92,7 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "fig9a",
         "Fig. 9(a)",
-        "K vs σ (filled) against G + χ|τ| vs σ (open, for γ ≤ γ_c, χ fitted as in fig8) for L/l_c = 3, 9 and Mikado at one κ̃. Mikado has no γ_c (its κ = 0 network is not floppy), hence no χ and no open symbols.",
+        "K vs σ (filled) against G + χ|τ| vs σ (open, for γ ≤ γ_c, χ fitted as in fig8) for L/l_c = 3, 9 and Mikado at one κ̃. Mikado: its γ₀ exceeds its γ_c at every κ̃ swept (no regime II window), hence no χ and no open symbols.",
     ),
     (
         "fig9b",
