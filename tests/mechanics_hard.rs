@@ -207,12 +207,17 @@ fn compressed_lattice_is_indefinite_but_its_convex_stand_in_is_not_and_newton_re
     let exact = p.hessian(&u);
     let convex = p.convex_hessian(&u).unwrap();
     let mut chol = SparseCholesky::new(exact.symbolic()).unwrap();
-    assert!(chol.factorize(exact.as_ref(), 0.0).is_err(), "compression makes H indefinite");
+    assert!(
+        chol.factorize(exact.as_ref(), 0.0).is_err(),
+        "compression makes H indefinite"
+    );
     let scale = fibernet::linalg::mean_abs_diag(convex.as_ref());
     chol.factorize(convex.as_ref(), 1e-12 * scale)
         .expect("the convex stand-in is positive semi-definite");
     // From a slightly perturbed start (the straight state is a saddle), Newton converges.
-    let mut x: Vec<f64> = (0..p.n_dof()).map(|i| 1e-4 * ((i * 7919) % 13) as f64 / 13.0).collect();
+    let mut x: Vec<f64> = (0..p.n_dof())
+        .map(|i| 1e-4 * ((i * 7919) % 13) as f64 / 13.0)
+        .collect();
     let r = Newton::new().minimize(&p, &mut x, &Criterion::default());
     assert_eq!(r.status, Status::Converged, "{r:?}");
     assert!(p.energy(&x) < p.energy(&u), "buckling lowers the energy");

@@ -45,8 +45,8 @@ pub fn observe(
     let onset = extract_onset(&gamma, &sigma, &tau, &k, plateau.g, opts)?;
     let small_strain = small_strain_slopes(&gamma, &sigma, &tau, plateau.gamma_max).ok();
     let regime_ii = onset.at.zip(gamma_c).filter(|(p, gc)| *gc > p.gamma_0);
-    let chi = regime_ii
-        .and_then(|(p, gc)| fit_chi(&gamma, &tau, &k, plateau.g, p.gamma_0, gc).ok());
+    let chi =
+        regime_ii.and_then(|(p, gc)| fit_chi(&gamma, &tau, &k, plateau.g, p.gamma_0, gc).ok());
     let alpha = regime_ii.and_then(|(p, gc)| {
         stiffening_exponent(&gamma, &sigma, &k, (p.sigma_0, p.k_0), p.gamma_0, gc).ok()
     });

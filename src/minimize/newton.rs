@@ -134,7 +134,11 @@ impl Newton {
         let chol = self.chol.as_ref().expect("factorized before solving");
         p.iter_mut().zip(g).for_each(|(s, gi)| *s = -gi);
         chol.solve_in_place(p);
-        let mut r: Vec<f64> = g.iter().zip(p.iter()).map(|(gi, pi)| -gi - shift * pi).collect();
+        let mut r: Vec<f64> = g
+            .iter()
+            .zip(p.iter())
+            .map(|(gi, pi)| -gi - shift * pi)
+            .collect();
         sym_upper_mul_sub(m, p, &mut r);
         chol.solve_in_place(&mut r);
         p.iter_mut().zip(&r).for_each(|(pi, ri)| *pi += ri);
@@ -180,7 +184,9 @@ impl Minimizer for Newton {
             }
             if rep.residual <= c.tol {
                 // A state reached by convex steps may be a saddle: escape it (saddle.rs).
-                let Some(dir) = last_convex.then(|| self.saddle_direction(p, x, &g)).flatten()
+                let Some(dir) = last_convex
+                    .then(|| self.saddle_direction(p, x, &g))
+                    .flatten()
                 else {
                     rep.status = Status::Converged;
                     return rep;

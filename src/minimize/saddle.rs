@@ -46,7 +46,9 @@ pub(super) fn negative_curvature(
 ) -> Option<(Vec<f64>, f64)> {
     let n = g.len();
     // A fixed, deterministic start with components on every mode.
-    let mut v: Vec<f64> = (0..n).map(|i| ((i * 7919) % 97) as f64 / 97.0 - 0.5).collect();
+    let mut v: Vec<f64> = (0..n)
+        .map(|i| ((i * 7919) % 97) as f64 / 97.0 - 0.5)
+        .collect();
     for _ in 0..ITERATIONS {
         let (hv, hcv) = (apply(h, &v), apply(hc, &v));
         let mut y: Vec<f64> = hv.iter().zip(&hcv).map(|(a, b)| a - b).collect();
@@ -98,7 +100,9 @@ pub(super) fn descend(
     if !(e - best_e > rounding * e.abs()) {
         return None;
     }
-    x.iter_mut().zip(d).for_each(|(xi, di)| *xi += best_alpha * di);
+    x.iter_mut()
+        .zip(d)
+        .for_each(|(xi, di)| *xi += best_alpha * di);
     *grad_evals += 1;
     Some(p.energy_gradient(x, g))
 }

@@ -92,8 +92,15 @@ pub fn fig1a_inset(t: &TableSet) -> Result<Figure> {
         let color = families::l_color(l);
         let (x0, x1) = families::extent(x.iter().copied()).unwrap_or((1e-6, 1e-1));
         let g_max = y.iter().copied().fold(f64::NAN, f64::max);
-        main.guides
-            .push(power_guide("", y[0] / x[0], 1.0, x0, x1, Dash::Dashed, color));
+        main.guides.push(power_guide(
+            "",
+            y[0] / x[0],
+            1.0,
+            x0,
+            x1,
+            Dash::Dashed,
+            color,
+        ));
         main.guides.push(Series::line(
             "",
             vec![x0, x1],

@@ -6,10 +6,10 @@
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
-use crate::analysis::collapse::RIGID_FLOOR;
 use super::families::{l_color, power_guide, set_marker};
 use super::style::{self, Dash};
 use super::tables::{TableSet, fit_value};
+use crate::analysis::collapse::RIGID_FLOOR;
 
 /// Points (x(L/l_c, κ̃), G/G_aff), one series per set. A floppy network (a realization with
 /// any G/G_aff below the analysis' `RIGID_FLOOR`: G is zero to rounding, at every κ̃) is left

@@ -101,14 +101,8 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
             main.guides
                 .push(Series::line("", ks, fit, color, Dash::Dashed));
         }
-        main.series.push(Series::scatter(
-            name,
-            kt,
-            g0,
-            color,
-            marker,
-            false,
-        ));
+        main.series
+            .push(Series::scatter(name, kt, g0, color, marker, false));
     }
     main.guides.push(Series::line(
         "γ_{g} + B~{κ}",
@@ -136,14 +130,8 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
             lo = lo.min(v);
             hi = hi.max(v);
         });
-        main.series.push(Series::scatter(
-            name,
-            x,
-            y,
-            color,
-            marker,
-            false,
-        ));
+        main.series
+            .push(Series::scatter(name, x, y, color, marker, false));
     }
     if hi > 0.0 {
         main.guides.push(power_guide(

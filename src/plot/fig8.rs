@@ -28,7 +28,10 @@ pub fn chi_with_ends(t: &TableSet, set: &str, kt: f64) -> Result<Option<f64>> {
         o.scalar("k_0")?,
         o.scalar("gamma_c")?,
     );
-    if [g, gamma_0, tau_0, k_0, gamma_c].iter().any(|v| !v.is_finite()) {
+    if [g, gamma_0, tau_0, k_0, gamma_c]
+        .iter()
+        .any(|v| !v.is_finite())
+    {
         return Ok(None);
     }
     let c = curves(t, set, "fixed")?.near("kappa_tilde", kt)?;

@@ -5,10 +5,10 @@
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
-use super::fig8::chi_with_ends;
 use super::families::{
     curves, kappa_label, l_color, legend_entry, observables, per_kappa, set_marker,
 };
+use super::fig8::chi_with_ends;
 use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::TableSet;
@@ -51,7 +51,13 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
         let hyp = tau
             .iter()
             .zip(&gamma)
-            .map(|(tau, &gm)| if gm <= gamma_c { g + chi * tau.abs() } else { f64::NAN })
+            .map(|(tau, &gm)| {
+                if gm <= gamma_c {
+                    g + chi * tau.abs()
+                } else {
+                    f64::NAN
+                }
+            })
             .collect();
         let color = if arch == "mikado" {
             style::BLACK

@@ -1,8 +1,8 @@
 //! One relaxed state of a sweep: minimize at fixed (γ, ε), then measure the observables and
 //! the linear response (exact moduli and the tangents du/dγ, du/dε for the next warm start).
 
-use anyhow::Result;
 use crate::linalg::sym_upper_frobenius;
+use anyhow::Result;
 
 use super::protocol::{SolverKind, SweepProtocol};
 use crate::mechanics::response::{Response, ResponseSolver, ResponseStatus};
