@@ -110,7 +110,7 @@ u_s_kappa = "tri32/fixed"
 
 [profile.t.figures.fig]
 needs = [{ network = "tri32", protocol = "fixed" }, { network = "fcc32", protocol = "fixed" },
-         { network = "one", protocol = "flat" },
+         { network = "one", protocol = "flat" }, { network = "lin9", protocol = "fixed" },
          { network = "lin4", linear = [1e-6, 1e-5, 1e-4] }, { network = "lin9", linear = [1e-6, 1e-5, 1e-4] },
          { network = "lin15", linear = [1e-6, 1e-5, 1e-4] }]
 plot = { xscale = "log" }
@@ -476,15 +476,29 @@ fn the_five_stages_recover_the_built_in_physics() {
         "without L_r: ζ = {}",
         gq("zeta", "triangular")
     );
-    assert!(
-        rel(gq("a_gamma_g", "global"), A) < 0.05
-            && (gq("gamma_g_exponent", "global") + 2.0).abs() < 0.1
-    );
-    assert!(
-        rel(gq("b_onset", "global"), B) < 0.1,
-        "B = {}",
-        gq("b_onset", "global")
-    );
+    // Eqs. 11 and 13 on the 2D lattices; the same law holds for the FCC family here, so the
+    // every-architecture fits (scope `all`) agree, over one more family.
+    for scope in ["triangular", "all"] {
+        assert!(
+            rel(gq("a_gamma_g", scope), A) < 0.05
+                && (gq("gamma_g_exponent", scope) + 2.0).abs() < 0.1,
+            "{scope}"
+        );
+        assert!(
+            rel(gq("b_onset", scope), B) < 0.1,
+            "B ({scope}) = {}",
+            gq("b_onset", scope)
+        );
+    }
+    let n_of = |scope: &str| {
+        fits_from_frame(&t[global])
+            .unwrap()
+            .into_iter()
+            .find(|f| f.quantity == "a_gamma_g" && f.scope == scope)
+            .map(|f| f.n)
+            .unwrap()
+    };
+    assert_eq!(n_of("all"), n_of("triangular") + 1, "the FCC family only in `all`");
     assert!((gq("chi_l_exponent", "global") - 2.0).abs() < 0.1 && gq("chi_gamma0", "global") < 1.1);
     assert!(gq("gamma_c_2d_3d", "global") < 0.02);
     assert!(

@@ -7,6 +7,11 @@
 use super::error::{AnalysisError, same_len};
 use super::regression::{LineFit, median, power_law};
 
+/// The architecture Eqs. 11 and 13 are fitted on: Fig. 6 is a 2D-lattice figure whose 3D and
+/// Mikado data are "shown for comparison" (its caption), and Mikado's κ̃ is in other units
+/// (docs/model.md). Fits over every architecture (scope `all`) are kept beside them.
+pub const ONSET_ARCH: &str = "triangular";
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GammaGFit {
     /// A of Eq. 11 with the exponent fixed at −2: the geometric mean of γ_g (L/l_c)².

@@ -368,7 +368,11 @@ fn draw_panel<DB: DrawingBackend>(
     scale: f64,
     legend_at: Option<Bx>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    for s in p.guides.iter().chain(&p.series) {
+    // Guides under the data; lines without markers (κ = 0 curves, fits) over the markers, so a
+    // curve that coincides with data stays visible.
+    let (marked, lines): (Vec<&Series>, Vec<&Series>) =
+        p.series.iter().partition(|s| s.marker.is_some());
+    for s in p.guides.iter().chain(marked).chain(lines) {
         draw_series(area, frame, s, scale)?;
     }
     for n in &p.notes {
@@ -432,9 +436,10 @@ fn draw_series<DB: DrawingBackend>(
     }
     for run in pixel_runs(frame, s) {
         if let Some(d) = s.line {
+            let mut phase = 0.0;
             for seg in run.windows(2) {
                 if let Some((a, b)) = clip(frame, seg[0], seg[1]) {
-                    for (p, q) in dashes(a, b, style::dash_pattern(d)) {
+                    for (p, q) in dashes(a, b, style::dash_pattern(d), &mut phase) {
                         area.draw(&PathElement::new(
                             vec![ipt(p), ipt(q)],
                             s.color.stroke_width(width),
@@ -539,23 +544,37 @@ fn clip(f: &Frame, a: (f64, f64), b: (f64, f64)) -> Option<((f64, f64), (f64, f6
     })
 }
 
-/// Split a segment into the "on" pieces of a dash pattern (whole segment if solid).
-fn dashes(a: (f64, f64), b: (f64, f64), pattern: &[f64]) -> Vec<((f64, f64), (f64, f64))> {
+/// The "on" pieces of a dashed line from a to b. `phase` is the distance along the pattern at
+/// a and is advanced to b, so that the dashes of a polyline run on across its vertices (a
+/// densely sampled curve would otherwise restart its pattern at every vertex and look solid).
+fn dashes(
+    a: (f64, f64),
+    b: (f64, f64),
+    pattern: &[f64],
+    phase: &mut f64,
+) -> Vec<((f64, f64), (f64, f64))> {
     let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-    if pattern.is_empty() || len == 0.0 {
+    let period: f64 = pattern.iter().sum();
+    if pattern.is_empty() || period <= 0.0 || len == 0.0 {
         return vec![(a, b)];
     }
     let at = |t: f64| (a.0 + (b.0 - a.0) * t / len, a.1 + (b.1 - a.1) * t / len);
+    let (mut into, mut k) = (phase.rem_euclid(period), 0);
+    while into >= pattern[k] {
+        into -= pattern[k];
+        k = (k + 1) % pattern.len();
+    }
     let mut out = Vec::new();
-    let (mut t, mut k) = (0.0, 0);
+    let mut t = 0.0;
     while t < len {
-        let end = (t + pattern[k % pattern.len()]).min(len);
+        let end = (t + pattern[k] - into).min(len);
         if k % 2 == 0 {
             out.push((at(t), at(end)));
         }
+        (into, k) = (0.0, (k + 1) % pattern.len());
         t = end;
-        k += 1;
     }
+    *phase += len;
     out
 }
 
@@ -729,7 +748,7 @@ fn draw_legend<DB: DrawingBackend>(
         let y = bx.1 + 0.2 * fs + row * (i as f64 + 0.5);
         let (x0, x1) = (bx.0 + 0.3 * fs, bx.0 + 0.3 * fs + sample);
         if let Some(d) = s.line {
-            for (a, b) in dashes((x0, y), (x1, y), style::dash_pattern(d)) {
+            for (a, b) in dashes((x0, y), (x1, y), style::dash_pattern(d), &mut 0.0) {
                 area.draw(&PathElement::new(
                     vec![ipt(a), ipt(b)],
                     s.color
@@ -784,9 +803,24 @@ mod tests {
 
     #[test]
     fn dashes_cover_the_on_fraction() {
-        let d = dashes((0.0, 0.0), (280.0, 0.0), &[18.0, 10.0]);
+        let d = dashes((0.0, 0.0), (280.0, 0.0), &[18.0, 10.0], &mut 0.0);
         let on: f64 = d.iter().map(|(a, b)| b.0 - a.0).sum();
         assert!((on - 180.0).abs() < 1e-9, "{on}");
+    }
+
+    #[test]
+    fn dashes_run_on_across_the_vertices_of_a_polyline() {
+        // 28 segments of 10 px: as many dashes as one 280 px line, not one per segment
+        let mut phase = 0.0;
+        let pieces: Vec<_> = (0..28)
+            .flat_map(|i| {
+                let x = 10.0 * i as f64;
+                dashes((x, 0.0), (x + 10.0, 0.0), &[18.0, 10.0], &mut phase)
+            })
+            .collect();
+        let on: f64 = pieces.iter().map(|(a, b)| b.0 - a.0).sum();
+        assert!((on - 180.0).abs() < 1e-9, "{on}");
+        assert!((phase - 280.0).abs() < 1e-12);
     }
 
     #[test]

@@ -45,18 +45,21 @@ fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> R
 }
 
 /// Onset points (γ₀, K₀/norm) of a set at κ̃ > 0 (a κ = 0 network has no onset), in green
-/// as in the paper.
+/// as in the paper: large rings around the curve's point, unlike any κ̃ marker.
 fn onsets(t: &TableSet, set: &str, norm: f64, label: &str) -> Result<Series> {
     let o = observables(t, set, "fixed")?.above("kappa_tilde", 0.0)?;
     let (x, k0) = o.xy("gamma_0", "k_0")?;
-    Ok(Series::scatter(
-        label,
-        x,
-        k0.into_iter().map(|k| k / norm).collect(),
-        style::GREEN,
-        Marker::Diamond,
-        true,
-    ))
+    Ok(Series {
+        size: 1.8,
+        ..Series::scatter(
+            label,
+            x,
+            k0.into_iter().map(|k| k / norm).collect(),
+            style::GREEN,
+            Marker::Ring,
+            false,
+        )
+    })
 }
 
 fn rho_tilde(t: &TableSet, set: &str) -> Result<f64> {

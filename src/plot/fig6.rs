@@ -1,7 +1,8 @@
 //! Fig. 6: the onset strain γ₀. (a) γ₀ of the most floppy network of each 2D lattice vs L/l_c
-//! with γ_g = A (l_c/L)² (Eq. 9); (b) γ₀ vs κ̃ for each set with the fitted γ₀ = γ_g + Bκ̃
-//! (Eq. 11) dashed; (c) the collapse (γ₀ − γ_g)/γ_g vs Bκ̃/γ_g onto y = x.
-//! A and B come from the global fits (`a_gamma_g`, `b_onset`, scope `global`); a family's
+//! with γ_g = A (l_c/L)² (Eq. 11); (b) γ₀ vs κ̃ for each set with the fitted γ₀ = γ_g + Bκ̃
+//! (Eq. 13) dashed; (c) the collapse (γ₀ − γ_g)/γ_g vs Bκ̃/γ_g onto y = x.
+//! A and B come from the global fits of the 2D lattices (`a_gamma_g`, `b_onset`, scope
+//! `ONSET_ARCH`); a family's
 //! γ_g = A (l_c/L)² with its measured L/l_c (Eq. 11).
 
 use anyhow::Result;
@@ -11,6 +12,7 @@ use super::families::{l_color, observables, power_guide, set_marker};
 use super::sets;
 use super::style::{self, Dash, Marker};
 use super::tables::{TableSet, fit_value};
+use crate::analysis::onset_fit::ONSET_ARCH;
 
 /// In order of measured L/l_c (≈ 4, 9, 15, 19), then the 3D lattice and Mikado.
 const ALL: [&str; 6] = [
@@ -22,10 +24,16 @@ const ALL: [&str; 6] = [
     sets::MIKADO,
 ];
 
+/// The architecture of a set (as its observables record it).
+fn arch_of(t: &TableSet, set: &str) -> Result<String> {
+    let o = observables(t, set, "fixed")?;
+    Ok(o.str("arch")?.first().cloned().unwrap_or_default())
+}
+
 /// Legend name, L/l_c, marker and colour of a set.
 fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::style::RGBColor)> {
     let o = observables(t, set, "fixed")?;
-    let arch = o.str("arch")?.first().cloned().unwrap_or_default();
+    let arch = arch_of(t, set)?;
     let l = o.scalar("l_over_lc")?;
     let name = match arch.as_str() {
         "fcc" => format!("3D lattice, L/l_{{c}} ≈ {l:.1}"),
@@ -47,7 +55,7 @@ pub fn fig6a(t: &TableSet) -> Result<Figure> {
             y.push(g0[0]);
         }
     }
-    let a = fit_value(t, "a_gamma_g", "global")?;
+    let a = fit_value(t, "a_gamma_g", ONSET_ARCH)?;
     let (x0, x1) = (
         x.iter().copied().fold(f64::INFINITY, f64::min),
         x.iter().copied().fold(0.0, f64::max),
@@ -79,8 +87,8 @@ pub fn fig6a(t: &TableSet) -> Result<Figure> {
 fn onset_law(t: &TableSet, set: &str) -> Result<(f64, f64)> {
     let l = observables(t, set, "fixed")?.scalar("l_over_lc")?;
     Ok((
-        fit_value(t, "a_gamma_g", "global")? / (l * l),
-        fit_value(t, "b_onset", "global")?,
+        fit_value(t, "a_gamma_g", ONSET_ARCH)? / (l * l),
+        fit_value(t, "b_onset", ONSET_ARCH)?,
     ))
 }
 
@@ -92,12 +100,15 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
             .above("kappa_tilde", 0.0)?
             .xy("kappa_tilde", "gamma_0")?;
         let (gg, b) = onset_law(t, set)?;
-        // γ_g + Bκ̃ sampled densely: a straight line would cut the curve's knee on log axes
-        if let Some((k0, k1)) = super::families::extent(kt.iter().copied()) {
-            let ks: Vec<f64> = (0..=40)
+        // the fit of the lattices (3D and Mikado are for comparison), sampled densely (a
+        // straight line would cut the knee on log axes) up to γ₀ = 1, where rigid fibers saturate
+        let extent = super::families::extent(kt.iter().copied());
+        if let (true, Some((k0, k1))) = (arch_of(t, set)? == ONSET_ARCH, extent) {
+            let (ks, fit): (Vec<f64>, Vec<f64>) = (0..=40)
                 .map(|i| k0 * (k1 / k0).powf(i as f64 / 40.0))
-                .collect();
-            let fit = ks.iter().map(|k| gg + b * k).collect();
+                .map(|k| (k, gg + b * k))
+                .filter(|&(_, g)| g <= 1.0)
+                .unzip();
             main.guides
                 .push(Series::line("", ks, fit, color, Dash::Dashed));
         }
@@ -117,16 +128,20 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
     })
 }
 
+/// The collapse of Eq. 13 as γ₀/γ_g = 1 + Bκ̃/γ_g: positive at every κ̃, so no point is lost
+/// on the log axes (γ₀ < γ_g happens in the floppy limit).
 pub fn fig6c(t: &TableSet) -> Result<Figure> {
-    let mut main = Panel::new("B~{κ}/γ_{g}", "(γ_{0} − γ_{g})/γ_{g}", true, true);
+    let mut main = Panel::new("B~{κ}/γ_{g}", "γ_{0}/γ_{g}", true, true);
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
-        let (kt, g0) = observables(t, set, "fixed")?.xy("kappa_tilde", "gamma_0")?;
+        let (kt, g0) = observables(t, set, "fixed")?
+            .above("kappa_tilde", 0.0)?
+            .xy("kappa_tilde", "gamma_0")?;
         let (gg, b) = onset_law(t, set)?;
         let x: Vec<f64> = kt.iter().map(|k| b * k / gg).collect();
-        let y: Vec<f64> = g0.iter().map(|g| (g - gg) / gg).collect();
-        x.iter().filter(|v| **v > 0.0).for_each(|&v| {
+        let y: Vec<f64> = g0.iter().map(|g| g / gg).collect();
+        x.iter().for_each(|&v| {
             lo = lo.min(v);
             hi = hi.max(v);
         });
@@ -134,15 +149,12 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
             .push(Series::scatter(name, x, y, color, marker, false));
     }
     if hi > 0.0 {
-        main.guides.push(power_guide(
-            "y = x",
-            1.0,
-            1.0,
-            lo,
-            hi,
-            Dash::Dashed,
-            style::BLACK,
-        ));
+        let xs: Vec<f64> = (0..=40)
+            .map(|i| lo * (hi / lo).powf(i as f64 / 40.0))
+            .collect();
+        let ys = xs.iter().map(|x| 1.0 + x).collect();
+        main.guides
+            .push(Series::line("1 + x", xs, ys, style::BLACK, Dash::Dashed));
     }
     Ok(Figure {
         main,

@@ -4,6 +4,7 @@
 //! numbers only have to look like the paper's.
 
 use crate::analysis::frames::CURVE_VALUE_COLUMNS;
+use crate::analysis::onset_fit::ONSET_ARCH;
 use polars::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -291,8 +292,8 @@ fn fits() -> DataFrame {
         ("zeta".into(), "triangular".into(), ZETA),
         ("zeta_lr".into(), "triangular".into(), ZETA),
         ("l_r".into(), "triangular".into(), L_R),
-        ("a_gamma_g".into(), "global".into(), 1.0),
-        ("b_onset".into(), "global".into(), B),
+        ("a_gamma_g".into(), ONSET_ARCH.into(), 1.0),
+        ("b_onset".into(), ONSET_ARCH.into(), B),
     ];
     let n = rows.len();
     df!(

@@ -140,7 +140,44 @@ pub fn tension_color(f: f64) -> RGBColor {
     RGBColor(mix(grey.0, end.0), mix(grey.1, end.1), mix(grey.2, end.2))
 }
 
+/// Layout of the two states side by side at one scale, each panel as wide as its state.
+struct Layout {
+    /// px per length unit.
+    scale: f64,
+    /// Left edge (px) and bounds of each state.
+    panels: [(f64, [f64; 4]); 2],
+    height: f64,
+}
+
+/// Width of the colour bar column, the title row and the margins (px).
+const BAR_W: f64 = 120.0;
+const TOP: f64 = 70.0;
+const MARGIN: f64 = 20.0;
+
+impl NetworkView {
+    /// The figure is as tall as the states need (at least room for the colour bar), so that a
+    /// sheared network twice as wide as tall leaves no empty band above and below.
+    fn layout(&self) -> Layout {
+        let (w, h_max) = (style::SIZE.0 as f64, style::SIZE.1 as f64);
+        let b = [bounds(&self.states[0].segments), bounds(&self.states[1].segments)];
+        let widths: f64 = b.iter().map(|b| b[1] - b[0]).sum();
+        let tallest = b.iter().map(|b| b[3] - b[2]).fold(0.0, f64::max);
+        let scale = ((w - BAR_W - 3.0 * MARGIN) / widths).min((h_max - TOP - MARGIN) / tallest);
+        let left0 = MARGIN;
+        let left1 = left0 + (b[0][1] - b[0][0]) * scale + MARGIN;
+        Layout {
+            scale,
+            panels: [(left0, b[0]), (left1, b[1])],
+            height: (TOP + tallest * scale + MARGIN).clamp(420.0, h_max),
+        }
+    }
+}
+
 impl Drawable for NetworkView {
+    fn size(&self) -> (u32, u32) {
+        (style::SIZE.0, self.layout().height.round() as u32)
+    }
+
     fn draw_on<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
@@ -148,20 +185,11 @@ impl Drawable for NetworkView {
         area.fill(&WHITE)?;
         let (w, h) = area.dim_in_pixel();
         let (w, h) = (w as f64, h as f64);
-        let bar_w = 120.0;
-        let panel_w = (w - bar_w) / 2.0;
-        // each state centred in its own panel, one scale for both
-        let boxes: Vec<[f64; 4]> = self.states.iter().map(|s| bounds(&s.segments)).collect();
-        let top = 70.0;
-        let scale = boxes
-            .iter()
-            .map(|b| ((panel_w - 30.0) / (b[1] - b[0])).min((h - top - 20.0) / (b[3] - b[2])))
-            .fold(f64::INFINITY, f64::min);
+        let Layout { scale, panels, .. } = self.layout();
         // thicker segments when few are drawn (a zoomed window)
         let width = if self.window.0 < self.window.1 { 4 } else { 3 };
-        for (k, (s, b)) in self.states.iter().zip(&boxes).enumerate() {
-            let [xl, xh, yl, yh] = *b;
-            let ox = k as f64 * panel_w + 15.0 + 0.5 * (panel_w - 30.0 - (xh - xl) * scale);
+        for (s, (left, b)) in self.states.iter().zip(panels) {
+            let [xl, xh, yl, yh] = b;
             let title = if s.gamma == 0.0 {
                 "undeformed".to_string()
             } else {
@@ -170,16 +198,16 @@ impl Drawable for NetworkView {
             draw_rich(
                 area,
                 &title,
-                (k as f64 * panel_w + 15.0 + 0.5 * (panel_w - 30.0), 35.0),
+                (left + 0.5 * (xh - xl) * scale, 35.0),
                 style::LABEL_PX,
                 0.5,
                 false,
                 &BLACK,
             )?;
-            let oy = top + 0.5 * (h - top - 20.0 + (yh - yl) * scale);
+            let oy = TOP + 0.5 * (h - TOP - MARGIN + (yh - yl) * scale);
             let px = |x: f64, y: f64| {
                 (
-                    (ox + (x - xl) * scale).round() as i32,
+                    (left + (x - xl) * scale).round() as i32,
                     (oy - (y - yl) * scale).round() as i32,
                 )
             };
@@ -192,7 +220,7 @@ impl Drawable for NetworkView {
             }
         }
         // colour bar
-        let (bx, b0, b1) = (w - bar_w + 20.0, top + 40.0, h - 80.0);
+        let (bx, b0, b1) = (w - BAR_W + 20.0, TOP + 40.0, h - 60.0);
         for i in 0..100 {
             let f = 1.0 - 2.0 * i as f64 / 99.0;
             let y = b0 + (b1 - b0) * i as f64 / 100.0;
@@ -227,7 +255,7 @@ impl Drawable for NetworkView {
         draw_rich(
             area,
             "tension",
-            (bx + 14.0, top - 25.0),
+            (bx + 14.0, TOP - 25.0),
             style::LEGEND_PX,
             0.5,
             false,

@@ -77,12 +77,12 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "fig6b",
         "Fig. 6(b)",
-        "γ₀ vs κ̃ for the 2D lattices (paper: L/l_c = 3, 6, 9, 15; measured here ≈ 4 ○, 9 △, 15 ◇, 19 □ — z = 3.8 gives 19), the 3D lattice (×) and Mikado (+); dashed, same colour: γ_g + Bκ̃ with the global A and B, γ_g = A (l_c/L)².",
+        "γ₀ vs κ̃ for the 2D lattices (paper: L/l_c = 3, 6, 9, 15; measured here ≈ 4 ○, 9 △, 15 ◇, 19 □ — z = 3.8 gives 19), the 3D lattice (×) and Mikado (+); dashed, same colour: γ_g + Bκ̃ with A and B fitted on the 2D lattices (as the paper's caption, 3D and Mikado are for comparison), γ_g = A (l_c/L)².",
     ),
     (
         "fig6c",
         "Fig. 6(c)",
-        "Collapse of Fig. 6(b): (γ₀ − γ_g)/γ_g vs Bκ̃/γ_g onto y = x.",
+        "Collapse of Fig. 6(b) by Eq. 13: γ₀/γ_g vs Bκ̃/γ_g onto 1 + x (plateau at 1 in the floppy limit, then linear); every κ̃ > 0 is drawn, including γ₀ < γ_g.",
     ),
     (
         "fig8",

@@ -25,12 +25,16 @@ use crate::analysis::claims::{
     CLAIMS, Measurement, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
 };
 use crate::analysis::frames::{FitRow, claims_frame};
+use crate::analysis::onset_fit::ONSET_ARCH;
 use crate::pipeline::stage::{Stage, TaskCtx};
 
 /// Fit quantities that measure a claim under another name: (claim id, quantity, scope).
 const ALIASES: &[(&str, &str, &str)] = &[
     ("zeta_lattice", "zeta_lr", "triangular"),
     ("l_r", "l_r", "triangular"),
+    ("a_gamma_g", "a_gamma_g", ONSET_ARCH),
+    ("gamma_g_exponent", "gamma_g_exponent", ONSET_ARCH),
+    ("b_onset", "b_onset", ONSET_ARCH),
 ];
 
 /// What is known to keep a claim from being reproduced in fibernet (shown when it is not).
@@ -191,7 +195,8 @@ impl Stage for Claims {
         "claims"
     }
     fn version(&self) -> u32 {
-        2
+        // 3: A, the γ_g exponent and B from the 2D-lattice fits (scope triangular)
+        3
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

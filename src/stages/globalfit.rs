@@ -17,7 +17,7 @@ use crate::analysis::frames::{
     FitRow, LinearPoint, ObservableRow, concat, fits_frame, has_column, linear_from_frame,
     observables_from_frame,
 };
-use crate::analysis::onset_fit::{OnsetSample, fit_gamma_g, fit_onset};
+use crate::analysis::onset_fit::{ONSET_ARCH, OnsetSample, fit_gamma_g, fit_onset};
 use crate::analysis::susceptibility::{chi_exponent, chi_gamma0_spread};
 use crate::pipeline::stage::{Stage, TaskCtx};
 
@@ -36,7 +36,8 @@ impl Stage for GlobalFit {
     }
     fn version(&self) -> u32 {
         // 3: the γ_c pairs take the family closest in z (tri_z36, not tri_lc15, at z = 3.6)
-        3
+        // 4: Eqs. 11 and 13 on the 2D lattices (scope triangular), all architectures beside
+        4
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
@@ -187,9 +188,38 @@ fn families(obs: &[ObservableRow]) -> BTreeMap<String, Vec<&ObservableRow>> {
     fams
 }
 
-/// γ_g (γ₀ at the smallest κ̃ > 0 of each family), Eq. 13 over all κ̃, and χ in the floppy limit.
+/// γ_g (γ₀ at the smallest κ̃ > 0 of each family) and Eq. 13 over all κ̃, on the families of
+/// `ONSET_ARCH` and (scope `all`, for comparison) on every family; χ in the floppy limit.
 fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let fams = families(obs);
+    let lattice: BTreeMap<String, Vec<&ObservableRow>> = fams
+        .iter()
+        .filter(|(_, v)| v.first().is_some_and(|o| o.arch == ONSET_ARCH))
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    let all = onset_fits(&fams, "all", "");
+    let comparison = all
+        .iter()
+        .map(|r| format!("{} = {:.3} ± {:.3}", r.quantity, r.value, r.stderr))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut out = onset_fits(
+        &lattice,
+        ONSET_ARCH,
+        &format!("; every architecture (scope all): {comparison}"),
+    );
+    out.extend(all);
+    out.extend(chi_rows(&fams));
+    out
+}
+
+/// A, the free exponent of γ_g vs L/l_c (Eq. 11) and B (Eq. 13) over `fams`; `aside` is
+/// appended to each method.
+fn onset_fits(
+    fams: &BTreeMap<String, Vec<&ObservableRow>>,
+    scope: &str,
+    aside: &str,
+) -> Vec<FitRow> {
     let floppy: Vec<&ObservableRow> = fams
         .values()
         .filter_map(|v| {
@@ -203,12 +233,12 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0).collect();
     if let Ok(f) = fit_gamma_g(&l, &gg) {
         let se = if gg.len() > 1 { f.a_se } else { f64::NAN };
-        out.push(se_row("a_gamma_g", "global", f.a, se, gg.len(), "geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde"));
+        out.push(se_row("a_gamma_g", scope, f.a, se, gg.len(), &format!("geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde{aside}")));
         out.push(slope_row(
             "gamma_g_exponent",
-            "global",
+            scope,
             &f.free,
-            "log-log OLS of gamma_g vs L/l_c over families",
+            &format!("log-log OLS of gamma_g vs L/l_c over families{aside}"),
         ));
     }
     let samples: Vec<OnsetSample> = fams
@@ -224,8 +254,14 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
         })
         .collect();
     if let Ok(f) = fit_onset(&samples, ONSET_GAMMA_MAX) {
-        out.push(se_row("b_onset", "global", f.b, f.b_se, f.n, &format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}")));
+        out.push(se_row("b_onset", scope, f.b, f.b_se, f.n, &format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}{aside}")));
     }
+    out
+}
+
+/// χ in the floppy limit: its exponent against L/l_c and the χ·γ₀ spread over `fams`.
+fn chi_rows(fams: &BTreeMap<String, Vec<&ObservableRow>>) -> Vec<FitRow> {
+    let mut out = Vec::new();
     let with_chi: Vec<&ObservableRow> = fams
         .values()
         .filter_map(|v| {

@@ -75,7 +75,8 @@ impl Stage for Plot {
         // 7: fig1a/fig1c insets are own stems; χ of figs. 8, 9a by `fit_chi_with_ends`; no κ = 0
         // onsets in figs. 3b, 6; floppy networks out of fig. 2; fig6 markers by measured L/l_c.
         // 8: linear axes pad 12%; fig9a caption on Mikado's γ₀ > γ_c
-        8
+        // 9: marker-less lines over markers; onset rings; fig6c as γ₀/γ_g; network views sized
+        9
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
