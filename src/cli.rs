@@ -39,6 +39,9 @@ enum Command {
     Dag(PlanArgs),
     /// Remove the store (results/store); tidy tables and figures are kept.
     Clean,
+    /// Remove the store entries the plan of this profile does not use (old keys, dropped tasks,
+    /// staging left by interrupted runs); tidy tables and figures are kept.
+    Gc(GcArgs),
     /// Run exactly one task of the plan, by key (its inputs must be stored). Takes no lock.
     RunTask(RunTaskArgs),
     /// Check the claims scorecard (results/claims.parquet) against its CI tolerances; non-zero
@@ -98,6 +101,15 @@ enum ExecutorKind {
 }
 
 #[derive(Args, Debug)]
+struct GcArgs {
+    #[command(flatten)]
+    plan: PlanArgs,
+    /// List what would be removed; remove nothing.
+    #[arg(long)]
+    dry_run: bool,
+}
+
+#[derive(Args, Debug)]
 struct RunTaskArgs {
     #[command(flatten)]
     plan: PlanArgs,
@@ -139,6 +151,25 @@ where
             let _lock = lock::acquire(&cli.results, true)?;
             store.clean()?;
             println!("removed {}", store.root().display());
+            Ok(())
+        }
+        Command::Gc(a) => {
+            let dag = load_dag(registry, &a.plan)?;
+            let _lock = lock::acquire(&cli.results, true)?;
+            let keys = dag.nodes.iter().map(|n| n.key.clone()).collect();
+            let names = dag.nodes.iter().map(|n| n.task.name.clone()).collect();
+            let c = crate::pipeline::gc::collect(&store, &keys, &names, a.dry_run)?;
+            for p in &c.removed {
+                println!("{} {}", if a.dry_run { "would remove" } else { "removed" }, p.display());
+            }
+            println!(
+                "{} {} entries ({:.1} MB) not in the plan of profile `{}`; {} kept",
+                if a.dry_run { "would remove" } else { "removed" },
+                c.removed.len(),
+                c.bytes as f64 / 1e6,
+                a.plan.profile,
+                c.kept
+            );
             Ok(())
         }
         Command::Check => {

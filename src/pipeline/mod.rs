@@ -9,6 +9,7 @@
 pub mod config;
 pub mod dag;
 pub mod executor;
+pub mod gc;
 pub mod key;
 pub mod location;
 pub mod lock;
