@@ -8,12 +8,13 @@ use super::chart::Series;
 use super::style::{self, Dash, Marker};
 use super::tables::{Table, TableSet};
 
-/// Colour of κ̃ = kappa_tilde: viridis position by log₁₀ κ̃ over [10⁻⁶, 10⁻¹]; κ̃ = 0 is black.
+/// Colour of κ̃ = kappa_tilde: viridis position by log₁₀ κ̃ over [10⁻⁶, 1] (every κ̃ the
+/// profiles sweep or solve gets its own colour); κ̃ = 0 is black.
 pub fn kappa_color(kt: f64) -> RGBColor {
     if kt <= 0.0 {
         style::BLACK
     } else {
-        style::viridis(0.85 * ((kt.log10() + 6.0) / 5.0).clamp(0.0, 1.0))
+        style::viridis(0.85 * ((kt.log10() + 6.0) / 6.0).clamp(0.0, 1.0))
     }
 }
 

@@ -60,16 +60,24 @@ pub fn fig10(t: &TableSet) -> Result<Figure> {
         Marker::Circle,
         Dash::DashDot,
     ));
-    let (x0, x1) = super::families::extent(main.series.iter().flat_map(|s| s.x.iter().copied()))
-        .unwrap_or((1e-3, 1.0));
+    // the strain range where some curve is still on the K/G axis (stiffening leaves it)
+    let (y0, y1) = (0.8, 1.6);
+    let on_axis = main
+        .series
+        .iter()
+        .flat_map(|s| s.x.iter().zip(&s.y))
+        .filter(|(_, y)| (y0..=y1).contains(*y))
+        .map(|(x, _)| *x);
+    let (x0, x1) = super::families::extent(on_axis).unwrap_or((1e-3, 1.0));
     main.guides.push(Series::line(
         "K = G",
-        vec![x0, x1],
+        vec![x0, 2.0 * x1],
         vec![1.0, 1.0],
         style::GREY,
         Dash::Dotted,
     ));
-    main.y_range = Some((0.8, 1.6));
+    main.x_range = Some((x0 / 1.3, 2.0 * x1));
+    main.y_range = Some((y0, y1));
     Ok(Figure {
         main,
         insets: vec![],

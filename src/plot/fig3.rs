@@ -142,11 +142,12 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
             ));
         }
     }
+    // drawn at 0.4× the curve's end, so that it runs beside the data, not under it
     if let Some(last) = main.series.iter().filter(|s| !s.x.is_empty()).nth_back(1) {
         let (sx, ky) = (*last.x.last().unwrap(), *last.y.last().unwrap());
         main.guides.push(power_guide(
             "σ^{1/2}",
-            ky / sx.sqrt(),
+            0.4 * ky / sx.sqrt(),
             0.5,
             sx / 100.0,
             sx,
@@ -167,14 +168,17 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
     let mut bottom = Panel::new("~{κ}", "α", true, false).without_legend();
     let (kt, alpha) = o.xy("kappa_tilde", "alpha")?;
     for (k, a) in kt.iter().zip(&alpha) {
-        bottom.series.push(Series::scatter(
-            "",
-            vec![*k],
-            vec![*a],
-            kappa_color(*k),
-            kappa_marker(*k),
-            true,
-        ));
+        bottom.series.push(
+            Series::scatter(
+                "",
+                vec![*k],
+                vec![*a],
+                kappa_color(*k),
+                kappa_marker(*k),
+                true,
+            )
+            .sized(0.7),
+        );
     }
     Ok(Figure {
         main,

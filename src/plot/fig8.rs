@@ -68,6 +68,9 @@ pub fn fig8(t: &TableSet) -> Result<Figure> {
     kappas.dedup();
     for kt in kappas {
         let mut r: Vec<_> = rows.iter().filter(|r| r.0 == kt).collect();
+        if !r.iter().any(|r| r.2.is_finite()) {
+            continue; // no χ at this κ̃ (γ₀ ≥ γ_c): neither a legend entry nor a 1/γ₀ line
+        }
         r.sort_by(|a, b| a.1.total_cmp(&b.1));
         let l: Vec<f64> = r.iter().map(|r| r.1).collect();
         main.guides.push(Series::line(

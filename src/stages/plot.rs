@@ -76,7 +76,8 @@ impl Stage for Plot {
         // onsets in figs. 3b, 6; floppy networks out of fig. 2; fig6 markers by measured L/l_c.
         // 8: linear axes pad 12%; fig9a caption on Mikado's γ₀ > γ_c
         // 9: marker-less lines over markers; onset rings; fig6c as γ₀/γ_g; network views sized
-        9
+        // 10: κ̃ colours span 1e-6 … 1; fig3b σ^{1/2} guide beside the data
+        10
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
