@@ -49,12 +49,18 @@ fn why(id: &str) -> &'static str {
         "gamma0_rigid" | "b_onset" | "a_gamma_g" | "gamma_g_exponent" => {
             "gamma_0 convention: |tau| = sigma rarely crosses cleanly on finite lattices (see gamma_0_rule)"
         }
-        "k_sigma_half" => "the sweep must reach gamma >= 3 gamma_c with enough steps",
+        "k_sigma_half" => {
+            "K saturates at the largest strains (aligned fibers, linear springs: K -> const): on tri_z32 the K vs sigma exponent is 0.46 over 3-10 gamma_c and 0.14 beyond 10 gamma_c (to gamma = 10); the claim's window gamma >= 3 gamma_c spans both"
+        }
         "chi_l_exponent" | "chi_gamma0" => {
             "floppy limit: at the smallest kappa_tilde swept the long-fiber families are not yet bend-dominated (G not proportional to kappa_tilde)"
         }
-        "gamma_c_2d_3d" | "gamma_c_mikado_2d" => {
-            "gamma_c from a finite kappa = 0 sweep is resolved to one strain step"
+        "gamma_c_mikado_2d" => "gamma_c from a finite kappa = 0 sweep is resolved to one strain step",
+        "softening_undulated" => {
+            "the 0.5% pre-compression cuts the dip 25-fold (0.35 without) but not below 0.5%; other eps0 (< 1%, as the paper) were not tried"
+        }
+        "gamma_c_2d_3d" => {
+            "not understood: gamma_c(FCC) is two strain steps above the 2D lattice's; the FCC box (n = 4, 1930 nodes) is small and was not varied in size within the budget"
         }
         _ => "",
     }
@@ -196,7 +202,8 @@ impl Stage for Claims {
     }
     fn version(&self) -> u32 {
         // 3: A, the γ_g exponent and B from the 2D-lattice fits (scope triangular)
-        3
+        // 4: explanations of K ∼ σ^{1/2} and of γ_c 2D/3D
+        4
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
