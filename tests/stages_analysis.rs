@@ -470,6 +470,12 @@ fn the_five_stages_recover_the_built_in_physics() {
         "L_r = {}",
         gq("l_r", "triangular")
     );
+    // L_r in lattice spacings: the fit's L_r (units l_c) times l_c (= L_C on every network here)
+    assert!(
+        rel(gq("l_r_ell0", "triangular"), gq("l_r", "triangular") * L_C) < 1e-12,
+        "L_r = {} l_0",
+        gq("l_r_ell0", "triangular")
+    );
     // Without L_r the local slope of ln(ℓ − L_r) vs ln ℓ, ℓ/(ℓ − L_r) > 1, makes 2/ζ larger.
     assert!(
         gq("zeta", "triangular") < 0.8 * ZETA,

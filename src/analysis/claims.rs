@@ -128,7 +128,7 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "L_r ≈ 2.94",
         "Sec. III, Fig. 4",
         "2.94",
-        "L_r in units of l_c",
+        "L_r in lattice spacings ℓ₀ (a fiber length, docs/model.md)",
         around(2.94, 0.5),
     ),
     c(

@@ -31,7 +31,7 @@ use crate::pipeline::stage::{Stage, TaskCtx};
 /// Fit quantities that measure a claim under another name: (claim id, quantity, scope).
 const ALIASES: &[(&str, &str, &str)] = &[
     ("zeta_lattice", "zeta_lr", "triangular"),
-    ("l_r", "l_r", "triangular"),
+    ("l_r", "l_r_ell0", "triangular"),
     ("a_gamma_g", "a_gamma_g", ONSET_ARCH),
     ("gamma_g_exponent", "gamma_g_exponent", ONSET_ARCH),
     ("b_onset", "b_onset", ONSET_ARCH),
@@ -203,7 +203,8 @@ impl Stage for Claims {
     fn version(&self) -> u32 {
         // 3: A, the γ_g exponent and B from the 2D-lattice fits (scope triangular)
         // 4: explanations of K ∼ σ^{1/2} and of γ_c 2D/3D
-        4
+        // 5: L_r in lattice spacings (l_r_ell0)
+        5
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

@@ -37,7 +37,8 @@ impl Stage for GlobalFit {
     fn version(&self) -> u32 {
         // 3: the γ_c pairs take the family closest in z (tri_z36, not tri_lc15, at z = 3.6)
         // 4: Eqs. 11 and 13 on the 2D lattices (scope triangular), all architectures beside
-        4
+        // 5: L_r also in lattice spacings (l_r_ell0)
+        5
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
@@ -76,10 +77,13 @@ impl Stage for GlobalFit {
 /// fixed-boundary extractions (l_b/l_c = √κ̃/l_c on lattices, √κ̃ for Mikado, docs/model.md).
 fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) -> Vec<FitRow> {
     let mut by_arch: BTreeMap<String, Vec<CollapsePoint>> = BTreeMap::new();
+    // l_c (units ℓ₀) of every point, per architecture: L_r in lattice spacings (`l_r_ell0`)
+    let mut l_cs: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     for p in lin
         .iter()
         .filter(|p| p.converged && p.g_aff > 0.0 && p.l_c > 0.0)
     {
+        l_cs.entry(p.arch.clone()).or_default().push(p.l_c);
         by_arch
             .entry(p.arch.clone())
             .or_default()
@@ -98,6 +102,7 @@ fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) ->
             && o.l_c > 0.0
     }) {
         let Some(g) = o.g else { continue };
+        l_cs.entry(o.arch.clone()).or_default().push(o.l_c);
         let lb = if o.arch == "mikado" {
             o.kappa_tilde.sqrt()
         } else {
@@ -115,6 +120,7 @@ fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) ->
     }
     let mut out = Vec::new();
     for (arch, pts) in by_arch {
+        let l_c = l_cs[&arch].iter().sum::<f64>() / l_cs[&arch].len() as f64;
         let branch = bend_branch(&pts, BEND_BRANCH_TOL);
         for fit_l_r in [false, true] {
             let Ok(f) = fit_collapse(&branch, fit_l_r) else {
@@ -148,6 +154,9 @@ fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) ->
                     out.push(row(zeta_q, f.zeta, z));
                     if fit_l_r {
                         out.push(row("l_r", f.l_r, l));
+                        if arch != "mikado" {
+                            out.push(l_r_in_ell0(&row("l_r", f.l_r, l), l_c));
+                        }
                     }
                 }
                 None => {
@@ -159,19 +168,40 @@ fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) ->
                         &format!("{method}; error not estimated"),
                     ));
                     if fit_l_r {
-                        out.push(plain(
+                        let r = plain(
                             "l_r",
                             &arch,
                             f.l_r,
                             f.n,
                             &format!("{method}; error not estimated"),
-                        ));
+                        );
+                        let in_ell0 = l_r_in_ell0(&r, l_c);
+                        out.push(r);
+                        if arch != "mikado" {
+                            out.push(in_ell0);
+                        }
                     }
                 }
             }
         }
     }
     out
+}
+
+/// L_r of a lattice collapse in lattice spacings ℓ₀: the fit's L_r (units l_c) times the mean
+/// l_c/ℓ₀ of the collapse networks (nearly constant on the phantom lattices: 1.45–1.51 in 2D).
+/// The paper's L_r ≈ 2.94 is "the average fiber length at rigidity percolation", a length in
+/// ℓ₀ (docs/model.md).
+fn l_r_in_ell0(r: &FitRow, l_c: f64) -> FitRow {
+    FitRow {
+        quantity: "l_r_ell0".into(),
+        value: r.value * l_c,
+        stderr: r.stderr * l_c,
+        ci_low: r.ci_low * l_c,
+        ci_high: r.ci_high * l_c,
+        method: format!("{} (units l_c) x mean l_c = {l_c:.4} l_0", r.method),
+        ..r.clone()
+    }
 }
 
 /// Ensemble rows of fixed-boundary families, per set, sorted by κ̃.
