@@ -160,7 +160,11 @@ where
             let names = dag.nodes.iter().map(|n| n.task.name.clone()).collect();
             let c = crate::pipeline::gc::collect(&store, &keys, &names, a.dry_run)?;
             for p in &c.removed {
-                println!("{} {}", if a.dry_run { "would remove" } else { "removed" }, p.display());
+                println!(
+                    "{} {}",
+                    if a.dry_run { "would remove" } else { "removed" },
+                    p.display()
+                );
             }
             println!(
                 "{} {} entries ({:.1} MB) not in the plan of profile `{}`; {} kept",

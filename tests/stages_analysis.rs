@@ -504,7 +504,11 @@ fn the_five_stages_recover_the_built_in_physics() {
             .map(|f| f.n)
             .unwrap()
     };
-    assert_eq!(n_of("all"), n_of("triangular") + 1, "the FCC family only in `all`");
+    assert_eq!(
+        n_of("all"),
+        n_of("triangular") + 1,
+        "the FCC family only in `all`"
+    );
     assert!((gq("chi_l_exponent", "global") - 2.0).abs() < 0.1 && gq("chi_gamma0", "global") < 1.1);
     assert!(gq("gamma_c_2d_3d", "global") < 0.02);
     assert!(

@@ -47,7 +47,10 @@ fn key_of(file_name: &str) -> Option<&str> {
 
 /// Whether a staging directory `.<key>.files.<pid>.<thread>.tmp` belongs to a live process.
 fn staging_is_live(file_name: &str) -> bool {
-    let pid = file_name.split('.').nth(3).and_then(|p| p.parse::<u32>().ok());
+    let pid = file_name
+        .split('.')
+        .nth(3)
+        .and_then(|p| p.parse::<u32>().ok());
     pid.is_some_and(|p| Path::new("/proc").join(p.to_string()).exists())
 }
 
@@ -120,7 +123,10 @@ mod tests {
             touch(&root.join(format!("sweep/{key}.files/timing.parquet")), "f");
         }
         // pid 4294967295 is never alive (above pid_max)
-        touch(&root.join("sweep/.aaa.files.4294967295.ThreadId(1).tmp/x"), "partial");
+        touch(
+            &root.join("sweep/.aaa.files.4294967295.ThreadId(1).tmp/x"),
+            "partial",
+        );
         let live = format!("sweep/.bbb.files.{}.ThreadId(2).tmp", std::process::id());
         touch(&root.join(&live).join("x"), "running");
         let record = |name: &str, key: &str| {
@@ -140,19 +146,34 @@ mod tests {
 
         let dry = collect(&store, &keys, &names, true).unwrap();
         assert_eq!(dry.removed.len(), 5, "{:?}", dry.removed);
-        assert!(root.join("sweep/bbb.parquet").exists(), "a dry run removes nothing");
+        assert!(
+            root.join("sweep/bbb.parquet").exists(),
+            "a dry run removes nothing"
+        );
 
         let done = collect(&store, &keys, &names, false).unwrap();
         assert_eq!(done, dry);
         assert_eq!(done.kept, 5);
-        for kept in ["sweep/aaa.parquet", "sweep/aaa.toml", "sweep/aaa.files", "names/1.toml"] {
+        for kept in [
+            "sweep/aaa.parquet",
+            "sweep/aaa.toml",
+            "sweep/aaa.files",
+            "names/1.toml",
+        ] {
             assert!(root.join(kept).exists(), "{kept}");
         }
-        assert!(root.join(&live).exists(), "a live process's staging is kept");
+        assert!(
+            root.join(&live).exists(),
+            "a live process's staging is kept"
+        );
         for gone in ["sweep/bbb.parquet", "sweep/bbb.files", "names/2.toml"] {
             assert!(!root.join(gone).exists(), "{gone}");
         }
-        assert!(!root.join("sweep/.aaa.files.4294967295.ThreadId(1).tmp").exists());
+        assert!(
+            !root
+                .join("sweep/.aaa.files.4294967295.ThreadId(1).tmp")
+                .exists()
+        );
     }
 
     #[test]

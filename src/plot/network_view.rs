@@ -159,7 +159,10 @@ impl NetworkView {
     /// sheared network twice as wide as tall leaves no empty band above and below.
     fn layout(&self) -> Layout {
         let (w, h_max) = (style::SIZE.0 as f64, style::SIZE.1 as f64);
-        let b = [bounds(&self.states[0].segments), bounds(&self.states[1].segments)];
+        let b = [
+            bounds(&self.states[0].segments),
+            bounds(&self.states[1].segments),
+        ];
         let widths: f64 = b.iter().map(|b| b[1] - b[0]).sum();
         let tallest = b.iter().map(|b| b[3] - b[2]).fold(0.0, f64::max);
         let scale = ((w - BAR_W - 3.0 * MARGIN) / widths).min((h_max - TOP - MARGIN) / tallest);

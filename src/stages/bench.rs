@@ -11,7 +11,7 @@ use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame, DataType};
 
 use super::network_task::{NetworkInfo, load};
-use super::params::{bool_of, f64_of, i64_of, str_of};
+use super::params::{bool_of, f64_of, i64_of, solver_of, str_of};
 use crate::analysis::critical::{gamma_c_excess_peak, gamma_c_rigidity};
 use crate::analysis::linear::linear_modulus;
 use crate::analysis::onset::{OnsetOptions, extract_onset};
@@ -40,15 +40,6 @@ struct Setting {
     tol: f64,
     per_decade: u32,
     refine: bool,
-}
-
-fn solver_of(name: &str) -> Result<SolverKind> {
-    Ok(match name {
-        "newton" => SolverKind::Newton,
-        "lbfgs" => SolverKind::Lbfgs,
-        "fire" => SolverKind::Fire,
-        other => bail!("task parameter `solver` = {other:?}: expected newton | lbfgs | fire"),
-    })
 }
 
 fn setting_of(p: &Params, key: &str) -> Result<Setting> {

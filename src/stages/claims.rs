@@ -55,7 +55,9 @@ fn why(id: &str) -> &'static str {
         "chi_l_exponent" | "chi_gamma0" => {
             "floppy limit: at the smallest kappa_tilde swept the long-fiber families are not yet bend-dominated (G not proportional to kappa_tilde)"
         }
-        "gamma_c_mikado_2d" => "gamma_c from a finite kappa = 0 sweep is resolved to one strain step",
+        "gamma_c_mikado_2d" => {
+            "gamma_c from a finite kappa = 0 sweep is resolved to one strain step"
+        }
         "softening_undulated" => {
             "the 0.5% pre-compression cuts the dip 25-fold (0.35 without) but not below 0.5%; other eps0 (< 1%, as the paper) were not tried"
         }

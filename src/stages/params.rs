@@ -3,6 +3,7 @@
 use anyhow::{Context, Result, bail};
 
 use crate::pipeline::key::Params;
+use crate::sweep::SolverKind;
 
 pub fn f64_of(p: &Params, key: &str) -> Result<f64> {
     match p.get(key) {
@@ -29,4 +30,14 @@ pub fn str_of<'a>(p: &'a Params, key: &str) -> Result<&'a str> {
     p.get(key)
         .and_then(toml::Value::as_str)
         .with_context(|| format!("task parameter `{key}`: expected a string"))
+}
+
+/// A minimizer by its name in pipeline.toml.
+pub fn solver_of(name: &str) -> Result<SolverKind> {
+    Ok(match name {
+        "newton" => SolverKind::Newton,
+        "lbfgs" => SolverKind::Lbfgs,
+        "fire" => SolverKind::Fire,
+        other => bail!("task parameter `solver` = {other:?}: expected newton | lbfgs | fire"),
+    })
 }

@@ -7,12 +7,12 @@ use anyhow::{Result, bail};
 use polars::prelude::{Column, DataFrame, DataType};
 
 use super::network_task::{NetworkInfo, load};
-use super::params::{bool_of, f64_of, i64_of, str_of};
+use super::params::{bool_of, f64_of, i64_of, solver_of, str_of};
 use crate::io::parquet::{Metadata, write_atomic};
 use crate::pipeline::key::Params;
 use crate::pipeline::planner::strain_steps;
 use crate::pipeline::stage::{Stage, TaskCtx};
-use crate::sweep::{BoundaryMode, SolverKind, SweepProtocol, rows_to_dataframe, run_sweep};
+use crate::sweep::{BoundaryMode, SweepProtocol, rows_to_dataframe, run_sweep};
 
 pub struct Sweep;
 
@@ -31,12 +31,7 @@ pub fn protocol_of(p: &Params, info: &NetworkInfo, seed: u64) -> Result<SweepPro
         },
         other => bail!("task parameter `mode` = {other:?}: expected fixed | free | prestrain"),
     };
-    let solver = match str_of(p, "solver")? {
-        "newton" => SolverKind::Newton,
-        "lbfgs" => SolverKind::Lbfgs,
-        "fire" => SolverKind::Fire,
-        other => bail!("task parameter `solver` = {other:?}: expected newton | lbfgs | fire"),
-    };
+    let solver = solver_of(str_of(p, "solver")?)?;
     let mut pr = SweepProtocol::new(info.kappa(f64_of(p, "kappa_tilde")?), gammas);
     pr.direction = f64_of(p, "direction")?;
     pr.mode = mode;
