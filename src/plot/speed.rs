@@ -225,6 +225,18 @@ fn error_panel(
     }
     let ys = p.series.iter().flat_map(|s| s.y.iter().copied());
     let (lo, hi) = super::families::extent(ys).unwrap_or((1e-12, 1.0));
+    // the cost axis covers the reference too (its zero error is not a drawable point)
+    let drawn = p.series.iter().flat_map(|s| {
+        s.x.iter()
+            .zip(&s.y)
+            .filter(|(_, y)| y.is_finite() && **y > 0.0)
+            .map(|(x, _)| *x)
+    });
+    let references = plotted
+        .iter()
+        .filter(|s| s.reference)
+        .filter_map(|s| s.cost().map(|c| c.0));
+    p.x_range = super::axes::Scale::covering(drawn.chain(references), true).map(|s| (s.lo, s.hi));
     for s in plotted.iter().filter(|s| s.reference) {
         if let Some((m, _, _)) = s.cost() {
             let label = "reference".to_string();
@@ -287,8 +299,9 @@ fn left_out(skipped: &[&Setting], what: &str) -> (Vec<String>, String) {
         return (vec![], String::new());
     }
     let foot = vec![format!(
-        "{} {what} not plotted (time budget; listed in the caption)",
-        skipped.len()
+        "{} {what}{} not plotted (time budget; listed in the caption)",
+        skipped.len(),
+        if skipped.len() == 1 { "" } else { "s" }
     )];
     let list: Vec<String> = skipped
         .iter()
@@ -325,7 +338,7 @@ pub fn speed_vs_error(t: &TableSet) -> Result<Stacked> {
         insets: vec![],
     })
     .collect();
-    let (footnote, caption_note) = left_out(&skipped, "settings");
+    let (footnote, caption_note) = left_out(&skipped, "setting");
     Ok(Stacked {
         panels,
         footnote,
