@@ -145,11 +145,16 @@ pub fn power_guide(
     dash: Dash,
     color: RGBColor,
 ) -> Series {
-    let xs: Vec<f64> = (0..=20)
-        .map(|i| x0 * (x1 / x0).powf(i as f64 / 20.0))
-        .collect();
+    let xs = log_space(x0, x1, 20);
     let ys = xs.iter().map(|x| a * x.powf(p)).collect();
     Series::line(label, xs, ys, color, dash)
+}
+
+/// n + 1 points from x0 to x1 evenly spaced on a log axis (curves that must not cut a knee).
+pub fn log_space(x0: f64, x1: f64, n: usize) -> Vec<f64> {
+    (0..=n)
+        .map(|i| x0 * (x1 / x0).powf(i as f64 / n as f64))
+        .collect()
 }
 
 /// A vertical guide line at x across the positive y extent of the panel's series.

@@ -1,17 +1,16 @@
 //! Fig. 6: the onset strain γ₀. (a) γ₀ of the most floppy network of each 2D lattice vs L/l_c
 //! with γ_g = A (l_c/L)² (Eq. 11); (b) γ₀ vs κ̃ for each set with the fitted γ₀ = γ_g + Bκ̃
-//! (Eq. 13) dashed; (c) the collapse (γ₀ − γ_g)/γ_g vs Bκ̃/γ_g onto y = x.
+//! (Eq. 13) dashed; (c) the collapse γ₀/γ_g vs Bκ̃/γ_g onto 1 + x.
 //! A and B come from the global fits of the 2D lattices (`a_gamma_g`, `b_onset`, scope
-//! `ONSET_ARCH`); a family's
-//! γ_g = A (l_c/L)² with its measured L/l_c (Eq. 11).
+//! `ONSET_ARCH`); a family's γ_g = A (l_c/L)² with its measured L/l_c (Eq. 11).
 
 use anyhow::Result;
 
 use super::chart::{Figure, Panel, Series};
-use super::families::{l_color, observables, power_guide, set_marker};
+use super::families::{l_color, log_space, observables, power_guide, set_marker};
 use super::sets;
 use super::style::{self, Dash, Marker};
-use super::tables::{TableSet, fit_value};
+use super::tables::{Table, TableSet, fit_value};
 use crate::analysis::onset_fit::ONSET_ARCH;
 
 /// In order of measured L/l_c (≈ 4, 9, 15, 19), then the 3D lattice and Mikado.
@@ -24,16 +23,15 @@ const ALL: [&str; 6] = [
     sets::MIKADO,
 ];
 
-/// The architecture of a set (as its observables record it).
-fn arch_of(t: &TableSet, set: &str) -> Result<String> {
-    let o = observables(t, set, "fixed")?;
+/// The architecture of a set, as its observables record it.
+fn arch_of(o: &Table) -> Result<String> {
     Ok(o.str("arch")?.first().cloned().unwrap_or_default())
 }
 
 /// Legend name, L/l_c, marker and colour of a set.
 fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::style::RGBColor)> {
     let o = observables(t, set, "fixed")?;
-    let arch = arch_of(t, set)?;
+    let arch = arch_of(&o)?;
     let l = o.scalar("l_over_lc")?;
     let name = match arch.as_str() {
         "fcc" => format!("3D lattice, L/l_{{c}} ≈ {l:.1}"),
@@ -96,16 +94,15 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("~{κ}", "γ_{0}", true, true);
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
-        let (kt, g0) = observables(t, set, "fixed")?
-            .above("kappa_tilde", 0.0)?
-            .xy("kappa_tilde", "gamma_0")?;
+        let o = observables(t, set, "fixed")?;
+        let (kt, g0) = o.above("kappa_tilde", 0.0)?.xy("kappa_tilde", "gamma_0")?;
         let (gg, b) = onset_law(t, set)?;
         // the fit of the lattices (3D and Mikado are for comparison), sampled densely (a
         // straight line would cut the knee on log axes) up to γ₀ = 1, where rigid fibers saturate
         let extent = super::families::extent(kt.iter().copied());
-        if let (true, Some((k0, k1))) = (arch_of(t, set)? == ONSET_ARCH, extent) {
-            let (ks, fit): (Vec<f64>, Vec<f64>) = (0..=40)
-                .map(|i| k0 * (k1 / k0).powf(i as f64 / 40.0))
+        if let (true, Some((k0, k1))) = (arch_of(&o)? == ONSET_ARCH, extent) {
+            let (ks, fit): (Vec<f64>, Vec<f64>) = log_space(k0, k1, 40)
+                .into_iter()
                 .map(|k| (k, gg + b * k))
                 .filter(|&(_, g)| g <= 1.0)
                 .unzip();
@@ -149,9 +146,7 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
             .push(Series::scatter(name, x, y, color, marker, false));
     }
     if hi > 0.0 {
-        let xs: Vec<f64> = (0..=40)
-            .map(|i| lo * (hi / lo).powf(i as f64 / 40.0))
-            .collect();
+        let xs = log_space(lo, hi, 40);
         let ys = xs.iter().map(|x| 1.0 + x).collect();
         main.guides
             .push(Series::line("1 + x", xs, ys, style::BLACK, Dash::Dashed));

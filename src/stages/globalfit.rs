@@ -154,9 +154,6 @@ fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) ->
                     out.push(row(zeta_q, f.zeta, z));
                     if fit_l_r {
                         out.push(row("l_r", f.l_r, l));
-                        if arch != "mikado" {
-                            out.push(l_r_in_ell0(&row("l_r", f.l_r, l), l_c));
-                        }
                     }
                 }
                 None => {
@@ -168,20 +165,20 @@ fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitSettings) ->
                         &format!("{method}; error not estimated"),
                     ));
                     if fit_l_r {
-                        let r = plain(
+                        out.push(plain(
                             "l_r",
                             &arch,
                             f.l_r,
                             f.n,
                             &format!("{method}; error not estimated"),
-                        );
-                        let in_ell0 = l_r_in_ell0(&r, l_c);
-                        out.push(r);
-                        if arch != "mikado" {
-                            out.push(in_ell0);
-                        }
+                        ));
                     }
                 }
+            }
+            // the lattices' L_r also in ℓ₀ (Mikado lengths are in rod lengths)
+            if fit_l_r && arch != "mikado" {
+                let in_ell0 = out.last().map(|r| l_r_in_ell0(r, l_c));
+                out.extend(in_ell0);
             }
         }
     }
