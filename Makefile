@@ -25,9 +25,10 @@ test: build                    ## unit + integration tests, then the ci checks
 bench:                         ## criterion benchmarks
 	$(CARGO) bench
 
-speed-report: build            ## the bench stage (speed against error) and its two figures
+speed-report: build            ## the bench stage (speed against error), its two figures, docs/speed.md's tables
 	$(RUN) --only speed_vs_error
 	$(RUN) --only speed_scaling
+	python3 scripts/speed_tables.py results docs/speed.md
 
 $(STAGES): build               ## one stage and what it needs, e.g. `make sweep PROFILE=ci`
 	$(RUN) --stage $@

@@ -220,6 +220,14 @@ pub const CLAIMS: &[ClaimSpec] = &[
         Tolerance::AtMost(0.2),
     ),
     c(
+        "g_collapse_2d_3d",
+        "G/ρ̃ vs κ/(μl_c²) collapses for 2D and 3D lattices at z = 3.2",
+        "Fig. 1c inset",
+        "1",
+        "ratio of bend-branch prefactors G l_c²/(ρ̃κ), 2D/3D",
+        Tolerance::Between { lo: 0.7, hi: 1.4 },
+    ),
+    c(
         "gamma_c_mikado_2d",
         "equal γ_c for Mikado and 2D lattice at z = 3.6",
         "Fig. 1b",
@@ -543,7 +551,7 @@ mod tests {
             "paper",
         );
         let md = render_markdown(&rows);
-        assert!(md.contains("1 reproduced, 0 not reproduced, 23 not measured, of 24"));
+        assert!(md.contains("1 reproduced, 0 not reproduced, 24 not measured, of 25"));
         assert_eq!(
             md.lines().filter(|l| l.starts_with("| ")).count(),
             CLAIMS.len() + 1

@@ -507,15 +507,27 @@ pub struct LinearPoint {
     pub g_aff: f64,
     pub l_c: f64,
     pub l_over_lc: f64,
+    /// ρ̃, fiber length per volume in units ℓ₀^{1−d} (paper Appendix).
+    pub rho_tilde: f64,
+    pub z: f64,
     pub converged: bool,
 }
 
 /// `results/linear.parquet` rows.
 pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
     let (set, arch, status) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "status")?);
-    let [real, kappa, g, gaff, lc, llc] =
-        ["realization", "kappa", "g", "g_aff", "l_c", "l_over_lc"].map(|c| f64s(df, c));
-    let (real, kappa, g, gaff, lc, llc) = (real?, kappa?, g?, gaff?, lc?, llc?);
+    let [real, kappa, g, gaff, lc, llc, rho, z] = [
+        "realization",
+        "kappa",
+        "g",
+        "g_aff",
+        "l_c",
+        "l_over_lc",
+        "rho_tilde",
+        "z",
+    ]
+    .map(|c| f64s(df, c));
+    let (real, kappa, g, gaff, lc, llc, rho, z) = (real?, kappa?, g?, gaff?, lc?, llc?, rho?, z?);
     Ok((0..df.height())
         .map(|i| LinearPoint {
             set: set[i].clone(),
@@ -526,6 +538,8 @@ pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
             g_aff: gaff[i],
             l_c: lc[i],
             l_over_lc: llc[i],
+            rho_tilde: rho[i],
+            z: z[i],
             converged: status[i] == "converged",
         })
         .collect())

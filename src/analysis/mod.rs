@@ -8,6 +8,7 @@ pub mod branches;
 pub mod claims;
 pub mod collapse;
 pub mod critical;
+pub mod density_collapse;
 pub mod ensemble;
 pub mod error;
 pub mod exponents;

@@ -48,6 +48,7 @@
 //! step_budget_s = 2.0                # skip FIRE/L-BFGS where one step takes longer
 //! max_cost_ratio = 20.0              # stop a setting's sweep at 20 × the default's wall time
 //! scaling = [{ network = "tri", sizes = [16, 24, 32], kappa_tilde = 1e-4 }]
+//! skip = [{ network = "tri", kappa_tilde = [1e-4] }]   # cases of the product left out (say why)
 //! ```
 //!
 //! [`validate`]: super::validate
@@ -213,6 +214,15 @@ pub struct RawBench {
     pub max_cost_ratio: Spanned<f64>,
     #[serde(default)]
     pub scaling: Vec<Spanned<RawScaling>>,
+    #[serde(default)]
+    pub skip: Vec<Spanned<RawSkip>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSkip {
+    pub network: Spanned<String>,
+    pub kappa_tilde: Spanned<Vec<Spanned<f64>>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -341,6 +351,20 @@ pub struct Bench {
     /// A setting's sweep starts no step after this multiple of the default's wall time.
     pub max_cost_ratio: f64,
     pub scaling: Vec<Scaling>,
+    /// Cases (network, κ̃) of the product left out, each with its reason in pipeline.toml.
+    pub skip: Vec<(String, f64)>,
+}
+
+impl Bench {
+    /// The cases run: `networks` × `kappa_tilde` without `skip`.
+    pub fn cases(&self) -> impl Iterator<Item = (&str, f64)> {
+        self.networks.iter().flat_map(move |n| {
+            self.kappa_tilde
+                .iter()
+                .filter(move |&&k| !self.skip.iter().any(|(sn, sk)| sn == n && *sk == k))
+                .map(move |&k| (n.as_str(), k))
+        })
+    }
 }
 
 /// One checked profile of pipeline.toml.

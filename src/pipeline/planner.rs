@@ -324,13 +324,13 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
             ("step_budget_s", bench.step_budget_s.into()),
             ("max_cost_ratio", bench.max_cost_ratio.into()),
         ]);
-        for net in &bench.networks {
+        for (net, k) in bench.cases() {
             let g = generate(&mut b, net, 0);
-            for &k in &bench.kappa_tilde {
+            {
                 let mut p = common.clone();
                 p.extend(params(vec![
                     ("series", "case".into()),
-                    ("set", net.as_str().into()),
+                    ("set", net.into()),
                     ("kappa_tilde", k.into()),
                     (
                         "solvers",

@@ -891,8 +891,29 @@ impl At<'_> {
                 kappa_tilde,
             });
         }
+        let mut skip = Vec::new();
+        for (i, s) in b.skip.iter().enumerate() {
+            let key = format!("{pre}.skip[{i}]");
+            let s = s.get_ref();
+            let net = network(&s.network, format!("{key}.network"))?;
+            if !networks.contains(&net) {
+                return Err(self.err(
+                    s.network.span(),
+                    format!("{key}.network"),
+                    format!("`{net}` is not a bench case; allowed: one of {pre}.networks"),
+                ));
+            }
+            let ks = self.list(
+                &s.kappa_tilde,
+                &format!("{key}.kappa_tilde"),
+                |k| kappa_tilde.contains(&k),
+                &format!("values of {pre}.kappa_tilde"),
+            )?;
+            skip.extend(ks.into_iter().map(|k| (net.clone(), k)));
+        }
         let protocol = b.protocol.get_ref().clone();
         Ok(Bench {
+            skip,
             networks,
             protocol,
             kappa_tilde,
@@ -964,6 +985,25 @@ mod tests {
             (err.line, err.key.as_str()),
             (8, "profile.x.figures.s.needs")
         );
+    }
+
+    #[test]
+    fn bench_skip_leaves_out_cases_and_names_a_bad_one() {
+        let bench = |skip: &str| {
+            format!(
+                "{TRI}[profile.x.bench]\nnetworks = [\"t\"]\nprotocol = \"fixed\"\nkappa_tilde = [0.01, 0.0001]\nsolvers = [\"newton\"]\ntols = [1e-6]\nper_decade = [2]\nreference_tol = 1e-8\nreference_per_decade = 4\ndefault = {{ solver = \"newton\", tol = 1e-6, per_decade = 2 }}\nsamples = 1\nmax_iter = 10\nstep_budget_s = 1.0\nmax_cost_ratio = 2.0\n{skip}"
+            )
+        };
+        let cfg = parse("f.toml", &bench("skip = [{ network = \"t\", kappa_tilde = [0.0001] }]\n"), "x").unwrap();
+        let cases: Vec<_> = cfg.bench.as_ref().unwrap().cases().collect();
+        assert_eq!(cases, vec![("t", 0.01)]);
+        let src = bench("skip = [{ network = \"t\", kappa_tilde = [0.001] }]\n");
+        let err = parse("f.toml", &src, "x").unwrap_err();
+        assert_eq!(
+            (err.line, err.key.as_str()),
+            (src.lines().count(), "profile.x.bench.skip[0].kappa_tilde")
+        );
+        assert!(err.to_string().contains("values of profile.x.bench.kappa_tilde"), "{err}");
     }
 
     #[test]

@@ -17,6 +17,7 @@ use crate::analysis::branches::{
 };
 use crate::analysis::claims::Measurement;
 use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
+use crate::analysis::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::error::AnalysisError;
 use crate::analysis::frames::{
@@ -502,6 +503,56 @@ pub fn free_normal(t: &Tables, fam: &Family) -> Measurement {
     }
 }
 
+/// z of the Fig. 1(c) pair (2D and 3D lattices) and how far a set's mean z may be from it.
+const COLLAPSE_Z: f64 = 3.2;
+const COLLAPSE_Z_TOL: f64 = 0.02;
+
+/// Fig. 1(c) inset: ratio of the 2D to the 3D lattice's bend-branch prefactor of G/ρ̃ against
+/// κ/(μ l_c²) (`analysis::density_collapse`), over the linear sets at z = 3.2; 1 = collapse.
+pub fn density_collapse_2d_3d(t: &Tables) -> Measurement {
+    let side = |arch: &str| {
+        let sets: BTreeSet<&str> = t
+            .linear
+            .iter()
+            .filter(|p| p.arch == arch && (p.z - COLLAPSE_Z).abs() <= COLLAPSE_Z_TOL)
+            .map(|p| p.set.as_str())
+            .collect();
+        let prefactors: Vec<f64> = sets
+            .iter()
+            .flat_map(|set| {
+                let pts: Vec<DensityPoint> = t
+                    .linear
+                    .iter()
+                    .filter(|p| p.set == *set && p.converged)
+                    .map(|p| DensityPoint {
+                        realization: p.realization,
+                        kappa: p.kappa,
+                        g: p.g,
+                        rho_tilde: p.rho_tilde,
+                        l_c: p.l_c,
+                    })
+                    .collect();
+                bend_prefactors(&pts)
+            })
+            .collect();
+        (sets.into_iter().collect::<Vec<_>>().join(", "), prefactors)
+    };
+    let ((s2, c2), (s3, c3)) = (side("triangular"), side("fcc"));
+    let rule = format!(
+        "mean G l_c^2/(rho_tilde kappa) at the smallest kappa of each realization, 2D ({s2}: {} realizations) / 3D ({s3}: {}), z = {COLLAPSE_Z}; error propagated from the realization scatter",
+        c2.len(),
+        c3.len()
+    );
+    match prefactor_ratio(&c2, &c3) {
+        Some((value, error)) => Measurement {
+            value,
+            error,
+            note: rule,
+        },
+        None => not_measured(format!("{rule}: a side has no rigid realization")),
+    }
+}
+
 /// ζ of the Mikado collapse (Eqs. 5–6 with L_r = 0, as Head et al.'s mean-field ζ ≈ 2/5): the
 /// converged linear responses of every Mikado set in the inputs (l_b/l_c = √κ/l_c), on the bend
 /// branch (G/κ within `BEND_BRANCH_TOL` of its smallest-κ value), with the bootstrap over
@@ -592,6 +643,8 @@ mod tests {
             g_aff: 1.0,
             l_c: 1.4,
             l_over_lc: 4.0,
+            rho_tilde: 2.3,
+            z: 3.2,
             converged: true,
         }
     }
@@ -787,6 +840,27 @@ mod tests {
     }
 
     #[test]
+    fn density_collapse_ratio_is_one_for_equal_prefactors_and_not_measured_without_3d() {
+        let mut t = Tables::default();
+        for (set, arch, l_c, rho) in [("t", "triangular", 1.45, 2.3), ("f", "fcc", 1.03, 6.4)] {
+            for r in 0..2 {
+                for kappa in [1e-5, 1e-4, 1e-1] {
+                    // Bend branch G = 0.4 ρ̃ κ/l_c² (±5% between realizations); saturated at 0.1.
+                    let bend = 0.4 * (1.0 + 0.05 * r as f64) * rho * kappa / (l_c * l_c);
+                    let mut p = lin(set, r, kappa, bend.min(0.01));
+                    (p.arch, p.l_c, p.rho_tilde) = (arch.into(), l_c, rho);
+                    t.linear.push(p);
+                }
+            }
+        }
+        let m = density_collapse_2d_3d(&t);
+        assert!((m.value - 1.0).abs() < 1e-12 && m.error > 0.0 && m.error < 0.1, "{m:?}");
+        t.linear.retain(|p| p.arch != "fcc");
+        let m = density_collapse_2d_3d(&t);
+        assert!(m.value.is_nan() && m.note.contains("no rigid realization"), "{m:?}");
+    }
+
+    #[test]
     fn mikado_collapse_recovers_zeta_two_fifths() {
         let zeta = 0.4;
         let mut t = Tables::default();
@@ -806,6 +880,8 @@ mod tests {
                         g_aff: 1.0,
                         l_c: 1.0,
                         l_over_lc: l,
+                        rho_tilde: 1.0,
+                        z: 3.6,
                         converged: true,
                     });
                 }

@@ -16,7 +16,8 @@ use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::claim_measures::{
-    BendQuantity, Family, Tables, bend_regime, chi_claims, free_normal, from_fit, mikado_zeta,
+    BendQuantity, Family, Tables, bend_regime, chi_claims, density_collapse_2d_3d, free_normal,
+    from_fit, mikado_zeta,
     modulus_slope, not_measured, stiffening_relation,
 };
 use super::fit::FitSettings;
@@ -60,6 +61,9 @@ fn why(id: &str) -> &'static str {
         }
         "softening_undulated" => {
             "the 0.5% pre-compression cuts the dip 25-fold (0.35 without) but not below 0.5%; other eps0 (< 1%, as the paper) were not tried"
+        }
+        "g_collapse_2d_3d" => {
+            "not understood: on the bend branch the 2D lattice's G/rho_tilde is 6.4x the 3D lattice's at equal kappa/(mu l_c^2); at equal kappa_tilde it is 3.2x, so the l_c rescaling (1.45 vs 1.03 l_0) widens the gap instead of closing it as in the paper; the FCC box is small (n = 4), but G at kappa_tilde = 1e-4 rises only 25% from n = 4 to n = 6"
         }
         "gamma_c_2d_3d" => {
             "not understood: gamma_c(FCC) is two strain steps above the 2D lattice's; the FCC box (n = 4, 1930 nodes) is small and was not varied in size within the budget"
@@ -193,6 +197,7 @@ pub fn measure_all(
     out.insert("chi_gamma0".into(), spread);
     out.insert("stiffening_relation".into(), stiffening_relation(t));
     out.insert("zeta_mikado".into(), mikado_zeta(t, s));
+    out.insert("g_collapse_2d_3d".into(), density_collapse_2d_3d(t));
     out
 }
 
@@ -206,7 +211,8 @@ impl Stage for Claims {
         // 3: A, the γ_g exponent and B from the 2D-lattice fits (scope triangular)
         // 4: explanations of K ∼ σ^{1/2} and of γ_c 2D/3D
         // 5: L_r in lattice spacings (l_r_ell0)
-        5
+        // 6: the Fig. 1(c) inset collapse of G/ρ̃ vs κ/(μ l_c²), 2D/3D (g_collapse_2d_3d)
+        6
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
