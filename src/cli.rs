@@ -76,6 +76,10 @@ struct RunArgs {
     /// Rerun the selected tasks even if they are cached.
     #[arg(long)]
     force: bool,
+    /// After a failed task, go on with every task that does not need its output (as `make -k`);
+    /// the run still exits non-zero, listing every failure. Local executor only.
+    #[arg(short = 'k', long)]
+    keep_going: bool,
     /// Worker threads (≥ 1); results are identical for any value.
     #[arg(short = 'j', long = "jobs", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=1024))]
     jobs: u16,
@@ -253,6 +257,9 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         }
     };
     if a.executor == ExecutorKind::Slurm {
+        if a.keep_going {
+            bail!("--keep-going works with --executor local only");
+        }
         let slurm =
             SlurmExecutor::new(&cfg.slurm, store.results(), &a.plan.config, &a.plan.profile)?;
         if a.dry_run {
@@ -286,6 +293,7 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         jobs: usize::from(a.jobs),
         force: a.force,
         quiet: a.quiet,
+        keep_going: a.keep_going,
     };
     let summary = executor::run(&dag, registry, store, &selected, &opts)?;
     println!(

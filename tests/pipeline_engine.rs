@@ -24,6 +24,7 @@ fn run_with(results: &Path, text: &str, sweep_version: u32, jobs: usize) -> RunS
         jobs,
         force: false,
         quiet: true,
+        keep_going: false,
     };
     executor::run(
         &d,
@@ -268,4 +269,48 @@ fn changed_extra_file_of_a_task_is_corrupt_and_recomputed() {
         std::slice::from_ref(&g.task.name)
     );
     assert_eq!(fs::read(&file).unwrap(), good);
+}
+
+#[test]
+fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
+    let text = TINY.replace("kappa_tilde = [0.001, 0.01]", "kappa_tilde = [0.001, 0.5]");
+    let d = dag(&text, 1);
+    let all = vec![true; d.nodes.len()];
+    let exec = |results: &Path, keep_going| {
+        let opts = RunOptions {
+            jobs: 2,
+            force: false,
+            quiet: true,
+            keep_going,
+        };
+        executor::run(&d, &registry(1), &Store::new(results), &all, &opts)
+    };
+    let stored = |results: &Path| -> Vec<String> {
+        let store = Store::new(results);
+        let still = executor::stale(&d, &store, &all, false);
+        d.nodes
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !still.iter().any(|(j, _)| j == i))
+            .map(|(_, n)| n.task.name.clone())
+            .collect()
+    };
+    let (stop, go) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let err = exec(stop.path(), false).unwrap_err().to_string();
+    assert!(err.contains("synthetic failure at kappa_tilde = 0.5"), "{err}");
+    let err = exec(go.path(), true).unwrap_err().to_string();
+    // Four sweeps at κ̃ = 0.5 fail (2 realizations × ±γ); their curves, and everything
+    // downstream of those, are skipped.
+    assert!(err.starts_with("4 task(s) failed, "), "{err}");
+    assert_eq!(err.matches("synthetic failure").count(), 4, "{err}");
+    let (few, more) = (stored(stop.path()), stored(go.path()));
+    assert!(more.len() > few.len(), "{few:?} vs {more:?}");
+    for name in &more {
+        assert!(!name.contains("k0.5"), "{name} needs a failed sweep but is stored");
+    }
+    assert!(more.iter().any(|n| n.starts_with("linear/")), "{more:?}");
+    assert!(more.iter().filter(|n| n.starts_with("sweep/")).count() == 4, "{more:?}");
+    // No tidy table of a stage with a failed task is published.
+    assert!(!go.path().join("sweeps.parquet").exists());
+    assert!(go.path().join("linear.parquet").exists());
 }

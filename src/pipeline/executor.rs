@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Context, Result, anyhow, bail};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -25,6 +25,9 @@ pub struct RunOptions {
     pub force: bool,
     /// Log lines instead of progress bars.
     pub quiet: bool,
+    /// After a failure, go on with every task that does not depend on a failed one (`make -k`);
+    /// the run still fails, listing every failure.
+    pub keep_going: bool,
 }
 
 /// What a run did.
@@ -67,21 +70,46 @@ pub fn run(
         }
     }
     let progress = Progress::new(&per_stage, opts.quiet);
+    // Tasks without an output: failed, or skipped because an input has none.
+    let mut missing = vec![false; dag.nodes.len()];
+    let (mut failures, mut skipped) = (Vec::new(), 0usize);
     for wave in &waves {
-        let results = run_wave(wave, opts.jobs.max(1), |i| {
+        let (runnable, blocked): (Vec<usize>, Vec<usize>) = wave
+            .iter()
+            .partition(|&&i| !dag.nodes[i].inputs.iter().any(|&j| missing[j]));
+        for &i in &blocked {
+            missing[i] = true;
+        }
+        skipped += blocked.len();
+        let results = run_wave(&runnable, opts.jobs.max(1), |i| {
             let node = &dag.nodes[i];
             let t0 = Instant::now();
             run_one(dag, registry, store, node)?;
             progress.done(&node.task.stage, &node.task.name, t0.elapsed());
             Ok(())
         });
-        if let Some(err) = results.into_iter().find_map(Result::err) {
+        for (&i, r) in runnable.iter().zip(results) {
+            if let Err(e) = r {
+                missing[i] = true;
+                failures.push(e);
+            }
+        }
+        if !failures.is_empty() && !opts.keep_going {
             progress.finish();
-            return Err(err);
+            return Err(failures.swap_remove(0));
         }
     }
     progress.finish();
+    // Publishes only the stages whose tasks are all stored: a failed task's table stays old.
     tidy::publish(dag, registry, store)?;
+    if !failures.is_empty() {
+        let list: Vec<String> = failures.iter().map(|e| format!("{e:#}")).collect();
+        bail!(
+            "{} task(s) failed, {skipped} skipped (they need a failed task's output):\n  {}",
+            failures.len(),
+            list.join("\n  ")
+        );
+    }
     let executed = todo
         .iter()
         .map(|&(i, _)| dag.nodes[i].task.name.clone())

@@ -96,6 +96,7 @@ fn sweep(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         f64_param(p, "direction"),
         col_sum(&inputs[0], "x"),
     );
+    anyhow::ensure!(k != FAILING_KAPPA, "synthetic failure at kappa_tilde = {k}");
     let sigma: Vec<f64> = gammas.iter().map(|g| d * s * (k + g * g)).collect();
     let n = gammas.len();
     Ok(df!(
@@ -155,6 +156,9 @@ fn plot(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     )?;
     Ok(df!("file" => [format!("figures/{stem}.txt")])?)
 }
+
+/// The κ̃ at which the synthetic sweep fails (for the keep-going tests).
+pub const FAILING_KAPPA: f64 = 0.5;
 
 /// The synthetic registry; `sweep_version` lets a test bump a stage's code version.
 pub fn registry(sweep_version: u32) -> Registry {
