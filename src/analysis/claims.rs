@@ -220,6 +220,14 @@ pub const CLAIMS: &[ClaimSpec] = &[
         Tolerance::AtMost(0.2),
     ),
     c(
+        "excess_peak_gamma_c",
+        "⟨excess length⟩/γ² peaks at γ_c",
+        "Sec. IV B, Fig. 5a",
+        "peak at γ_c",
+        "|γ_c(peak) − γ_c(κ = 0)|/mean",
+        Tolerance::AtMost(0.1),
+    ),
+    c(
         "g_collapse_2d_3d",
         "G/ρ̃ vs κ/(μl_c²) collapses for 2D and 3D lattices at z = 3.2",
         "Fig. 1c inset",
@@ -304,6 +312,7 @@ pub fn family_kind(id: &str) -> Option<FamilyKind> {
             Some(FamilyKind::Sweep { mode: "fixed" })
         }
         "free_normal" => Some(FamilyKind::Sweep { mode: "free" }),
+        "excess_peak_gamma_c" => Some(FamilyKind::Sweep { mode: "fixed" }),
         "softening_undulated" => Some(FamilyKind::Sweep { mode: "prestrain" }),
         _ => None,
     }
@@ -551,7 +560,7 @@ mod tests {
             "paper",
         );
         let md = render_markdown(&rows);
-        assert!(md.contains("1 reproduced, 0 not reproduced, 24 not measured, of 25"));
+        assert!(md.contains("1 reproduced, 0 not reproduced, 25 not measured, of 26"));
         assert_eq!(
             md.lines().filter(|l| l.starts_with("| ")).count(),
             CLAIMS.len() + 1

@@ -18,7 +18,8 @@ use crate::analysis::branches::{
 use crate::analysis::claims::Measurement;
 use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
 use crate::analysis::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
-use crate::analysis::ensemble::CurvePoint;
+use crate::analysis::critical::relative_difference;
+use crate::analysis::ensemble::{CurvePoint, mean_sem};
 use crate::analysis::error::AnalysisError;
 use crate::analysis::frames::{
     CurveKey, FitRow, LinearPoint, ObservableRow, curves_from_frame, fits_from_frame, has_column,
@@ -503,6 +504,48 @@ pub fn free_normal(t: &Tables, fam: &Family) -> Measurement {
     }
 }
 
+/// Fig. 5a: ⟨excess length⟩/γ² peaks at γ_c. The relative difference |γ_c,alt − γ_c|/mean of
+/// the two γ_c estimators (`analysis::critical`) on the family's ensemble curve at its smallest
+/// κ̃ > 0 with a peak; the error is the standard error of the same difference per realization
+/// (each realization's peak against the ensemble γ_c).
+pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
+    let mode = fam.mode.as_deref().unwrap_or("fixed");
+    let rows: Vec<&ObservableRow> = t
+        .observables
+        .iter()
+        .filter(|o| o.set == fam.set && o.mode == mode && o.kappa_tilde > 0.0)
+        .collect();
+    let Some(kt) = rows
+        .iter()
+        .filter(|o| o.realization < 0 && o.gamma_c.is_some() && o.gamma_c_alt.is_some())
+        .map(|o| o.kappa_tilde)
+        .reduce(f64::min)
+    else {
+        return not_measured(format!(
+            "{}: no ensemble curve with both gamma_c (kappa = 0 curve) and an excess-length peak",
+            fam.scope()
+        ));
+    };
+    let diff = |o: &&&ObservableRow| Some(relative_difference(o.gamma_c_alt?, o.gamma_c?));
+    let at: Vec<&&ObservableRow> = rows.iter().filter(|o| o.kappa_tilde == kt).collect();
+    let value = at.iter().find(|o| o.realization < 0).and_then(diff);
+    let per: Vec<f64> = at
+        .iter()
+        .filter(|o| o.realization >= 0)
+        .filter_map(diff)
+        .collect();
+    let (_, sem) = mean_sem(&per);
+    Measurement {
+        value: value.unwrap_or(f64::NAN),
+        error: if per.len() >= 2 { sem } else { f64::NAN },
+        note: format!(
+            "{}: |gamma_c_alt - gamma_c|/mean at kappa_tilde = {kt} (ensemble curve; gamma_c_alt = peak of <excess length>/gamma^2, gamma_c = K rigidity of the kappa = 0 curve); error: SE over {} realizations",
+            fam.scope(),
+            per.len()
+        ),
+    }
+}
+
 /// z of the Fig. 1(c) pair (2D and 3D lattices) and how far a set's mean z may be from it.
 const COLLAPSE_Z: f64 = 3.2;
 const COLLAPSE_Z_TOL: f64 = 0.02;
@@ -713,6 +756,30 @@ mod tests {
             protocol: Some(protocol.into()),
             mode: Some(mode.into()),
         }
+    }
+
+    #[test]
+    fn excess_peak_is_compared_with_gamma_c_at_the_smallest_kappa_with_a_peak() {
+        let mut t = Tables::default();
+        for r in [-1, 0, 1] {
+            for (kt, peak) in [(1e-5, Some(0.22)), (1e-4, Some(0.5)), (1e-3, None)] {
+                let wiggle = if r == 1 { 0.02 } else { 0.0 };
+                t.observables.push(ObservableRow {
+                    gamma_c: Some(0.2),
+                    gamma_c_alt: peak.map(|p| p + wiggle),
+                    ..obs("a", r, kt)
+                });
+            }
+        }
+        let m = excess_peak_at_gamma_c(&t, &fam("a", "fixed", "fixed"));
+        // |0.22 − 0.2|/0.21 on the ensemble row of κ̃ = 1e-5, not the 1e-4 peak.
+        assert!((m.value - 0.02 / 0.21).abs() < 1e-12, "{m:?}");
+        assert!(m.error > 0.0 && m.note.contains("2 realizations"), "{m:?}");
+        for o in &mut t.observables {
+            o.gamma_c = None;
+        }
+        let none = excess_peak_at_gamma_c(&t, &fam("a", "fixed", "fixed"));
+        assert!(none.value.is_nan() && none.note.contains("no ensemble curve"), "{none:?}");
     }
 
     #[test]

@@ -16,7 +16,8 @@ use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::claim_measures::{
-    BendQuantity, Family, Tables, bend_regime, chi_claims, density_collapse_2d_3d, free_normal,
+    BendQuantity, Family, Tables, bend_regime, chi_claims, density_collapse_2d_3d,
+    excess_peak_at_gamma_c, free_normal,
     from_fit, mikado_zeta,
     modulus_slope, not_measured, stiffening_relation,
 };
@@ -61,6 +62,9 @@ fn why(id: &str) -> &'static str {
         }
         "softening_undulated" => {
             "the 0.5% pre-compression cuts the dip 25-fold (0.35 without) but not below 0.5%; other eps0 (< 1%, as the paper) were not tried"
+        }
+        "excess_peak_gamma_c" => {
+            "finite kappa_tilde: the excess-length peak is found only on the smallest kappa_tilde swept (1e-5; at larger kappa_tilde the maximum is at an end of the sweep) and sits away from the kappa = 0 gamma_c, above it on the z = 3.2 lattices (tri_z32 0.178 vs 0.143, fcc 0.447 vs 0.307) and below it at z >= 3.6; whether it reaches gamma_c as kappa_tilde -> 0 was not tested (no kappa_tilde = 1e-6 sweeps)"
         }
         "g_collapse_2d_3d" => {
             "not understood: on the bend branch the 2D lattice's G/rho_tilde is 6.4x the 3D lattice's at equal kappa/(mu l_c^2); at equal kappa_tilde it is 3.2x, so the l_c rescaling (1.45 vs 1.03 l_0) widens the gap instead of closing it as in the paper; the FCC box is small (n = 4), but G at kappa_tilde = 1e-4 rises only 25% from n = 4 to n = 6"
@@ -174,6 +178,7 @@ fn measure_family(t: &Tables, id: &str, fam: &Family, s: &FitSettings) -> Measur
         "u_b_kappa" => bend(BendQuantity::BendEnergySlope),
         "u_s_kappa" => bend(BendQuantity::StretchEnergySlope),
         "free_normal" => free_normal(t, fam),
+        "excess_peak_gamma_c" => excess_peak_at_gamma_c(t, fam),
         _ => from_fit(t, id, fam),
     }
 }
@@ -212,7 +217,8 @@ impl Stage for Claims {
         // 4: explanations of K ∼ σ^{1/2} and of γ_c 2D/3D
         // 5: L_r in lattice spacings (l_r_ell0)
         // 6: the Fig. 1(c) inset collapse of G/ρ̃ vs κ/(μ l_c²), 2D/3D (g_collapse_2d_3d)
-        6
+        // 7: the excess-length peak at γ_c (excess_peak_gamma_c)
+        7
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
