@@ -129,7 +129,15 @@ fn speed_figures_read_the_bench_table_and_name_a_missing_column() {
     // the skipped FIRE settings are left out and listed in the caption
     fibernet::plot::readme::write(dir.path()).unwrap();
     let readme = std::fs::read_to_string(dir.path().join("README.md")).unwrap();
-    assert!(readme.contains("Not plotted: tri_z32"), "{readme}");
+    let caption = readme
+        .lines()
+        .find(|l| l.contains("Not plotted ("))
+        .unwrap_or_else(|| panic!("no caption note: {readme}"));
+    assert!(
+        caption.contains("skipped — fire tol 1e-8, ") && caption.contains("on tri_z32, κ̃ = "),
+        "{caption}"
+    );
+    assert!(!caption.contains("~{"), "chart markup in the caption: {caption}");
     for (stem, col) in [
         ("speed_vs_error", "err_k_max"),
         ("speed_scaling", "cost_per_step_s"),

@@ -101,17 +101,6 @@ impl Setting {
         let n = r.len();
         (n > 0).then(|| (0.5 * (r[(n - 1) / 2] + r[n / 2]), r[0], r[n - 1]))
     }
-
-    fn describe(&self) -> String {
-        format!(
-            "{}: {} tol {} at {}/decade, refine {}",
-            self.case,
-            self.solver,
-            self.tol,
-            self.per_decade,
-            if self.refine { "on" } else { "off" }
-        )
-    }
 }
 
 /// The case rows of the table, merged over repeats.
@@ -303,11 +292,49 @@ fn left_out(skipped: &[&Setting], what: &str) -> (Vec<String>, String) {
         skipped.len(),
         if skipped.len() == 1 { "" } else { "s" }
     )];
-    let list: Vec<String> = skipped
+    // Grouped by the note's reason (its text up to the first ':'), then by setting; each
+    // group names its cases in plain text (κ̃ spelled out, not chart markup).
+    let mut groups: Vec<(String, Vec<(String, Vec<String>)>)> = Vec::new();
+    for s in skipped {
+        let reason = s.note.split(':').next().unwrap_or(&s.note).trim().to_string();
+        let setting = format!(
+            "{} tol {:e}, {}/decade{}",
+            s.solver,
+            s.tol,
+            s.per_decade,
+            if s.refine { ", refined" } else { "" }
+        );
+        let case = s.case.replace("~{κ}", "κ̃").replace("10^{", "1e").replace('}', "").replace('−', "-");
+        let g = match groups.iter_mut().find(|g| g.0 == reason) {
+            Some(g) => g,
+            None => {
+                groups.push((reason, Vec::new()));
+                groups.last_mut().expect("just pushed")
+            }
+        };
+        match g.1.iter_mut().find(|(st, _)| *st == setting) {
+            Some((_, cases)) => cases.push(case),
+            None => g.1.push((setting, vec![case])),
+        }
+    }
+    let text: Vec<String> = groups
         .iter()
-        .map(|s| format!("{} ({})", s.describe(), s.note))
+        .map(|(reason, settings)| {
+            let list: Vec<String> = settings
+                .iter()
+                .map(|(st, cases)| format!("{st} on {}", cases.join("; ")))
+                .collect();
+            format!("{reason} — {}", list.join(" | "))
+        })
         .collect();
-    (foot, format!("Not plotted: {}.", list.join("; ")))
+    (
+        foot,
+        format!(
+            "Not plotted ({} {what}s; each row and its full note are in results/speed_vs_error.parquet): {}.",
+            skipped.len(),
+            text.join(". ")
+        ),
+    )
 }
 
 pub fn speed_vs_error(t: &TableSet) -> Result<Stacked> {

@@ -78,7 +78,8 @@ impl Stage for Plot {
         // 9: marker-less lines over markers; onset rings; fig6c as γ₀/γ_g; network views sized
         // 10: κ̃ colours span 1e-6 … 1; fig3b σ^{1/2} guide beside the data
         // 11: speed_vs_error's cost axis covers the reference
-        11
+        // 12: speed_vs_error's caption groups the settings not plotted, in plain text
+        12
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
