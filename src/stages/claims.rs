@@ -70,7 +70,7 @@ fn why(id: &str) -> &'static str {
             "not understood: on the bend branch the 2D lattice's G/rho_tilde is 6.4x the 3D lattice's at equal kappa/(mu l_c^2); at equal kappa_tilde it is 3.2x, so the l_c rescaling (1.45 vs 1.03 l_0) widens the gap instead of closing it as in the paper; the FCC box is small (n = 4), but G at kappa_tilde = 1e-4 rises only 25% from n = 4 to n = 6"
         }
         "gamma_c_2d_3d" => {
-            "not understood: gamma_c(FCC) is two strain steps above the 2D lattice's; the FCC box (n = 4, 1930 nodes) is small and was not varied in size within the budget"
+            "not understood, and not the FCC box size: kappa = 0 FCC sweeps at n = 4 and n = 6 (seed 1, 8 strains per decade, docs/model.md) both become rigid between gamma = 0.211 and 0.281, above the 2D lattice's 0.143"
         }
         _ => "",
     }
@@ -218,7 +218,8 @@ impl Stage for Claims {
         // 5: L_r in lattice spacings (l_r_ell0)
         // 6: the Fig. 1(c) inset collapse of G/ρ̃ vs κ/(μ l_c²), 2D/3D (g_collapse_2d_3d)
         // 7: the excess-length peak at γ_c (excess_peak_gamma_c)
-        7
+        // 8: γ_c 2D/3D explanation with the FCC size check
+        8
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
