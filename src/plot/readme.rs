@@ -122,7 +122,7 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "speed_vs_error",
         "beyond the paper",
-        "Speed report (docs/speed.md): max relative error of K (top) and of σ (bottom) against the reference vs wall time relative to the default setting (same task and repeat), one marker per solver (colour per solver, or per case when there are several), filled without and open with adaptive refinement; bars: min–max over repeats; ringed: the default setting; dotted grey: the reference's cost; dashed: the Pareto front.",
+        "Speed report (docs/speed.md): one panel per network, max relative error of K against the reference vs wall time relative to the default setting (same task and repeat); colour per κ̃ (the κ̃ colours of every figure), one marker per solver, filled without and open with adaptive refinement; bars: min–max over repeats; ringed: the default setting; dotted grey: the reference's cost; dashed: the Pareto front of each κ̃; on the grey dashed line at the top: settings that left a step unconverged (its linear response failed, K error ∞). The errors of σ and τ are in results/speed_vs_error.parquet (docs/speed.md tabulates them).",
     ),
     (
         "speed_scaling",

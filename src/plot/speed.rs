@@ -1,10 +1,11 @@
 //! The speed report (stage `bench`, docs/speed.md), from the table `speed_vs_error`
 //! (docs/tables.md):
-//! - `speed_vs_error`: max relative error of K (top) and of σ (bottom) against the reference vs
-//!   cost (wall time / the default setting's, same task and repeat), one marker and colour per
-//!   solver (colour per case when there are several cases), filled without and open with
-//!   adaptive refinement, bars min–max of the cost over repeats, the default ringed, the
-//!   reference's cost a dotted line, the Pareto front of each case dashed.
+//! - `speed_vs_error`: one panel per network, max relative error of K against the reference vs
+//!   cost (wall time / the default setting's, same task and repeat); colour per κ̃ (the κ̃ map of
+//!   every figure), marker per solver, filled without and open with adaptive refinement, bars
+//!   min–max of the cost over repeats, the default ringed, the reference's cost a dotted line,
+//!   the Pareto front of each κ̃ dashed, an infinite error (a step unconverged) on a grey line
+//!   above the finite ones. σ's and τ's errors are in the table, not drawn.
 //! - `speed_scaling`: wall time per strain step vs number of nodes per network set, with the
 //!   fitted power law (exponent ± standard error) in the legend.
 //!
@@ -14,7 +15,7 @@
 use anyhow::{Result, bail};
 
 use super::chart::{Figure, Panel, Series, Stacked};
-use super::families::number;
+use super::families::{kappa_color, kappa_label, number};
 use super::style::{self, Dash, Marker};
 use super::tables::{Table, TableSet};
 
@@ -33,7 +34,6 @@ const CASE_COLUMNS: &[&str] = &[
     "note",
     "wall_time_ratio",
     "err_k_max",
-    "err_sigma_max",
 ];
 
 /// Columns the scaling figure reads.
@@ -68,6 +68,8 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 #[derive(Clone, Debug)]
 struct Setting {
     case: String,
+    set: String,
+    kappa_tilde: f64,
     solver: String,
     tol: f64,
     per_decade: f64,
@@ -78,7 +80,6 @@ struct Setting {
     /// wall_time_ratio of each repeat.
     ratios: Vec<f64>,
     err_k: f64,
-    err_sigma: f64,
 }
 
 impl Setting {
@@ -116,15 +117,13 @@ fn settings(table: &Table) -> Result<Vec<Setting>> {
     let (refine, reference, default) =
         (flag("refine")?, flag("is_reference")?, flag("is_default")?);
     let note = table.str("note")?;
-    let (ratio, ek, es) = (
-        table.f64("wall_time_ratio")?,
-        table.f64("err_k_max")?,
-        table.f64("err_sigma_max")?,
-    );
+    let (ratio, ek) = (table.f64("wall_time_ratio")?, table.f64("err_k_max")?);
     let mut out: Vec<Setting> = Vec::new();
     for i in 0..table.len() {
         let s = Setting {
             case: format!("{}, ~{{κ}} = {}", set[i], number(kt[i])),
+            set: set[i].clone(),
+            kappa_tilde: kt[i],
             solver: solver[i].clone(),
             tol: tol[i],
             per_decade: pd[i],
@@ -134,7 +133,6 @@ fn settings(table: &Table) -> Result<Vec<Setting>> {
             note: note[i].clone(),
             ratios: vec![ratio[i]],
             err_k: ek[i],
-            err_sigma: es[i],
         };
         match out.iter_mut().find(|o| o.same(&s)) {
             Some(o) => {
@@ -159,43 +157,51 @@ fn distinct(v: impl Iterator<Item = String>) -> Vec<String> {
     out
 }
 
-/// One panel: `err` of each plotted setting against its cost.
+/// One panel: `err` of each plotted setting of one network against its cost.
 fn error_panel(
     plotted: &[&Setting],
-    cases: &[String],
     solvers: &[String],
     y_label: &str,
     err: fn(&Setting) -> f64,
 ) -> Panel {
     let mut p = Panel::new("wall time / default's", y_label, true, true);
-    let per_case_colour = cases.len() > 1;
-    let colour = |case: usize, solver: usize| {
-        if per_case_colour {
-            style::sequential(case, cases.len())
-        } else {
-            style::categorical(solver + 1)
+    let mut kappas: Vec<f64> = Vec::new();
+    for s in plotted {
+        if !kappas.contains(&s.kappa_tilde) {
+            kappas.push(s.kappa_tilde);
         }
-    };
-    for (ci, case) in cases.iter().enumerate() {
+    }
+    kappas.sort_by(f64::total_cmp);
+    // An infinite error (a step left unconverged, its response failed) is drawn on a line
+    // above every finite one, so that it stays in sight.
+    let finite_max = plotted
+        .iter()
+        .map(|s| err(s))
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold(f64::MIN_POSITIVE, f64::max);
+    let top = 5.0 * finite_max;
+    let shown = |v: f64| if v == f64::INFINITY { top } else { v };
+    for (ki, &kt) in kappas.iter().enumerate() {
+        let colour = kappa_color(kt);
         let mut front = Vec::new();
         for (si, solver) in solvers.iter().enumerate() {
             for refine in [false, true] {
                 let pts: Vec<(f64, (f64, f64), f64)> = plotted
                     .iter()
                     .filter(|s| {
-                        &s.case == case && &s.solver == solver && s.refine == refine && !s.reference
+                        s.kappa_tilde == kt && &s.solver == solver && s.refine == refine && !s.reference
                     })
-                    .filter_map(|s| s.cost().map(|(m, lo, hi)| (m, (lo, hi), err(s))))
+                    .filter_map(|s| s.cost().map(|(m, lo, hi)| (m, (lo, hi), shown(err(s)))))
                     .collect();
                 if pts.is_empty() {
                     continue;
                 }
-                front.extend(pts.iter().map(|q| (q.0, q.2)));
+                front.extend(pts.iter().filter(|q| q.2 < top).map(|q| (q.0, q.2)));
                 let series = Series::scatter(
                     "",
                     pts.iter().map(|q| q.0).collect(),
                     pts.iter().map(|q| q.2).collect(),
-                    colour(ci, si),
+                    colour,
                     style::marker(si),
                     !refine,
                 );
@@ -204,13 +210,8 @@ fn error_panel(
             }
         }
         let (x, y) = pareto(&front).into_iter().unzip();
-        let c = if per_case_colour {
-            style::sequential(ci, cases.len())
-        } else {
-            style::BLACK
-        };
-        let label = if ci == 0 { "Pareto front" } else { "" };
-        p.guides.push(Series::line(label, x, y, c, Dash::Dashed));
+        let label = if ki == 0 { "Pareto front" } else { "" };
+        p.guides.push(Series::line(label, x, y, colour, Dash::Dashed));
     }
     let ys = p.series.iter().flat_map(|s| s.y.iter().copied());
     let (lo, hi) = super::families::extent(ys).unwrap_or((1e-12, 1.0));
@@ -239,25 +240,32 @@ fn error_panel(
             ));
         }
     }
+    if plotted.iter().any(|s| err(s) == f64::INFINITY && !s.reference) {
+        let xs = p.series.iter().flat_map(|s| s.x.iter().copied());
+        if let Some((x0, x1)) = super::families::extent(xs) {
+            p.guides.push(Series::line(
+                "error ∞ (steps unconverged)",
+                vec![x0, x1],
+                vec![top, top],
+                style::GREY,
+                Dash::Dashed,
+            ));
+        }
+    }
     let defaults: Vec<(f64, f64)> = plotted
         .iter()
         .filter(|s| s.default)
-        .filter_map(|s| s.cost().map(|c| (c.0, err(s))))
+        .filter_map(|s| s.cost().map(|c| (c.0, shown(err(s)))))
         .collect();
     let (dx, dy) = defaults.into_iter().unzip();
     p.series
         .push(Series::scatter("default", dx, dy, style::BLACK, Marker::Ring, false).sized(1.9));
     for (si, solver) in solvers.iter().enumerate() {
-        let c = if per_case_colour {
-            style::GREY
-        } else {
-            colour(0, si)
-        };
         p.series.push(Series::scatter(
             solver.as_str(),
             vec![],
             vec![],
-            c,
+            style::GREY,
             style::marker(si),
             true,
         ));
@@ -272,12 +280,14 @@ fn error_panel(
             false,
         ));
     }
-    if per_case_colour {
-        for (ci, case) in cases.iter().enumerate() {
-            let c = style::sequential(ci, cases.len());
-            p.series
-                .push(Series::line(case.as_str(), vec![], vec![], c, Dash::Solid));
-        }
+    for &kt in &kappas {
+        p.series.push(Series::line(
+            kappa_label(kt),
+            vec![],
+            vec![],
+            kappa_color(kt),
+            Dash::Solid,
+        ));
     }
     p
 }
@@ -350,21 +360,18 @@ pub fn speed_vs_error(t: &TableSet) -> Result<Stacked> {
     if plotted.is_empty() {
         bail!("table `{}`: every setting was skipped", table.what);
     }
-    let cases = distinct(plotted.iter().map(|s| s.case.clone()));
     let solvers = distinct(plotted.iter().map(|s| s.solver.clone()));
-    let panels = [
-        (
-            "max relative error of K",
-            (|s: &Setting| s.err_k) as fn(&Setting) -> f64,
-        ),
-        ("max relative error of σ", |s: &Setting| s.err_sigma),
-    ]
-    .into_iter()
-    .map(|(label, err)| Figure {
-        main: error_panel(&plotted, &cases, &solvers, label, err),
-        insets: vec![],
-    })
-    .collect();
+    let panels = distinct(plotted.iter().map(|s| s.set.clone()))
+        .into_iter()
+        .map(|set| {
+            let of_set: Vec<&Setting> = plotted.iter().copied().filter(|s| s.set == set).collect();
+            let label = format!("max relative error of K, {set}");
+            Figure {
+                main: error_panel(&of_set, &solvers, &label, |s| s.err_k),
+                insets: vec![],
+            }
+        })
+        .collect();
     let (footnote, caption_note) = left_out(&skipped, "setting");
     Ok(Stacked {
         panels,

@@ -79,7 +79,9 @@ impl Stage for Plot {
         // 10: κ̃ colours span 1e-6 … 1; fig3b σ^{1/2} guide beside the data
         // 11: speed_vs_error's cost axis covers the reference
         // 12: speed_vs_error's caption groups the settings not plotted, in plain text
-        12
+        // 13: speed_vs_error: a panel per network, colour per κ̃, K error only
+        // 14: … and infinite K errors drawn on a line at the top
+        14
     }
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
