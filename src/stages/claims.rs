@@ -61,7 +61,7 @@ fn why(id: &str) -> &'static str {
             "gamma_c from a finite kappa = 0 sweep is resolved to one strain step"
         }
         "softening_undulated" => {
-            "the 0.5% pre-compression cuts the dip 25-fold (0.35 without) but not below 0.5%; other eps0 (< 1%, as the paper) were not tried"
+            "the scored protocol's eps0 = 0.5% (chosen before any scan) cuts the dip 25-fold (0.35 without) but not below 0.5%; an ad hoc eps0 scan afterwards (tri_z38 W = 32, kappa_tilde = 1e-5, docs/model.md) gives dip 0 at eps0 = 0.25% on 3 of 3 curves (2 seeds, both directions), 0.019-0.043 at 0.5% and 0.071, 0.085 at 0.75%, 0.95%: the undulations remove the dip at the smallest compression only, and a larger compression softens the network under shear itself"
         }
         "excess_peak_gamma_c" => {
             "finite kappa_tilde: the excess-length peak is found only on the smallest kappa_tilde swept (1e-5; at larger kappa_tilde the maximum is at an end of the sweep) and sits away from the kappa = 0 gamma_c, above it on the z = 3.2 lattices (tri_z32 0.178 vs 0.143, fcc 0.447 vs 0.307) and below it at z >= 3.6; whether it reaches gamma_c as kappa_tilde -> 0 was not tested (no kappa_tilde = 1e-6 sweeps)"
@@ -219,7 +219,8 @@ impl Stage for Claims {
         // 6: the Fig. 1(c) inset collapse of G/ρ̃ vs κ/(μ l_c²), 2D/3D (g_collapse_2d_3d)
         // 7: the excess-length peak at γ_c (excess_peak_gamma_c)
         // 8: γ_c 2D/3D explanation with the FCC size check
-        8
+        // 9: the undulated dip's explanation with the ε₀ scan
+        9
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
