@@ -297,7 +297,10 @@ fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
     };
     let (stop, go) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     let err = exec(stop.path(), false).unwrap_err().to_string();
-    assert!(err.contains("synthetic failure at kappa_tilde = 0.5"), "{err}");
+    assert!(
+        err.contains("synthetic failure at kappa_tilde = 0.5"),
+        "{err}"
+    );
     let err = exec(go.path(), true).unwrap_err().to_string();
     // Four sweeps at κ̃ = 0.5 fail (2 realizations × ±γ); their curves, and everything
     // downstream of those, are skipped.
@@ -306,10 +309,16 @@ fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
     let (few, more) = (stored(stop.path()), stored(go.path()));
     assert!(more.len() > few.len(), "{few:?} vs {more:?}");
     for name in &more {
-        assert!(!name.contains("k0.5"), "{name} needs a failed sweep but is stored");
+        assert!(
+            !name.contains("k0.5"),
+            "{name} needs a failed sweep but is stored"
+        );
     }
     assert!(more.iter().any(|n| n.starts_with("linear/")), "{more:?}");
-    assert!(more.iter().filter(|n| n.starts_with("sweep/")).count() == 4, "{more:?}");
+    assert!(
+        more.iter().filter(|n| n.starts_with("sweep/")).count() == 4,
+        "{more:?}"
+    );
     // No tidy table of a stage with a failed task is published.
     assert!(!go.path().join("sweeps.parquet").exists());
     assert!(go.path().join("linear.parquet").exists());

@@ -137,7 +137,10 @@ fn speed_figures_read_the_bench_table_and_name_a_missing_column() {
         caption.contains("skipped — fire tol 1e-8, ") && caption.contains("on tri_z32, κ̃ = "),
         "{caption}"
     );
-    assert!(!caption.contains("~{"), "chart markup in the caption: {caption}");
+    assert!(
+        !caption.contains("~{"),
+        "chart markup in the caption: {caption}"
+    );
     for (stem, col) in [
         ("speed_vs_error", "err_k_max"),
         ("speed_scaling", "cost_per_step_s"),

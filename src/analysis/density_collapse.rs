@@ -74,7 +74,10 @@ mod tests {
     #[test]
     fn ratio_of_equal_architectures_is_one_and_errors_propagate() {
         let (r, e) = prefactor_ratio(&[1.0, 1.2], &[1.1, 1.1]).unwrap();
-        assert!((r - 1.0).abs() < 1e-12 && (e - 0.1 / 1.1).abs() < 1e-12, "{r} {e}");
+        assert!(
+            (r - 1.0).abs() < 1e-12 && (e - 0.1 / 1.1).abs() < 1e-12,
+            "{r} {e}"
+        );
         let (r, e) = prefactor_ratio(&[5.0], &[1.0]).unwrap();
         assert_eq!((r, e), (5.0, 0.0));
         assert!(prefactor_ratio(&[], &[1.0]).is_none());

@@ -994,7 +994,12 @@ mod tests {
                 "{TRI}[profile.x.bench]\nnetworks = [\"t\"]\nprotocol = \"fixed\"\nkappa_tilde = [0.01, 0.0001]\nsolvers = [\"newton\"]\ntols = [1e-6]\nper_decade = [2]\nreference_tol = 1e-8\nreference_per_decade = 4\ndefault = {{ solver = \"newton\", tol = 1e-6, per_decade = 2 }}\nsamples = 1\nmax_iter = 10\nstep_budget_s = 1.0\nmax_cost_ratio = 2.0\n{skip}"
             )
         };
-        let cfg = parse("f.toml", &bench("skip = [{ network = \"t\", kappa_tilde = [0.0001] }]\n"), "x").unwrap();
+        let cfg = parse(
+            "f.toml",
+            &bench("skip = [{ network = \"t\", kappa_tilde = [0.0001] }]\n"),
+            "x",
+        )
+        .unwrap();
         let cases: Vec<_> = cfg.bench.as_ref().unwrap().cases().collect();
         assert_eq!(cases, vec![("t", 0.01)]);
         let src = bench("skip = [{ network = \"t\", kappa_tilde = [0.001] }]\n");
@@ -1003,7 +1008,11 @@ mod tests {
             (err.line, err.key.as_str()),
             (src.lines().count(), "profile.x.bench.skip[0].kappa_tilde")
         );
-        assert!(err.to_string().contains("values of profile.x.bench.kappa_tilde"), "{err}");
+        assert!(
+            err.to_string()
+                .contains("values of profile.x.bench.kappa_tilde"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -189,7 +189,10 @@ fn error_panel(
                 let pts: Vec<(f64, (f64, f64), f64)> = plotted
                     .iter()
                     .filter(|s| {
-                        s.kappa_tilde == kt && &s.solver == solver && s.refine == refine && !s.reference
+                        s.kappa_tilde == kt
+                            && &s.solver == solver
+                            && s.refine == refine
+                            && !s.reference
                     })
                     .filter_map(|s| s.cost().map(|(m, lo, hi)| (m, (lo, hi), shown(err(s)))))
                     .collect();
@@ -211,7 +214,8 @@ fn error_panel(
         }
         let (x, y) = pareto(&front).into_iter().unzip();
         let label = if ki == 0 { "Pareto front" } else { "" };
-        p.guides.push(Series::line(label, x, y, colour, Dash::Dashed));
+        p.guides
+            .push(Series::line(label, x, y, colour, Dash::Dashed));
     }
     let ys = p.series.iter().flat_map(|s| s.y.iter().copied());
     let (lo, hi) = super::families::extent(ys).unwrap_or((1e-12, 1.0));
@@ -240,7 +244,10 @@ fn error_panel(
             ));
         }
     }
-    if plotted.iter().any(|s| err(s) == f64::INFINITY && !s.reference) {
+    if plotted
+        .iter()
+        .any(|s| err(s) == f64::INFINITY && !s.reference)
+    {
         let xs = p.series.iter().flat_map(|s| s.x.iter().copied());
         if let Some((x0, x1)) = super::families::extent(xs) {
             p.guides.push(Series::line(
@@ -306,7 +313,13 @@ fn left_out(skipped: &[&Setting], what: &str) -> (Vec<String>, String) {
     // group names its cases in plain text (κ̃ spelled out, not chart markup).
     let mut groups: Vec<(String, Vec<(String, Vec<String>)>)> = Vec::new();
     for s in skipped {
-        let reason = s.note.split(':').next().unwrap_or(&s.note).trim().to_string();
+        let reason = s
+            .note
+            .split(':')
+            .next()
+            .unwrap_or(&s.note)
+            .trim()
+            .to_string();
         let setting = format!(
             "{} tol {:e}, {}/decade{}",
             s.solver,
@@ -314,7 +327,12 @@ fn left_out(skipped: &[&Setting], what: &str) -> (Vec<String>, String) {
             s.per_decade,
             if s.refine { ", refined" } else { "" }
         );
-        let case = s.case.replace("~{κ}", "κ̃").replace("10^{", "1e").replace('}', "").replace('−', "-");
+        let case = s
+            .case
+            .replace("~{κ}", "κ̃")
+            .replace("10^{", "1e")
+            .replace('}', "")
+            .replace('−', "-");
         let g = match groups.iter_mut().find(|g| g.0 == reason) {
             Some(g) => g,
             None => {

@@ -17,8 +17,8 @@ use crate::analysis::branches::{
 };
 use crate::analysis::claims::Measurement;
 use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
-use crate::analysis::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
 use crate::analysis::critical::relative_difference;
+use crate::analysis::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
 use crate::analysis::ensemble::{CurvePoint, mean_sem};
 use crate::analysis::error::AnalysisError;
 use crate::analysis::frames::{
@@ -779,7 +779,10 @@ mod tests {
             o.gamma_c = None;
         }
         let none = excess_peak_at_gamma_c(&t, &fam("a", "fixed", "fixed"));
-        assert!(none.value.is_nan() && none.note.contains("no ensemble curve"), "{none:?}");
+        assert!(
+            none.value.is_nan() && none.note.contains("no ensemble curve"),
+            "{none:?}"
+        );
     }
 
     #[test]
@@ -921,10 +924,16 @@ mod tests {
             }
         }
         let m = density_collapse_2d_3d(&t);
-        assert!((m.value - 1.0).abs() < 1e-12 && m.error > 0.0 && m.error < 0.1, "{m:?}");
+        assert!(
+            (m.value - 1.0).abs() < 1e-12 && m.error > 0.0 && m.error < 0.1,
+            "{m:?}"
+        );
         t.linear.retain(|p| p.arch != "fcc");
         let m = density_collapse_2d_3d(&t);
-        assert!(m.value.is_nan() && m.note.contains("no rigid realization"), "{m:?}");
+        assert!(
+            m.value.is_nan() && m.note.contains("no rigid realization"),
+            "{m:?}"
+        );
     }
 
     #[test]

@@ -17,9 +17,8 @@ use polars::prelude::{Column, DataFrame};
 
 use super::claim_measures::{
     BendQuantity, Family, Tables, bend_regime, chi_claims, density_collapse_2d_3d,
-    excess_peak_at_gamma_c, free_normal,
-    from_fit, mikado_zeta,
-    modulus_slope, not_measured, stiffening_relation,
+    excess_peak_at_gamma_c, free_normal, from_fit, mikado_zeta, modulus_slope, not_measured,
+    stiffening_relation,
 };
 use super::fit::FitSettings;
 use super::params::str_of;
