@@ -326,36 +326,34 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
         ]);
         for (net, k) in bench.cases() {
             let g = generate(&mut b, net, 0);
-            {
-                let mut p = common.clone();
-                p.extend(params(vec![
-                    ("series", "case".into()),
-                    ("set", net.into()),
-                    ("kappa_tilde", k.into()),
-                    (
-                        "solvers",
-                        bench
-                            .solvers
-                            .iter()
-                            .map(|s| toml::Value::from(s.as_str()))
-                            .collect::<Vec<_>>()
-                            .into(),
-                    ),
-                    ("tols", bench.tols.clone().into()),
-                    (
-                        "per_decade",
-                        bench
-                            .per_decade
-                            .iter()
-                            .map(|&n| i64::from(n))
-                            .collect::<Vec<_>>()
-                            .into(),
-                    ),
-                    ("refine", bench.refine.clone().into()),
-                    ("reference", setting(&bench.reference)),
-                ]));
-                bench_tasks.push(b.add(format!("bench/{net}/k{k}"), "bench", p, vec![g.clone()]));
-            }
+            let mut p = common.clone();
+            p.extend(params(vec![
+                ("series", "case".into()),
+                ("set", net.into()),
+                ("kappa_tilde", k.into()),
+                (
+                    "solvers",
+                    bench
+                        .solvers
+                        .iter()
+                        .map(|s| toml::Value::from(s.as_str()))
+                        .collect::<Vec<_>>()
+                        .into(),
+                ),
+                ("tols", bench.tols.clone().into()),
+                (
+                    "per_decade",
+                    bench
+                        .per_decade
+                        .iter()
+                        .map(|&n| i64::from(n))
+                        .collect::<Vec<_>>()
+                        .into(),
+                ),
+                ("refine", bench.refine.clone().into()),
+                ("reference", setting(&bench.reference)),
+            ]));
+            bench_tasks.push(b.add(format!("bench/{net}/k{k}"), "bench", p, vec![g]));
         }
         for sc in &bench.scaling {
             let n = &cfg.networks[&sc.network];

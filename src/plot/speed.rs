@@ -67,7 +67,6 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 /// One bench setting of one case, its repeats merged.
 #[derive(Clone, Debug)]
 struct Setting {
-    case: String,
     set: String,
     kappa_tilde: f64,
     solver: String,
@@ -84,8 +83,9 @@ struct Setting {
 
 impl Setting {
     fn same(&self, o: &Setting) -> bool {
-        (&self.case, &self.solver, self.refine, self.reference)
-            == (&o.case, &o.solver, o.refine, o.reference)
+        (&self.set, &self.solver, self.refine, self.reference)
+            == (&o.set, &o.solver, o.refine, o.reference)
+            && self.kappa_tilde == o.kappa_tilde
             && self.tol == o.tol
             && self.per_decade == o.per_decade
     }
@@ -121,7 +121,6 @@ fn settings(table: &Table) -> Result<Vec<Setting>> {
     let mut out: Vec<Setting> = Vec::new();
     for i in 0..table.len() {
         let s = Setting {
-            case: format!("{}, ~{{κ}} = {}", set[i], number(kt[i])),
             set: set[i].clone(),
             kappa_tilde: kt[i],
             solver: solver[i].clone(),
@@ -157,13 +156,8 @@ fn distinct(v: impl Iterator<Item = String>) -> Vec<String> {
     out
 }
 
-/// One panel: `err` of each plotted setting of one network against its cost.
-fn error_panel(
-    plotted: &[&Setting],
-    solvers: &[String],
-    y_label: &str,
-    err: fn(&Setting) -> f64,
-) -> Panel {
+/// One panel: K's error of each plotted setting of one network against its cost.
+fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel {
     let mut p = Panel::new("wall time / default's", y_label, true, true);
     let mut kappas: Vec<f64> = Vec::new();
     for s in plotted {
@@ -176,7 +170,7 @@ fn error_panel(
     // above every finite one, so that it stays in sight.
     let finite_max = plotted
         .iter()
-        .map(|s| err(s))
+        .map(|s| s.err_k)
         .filter(|v| v.is_finite() && *v > 0.0)
         .fold(f64::MIN_POSITIVE, f64::max);
     let top = 5.0 * finite_max;
@@ -194,7 +188,7 @@ fn error_panel(
                             && s.refine == refine
                             && !s.reference
                     })
-                    .filter_map(|s| s.cost().map(|(m, lo, hi)| (m, (lo, hi), shown(err(s)))))
+                    .filter_map(|s| s.cost().map(|(m, lo, hi)| (m, (lo, hi), shown(s.err_k))))
                     .collect();
                 if pts.is_empty() {
                     continue;
@@ -246,7 +240,7 @@ fn error_panel(
     }
     if plotted
         .iter()
-        .any(|s| err(s) == f64::INFINITY && !s.reference)
+        .any(|s| s.err_k == f64::INFINITY && !s.reference)
     {
         let xs = p.series.iter().flat_map(|s| s.x.iter().copied());
         if let Some((x0, x1)) = super::families::extent(xs) {
@@ -262,7 +256,7 @@ fn error_panel(
     let defaults: Vec<(f64, f64)> = plotted
         .iter()
         .filter(|s| s.default)
-        .filter_map(|s| s.cost().map(|c| (c.0, shown(err(s)))))
+        .filter_map(|s| s.cost().map(|c| (c.0, shown(s.err_k))))
         .collect();
     let (dx, dy) = defaults.into_iter().unzip();
     p.series
@@ -310,7 +304,7 @@ fn left_out(skipped: &[&Setting], what: &str) -> (Vec<String>, String) {
         if skipped.len() == 1 { "" } else { "s" }
     )];
     // Grouped by the note's reason (its text up to the first ':'), then by setting; each
-    // group names its cases in plain text (κ̃ spelled out, not chart markup).
+    // group names its cases in plain text (κ̃ = 1e-4, not chart markup).
     let mut groups: Vec<(String, Vec<(String, Vec<String>)>)> = Vec::new();
     for s in skipped {
         let reason = s
@@ -327,12 +321,14 @@ fn left_out(skipped: &[&Setting], what: &str) -> (Vec<String>, String) {
             s.per_decade,
             if s.refine { ", refined" } else { "" }
         );
-        let case = s
-            .case
-            .replace("~{κ}", "κ̃")
-            .replace("10^{", "1e")
-            .replace('}', "")
-            .replace('−', "-");
+        let case = format!(
+            "{}, κ̃ = {}",
+            s.set,
+            number(s.kappa_tilde)
+                .replace("10^{", "1e")
+                .replace('}', "")
+                .replace('−', "-")
+        );
         let g = match groups.iter_mut().find(|g| g.0 == reason) {
             Some(g) => g,
             None => {
@@ -385,7 +381,7 @@ pub fn speed_vs_error(t: &TableSet) -> Result<Stacked> {
             let of_set: Vec<&Setting> = plotted.iter().copied().filter(|s| s.set == set).collect();
             let label = format!("max relative error of K, {set}");
             Figure {
-                main: error_panel(&of_set, &solvers, &label, |s| s.err_k),
+                main: error_panel(&of_set, &solvers, &label),
                 insets: vec![],
             }
         })

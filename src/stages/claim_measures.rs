@@ -526,13 +526,13 @@ pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
             fam.scope()
         ));
     };
-    let diff = |o: &&&ObservableRow| Some(relative_difference(o.gamma_c_alt?, o.gamma_c?));
-    let at: Vec<&&ObservableRow> = rows.iter().filter(|o| o.kappa_tilde == kt).collect();
-    let value = at.iter().find(|o| o.realization < 0).and_then(diff);
+    let diff = |o: &ObservableRow| Some(relative_difference(o.gamma_c_alt?, o.gamma_c?));
+    let at: Vec<&ObservableRow> = rows.into_iter().filter(|o| o.kappa_tilde == kt).collect();
+    let value = at.iter().find(|o| o.realization < 0).and_then(|o| diff(o));
     let per: Vec<f64> = at
         .iter()
         .filter(|o| o.realization >= 0)
-        .filter_map(diff)
+        .filter_map(|o| diff(o))
         .collect();
     let (_, sem) = mean_sem(&per);
     Measurement {
@@ -546,7 +546,7 @@ pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
     }
 }
 
-/// z of the Fig. 1(c) pair (2D and 3D lattices) and how far a set's mean z may be from it.
+/// z of the Fig. 1(c) pair (2D and 3D lattices) and how far a realization's z may be from it.
 const COLLAPSE_Z: f64 = 3.2;
 const COLLAPSE_Z_TOL: f64 = 0.02;
 
