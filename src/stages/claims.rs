@@ -54,7 +54,7 @@ fn why(id: &str) -> &'static str {
             "K saturates at the largest strains (aligned fibers, linear springs: K -> const): on tri_z32 the K vs sigma exponent is 0.46 over 3-10 gamma_c and 0.14 beyond 10 gamma_c (to gamma = 10); the claim's window gamma >= 3 gamma_c spans both"
         }
         "chi_l_exponent" | "chi_gamma0" => {
-            "floppy limit: at the smallest kappa_tilde swept the long-fiber families are not yet bend-dominated (G not proportional to kappa_tilde)"
+            "the short-fiber family: at kappa_tilde = 1e-6 the long-fiber families are close to chi = (L/l_c)^2 (tri_lc15 226 vs 226, tri_z36 81 vs 82, tri_z38 194 vs 361; 138 at 1e-5), but tri_z32 has chi = 56, 3.5x its (L/l_c)^2 = 16, and its chi gamma_0 = 5.9 against 1.2-1.7 for the others; not understood"
         }
         "gamma_c_mikado_2d" => {
             "gamma_c from a finite kappa = 0 sweep is resolved to one strain step"
@@ -63,7 +63,7 @@ fn why(id: &str) -> &'static str {
             "the scored protocol's eps0 = 0.5% (chosen before any scan) cuts the dip 25-fold (0.35 without) but not below 0.5%; an ad hoc eps0 scan afterwards (tri_z38 W = 32, kappa_tilde = 1e-5, docs/model.md) gives dip 0 at eps0 = 0.25% on 3 of 3 curves (2 seeds, both directions), 0.019-0.043 at 0.5% and 0.071, 0.085 at 0.75%, 0.95%: the undulations remove the dip at the smallest compression only, and a larger compression softens the network under shear itself"
         }
         "excess_peak_gamma_c" => {
-            "finite kappa_tilde: the excess-length peak is found only on the smallest kappa_tilde swept (1e-5; at larger kappa_tilde the maximum is at an end of the sweep) and sits away from the kappa = 0 gamma_c, above it on the z = 3.2 lattices (tri_z32 0.178 vs 0.143, fcc 0.447 vs 0.307) and below it at z >= 3.6; whether it reaches gamma_c as kappa_tilde -> 0 was not tested (no kappa_tilde = 1e-6 sweeps)"
+            "the excess-length peak is found only on the two smallest kappa_tilde swept (1e-5, 1e-6; at larger kappa_tilde the maximum is at an end of the sweep) and does not approach the kappa = 0 gamma_c between them: tri_z32 0.178 -> 0.181 vs 0.143, fcc 0.447 -> 0.452 vs 0.307, tri_z36 0.022 -> 0.026 vs 0.030, and 0.0025-0.0028 vs 0.014 on tri_z38 and tri_lc15"
         }
         "g_collapse_2d_3d" => {
             "not understood: on the bend branch the 2D lattice's G/rho_tilde is 6.4x the 3D lattice's at equal kappa/(mu l_c^2); at equal kappa_tilde it is 3.2x, so the l_c rescaling (1.45 vs 1.03 l_0) widens the gap instead of closing it as in the paper; the FCC box is small (n = 4), but G at kappa_tilde = 1e-4 rises only 25% from n = 4 to n = 6"
@@ -219,7 +219,8 @@ impl Stage for Claims {
         // 7: the excess-length peak at γ_c (excess_peak_gamma_c)
         // 8: γ_c 2D/3D explanation with the FCC size check
         // 9: the undulated dip's explanation with the ε₀ scan
-        9
+        // 10: χ and excess-peak explanations with the κ̃ = 1e-6 sweeps
+        10
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
