@@ -32,6 +32,55 @@ fn add<const D: usize>(v: &mut [f64], j: usize, x: &[f64; D]) {
     }
 }
 
+/// Entry range of node `n` in a DOF vector (node 0 is pinned and has none).
+#[inline(always)]
+fn dofs<const D: usize>(n: u32) -> Option<std::ops::Range<usize>> {
+    let i = (n as usize).checked_sub(1)? * D;
+    Some(i..i + D)
+}
+
+/// Displacement of node `n` (u₀ = 0) from the DOF vector `x`.
+///
+/// # Safety
+/// `n` < n_nodes and `x.len()` = D·(n_nodes − 1).
+#[inline(always)]
+unsafe fn node_u<const D: usize>(x: &[f64], n: u32) -> [f64; D] {
+    match dofs::<D>(n) {
+        // SAFETY: the range lies inside `x` by the caller's contract.
+        Some(r) => unsafe { x.get_unchecked(r) }.try_into().unwrap(),
+        None => [0.0; D],
+    }
+}
+
+/// `op(g, f)` on the gradient entries g of node `n` (none for the pinned node 0).
+///
+/// # Safety
+/// As for `node_u`, with `grad` in place of `x`.
+#[inline(always)]
+unsafe fn node_apply<const D: usize>(
+    grad: &mut [f64],
+    n: u32,
+    f: &[f64; D],
+    op: impl Fn(&mut f64, f64),
+) {
+    if let Some(r) = dofs::<D>(n) {
+        // SAFETY: the range lies inside `grad` by the caller's contract.
+        for (g, v) in unsafe { grad.get_unchecked_mut(r) }.iter_mut().zip(f) {
+            op(g, *v);
+        }
+    }
+}
+
+#[inline(always)]
+fn plus(g: &mut f64, v: f64) {
+    *g += v;
+}
+
+#[inline(always)]
+fn minus(g: &mut f64, v: f64) {
+    *g -= v;
+}
+
 /// The curvature a Hessian is assembled from: exact, or the PSD stand-in of `convex.rs`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Curvature {
@@ -58,11 +107,18 @@ impl FiberProblem<'_> {
         u
     }
 
-    /// e = (F − I)D⁰ + u_b − u_a of segment j.
+    /// Checks the lengths the unchecked node accesses rely on: node indices are < n_nodes
+    /// (`FiberProblem::new`), so every node's DOF range lies inside a vector of length n_dof.
+    fn check_len(&self, v: &[f64]) {
+        assert_eq!(v.len(), self.dim * (self.net.n_nodes() - 1));
+    }
+
+    /// e = (F − I)D⁰ + u_b − u_a of segment j (`x` checked by `check_len`).
     #[inline(always)]
-    fn increment<const D: usize>(&self, u: &[f64], j: usize) -> [f64; D] {
+    fn increment<const D: usize>(&self, x: &[f64], j: usize) -> [f64; D] {
         let [a, b] = self.seg_nodes[j];
-        let (ua, ub): ([f64; D], [f64; D]) = (load(u, a as usize), load(u, b as usize));
+        // SAFETY: a, b < n_nodes and the caller checked `x` with `check_len`.
+        let (ua, ub): ([f64; D], [f64; D]) = unsafe { (node_u(x, a), node_u(x, b)) };
         let mut e: [f64; D] = load(&self.e_aff, j);
         for k in 0..D {
             e[k] += ub[k] - ua[k];
@@ -71,10 +127,15 @@ impl FiberProblem<'_> {
     }
 
     /// Energy pass. `OUT` selects what else is written into `out` (which it overwrites):
-    /// `NONE`, `BOND` (∂E/∂d_j, stride D) or `NODE` (∂E/∂u of all nodes, node 0 included).
+    /// `NONE`, `BOND` (∂E/∂d_j, stride D) or `NODE` (∂E/∂x, the DOF gradient).
     fn pass<const D: usize, const OUT: u8>(&self, x: &[f64], out: &mut [f64]) -> Sums {
-        let u = self.full_u(x);
+        self.check_len(x);
         let nseg = self.seg_nodes.len();
+        match OUT {
+            BOND => assert_eq!(out.len(), nseg * D),
+            NODE => self.check_len(out),
+            _ => {}
+        }
         let mut tr = vec![0.0; nseg * (D + 1)];
         out.fill(0.0);
         let mut s = Sums::default();
@@ -87,8 +148,8 @@ impl FiberProblem<'_> {
         for (j, ((((&[a, b], d0), ea), ((&l0, &rest), &ks)), o)) in
             segs.zip(lens).zip(tr.chunks_exact_mut(D + 1)).enumerate()
         {
-            let (a, b) = (a as usize * D, b as usize * D);
-            let (ua, ub) = (&u[a..a + D], &u[b..b + D]);
+            // SAFETY: a, b < n_nodes and `x` passed `check_len`.
+            let (ua, ub): ([f64; D], [f64; D]) = unsafe { (node_u(x, a), node_u(x, b)) };
             let mut e = [0.0; D];
             for k in 0..D {
                 e[k] = ea[k] + ub[k] - ua[k];
@@ -100,12 +161,11 @@ impl FiberProblem<'_> {
             o[D] = st.inv_r;
             match OUT {
                 BOND => out[j * D..j * D + D].copy_from_slice(&st.force),
-                NODE => {
-                    for k in 0..D {
-                        out[b + k] += st.force[k];
-                        out[a + k] -= st.force[k];
-                    }
-                }
+                // SAFETY: a, b < n_nodes and `out` passed `check_len`.
+                NODE => unsafe {
+                    node_apply(out, b, &st.force, plus);
+                    node_apply(out, a, &st.force, minus);
+                },
                 _ => {}
             }
         }
@@ -119,10 +179,14 @@ impl FiberProblem<'_> {
                 .zip(hinge_nodes)
             {
                 let (i, o) = (i as usize, o as usize);
-                let (ta, tb) = (
-                    &tr[i * (D + 1)..(i + 1) * (D + 1)],
-                    &tr[o * (D + 1)..(o + 1) * (D + 1)],
-                );
+                // SAFETY: hinge segments are < nseg (`FiberProblem::new`) and `tr` holds
+                // D + 1 entries per segment.
+                let (ta, tb) = unsafe {
+                    (
+                        tr.get_unchecked(i * (D + 1)..(i + 1) * (D + 1)),
+                        tr.get_unchecked(o * (D + 1)..(o + 1) * (D + 1)),
+                    )
+                };
                 let bd = bend::<D>(
                     ta[..D].try_into().unwrap(),
                     ta[D],
@@ -137,17 +201,18 @@ impl FiberProblem<'_> {
                         add(out, i, &bd.force_in);
                         add(out, o, &bd.force_out);
                     }
+                    // d₁ = u_n − u_p, d₂ = u_q − u_n.
                     NODE => {
-                        // d₁ = u_n − u_p, d₂ = u_q − u_n.
-                        let (p, n, q) = (
-                            nodes[0] as usize * D,
-                            nodes[1] as usize * D,
-                            nodes[2] as usize * D,
-                        );
+                        let mut f_n = [0.0; D];
                         for k in 0..D {
-                            out[p + k] -= bd.force_in[k];
-                            out[n + k] += bd.force_in[k] - bd.force_out[k];
-                            out[q + k] += bd.force_out[k];
+                            f_n[k] = bd.force_in[k] - bd.force_out[k];
+                        }
+                        // SAFETY: hinge nodes are segment nodes (< n_nodes); `out` passed
+                        // `check_len`.
+                        unsafe {
+                            node_apply(out, nodes[0], &bd.force_in, minus);
+                            node_apply(out, nodes[1], &f_n, plus);
+                            node_apply(out, nodes[2], &bd.force_out, plus);
                         }
                     }
                     _ => {}
@@ -169,16 +234,13 @@ impl FiberProblem<'_> {
         self.pass::<D, BOND>(x, bond)
     }
 
-    fn pass_node<const D: usize>(&self, x: &[f64], full: &mut [f64]) -> Sums {
-        self.pass::<D, NODE>(x, full)
+    fn pass_node<const D: usize>(&self, x: &[f64], grad: &mut [f64]) -> Sums {
+        self.pass::<D, NODE>(x, grad)
     }
 
     /// Energy parts and force scale; writes ∂E/∂u (the gradient, length n_dof) into `grad`.
     pub fn sums_with_gradient(&self, x: &[f64], grad: &mut [f64]) -> Sums {
-        let mut full = vec![0.0; x.len() + self.dim];
-        let s = by_dim!(self.pass_node(x, &mut full));
-        grad.copy_from_slice(&full[self.dim..]);
-        s
+        by_dim!(self.pass_node(x, grad))
     }
 
     /// Energy parts and force scale; writes the bond forces ∂E/∂d_j (stride dim) into `bond`.
@@ -221,14 +283,14 @@ impl FiberProblem<'_> {
         mut seg: impl FnMut(usize, &Block<D>),
         mut hinge: impl FnMut(usize, usize, &[Block<D>; 3]),
     ) {
-        let u = self.full_u(x);
+        self.check_len(x);
         let nseg = self.seg_nodes.len();
         let mut tr = vec![0.0; nseg * (D + 1)];
         for j in 0..nseg {
             let ks = self.k_stretch[j];
             let st = stretch::<D>(
                 &load(&self.d0, j),
-                &self.increment::<D>(&u, j),
+                &self.increment::<D>(x, j),
                 self.l0[j],
                 self.rest[j],
                 ks,
