@@ -203,10 +203,8 @@ impl FiberProblem<'_> {
                     }
                     // d₁ = u_n − u_p, d₂ = u_q − u_n.
                     NODE => {
-                        let mut f_n = [0.0; D];
-                        for k in 0..D {
-                            f_n[k] = bd.force_in[k] - bd.force_out[k];
-                        }
+                        let f_n: [f64; D] =
+                            std::array::from_fn(|k| bd.force_in[k] - bd.force_out[k]);
                         // SAFETY: hinge nodes are segment nodes (< n_nodes); `out` passed
                         // `check_len`.
                         unsafe {
