@@ -32,11 +32,11 @@ fn add<const D: usize>(v: &mut [f64], j: usize, x: &[f64; D]) {
     }
 }
 
-/// Entry range of node `n` in a DOF vector (node 0 is pinned and has none).
+/// Entry range of node `n` in a DOF vector of stride `d` (node 0 is pinned and has none).
 #[inline(always)]
-fn dofs<const D: usize>(n: u32) -> Option<std::ops::Range<usize>> {
-    let i = (n as usize).checked_sub(1)? * D;
-    Some(i..i + D)
+fn dofs(n: u32, d: usize) -> Option<std::ops::Range<usize>> {
+    let i = (n as usize).checked_sub(1)? * d;
+    Some(i..i + d)
 }
 
 /// Displacement of node `n` (u₀ = 0) from the DOF vector `x`.
@@ -45,7 +45,7 @@ fn dofs<const D: usize>(n: u32) -> Option<std::ops::Range<usize>> {
 /// `n` < n_nodes and `x.len()` = D·(n_nodes − 1).
 #[inline(always)]
 unsafe fn node_u<const D: usize>(x: &[f64], n: u32) -> [f64; D] {
-    match dofs::<D>(n) {
+    match dofs(n, D) {
         // SAFETY: the range lies inside `x` by the caller's contract.
         Some(r) => unsafe { x.get_unchecked(r) }.try_into().unwrap(),
         None => [0.0; D],
@@ -63,7 +63,7 @@ unsafe fn node_apply<const D: usize>(
     f: &[f64; D],
     op: impl Fn(&mut f64, f64),
 ) {
-    if let Some(r) = dofs::<D>(n) {
+    if let Some(r) = dofs(n, D) {
         // SAFETY: the range lies inside `grad` by the caller's contract.
         for (g, v) in unsafe { grad.get_unchecked_mut(r) }.iter_mut().zip(f) {
             op(g, *v);
@@ -100,13 +100,6 @@ macro_rules! by_dim {
 }
 
 impl FiberProblem<'_> {
-    /// Displacements of all nodes (u₀ = 0 first), stride D.
-    fn full_u(&self, x: &[f64]) -> Vec<f64> {
-        let mut u = vec![0.0; x.len() + self.dim];
-        u[self.dim..].copy_from_slice(x);
-        u
-    }
-
     /// Checks the lengths the unchecked node accesses rely on: node indices are < n_nodes
     /// (`FiberProblem::new`), so every node's DOF range lies inside a vector of length n_dof.
     fn check_len(&self, v: &[f64]) {
@@ -249,25 +242,24 @@ impl FiberProblem<'_> {
     /// Node gradient Bᵀ y of a bond-space vector y, into `out` (length n_dof).
     pub fn scatter(&self, y: &[f64], out: &mut [f64]) {
         let d = self.dim;
-        let mut full = vec![0.0; out.len() + d];
-        for (j, [a, b]) in self.seg_nodes.iter().enumerate() {
-            let (a, b) = (*a as usize * d, *b as usize * d);
-            for k in 0..d {
-                full[b + k] += y[j * d + k];
-                full[a + k] -= y[j * d + k];
+        out.fill(0.0);
+        for (y_j, [a, b]) in y.chunks_exact(d).zip(&self.seg_nodes) {
+            if let Some(r) = dofs(*b, d) {
+                out[r].iter_mut().zip(y_j).for_each(|(o, v)| *o += v);
+            }
+            if let Some(r) = dofs(*a, d) {
+                out[r].iter_mut().zip(y_j).for_each(|(o, v)| *o -= v);
             }
         }
-        out.copy_from_slice(&full[d..]);
     }
 
     /// Bond-space image B w of node displacements w: (B w)_j = w_b − w_a.
     pub fn gather(&self, w: &[f64]) -> Vec<f64> {
         let d = self.dim;
-        let u = self.full_u(w);
+        let node = |n: u32, k: usize| dofs(n, d).map_or(0.0, |r| w[r.start + k]);
         let mut v = Vec::with_capacity(self.d0.len());
-        for [a, b] in &self.seg_nodes {
-            let (a, b) = (*a as usize * d, *b as usize * d);
-            v.extend((0..d).map(|k| u[b + k] - u[a + k]));
+        for &[a, b] in &self.seg_nodes {
+            v.extend((0..d).map(|k| node(b, k) - node(a, k)));
         }
         v
     }
