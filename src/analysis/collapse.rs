@@ -14,6 +14,9 @@ use super::bootstrap::{Estimate, bootstrap_many};
 use super::error::AnalysisError;
 use super::regression::ols;
 
+/// The bend branch of a network: G/κ within 10% of its value at the smallest κ (docs/model.md).
+pub const BEND_BRANCH_TOL: f64 = 0.1;
+
 /// One network at one κ: its realization (the bootstrap unit), ℓ = L/l_c, l_b/l_c and G/G_aff.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CollapsePoint {

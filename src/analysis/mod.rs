@@ -12,6 +12,7 @@ pub mod density_collapse;
 pub mod ensemble;
 pub mod error;
 pub mod exponents;
+pub mod fit_options;
 pub mod frames;
 pub mod linear;
 pub mod observe;
@@ -20,6 +21,7 @@ pub mod onset_fit;
 pub mod regime_ii;
 pub mod regression;
 pub mod rigidity;
+pub mod scorecard;
 pub mod susceptibility;
 pub mod window;
 

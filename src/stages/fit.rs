@@ -18,6 +18,7 @@ use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::exponents::{
     BEND_BELOW, STRETCH_ABOVE, energy_kappa_slopes, modulus_kappa_slopes,
 };
+use crate::analysis::fit_options::FitOptions;
 use crate::analysis::frames::{
     FitRow, ObservableRow, concat, curves_from_frame, fits_frame, has_column,
     observables_from_frame,
@@ -38,20 +39,11 @@ pub const DEFAULT_SEED: i64 = 0;
 const Z95: f64 = 1.96;
 
 /// The `[fit]` settings of a task, with the defaults filled in.
-pub struct FitOptions {
-    pub resamples: usize,
-    pub seed: u64,
-    /// Onset-stress and energy slopes use κ̃ ≤ this (and the bend branch of G).
-    pub kappa_tilde_max: f64,
-}
-
-impl FitOptions {
-    pub fn of(s: &FitSettings) -> Self {
-        FitOptions {
-            resamples: s.bootstrap.unwrap_or(DEFAULT_BOOTSTRAP).max(0) as usize,
-            seed: s.seed.unwrap_or(DEFAULT_SEED).max(0) as u64,
-            kappa_tilde_max: s.kappa_tilde_max.unwrap_or(f64::INFINITY),
-        }
+pub fn fit_options(s: &FitSettings) -> FitOptions {
+    FitOptions {
+        resamples: s.bootstrap.unwrap_or(DEFAULT_BOOTSTRAP).max(0) as usize,
+        seed: s.seed.unwrap_or(DEFAULT_SEED).max(0) as u64,
+        kappa_tilde_max: s.kappa_tilde_max.unwrap_or(f64::INFINITY),
     }
 }
 
@@ -238,7 +230,7 @@ impl Stage for Fit {
     }
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let p: FitParams = from_params("fit", ctx.params)?;
-        let s = FitOptions::of(&p.settings);
+        let s = fit_options(&p.settings);
         let (set, protocol, mode) = (p.set.as_str(), p.protocol.as_str(), p.mode.as_str());
         let scope = format!("{set}/{protocol}");
         let (extracts, curve_tables): (Vec<DataFrame>, Vec<DataFrame>) = inputs

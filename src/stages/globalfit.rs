@@ -10,9 +10,12 @@ use std::collections::BTreeMap;
 use anyhow::Result;
 use polars::prelude::DataFrame;
 
-use super::fit::{FitOptions, plain, se_row, slope_row};
-use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
+use super::fit::{fit_options, plain, se_row, slope_row};
+use crate::analysis::collapse::{
+    BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
+};
 use crate::analysis::critical::relative_difference;
+use crate::analysis::fit_options::FitOptions;
 use crate::analysis::frames::{
     FitRow, LinearPoint, ObservableRow, concat, fits_frame, has_column, linear_from_frame,
     observables_from_frame,
@@ -23,8 +26,6 @@ use crate::network::Arch;
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{GlobalFitParams, from_params};
 
-/// The bend branch of a network: G/κ within 10% of its value at the smallest κ (docs/model.md).
-pub const BEND_BRANCH_TOL: f64 = 0.1;
 /// Eq. 13 is fitted over γ₀ ≤ this (rigid fibers saturate at γ₀ → 1).
 pub const ONSET_GAMMA_MAX: f64 = 0.5;
 /// A family is "at z = z*" when its mean measured z is within this of z*.
@@ -40,14 +41,15 @@ impl Stage for GlobalFit {
         // 3: the γ_c pairs take the family closest in z (tri_z36, not tri_lc15, at z = 3.6)
         // 4: Eqs. 11 and 13 on the 2D lattices (scope triangular), all architectures beside
         // 5: L_r also in lattice spacings (l_r_ell0)
-        5
+        // 6: a γ_c pair with an unresolved γ_c is a NaN row giving the reason
+        6
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
     }
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let p: GlobalFitParams = from_params("globalfit", ctx.params)?;
-        let s = FitOptions::of(&p.settings);
+        let s = fit_options(&p.settings);
         let pick = |col: &str, not: &str| -> Vec<DataFrame> {
             inputs
                 .iter()
@@ -325,22 +327,32 @@ fn chi_rows(fams: &BTreeMap<String, Vec<&ObservableRow>>) -> Vec<FitRow> {
     out
 }
 
-/// γ_c of the family of `arch` whose measured z is closest to `z` (within `Z_MATCH`) and
-/// that has a γ_c.
-fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, f64)> {
+/// The family of `arch` whose measured z is closest to `z` (within `Z_MATCH`), with its
+/// bracketed γ_c or, when that is unresolved, the extract stage's reason.
+fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, Result<f64, String>)> {
     families(obs)
         .into_iter()
         .filter_map(|(set, rows)| {
             let first = rows.first()?;
             let dz = (first.z - z).abs();
-            let g = rows.iter().find_map(|o| o.gamma_c)?;
+            let g = rows.iter().find_map(|o| o.gamma_c).ok_or_else(|| {
+                let note = rows
+                    .iter()
+                    .map(|o| o.gamma_c_note.as_str())
+                    .find(|n| !n.is_empty());
+                format!(
+                    "gamma_c({set}) unresolved: {}",
+                    note.unwrap_or("no bracket")
+                )
+            });
             (first.arch == arch && dz <= Z_MATCH).then_some((dz, set, g))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, set, g)| (set, g))
 }
 
-/// Relative γ_c differences of the Fig. 1 pairs.
+/// Relative γ_c differences of the Fig. 1 pairs; NaN, with the reason as its method, where a
+/// family's γ_c is unresolved.
 fn gamma_c_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let pairs = [
         ("gamma_c_2d_3d", ("triangular", "fcc"), 3.2),
@@ -350,13 +362,17 @@ fn gamma_c_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
         .iter()
         .filter_map(|(q, (a, b), z)| {
             let ((sa, ga), (sb, gb)) = (gamma_c_at(obs, a, *z)?, gamma_c_at(obs, b, *z)?);
-            Some(plain(
-                q,
-                "global",
-                relative_difference(ga, gb),
-                2,
-                &format!("|gamma_c({sa}) - gamma_c({sb})| / mean, z = {z}"),
-            ))
+            let row = match (ga, gb) {
+                (Ok(ga), Ok(gb)) => plain(
+                    q,
+                    "global",
+                    relative_difference(ga, gb),
+                    2,
+                    &format!("|gamma_c({sa}) - gamma_c({sb})| / mean, z = {z}"),
+                ),
+                (Err(e), _) | (_, Err(e)) => plain(q, "global", f64::NAN, 0, &e),
+            };
+            Some(row)
         })
         .collect()
 }

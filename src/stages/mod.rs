@@ -3,8 +3,6 @@
 //! laid out in `pipeline::planner`.
 
 mod bench;
-mod claim_measures;
-mod claim_rules;
 pub mod claims;
 mod curves;
 mod extract;

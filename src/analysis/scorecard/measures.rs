@@ -1,5 +1,5 @@
-//! The claims tables (`Tables`, `Scan`) and the measures kept from before the pre-registered
-//! definitions (docs/claims.md; the current ones are in `claim_rules`): G ∼ κ̃⁰ over G ≥ 0.8
+//! The measures kept from before the pre-registered
+//! definitions (docs/claims.md; the current ones are in `rules`): G ∼ κ̃⁰ over G ≥ 0.8
 //! max G, the in-sample K ≈ G + χ|τ|, the one-sided free-normal K/G, and the cross-family
 //! measures that did not change (excess-length peak, 2D/3D density collapse, Mikado ζ). Each result is a `Measurement` whose note says the
 //! rule; one that cannot be made is NaN with the reason (shown as "not measured").
@@ -7,194 +7,22 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use anyhow::Result;
-use polars::prelude::DataFrame;
 
-use super::fit::FitOptions;
-use super::globalfit::BEND_BRANCH_TOL;
-use crate::analysis::bootstrap::bootstrap;
+use super::tables::{Family, Scan, Tables, ensemble_at, not_measured};
 use crate::analysis::branches::{ModulusBranch, modulus_branch_slope};
 use crate::analysis::claims::Measurement;
-use crate::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
+use crate::analysis::collapse::{
+    BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
+};
 use crate::analysis::critical::relative_difference;
 use crate::analysis::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
 use crate::analysis::ensemble::{CurvePoint, mean_sem};
-use crate::analysis::error::AnalysisError;
 use crate::analysis::exponents::{BEND_BELOW, STRETCH_ABOVE};
-use crate::analysis::frames::{
-    CurveKey, FitRow, LinearPoint, ObservableRow, curves_from_frame, fits_from_frame, has_column,
-    linear_from_frame, observables_from_frame,
-};
+use crate::analysis::fit_options::FitOptions;
+use crate::analysis::frames::ObservableRow;
 use crate::analysis::linear::max_stiffening_below;
 use crate::analysis::regression::median;
 use crate::analysis::susceptibility::{OnsetState, Susceptibility, fit_chi_with_ends};
-
-/// The network family a single-family claim is measured on (`[profile.<p>.claims.families]`):
-/// a set, and for sweep-based claims its protocol and that protocol's boundary mode.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Family {
-    pub set: String,
-    pub protocol: Option<String>,
-    pub mode: Option<String>,
-}
-
-impl Family {
-    /// `set` or `set/protocol`, as in fit scopes.
-    pub fn scope(&self) -> String {
-        match &self.protocol {
-            Some(p) => format!("{}/{p}", self.set),
-            None => self.set.clone(),
-        }
-    }
-}
-
-/// The claims task's input tables, told apart by their columns.
-#[derive(Default)]
-pub struct Tables {
-    pub fits: Vec<FitRow>,
-    pub observables: Vec<ObservableRow>,
-    pub linear: Vec<LinearPoint>,
-    pub curves: Vec<(CurveKey, Vec<CurvePoint>)>,
-}
-
-impl Tables {
-    /// The fewest realizations of any set in the linear and observables tables (0 if none).
-    pub fn min_realizations(&self) -> usize {
-        let mut per: BTreeMap<&str, BTreeSet<i64>> = BTreeMap::new();
-        for p in &self.linear {
-            per.entry(p.set.as_str()).or_default().insert(p.realization);
-        }
-        for o in self.observables.iter().filter(|o| o.realization >= 0) {
-            per.entry(o.set.as_str()).or_default().insert(o.realization);
-        }
-        per.values().map(BTreeSet::len).min().unwrap_or(0)
-    }
-
-    pub fn read(inputs: &[DataFrame]) -> Result<Self> {
-        let mut t = Tables::default();
-        for df in inputs {
-            if has_column(df, "quantity") {
-                t.fits.extend(fits_from_frame(df)?);
-            } else if has_column(df, "gamma_0_rule") {
-                t.observables.extend(observables_from_frame(df)?);
-            } else if has_column(df, "excess_length_sem") {
-                t.curves.extend(curves_from_frame(df)?);
-            } else if has_column(df, "kappa") && !has_column(df, "step") {
-                t.linear.extend(linear_from_frame(df)?);
-            }
-        }
-        Ok(t)
-    }
-}
-
-/// A value that cannot be measured, with the reason.
-pub fn not_measured(reason: impl std::fmt::Display) -> Measurement {
-    Measurement {
-        value: f64::NAN,
-        error: f64::NAN,
-        note: format!("not measured: {reason}"),
-    }
-}
-
-/// Values per realization and κ̃ (NaN where not measured): the unit of the bootstrap.
-pub struct Scan {
-    realizations: Vec<i64>,
-    /// (realization, κ̃, one value per field).
-    rows: Vec<(i64, f64, Vec<f64>)>,
-}
-
-impl Scan {
-    /// The number of realizations.
-    pub fn realizations(&self) -> usize {
-        self.realizations.len()
-    }
-
-    pub fn new(rows: Vec<(i64, f64, Vec<f64>)>) -> Self {
-        let realizations: BTreeSet<i64> = rows.iter().map(|r| r.0).collect();
-        Scan {
-            realizations: realizations.into_iter().collect(),
-            rows,
-        }
-    }
-
-    /// κ̃ (increasing) and, per field, the mean over the realizations `idx` picks (repeats
-    /// count again) of its finite values at that κ̃ (NaN if none).
-    pub fn mean_by_kappa(&self, idx: &[usize]) -> (Vec<f64>, Vec<Vec<f64>>) {
-        let fields = self.rows.first().map_or(0, |r| r.2.len());
-        let mut at: BTreeMap<u64, (f64, Vec<(f64, usize)>)> = BTreeMap::new();
-        for &i in idx {
-            let r = self.realizations[i];
-            for (_, k, v) in self.rows.iter().filter(|row| row.0 == r) {
-                let e = at
-                    .entry(k.to_bits())
-                    .or_insert_with(|| (*k, vec![(0.0, 0); fields]));
-                for (acc, x) in e.1.iter_mut().zip(v) {
-                    if x.is_finite() {
-                        acc.0 += x;
-                        acc.1 += 1;
-                    }
-                }
-            }
-        }
-        let mut rows: Vec<(f64, Vec<f64>)> = at
-            .into_values()
-            .map(|(k, acc)| {
-                let means = acc
-                    .iter()
-                    .map(|(s, n)| if *n > 0 { s / *n as f64 } else { f64::NAN })
-                    .collect();
-                (k, means)
-            })
-            .collect();
-        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let kt = rows.iter().map(|r| r.0).collect();
-        let cols = (0..fields)
-            .map(|f| rows.iter().map(|r| r.1[f]).collect())
-            .collect();
-        (kt, cols)
-    }
-
-    /// `stat` of the realization means, with its bootstrap error over realizations; the note
-    /// is `rule` and how the error was (or was not) estimated.
-    pub fn estimate(
-        &self,
-        s: &FitOptions,
-        rule: &str,
-        stat: impl Fn(&[f64], &[Vec<f64>]) -> Result<f64, AnalysisError>,
-    ) -> Measurement {
-        let n = self.realizations.len();
-        if n == 0 {
-            return not_measured(format!("{rule}: no rows"));
-        }
-        let all: Vec<usize> = (0..n).collect();
-        let (kt, cols) = self.mean_by_kappa(&all);
-        let value = match stat(&kt, &cols) {
-            Ok(v) if v.is_finite() => v,
-            Ok(v) => return not_measured(format!("{rule}: {v}")),
-            Err(e) => return not_measured(format!("{rule}: {e}")),
-        };
-        let boot = (n >= 2 && s.resamples >= 2)
-            .then(|| {
-                bootstrap(n, s.resamples, s.seed, |idx| {
-                    let (kt, cols) = self.mean_by_kappa(idx);
-                    stat(&kt, &cols).ok()
-                })
-                .ok()
-            })
-            .flatten();
-        match boot {
-            Some(e) => Measurement {
-                value,
-                error: e.stderr,
-                note: format!("{rule}; bootstrap over {n} realizations"),
-            },
-            None => Measurement {
-                value,
-                error: f64::NAN,
-                note: format!("{rule}; error not estimated ({n} realization(s))"),
-            },
-        }
-    }
-}
 
 /// G ∼ κ̃ (`bend`) or ∼ κ̃⁰ of one set's linear responses at γ = 0 (converged rows, κ̃ > 0).
 pub fn modulus_slope(t: &Tables, set: &str, bend: bool, s: &FitOptions) -> Measurement {
@@ -224,23 +52,6 @@ pub fn modulus_slope(t: &Tables, set: &str, bend: bool, s: &FitOptions) -> Measu
     Scan::new(rows).estimate(s, &rule, |kt, c| {
         modulus_branch_slope(kt, &c[0], branch).map(|f| f.slope)
     })
-}
-
-/// The ensemble observables row and curve of a set × mode at κ̃.
-pub fn ensemble_at<'a>(
-    t: &'a Tables,
-    set: &str,
-    mode: &str,
-    kappa_tilde: f64,
-) -> Option<(&'a ObservableRow, &'a [CurvePoint])> {
-    let o = t.observables.iter().find(|o| {
-        o.set == set && o.mode == mode && o.realization < 0 && o.kappa_tilde == kappa_tilde
-    })?;
-    let c = t
-        .curves
-        .iter()
-        .find(|(k, _)| k.set == set && k.mode == mode && k.kappa_tilde == kappa_tilde)?;
-    Some((o, &c.1))
 }
 
 /// χ of Eq. 17 on one ensemble curve, with the row's G, onset state and γ_c
@@ -512,25 +323,10 @@ pub fn mikado_zeta(t: &Tables, s: &FitOptions) -> Measurement {
     }
 }
 
-/// The fit row `quantity` of the family's scope (`set/protocol`).
-pub fn from_fit(t: &Tables, quantity: &str, fam: &Family) -> Measurement {
-    let scope = fam.scope();
-    t.fits
-        .iter()
-        .find(|f| f.quantity == quantity && f.scope == scope && f.value.is_finite())
-        .map_or_else(
-            || not_measured(format!("no `{quantity}` in the fits of {scope}")),
-            |f| Measurement {
-                value: f.value,
-                error: f.stderr,
-                note: format!("{scope}: {}", f.method),
-            },
-        )
-}
-
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::analysis::frames::{CurveKey, LinearPoint};
 
     fn settings() -> FitOptions {
         FitOptions {
@@ -540,7 +336,7 @@ pub(crate) mod tests {
         }
     }
 
-    /// A converged triangular linear response (shared with `claim_rules`' tests).
+    /// A converged triangular linear response (shared with `rules`' tests).
     pub(crate) fn lin(set: &str, r: i64, kappa: f64, g: f64) -> LinearPoint {
         LinearPoint {
             set: set.into(),

@@ -3,14 +3,14 @@
 //! alone, the stiffening window W = (γ₀ by K = 2G, γ_c bracketed) with ≥ 8 recorded strains,
 //! Eq. 17 with the paper's χ = (L/l_c)² and out of sample, the two-sided free-normal test and
 //! the softening dip against K at the smallest strain. The superseded definitions beside them
-//! stay in `claim_measures`.
+//! stay in `measures`.
 
-use super::claim_measures::{Family, Scan, Tables, ensemble_at, not_measured};
-use super::fit::FitOptions;
+use super::tables::{Family, Scan, Tables, ensemble_at, not_measured};
 use crate::analysis::branches::{Side, crossover_branch, slope_on};
 use crate::analysis::claims::Measurement;
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::error::AnalysisError;
+use crate::analysis::fit_options::FitOptions;
 use crate::analysis::frames::ObservableRow;
 use crate::analysis::linear::softening_dip;
 use crate::analysis::regression::{median, power_law};
@@ -306,6 +306,9 @@ fn window_of<'a>(o: &'a ObservableRow, c: &[CurvePoint]) -> Result<Window<'a>, S
     let gc = o
         .gamma_c
         .ok_or_else(|| format!("gamma_c unresolved ({})", o.gamma_c_note))?;
+    if g0 >= gc {
+        return Err(format!("no window: gamma_0 = {g0:.4} >= gamma_c = {gc:.4}"));
+    }
     let points = window(c, g0, gc).map_err(|e| format!("window ({g0:.4}, {gc:.4}): {e}"))?;
     Ok(Window { o, points, g })
 }
@@ -426,7 +429,7 @@ pub fn stiffening_relation_on_window(t: &Tables, how: Relation) -> Measurement {
         }
     };
     let note = format!(
-        "median over (family, kappa_tilde) of median |K - G - chi|tau||/K over W = (gamma_0 by K = 2G, bracketed gamma_c), >= 8 strains; {chi}: {}; not resolved: {}; error not estimated (ensemble curves)",
+        "median over (family, kappa_tilde) of median |K - G - chi|tau||/K over W = (gamma_0 by K = 2G, bracketed gamma_c), >= 8 strains; {chi}: {}; left out: {}; error not estimated (ensemble curves)",
         used.join(", "),
         if left_out.is_empty() {
             "none".to_string()
@@ -553,7 +556,7 @@ mod tests {
         }
     }
 
-    use super::super::claim_measures::tests::lin;
+    use super::super::measures::tests::lin;
 
     fn obs(set: &str, mode: &str, r: i64, kt: f64) -> ObservableRow {
         ObservableRow {

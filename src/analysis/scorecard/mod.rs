@@ -1,0 +1,11 @@
+//! The claims scorecard's science (the registry is `analysis::claims`): the input tables and
+//! families (`tables`), the pre-registered rules (`rules`), the superseded and unchanged
+//! measures (`measures`), every claim measured (`score`) and the known reasons a claim is not
+//! reproduced (`why`). The `claims` stage only reads its parameters and tables, calls
+//! `measure_all` and writes the scorecard.
+
+pub mod measures;
+pub mod rules;
+pub mod score;
+pub mod tables;
+pub mod why;
