@@ -60,5 +60,5 @@ fn main() -> Result<()> {
             Err(e) => println!("skipped {stem}: {e:#}"),
         }
     }
-    plot::readme::write(&out)
+    plot::figures::readme::write(&out)
 }

@@ -3,7 +3,8 @@
 
 use std::path::Path;
 
-use fibernet::plot::{STEMS, TableSet, fixture, render, render_all, style};
+use fibernet::plot::kit::{fixture, style};
+use fibernet::plot::{STEMS, TableSet, render, render_all};
 use quick_xml::Reader;
 use quick_xml::events::Event;
 
@@ -127,7 +128,7 @@ fn speed_figures_read_the_bench_table_and_name_a_missing_column() {
         assert!(df.height() > 0, "{stem} data is empty");
     }
     // the skipped FIRE settings are left out and listed in the caption
-    fibernet::plot::readme::write(dir.path()).unwrap();
+    fibernet::plot::figures::readme::write(dir.path()).unwrap();
     let readme = std::fs::read_to_string(dir.path().join("README.md")).unwrap();
     let caption = readme
         .lines()

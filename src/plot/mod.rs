@@ -6,25 +6,8 @@
 //! `data/<stem>.parquet` under the output directory. Set names and the extra tables the figures
 //! expect are listed in docs/model.md, "Figures".
 
-pub mod axes;
-pub mod chart;
-pub mod data;
-pub mod families;
-pub mod fig1;
-pub mod fig10;
-pub mod fig2;
-pub mod fig3;
-pub mod fig5;
-pub mod fig6;
-pub mod fig8;
-pub mod fig9;
-pub mod fixture;
-pub mod network_view;
-pub mod readme;
-pub mod sets;
-pub mod speed;
-pub mod style;
-pub mod tables;
+pub mod figures;
+pub mod kit;
 
 use std::path::{Path, PathBuf};
 
@@ -32,7 +15,9 @@ use anyhow::{Context, Result, anyhow, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-pub use tables::{Table, TableSet};
+use figures::{fig1, fig2, fig3, fig5, fig6, fig8, fig9, fig10, network_view, readme, speed};
+pub use kit::tables::{Table, TableSet};
+use kit::{chart, data, style};
 
 /// Every figure stem, in the order of figures/README.md.
 pub const STEMS: &[&str] = &[

@@ -103,7 +103,7 @@ impl Stage for Plot {
             let rel = path.strip_prefix(ctx.files).unwrap_or(path);
             publish(path, &figures.join(rel))?;
         }
-        plot::readme::write(&figures)?;
+        plot::figures::readme::write(&figures)?;
         Ok(df)
     }
 }

@@ -9,8 +9,8 @@ use polars::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::sets;
 use super::tables::TableSet;
+use crate::plot::figures::sets;
 
 /// (set, arch, L/l_c, z, ρ̃, l_c)
 const SETS: [(&str, &str, f64, f64, f64, f64); 6] = [

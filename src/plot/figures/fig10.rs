@@ -4,11 +4,11 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Panel, Series};
-use super::families::{curves, kappa_label, l_color, observables};
 use super::sets;
-use super::style::{self, Dash, Marker};
-use super::tables::TableSet;
+use crate::plot::kit::chart::{Figure, Panel, Series};
+use crate::plot::kit::families::{curves, kappa_label, l_color, observables};
+use crate::plot::kit::style::{self, Dash, Marker};
+use crate::plot::kit::tables::TableSet;
 
 fn k_over_g(t: &TableSet, set: &str, mode: &str, kt: f64) -> Result<(Vec<f64>, Vec<f64>)> {
     let g = observables(t, set, mode)?
@@ -68,7 +68,7 @@ pub fn fig10(t: &TableSet) -> Result<Figure> {
         .flat_map(|s| s.x.iter().zip(&s.y))
         .filter(|(_, y)| (y0..=y1).contains(*y))
         .map(|(x, _)| *x);
-    let (x0, x1) = super::families::extent(on_axis).unwrap_or((1e-3, 1.0));
+    let (x0, x1) = crate::plot::kit::families::extent(on_axis).unwrap_or((1e-3, 1.0));
     main.guides.push(Series::line(
         "K = G",
         vec![x0, 2.0 * x1],

@@ -5,14 +5,14 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Panel, Series};
-use super::families::{
+use super::sets;
+use crate::plot::kit::chart::{Figure, Panel, Series};
+use crate::plot::kit::families::{
     curves, kappa_color, kappa_label, kappa_marker, legend_entry, observables, per_kappa,
     power_guide, vertical,
 };
-use super::sets;
-use super::style::{self, Dash, Marker};
-use super::tables::TableSet;
+use crate::plot::kit::style::{self, Dash, Marker};
+use crate::plot::kit::tables::TableSet;
 
 fn neg(v: Vec<f64>) -> Vec<f64> {
     v.into_iter().map(|x| -x).collect()

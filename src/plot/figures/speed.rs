@@ -14,10 +14,10 @@
 
 use anyhow::{Result, bail};
 
-use super::chart::{Figure, Panel, Series, Stacked};
-use super::families::{kappa_color, kappa_label, number};
-use super::style::{self, Dash, Marker};
-use super::tables::{Table, TableSet};
+use crate::plot::kit::chart::{Figure, Panel, Series, Stacked};
+use crate::plot::kit::families::{kappa_color, kappa_label, number};
+use crate::plot::kit::style::{self, Dash, Marker};
+use crate::plot::kit::tables::{Table, TableSet};
 
 /// Columns the case figure reads.
 const CASE_COLUMNS: &[&str] = &[
@@ -212,7 +212,7 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
             .push(Series::line(label, x, y, colour, Dash::Dashed));
     }
     let ys = p.series.iter().flat_map(|s| s.y.iter().copied());
-    let (lo, hi) = super::families::extent(ys).unwrap_or((1e-12, 1.0));
+    let (lo, hi) = crate::plot::kit::families::extent(ys).unwrap_or((1e-12, 1.0));
     // the cost axis covers the reference too (its zero error is not a drawable point)
     let drawn = p.series.iter().flat_map(|s| {
         s.x.iter()
@@ -224,7 +224,8 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
         .iter()
         .filter(|s| s.reference)
         .filter_map(|s| s.cost().map(|c| c.0));
-    p.x_range = super::axes::Scale::covering(drawn.chain(references), true).map(|s| (s.lo, s.hi));
+    p.x_range = crate::plot::kit::axes::Scale::covering(drawn.chain(references), true)
+        .map(|s| (s.lo, s.hi));
     for s in plotted.iter().filter(|s| s.reference) {
         if let Some((m, _, _)) = s.cost() {
             let label = "reference".to_string();
@@ -243,7 +244,7 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
         .any(|s| s.err_k == f64::INFINITY && !s.reference)
     {
         let xs = p.series.iter().flat_map(|s| s.x.iter().copied());
-        if let Some((x0, x1)) = super::families::extent(xs) {
+        if let Some((x0, x1)) = crate::plot::kit::families::extent(xs) {
             p.guides.push(Series::line(
                 "error ∞ (steps unconverged)",
                 vec![x0, x1],
@@ -441,11 +442,12 @@ pub fn speed_scaling(t: &TableSet) -> Result<Stacked> {
             style::marker(i),
             true,
         ));
-        if let Some((lo, hi)) = super::families::extent(n.iter().copied())
+        if let Some((lo, hi)) = crate::plot::kit::families::extent(n.iter().copied())
             && e.is_finite()
         {
             let a = prefactor(&n, &c, e);
-            let fit = super::families::power_guide("", a, e, lo, hi, style::dash(i), colour);
+            let fit =
+                crate::plot::kit::families::power_guide("", a, e, lo, hi, style::dash(i), colour);
             p.guides.push(fit);
             // legend entry: marker and fit line together
             p.series.push(Series::points(

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use super::STEMS;
 use crate::analysis::claims::spec;
+use crate::plot::STEMS;
 
 /// (stem, paper panel, caption)
 pub const CAPTIONS: &[(&str, &str, &str)] = &[
@@ -221,7 +221,7 @@ fn caption_note(dir: &Path, stem: &str) -> String {
     let path = dir.join("data").join(format!("{stem}.parquet"));
     crate::io::parquet::read(&path)
         .ok()
-        .and_then(|(_, meta)| meta.get(super::data::CAPTION_NOTE).cloned())
+        .and_then(|(_, meta)| meta.get(crate::plot::kit::data::CAPTION_NOTE).cloned())
         .map(|n| format!(" {n}"))
         .unwrap_or_default()
 }

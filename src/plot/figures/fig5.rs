@@ -5,11 +5,11 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Note, Panel, Series};
-use super::families::{curves, observables, per_kappa, power_guide, vertical};
 use super::sets;
-use super::style::{self, Dash, Marker};
-use super::tables::TableSet;
+use crate::plot::kit::chart::{Figure, Note, Panel, Series};
+use crate::plot::kit::families::{curves, observables, per_kappa, power_guide, vertical};
+use crate::plot::kit::style::{self, Dash, Marker};
+use crate::plot::kit::tables::TableSet;
 
 pub fn fig5a(t: &TableSet) -> Result<Figure> {
     let c = curves(t, sets::TRI_Z32, "fixed")?;

@@ -24,7 +24,7 @@ pub const INSET_SCALE: f64 = 0.72;
 pub const MARKER_PX: f64 = 9.0;
 pub const LINE_PX: u32 = 3;
 
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
 /// Register the embedded font with plotters (idempotent), so output never depends on the

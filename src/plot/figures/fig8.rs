@@ -5,14 +5,14 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Panel, Series};
-use super::families::{
+use super::sets;
+use crate::analysis::window::MIN_WINDOW_POINTS;
+use crate::plot::kit::chart::{Figure, Panel, Series};
+use crate::plot::kit::families::{
     kappa_color, kappa_dash, kappa_label, kappa_marker, observables, power_guide,
 };
-use super::sets;
-use super::style;
-use super::tables::TableSet;
-use crate::analysis::window::MIN_WINDOW_POINTS;
+use crate::plot::kit::style;
+use crate::plot::kit::tables::TableSet;
 
 /// χ over W of `set` at every κ̃ > 0: (κ̃, L/l_c, χ, γ₀ by K = 2G), χ NaN where W is unresolved.
 pub fn window_chis(t: &TableSet, set: &str) -> Result<Vec<(f64, f64, f64, f64)>> {
@@ -67,7 +67,7 @@ pub fn fig8(t: &TableSet) -> Result<Figure> {
             kappa_dash(kt),
         ));
     }
-    if let Some((l0, l1)) = super::families::extent(rows.iter().map(|r| r.1)) {
+    if let Some((l0, l1)) = crate::plot::kit::families::extent(rows.iter().map(|r| r.1)) {
         main.guides.push(power_guide(
             "(L/l_{c})^{2}",
             1.0,

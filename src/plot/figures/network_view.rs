@@ -12,10 +12,10 @@ use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::Drawable;
-use super::axes::draw_rich;
-use super::style;
-use super::tables::TableSet;
+use crate::plot::Drawable;
+use crate::plot::kit::axes::draw_rich;
+use crate::plot::kit::style;
+use crate::plot::kit::tables::TableSet;
 
 /// One state of the network.
 #[derive(Clone, Debug)]
@@ -236,7 +236,7 @@ impl Drawable for NetworkView {
                 tension_color(f).filled(),
             ))?;
         }
-        let lab = |v: f64| super::families::number(v);
+        let lab = |v: f64| crate::plot::kit::families::number(v);
         draw_rich(
             area,
             &lab(self.t_max),

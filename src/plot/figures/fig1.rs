@@ -6,13 +6,13 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Panel, Series};
-use super::families::{
+use super::sets;
+use crate::plot::kit::chart::{Figure, Panel, Series};
+use crate::plot::kit::families::{
     self, curves, kappa_marker, legend_entry, observables, per_kappa, power_guide,
 };
-use super::sets;
-use super::style::{self, Dash, Marker};
-use super::tables::TableSet;
+use crate::plot::kit::style::{self, Dash, Marker};
+use crate::plot::kit::tables::TableSet;
 
 const K_LABEL: &str = "K";
 const GAMMA: &str = "γ";

@@ -5,11 +5,11 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Panel, Series};
-use super::families::{l_color, power_guide, set_marker};
-use super::style::{self, Dash};
-use super::tables::{TableSet, fit_value};
 use crate::analysis::collapse::RIGID_FLOOR;
+use crate::plot::kit::chart::{Figure, Panel, Series};
+use crate::plot::kit::families::{l_color, power_guide, set_marker};
+use crate::plot::kit::style::{self, Dash};
+use crate::plot::kit::tables::{TableSet, fit_value};
 
 /// Points (x(L/l_c, κ̃), G/G_aff), one series per set. A floppy network (a realization with
 /// any G/G_aff below the analysis' `RIGID_FLOOR`: G is zero to rounding, at every κ̃) is left

@@ -6,12 +6,12 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Panel, Series};
-use super::families::{l_color, log_space, observables, power_guide, set_marker};
 use super::sets;
-use super::style::{self, Dash, Marker};
-use super::tables::{Table, TableSet, fit_value};
 use crate::analysis::onset_fit::ONSET_ARCH;
+use crate::plot::kit::chart::{Figure, Panel, Series};
+use crate::plot::kit::families::{l_color, log_space, observables, power_guide, set_marker};
+use crate::plot::kit::style::{self, Dash, Marker};
+use crate::plot::kit::tables::{Table, TableSet, fit_value};
 
 /// In order of measured L/l_c (≈ 4, 9, 15, 19), then the 3D lattice and Mikado.
 const ALL: [&str; 6] = [
@@ -99,7 +99,7 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
         let (gg, b) = onset_law(t, set)?;
         // the fit of the lattices (3D and Mikado are for comparison), sampled densely (a
         // straight line would cut the knee on log axes) up to γ₀ = 1, where rigid fibers saturate
-        let extent = super::families::extent(kt.iter().copied());
+        let extent = crate::plot::kit::families::extent(kt.iter().copied());
         if let (true, Some((k0, k1))) = (arch_of(&o)? == ONSET_ARCH, extent) {
             let (ks, fit): (Vec<f64>, Vec<f64>) = log_space(k0, k1, 40)
                 .into_iter()

@@ -5,13 +5,13 @@
 
 use anyhow::Result;
 
-use super::chart::{Figure, Panel, Series};
-use super::families::{
+use super::sets;
+use crate::plot::kit::chart::{Figure, Panel, Series};
+use crate::plot::kit::families::{
     curves, kappa_label, l_color, legend_entry, observables, per_kappa, set_marker,
 };
-use super::sets;
-use super::style::{self, Dash, Marker};
-use super::tables::TableSet;
+use crate::plot::kit::style::{self, Dash, Marker};
+use crate::plot::kit::tables::TableSet;
 
 /// The smallest κ̃ > 0 that every compared set has.
 fn common_kappa(t: &TableSet, sets_: &[&str]) -> Result<f64> {
