@@ -7,11 +7,6 @@ use super::error::{AnalysisError, same_len};
 use super::regime_ii::window_with_ends;
 use super::regression::{LineFit, power_law};
 
-/// Branch thresholds of G ∼ κ̃ (docs/model.md): the bend branch is G ≤ 0.05 max G, the
-/// stretch branch G ≥ 0.8 max G.
-pub const BEND_BELOW: f64 = 0.05;
-pub const STRETCH_ABOVE: f64 = 0.8;
-
 /// Fit y ∼ x^slope over the steps whose strain lies in [lo, hi].
 fn windowed(
     name: &'static str,
@@ -79,43 +74,6 @@ pub fn small_strain_slopes(
     ))
 }
 
-/// Slopes of G ∼ κ̃^s on the bend branch (G ≤ `bend_below` · max G) and on the stretch branch
-/// (G ≥ `stretch_above` · max G). fibernet uses [`BEND_BELOW`] and [`STRETCH_ABOVE`].
-pub fn modulus_kappa_slopes(
-    kappa_tilde: &[f64],
-    g: &[f64],
-    bend_below: f64,
-    stretch_above: f64,
-) -> Result<(LineFit, LineFit), AnalysisError> {
-    same_len("g", g.len(), kappa_tilde.len())?;
-    if !(bend_below > 0.0 && bend_below < stretch_above && stretch_above <= 1.0) {
-        return Err(AnalysisError::Range {
-            name: "bend_below",
-            value: bend_below,
-            allowed: "0 < bend_below < stretch_above <= 1",
-        });
-    }
-    let g_max = g
-        .iter()
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(0.0, f64::max);
-    let branch = |keep: &dyn Fn(f64) -> bool| -> (Vec<f64>, Vec<f64>) {
-        kappa_tilde
-            .iter()
-            .zip(g)
-            .filter(|(_, v)| keep(**v))
-            .map(|(k, v)| (*k, *v))
-            .unzip()
-    };
-    let (kb, gb) = branch(&|v| v <= bend_below * g_max);
-    let (ks, gs) = branch(&|v| v >= stretch_above * g_max);
-    Ok((
-        power_law("G vs kappa_tilde (bend branch)", &kb, &gb)?,
-        power_law("G vs kappa_tilde (stretch branch)", &ks, &gs)?,
-    ))
-}
-
 /// Slopes of U_b ∼ κ̃^s and U_s ∼ κ̃^s at one small strain over bend-dominated networks
 /// (Eqs. 14–15: 1 and 2).
 pub fn energy_kappa_slopes(
@@ -169,19 +127,6 @@ mod tests {
         let (s, t) = small_strain_slopes(&g, &sigma, &tau, 1e-2).unwrap();
         assert!((s.slope - 1.0).abs() < 1e-10 && (t.slope - 2.0).abs() < 1e-10);
         assert_eq!(s.n, t.n + 1);
-    }
-
-    #[test]
-    fn modulus_crossover_slopes() {
-        let kt: Vec<f64> = (0..25).map(|i| 1e-7 * 10f64.powf(i as f64 / 4.0)).collect();
-        let g: Vec<f64> = kt.iter().map(|k| 1.0 / (1.0 + 1e-3 / k)).collect();
-        let (b, s) = modulus_kappa_slopes(&kt, &g, 0.05, 0.8).unwrap();
-        assert!((b.slope - 1.0).abs() < 0.05, "bend slope {}", b.slope);
-        assert!(s.slope.abs() < 0.1, "stretch slope {}", s.slope);
-        assert!(
-            modulus_kappa_slopes(&kt, &[1.0; 25], 0.05, 0.8).is_err(),
-            "flat G has no bend branch"
-        );
     }
 
     #[test]

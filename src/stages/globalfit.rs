@@ -10,12 +10,13 @@ use std::collections::BTreeMap;
 use anyhow::Result;
 use polars::prelude::DataFrame;
 
-use super::fit::{fit_options, plain, se_row, slope_row};
+use super::fit::fit_options;
 use crate::analysis::collapse::{
     BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
 };
 use crate::analysis::critical::relative_difference;
 use crate::analysis::fit_options::FitOptions;
+use crate::analysis::fit_rows::{plain, se_row, slope_row};
 use crate::analysis::frames::{
     FitRow, LinearPoint, ObservableRow, concat, fits_frame, has_column, linear_from_frame,
     observables_from_frame,

@@ -17,12 +17,16 @@ use crate::analysis::collapse::{
 use crate::analysis::critical::relative_difference;
 use crate::analysis::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
 use crate::analysis::ensemble::{CurvePoint, mean_sem};
-use crate::analysis::exponents::{BEND_BELOW, STRETCH_ABOVE};
 use crate::analysis::fit_options::FitOptions;
 use crate::analysis::frames::ObservableRow;
 use crate::analysis::linear::max_stiffening_below;
 use crate::analysis::regression::median;
 use crate::analysis::susceptibility::{OnsetState, Susceptibility, fit_chi_with_ends};
+
+/// The superseded branch thresholds of G(κ̃) (g_kappa_stretch_v1): the bend branch G ≤ 0.05
+/// max G, the stretch branch G ≥ 0.8 max G (a selection by G itself; docs/claims.md).
+const BEND_BELOW: f64 = 0.05;
+const STRETCH_ABOVE: f64 = 0.8;
 
 /// G ∼ κ̃ (`bend`) or ∼ κ̃⁰ of one set's linear responses at γ = 0 (converged rows, κ̃ > 0).
 pub fn modulus_slope(t: &Tables, set: &str, bend: bool, s: &FitOptions) -> Measurement {
