@@ -16,6 +16,7 @@ pub mod family_fits;
 pub mod fit_options;
 pub mod fit_rows;
 pub mod frames;
+pub mod global_fits;
 pub mod linear;
 pub mod observe;
 pub mod onset;

@@ -1,0 +1,391 @@
+//! Fits across network families (docs/tables.md "fits_global"): ζ and L_r of the collapse of
+//! G/G_aff vs L/λ_NA per architecture (Eqs. 5–6), A and the free exponent of γ_g vs L/l_c
+//! (Eq. 11), B of γ₀ = γ_g + Bκ̃ (Eq. 13), the χ vs L/l_c exponent and the χ·γ₀ spread
+//! (Eq. 18), and equal γ_c for 2D vs 3D lattices at z = 3.2 and Mikado vs 2D lattice at
+//! z = 3.6 (Fig. 1). Families are identified by arch and measured z.
+
+use std::collections::BTreeMap;
+
+use crate::analysis::bootstrap::Estimate;
+use crate::analysis::collapse::{
+    BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
+};
+use crate::analysis::critical::relative_difference;
+use crate::analysis::fit_options::FitOptions;
+use crate::analysis::fit_rows::{plain, se_row, slope_row};
+use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
+use crate::analysis::onset_fit::{ONSET_ARCH, OnsetSample, fit_gamma_g, fit_onset};
+use crate::analysis::susceptibility::{chi_exponent, chi_gamma0_spread};
+use crate::network::Arch;
+
+/// Eq. 13 is fitted over γ₀ ≤ this (rigid fibers saturate at γ₀ → 1).
+pub const ONSET_GAMMA_MAX: f64 = 0.5;
+/// A family is "at z = z*" when its mean measured z is within this of z*.
+pub const Z_MATCH: f64 = 0.05;
+
+/// Every cross-family fit from the linear responses and the observables of every family.
+pub fn global_fits(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitOptions) -> Vec<FitRow> {
+    let mut rows = collapse_rows(lin, obs, s);
+    rows.extend(onset_rows(obs));
+    rows.extend(gamma_c_rows(obs));
+    rows
+}
+
+/// The collapse (Eqs. 5–6) per architecture: ζ with L_r = 0, ζ and L_r with L → L − L_r, and
+/// the lattices' L_r also in ℓ₀.
+fn collapse_rows(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitOptions) -> Vec<FitRow> {
+    let mut out = Vec::new();
+    for (arch, (pts, l_c)) in collapse_points(lin, obs) {
+        let branch = bend_branch(&pts, BEND_BRANCH_TOL);
+        out.extend(collapse_fit(&arch, &branch, false, s));
+        let with_l_r = collapse_fit(&arch, &branch, true, s);
+        // the lattices' L_r also in ℓ₀ (Mikado lengths are in rod lengths)
+        let in_ell0 = (arch != "mikado")
+            .then(|| with_l_r.iter().find(|r| r.quantity == "l_r"))
+            .flatten()
+            .map(|r| l_r_in_ell0(r, l_c));
+        out.extend(with_l_r);
+        out.extend(in_ell0);
+    }
+    out
+}
+
+/// Collapse points per architecture, with the mean l_c (units ℓ₀) of the points: linear rows
+/// (converged) and the per-realization G of fixed-boundary extractions (l_b/l_c = √κ/l_c, κ
+/// from κ̃ by the one conversion of Eq. 2).
+fn collapse_points(
+    lin: &[LinearPoint],
+    obs: &[ObservableRow],
+) -> BTreeMap<String, (Vec<CollapsePoint>, f64)> {
+    let mut by_arch: BTreeMap<String, (Vec<CollapsePoint>, Vec<f64>)> = BTreeMap::new();
+    let mut push = |arch: &str, l_c: f64, p: CollapsePoint| {
+        let e = by_arch.entry(arch.to_string()).or_default();
+        e.0.push(p);
+        e.1.push(l_c);
+    };
+    for p in lin
+        .iter()
+        .filter(|p| p.converged && p.g_aff > 0.0 && p.l_c > 0.0)
+    {
+        let point = CollapsePoint {
+            realization: p.realization,
+            l_over_lc: p.l_over_lc,
+            lb_over_lc: p.kappa.sqrt() / p.l_c,
+            g_over_gaff: p.g / p.g_aff,
+        };
+        push(&p.arch, p.l_c, point);
+    }
+    for o in obs.iter().filter(|o| {
+        o.realization >= 0
+            && o.mode == "fixed"
+            && o.kappa_tilde > 0.0
+            && o.g_aff > 0.0
+            && o.l_c > 0.0
+    }) {
+        let (Some(g), Some(arch)) = (o.g, Arch::from_name(&o.arch)) else {
+            continue;
+        };
+        let point = CollapsePoint {
+            realization: o.realization,
+            l_over_lc: o.l_over_lc,
+            lb_over_lc: arch.kappa(o.kappa_tilde, o.l_c).sqrt() / o.l_c,
+            g_over_gaff: g / o.g_aff,
+        };
+        push(&o.arch, o.l_c, point);
+    }
+    by_arch
+        .into_iter()
+        .map(|(a, (pts, l_cs))| {
+            let l_c = l_cs.iter().sum::<f64>() / l_cs.len() as f64;
+            (a, (pts, l_c))
+        })
+        .collect()
+}
+
+/// ζ (and with `fit_l_r` L_r) of one architecture's bend-branch collapse, with the bootstrap
+/// over realizations where it has at least two groups.
+fn collapse_fit(
+    arch: &str,
+    branch: &[CollapsePoint],
+    fit_l_r: bool,
+    s: &FitOptions,
+) -> Vec<FitRow> {
+    let Ok(f) = fit_collapse(branch, fit_l_r) else {
+        return Vec::new();
+    };
+    let method = format!(
+        "collapse of G/G_aff vs L/lambda_NA on the bend branch{}",
+        if fit_l_r {
+            ", L -> L - L_r"
+        } else {
+            ", L_r = 0"
+        }
+    );
+    let zeta_q = if fit_l_r { "zeta_lr" } else { "zeta" };
+    let boot = (s.resamples >= 2)
+        .then(|| bootstrap_collapse(branch, fit_l_r, s.resamples, s.seed).ok())
+        .flatten()
+        .filter(|(z, _)| z.n_groups >= 2);
+    let mut out = Vec::new();
+    match boot {
+        Some((z, l)) => {
+            let row = |q: &str, v: f64, e: Estimate| FitRow {
+                quantity: q.into(),
+                scope: arch.into(),
+                value: v,
+                stderr: e.stderr,
+                ci_low: e.ci_low,
+                ci_high: e.ci_high,
+                n: f.n,
+                method: format!("{method}; bootstrap over realizations"),
+            };
+            out.push(row(zeta_q, f.zeta, z));
+            if fit_l_r {
+                out.push(row("l_r", f.l_r, l));
+            }
+        }
+        None => {
+            let method = format!("{method}; error not estimated");
+            out.push(plain(zeta_q, arch, f.zeta, f.n, &method));
+            if fit_l_r {
+                out.push(plain("l_r", arch, f.l_r, f.n, &method));
+            }
+        }
+    }
+    out
+}
+
+/// L_r of a lattice collapse in lattice spacings ℓ₀: the fit's L_r (units l_c) times the mean
+/// l_c/ℓ₀ of the collapse networks (nearly constant on the phantom lattices: 1.45–1.51 in 2D).
+/// The paper's L_r ≈ 2.94 is "the average fiber length at rigidity percolation", a length in
+/// ℓ₀ (docs/model.md).
+fn l_r_in_ell0(r: &FitRow, l_c: f64) -> FitRow {
+    FitRow {
+        quantity: "l_r_ell0".into(),
+        value: r.value * l_c,
+        stderr: r.stderr * l_c,
+        ci_low: r.ci_low * l_c,
+        ci_high: r.ci_high * l_c,
+        method: format!("{} (units l_c) x mean l_c = {l_c:.4} l_0", r.method),
+        ..r.clone()
+    }
+}
+
+/// Ensemble rows of fixed-boundary families, per set, sorted by κ̃.
+fn families(obs: &[ObservableRow]) -> BTreeMap<String, Vec<&ObservableRow>> {
+    let mut fams: BTreeMap<String, Vec<&ObservableRow>> = BTreeMap::new();
+    for o in obs
+        .iter()
+        .filter(|o| o.realization < 0 && o.mode == "fixed")
+    {
+        fams.entry(o.set.clone()).or_default().push(o);
+    }
+    fams.values_mut()
+        .for_each(|v| v.sort_by(|a, b| a.kappa_tilde.total_cmp(&b.kappa_tilde)));
+    fams
+}
+
+/// γ_g (γ₀ at the smallest κ̃ > 0 of each family) and Eq. 13 over all κ̃, on the families of
+/// `ONSET_ARCH` and (scope `all`, for comparison) on every family; χ in the floppy limit.
+fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
+    let fams = families(obs);
+    let lattice: BTreeMap<String, Vec<&ObservableRow>> = fams
+        .iter()
+        .filter(|(_, v)| v.first().is_some_and(|o| o.arch == ONSET_ARCH))
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    let all = onset_fits(&fams, "all", "");
+    let comparison = all
+        .iter()
+        .map(|r| format!("{} = {:.3} ± {:.3}", r.quantity, r.value, r.stderr))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut out = onset_fits(
+        &lattice,
+        ONSET_ARCH,
+        &format!("; every architecture (scope all): {comparison}"),
+    );
+    out.extend(all);
+    out.extend(chi_rows(&fams));
+    out
+}
+
+/// A, the free exponent of γ_g vs L/l_c (Eq. 11) and B (Eq. 13) over `fams`; `aside` is
+/// appended to each method.
+fn onset_fits(
+    fams: &BTreeMap<String, Vec<&ObservableRow>>,
+    scope: &str,
+    aside: &str,
+) -> Vec<FitRow> {
+    let floppy: Vec<&ObservableRow> = fams
+        .values()
+        .filter_map(|v| {
+            v.iter()
+                .find(|o| o.kappa_tilde > 0.0 && o.gamma_0.is_some())
+                .copied()
+        })
+        .collect();
+    let mut out = Vec::new();
+    let l: Vec<f64> = floppy.iter().map(|o| o.l_over_lc).collect();
+    let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0).collect();
+    if let Ok(f) = fit_gamma_g(&l, &gg) {
+        let se = if gg.len() > 1 { f.a_se } else { f64::NAN };
+        out.push(se_row("a_gamma_g", scope, f.a, se, gg.len(), &format!("geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde{aside}")));
+        out.push(slope_row(
+            "gamma_g_exponent",
+            scope,
+            &f.free,
+            &format!("log-log OLS of gamma_g vs L/l_c over families{aside}"),
+        ));
+    }
+    let samples: Vec<OnsetSample> = fams
+        .values()
+        .flatten()
+        .filter(|o| o.kappa_tilde > 0.0)
+        .filter_map(|o| {
+            o.gamma_0.map(|g| OnsetSample {
+                l_over_lc: o.l_over_lc,
+                kappa_tilde: o.kappa_tilde,
+                gamma_0: g,
+            })
+        })
+        .collect();
+    if let Ok(f) = fit_onset(&samples, ONSET_GAMMA_MAX) {
+        out.push(se_row("b_onset", scope, f.b, f.b_se, f.n, &format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}{aside}")));
+    }
+    out
+}
+
+/// χ in the floppy limit: its exponent against L/l_c and the χ·γ₀ spread over `fams`.
+fn chi_rows(fams: &BTreeMap<String, Vec<&ObservableRow>>) -> Vec<FitRow> {
+    let mut out = Vec::new();
+    let with_chi: Vec<&ObservableRow> = fams
+        .values()
+        .filter_map(|v| {
+            v.iter()
+                .find(|o| o.kappa_tilde > 0.0 && o.chi.is_some())
+                .copied()
+        })
+        .collect();
+    let l: Vec<f64> = with_chi.iter().map(|o| o.l_over_lc).collect();
+    let chi: Vec<f64> = with_chi.iter().filter_map(|o| o.chi).collect();
+    if let Ok(f) = chi_exponent(&l, &chi) {
+        out.push(slope_row(
+            "chi_l_exponent",
+            "global",
+            &f,
+            "log-log OLS of chi vs L/l_c over families at the smallest kappa_tilde",
+        ));
+    }
+    let g0: Vec<f64> = with_chi
+        .iter()
+        .map(|o| o.gamma_0.unwrap_or(f64::NAN))
+        .collect();
+    if let Ok(v) = chi_gamma0_spread(&chi, &g0) {
+        out.push(plain(
+            "chi_gamma0",
+            "global",
+            v,
+            chi.len(),
+            "max/min of chi gamma_0 over families at the smallest kappa_tilde",
+        ));
+    }
+    out
+}
+
+/// The family of `arch` whose measured z is closest to `z` (within `Z_MATCH`), with its
+/// bracketed γ_c or, when that is unresolved, the extract stage's reason.
+fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, Result<f64, String>)> {
+    families(obs)
+        .into_iter()
+        .filter_map(|(set, rows)| {
+            let first = rows.first()?;
+            let dz = (first.z - z).abs();
+            let g = rows.iter().find_map(|o| o.gamma_c).ok_or_else(|| {
+                let note = rows
+                    .iter()
+                    .map(|o| o.gamma_c_note.as_str())
+                    .find(|n| !n.is_empty());
+                format!(
+                    "gamma_c({set}) unresolved: {}",
+                    note.unwrap_or("no bracket")
+                )
+            });
+            (first.arch == arch && dz <= Z_MATCH).then_some((dz, set, g))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, set, g)| (set, g))
+}
+
+/// Relative γ_c differences of the Fig. 1 pairs; NaN, with the reason as its method, where a
+/// family's γ_c is unresolved.
+fn gamma_c_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
+    let pairs = [
+        ("gamma_c_2d_3d", ("triangular", "fcc"), 3.2),
+        ("gamma_c_mikado_2d", ("mikado", "triangular"), 3.6),
+    ];
+    pairs
+        .iter()
+        .filter_map(|(q, (a, b), z)| {
+            let ((sa, ga), (sb, gb)) = (gamma_c_at(obs, a, *z)?, gamma_c_at(obs, b, *z)?);
+            let row = match (ga, gb) {
+                (Ok(ga), Ok(gb)) => plain(
+                    q,
+                    "global",
+                    relative_difference(ga, gb),
+                    2,
+                    &format!("|gamma_c({sa}) - gamma_c({sb})| / mean, z = {z}"),
+                ),
+                (Err(e), _) | (_, Err(e)) => plain(q, "global", f64::NAN, 0, &e),
+            };
+            Some(row)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(set: &str, arch: &str, z: f64, gamma_c: Option<f64>, note: &str) -> ObservableRow {
+        ObservableRow {
+            set: set.into(),
+            arch: arch.into(),
+            mode: "fixed".into(),
+            realization: -1,
+            z,
+            gamma_c,
+            gamma_c_note: note.into(),
+            ..ObservableRow::default()
+        }
+    }
+
+    #[test]
+    fn gamma_c_pairs_take_the_closest_family_and_name_an_unresolved_one() {
+        let obs = [
+            row("tri_z32", "triangular", 3.201, Some(0.16), ""),
+            row("fcc_z32", "fcc", 3.2, Some(0.32), ""),
+            row("tri_z36", "triangular", 3.601, Some(0.04), ""),
+            row("tri_lc15", "triangular", 3.64, Some(0.016), ""),
+            row("mikado_z36", "mikado", 3.6, None, "r0: stalled"),
+        ];
+        let rows = gamma_c_rows(&obs);
+        let two = rows.iter().find(|r| r.quantity == "gamma_c_2d_3d").unwrap();
+        assert!((two.value - relative_difference(0.16, 0.32)).abs() < 1e-15);
+        let mik = rows
+            .iter()
+            .find(|r| r.quantity == "gamma_c_mikado_2d")
+            .unwrap();
+        assert!(mik.value.is_nan());
+        assert_eq!(mik.method, "gamma_c(mikado_z36) unresolved: r0: stalled");
+    }
+
+    #[test]
+    fn a_family_off_z_is_no_partner() {
+        let obs = [
+            row("tri_z32", "triangular", 3.201, Some(0.16), ""),
+            row("fcc_z34", "fcc", 3.4, Some(0.16), ""),
+        ];
+        assert!(gamma_c_rows(&obs).is_empty());
+    }
+}
