@@ -9,6 +9,7 @@ use fibernet::analysis::frames::{
     FitRow, ObservableRow, claims_frame, curves_frame, curves_from_frame, fits_frame,
     observables_frame, observables_from_frame, series_from_sweeps,
 };
+use fibernet::io::schema;
 use polars::prelude::{Column, DataFrame};
 
 fn names(df: &DataFrame) -> Vec<String> {
@@ -84,30 +85,7 @@ fn sweeps_to_curves_and_back() {
     );
     let table = vec![(grouped[0].0.clone(), curve)];
     let df = curves_frame(&table).unwrap();
-    assert_eq!(
-        names(&df),
-        [
-            "set",
-            "arch",
-            "kappa_tilde",
-            "mode",
-            "gamma",
-            "n",
-            "resolved",
-            "inserted",
-            "sigma",
-            "sigma_sem",
-            "tau",
-            "tau_sem",
-            "k",
-            "k_sem",
-            "u_stretch",
-            "u_bend",
-            "bend_fraction",
-            "excess_length",
-            "excess_length_sem"
-        ]
-    );
+    assert_eq!(names(&df), schema::CURVES);
     // NaN ≠ NaN: compare the printed rows (NaN prints as NaN on both sides).
     assert_eq!(
         format!("{:?}", curves_from_frame(&df).unwrap()),
@@ -127,7 +105,7 @@ fn result_tables_have_the_documented_columns() {
         ..Default::default()
     };
     let obs = observables_frame(std::slice::from_ref(&row)).unwrap();
-    assert_eq!(names(&obs).len(), 35);
+    assert_eq!(names(&obs), schema::OBSERVABLES);
     assert_eq!(observables_from_frame(&obs).unwrap(), [row], "round trip");
     assert_eq!(
         obs.column("gamma_0").unwrap().null_count(),
@@ -145,30 +123,12 @@ fn result_tables_have_the_documented_columns() {
         method: "collapse".into(),
     }])
     .unwrap();
-    assert_eq!(
-        names(&fits),
-        [
-            "quantity", "scope", "value", "stderr", "ci_low", "ci_high", "n", "method"
-        ]
-    );
+    assert_eq!(names(&fits), schema::FITS);
     let claims = claims_frame(&scorecard(&BTreeMap::new(), &BTreeMap::new(), "ci")).unwrap();
-    assert_eq!(
-        names(&claims),
-        [
-            "id",
-            "row",
-            "claim",
-            "reference",
-            "paper_value",
-            "measured",
-            "error",
-            "tolerance",
-            "ci_tolerance",
-            "status",
-            "profile",
-            "note"
-        ]
-    );
+    // the claims stage adds ci_pass and why to the scorecard frame
+    let mut claim_columns = names(&claims);
+    claim_columns.extend(["ci_pass".to_string(), "why".to_string()]);
+    assert_eq!(claim_columns, schema::CLAIMS);
     assert_eq!(
         claims.column("measured").unwrap().null_count(),
         claims.height()

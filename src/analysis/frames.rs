@@ -2,6 +2,7 @@
 //! sweeps → per-realization `Series`, curves ↔ `CurvePoint`, and the observables, fits and
 //! claims tables. Column names are exactly those of `docs/tables.md`.
 
+use crate::io::schema::col;
 use std::collections::BTreeMap;
 
 use anyhow::{Context, Result};
@@ -65,24 +66,28 @@ fn strs(df: &DataFrame, name: &str) -> Result<Vec<String>> {
 /// direction, steps ordered by `step`, every step kept with its `converged` flag (status
 /// "converged"); `inserted` is false where the column is absent or null.
 pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>> {
-    let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
+    let (set, arch, mode) = (
+        strs(df, col::SET)?,
+        strs(df, col::ARCH)?,
+        strs(df, col::MODE)?,
+    );
     let [kt, real, dir, step, gamma, sigma, tau, k, us, ub, ex] = [
-        "kappa_tilde",
-        "realization",
-        "direction",
-        "step",
-        "gamma",
-        "sigma",
-        "tau",
-        "k",
-        "u_stretch",
-        "u_bend",
-        "excess_length",
+        col::KAPPA_TILDE,
+        col::REALIZATION,
+        col::DIRECTION,
+        col::STEP,
+        col::GAMMA,
+        col::SIGMA,
+        col::TAU,
+        col::STIFFNESS,
+        col::U_STRETCH,
+        col::U_BEND,
+        col::EXCESS_LENGTH,
     ]
     .map(|c| f64s(df, c));
     let (kt, real, dir, step) = (kt?, real?, dir?, step?);
-    let status = strs(df, "status")?;
-    let inserted = bools_or_false(df, "inserted")?;
+    let status = strs(df, col::STATUS)?;
+    let inserted = bools_or_false(df, col::INSERTED)?;
     let (gamma, sigma, tau, k, us, ub, ex) = (gamma?, sigma?, tau?, k?, us?, ub?, ex?);
     let mut rows: BTreeMap<(MapKey, i64, i64), Vec<usize>> = BTreeMap::new();
     let mut keys: BTreeMap<MapKey, CurveKey> = BTreeMap::new();
@@ -137,66 +142,70 @@ pub fn curves_frame(curves: &[(CurveKey, Vec<CurvePoint>)]) -> Result<DataFrame>
     let v = |f: fn(&CurvePoint) -> f64| rows.iter().map(|(_, p)| f(p)).collect::<Vec<f64>>();
     let b = |f: fn(&CurvePoint) -> bool| rows.iter().map(|(_, p)| f(p)).collect::<Vec<bool>>();
     let cols = vec![
-        Column::new("set".into(), s(|k| &k.set)),
-        Column::new("arch".into(), s(|k| &k.arch)),
+        Column::new(col::SET.into(), s(|k| &k.set)),
+        Column::new(col::ARCH.into(), s(|k| &k.arch)),
         Column::new(
-            "kappa_tilde".into(),
+            col::KAPPA_TILDE.into(),
             rows.iter()
                 .map(|(k, _)| k.kappa_tilde)
                 .collect::<Vec<f64>>(),
         ),
-        Column::new("mode".into(), s(|k| &k.mode)),
-        Column::new("gamma".into(), v(|p| p.gamma)),
+        Column::new(col::MODE.into(), s(|k| &k.mode)),
+        Column::new(col::GAMMA.into(), v(|p| p.gamma)),
         Column::new(
-            "n".into(),
+            col::N.into(),
             rows.iter().map(|(_, p)| p.n as u32).collect::<Vec<u32>>(),
         ),
-        Column::new("resolved".into(), b(|p| p.resolved)),
-        Column::new("inserted".into(), b(|p| p.inserted)),
-        Column::new("sigma".into(), v(|p| p.sigma)),
-        Column::new("sigma_sem".into(), v(|p| p.sigma_sem)),
-        Column::new("tau".into(), v(|p| p.tau)),
-        Column::new("tau_sem".into(), v(|p| p.tau_sem)),
-        Column::new("k".into(), v(|p| p.k)),
-        Column::new("k_sem".into(), v(|p| p.k_sem)),
-        Column::new("u_stretch".into(), v(|p| p.u_stretch)),
-        Column::new("u_bend".into(), v(|p| p.u_bend)),
+        Column::new(col::RESOLVED.into(), b(|p| p.resolved)),
+        Column::new(col::INSERTED.into(), b(|p| p.inserted)),
+        Column::new(col::SIGMA.into(), v(|p| p.sigma)),
+        Column::new(col::SIGMA_SEM.into(), v(|p| p.sigma_sem)),
+        Column::new(col::TAU.into(), v(|p| p.tau)),
+        Column::new(col::TAU_SEM.into(), v(|p| p.tau_sem)),
+        Column::new(col::STIFFNESS.into(), v(|p| p.k)),
+        Column::new(col::STIFFNESS_SEM.into(), v(|p| p.k_sem)),
+        Column::new(col::U_STRETCH.into(), v(|p| p.u_stretch)),
+        Column::new(col::U_BEND.into(), v(|p| p.u_bend)),
         Column::new(
-            "bend_fraction".into(),
+            col::BEND_FRACTION.into(),
             rows.iter()
                 .map(|(_, p)| p.bend_fraction)
                 .collect::<Vec<Option<f64>>>(),
         ),
-        Column::new("excess_length".into(), v(|p| p.excess_length)),
-        Column::new("excess_length_sem".into(), v(|p| p.excess_length_sem)),
+        Column::new(col::EXCESS_LENGTH.into(), v(|p| p.excess_length)),
+        Column::new(col::EXCESS_LENGTH_SEM.into(), v(|p| p.excess_length_sem)),
     ];
     Ok(DataFrame::new(rows.len(), cols)?)
 }
 
 /// The numeric columns of `results/curves.parquet` after set, arch and mode, in table order.
 pub const CURVE_VALUE_COLUMNS: [&str; 14] = [
-    "kappa_tilde",
-    "gamma",
-    "n",
-    "sigma",
-    "sigma_sem",
-    "tau",
-    "tau_sem",
-    "k",
-    "k_sem",
-    "u_stretch",
-    "u_bend",
-    "bend_fraction",
-    "excess_length",
-    "excess_length_sem",
+    col::KAPPA_TILDE,
+    col::GAMMA,
+    col::N,
+    col::SIGMA,
+    col::SIGMA_SEM,
+    col::TAU,
+    col::TAU_SEM,
+    col::STIFFNESS,
+    col::STIFFNESS_SEM,
+    col::U_STRETCH,
+    col::U_BEND,
+    col::BEND_FRACTION,
+    col::EXCESS_LENGTH,
+    col::EXCESS_LENGTH_SEM,
 ];
 
 /// Ensemble curves back from `results/curves.parquet`, rows in table order within a key.
 pub fn curves_from_frame(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<CurvePoint>)>> {
-    let (set, arch, mode) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "mode")?);
-    let resolved = bools_or_false(df, "resolved")?;
-    let inserted = bools_or_false(df, "inserted")?;
-    if !has_column(df, "resolved") {
+    let (set, arch, mode) = (
+        strs(df, col::SET)?,
+        strs(df, col::ARCH)?,
+        strs(df, col::MODE)?,
+    );
+    let resolved = bools_or_false(df, col::RESOLVED)?;
+    let inserted = bools_or_false(df, col::INSERTED)?;
+    if !has_column(df, col::RESOLVED) {
         anyhow::bail!("column `resolved` is missing (a curves table of curves stage version < 2)");
     }
     let c: Vec<Vec<f64>> = CURVE_VALUE_COLUMNS
@@ -289,50 +298,50 @@ pub struct ObservableRow {
 /// The optional numeric columns of `results/observables.parquet`, in table order after
 /// `gamma_0_rule` (read and written through `optional_field`).
 const OBSERVABLE_OPTIONAL: [&str; 20] = [
-    "gamma_0",
-    "sigma_0",
-    "tau_0",
-    "k_0",
-    "gamma_0_crossing",
-    "sigma_0_crossing",
-    "tau_0_crossing",
-    "gamma_0_k2g",
-    "sigma_0_k2g",
-    "tau_0_k2g",
-    "k_0_k2g",
-    "gamma_c",
-    "gamma_c_err",
-    "gamma_c_alt",
-    "resolved_to",
-    "chi",
-    "alpha",
-    "k_sigma_exponent",
-    "u_b_linear",
-    "u_s_linear",
+    col::GAMMA_0,
+    col::SIGMA_0,
+    col::TAU_0,
+    col::STIFFNESS_0,
+    col::GAMMA_0_CROSSING,
+    col::SIGMA_0_CROSSING,
+    col::TAU_0_CROSSING,
+    col::GAMMA_0_K2G,
+    col::SIGMA_0_K2G,
+    col::TAU_0_K2G,
+    col::STIFFNESS_0_K2G,
+    col::GAMMA_C,
+    col::GAMMA_C_ERR,
+    col::GAMMA_C_ALT,
+    col::RESOLVED_TO,
+    col::CHI,
+    col::ALPHA,
+    col::STIFFNESS_SIGMA_EXPONENT,
+    col::U_B_LINEAR,
+    col::U_S_LINEAR,
 ];
 
 fn optional_field<'a>(r: &'a mut ObservableRow, name: &str) -> &'a mut Option<f64> {
     match name {
-        "gamma_0" => &mut r.gamma_0,
-        "sigma_0" => &mut r.sigma_0,
-        "tau_0" => &mut r.tau_0,
-        "k_0" => &mut r.k_0,
-        "gamma_0_crossing" => &mut r.gamma_0_crossing,
-        "sigma_0_crossing" => &mut r.sigma_0_crossing,
-        "tau_0_crossing" => &mut r.tau_0_crossing,
-        "gamma_0_k2g" => &mut r.gamma_0_k2g,
-        "sigma_0_k2g" => &mut r.sigma_0_k2g,
-        "tau_0_k2g" => &mut r.tau_0_k2g,
-        "k_0_k2g" => &mut r.k_0_k2g,
-        "gamma_c" => &mut r.gamma_c,
-        "gamma_c_err" => &mut r.gamma_c_err,
-        "gamma_c_alt" => &mut r.gamma_c_alt,
-        "resolved_to" => &mut r.resolved_to,
-        "chi" => &mut r.chi,
-        "alpha" => &mut r.alpha,
-        "k_sigma_exponent" => &mut r.k_sigma_exponent,
-        "u_b_linear" => &mut r.u_b_linear,
-        "u_s_linear" => &mut r.u_s_linear,
+        col::GAMMA_0 => &mut r.gamma_0,
+        col::SIGMA_0 => &mut r.sigma_0,
+        col::TAU_0 => &mut r.tau_0,
+        col::STIFFNESS_0 => &mut r.k_0,
+        col::GAMMA_0_CROSSING => &mut r.gamma_0_crossing,
+        col::SIGMA_0_CROSSING => &mut r.sigma_0_crossing,
+        col::TAU_0_CROSSING => &mut r.tau_0_crossing,
+        col::GAMMA_0_K2G => &mut r.gamma_0_k2g,
+        col::SIGMA_0_K2G => &mut r.sigma_0_k2g,
+        col::TAU_0_K2G => &mut r.tau_0_k2g,
+        col::STIFFNESS_0_K2G => &mut r.k_0_k2g,
+        col::GAMMA_C => &mut r.gamma_c,
+        col::GAMMA_C_ERR => &mut r.gamma_c_err,
+        col::GAMMA_C_ALT => &mut r.gamma_c_alt,
+        col::RESOLVED_TO => &mut r.resolved_to,
+        col::CHI => &mut r.chi,
+        col::ALPHA => &mut r.alpha,
+        col::STIFFNESS_SIGMA_EXPONENT => &mut r.k_sigma_exponent,
+        col::U_B_LINEAR => &mut r.u_b_linear,
+        col::U_S_LINEAR => &mut r.u_s_linear,
         _ => unreachable!("`{name}` is not an optional observables column"),
     }
 }
@@ -346,21 +355,21 @@ pub fn observables_frame(rows: &[ObservableRow]) -> Result<DataFrame> {
     };
     let v = |f: fn(&ObservableRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let mut cols = vec![
-        Column::new("set".into(), s(|r| &r.set)),
-        Column::new("arch".into(), s(|r| &r.arch)),
-        Column::new("kappa_tilde".into(), v(|r| r.kappa_tilde)),
-        Column::new("mode".into(), s(|r| &r.mode)),
+        Column::new(col::SET.into(), s(|r| &r.set)),
+        Column::new(col::ARCH.into(), s(|r| &r.arch)),
+        Column::new(col::KAPPA_TILDE.into(), v(|r| r.kappa_tilde)),
+        Column::new(col::MODE.into(), s(|r| &r.mode)),
         Column::new(
-            "realization".into(),
+            col::REALIZATION.into(),
             rows.iter().map(|r| r.realization).collect::<Vec<i64>>(),
         ),
-        Column::new("z".into(), v(|r| r.z)),
-        Column::new("l_over_lc".into(), v(|r| r.l_over_lc)),
-        Column::new("l_c".into(), v(|r| r.l_c)),
-        Column::new("rho_tilde".into(), v(|r| r.rho_tilde)),
-        Column::new("g".into(), rows.iter().map(|r| r.g).collect::<Vec<_>>()),
-        Column::new("g_aff".into(), v(|r| r.g_aff)),
-        Column::new("gamma_0_rule".into(), s(|r| &r.gamma_0_rule)),
+        Column::new(col::Z.into(), v(|r| r.z)),
+        Column::new(col::L_OVER_LC.into(), v(|r| r.l_over_lc)),
+        Column::new(col::L_C.into(), v(|r| r.l_c)),
+        Column::new(col::RHO_TILDE.into(), v(|r| r.rho_tilde)),
+        Column::new(col::G.into(), rows.iter().map(|r| r.g).collect::<Vec<_>>()),
+        Column::new(col::G_AFF.into(), v(|r| r.g_aff)),
+        Column::new(col::GAMMA_0_RULE.into(), s(|r| &r.gamma_0_rule)),
     ];
     for name in OBSERVABLE_OPTIONAL {
         let vals: Vec<Option<f64>> = rows
@@ -370,12 +379,15 @@ pub fn observables_frame(rows: &[ObservableRow]) -> Result<DataFrame> {
         cols.push(Column::new(name.into(), vals));
     }
     cols.push(Column::new(
-        "gamma_c_sweeps".into(),
+        col::GAMMA_C_SWEEPS.into(),
         rows.iter().map(|r| r.gamma_c_sweeps).collect::<Vec<u32>>(),
     ));
-    cols.push(Column::new("gamma_c_note".into(), s(|r| &r.gamma_c_note)));
     cols.push(Column::new(
-        "window_points".into(),
+        col::GAMMA_C_NOTE.into(),
+        s(|r| &r.gamma_c_note),
+    ));
+    cols.push(Column::new(
+        col::WINDOW_POINTS.into(),
         rows.iter()
             .map(|r| r.window_points)
             .collect::<Vec<Option<u32>>>(),
@@ -405,17 +417,17 @@ pub fn fits_frame(rows: &[FitRow]) -> Result<DataFrame> {
     };
     let v = |f: fn(&FitRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let cols = vec![
-        Column::new("quantity".into(), s(|r| &r.quantity)),
-        Column::new("scope".into(), s(|r| &r.scope)),
-        Column::new("value".into(), v(|r| r.value)),
-        Column::new("stderr".into(), v(|r| r.stderr)),
-        Column::new("ci_low".into(), v(|r| r.ci_low)),
-        Column::new("ci_high".into(), v(|r| r.ci_high)),
+        Column::new(col::QUANTITY.into(), s(|r| &r.quantity)),
+        Column::new(col::SCOPE.into(), s(|r| &r.scope)),
+        Column::new(col::VALUE.into(), v(|r| r.value)),
+        Column::new(col::STDERR.into(), v(|r| r.stderr)),
+        Column::new(col::CI_LOW.into(), v(|r| r.ci_low)),
+        Column::new(col::CI_HIGH.into(), v(|r| r.ci_high)),
         Column::new(
-            "n".into(),
+            col::N.into(),
             rows.iter().map(|r| r.n as u32).collect::<Vec<u32>>(),
         ),
-        Column::new("method".into(), s(|r| &r.method)),
+        Column::new(col::METHOD.into(), s(|r| &r.method)),
     ];
     Ok(DataFrame::new(rows.len(), cols)?)
 }
@@ -428,26 +440,26 @@ pub fn claims_frame(rows: &[ClaimRow]) -> Result<DataFrame> {
             .collect::<Vec<String>>()
     };
     let cols = vec![
-        Column::new("id".into(), s(|r| r.id)),
-        Column::new("row".into(), s(|r| r.kind.as_str())),
-        Column::new("claim".into(), s(|r| r.claim)),
-        Column::new("reference".into(), s(|r| r.reference)),
-        Column::new("paper_value".into(), s(|r| r.paper_value)),
+        Column::new(col::ID.into(), s(|r| r.id)),
+        Column::new(col::ROW.into(), s(|r| r.kind.as_str())),
+        Column::new(col::CLAIM.into(), s(|r| r.claim)),
+        Column::new(col::REFERENCE.into(), s(|r| r.reference)),
+        Column::new(col::PAPER_VALUE.into(), s(|r| r.paper_value)),
         Column::new(
-            "measured".into(),
+            col::MEASURED.into(),
             rows.iter()
                 .map(|r| r.measured)
                 .collect::<Vec<Option<f64>>>(),
         ),
         Column::new(
-            "error".into(),
+            col::ERROR.into(),
             rows.iter().map(|r| r.error).collect::<Vec<Option<f64>>>(),
         ),
-        Column::new("tolerance".into(), s(|r| &r.tolerance)),
-        Column::new("ci_tolerance".into(), s(|r| &r.ci_tolerance)),
-        Column::new("status".into(), s(|r| r.status.as_str())),
-        Column::new("profile".into(), s(|r| &r.profile)),
-        Column::new("note".into(), s(|r| &r.note)),
+        Column::new(col::TOLERANCE.into(), s(|r| &r.tolerance)),
+        Column::new(col::CI_TOLERANCE.into(), s(|r| &r.ci_tolerance)),
+        Column::new(col::STATUS.into(), s(|r| r.status.as_str())),
+        Column::new(col::PROFILE.into(), s(|r| &r.profile)),
+        Column::new(col::NOTE.into(), s(|r| &r.note)),
     ];
     Ok(DataFrame::new(rows.len(), cols)?)
 }
@@ -468,24 +480,30 @@ fn opt_f64s(df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>> {
 
 /// Observables rows back from `results/observables.parquet` (nulls and NaN read as `None`).
 pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
-    let [set, arch, mode, rule, note] =
-        ["set", "arch", "mode", "gamma_0_rule", "gamma_c_note"].map(|c| strs(df, c));
+    let [set, arch, mode, rule, note] = [
+        col::SET,
+        col::ARCH,
+        col::MODE,
+        col::GAMMA_0_RULE,
+        col::GAMMA_C_NOTE,
+    ]
+    .map(|c| strs(df, c));
     let (set, arch, mode, rule, note) = (set?, arch?, mode?, rule?, note?);
     let [kt, real, z, llc, lc, rho, gaff, sweeps] = [
-        "kappa_tilde",
-        "realization",
-        "z",
-        "l_over_lc",
-        "l_c",
-        "rho_tilde",
-        "g_aff",
-        "gamma_c_sweeps",
+        col::KAPPA_TILDE,
+        col::REALIZATION,
+        col::Z,
+        col::L_OVER_LC,
+        col::L_C,
+        col::RHO_TILDE,
+        col::G_AFF,
+        col::GAMMA_C_SWEEPS,
     ]
     .map(|c| f64s(df, c));
     let (kt, real, z, llc, lc, rho, gaff, sweeps) =
         (kt?, real?, z?, llc?, lc?, rho?, gaff?, sweeps?);
-    let g = opt_f64s(df, "g")?;
-    let window = opt_f64s(df, "window_points")?;
+    let g = opt_f64s(df, col::G)?;
+    let window = opt_f64s(df, col::WINDOW_POINTS)?;
     let o: Vec<Vec<Option<f64>>> = OBSERVABLE_OPTIONAL
         .iter()
         .map(|n| opt_f64s(df, n))
@@ -521,11 +539,12 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
 /// Fit rows back from `results/fits.parquet`.
 pub fn fits_from_frame(df: &DataFrame) -> Result<Vec<FitRow>> {
     let (q, scope, method) = (
-        strs(df, "quantity")?,
-        strs(df, "scope")?,
-        strs(df, "method")?,
+        strs(df, col::QUANTITY)?,
+        strs(df, col::SCOPE)?,
+        strs(df, col::METHOD)?,
     );
-    let [value, se, lo, hi, n] = ["value", "stderr", "ci_low", "ci_high", "n"].map(|c| f64s(df, c));
+    let [value, se, lo, hi, n] =
+        [col::VALUE, col::STDERR, col::CI_LOW, col::CI_HIGH, col::N].map(|c| f64s(df, c));
     let (value, se, lo, hi, n) = (value?, se?, lo?, hi?, n?);
     Ok((0..df.height())
         .map(|i| FitRow {
@@ -569,8 +588,15 @@ pub struct NetworkColumns {
 
 /// `NetworkColumns` of the first row of each realization in a sweeps table.
 pub fn network_columns(df: &DataFrame) -> Result<BTreeMap<i64, NetworkColumns>> {
-    let [real, z, llc, lc, rho, gaff] =
-        ["realization", "z", "l_over_lc", "l_c", "rho_tilde", "g_aff"].map(|c| f64s(df, c));
+    let [real, z, llc, lc, rho, gaff] = [
+        col::REALIZATION,
+        col::Z,
+        col::L_OVER_LC,
+        col::L_C,
+        col::RHO_TILDE,
+        col::G_AFF,
+    ]
+    .map(|c| f64s(df, c));
     let (real, z, llc, lc, rho, gaff) = (real?, z?, llc?, lc?, rho?, gaff?);
     let mut out = BTreeMap::new();
     for i in 0..df.height() {
@@ -604,16 +630,20 @@ pub struct LinearPoint {
 
 /// `results/linear.parquet` rows.
 pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
-    let (set, arch, status) = (strs(df, "set")?, strs(df, "arch")?, strs(df, "status")?);
+    let (set, arch, status) = (
+        strs(df, col::SET)?,
+        strs(df, col::ARCH)?,
+        strs(df, col::STATUS)?,
+    );
     let [real, kappa, g, gaff, lc, llc, rho, z] = [
-        "realization",
-        "kappa",
-        "g",
-        "g_aff",
-        "l_c",
-        "l_over_lc",
-        "rho_tilde",
-        "z",
+        col::REALIZATION,
+        col::KAPPA,
+        col::G,
+        col::G_AFF,
+        col::L_C,
+        col::L_OVER_LC,
+        col::RHO_TILDE,
+        col::Z,
     ]
     .map(|c| f64s(df, c));
     let (real, kappa, g, gaff, lc, llc, rho, z) = (real?, kappa?, g?, gaff?, lc?, llc?, rho?, z?);

@@ -1,2 +1,3 @@
-//! Table input and output.
+//! Table input and output, and the tidy tables' columns.
 pub mod parquet;
+pub mod schema;

@@ -3,6 +3,7 @@
 //! tolerances of `[profile.<p>.claims]`, and results/CLAIMS.md. The measurements are
 //! `analysis::scorecard`'s; `check_claims` is the CI gate on results/claims.parquet.
 
+use crate::io::schema::col;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -128,7 +129,7 @@ impl Stage for Claims {
             })
             .collect();
         let mut df = claims_frame(&rows)?;
-        df.with_column(Column::new("ci_pass".into(), ci_pass))?;
+        df.with_column(Column::new(col::CI_PASS.into(), ci_pass))?;
         df.with_column(Column::new(
             "why".into(),
             rows.iter().map(|r| r.why.as_str()).collect::<Vec<&str>>(),
@@ -152,10 +153,10 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
 pub fn check_claims(path: &Path) -> Result<()> {
     let (df, _) =
         crate::io::parquet::read(path).with_context(|| format!("reading {}", path.display()))?;
-    let ids = df.column("id")?.str()?.clone();
-    let pass = df.column("ci_pass")?.bool()?.clone();
-    let measured = df.column("measured")?.f64()?.clone();
-    let ci = df.column("ci_tolerance")?.str()?.clone();
+    let ids = df.column(col::ID)?.str()?.clone();
+    let pass = df.column(col::CI_PASS)?.bool()?.clone();
+    let measured = df.column(col::MEASURED)?.f64()?.clone();
+    let ci = df.column(col::CI_TOLERANCE)?.str()?.clone();
     let failed: Vec<String> = (0..df.height())
         .filter(|&i| pass.get(i) == Some(false))
         .map(|i| {

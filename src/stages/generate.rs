@@ -1,6 +1,7 @@
 //! Stage `generate`: one network realization (issue 2). Its table is the network's row of
 //! `results/networks.parquet`; its files are the nodes/segments/hinges Parquet tables.
 
+use crate::io::schema::col;
 use anyhow::Result;
 use polars::prelude::{Column, DataFrame};
 
@@ -38,31 +39,31 @@ impl Stage for Generate {
         let f = |n: &str, v: f64| Column::new(n.into(), [v]);
         let u = |n: &str, v: usize| Column::new(n.into(), [v as u64]);
         let cols = vec![
-            str_col("set", set),
-            str_col("network", &format!("{set}/r{realization}")),
-            str_col("arch", spec.arch.name()),
-            f("size", p.size),
-            Column::new("realization".into(), [realization]),
-            Column::new("seed".into(), [seed]),
-            str_col("target", kind),
-            f("target_value", value),
-            f("p_used", g.p_used),
-            f("p", s.p),
-            f("density", s.density),
-            u("n_nodes", s.n_nodes),
-            u("n_crosslinks", s.n_crosslinks),
-            u("n_phantoms", s.n_phantoms),
-            u("n_midpoints", s.n_midpoints),
-            u("n_segments", s.n_segments),
-            u("n_hinges", s.n_hinges),
-            u("n_fibers", s.n_fibers),
-            f("z", s.z),
-            f("fiber_length", s.fiber_length),
-            f("l_c", s.l_c),
-            f("l_over_lc", s.l_over_lc),
-            f("rho", s.rho),
-            f("rho_tilde", s.rho_tilde),
-            f("g_aff", s.g_aff),
+            str_col(col::SET, set),
+            str_col(col::NETWORK, &format!("{set}/r{realization}")),
+            str_col(col::ARCH, spec.arch.name()),
+            f(col::SIZE, p.size),
+            Column::new(col::REALIZATION.into(), [realization]),
+            Column::new(col::SEED.into(), [seed]),
+            str_col(col::TARGET, kind),
+            f(col::TARGET_VALUE, value),
+            f(col::P_USED, g.p_used),
+            f(col::P, s.p),
+            f(col::DENSITY, s.density),
+            u(col::N_NODES, s.n_nodes),
+            u(col::N_CROSSLINKS, s.n_crosslinks),
+            u(col::N_PHANTOMS, s.n_phantoms),
+            u(col::N_MIDPOINTS, s.n_midpoints),
+            u(col::N_SEGMENTS, s.n_segments),
+            u(col::N_HINGES, s.n_hinges),
+            u(col::N_FIBERS, s.n_fibers),
+            f(col::Z, s.z),
+            f(col::FIBER_LENGTH, s.fiber_length),
+            f(col::L_C, s.l_c),
+            f(col::L_OVER_LC, s.l_over_lc),
+            f(col::RHO, s.rho),
+            f(col::RHO_TILDE, s.rho_tilde),
+            f(col::G_AFF, s.g_aff),
         ];
         Ok(DataFrame::new(1, cols)?)
     }

@@ -1,6 +1,7 @@
 //! Stage `linear`: the linear modulus G of one network at one κ̃ from a single linear-response
 //! solve at γ = 0 — no strain sweep ("model only what a scene needs").
 
+use crate::io::schema::col;
 use anyhow::Result;
 use polars::prelude::{Column, DataFrame};
 
@@ -32,19 +33,19 @@ impl Stage for Linear {
         let s = |n: &str, v: &str| Column::new(n.into(), [v]);
         let f = |n: &str, v: f64| Column::new(n.into(), [v]);
         let cols = vec![
-            s("set", &info.set),
-            s("network", &info.network),
-            s("arch", info.arch.as_str()),
-            Column::new("realization".into(), [info.realization]),
-            f("kappa_tilde", kappa_tilde),
-            f("kappa", kappa),
-            f("g", row.g),
-            f("g_aff", row.g_aff),
-            f("rho_tilde", info.rho_tilde),
-            f("l_c", info.l_c),
-            f("l_over_lc", info.l_over_lc),
-            f("z", info.z),
-            s("status", row.status.as_str()),
+            s(col::SET, &info.set),
+            s(col::NETWORK, &info.network),
+            s(col::ARCH, info.arch.as_str()),
+            Column::new(col::REALIZATION.into(), [info.realization]),
+            f(col::KAPPA_TILDE, kappa_tilde),
+            f(col::KAPPA, kappa),
+            f(col::G, row.g),
+            f(col::G_AFF, row.g_aff),
+            f(col::RHO_TILDE, info.rho_tilde),
+            f(col::L_C, info.l_c),
+            f(col::L_OVER_LC, info.l_over_lc),
+            f(col::Z, info.z),
+            s(col::STATUS, row.status.as_str()),
         ];
         Ok(DataFrame::new(1, cols)?)
     }

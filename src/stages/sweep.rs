@@ -3,6 +3,7 @@
 //! and any machine); the per-step wall times, which are not, go to the task's `timing.parquet`
 //! file instead.
 
+use crate::io::schema::col;
 use anyhow::{Result, bail};
 use polars::prelude::{Column, DataFrame, DataType};
 
@@ -66,7 +67,7 @@ impl Stage for Sweep {
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
         let seed = inputs[0]
-            .column("seed")?
+            .column(col::SEED)?
             .cast(&DataType::UInt64)?
             .u64()?
             .get(0)
@@ -81,8 +82,8 @@ impl Stage for Sweep {
         let mut timing = DataFrame::new(
             rows.len(),
             vec![
-                df.column("step")?.clone(),
-                df.column("wall_time_s")?.clone(),
+                df.column(col::STEP)?.clone(),
+                df.column(col::WALL_TIME_S)?.clone(),
             ],
         )?;
         write_atomic(
@@ -90,21 +91,21 @@ impl Stage for Sweep {
             &mut timing,
             &Metadata::new(),
         )?;
-        df.drop_in_place("wall_time_s")?;
+        df.drop_in_place(col::WALL_TIME_S)?;
         let n = df.height();
         let s = |name: &str, v: &str| Column::new(name.into(), vec![v; n]);
         let f = |name: &str, v: f64| Column::new(name.into(), vec![v; n]);
         let descriptors = vec![
-            s("set", &info.set),
-            s("network", &info.network),
-            s("arch", info.arch.as_str()),
-            Column::new("realization".into(), vec![info.realization; n]),
-            f("z", info.z),
-            f("l_over_lc", info.l_over_lc),
-            f("l_c", info.l_c),
-            f("rho_tilde", info.rho_tilde),
-            f("g_aff", info.g_aff),
-            f("kappa_tilde", p.kappa_tilde),
+            s(col::SET, &info.set),
+            s(col::NETWORK, &info.network),
+            s(col::ARCH, info.arch.as_str()),
+            Column::new(col::REALIZATION.into(), vec![info.realization; n]),
+            f(col::Z, info.z),
+            f(col::L_OVER_LC, info.l_over_lc),
+            f(col::L_C, info.l_c),
+            f(col::RHO_TILDE, info.rho_tilde),
+            f(col::G_AFF, info.g_aff),
+            f(col::KAPPA_TILDE, p.kappa_tilde),
         ];
         let mut cols = descriptors;
         cols.extend(df.columns().iter().cloned());

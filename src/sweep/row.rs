@@ -1,6 +1,7 @@
 //! One recorded strain step, the finite-difference modulus between steps, and the rows as a
 //! polars DataFrame (columns of `results/sweeps.parquet`, docs/tables.md).
 
+use crate::io::schema::col;
 use polars::prelude::{Column, DataFrame, PolarsResult};
 
 use super::protocol::SweepProtocol;
@@ -72,7 +73,7 @@ pub fn rows_to_dataframe(rows: &[SweepRow], p: &SweepProtocol) -> PolarsResult<D
     let mut df = grid_dataframe(rows, p)?;
     if p.record_refine.is_some() || p.window.is_some() {
         let inserted: Vec<bool> = rows.iter().map(|r| r.inserted).collect();
-        df.with_column(Column::new("inserted".into(), inserted))?;
+        df.with_column(Column::new(col::INSERTED.into(), inserted))?;
     }
     Ok(df)
 }
@@ -91,30 +92,30 @@ fn grid_dataframe(rows: &[SweepRow], p: &SweepProtocol) -> PolarsResult<DataFram
     DataFrame::new(
         n,
         vec![
-            Column::new("kappa".into(), vec![p.kappa; n]),
-            Column::new("mode".into(), vec![p.mode.as_str(); n]),
-            Column::new("eps0".into(), vec![p.prestrain(); n]),
-            Column::new("direction".into(), vec![p.direction as i32; n]),
-            Column::new("step".into(), (0..n as u32).collect::<Vec<_>>()),
-            f("gamma", |r| r.gamma),
-            f("eps", |r| r.eps),
-            f("energy_density", |r| r.energy_density),
-            f("u_stretch", |r| r.u_stretch),
-            f("u_bend", |r| r.u_bend),
-            f("sigma", |r| r.sigma),
-            f("tau", |r| r.tau),
-            f("k", |r| r.k),
-            f("k_fd", |r| r.k_fd),
-            f("excess_length", |r| r.excess_length),
+            Column::new(col::KAPPA.into(), vec![p.kappa; n]),
+            Column::new(col::MODE.into(), vec![p.mode.as_str(); n]),
+            Column::new(col::EPS0.into(), vec![p.prestrain(); n]),
+            Column::new(col::DIRECTION.into(), vec![p.direction as i32; n]),
+            Column::new(col::STEP.into(), (0..n as u32).collect::<Vec<_>>()),
+            f(col::GAMMA, |r| r.gamma),
+            f(col::EPS, |r| r.eps),
+            f(col::ENERGY_DENSITY, |r| r.energy_density),
+            f(col::U_STRETCH, |r| r.u_stretch),
+            f(col::U_BEND, |r| r.u_bend),
+            f(col::SIGMA, |r| r.sigma),
+            f(col::TAU, |r| r.tau),
+            f(col::STIFFNESS, |r| r.k),
+            f(col::STIFFNESS_FD, |r| r.k_fd),
+            f(col::EXCESS_LENGTH, |r| r.excess_length),
             Column::new(
                 "status".into(),
                 rows.iter().map(|r| r.status.as_str()).collect::<Vec<_>>(),
             ),
-            f("residual", |r| r.residual),
-            u("iterations", |r| r.iterations),
-            u("grad_evals", |r| r.grad_evals),
-            u("linear_solves", |r| r.linear_solves),
-            f("wall_time_s", |r| r.wall_time_s),
+            f(col::RESIDUAL, |r| r.residual),
+            u(col::ITERATIONS, |r| r.iterations),
+            u(col::GRAD_EVALS, |r| r.grad_evals),
+            u(col::LINEAR_SOLVES, |r| r.linear_solves),
+            f(col::WALL_TIME_S, |r| r.wall_time_s),
         ],
     )
 }

@@ -1,6 +1,7 @@
 //! The claims task's input tables (`Tables`), the family a claim is measured on, the
 //! per-realization scan the bootstraps resample, and the two lookups every measure shares.
 
+use crate::io::schema::col;
 use std::collections::{BTreeMap, BTreeSet};
 
 use anyhow::Result;
@@ -60,13 +61,13 @@ impl Tables {
     pub fn read(inputs: &[DataFrame]) -> Result<Self> {
         let mut t = Tables::default();
         for df in inputs {
-            if has_column(df, "quantity") {
+            if has_column(df, col::QUANTITY) {
                 t.fits.extend(fits_from_frame(df)?);
-            } else if has_column(df, "gamma_0_rule") {
+            } else if has_column(df, col::GAMMA_0_RULE) {
                 t.observables.extend(observables_from_frame(df)?);
-            } else if has_column(df, "excess_length_sem") {
+            } else if has_column(df, col::EXCESS_LENGTH_SEM) {
                 t.curves.extend(curves_from_frame(df)?);
-            } else if has_column(df, "kappa") && !has_column(df, "step") {
+            } else if has_column(df, col::KAPPA) && !has_column(df, col::STEP) {
                 t.linear.extend(linear_from_frame(df)?);
             }
         }

@@ -4,6 +4,7 @@
 //! (L/l_c = 11) vs 2D lattice (L/l_c = 6), K/ρ̃. (c) 3D FCC vs 2D lattice at z = 3.2, K/ρ̃; its
 //! inset (`fig1c_inset`) G/ρ̃ vs κ/(μ l_c²) with the measured l_c of each.
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
@@ -29,7 +30,7 @@ fn above_rounding(x: Vec<f64>, k: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
 /// K vs γ per κ̃ of a set, K divided by `norm`; `open` marks the second set of a comparison.
 fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> Result<Vec<Series>> {
     let mut s = per_kappa(&curves(t, set, "fixed")?, true, |r| {
-        let (x, y) = r.xy("gamma", "k")?;
+        let (x, y) = r.xy(col::GAMMA, col::STIFFNESS)?;
         let (x, y) = above_rounding(x, y);
         Ok((x, y.into_iter().map(|k| k / norm).collect()))
     })?;
@@ -47,8 +48,8 @@ fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> R
 /// Onset points (γ₀, K₀/norm) of a set at κ̃ > 0 (a κ = 0 network has no onset), in green
 /// as in the paper: large rings around the curve's point, unlike any κ̃ marker.
 fn onsets(t: &TableSet, set: &str, norm: f64, label: &str) -> Result<Series> {
-    let o = observables(t, set, "fixed")?.above("kappa_tilde", 0.0)?;
-    let (x, k0) = o.xy("gamma_0", "k_0")?;
+    let o = observables(t, set, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
+    let (x, k0) = o.xy(col::GAMMA_0, col::STIFFNESS_0)?;
     Ok(Series {
         size: 1.8,
         ..Series::scatter(
@@ -63,7 +64,7 @@ fn onsets(t: &TableSet, set: &str, norm: f64, label: &str) -> Result<Series> {
 }
 
 fn rho_tilde(t: &TableSet, set: &str) -> Result<f64> {
-    observables(t, set, "fixed")?.scalar("rho_tilde")
+    observables(t, set, "fixed")?.scalar(col::RHO_TILDE)
 }
 
 pub fn fig1a(t: &TableSet) -> Result<Figure> {
@@ -89,9 +90,9 @@ pub fn fig1a(t: &TableSet) -> Result<Figure> {
 pub fn fig1a_inset(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("~{κ}", "G", true, true);
     for set in [sets::TRI_Z32, sets::TRI_Z38] {
-        let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
-        let (x, y) = lin.xy("kappa_tilde", "g")?;
-        let l = lin.scalar("l_over_lc")?;
+        let lin = t.table("linear")?.eq(col::SET, set)?.nonempty()?;
+        let (x, y) = lin.xy(col::KAPPA_TILDE, col::G)?;
+        let l = lin.scalar(col::L_OVER_LC)?;
         let color = families::l_color(l);
         let (x0, x1) = families::extent(x.iter().copied()).unwrap_or((1e-6, 1e-1));
         let g_max = y.iter().copied().fold(f64::NAN, f64::max);
@@ -184,12 +185,12 @@ pub fn fig1c_inset(t: &TableSet) -> Result<Figure> {
         .into_iter()
         .enumerate()
     {
-        let lin = t.table("linear")?.eq("set", set)?.nonempty()?;
+        let lin = t.table("linear")?.eq(col::SET, set)?.nonempty()?;
         let (kappa, g, lc, rho) = (
-            lin.f64("kappa")?,
-            lin.f64("g")?,
-            lin.f64("l_c")?,
-            lin.f64("rho_tilde")?,
+            lin.f64(col::KAPPA)?,
+            lin.f64(col::G)?,
+            lin.f64(col::L_C)?,
+            lin.f64(col::RHO_TILDE)?,
         );
         let (x, y) = (0..kappa.len())
             .map(|j| (kappa[j] / (lc[j] * lc[j]), g[j] / rho[j]))

@@ -2,6 +2,7 @@
 //! the paper's L/l_c = 9, filled), absent at z = 3.2 and when the fibres are undulated by a
 //! small normal pre-compression (mode `prestrain`, open). K/G vs γ at one κ̃.
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
@@ -12,18 +13,18 @@ use crate::plot::kit::tables::TableSet;
 
 fn k_over_g(t: &TableSet, set: &str, mode: &str, kt: f64) -> Result<(Vec<f64>, Vec<f64>)> {
     let g = observables(t, set, mode)?
-        .near("kappa_tilde", kt)?
+        .near(col::KAPPA_TILDE, kt)?
         .nonempty()?
-        .scalar("g")?;
+        .scalar(col::G)?;
     let (x, k) = curves(t, set, mode)?
-        .near("kappa_tilde", kt)?
+        .near(col::KAPPA_TILDE, kt)?
         .nonempty()?
-        .xy("gamma", "k")?;
+        .xy(col::GAMMA, col::STIFFNESS)?;
     Ok((x, k.into_iter().map(|k| k / g).collect()))
 }
 
 pub fn fig10(t: &TableSet) -> Result<Figure> {
-    let ks = observables(t, sets::TRI_Z38, "prestrain")?.distinct("kappa_tilde")?;
+    let ks = observables(t, sets::TRI_Z38, "prestrain")?.distinct(col::KAPPA_TILDE)?;
     let kt = ks
         .iter()
         .copied()

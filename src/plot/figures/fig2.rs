@@ -3,6 +3,7 @@
 //! L/λ_NA = (L/l_c) κ̃^{ζ/2}. (b) uses L − L_r in place of L; its inset plots G/G_aff against
 //! κ̃ (L − L_r)², lengths in units of l_c. ζ and L_r come from the global fits (scope `triangular`: `zeta` without, `zeta_lr` and `l_r` with the L_r correction).
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use crate::analysis::collapse::RIGID_FLOOR;
@@ -17,16 +18,16 @@ use crate::plot::kit::tables::{TableSet, fit_value};
 fn collapse(t: &TableSet, x_label: &str, x_of: impl Fn(f64, f64) -> f64) -> Result<Panel> {
     let lin = t.table("linear")?.nonempty()?;
     let mut p = Panel::new(x_label, "G/G_{aff}", true, true);
-    for set in lin.distinct_str("set")? {
-        let r = lin.eq("set", &set)?;
+    for set in lin.distinct_str(col::SET)? {
+        let r = lin.eq(col::SET, &set)?;
         let (l, kt, g, ga, real) = (
-            r.f64("l_over_lc")?,
-            r.f64("kappa_tilde")?,
-            r.f64("g")?,
-            r.f64("g_aff")?,
-            r.f64("realization")?,
+            r.f64(col::L_OVER_LC)?,
+            r.f64(col::KAPPA_TILDE)?,
+            r.f64(col::G)?,
+            r.f64(col::G_AFF)?,
+            r.f64(col::REALIZATION)?,
         );
-        let arch = r.str("arch")?.first().cloned().unwrap_or_default();
+        let arch = r.str(col::ARCH)?.first().cloned().unwrap_or_default();
         let floppy: Vec<f64> = (0..l.len())
             .filter(|&i| !(g[i] / ga[i] >= RIGID_FLOOR))
             .map(|i| real[i])

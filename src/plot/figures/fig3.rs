@@ -3,6 +3,7 @@
 //! (b) K vs σ per κ̃ with the guides K ∼ σ^α and K ∼ σ^{1/2}; insets K₀ vs σ₀ and α vs κ̃.
 //! τ < 0 by the convention of docs/model.md, so −τ is plotted.
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
@@ -22,9 +23,9 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
     let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("γ", "σ,  −τ", true, true);
     main.series
-        .extend(per_kappa(&c, false, |r| r.xy("gamma", "sigma"))?);
+        .extend(per_kappa(&c, false, |r| r.xy(col::GAMMA, col::SIGMA))?);
     let mut taus = per_kappa(&c, false, |r| {
-        r.xy("gamma", "tau").map(|(x, y)| (x, neg(y)))
+        r.xy(col::GAMMA, col::TAU).map(|(x, y)| (x, neg(y)))
     })?;
     for s in &mut taus {
         s.label.clear();
@@ -33,14 +34,14 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
     main.series.extend(taus);
     let mk = curves(t, sets::MIKADO, "fixed")?;
     let kt = mk
-        .distinct("kappa_tilde")?
+        .distinct(col::KAPPA_TILDE)?
         .into_iter()
         .filter(|k| *k > 0.0)
         .next_back();
     if let Some(kt) = kt {
-        let r = mk.near("kappa_tilde", kt)?;
-        let (x, s) = r.xy("gamma", "sigma")?;
-        let (_, tau) = r.xy("gamma", "tau")?;
+        let r = mk.near(col::KAPPA_TILDE, kt)?;
+        let (x, s) = r.xy(col::GAMMA, col::SIGMA)?;
+        let (_, tau) = r.xy(col::GAMMA, col::TAU)?;
         main.series.push(Series::points(
             format!("Mikado, {}", kappa_label(kt)),
             x.clone(),
@@ -59,9 +60,9 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
         ));
     }
     // A κ = 0 network has no onset (its σ₀ is rounding noise).
-    let o = observables(t, sets::TRI_Z32, "fixed")?.above("kappa_tilde", 0.0)?;
-    let (g0, s0) = o.xy("gamma_0", "sigma_0")?;
-    let (_, t0) = o.xy("gamma_0", "tau_0")?;
+    let o = observables(t, sets::TRI_Z32, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
+    let (g0, s0) = o.xy(col::GAMMA_0, col::SIGMA_0)?;
+    let (_, t0) = o.xy(col::GAMMA_0, col::TAU_0)?;
     main.series.push(Series::points(
         "(γ_{0}, σ_{0}), (γ_{0}, −τ_{0})",
         g0.clone(),
@@ -74,13 +75,13 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
         .push(Series::points("", g0, neg(t0), style::GREEN, Marker::Diamond, Dash::Dashed).open());
     main.guides
         .push(legend_entry("σ (filled), −τ (open)", Marker::Circle, true));
-    let gc = o.f64("gamma_c")?.into_iter().find(|g| g.is_finite());
+    let gc = o.f64(col::GAMMA_C)?.into_iter().find(|g| g.is_finite());
     if let Some(gc) = gc {
         main.guides.push(vertical(&main, gc, "γ_{c}"));
     }
     let mut inset = Panel::new("~{κ}", "σ_{0},  −τ_{0}", true, true);
-    let (kt, s0) = o.xy("kappa_tilde", "sigma_0")?;
-    let (_, t0) = o.xy("kappa_tilde", "tau_0")?;
+    let (kt, s0) = o.xy(col::KAPPA_TILDE, col::SIGMA_0)?;
+    let (_, t0) = o.xy(col::KAPPA_TILDE, col::TAU_0)?;
     // σ₀ = −τ₀ at the crossing rule's onset: small filled circles inside the open squares
     inset.series.push(
         Series::points(
@@ -106,10 +107,10 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
     let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("σ", "K", true, true);
     main.series
-        .extend(per_kappa(&c, false, |r| r.xy("sigma", "k"))?);
+        .extend(per_kappa(&c, false, |r| r.xy(col::SIGMA, col::STIFFNESS))?);
     // A κ = 0 network has no onset (its σ₀, K₀ are rounding noise).
-    let o = observables(t, sets::TRI_Z32, "fixed")?.above("kappa_tilde", 0.0)?;
-    let (s0, k0) = o.xy("sigma_0", "k_0")?;
+    let o = observables(t, sets::TRI_Z32, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
+    let (s0, k0) = o.xy(col::SIGMA_0, col::STIFFNESS_0)?;
     main.series.push(Series::scatter(
         "(σ_{0}, K_{0})",
         s0,
@@ -121,10 +122,10 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
     // σ^α from the onset of the most floppy network with a measured α, σ^{1/2} through the
     // end of the stiffest.
     let (kt, alpha, s0, k0) = (
-        o.f64("kappa_tilde")?,
-        o.f64("alpha")?,
-        o.f64("sigma_0")?,
-        o.f64("k_0")?,
+        o.f64(col::KAPPA_TILDE)?,
+        o.f64(col::ALPHA)?,
+        o.f64(col::SIGMA_0)?,
+        o.f64(col::STIFFNESS_0)?,
     );
     if let Some(i) = (0..kt.len())
         .filter(|&i| alpha[i].is_finite())
@@ -156,7 +157,7 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
         ));
     }
     let mut top = Panel::new("σ_{0}", "K_{0}", true, true).without_legend();
-    let (s0, k0) = o.xy("sigma_0", "k_0")?;
+    let (s0, k0) = o.xy(col::SIGMA_0, col::STIFFNESS_0)?;
     top.series.push(Series::points(
         "",
         s0,
@@ -166,7 +167,7 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
         Dash::Solid,
     ));
     let mut bottom = Panel::new("~{κ}", "α", true, false).without_legend();
-    let (kt, alpha) = o.xy("kappa_tilde", "alpha")?;
+    let (kt, alpha) = o.xy(col::KAPPA_TILDE, col::ALPHA)?;
     for (k, a) in kt.iter().zip(&alpha) {
         bottom.series.push(
             Series::scatter(

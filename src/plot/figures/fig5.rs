@@ -3,6 +3,7 @@
 //! U_s/U = 1 − U_b/U, inset U_b and U_s in the linear regime vs κ̃ with the slopes 1 and 2.
 //! All for the 2D lattice with L/l_c = 3.
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
@@ -15,13 +16,17 @@ pub fn fig5a(t: &TableSet) -> Result<Figure> {
     let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut main = Panel::new("γ", "⟨δℒ⟩/γ^{2}", true, true);
     main.series.extend(per_kappa(&c, false, |r| {
-        let (g, e) = r.xy("gamma", "excess_length")?;
+        let (g, e) = r.xy(col::GAMMA, col::EXCESS_LENGTH)?;
         let y = g.iter().zip(&e).map(|(g, e)| e / (g * g)).collect();
         Ok((g, y))
     })?);
     // Regimes from the most floppy network: I below γ₀, II between γ₀ and γ_c, III above.
     let o = observables(t, sets::TRI_Z32, "fixed")?;
-    let (kt, g0, gc) = (o.f64("kappa_tilde")?, o.f64("gamma_0")?, o.f64("gamma_c")?);
+    let (kt, g0, gc) = (
+        o.f64(col::KAPPA_TILDE)?,
+        o.f64(col::GAMMA_0)?,
+        o.f64(col::GAMMA_C)?,
+    );
     if let Some(i) = (0..kt.len()).min_by(|&a, &b| kt[a].total_cmp(&kt[b])) {
         let (lo, hi) = (
             main.series
@@ -64,7 +69,7 @@ fn fraction(t: &TableSet, label: &str, bend: bool) -> Result<Panel> {
     let c = curves(t, sets::TRI_Z32, "fixed")?;
     let mut p = Panel::new("γ", label, true, false);
     p.series.extend(per_kappa(&c, false, |r| {
-        let (g, f) = r.xy("gamma", "bend_fraction")?;
+        let (g, f) = r.xy(col::GAMMA, col::BEND_FRACTION)?;
         Ok((
             g,
             f.into_iter()
@@ -87,8 +92,8 @@ pub fn fig5c(t: &TableSet) -> Result<Figure> {
     let main = fraction(t, "U_{s}/U", false)?;
     let o = observables(t, sets::TRI_Z32, "fixed")?;
     let mut inset = Panel::new("~{κ}", "U_{b},  U_{s}", true, true);
-    let (kt, ub) = o.xy("kappa_tilde", "u_b_linear")?;
-    let (_, us) = o.xy("kappa_tilde", "u_s_linear")?;
+    let (kt, ub) = o.xy(col::KAPPA_TILDE, col::U_B_LINEAR)?;
+    let (_, us) = o.xy(col::KAPPA_TILDE, col::U_S_LINEAR)?;
     let (k0, k1) = (
         kt.first().copied().unwrap_or(1e-5),
         kt.last().copied().unwrap_or(1e-2),

@@ -4,6 +4,7 @@
 //! A and B come from the global fits of the 2D lattices (`a_gamma_g`, `b_onset`, scope
 //! `ONSET_ARCH`); a family's γ_g = A (l_c/L)² with its measured L/l_c (Eq. 11).
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
@@ -25,14 +26,14 @@ const ALL: [&str; 6] = [
 
 /// The architecture of a set, as its observables record it.
 fn arch_of(o: &Table) -> Result<String> {
-    Ok(o.str("arch")?.first().cloned().unwrap_or_default())
+    Ok(o.str(col::ARCH)?.first().cloned().unwrap_or_default())
 }
 
 /// Legend name, L/l_c, marker and colour of a set.
 fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::style::RGBColor)> {
     let o = observables(t, set, "fixed")?;
     let arch = arch_of(&o)?;
-    let l = o.scalar("l_over_lc")?;
+    let l = o.scalar(col::L_OVER_LC)?;
     let name = match arch.as_str() {
         "fcc" => format!("3D lattice, L/l_{{c}} ≈ {l:.1}"),
         "mikado" => format!("Mikado, L/l_{{c}} ≈ {l:.1}"),
@@ -46,10 +47,10 @@ pub fn fig6a(t: &TableSet) -> Result<Figure> {
     let (mut x, mut y) = (vec![], vec![]);
     // the floppy limit is the smallest κ̃ > 0 (a κ = 0 network has no onset)
     for set in sets::LATTICES {
-        let o = observables(t, set, "fixed")?.above("kappa_tilde", 0.0)?;
-        let (kt, g0) = o.xy("kappa_tilde", "gamma_0")?;
+        let o = observables(t, set, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
+        let (kt, g0) = o.xy(col::KAPPA_TILDE, col::GAMMA_0)?;
         if !kt.is_empty() {
-            x.push(o.scalar("l_over_lc")?);
+            x.push(o.scalar(col::L_OVER_LC)?);
             y.push(g0[0]);
         }
     }
@@ -83,7 +84,7 @@ pub fn fig6a(t: &TableSet) -> Result<Figure> {
 
 /// γ_g = A (l_c/L)² of family `set` and the global B of Eq. 13.
 fn onset_law(t: &TableSet, set: &str) -> Result<(f64, f64)> {
-    let l = observables(t, set, "fixed")?.scalar("l_over_lc")?;
+    let l = observables(t, set, "fixed")?.scalar(col::L_OVER_LC)?;
     Ok((
         fit_value(t, "a_gamma_g", ONSET_ARCH)? / (l * l),
         fit_value(t, "b_onset", ONSET_ARCH)?,
@@ -95,7 +96,9 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
         let o = observables(t, set, "fixed")?;
-        let (kt, g0) = o.above("kappa_tilde", 0.0)?.xy("kappa_tilde", "gamma_0")?;
+        let (kt, g0) = o
+            .above(col::KAPPA_TILDE, 0.0)?
+            .xy(col::KAPPA_TILDE, col::GAMMA_0)?;
         let (gg, b) = onset_law(t, set)?;
         // the fit of the lattices (3D and Mikado are for comparison), sampled densely (a
         // straight line would cut the knee on log axes) up to γ₀ = 1, where rigid fibers saturate
@@ -133,8 +136,8 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
         let (kt, g0) = observables(t, set, "fixed")?
-            .above("kappa_tilde", 0.0)?
-            .xy("kappa_tilde", "gamma_0")?;
+            .above(col::KAPPA_TILDE, 0.0)?
+            .xy(col::KAPPA_TILDE, col::GAMMA_0)?;
         let (gg, b) = onset_law(t, set)?;
         let x: Vec<f64> = kt.iter().map(|k| b * k / gg).collect();
         let y: Vec<f64> = g0.iter().map(|g| g / gg).collect();

@@ -3,6 +3,7 @@
 //! χ is the observables' `chi`, over the stiffening window W = (γ₀ by K = 2G, γ_c) the claims
 //! use, drawn only where W holds ≥ `MIN_WINDOW_POINTS` recorded strains.
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
@@ -16,13 +17,13 @@ use crate::plot::kit::tables::TableSet;
 
 /// χ over W of `set` at every κ̃ > 0: (κ̃, L/l_c, χ, γ₀ by K = 2G), χ NaN where W is unresolved.
 pub fn window_chis(t: &TableSet, set: &str) -> Result<Vec<(f64, f64, f64, f64)>> {
-    let o = observables(t, set, "fixed")?.above("kappa_tilde", 0.0)?;
+    let o = observables(t, set, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
     let [kt, l, chi, g0, n] = [
-        "kappa_tilde",
-        "l_over_lc",
-        "chi",
-        "gamma_0_k2g",
-        "window_points",
+        col::KAPPA_TILDE,
+        col::L_OVER_LC,
+        col::CHI,
+        col::GAMMA_0_K2G,
+        col::WINDOW_POINTS,
     ]
     .map(|c| o.f64(c));
     let (kt, l, chi, g0, n) = (kt?, l?, chi?, g0?, n?);

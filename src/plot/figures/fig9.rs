@@ -3,6 +3,7 @@
 //! W = (γ₀ by K = 2G, γ_c), for L/l_c = 3, 9 and Mikado at the smallest common κ̃ (the widest
 //! window); (b) K vs σ with fixed (filled) and free (open) normal boundaries, L/l_c = 3, per κ̃.
 
+use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
@@ -15,9 +16,9 @@ use crate::plot::kit::tables::TableSet;
 
 /// The smallest κ̃ > 0 that every compared set has.
 fn common_kappa(t: &TableSet, sets_: &[&str]) -> Result<f64> {
-    let mut common = curves(t, sets_[0], "fixed")?.distinct("kappa_tilde")?;
+    let mut common = curves(t, sets_[0], "fixed")?.distinct(col::KAPPA_TILDE)?;
     for s in &sets_[1..] {
-        let k = curves(t, s, "fixed")?.distinct("kappa_tilde")?;
+        let k = curves(t, s, "fixed")?.distinct(col::KAPPA_TILDE)?;
         common.retain(|c| k.iter().any(|x| (x - c).abs() <= 1e-9 * c.abs()));
     }
     common
@@ -38,15 +39,19 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
     let mut main = Panel::new("σ", "K,  G + χ|τ|", true, true);
     for set in compared {
         let o = observables(t, set, "fixed")?
-            .near("kappa_tilde", kt)?
+            .near(col::KAPPA_TILDE, kt)?
             .nonempty()?;
-        let (g, l, gamma_c) = (o.scalar("g")?, o.scalar("l_over_lc")?, o.scalar("gamma_c")?);
-        let gamma_0 = o.scalar("gamma_0_k2g")?;
-        let arch = o.str("arch")?.first().cloned().unwrap_or_default();
-        let c = curves(t, set, "fixed")?.near("kappa_tilde", kt)?;
-        let (s, k) = c.xy("sigma", "k")?;
-        let (_, tau) = c.xy("sigma", "tau")?;
-        let (_, gamma) = c.xy("sigma", "gamma")?;
+        let (g, l, gamma_c) = (
+            o.scalar(col::G)?,
+            o.scalar(col::L_OVER_LC)?,
+            o.scalar(col::GAMMA_C)?,
+        );
+        let gamma_0 = o.scalar(col::GAMMA_0_K2G)?;
+        let arch = o.str(col::ARCH)?.first().cloned().unwrap_or_default();
+        let c = curves(t, set, "fixed")?.near(col::KAPPA_TILDE, kt)?;
+        let (s, k) = c.xy(col::SIGMA, col::STIFFNESS)?;
+        let (_, tau) = c.xy(col::SIGMA, col::TAU)?;
+        let (_, gamma) = c.xy(col::SIGMA, col::GAMMA)?;
         // Eq. 17 with Eq. 18's χ = (L/l_c)² inside W (none where γ₀ or γ_c is unmeasured).
         let chi = l * l;
         let hyp = tau
@@ -107,10 +112,10 @@ pub fn fig9b(t: &TableSet) -> Result<Figure> {
     main.series.extend(per_kappa(
         &curves(t, sets::TRI_Z32, "fixed")?,
         false,
-        |r| r.xy("sigma", "k"),
+        |r| r.xy(col::SIGMA, col::STIFFNESS),
     )?);
     let mut free = per_kappa(&curves(t, sets::TRI_Z32, "free")?, false, |r| {
-        r.xy("sigma", "k")
+        r.xy(col::SIGMA, col::STIFFNESS)
     })?;
     // open circles: the κ̃ markers (× +) have no open form
     for s in &mut free {

@@ -8,6 +8,7 @@
 //! gamma, x0, y0, x1, y1 (segment end points, deformed, unwrapped; 3D networks as a slab
 //! projected on the shear plane), tension (f64, the segment's axial force).
 
+use crate::io::schema::col;
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -86,7 +87,7 @@ pub fn view(t: &TableSet, arch: &str) -> Result<NetworkView> {
         let r = table.eq("state", name)?.nonempty()?;
         let (x0, y0, x1, y1) = (r.f64("x0")?, r.f64("y0")?, r.f64("x1")?, r.f64("y1")?);
         Ok(State {
-            gamma: r.scalar("gamma")?,
+            gamma: r.scalar(col::GAMMA)?,
             segments: (0..x0.len())
                 .map(|i| [x0[i], y0[i], x1[i], y1[i]])
                 .collect(),

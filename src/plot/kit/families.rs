@@ -1,6 +1,7 @@
 //! Shared building blocks of the figures: the κ̃ and L/l_c colour/marker conventions (the same
 //! value gets the same colour and marker in every figure) and per-κ̃ families of curves.
 
+use crate::io::schema::col;
 use anyhow::Result;
 use plotters::style::RGBColor;
 
@@ -87,17 +88,17 @@ pub fn kappa_label(kt: f64) -> String {
 /// `curves` of one set and boundary mode.
 pub fn curves(t: &TableSet, set: &str, mode: &str) -> Result<Table> {
     t.table("curves")?
-        .eq("set", set)?
-        .eq("mode", mode)?
+        .eq(col::SET, set)?
+        .eq(col::MODE, mode)?
         .nonempty()
 }
 
 /// `observables` ensemble rows (realization −1) of one set and mode.
 pub fn observables(t: &TableSet, set: &str, mode: &str) -> Result<Table> {
     t.table("observables")?
-        .eq("set", set)?
-        .eq("mode", mode)?
-        .eq("realization", "-1")?
+        .eq(col::SET, set)?
+        .eq(col::MODE, mode)?
+        .eq(col::REALIZATION, "-1")?
         .nonempty()
 }
 
@@ -109,11 +110,11 @@ pub fn per_kappa(
     f: impl Fn(&Table) -> Result<(Vec<f64>, Vec<f64>)>,
 ) -> Result<Vec<Series>> {
     let mut out = Vec::new();
-    for kt in table.distinct("kappa_tilde")? {
+    for kt in table.distinct(col::KAPPA_TILDE)? {
         if kt <= 0.0 && !with_zero {
             continue;
         }
-        let (x, y) = f(&table.near("kappa_tilde", kt)?)?;
+        let (x, y) = f(&table.near(col::KAPPA_TILDE, kt)?)?;
         out.push(if kt <= 0.0 {
             Series::line(kappa_label(kt), x, y, style::BLACK, Dash::Dashed)
         } else {

@@ -5,6 +5,7 @@
 
 use crate::analysis::frames::CURVE_VALUE_COLUMNS;
 use crate::analysis::onset_fit::ONSET_ARCH;
+use crate::io::schema::col;
 use polars::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -192,7 +193,7 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
         Column::new(n("set").into(), cs),
         Column::new(n("arch").into(), ca),
     ];
-    cols.insert(2, Column::new("mode".into(), cm));
+    cols.insert(2, Column::new(col::MODE.into(), cm));
     let rows = cols[0].len();
     // The fixture has no standard error of the excess length: zero.
     for (name, v) in CURVE_VALUE_COLUMNS
@@ -225,10 +226,10 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
         "unused",
     ];
     let mut cols: Vec<Column> = vec![
-        Column::new("set".into(), os),
-        Column::new("arch".into(), oa),
-        Column::new("mode".into(), om),
-        Column::new("gamma_0_rule".into(), orule),
+        Column::new(col::SET.into(), os),
+        Column::new(col::ARCH.into(), oa),
+        Column::new(col::MODE.into(), om),
+        Column::new(col::GAMMA_0_RULE.into(), orule),
     ];
     for (name, v) in onames.iter().zip(o).filter(|(n, _)| **n != "unused") {
         cols.push(Column::new((*name).into(), v));
@@ -242,7 +243,7 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
     .with_name("gamma_0_k2g".into());
     let rows = gamma_0_k2g.len();
     cols.push(gamma_0_k2g);
-    cols.push(Column::new("window_points".into(), vec![12u32; rows]));
+    cols.push(Column::new(col::WINDOW_POINTS.into(), vec![12u32; rows]));
     let observables =
         DataFrame::new_infer_height(cols).expect("observables columns have equal length");
     (curves, observables)
@@ -275,25 +276,25 @@ fn linear() -> DataFrame {
         }
     }
     let names = [
-        "realization",
-        "kappa_tilde",
-        "kappa",
-        "g",
-        "g_aff",
-        "rho_tilde",
-        "l_c",
-        "l_over_lc",
-        "z",
+        col::REALIZATION,
+        col::KAPPA_TILDE,
+        col::KAPPA,
+        col::G,
+        col::G_AFF,
+        col::RHO_TILDE,
+        col::L_C,
+        col::L_OVER_LC,
+        col::Z,
     ];
     let mut cols = vec![
-        Column::new("set".into(), set.clone()),
-        Column::new("network".into(), set),
-        Column::new("arch".into(), arch),
+        Column::new(col::SET.into(), set.clone()),
+        Column::new(col::NETWORK.into(), set),
+        Column::new(col::ARCH.into(), arch),
     ];
     for (n, x) in names.iter().zip(v) {
         cols.push(Column::new((*n).into(), x));
     }
-    cols.push(Column::new("status".into(), status));
+    cols.push(Column::new(col::STATUS.into(), status));
     DataFrame::new_infer_height(cols).expect("linear columns have equal length")
 }
 

@@ -1,6 +1,7 @@
 //! `TableSet`: the named result tables a figure reads (loaded from `results/` by file name), and
 //! `Table`, a filtered view whose errors name the table, the filter and the missing column.
 
+use crate::io::schema::col;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -204,10 +205,10 @@ impl Table {
 pub fn fit_value(tables: &TableSet, quantity: &str, scope: &str) -> Result<f64> {
     tables
         .table("fits")?
-        .eq("quantity", quantity)?
-        .eq("scope", scope)?
+        .eq(col::QUANTITY, quantity)?
+        .eq(col::SCOPE, scope)?
         .nonempty()?
-        .scalar("value")
+        .scalar(col::VALUE)
 }
 
 #[cfg(test)]
@@ -231,9 +232,9 @@ mod tests {
         let e = set()
             .table("curves")
             .unwrap()
-            .eq("set", "a")
+            .eq(col::SET, "a")
             .unwrap()
-            .f64("sigma")
+            .f64(col::SIGMA)
             .unwrap_err()
             .to_string();
         assert!(e.contains("`sigma`") && e.contains("curves[set=a]"), "{e}");
@@ -241,13 +242,13 @@ mod tests {
 
     #[test]
     fn filters_and_sorts() {
-        let t = set().table("curves").unwrap().eq("set", "a").unwrap();
+        let t = set().table("curves").unwrap().eq(col::SET, "a").unwrap();
         assert_eq!(
-            t.xy("gamma", "k").unwrap(),
+            t.xy(col::GAMMA, col::STIFFNESS).unwrap(),
             (vec![0.1, 0.2], vec![1.0, 2.0])
         );
         let e = t
-            .eq("set", "b")
+            .eq(col::SET, "b")
             .unwrap()
             .nonempty()
             .unwrap_err()
