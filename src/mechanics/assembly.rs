@@ -296,13 +296,13 @@ impl FiberProblem<'_> {
                 let b = &tr[o * (D + 1)..(o + 1) * (D + 1)];
                 let t1: [f64; D] = a[..D].try_into().unwrap();
                 let t2: [f64; D] = b[..D].try_into().unwrap();
-                let k = kappa * self.hinge_inv_l[h];
+                let kappa_per_l = kappa * self.hinge_inv_l[h];
                 hinge(
                     i,
                     o,
                     &match curvature {
-                        Curvature::Exact => bend_hessian(&t1, a[D], &t2, b[D], k),
-                        Curvature::Convex => bend_hessian_convex(&t1, a[D], &t2, b[D], k),
+                        Curvature::Exact => bend_hessian(&t1, a[D], &t2, b[D], kappa_per_l),
+                        Curvature::Convex => bend_hessian_convex(&t1, a[D], &t2, b[D], kappa_per_l),
                     },
                 );
             }

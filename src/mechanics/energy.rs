@@ -90,14 +90,21 @@ pub struct Bend<const D: usize> {
     pub force_out: [f64; D],
 }
 
-/// Bending term with stiffness `k` = κ/l for tangents t1, t2 of inverse lengths q1, q2.
+/// Bending term with stiffness `kappa_per_l` = κ/l_j (l_j = (ℓ_in + ℓ_out)/2, docs/model.md) for
+/// tangents t1, t2 of inverse lengths q1, q2.
 #[inline(always)]
-pub fn bend<const D: usize>(t1: &[f64; D], q1: f64, t2: &[f64; D], q2: f64, k: f64) -> Bend<D> {
+pub fn bend<const D: usize>(
+    t1: &[f64; D],
+    q1: f64,
+    t2: &[f64; D],
+    q2: f64,
+    kappa_per_l: f64,
+) -> Bend<D> {
     let c = dot(t1, t2);
     let mut diff2 = 0.0;
     let mut f1 = [0.0; D];
     let mut f2 = [0.0; D];
-    let (k1, k2) = (-k * q1, -k * q2);
+    let (k1, k2) = (-kappa_per_l * q1, -kappa_per_l * q2);
     for i in 0..D {
         let dt = t2[i] - t1[i];
         diff2 += dt * dt;
@@ -105,7 +112,7 @@ pub fn bend<const D: usize>(t1: &[f64; D], q1: f64, t2: &[f64; D], q2: f64, k: f
         f2[i] = k2 * (t1[i] - c * t2[i]);
     }
     Bend {
-        energy: 0.5 * k * diff2,
+        energy: 0.5 * kappa_per_l * diff2,
         force_in: f1,
         force_out: f2,
     }
@@ -118,13 +125,17 @@ pub fn bend_hessian<const D: usize>(
     q1: f64,
     t2: &[f64; D],
     q2: f64,
-    k: f64,
+    kappa_per_l: f64,
 ) -> [Block<D>; 3] {
     let c = dot(t1, t2);
     let mut h11 = [[0.0; D]; D];
     let mut h12 = [[0.0; D]; D];
     let mut h22 = [[0.0; D]; D];
-    let (s11, s22, s12) = (-k * q1 * q1, -k * q2 * q2, -k * q1 * q2);
+    let (s11, s22, s12) = (
+        -kappa_per_l * q1 * q1,
+        -kappa_per_l * q2 * q2,
+        -kappa_per_l * q1 * q2,
+    );
     for i in 0..D {
         for j in 0..D {
             let id = (i == j) as u8 as f64;
