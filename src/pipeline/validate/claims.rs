@@ -1,0 +1,146 @@
+//! The `[profile.<p>.claims]` section: CI tolerances and the claim families (the claim ids and
+//! the mode each needs come from the stages, `ClaimRules`).
+
+use super::*;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use toml::Spanned;
+
+impl At<'_> {
+    /// `[profile.<name>.claims.families]`, checked: each key a single-family claim id, each
+    /// value "set" (linear-response claims) or "set/protocol" with the mode the claim needs;
+    /// and `[profile.<name>.claims] needs = [{ network, linear = [κ̃, …] }, …]`. Read by a second,
+    /// narrow parse of the file so that every entry keeps its span.
+    pub(super) fn claim_families(
+        &self,
+        name: &str,
+        nets: &BTreeMap<String, Network>,
+        protos: &BTreeMap<String, Protocol>,
+    ) -> R<(BTreeMap<String, ClaimFamily>, Vec<Need>)> {
+        #[derive(Deserialize)]
+        struct File {
+            #[serde(default)]
+            profile: BTreeMap<String, Profile>,
+        }
+        #[derive(Deserialize)]
+        struct Profile {
+            claims: Option<Claims>,
+        }
+        #[derive(Deserialize)]
+        struct Claims {
+            #[serde(default)]
+            families: BTreeMap<String, Spanned<String>>,
+            needs: Option<Spanned<Vec<Spanned<RawNeed>>>>,
+        }
+        let pre = format!("profile.{name}.claims.families");
+        let mut file: File = toml::from_str(self.src).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            self.err(
+                span.clone(),
+                pre.clone(),
+                format!(
+                    "{}; allowed: claim id = \"set\" or \"set/protocol\"",
+                    e.message().trim()
+                ),
+            )
+        })?;
+        let Some(claims) = file.profile.remove(name).and_then(|p| p.claims) else {
+            return Ok((BTreeMap::new(), Vec::new()));
+        };
+        let needs = match claims.needs {
+            None => Vec::new(),
+            Some(n) => {
+                let key = format!("profile.{name}.claims.needs");
+                for need in n.get_ref() {
+                    let r = need.get_ref();
+                    if r.linear.is_none() || r.protocol.is_some() || r.view.is_some() {
+                        return Err(self.err(
+                            need.span(),
+                            key,
+                            "the claims task needs linear responses only: { network = \"…\", linear = [κ̃, …] }".into(),
+                        ));
+                    }
+                }
+                let raw = RawFigure {
+                    stem: None,
+                    needs: n,
+                    plot: None,
+                    global: None,
+                    collapse: None,
+                };
+                let pre = format!("profile.{name}.claims");
+                self.figure(
+                    &pre,
+                    "claims",
+                    &Spanned::new(0..0, raw),
+                    nets,
+                    protos,
+                    false,
+                )?
+                .needs
+            }
+        };
+        let fams = &claims.families;
+        let mut out = BTreeMap::new();
+        for (id, v) in fams {
+            let key = format!("{pre}.{id}");
+            let err = |m: String| Err(self.err(v.span(), key.clone(), m));
+            let Some(kind) = (self.rules.family)(id) else {
+                let single: Vec<&str> = (self.rules.ids)()
+                    .into_iter()
+                    .filter(|c| (self.rules.family)(c).is_some())
+                    .collect();
+                return err(format!(
+                    "not a single-family claim id; allowed: {}",
+                    single.join(", ")
+                ));
+            };
+            let (net, protocol) = match v.get_ref().split_once('/') {
+                Some((n, p)) => (n, Some(p)),
+                None => (v.get_ref().as_str(), None),
+            };
+            if !nets.contains_key(net) {
+                return err(format!(
+                    "undefined network `{net}`; defined: {}",
+                    names(nets)
+                ));
+            }
+            match (kind, protocol) {
+                (None, None) => {}
+                (None, Some(_)) => {
+                    return err(format!(
+                        "`{id}` is measured on linear responses: give a network set, not set/protocol"
+                    ));
+                }
+                (Some(_), None) => {
+                    return err(format!(
+                        "`{id}` is measured on sweeps: give \"set/protocol\""
+                    ));
+                }
+                (Some(mode), Some(p)) => match protos.get(p) {
+                    None => {
+                        return err(format!(
+                            "undefined protocol `{p}`; defined: {}",
+                            names(protos)
+                        ));
+                    }
+                    Some(pr) if pr.mode != mode => {
+                        return err(format!(
+                            "protocol `{p}` has mode {}; `{id}` needs a {mode}-mode protocol",
+                            pr.mode.as_str()
+                        ));
+                    }
+                    Some(_) => {}
+                },
+            }
+            out.insert(
+                id.clone(),
+                ClaimFamily {
+                    network: net.to_string(),
+                    protocol: protocol.map(str::to_string),
+                },
+            );
+        }
+        Ok((out, needs))
+    }
+}
