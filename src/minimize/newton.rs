@@ -22,7 +22,7 @@ use super::{Criterion, Minimizer, Problem, Report, Status, saddle};
 use crate::linalg::{
     CholeskyError, FactorOptions, SparseCholesky, mean_abs_diag, sym_upper_mul_sub,
 };
-use faer::sparse::SparseColMatRef;
+use faer::sparse::{SparseColMat, SparseColMatRef};
 
 /// Newton–LM minimizer; keeps the symbolic factorization between calls on one pattern.
 #[derive(Default)]
@@ -224,7 +224,11 @@ impl Minimizer for Newton {
             start: LAMBDA_START_REL,
         };
         let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
-        let (mut trial, mut g_trial, mut step) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut work = Work {
+            trial: vec![0.0; n],
+            g_trial: vec![0.0; n],
+            step: vec![0.0; n],
+        };
         let (mut last_convex, mut escapes) = (false, 0usize);
         loop {
             let gn = norm(&g);
@@ -236,33 +240,13 @@ impl Minimizer for Newton {
             }
             if rep.residual <= c.tol {
                 // A state reached by convex steps may be a saddle: escape it (saddle.rs).
-                let Some(dir) = last_convex
-                    .then(|| self.saddle_direction(p, x, &g))
-                    .flatten()
-                else {
-                    rep.status = Status::Converged;
-                    return rep;
-                };
-                rep.hessian_evals += 2;
-                rep.linear_solves += 1;
-                last_convex = false;
-                escapes += 1;
-                if escapes > MAX_ESCAPES {
-                    rep.status = Status::Stalled;
-                    return rep;
-                }
-                let d = (dir.0.as_slice(), dir.1);
-                match saddle::descend(p, x, &mut g, e, d, ROUNDING_REL, &mut rep.grad_evals) {
+                match self.escape_saddle(p, x, &mut g, e, last_convex, &mut escapes, &mut rep) {
                     Some(et) => {
                         e = et;
+                        last_convex = false;
                         continue;
                     }
-                    // Curvature too weak to lower E beyond rounding: a minimum to within
-                    // what the arithmetic resolves.
-                    None => {
-                        rep.status = Status::Converged;
-                        return rep;
-                    }
+                    None => return rep,
                 }
             }
             // Progress is a 10% lower residual or a lower energy beyond rounding.
@@ -279,83 +263,182 @@ impl Minimizer for Newton {
                 return rep;
             }
             rep.iterations += 1;
-            let h = p.hessian(x);
-            rep.hessian_evals += 1;
-            let scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
-            // The problem's convex stand-in, once the Hessian proves indefinite.
-            let mut convex = None;
-            let mut accepted = false;
-            while !accepted {
-                // Raise λ until H + λI factorizes (H: the Hessian or, once that fails, its
-                // convex stand-in).
-                loop {
-                    if damp.lambda > LAMBDA_MAX_REL {
-                        rep.status = Status::Stalled;
-                        return rep;
-                    }
-                    let m = convex.as_ref().unwrap_or(&h);
-                    match self.factorize(m.as_ref(), damp.lambda * scale) {
-                        Ok(()) => break,
-                        Err(CholeskyError::NotPositiveDefinite { .. }) => {
-                            if convex.is_none()
-                                && let Some(c) = p.convex_hessian(x)
-                            {
-                                convex = Some(c);
-                                rep.hessian_evals += 1;
-                            } else {
-                                damp.raise();
-                            }
-                        }
-                        Err(_) => {
-                            rep.status = Status::Stalled;
-                            return rep;
-                        }
-                    }
+            match self.damped_step(p, x, &mut g, e, gn, &mut damp, &mut work, &mut rep) {
+                Ok((et, convex)) => {
+                    e = et;
+                    last_convex = convex;
                 }
-                if convex.is_none() && self.certified(rep.residual, damp.lambda) {
-                    rep.status = Status::Converged;
+                Err(status) => {
+                    rep.status = status;
                     return rep;
                 }
-                let m = convex.as_ref().unwrap_or(&h);
-                self.solve_refined(m.as_ref(), damp.lambda * scale, &g, &mut step);
-                rep.linear_solves += 1;
-                let slope: f64 = step.iter().zip(&g).map(|(s, gi)| s * gi).sum();
-                let p_sq: f64 = step.iter().map(|s| s * s).sum();
-                damp.start = self.restart_value(slope, p_sq, damp.lambda, scale);
-                // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
-                let predicted = 0.5 * (damp.lambda * scale * p_sq - slope);
-                let mut alpha = 1.0;
-                for _ in 0..MAX_HALVINGS {
-                    trial
-                        .iter_mut()
-                        .zip(x.iter())
-                        .zip(&step)
-                        .for_each(|((t, xi), s)| *t = xi + alpha * s);
-                    let et = p.energy_gradient(&trial, &mut g_trial);
-                    rep.grad_evals += 1;
-                    let armijo = et <= e + ARMIJO * alpha * slope;
-                    let flat = et - e <= ROUNDING_REL * e.abs() && norm(&g_trial) < gn;
-                    if et.is_finite() && (armijo || flat) {
-                        if alpha == 1.0 {
-                            damp.full_step((e - et) / predicted);
-                        } else {
-                            damp.raise();
-                        }
-                        x.copy_from_slice(&trial);
-                        std::mem::swap(&mut g, &mut g_trial);
-                        e = et;
-                        accepted = true;
-                        break;
-                    }
-                    alpha *= 0.5;
-                }
-                if !accepted {
-                    damp.raise();
-                }
             }
-            last_convex = convex.is_some();
         }
     }
+}
+
+/// The trial state, its gradient and the Newton step: buffers reused across iterations.
+struct Work {
+    trial: Vec<f64>,
+    g_trial: Vec<f64>,
+    step: Vec<f64>,
+}
+
+impl Newton {
+    /// At a state with residual ≤ tol: the energy after a saddle escape, or None with the run's
+    /// final status in `rep` (converged, or stalled after `MAX_ESCAPES`). Only a state reached
+    /// by convex steps (`last_convex`) is tested for being a saddle.
+    #[allow(clippy::too_many_arguments)]
+    fn escape_saddle(
+        &mut self,
+        p: &dyn Problem,
+        x: &mut [f64],
+        g: &mut [f64],
+        e: f64,
+        last_convex: bool,
+        escapes: &mut usize,
+        rep: &mut Report,
+    ) -> Option<f64> {
+        let Some(dir) = last_convex
+            .then(|| self.saddle_direction(p, x, g))
+            .flatten()
+        else {
+            rep.status = Status::Converged;
+            return None;
+        };
+        rep.hessian_evals += 2;
+        rep.linear_solves += 1;
+        *escapes += 1;
+        if *escapes > MAX_ESCAPES {
+            rep.status = Status::Stalled;
+            return None;
+        }
+        let d = (dir.0.as_slice(), dir.1);
+        let descended = saddle::descend(p, x, g, e, d, ROUNDING_REL, &mut rep.grad_evals);
+        if descended.is_none() {
+            // Curvature too weak to lower E beyond rounding: a minimum to within what the
+            // arithmetic resolves.
+            rep.status = Status::Converged;
+        }
+        descended
+    }
+
+    /// One Levenberg–Marquardt-damped Newton iteration from (x, g, e): the new energy and
+    /// whether the accepted step used the convex stand-in, or the status that ends the run
+    /// (stalled; converged by the certified stop).
+    #[allow(clippy::too_many_arguments)]
+    fn damped_step(
+        &mut self,
+        p: &dyn Problem,
+        x: &mut [f64],
+        g: &mut Vec<f64>,
+        e: f64,
+        gn: f64,
+        damp: &mut Damping,
+        w: &mut Work,
+        rep: &mut Report,
+    ) -> Result<(f64, bool), Status> {
+        let h = p.hessian(x);
+        rep.hessian_evals += 1;
+        let scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
+        // The problem's convex stand-in, once the Hessian proves indefinite.
+        let mut convex = None;
+        loop {
+            self.factorize_damped(p, x, &h, &mut convex, scale, damp, rep)?;
+            if convex.is_none() && self.certified(rep.residual, damp.lambda) {
+                return Err(Status::Converged);
+            }
+            let m = convex.as_ref().unwrap_or(&h);
+            self.solve_refined(m.as_ref(), damp.lambda * scale, g, &mut w.step);
+            rep.linear_solves += 1;
+            let slope: f64 = w.step.iter().zip(g.iter()).map(|(s, gi)| s * gi).sum();
+            let p_sq: f64 = w.step.iter().map(|s| s * s).sum();
+            damp.start = self.restart_value(slope, p_sq, damp.lambda, scale);
+            // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
+            let predicted = 0.5 * (damp.lambda * scale * p_sq - slope);
+            if let Some(et) = line_search(p, x, g, e, gn, slope, predicted, damp, w, rep) {
+                return Ok((et, convex.is_some()));
+            }
+            damp.raise();
+        }
+    }
+
+    /// Raises λ until H + λI factorizes (H: the Hessian or, once that fails, its convex
+    /// stand-in, which is then kept in `convex`).
+    #[allow(clippy::too_many_arguments)]
+    fn factorize_damped(
+        &mut self,
+        p: &dyn Problem,
+        x: &[f64],
+        h: &SparseColMat<usize, f64>,
+        convex: &mut Option<SparseColMat<usize, f64>>,
+        scale: f64,
+        damp: &mut Damping,
+        rep: &mut Report,
+    ) -> Result<(), Status> {
+        loop {
+            if damp.lambda > LAMBDA_MAX_REL {
+                return Err(Status::Stalled);
+            }
+            let m = convex.as_ref().unwrap_or(h);
+            match self.factorize(m.as_ref(), damp.lambda * scale) {
+                Ok(()) => return Ok(()),
+                Err(CholeskyError::NotPositiveDefinite { .. }) => {
+                    if convex.is_none()
+                        && let Some(c) = p.convex_hessian(x)
+                    {
+                        *convex = Some(c);
+                        rep.hessian_evals += 1;
+                    } else {
+                        damp.raise();
+                    }
+                }
+                Err(_) => return Err(Status::Stalled),
+            }
+        }
+    }
+}
+
+/// Backtracking from the full step (Armijo, or flat within rounding with a smaller gradient):
+/// on acceptance x, g move to the trial state, λ follows the step (Nielsen after a full step,
+/// raised after a shortened one) and the new energy is returned.
+#[allow(clippy::too_many_arguments)]
+fn line_search(
+    p: &dyn Problem,
+    x: &mut [f64],
+    g: &mut Vec<f64>,
+    e: f64,
+    gn: f64,
+    slope: f64,
+    predicted: f64,
+    damp: &mut Damping,
+    w: &mut Work,
+    rep: &mut Report,
+) -> Option<f64> {
+    let mut alpha = 1.0;
+    for _ in 0..MAX_HALVINGS {
+        w.trial
+            .iter_mut()
+            .zip(x.iter())
+            .zip(&w.step)
+            .for_each(|((t, xi), s)| *t = xi + alpha * s);
+        let et = p.energy_gradient(&w.trial, &mut w.g_trial);
+        rep.grad_evals += 1;
+        let armijo = et <= e + ARMIJO * alpha * slope;
+        let flat = et - e <= ROUNDING_REL * e.abs() && norm(&w.g_trial) < gn;
+        if et.is_finite() && (armijo || flat) {
+            if alpha == 1.0 {
+                damp.full_step((e - et) / predicted);
+            } else {
+                damp.raise();
+            }
+            x.copy_from_slice(&w.trial);
+            std::mem::swap(g, &mut w.g_trial);
+            return Some(et);
+        }
+        alpha *= 0.5;
+    }
+    None
 }
 
 #[cfg(test)]
