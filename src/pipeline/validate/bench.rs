@@ -2,7 +2,6 @@
 
 use super::*;
 use std::collections::BTreeMap;
-use toml::Spanned;
 
 /// The setting grid of a bench: solvers × tols × per_decade × refine, and the reference.
 struct Ladder {
@@ -25,19 +24,9 @@ impl At<'_> {
             .networks
             .get_ref()
             .iter()
-            .map(|n| self.bench_network(n, format!("{pre}.networks"), nets))
+            .map(|n| self.defined(n, format!("{pre}.networks"), "network", nets))
             .collect::<R<Vec<_>>>()?;
-        if !protos.contains_key(b.protocol.get_ref()) {
-            return Err(self.err(
-                b.protocol.span(),
-                format!("{pre}.protocol"),
-                format!(
-                    "undefined protocol `{}`; defined: {}",
-                    b.protocol.get_ref(),
-                    names(protos)
-                ),
-            ));
-        }
+        let protocol = self.defined(&b.protocol, format!("{pre}.protocol"), "protocol", protos)?;
         let kappa_tilde = self.kappa_tilde_list(&b.kappa_tilde, &format!("{pre}.kappa_tilde"))?;
         let ladder = self.bench_ladder(pre, b)?;
         let default = self.bench_default(pre, b, &ladder)?;
@@ -54,7 +43,7 @@ impl At<'_> {
         Ok(Bench {
             skip,
             networks,
-            protocol: b.protocol.get_ref().clone(),
+            protocol,
             kappa_tilde,
             solvers,
             tols,
@@ -68,28 +57,6 @@ impl At<'_> {
             max_cost_ratio,
             scaling,
         })
-    }
-
-    /// A bench network: one of `nets`.
-    fn bench_network(
-        &self,
-        n: &Spanned<String>,
-        key: String,
-        nets: &BTreeMap<String, Network>,
-    ) -> R<String> {
-        if nets.contains_key(n.get_ref()) {
-            Ok(n.get_ref().clone())
-        } else {
-            Err(self.err(
-                n.span(),
-                key,
-                format!(
-                    "undefined network `{}`; defined: {}",
-                    n.get_ref(),
-                    names(nets)
-                ),
-            ))
-        }
     }
 
     /// tols, per_decade, solvers, the reference (the tightest tol on a grid every per_decade
@@ -212,7 +179,7 @@ impl At<'_> {
         for (i, s) in b.scaling.iter().enumerate() {
             let key = format!("{pre}.scaling[{i}]");
             let s = s.get_ref();
-            let network = self.bench_network(&s.network, format!("{key}.network"), nets)?;
+            let network = self.defined(&s.network, format!("{key}.network"), "network", nets)?;
             let sizes = self.list(
                 &s.sizes,
                 &format!("{key}.sizes"),
@@ -253,7 +220,7 @@ impl At<'_> {
         for (i, s) in b.skip.iter().enumerate() {
             let key = format!("{pre}.skip[{i}]");
             let s = s.get_ref();
-            let net = self.bench_network(&s.network, format!("{key}.network"), nets)?;
+            let net = self.defined(&s.network, format!("{key}.network"), "network", nets)?;
             if !networks.contains(&net) {
                 return Err(self.err(
                     s.network.span(),

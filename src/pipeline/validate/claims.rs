@@ -100,10 +100,7 @@ impl At<'_> {
                 None => (v.get_ref().as_str(), None),
             };
             if !nets.contains_key(net) {
-                return err(format!(
-                    "undefined network `{net}`; defined: {}",
-                    names(nets)
-                ));
+                return err(undefined("network", net, nets));
             }
             match (kind, protocol) {
                 (None, None) => {}
@@ -119,10 +116,7 @@ impl At<'_> {
                 }
                 (Some(mode), Some(p)) => match protos.get(p) {
                     None => {
-                        return err(format!(
-                            "undefined protocol `{p}`; defined: {}",
-                            names(protos)
-                        ));
+                        return err(undefined("protocol", p, protos));
                     }
                     Some(pr) if pr.mode != mode => {
                         return err(format!(

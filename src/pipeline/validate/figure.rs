@@ -82,14 +82,7 @@ impl At<'_> {
                     "each need names a network (or is { bench = true })".into(),
                 ));
             };
-            let net = network.get_ref();
-            if !nets.contains_key(net) {
-                return Err(self.err(
-                    network.span(),
-                    format!("{key}.network"),
-                    format!("undefined network `{net}`; defined: {}", names(nets)),
-                ));
-            }
+            let net = &self.defined(network, format!("{key}.network"), "network", nets)?;
             needs.push(match (&r.protocol, &r.linear) {
                 (None, None) if r.view.is_some() => {
                     let v = r.view.as_ref().expect("checked");
@@ -100,10 +93,8 @@ impl At<'_> {
                     return Err(self.err(n.span(), key.clone(), "each need has exactly one of protocol = \"…\" | linear = [κ̃, …] | view = γ".into()));
                 }
                 (Some(p), None) => {
-                    if !protos.contains_key(p.get_ref()) {
-                        return Err(self.err(p.span(), format!("{key}.protocol"), format!("undefined protocol `{}`; defined: {}", p.get_ref(), names(protos))));
-                    }
-                    Need::Sweep { network: net.clone(), protocol: p.get_ref().clone() }
+                    let protocol = self.defined(p, format!("{key}.protocol"), "protocol", protos)?;
+                    Need::Sweep { network: net.clone(), protocol }
                 }
                 (None, Some(l)) => {
                     if l.get_ref().is_empty() {

@@ -226,6 +226,21 @@ impl At<'_> {
     }
 
     /// A non-empty list whose every entry satisfies `ok`.
+    /// `name` at `key`, which must be one of the `defined` `what`s (network | protocol).
+    fn defined<T>(
+        &self,
+        name: &Spanned<String>,
+        key: String,
+        what: &str,
+        defined: &BTreeMap<String, T>,
+    ) -> R<String> {
+        if defined.contains_key(name.get_ref()) {
+            Ok(name.get_ref().clone())
+        } else {
+            Err(self.err(name.span(), key, undefined(what, name.get_ref(), defined)))
+        }
+    }
+
     /// κ̃ (Eq. 2) at `key`: finite and ≥ 0, or > 0 where κ = 0 has no meaning (the linear
     /// modulus G = 0 of a floppy network). The one check of κ̃: downstream, κ̃ is trusted.
     fn kappa_tilde(&self, v: &Spanned<f64>, key: &str, range: KappaTilde) -> R<f64> {
@@ -281,6 +296,11 @@ impl At<'_> {
             .map(|x| self.check(x, key, &ok, allowed))
             .collect()
     }
+}
+
+/// "undefined `what` `name`; defined: …".
+fn undefined<T>(what: &str, name: &str, defined: &BTreeMap<String, T>) -> String {
+    format!("undefined {what} `{name}`; defined: {}", names(defined))
 }
 
 fn names<T>(m: &BTreeMap<String, T>) -> String {
