@@ -6,6 +6,24 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use toml::Spanned;
 
+#[derive(Deserialize)]
+struct File {
+    #[serde(default)]
+    profile: BTreeMap<String, Profile>,
+}
+
+#[derive(Deserialize)]
+struct Profile {
+    claims: Option<Claims>,
+}
+
+#[derive(Deserialize)]
+struct Claims {
+    #[serde(default)]
+    families: BTreeMap<String, Spanned<String>>,
+    needs: Option<Spanned<Vec<Spanned<RawNeed>>>>,
+}
+
 impl At<'_> {
     /// `[profile.<name>.claims.families]`, checked: each key a single-family claim id, each
     /// value "set" (linear-response claims) or "set/protocol" with the mode the claim needs;
@@ -17,21 +35,6 @@ impl At<'_> {
         nets: &BTreeMap<String, Network>,
         protos: &BTreeMap<String, Protocol>,
     ) -> R<(BTreeMap<String, ClaimFamily>, Vec<Need>)> {
-        #[derive(Deserialize)]
-        struct File {
-            #[serde(default)]
-            profile: BTreeMap<String, Profile>,
-        }
-        #[derive(Deserialize)]
-        struct Profile {
-            claims: Option<Claims>,
-        }
-        #[derive(Deserialize)]
-        struct Claims {
-            #[serde(default)]
-            families: BTreeMap<String, Spanned<String>>,
-            needs: Option<Spanned<Vec<Spanned<RawNeed>>>>,
-        }
         let pre = format!("profile.{name}.claims.families");
         let mut file: File = toml::from_str(self.src).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
@@ -49,92 +52,108 @@ impl At<'_> {
         };
         let needs = match claims.needs {
             None => Vec::new(),
-            Some(n) => {
-                let key = format!("profile.{name}.claims.needs");
-                for need in n.get_ref() {
-                    let r = need.get_ref();
-                    if r.linear.is_none() || r.protocol.is_some() || r.view.is_some() {
-                        return Err(self.err(
-                            need.span(),
-                            key,
-                            "the claims task needs linear responses only: { network = \"…\", linear = [κ̃, …] }".into(),
-                        ));
-                    }
-                }
-                let raw = RawFigure {
-                    stem: None,
-                    needs: n,
-                    plot: None,
-                    global: None,
-                    collapse: None,
-                };
-                let pre = format!("profile.{name}.claims");
-                self.figure(
-                    &pre,
-                    "claims",
-                    &Spanned::new(0..0, raw),
-                    nets,
-                    protos,
-                    false,
-                )?
-                .needs
-            }
+            Some(n) => self.claim_needs(name, n, nets, protos)?,
         };
-        let fams = &claims.families;
         let mut out = BTreeMap::new();
-        for (id, v) in fams {
-            let key = format!("{pre}.{id}");
-            let err = |m: String| Err(self.err(v.span(), key.clone(), m));
-            let Some(kind) = (self.rules.family)(id) else {
-                let single: Vec<&str> = (self.rules.ids)()
-                    .into_iter()
-                    .filter(|c| (self.rules.family)(c).is_some())
-                    .collect();
-                return err(format!(
-                    "not a single-family claim id; allowed: {}",
-                    single.join(", ")
-                ));
-            };
-            let (net, protocol) = match v.get_ref().split_once('/') {
-                Some((n, p)) => (n, Some(p)),
-                None => (v.get_ref().as_str(), None),
-            };
-            if !nets.contains_key(net) {
-                return err(undefined("network", net, nets));
-            }
-            match (kind, protocol) {
-                (None, None) => {}
-                (None, Some(_)) => {
-                    return err(format!(
-                        "`{id}` is measured on linear responses: give a network set, not set/protocol"
-                    ));
-                }
-                (Some(_), None) => {
-                    return err(format!(
-                        "`{id}` is measured on sweeps: give \"set/protocol\""
-                    ));
-                }
-                (Some(mode), Some(p)) => match protos.get(p) {
-                    None => {
-                        return err(undefined("protocol", p, protos));
-                    }
-                    Some(pr) if pr.mode != mode => {
-                        return err(format!(
-                            "protocol `{p}` has mode {}; `{id}` needs a {mode}-mode protocol",
-                            pr.mode.as_str()
-                        ));
-                    }
-                    Some(_) => {}
-                },
-            }
-            out.insert(
-                id.clone(),
-                ClaimFamily {
-                    network: net.to_string(),
-                    protocol: protocol.map(str::to_string),
-                },
-            );
+        for (id, v) in &claims.families {
+            let family = self.claim_family(&format!("{pre}.{id}"), id, v, nets, protos)?;
+            out.insert(id.clone(), family);
         }
         Ok((out, needs))
+    }
+
+    /// The claims task's own needs: linear responses only, checked as a figure's needs.
+    fn claim_needs(
+        &self,
+        name: &str,
+        n: Spanned<Vec<Spanned<RawNeed>>>,
+        nets: &BTreeMap<String, Network>,
+        protos: &BTreeMap<String, Protocol>,
+    ) -> R<Vec<Need>> {
+        let key = format!("profile.{name}.claims.needs");
+        for need in n.get_ref() {
+            let r = need.get_ref();
+            if r.linear.is_none() || r.protocol.is_some() || r.view.is_some() {
+                return Err(self.err(
+                    need.span(),
+                    key,
+                    "the claims task needs linear responses only: { network = \"…\", linear = [κ̃, …] }".into(),
+                ));
+            }
+        }
+        let raw = RawFigure {
+            stem: None,
+            needs: n,
+            plot: None,
+            global: None,
+            collapse: None,
+        };
+        let pre = format!("profile.{name}.claims");
+        Ok(self
+            .figure(
+                &pre,
+                "claims",
+                &Spanned::new(0..0, raw),
+                nets,
+                protos,
+                false,
+            )?
+            .needs)
+    }
+
+    /// One `claim id = "set"` or `"set/protocol"` entry at `key`.
+    fn claim_family(
+        &self,
+        key: &str,
+        id: &str,
+        v: &Spanned<String>,
+        nets: &BTreeMap<String, Network>,
+        protos: &BTreeMap<String, Protocol>,
+    ) -> R<ClaimFamily> {
+        let err = |m: String| Err(self.err(v.span(), key.to_string(), m));
+        let Some(kind) = (self.rules.family)(id) else {
+            let single: Vec<&str> = (self.rules.ids)()
+                .into_iter()
+                .filter(|c| (self.rules.family)(c).is_some())
+                .collect();
+            return err(format!(
+                "not a single-family claim id; allowed: {}",
+                single.join(", ")
+            ));
+        };
+        let (net, protocol) = match v.get_ref().split_once('/') {
+            Some((n, p)) => (n, Some(p)),
+            None => (v.get_ref().as_str(), None),
+        };
+        if !nets.contains_key(net) {
+            return err(undefined("network", net, nets));
+        }
+        match (kind, protocol) {
+            (None, None) => {}
+            (None, Some(_)) => {
+                return err(format!(
+                    "`{id}` is measured on linear responses: give a network set, not set/protocol"
+                ));
+            }
+            (Some(_), None) => {
+                return err(format!(
+                    "`{id}` is measured on sweeps: give \"set/protocol\""
+                ));
+            }
+            (Some(mode), Some(p)) => match protos.get(p) {
+                None => return err(undefined("protocol", p, protos)),
+                Some(pr) if pr.mode != mode => {
+                    return err(format!(
+                        "protocol `{p}` has mode {}; `{id}` needs a {mode}-mode protocol",
+                        pr.mode.as_str()
+                    ));
+                }
+                Some(_) => {}
+            },
+        }
+        Ok(ClaimFamily {
+            network: net.to_string(),
+            protocol: protocol.map(str::to_string),
+        })
     }
 }
