@@ -7,6 +7,10 @@ use rand_chacha::ChaCha8Rng;
 
 use super::error::AnalysisError;
 
+/// An error over realizations (a standard error, a bootstrap, a percentile interval) is
+/// reported only from at least this many independent realizations; below, none.
+pub const MIN_REALIZATIONS_FOR_ERROR: usize = 5;
+
 /// A statistic with its bootstrap uncertainty.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimate {

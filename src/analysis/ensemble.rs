@@ -8,6 +8,7 @@
 
 use std::collections::BTreeMap;
 
+use super::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
 use super::error::{AnalysisError, same_len};
 use super::exponents::bend_fraction;
 
@@ -296,14 +297,22 @@ pub fn ensemble_curve(series: &[Series]) -> Result<Vec<CurvePoint>, AnalysisErro
         .collect())
 }
 
-/// The ensemble point of the realizations' states at one strain; NaN values unless `resolved`.
+/// The ensemble point of the realizations' states at one strain; NaN values unless `resolved`,
+/// NaN standard errors below `MIN_REALIZATIONS_FOR_ERROR` realizations.
 fn point(gamma: f64, inserted: bool, got: &[Sample], resolved: bool) -> CurvePoint {
     let stat = |q: usize| -> (f64, f64) {
-        if resolved {
-            mean_sem(&got.iter().map(|x| x[q]).collect::<Vec<f64>>())
-        } else {
-            (f64::NAN, f64::NAN)
+        if !resolved {
+            return (f64::NAN, f64::NAN);
         }
+        let (mean, sem) = mean_sem(&got.iter().map(|x| x[q]).collect::<Vec<f64>>());
+        (
+            mean,
+            if got.len() >= MIN_REALIZATIONS_FOR_ERROR {
+                sem
+            } else {
+                f64::NAN
+            },
+        )
     };
     let [
         (sigma, sigma_sem),
@@ -384,8 +393,16 @@ mod tests {
         let p = &c[2];
         assert_eq!(p.n, 3);
         // realization 2 has no −γ sweep, so its odd part (here 0) stays; the mean τ is −γ².
-        assert!((p.tau + 0.03f64.powi(2)).abs() < 1e-15 && p.tau_sem < 1e-15);
+        assert!((p.tau + 0.03f64.powi(2)).abs() < 1e-15);
+        assert!(p.tau_sem.is_nan(), "3 < 5 realizations: no error");
         assert_eq!(p.bend_fraction, Some(1.0));
+        let five: Vec<Series> = (0..5).map(|r| series(r, 1.0, 0.0)).collect();
+        let q = &ensemble_curve(&five).unwrap()[2];
+        assert_eq!(q.n, 5);
+        assert!(
+            q.tau_sem < 1e-15 && q.sigma_sem < 1e-15,
+            "5 realizations: an error"
+        );
         let (m, e) = mean_sem(&[1.0, 2.0, 3.0]);
         assert!((m - 2.0).abs() < 1e-15 && (e - (1.0f64 / 3.0).sqrt()).abs() < 1e-15);
     }
@@ -396,7 +413,7 @@ mod tests {
         let c = ensemble_curve(std::slice::from_ref(&one)).unwrap();
         assert!(
             c.iter()
-                .all(|p| p.n == 1 && p.resolved && p.sigma_sem == 0.0 && p.tau.is_finite())
+                .all(|p| p.n == 1 && p.resolved && p.sigma_sem.is_nan() && p.tau.is_finite())
         );
         let mut other = series(8, 1.0, 0.3);
         other.gamma[4] = 0.07;

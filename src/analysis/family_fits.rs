@@ -11,7 +11,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::analysis::bootstrap::bootstrap;
+use crate::analysis::bootstrap::{MIN_REALIZATIONS_FOR_ERROR, bootstrap};
 use crate::analysis::branches::{Side, crossover_branch, slope_on};
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::exponents::energy_kappa_slopes;
@@ -274,7 +274,7 @@ impl Family {
     ) -> Option<FitRow> {
         let value = stat(&self.ensemble).filter(|v| v.is_finite())?;
         let n = self.by_realization.len();
-        let boot = (n >= 2 && s.resamples >= 2)
+        let boot = (n >= MIN_REALIZATIONS_FOR_ERROR && s.resamples >= 2)
             .then(|| bootstrap(n, s.resamples, s.seed, |idx| stat(&self.averaged(idx))).ok())
             .flatten();
         Some(match boot {
@@ -293,7 +293,9 @@ impl Family {
                 scope,
                 value,
                 n,
-                &format!("{method}; error not estimated ({n} realization(s))"),
+                &format!(
+                    "{method}; error not estimated ({n} < {MIN_REALIZATIONS_FOR_ERROR} realizations)"
+                ),
             ),
         })
     }
@@ -426,17 +428,21 @@ mod tests {
 
     /// A family with G(κ̃) given per κ̃ (ensemble and two identical realizations).
     fn family(g: impl Fn(f64) -> f64) -> Vec<ObservableRow> {
+        family_of(g, 2)
+    }
+
+    /// The same with `n` realizations, realization r's G scaled by 1 + r/100.
+    fn family_of(g: impl Fn(f64) -> f64, n: i64) -> Vec<ObservableRow> {
         let kts: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
-        [-1, 0, 1]
-            .iter()
-            .flat_map(|&r| kts.iter().map(move |&kt| (r, kt)).collect::<Vec<_>>())
+        (-1..n)
+            .flat_map(|r| kts.iter().map(move |&kt| (r, kt)).collect::<Vec<_>>())
             .map(|(r, kt)| ObservableRow {
                 set: "a".into(),
                 arch: "triangular".into(),
                 mode: "fixed".into(),
                 realization: r,
                 kappa_tilde: kt,
-                g: Some(g(kt)),
+                g: Some(g(kt) * (1.0 + r.max(0) as f64 / 100.0)),
                 // Eqs. 14–15 on the bend branch (κ̃ ≤ 1e-4 here), flat beyond it.
                 u_b_linear: Some(3.0 * kt.min(1e-4)),
                 u_s_linear: Some(50.0 * kt.min(1e-4).powi(2)),
@@ -471,6 +477,25 @@ mod tests {
         assert!((value(&rows, "u_b_kappa") - 1.0).abs() < 1e-9);
         assert!((value(&rows, "u_s_kappa") - 2.0).abs() < 1e-9);
         let n = rows.iter().find(|r| r.quantity == "u_b_kappa").map(|r| r.n);
-        assert_eq!(n, Some(2), "error over the two realizations");
+        assert_eq!(n, Some(2), "two realizations");
+    }
+
+    #[test]
+    fn errors_only_from_five_realizations() {
+        let s = options();
+        let g = |k: f64| k / (k + 1e-3);
+        let stderr = |rows: &[FitRow]| {
+            rows.iter()
+                .find(|r| r.quantity == "g_kappa_bend")
+                .map(|r| r.stderr)
+                .unwrap()
+        };
+        let four = family_fits(family_of(g, 4), Vec::new(), "fixed", "a/f", &s);
+        assert!(stderr(&four).is_nan(), "4 realizations: no error");
+        let five = family_fits(family_of(g, 5), Vec::new(), "fixed", "a/f", &s);
+        assert!(
+            stderr(&five).is_finite(),
+            "5 realizations: a bootstrap error"
+        );
     }
 }

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::analysis::bootstrap::Estimate;
+use crate::analysis::bootstrap::{Estimate, MIN_REALIZATIONS_FOR_ERROR};
 use crate::analysis::collapse::{
     BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
 };
@@ -125,7 +125,7 @@ fn collapse_fit(
     let boot = (s.resamples >= 2)
         .then(|| bootstrap_collapse(branch, fit_l_r, s.resamples, s.seed).ok())
         .flatten()
-        .filter(|(z, _)| z.n_groups >= 2);
+        .filter(|(z, _)| z.n_groups >= MIN_REALIZATIONS_FOR_ERROR);
     let mut out = Vec::new();
     match boot {
         Some((z, l)) => {
@@ -145,7 +145,9 @@ fn collapse_fit(
             }
         }
         None => {
-            let method = format!("{method}; error not estimated");
+            let method = format!(
+                "{method}; error not estimated (it needs >= {MIN_REALIZATIONS_FOR_ERROR} realizations and a bootstrap)"
+            );
             out.push(plain(zeta_q, arch, f.zeta, f.n, &method));
             if fit_l_r {
                 out.push(plain("l_r", arch, f.l_r, f.n, &method));

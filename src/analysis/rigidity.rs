@@ -22,14 +22,13 @@ use anyhow::{Context, Result};
 use polars::prelude::{DataFrame, DataType};
 use thiserror::Error;
 
+use super::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
 use super::error::AnalysisError;
 
 /// K ≥ RIGID_FRACTION · G_aff is rigid (see the module doc).
 pub const RIGID_FRACTION: f64 = 1e-4;
 /// The largest relative bracket width first_rigid/last_floppy − 1 a γ_c is reported with.
 pub const BRACKET_WIDTH: f64 = 0.02;
-/// Fewer realizations give a median without an error.
-pub const MIN_REALIZATIONS_FOR_ERROR: usize = 5;
 
 /// One recorded step of a κ = 0 sweep: |γ|, K and whether its relaxation and linear response
 /// both succeeded (status `converged`).

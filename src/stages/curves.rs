@@ -17,7 +17,8 @@ impl Stage for Curves {
     }
     fn version(&self) -> u32 {
         // 2: the union of the sweeps' strains, stalled steps kept as unresolved points.
-        2
+        // 3: standard errors only from >= 5 realizations (NaN below)
+        3
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("curves")

@@ -34,7 +34,8 @@ impl Stage for Fit {
     }
     fn version(&self) -> u32 {
         // 2: G(κ̃) branches, σ₀ and energy slopes on the crossover branches of docs/claims.md
-        2
+        // 3: bootstrap errors only from >= 5 realizations
+        3
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits")

@@ -23,7 +23,8 @@ impl Stage for GlobalFit {
         // 4: Eqs. 11 and 13 on the 2D lattices (scope triangular), all architectures beside
         // 5: L_r also in lattice spacings (l_r_ell0)
         // 6: a γ_c pair with an unresolved γ_c is a NaN row giving the reason
-        6
+        // 7: collapse bootstrap errors only from >= 5 realizations
+        7
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
