@@ -472,8 +472,8 @@ fn the_five_stages_recover_the_built_in_physics() {
     let fits = fits_from_frame(&t[fam]).unwrap();
     let gb = fits.iter().find(|f| f.quantity == "g_kappa_bend").unwrap();
     assert!(
-        gb.stderr > 0.0 && gb.ci_low <= gb.ci_high && gb.n == 3,
-        "bootstrap over 3 realizations: {gb:?}"
+        gb.stderr.is_nan() && gb.n == 3 && gb.method.contains("3 < 5 realizations"),
+        "3 realizations give no error bar: {gb:?}"
     );
     assert_eq!(
         names(&t[fam]),
