@@ -105,36 +105,33 @@ fn bend_branch_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
         let [kt, ub, us] = bend_pairs(rows, kmax, |r| r.u_b_linear, |r| r.u_s_linear);
         energy_kappa_slopes(&kt, &ub, &us).ok()
     };
-    let mut rows = Vec::new();
-    rows.extend(fam.estimate(
-        s,
-        "onset_stress_kappa",
-        scope,
-        "slope of ln sigma_0 vs ln kappa_tilde",
-        |r| onset(r).map(|o| o.0.slope),
-    ));
-    rows.extend(fam.estimate(
-        s,
-        "onset_stress_ratio",
-        scope,
-        "median sigma_0/(-tau_0) over kappa_tilde",
-        |r| onset(r).map(|o| o.1),
-    ));
-    rows.extend(fam.estimate(
-        s,
-        "u_b_kappa",
-        scope,
-        "slope of ln U_b vs ln kappa_tilde at the smallest strain",
-        |r| energy(r).map(|e| e.0.slope),
-    ));
-    rows.extend(fam.estimate(
-        s,
-        "u_s_kappa",
-        scope,
-        "slope of ln U_s vs ln kappa_tilde at the smallest strain",
-        |r| energy(r).map(|e| e.1.slope),
-    ));
-    rows
+    type Stat<'a> = &'a dyn Fn(&[ObservableRow]) -> Option<f64>;
+    let stats: [(&str, &str, Stat); 4] = [
+        (
+            "onset_stress_kappa",
+            "slope of ln sigma_0 vs ln kappa_tilde",
+            &|r| onset(r).map(|o| o.0.slope),
+        ),
+        (
+            "onset_stress_ratio",
+            "median sigma_0/(-tau_0) over kappa_tilde",
+            &|r| onset(r).map(|o| o.1),
+        ),
+        (
+            "u_b_kappa",
+            "slope of ln U_b vs ln kappa_tilde at the smallest strain",
+            &|r| energy(r).map(|e| e.0.slope),
+        ),
+        (
+            "u_s_kappa",
+            "slope of ln U_s vs ln kappa_tilde at the smallest strain",
+            &|r| energy(r).map(|e| e.1.slope),
+        ),
+    ];
+    stats
+        .iter()
+        .filter_map(|(q, method, stat)| fam.estimate(s, q, scope, method, stat))
+        .collect()
 }
 
 /// γ₀ at the largest κ̃ (rigid fibers), K ∼ σ^{1/2} beyond 3 γ_c, and α per κ̃.
