@@ -26,57 +26,8 @@ impl At<'_> {
         )?;
         let kappa_tilde = self.kappa_tilde_list(&p.kappa_tilde, &format!("{pre}.kappa_tilde"))?;
         let mode = *p.mode.get_ref();
-        let eps0 = match (&p.eps0, mode) {
-            (Some(e), Mode::Prestrain) => self.check(
-                e,
-                &format!("{pre}.eps0"),
-                |x| x > -1.0 && x < 1.0 && x != 0.0,
-                "-1 < eps0 < 1, eps0 ≠ 0",
-            )?,
-            (None, Mode::Prestrain) => {
-                return Err(self.err(
-                    p.mode.span(),
-                    format!("{pre}.eps0"),
-                    "mode = \"prestrain\" needs eps0 (-1 < eps0 < 1)".into(),
-                ));
-            }
-            (Some(e), _) => {
-                return Err(self.err(
-                    e.span(),
-                    format!("{pre}.eps0"),
-                    "eps0 is only allowed with mode = \"prestrain\"".into(),
-                ));
-            }
-            (None, _) => 0.0,
-        };
-        let mut directions = Vec::new();
-        if let Some(d) = &p.directions {
-            if d.get_ref().is_empty() {
-                return Err(self.err(
-                    d.span(),
-                    format!("{pre}.directions"),
-                    "empty list; allowed: [1], [-1] or [1, -1]".into(),
-                ));
-            }
-            for x in d.get_ref() {
-                let s = self.check(
-                    x,
-                    &format!("{pre}.directions"),
-                    |s| s == 1 || s == -1,
-                    "1 or -1",
-                )?;
-                if directions.contains(&s) {
-                    return Err(self.err(
-                        x.span(),
-                        format!("{pre}.directions"),
-                        format!("{s} is listed twice"),
-                    ));
-                }
-                directions.push(s);
-            }
-        } else {
-            directions.push(1);
-        }
+        let eps0 = self.protocol_eps0(pre, p, mode)?;
+        let directions = self.protocol_directions(pre, p)?;
         let tol = self.check(
             &p.tol,
             &format!("{pre}.tol"),
@@ -116,5 +67,65 @@ impl At<'_> {
             record_refine: p.record_refine.as_ref().is_some_and(|r| *r.get_ref()),
             realizations,
         })
+    }
+
+    /// The prestrain ε₀: required with mode = "prestrain", refused with any other mode.
+    fn protocol_eps0(&self, pre: &str, p: &RawProtocol, mode: Mode) -> R<f64> {
+        Ok(match (&p.eps0, mode) {
+            (Some(e), Mode::Prestrain) => self.check(
+                e,
+                &format!("{pre}.eps0"),
+                |x| x > -1.0 && x < 1.0 && x != 0.0,
+                "-1 < eps0 < 1, eps0 ≠ 0",
+            )?,
+            (None, Mode::Prestrain) => {
+                return Err(self.err(
+                    p.mode.span(),
+                    format!("{pre}.eps0"),
+                    "mode = \"prestrain\" needs eps0 (-1 < eps0 < 1)".into(),
+                ));
+            }
+            (Some(e), _) => {
+                return Err(self.err(
+                    e.span(),
+                    format!("{pre}.eps0"),
+                    "eps0 is only allowed with mode = \"prestrain\"".into(),
+                ));
+            }
+            (None, _) => 0.0,
+        })
+    }
+
+    /// The shear directions: ±1 each at most once, default [1].
+    fn protocol_directions(&self, pre: &str, p: &RawProtocol) -> R<Vec<i64>> {
+        let mut directions = Vec::new();
+        if let Some(d) = &p.directions {
+            if d.get_ref().is_empty() {
+                return Err(self.err(
+                    d.span(),
+                    format!("{pre}.directions"),
+                    "empty list; allowed: [1], [-1] or [1, -1]".into(),
+                ));
+            }
+            for x in d.get_ref() {
+                let s = self.check(
+                    x,
+                    &format!("{pre}.directions"),
+                    |s| s == 1 || s == -1,
+                    "1 or -1",
+                )?;
+                if directions.contains(&s) {
+                    return Err(self.err(
+                        x.span(),
+                        format!("{pre}.directions"),
+                        format!("{s} is listed twice"),
+                    ));
+                }
+                directions.push(s);
+            }
+        } else {
+            directions.push(1);
+        }
+        Ok(directions)
     }
 }
