@@ -70,6 +70,25 @@ pub fn crossover_branch(kappa_tilde: &[f64], g: &[f64], side: Side) -> (Option<f
     (Some(x), idx)
 }
 
+/// The log–log slope of G over κ̃ on `side` of κ̃× (`crossover_branch`), with at least `need`
+/// κ̃ on that side: the one estimator of G ∼ κ̃ / κ̃⁰ (claims and per-family fits).
+pub fn branch_slope(
+    kappa_tilde: &[f64],
+    g: &[f64],
+    side: Side,
+    need: usize,
+) -> Result<LineFit, AnalysisError> {
+    let (_, idx) = crossover_branch(kappa_tilde, g, side);
+    if idx.len() < need {
+        return Err(AnalysisError::TooFew {
+            name: "kappa_tilde on the branch",
+            have: idx.len(),
+            need,
+        });
+    }
+    slope_on("G vs kappa_tilde", kappa_tilde, g, &idx)
+}
+
 /// The log–log slope of y over κ̃ on the steps `idx` (at least two distinct κ̃ with y > 0).
 pub fn slope_on(
     name: &'static str,

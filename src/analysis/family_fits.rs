@@ -12,7 +12,7 @@
 use std::collections::BTreeMap;
 
 use crate::analysis::bootstrap::{MIN_REALIZATIONS_FOR_ERROR, bootstrap};
-use crate::analysis::branches::{Side, crossover_branch, slope_on};
+use crate::analysis::branches::{Side, branch_slope, crossover_branch};
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::exponents::energy_kappa_slopes;
 use crate::analysis::fit_options::FitOptions;
@@ -69,10 +69,8 @@ fn modulus_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
     let slope = |side: Side| {
         move |rows: &[ObservableRow]| {
             let (kt, g) = column(rows, |r| r.kappa_tilde > 0.0, |r| r.g);
-            let (_, idx) = crossover_branch(&kt, &g, side);
-            slope_on("G vs kappa_tilde", &kt, &g, &idx)
-                .ok()
-                .map(|f| f.slope)
+            // two κ̃ (a slope), not the claims' 3 or 4: these rows are not scored
+            branch_slope(&kt, &g, side, 2).ok().map(|f| f.slope)
         }
     };
     let mut rows = Vec::new();

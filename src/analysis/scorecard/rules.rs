@@ -6,7 +6,7 @@
 //! stay in `measures`.
 
 use super::tables::{Family, Scan, Tables, ensemble_at, not_measured};
-use crate::analysis::branches::{Side, crossover_branch, slope_on};
+use crate::analysis::branches::{Side, branch_slope, crossover_branch, slope_on};
 use crate::analysis::claims::Measurement;
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::error::AnalysisError;
@@ -83,15 +83,7 @@ pub fn g_kappa_branch(
         },
     );
     linear_scan(t, set).estimate(s, &rule, |kt, c| {
-        let (_, idx) = crossover_branch(kt, &c[0], side);
-        if idx.len() < need {
-            return Err(AnalysisError::TooFew {
-                name: "kappa_tilde on the branch",
-                have: idx.len(),
-                need,
-            });
-        }
-        slope_on("G vs kappa_tilde", kt, &c[0], &idx).map(|f| f.slope)
+        branch_slope(kt, &c[0], side, need).map(|f| f.slope)
     })
 }
 
