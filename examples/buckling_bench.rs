@@ -6,7 +6,7 @@
 //! and wall time; then totals, wall ratios and the largest differences from the first
 //! variant. A variant is `base` or `+`-joined parts: `certTOL@SHIFT` (certified stop),
 //! `softF` (LM restart at F × the curvature along the step), `simplicial`, `supernodal`,
-//! `nd` (nested-dissection ordering).
+//! `nd` (nested-dissection ordering), `pd` (primal–dual tensions).
 //!
 //! `cost NET KAPPA GAMMA`: the cost of each piece of a Newton iteration at the relaxed state
 //! at GAMMA (median of repeats) for each factorization structure.
@@ -43,6 +43,8 @@ fn parse_variant(v: &str) -> Result<NewtonOptions> {
             o.factor.structure = Structure::Simplicial;
         } else if part == "supernodal" {
             o.factor.structure = Structure::Supernodal;
+        } else if part == "pd" {
+            o.primal_dual = true;
         } else if part == "nd" {
             o.factor.ordering = Ordering::NestedDissection;
         } else {

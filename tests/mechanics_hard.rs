@@ -6,7 +6,7 @@ use fibernet::mechanics::fixtures::{mikado_like, triangular};
 use fibernet::mechanics::{
     Deformation, FiberProblem, Material, ResponseStatus, affine_modulus, linear_response,
 };
-use fibernet::minimize::newton::Newton;
+use fibernet::minimize::newton::{Newton, NewtonOptions};
 use fibernet::minimize::{Criterion, Minimizer, Problem, Report, Status};
 use fibernet::network::graph::Network;
 
@@ -221,4 +221,71 @@ fn compressed_lattice_is_indefinite_but_its_convex_stand_in_is_not_and_newton_re
     let r = Newton::new().minimize(&p, &mut x, &Criterion::default());
     assert_eq!(r.status, Status::Converged, "{r:?}");
     assert!(p.energy(&x) < p.energy(&u), "buckling lowers the energy");
+}
+
+/// Primal and primal–dual (tensions as multipliers) Newton from the unstrained state at
+/// shear `gamma`, κ̃ = 1e-6: both reports and the primal–dual state.
+fn primal_and_primal_dual(p: &FiberProblem) -> (Report, Report, Vec<f64>) {
+    let c = Criterion {
+        tol: 1e-10,
+        ..Criterion::default()
+    };
+    let (mut primal, mut pd) = (vec![0.0; p.n_dof()], vec![0.0; p.n_dof()]);
+    let r = Newton::new().minimize(p, &mut primal, &c);
+    let options = NewtonOptions {
+        primal_dual: true,
+        ..NewtonOptions::default()
+    };
+    let rd = Newton::with_options(options).minimize(p, &mut pd, &c);
+    assert_eq!(
+        (r.status, rd.status),
+        (Status::Converged, Status::Converged),
+        "{r:?} {rd:?}"
+    );
+    (r, rd, pd)
+}
+
+fn sheared_floppy_lattice(net: &Network, gamma: f64) -> FiberProblem<'_> {
+    FiberProblem::new(
+        net,
+        Material::new(1.0, 1e-6).unwrap(),
+        Deformation::shear(gamma),
+    )
+    .unwrap()
+}
+
+/// Below γ_c the relaxed state is unique enough that both iterations reach the same one.
+#[test]
+fn primal_dual_newton_reaches_the_primal_minimum_below_gamma_c() {
+    let net = floppy_lattice();
+    let (r, rd, _) = primal_and_primal_dual(&sheared_floppy_lattice(&net, 0.02));
+    assert!(
+        rel(rd.energy, r.energy) < 1e-10,
+        "{} vs {}",
+        rd.energy,
+        r.energy
+    );
+}
+
+/// One strain step across γ_c (0 → 0.3): the landscape has many minima and the two
+/// iterations may end in different ones, but the primal–dual state must be a minimum of the
+/// energy (exact Hessian positive definite), not merely a state where its own matrix
+/// factorized, and as low as the primal one to within the spread of those minima (0.1%).
+#[test]
+fn primal_dual_newton_ends_in_a_minimum_across_gamma_c() {
+    let net = floppy_lattice();
+    let p = sheared_floppy_lattice(&net, 0.3);
+    let (r, rd, pd) = primal_and_primal_dual(&p);
+    assert!(
+        rel(rd.energy, r.energy) < 1e-3,
+        "{} vs {}",
+        rd.energy,
+        r.energy
+    );
+    let h = p.hessian(&pd);
+    let mut chol = SparseCholesky::new(h.symbolic()).unwrap();
+    assert!(
+        chol.factorize(h.as_ref(), 0.0).is_ok(),
+        "H not positive definite at the PD state"
+    );
 }

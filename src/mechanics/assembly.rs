@@ -7,7 +7,7 @@
 //! and the strain derivatives used by the linear response.
 
 use super::convex::{Curvature, bend_hessian_convex, stretch_hessian_convex};
-use super::energy::{Block, bend, bend_hessian, dot, stretch, stretch_hessian};
+use super::energy::{Block, bend, bend_hessian, dot, stretch, stretch_hessian, tangent_block};
 use super::pattern::for_each_upper;
 use super::problem::{FiberProblem, term_slices};
 
@@ -30,6 +30,12 @@ fn add<const D: usize>(v: &mut [f64], j: usize, x: &[f64; D]) {
     for (o, a) in v[j * D..j * D + D].iter_mut().zip(x) {
         *o += a;
     }
+}
+
+/// q = y/(k|d|) of `tangent_block` for tension y (0 for a segment without stiffness).
+#[inline(always)]
+fn at_tension(y: f64, k: f64, inv_r: f64) -> f64 {
+    if k > 0.0 { y * inv_r / k } else { 0.0 }
 }
 
 /// Entry range of node `n` in a DOF vector of stride `d` (node 0 is pinned and has none).
@@ -95,13 +101,13 @@ macro_rules! by_dim {
 impl FiberProblem<'_> {
     /// Checks the lengths the unchecked node accesses rely on: node indices are < n_nodes
     /// (`FiberProblem::new`), so every node's DOF range lies inside a vector of length n_dof.
-    fn check_len(&self, v: &[f64]) {
+    pub(super) fn check_len(&self, v: &[f64]) {
         assert_eq!(v.len(), self.dim * (self.net.n_nodes() - 1));
     }
 
     /// e = (F − I)D⁰ + u_b − u_a of segment j (`x` checked by `check_len`).
     #[inline(always)]
-    fn increment<const D: usize>(&self, x: &[f64], j: usize) -> [f64; D] {
+    pub(super) fn increment<const D: usize>(&self, x: &[f64], j: usize) -> [f64; D] {
         let [a, b] = self.seg_nodes[j];
         // SAFETY: a, b < n_nodes and the caller checked `x` with `check_len`.
         let (ua, ub): ([f64; D], [f64; D]) = unsafe { (node_u(x, a), node_u(x, b)) };
@@ -262,7 +268,7 @@ impl FiberProblem<'_> {
     fn bond_blocks<const D: usize>(
         &self,
         x: &[f64],
-        curvature: Curvature,
+        curvature: Curvature<'_>,
         mut seg: impl FnMut(usize, &Block<D>),
         mut hinge: impl FnMut(usize, usize, &[Block<D>; 3]),
     ) {
@@ -285,6 +291,13 @@ impl FiberProblem<'_> {
                 &match curvature {
                     Curvature::Exact => stretch_hessian(&st, ks),
                     Curvature::Convex => stretch_hessian_convex(&st, ks),
+                    // k[t̂t̂ᵀ + (y/k|d|)(I − t̂t̂ᵀ)]: the geometric stiffness y/|d| at tension y.
+                    Curvature::AtTensions(y) => {
+                        tangent_block(&st.t, ks, at_tension(y[j], ks, st.inv_r))
+                    }
+                    Curvature::ConvexAtTensions(y) => {
+                        tangent_block(&st.t, ks, at_tension(y[j].max(0.0), ks, st.inv_r))
+                    }
                 },
             );
         }
@@ -301,8 +314,12 @@ impl FiberProblem<'_> {
                     i,
                     o,
                     &match curvature {
-                        Curvature::Exact => bend_hessian(&t1, a[D], &t2, b[D], kappa_per_l),
-                        Curvature::Convex => bend_hessian_convex(&t1, a[D], &t2, b[D], kappa_per_l),
+                        Curvature::Exact | Curvature::AtTensions(_) => {
+                            bend_hessian(&t1, a[D], &t2, b[D], kappa_per_l)
+                        }
+                        Curvature::Convex | Curvature::ConvexAtTensions(_) => {
+                            bend_hessian_convex(&t1, a[D], &t2, b[D], kappa_per_l)
+                        }
                     },
                 );
             }
@@ -357,7 +374,7 @@ impl FiberProblem<'_> {
         out
     }
 
-    fn fill_hessian<const D: usize>(&self, x: &[f64], curvature: Curvature) -> Vec<f64> {
+    fn fill_hessian<const D: usize>(&self, x: &[f64], curvature: Curvature<'_>) -> Vec<f64> {
         let nseg = self.seg_nodes.len();
         // Per-term local node-space matrices are accumulated through the slot map, in the
         // order `HessianPattern::new` used.
@@ -401,7 +418,7 @@ impl FiberProblem<'_> {
     }
 
     /// Values of the upper-triangular Hessian in the order of the cached pattern.
-    pub fn hessian_values(&self, x: &[f64], curvature: Curvature) -> Vec<f64> {
+    pub fn hessian_values(&self, x: &[f64], curvature: Curvature<'_>) -> Vec<f64> {
         by_dim!(self.fill_hessian(x, curvature))
     }
 }

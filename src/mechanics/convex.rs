@@ -10,11 +10,16 @@
 
 use super::energy::{Block, Stretch, tangent_block};
 
-/// The curvature a Hessian is assembled from: exact, or the PSD stand-in of this file.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Curvature {
+/// The curvature a Hessian is assembled from: exact, the PSD stand-in of this file, or exact
+/// with each segment's geometric stiffness taken at a given tension (one per segment) instead
+/// of its own k·δ (the primal–dual Newton matrix, `tension.rs`), or its convex stand-in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Curvature<'a> {
     Exact,
     Convex,
+    AtTensions(&'a [f64]),
+    /// The convex stand-in with the segments' geometric stiffness at max(y, 0).
+    ConvexAtTensions(&'a [f64]),
 }
 
 /// Segment block of the convex curvature: the exact block with δ/|d| floored at 0.

@@ -11,6 +11,7 @@ pub mod pattern;
 pub mod problem;
 pub mod response;
 pub mod stress;
+pub mod tension;
 
 pub use deformation::{Deformation, Material, Strain};
 pub use problem::FiberProblem;

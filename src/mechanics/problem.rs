@@ -275,6 +275,32 @@ impl Problem for FiberProblem<'_> {
         ))
     }
 
+    fn multipliers(&self, x: &[f64]) -> Option<Vec<f64>> {
+        Some(self.tensions(x))
+    }
+
+    fn linearized_multipliers(&self, x: &[f64], dx: &[f64]) -> Vec<f64> {
+        self.linearized_tensions(x, dx)
+    }
+
+    fn hessian_at_multipliers(&self, x: &[f64], y: &[f64]) -> SparseColMat<usize, f64> {
+        SparseColMat::new(
+            self.pattern.symbolic.clone(),
+            self.hessian_values(x, Curvature::AtTensions(y)),
+        )
+    }
+
+    fn convex_hessian_at_multipliers(
+        &self,
+        x: &[f64],
+        y: &[f64],
+    ) -> Option<SparseColMat<usize, f64>> {
+        Some(SparseColMat::new(
+            self.pattern.symbolic.clone(),
+            self.hessian_values(x, Curvature::ConvexAtTensions(y)),
+        ))
+    }
+
     fn force_scale(&self, x: &[f64]) -> f64 {
         self.sums(x).force_sq.sqrt()
     }

@@ -42,6 +42,12 @@ pub struct NewtonOptions {
     pub soft_restart: Option<f64>,
     /// Ordering and structure of the sparse Cholesky.
     pub factor: FactorOptions,
+    /// Primal–dual iteration: carry the problem's penalty multipliers (`Problem::multipliers`,
+    /// the segment tensions) as unknowns, build each matrix at them and update them to the
+    /// linearized prediction of the accepted step, y ← y + α(ŷ − y). The right-hand side is the
+    /// true gradient, so the step is a descent direction wherever the matrix factorizes; a
+    /// state it converges to is tested with the exact Hessian (the saddle test).
+    pub primal_dual: bool,
 }
 
 /// Stop at the looser residual `tol` (above the criterion's) when, at the same state, the
@@ -230,6 +236,11 @@ impl Minimizer for Newton {
             step: vec![0.0; n],
         };
         let (mut last_convex, mut escapes) = (false, 0usize);
+        let mut duals = if self.options.primal_dual {
+            p.multipliers(x)
+        } else {
+            None
+        };
         loop {
             let gn = norm(&g);
             rep.energy = e;
@@ -263,10 +274,14 @@ impl Minimizer for Newton {
                 return rep;
             }
             rep.iterations += 1;
-            match self.damped_step(p, x, &mut g, e, gn, &mut damp, &mut work, &mut rep) {
+            let step = self.damped_step(
+                p, x, &mut g, e, gn, &mut damp, &mut work, &mut duals, &mut rep,
+            );
+            match step {
                 Ok((et, convex)) => {
                     e = et;
-                    last_convex = convex;
+                    // A primal–dual matrix that factorizes does not certify H: test the state.
+                    last_convex = convex || duals.is_some();
                 }
                 Err(status) => {
                     rep.status = status;
@@ -325,7 +340,8 @@ impl Newton {
 
     /// One Levenberg–Marquardt-damped Newton iteration from (x, g, e): the new energy and
     /// whether the accepted step used the convex stand-in, or the status that ends the run
-    /// (stalled; converged by the certified stop).
+    /// (stalled; converged by the certified stop). With `duals` (primal–dual) the matrix is
+    /// built at them and they follow the accepted step.
     #[allow(clippy::too_many_arguments)]
     fn damped_step(
         &mut self,
@@ -336,16 +352,20 @@ impl Newton {
         gn: f64,
         damp: &mut Damping,
         w: &mut Work,
+        duals: &mut Option<Vec<f64>>,
         rep: &mut Report,
     ) -> Result<(f64, bool), Status> {
-        let h = p.hessian(x);
+        let h = match duals {
+            Some(y) => p.hessian_at_multipliers(x, y),
+            None => p.hessian(x),
+        };
         rep.hessian_evals += 1;
         let scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
         // The problem's convex stand-in, once the Hessian proves indefinite.
         let mut convex = None;
         loop {
-            self.factorize_damped(p, x, &h, &mut convex, scale, damp, rep)?;
-            if convex.is_none() && self.certified(rep.residual, damp.lambda) {
+            self.factorize_damped(p, x, &h, duals.as_deref(), &mut convex, scale, damp, rep)?;
+            if convex.is_none() && duals.is_none() && self.certified(rep.residual, damp.lambda) {
                 return Err(Status::Converged);
             }
             let m = convex.as_ref().unwrap_or(&h);
@@ -356,7 +376,13 @@ impl Newton {
             damp.start = self.restart_value(slope, p_sq, damp.lambda, scale);
             // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
             let predicted = 0.5 * (damp.lambda * scale * p_sq - slope);
-            if let Some(et) = line_search(p, x, g, e, gn, slope, predicted, damp, w, rep) {
+            let target = duals.as_ref().map(|_| p.linearized_multipliers(x, &w.step));
+            if let Some((et, alpha)) = line_search(p, x, g, e, gn, slope, predicted, damp, w, rep) {
+                if let (Some(y), Some(t)) = (duals.as_mut(), target) {
+                    y.iter_mut()
+                        .zip(&t)
+                        .for_each(|(yi, ti)| *yi += alpha * (ti - *yi));
+                }
                 return Ok((et, convex.is_some()));
             }
             damp.raise();
@@ -371,6 +397,7 @@ impl Newton {
         p: &dyn Problem,
         x: &[f64],
         h: &SparseColMat<usize, f64>,
+        duals: Option<&[f64]>,
         convex: &mut Option<SparseColMat<usize, f64>>,
         scale: f64,
         damp: &mut Damping,
@@ -384,8 +411,12 @@ impl Newton {
             match self.factorize(m.as_ref(), damp.lambda * scale) {
                 Ok(()) => return Ok(()),
                 Err(CholeskyError::NotPositiveDefinite { .. }) => {
+                    let stand_in = || match duals {
+                        Some(y) => p.convex_hessian_at_multipliers(x, y),
+                        None => p.convex_hessian(x),
+                    };
                     if convex.is_none()
-                        && let Some(c) = p.convex_hessian(x)
+                        && let Some(c) = stand_in()
                     {
                         *convex = Some(c);
                         rep.hessian_evals += 1;
@@ -401,7 +432,7 @@ impl Newton {
 
 /// Backtracking from the full step (Armijo, or flat within rounding with a smaller gradient):
 /// on acceptance x, g move to the trial state, λ follows the step (Nielsen after a full step,
-/// raised after a shortened one) and the new energy is returned.
+/// raised after a shortened one) and the new energy and the step length α are returned.
 #[allow(clippy::too_many_arguments)]
 fn line_search(
     p: &dyn Problem,
@@ -414,7 +445,7 @@ fn line_search(
     damp: &mut Damping,
     w: &mut Work,
     rep: &mut Report,
-) -> Option<f64> {
+) -> Option<(f64, f64)> {
     let mut alpha = 1.0;
     for _ in 0..MAX_HALVINGS {
         w.trial
@@ -434,7 +465,7 @@ fn line_search(
             }
             x.copy_from_slice(&w.trial);
             std::mem::swap(g, &mut w.g_trial);
-            return Some(et);
+            return Some((et, alpha));
         }
         alpha *= 0.5;
     }
@@ -550,6 +581,21 @@ mod tests {
         assert!(
             r.iterations < 100 && r.linear_solves >= r.iterations,
             "{r:?}"
+        );
+    }
+
+    #[test]
+    fn primal_dual_without_multipliers_is_the_primal_iteration() {
+        let primal = check_rosenbrock(&mut Newton::new(), 200);
+        let pd = NewtonOptions {
+            primal_dual: true,
+            ..NewtonOptions::default()
+        };
+        let r = check_rosenbrock(&mut Newton::with_options(pd), 200);
+        // Rosenbrock has no penalty multipliers: the iteration stays primal.
+        assert_eq!(
+            (r.iterations, r.grad_evals, r.energy),
+            (primal.iterations, primal.grad_evals, primal.energy)
         );
     }
 

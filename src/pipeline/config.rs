@@ -16,7 +16,7 @@
 //! kappa_tilde = [1e-3, 1e-4]         # κ̃ (Eq. 2), each > 0: one sweep task per value
 //! mode = "fixed"                     # fixed | free | prestrain (then eps0 is required)
 //! directions = [1, -1]               # shear directions, each ±1
-//! solver = "newton"                  # newton | lbfgs | fire
+//! solver = "newton"                  # newton | newton-pd | lbfgs | fire
 //! tol = 1e-10
 //! refine = false                     # adaptive substeps (sweep::driver); default true
 //! record_refine = true               # recorded strains where K changes fast (sweep::record); default false

@@ -46,7 +46,7 @@ fn settings_of(
 ) -> Vec<Setting> {
     let mut out = vec![default];
     for &solver in solvers {
-        let (grids, refines) = if solver == Solver::Newton {
+        let (grids, refines) = if solver.is_newton() {
             (per_decade, refine)
         } else {
             (&[default.per_decade][..], &[false][..])
@@ -365,7 +365,7 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame], p: &BenchCase) -> Result<DataFr
     let budget = p.common.step_budget_s;
     // FIRE/L-BFGS probe: the first strain step alone; slower than the budget ⇒ skipped.
     let mut skipped: Vec<(Setting, String)> = Vec::new();
-    for s in settings.iter().filter(|s| s.solver != Solver::Newton) {
+    for s in settings.iter().filter(|s| !s.solver.is_newton()) {
         let (_, wall) = sweeps.run(&net, s, vec![sweeps.gamma_min], None)?;
         if wall > budget {
             skipped.push((

@@ -29,7 +29,13 @@ pub enum Mode {
 )]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
+    /// Damped Newton (`minimize::newton`).
     Newton,
+    /// Damped Newton with the segment tensions as multipliers of their own (primal–dual,
+    /// `NewtonOptions::primal_dual`, `mechanics::tension`).
+    #[serde(rename = "newton-pd")]
+    #[value(name = "newton-pd")]
+    NewtonPd,
     Lbfgs,
     Fire,
 }
@@ -46,13 +52,19 @@ impl Mode {
 }
 
 impl Solver {
-    /// The name: newton | lbfgs | fire.
+    /// The name: newton | newton-pd | lbfgs | fire.
     pub fn as_str(self) -> &'static str {
         match self {
             Solver::Newton => "newton",
+            Solver::NewtonPd => "newton-pd",
             Solver::Lbfgs => "lbfgs",
             Solver::Fire => "fire",
         }
+    }
+
+    /// Whether the solver is a Newton iteration (exact Hessian, cheap tight tolerances).
+    pub fn is_newton(self) -> bool {
+        matches!(self, Solver::Newton | Solver::NewtonPd)
     }
 }
 

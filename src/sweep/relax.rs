@@ -108,7 +108,10 @@ impl<'a> Relaxer<'a> {
             problem,
             solver: p.solver,
             criterion,
-            newton: Newton::new(),
+            newton: Newton::with_options(NewtonOptions {
+                primal_dual: p.solver == Solver::NewtonPd,
+                ..NewtonOptions::default()
+            }),
             response,
         }
     }
@@ -149,7 +152,7 @@ impl<'a> Relaxer<'a> {
         let c = self.criterion_for(gamma, eps, &u);
         let (p, c) = (&self.problem, &c);
         let report = match self.solver {
-            Solver::Newton => self.newton.minimize(p, &mut u, c),
+            Solver::Newton | Solver::NewtonPd => self.newton.minimize(p, &mut u, c),
             Solver::Lbfgs => Lbfgs::default().minimize(p, &mut u, c),
             Solver::Fire => Fire::for_max_curvature(gershgorin_bound(p, &u)).minimize(p, &mut u, c),
         };

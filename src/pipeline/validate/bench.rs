@@ -79,7 +79,7 @@ impl At<'_> {
             return Err(self.err(
                 b.solvers.span(),
                 format!("{pre}.solvers"),
-                "at least one of newton | lbfgs | fire".into(),
+                "at least one of newton | newton-pd | lbfgs | fire".into(),
             ));
         }
         let ref_tol = self.check(
