@@ -6,7 +6,7 @@
 //! and wall time; then totals, wall ratios and the largest differences from the first
 //! variant. A variant is `base` or `+`-joined parts: `certTOL@SHIFT` (certified stop),
 //! `softF` (LM restart at F × the curvature along the step), `simplicial`, `supernodal`,
-//! `nd` (nested-dissection ordering), `pd` (primal–dual tensions).
+//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions).
 //!
 //! `cost NET KAPPA GAMMA`: the cost of each piece of a Newton iteration at the relaxed state
 //! at GAMMA (median of repeats) for each factorization structure.
@@ -45,8 +45,8 @@ fn parse_variant(v: &str) -> Result<NewtonOptions> {
             o.factor.structure = Structure::Supernodal;
         } else if part == "pd" {
             o.primal_dual = true;
-        } else if part == "nd" {
-            o.factor.ordering = Ordering::NestedDissection;
+        } else if part == "metis" {
+            o.factor.ordering = Ordering::Metis;
         } else {
             bail!("unknown variant part {part:?}");
         }
@@ -309,12 +309,17 @@ fn orderings_cmd(a: &[String]) -> Result<()> {
         p.n_dof(),
         h.val().len()
     );
-    for ordering in [Ordering::Amd, Ordering::NestedDissection, Ordering::Natural] {
+    // The natural order (17.8 M nonzeros at FCC n = 4) is left out (docs/speed.md, session 7),
+    // and the simplicial structure above 40,000 DOF (9.3 s at FCC n = 6).
+    for ordering in [Ordering::Amd, Ordering::Metis] {
         for structure in [
             Structure::Auto,
             Structure::Simplicial,
             Structure::Supernodal,
         ] {
+            if p.n_dof() > 40_000 && structure == Structure::Simplicial {
+                continue;
+            }
             let o = FactorOptions {
                 ordering,
                 structure,

@@ -22,16 +22,28 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
-use super::ordering::nested_dissection;
+use super::metis::metis_nested_dissection;
 
-/// The fill-reducing ordering of the symbolic analysis.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// The fill-reducing ordering of the symbolic analysis; the name is the one written in
+/// pipeline.toml and on the command line.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum Ordering {
     /// faer's approximate minimum degree.
     #[default]
     Amd,
-    /// Nested dissection by BFS level-set separators (`ordering.rs`).
-    NestedDissection,
+    /// METIS's multilevel nested dissection (`metis.rs`).
+    Metis,
     /// The DOF order as given.
     Natural,
 }
@@ -105,15 +117,13 @@ impl SparseCholesky {
             ..Default::default()
         };
         let (fwd, inv) = match options.ordering {
-            Ordering::NestedDissection => nested_dissection(pattern),
+            Ordering::Metis => metis_nested_dissection(pattern),
             _ => (Vec::new(), Vec::new()),
         };
         let ordering = match options.ordering {
             Ordering::Amd => SymmetricOrdering::Amd,
             Ordering::Natural => SymmetricOrdering::Identity,
-            Ordering::NestedDissection => {
-                SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n))
-            }
+            Ordering::Metis => SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n)),
         };
         let symbolic = factorize_symbolic_cholesky(pattern, Side::Upper, ordering, params)
             .map_err(|e| CholeskyError::Analysis(format!("{e:?}")))?;

@@ -2,7 +2,7 @@
 //! response share, and three helpers on symmetric matrices stored as their upper triangle.
 
 pub mod cholesky;
-mod ordering;
+mod metis;
 
 pub use cholesky::{CholeskyError, FactorOptions, Ordering, SparseCholesky, Structure};
 

@@ -24,7 +24,9 @@ use faer::sparse::SparseColMatRef;
 
 use super::deformation::Strain;
 use super::problem::FiberProblem;
-use crate::linalg::{SparseCholesky, mean_abs_diag, sym_upper_frobenius, sym_upper_mul_sub};
+use crate::linalg::{
+    FactorOptions, Ordering, SparseCholesky, mean_abs_diag, sym_upper_frobenius, sym_upper_mul_sub,
+};
 use crate::minimize::Problem;
 
 /// How the linear-response solve went.
@@ -80,7 +82,16 @@ const BACKWARD_OK: f64 = 1e-12;
 
 impl ResponseSolver {
     pub fn new(p: &FiberProblem) -> Self {
-        let chol = SparseCholesky::new(p.pattern.symbolic.as_ref())
+        Self::with_ordering(p, Ordering::default())
+    }
+
+    /// A response solver whose factorization uses the fill-reducing `ordering`.
+    pub fn with_ordering(p: &FiberProblem, ordering: Ordering) -> Self {
+        let options = FactorOptions {
+            ordering,
+            ..FactorOptions::default()
+        };
+        let chol = SparseCholesky::with_options(p.pattern.symbolic.as_ref(), options)
             .expect("the Hessian pattern is square");
         ResponseSolver { chol }
     }

@@ -17,6 +17,7 @@
 //! mode = "fixed"                     # fixed | free | prestrain (then eps0 is required)
 //! directions = [1, -1]               # shear directions, each ±1
 //! solver = "newton"                  # newton | newton-pd | lbfgs | fire
+//! ordering = "metis"                 # amd | metis | natural: the factorizations' ordering (default amd)
 //! tol = 1e-10
 //! refine = false                     # adaptive substeps (sweep::driver); default true
 //! record_refine = true               # recorded strains where K changes fast (sweep::record); default false
@@ -63,7 +64,7 @@ use super::key::Params;
 use super::slurm::SlurmSettings;
 pub use super::task_params::{BenchSetting, ExtractSettings, FitSettings};
 pub use crate::network::Arch;
-pub use crate::sweep::{Mode, Solver};
+pub use crate::sweep::{Mode, Ordering, Solver};
 
 /// The whole file, as written.
 #[derive(Debug, Deserialize)]
@@ -116,6 +117,7 @@ pub struct RawProtocol {
     pub eps0: Option<Spanned<f64>>,
     pub directions: Option<Spanned<Vec<Spanned<i64>>>>,
     pub solver: Spanned<Solver>,
+    pub ordering: Option<Spanned<Ordering>>,
     pub tol: Spanned<f64>,
     pub max_iter: Option<Spanned<i64>>,
     pub refine: Option<Spanned<bool>>,
@@ -231,6 +233,9 @@ pub struct Protocol {
     pub eps0: f64,
     pub directions: Vec<i64>,
     pub solver: Solver,
+    /// Fill-reducing ordering of the factorizations (default AMD; METIS halves the fill of
+    /// FCC n = 8, docs/speed.md).
+    pub ordering: Ordering,
     pub tol: f64,
     pub max_iter: u64,
     /// Adaptive substeps where a step fails its check (`sweep::driver::needs_refinement`).

@@ -121,6 +121,7 @@ impl Planner<'_> {
                         refine: pr.refine,
                         record_refine: pr.record_refine,
                         window,
+                        ordering: pr.ordering,
                     };
                     let sign = if direction > 0 { "+1" } else { "-1" };
                     let name = format!("sweep/{network}/r{r}/{protocol}/k{kappa_tilde}/{sign}");

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize, de::DeserializeOwned};
 
 use super::key::Params;
 use crate::network::{Arch, Target};
-use crate::sweep::{Mode, Solver, StrainGrid};
+use crate::sweep::{Mode, Ordering, Solver, StrainGrid};
 
 /// The table a task's parameters serialise to (canonical: keys sorted at every level).
 pub fn to_params<T: Serialize>(p: &T) -> Params {
@@ -61,10 +61,18 @@ pub struct SweepParams {
     /// inputs after the network are the family's κ = 0 sweeps (`sweep::record::WindowRule`).
     #[serde(default, skip_serializing_if = "is_false")]
     pub window: bool,
+    /// Fill-reducing ordering of the factorizations; absent from the key at the default (AMD),
+    /// so that the keys of sweeps without it are those from before it existed.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub ordering: Ordering,
 }
 
 fn is_false(b: &bool) -> bool {
     !b
+}
+
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 /// `linear/{net}/r{r}/k{κ̃}`: G at γ = 0.
@@ -270,6 +278,31 @@ mod tests {
         );
         assert_eq!(p.grid.per_decade, 6);
         assert_eq!((p.mode, p.solver), (Mode::Fixed, Solver::Newton));
+        assert_eq!(p.ordering, Ordering::Amd);
+    }
+
+    #[test]
+    fn a_sweep_with_the_primal_dual_solver_and_metis_keys_both() {
+        let p: SweepParams = same_table(
+            r#"
+            direction = 1
+            eps0 = 0.0
+            gamma_max = 10.0
+            gamma_min = 0.001
+            kappa_tilde = 0.000001
+            max_iter = 100000
+            mode = "fixed"
+            ordering = "metis"
+            per_decade = 6
+            protocol = "fixed"
+            realization = 0
+            refine = false
+            set = "fcc_z32"
+            solver = "newton-pd"
+            tol = 0.00000001
+            "#,
+        );
+        assert_eq!((p.solver, p.ordering), (Solver::NewtonPd, Ordering::Metis));
     }
 
     #[test]

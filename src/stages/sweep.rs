@@ -24,6 +24,7 @@ fn protocol_of(p: &SweepParams, info: &NetworkInfo, seed: u64) -> SweepProtocol 
     pr.mode = p.mode;
     pr.eps0 = p.eps0;
     pr.solver = p.solver;
+    pr.ordering = p.ordering;
     pr.tol = p.tol;
     pr.max_iter = p.max_iter as usize;
     pr.refine = p.refine;

@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use indicatif::ProgressBar;
 
 use super::driver::run_sweep;
-use super::protocol::{Mode, Solver, StrainGrid, SweepProtocol};
+use super::protocol::{Mode, Ordering, Solver, StrainGrid, SweepProtocol};
 use super::row::rows_to_dataframe;
 use crate::io::parquet::{Metadata, write_atomic};
 use crate::network::graph::Network;
@@ -42,6 +42,9 @@ pub struct SweepArgs {
     pub eps0: f64,
     #[arg(long, value_enum, default_value_t = Solver::Newton)]
     pub solver: Solver,
+    /// Fill-reducing ordering of the factorizations (metis: less fill on 3D networks).
+    #[arg(long, value_enum, default_value_t = Ordering::Amd)]
+    pub ordering: Ordering,
     /// Tolerance on the scale-invariant force residual.
     #[arg(long, default_value_t = 1e-8)]
     pub tol: f64,
@@ -82,6 +85,7 @@ impl SweepArgs {
             mode: self.mode,
             eps0: self.eps0,
             solver: self.solver,
+            ordering: self.ordering,
             tol: self.tol,
             max_iter: self.max_iter,
             refine: self.refine,
@@ -146,7 +150,7 @@ impl SweepArgs {
         let g = self.grid();
         format!(
             "sweep {}: {} nodes, {} segments, {}D; {rigidity}; {} strains gamma = {:e} .. {:e} \
-             ({} per decade, refine {}); mode {}, solver {} (tol {:e})",
+             ({} per decade, refine {}); mode {}, solver {} (tol {:e}, ordering {:?})",
             self.network.display(),
             net.n_nodes(),
             net.segments.len(),
@@ -159,6 +163,7 @@ impl SweepArgs {
             p.mode,
             p.solver,
             p.tol,
+            p.ordering,
         )
     }
 }

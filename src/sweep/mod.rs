@@ -15,6 +15,6 @@ pub mod row;
 pub use cli::{SweepArgs, run_sweep_cmd};
 pub use driver::{FinalState, run_sweep, run_sweep_to_state};
 pub use linear::linear_modulus;
-pub use protocol::{Mode, ProtocolError, Solver, StrainGrid, SweepProtocol};
+pub use protocol::{Mode, Ordering, ProtocolError, Solver, StrainGrid, SweepProtocol};
 pub use record::{RecordRule, WindowRule};
 pub use row::{LinearRow, SweepRow, finite_difference_k, rows_to_dataframe};

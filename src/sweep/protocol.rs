@@ -6,6 +6,7 @@ use std::fmt;
 use thiserror::Error;
 
 use super::record::{RecordRule, WindowRule};
+pub use crate::linalg::Ordering;
 
 /// How the normal strain ε of the box is set while shearing; the name is the one written in
 /// pipeline.toml, on the command line and in the tables.
@@ -93,6 +94,8 @@ pub struct SweepProtocol {
     /// The prestrain magnitude ε₀ of mode prestrain (ignored by the other modes).
     pub eps0: f64,
     pub solver: Solver,
+    /// Fill-reducing ordering of the Newton and linear-response factorizations.
+    pub ordering: Ordering,
     /// Convergence tolerance on the scale-invariant force residual (`minimize::Criterion`).
     pub tol: f64,
     /// Iteration limit of one relaxation.
@@ -121,6 +124,7 @@ impl SweepProtocol {
             mode: Mode::Fixed,
             eps0: 0.0,
             solver: Solver::Newton,
+            ordering: Ordering::default(),
             tol: 1e-10,
             max_iter: 10_000,
             refine: true,

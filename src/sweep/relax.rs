@@ -1,7 +1,7 @@
 //! One relaxed state of a sweep: minimize at fixed (γ, ε), then measure the observables and
 //! the linear response (exact moduli and the tangents du/dγ, du/dε for the next warm start).
 
-use crate::linalg::sym_upper_frobenius;
+use crate::linalg::{FactorOptions, sym_upper_frobenius};
 use anyhow::Result;
 
 use super::protocol::{Solver, SweepProtocol};
@@ -103,13 +103,17 @@ impl<'a> Relaxer<'a> {
             max_iter: p.max_iter,
             ..Criterion::default()
         };
-        let response = ResponseSolver::new(&problem);
+        let response = ResponseSolver::with_ordering(&problem, p.ordering);
         Relaxer {
             problem,
             solver: p.solver,
             criterion,
             newton: Newton::with_options(NewtonOptions {
                 primal_dual: p.solver == Solver::NewtonPd,
+                factor: FactorOptions {
+                    ordering: p.ordering,
+                    ..FactorOptions::default()
+                },
                 ..NewtonOptions::default()
             }),
             response,

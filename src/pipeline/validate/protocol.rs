@@ -61,6 +61,10 @@ impl At<'_> {
             eps0,
             directions,
             solver: *p.solver.get_ref(),
+            ordering: p
+                .ordering
+                .as_ref()
+                .map_or(Ordering::default(), |o| *o.get_ref()),
             tol,
             max_iter,
             refine: p.refine.as_ref().is_none_or(|r| *r.get_ref()),

@@ -1,0 +1,148 @@
+//! METIS's multilevel nested dissection (`METIS_NodeND`; Karypis & Kumar, SIAM J. Sci. Comput.
+//! 20, 1998) of a symmetric pattern, for the sparse Cholesky. Runs of `b` consecutive columns
+//! with the same adjacency (a node's `dim` DOFs, b = 3 or 2) are ordered as one vertex and
+//! kept together (supervariables), which gives METIS a graph `b` times smaller.
+
+use faer::sparse::SymbolicSparseColMatRef;
+use metis_sys::idx_t;
+
+/// The adjacency of the full symmetric graph of the upper pattern, grouped into `b`-column
+/// supervariables: sorted neighbour groups of each group, without itself.
+fn group_adjacency(pattern: SymbolicSparseColMatRef<'_, usize>, b: usize) -> Vec<Vec<usize>> {
+    let n = pattern.nrows();
+    let mut adj = vec![Vec::new(); n / b];
+    for c in 0..n {
+        for &r in &pattern.row_idx()[pattern.col_ptr()[c]..pattern.col_ptr()[c + 1]] {
+            let (gr, gc) = (r / b, c / b);
+            if gr != gc {
+                adj[gr].push(gc);
+                adj[gc].push(gr);
+            }
+        }
+    }
+    for a in &mut adj {
+        a.sort_unstable();
+        a.dedup();
+    }
+    adj
+}
+
+/// Whether every run of `b` columns has one adjacency pattern (so grouping adds no fill).
+fn is_blocked(pattern: SymbolicSparseColMatRef<'_, usize>, b: usize) -> bool {
+    let n = pattern.nrows();
+    if n % b != 0 {
+        return false;
+    }
+    let mut cols: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for c in 0..n {
+        for &r in &pattern.row_idx()[pattern.col_ptr()[c]..pattern.col_ptr()[c + 1]] {
+            cols[c].push(r / b);
+            cols[r].push(c / b);
+        }
+    }
+    for c in &mut cols {
+        c.sort_unstable();
+        c.dedup();
+    }
+    cols.chunks_exact(b).all(|g| g.iter().all(|c| *c == g[0]))
+}
+
+/// The forward and inverse permutation (fwd[new] = old) of METIS's nested dissection.
+pub fn metis_nested_dissection(
+    pattern: SymbolicSparseColMatRef<'_, usize>,
+) -> (Vec<usize>, Vec<usize>) {
+    let n = pattern.nrows();
+    let b = [3, 2]
+        .into_iter()
+        .find(|&b| is_blocked(pattern, b))
+        .unwrap_or(1);
+    let adj = group_adjacency(pattern, b);
+    let groups = adj.len();
+    let perm: Vec<usize> = if groups < 2 {
+        (0..groups).collect()
+    } else {
+        let mut xadj: Vec<idx_t> = Vec::with_capacity(groups + 1);
+        let mut adjncy: Vec<idx_t> = Vec::new();
+        xadj.push(0);
+        for a in &adj {
+            adjncy.extend(a.iter().map(|&v| v as idx_t));
+            xadj.push(adjncy.len() as idx_t);
+        }
+        let mut nv = groups as idx_t;
+        let (mut perm, mut iperm) = (vec![0 as idx_t; groups], vec![0 as idx_t; groups]);
+        // SAFETY: xadj/adjncy are a valid CSR graph of `nv` vertices without self-loops;
+        // perm and iperm hold `nv` entries; null vwgt/options select METIS's defaults.
+        let status = unsafe {
+            metis_sys::METIS_NodeND(
+                &mut nv,
+                xadj.as_mut_ptr(),
+                adjncy.as_mut_ptr(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                perm.as_mut_ptr(),
+                iperm.as_mut_ptr(),
+            )
+        };
+        assert_eq!(
+            status,
+            metis_sys::rstatus_et_METIS_OK,
+            "METIS_NodeND failed"
+        );
+        perm.into_iter().map(|v| v as usize).collect()
+    };
+    let fwd: Vec<usize> = perm.iter().flat_map(|&g| g * b..(g + 1) * b).collect();
+    let mut inv = vec![0; n];
+    for (new, &old) in fwd.iter().enumerate() {
+        inv[old] = new;
+    }
+    (fwd, inv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::{SparseColMat, Triplet};
+
+    /// Upper pattern of an m × m grid Laplacian with 2 DOFs per vertex (full 2×2 blocks).
+    fn blocked_grid(m: usize) -> SparseColMat<usize, f64> {
+        let id = |i: usize, j: usize| i * m + j;
+        let mut t = Vec::new();
+        let mut couple = |a: usize, b: usize| {
+            for (p, q) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                let (r, c) = (2 * a + p, 2 * b + q);
+                if r <= c {
+                    t.push(Triplet::new(r, c, 1.0));
+                }
+            }
+        };
+        for i in 0..m {
+            for j in 0..m {
+                couple(id(i, j), id(i, j));
+                if i + 1 < m {
+                    couple(id(i, j), id(i + 1, j));
+                }
+                if j + 1 < m {
+                    couple(id(i, j), id(i, j + 1));
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(2 * m * m, 2 * m * m, &t).unwrap()
+    }
+
+    #[test]
+    fn is_a_permutation_that_keeps_each_node_together() {
+        let h = blocked_grid(30);
+        assert!(is_blocked(h.symbolic(), 2) && !is_blocked(h.symbolic(), 3));
+        let (fwd, inv) = metis_nested_dissection(h.symbolic());
+        let n = h.nrows();
+        let mut seen = vec![false; n];
+        for (new, &old) in fwd.iter().enumerate() {
+            assert!(!seen[old] && inv[old] == new);
+            seen[old] = true;
+        }
+        assert!(
+            fwd.chunks_exact(2)
+                .all(|p| p[0] % 2 == 0 && p[1] == p[0] + 1)
+        );
+    }
+}
