@@ -50,68 +50,62 @@ mod tests {
     use crate::mechanics::{Deformation, Material};
     use crate::minimize::Problem;
 
-    fn sheared(x_scale: f64) -> (crate::network::graph::Network, Vec<f64>) {
+    /// A small lattice at γ = 0.05 and an arbitrary state x of it, handed to `check`.
+    fn at_a_stressed_state(check: impl FnOnce(&FiberProblem, &[f64])) {
         let net = triangular(4, 4, 1.0, 3);
-        let n = 2 * (net.n_nodes() - 1);
-        let x = (0..n)
-            .map(|i| x_scale * ((i * 7 % 11) as f64 - 5.0))
+        let x: Vec<f64> = (0..2 * (net.n_nodes() - 1))
+            .map(|i| 0.01 * ((i * 7 % 11) as f64 - 5.0))
             .collect();
-        (net, x)
+        let def = Deformation::shear(0.05);
+        let p = FiberProblem::new(&net, Material::new(1.0, 1e-3).unwrap(), def).unwrap();
+        check(&p, &x);
     }
 
     #[test]
     fn tensions_at_their_own_state_give_the_exact_hessian() {
-        let (net, x) = sheared(0.01);
-        let def = Deformation {
-            gamma: 0.05,
-            eps: 0.0,
-        };
-        let p = FiberProblem::new(&net, Material::new(1.0, 1e-3).unwrap(), def).unwrap();
-        let y = p.tensions(&x);
-        assert!(
-            y.iter().any(|t| t.abs() > 1e-4),
-            "the state must be stressed"
-        );
-        let exact = p.hessian_values(&x, Curvature::Exact);
-        let at = p.hessian_values(&x, Curvature::AtTensions(&y));
-        let scale = exact.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (a, b) in exact.iter().zip(&at) {
-            assert!((a - b).abs() <= 1e-14 * scale, "{a} vs {b}");
-        }
-        // Other tensions change the matrix.
-        let doubled: Vec<f64> = y.iter().map(|t| 2.0 * t).collect();
-        let other = p.hessian_values(&x, Curvature::AtTensions(&doubled));
-        assert!(
-            exact
-                .iter()
-                .zip(&other)
-                .any(|(a, b)| (a - b).abs() > 1e-6 * scale)
-        );
+        at_a_stressed_state(|p, x| {
+            let y = p.tensions(x);
+            assert!(
+                y.iter().any(|t| t.abs() > 1e-4),
+                "the state must be stressed"
+            );
+            let exact = p.hessian_values(x, Curvature::Exact);
+            let at = p.hessian_values(x, Curvature::AtTensions(&y));
+            let scale = exact.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (a, b) in exact.iter().zip(&at) {
+                assert!((a - b).abs() <= 1e-14 * scale, "{a} vs {b}");
+            }
+            // Other tensions change the matrix.
+            let doubled: Vec<f64> = y.iter().map(|t| 2.0 * t).collect();
+            let other = p.hessian_values(x, Curvature::AtTensions(&doubled));
+            assert!(
+                exact
+                    .iter()
+                    .zip(&other)
+                    .any(|(a, b)| (a - b).abs() > 1e-6 * scale)
+            );
+        });
     }
 
     #[test]
     fn linearized_tensions_are_first_order_in_the_step() {
-        let (net, x) = sheared(0.01);
-        let def = Deformation {
-            gamma: 0.05,
-            eps: 0.0,
-        };
-        let p = FiberProblem::new(&net, Material::new(1.0, 1e-3).unwrap(), def).unwrap();
-        let dir: Vec<f64> = (0..p.n_dof())
-            .map(|i| ((i * 5 % 13) as f64 - 6.0) * 1e-2)
-            .collect();
-        // |y(x + h·dir) − ŷ(x, h·dir)| is O(h²): halving h quarters it.
-        let err = |h: f64| {
-            let dx: Vec<f64> = dir.iter().map(|d| h * d).collect();
-            let xh: Vec<f64> = x.iter().zip(&dx).map(|(a, b)| a + b).collect();
-            let (exact, lin) = (p.tensions(&xh), p.linearized_tensions(&x, &dx));
-            exact
-                .iter()
-                .zip(&lin)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max)
-        };
-        let (e1, e2) = (err(1e-2), err(5e-3));
-        assert!(e1 > 0.0 && (e1 / e2 - 4.0).abs() < 0.2, "{e1} {e2}");
+        at_a_stressed_state(|p, x| {
+            let dir: Vec<f64> = (0..p.n_dof())
+                .map(|i| ((i * 5 % 13) as f64 - 6.0) * 1e-2)
+                .collect();
+            // |y(x + h·dir) − ŷ(x, h·dir)| is O(h²): halving h quarters it.
+            let err = |h: f64| {
+                let dx: Vec<f64> = dir.iter().map(|d| h * d).collect();
+                let xh: Vec<f64> = x.iter().zip(&dx).map(|(a, b)| a + b).collect();
+                let (exact, lin) = (p.tensions(&xh), p.linearized_tensions(x, &dx));
+                exact
+                    .iter()
+                    .zip(&lin)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max)
+            };
+            let (e1, e2) = (err(1e-2), err(5e-3));
+            assert!(e1 > 0.0 && (e1 / e2 - 4.0).abs() < 0.2, "{e1} {e2}");
+        });
     }
 }
