@@ -87,6 +87,12 @@ impl GenerateArgs {
                 };
                 Architecture::Fcc { n }
             }
+            Arch::Fcc111 => {
+                let Some(n) = self.n else {
+                    bail!("--n is required for --arch fcc111 (integer in [3, 256])")
+                };
+                Architecture::Fcc111 { n }
+            }
             Arch::Mikado => {
                 let Some(w) = self.w else {
                     bail!("--W is required for --arch mikado (real in [1, 1000])")
@@ -106,7 +112,7 @@ pub fn run_generate(a: &GenerateArgs) -> Result<()> {
     let g = generate(&spec, a.seed)?;
     let params = match spec.arch {
         Architecture::Triangular { w } => format!("W={w}"),
-        Architecture::Fcc { n } => format!("n={n}"),
+        Architecture::Fcc { n } | Architecture::Fcc111 { n } => format!("n={n}"),
         Architecture::Mikado { w } => format!("W={w:?}"),
     };
     let target = match spec.target {

@@ -50,6 +50,49 @@ pub(crate) fn lattice(n: usize) -> Lattice {
     Lattice::new(3, [side; 3], vertices, 6, 3, step)
 }
 
+/// The FCC lattice with the shear plane a {111} plane (issue 20): x ∥ [11-2] (the shear
+/// direction), y ∥ [111] (the plane's normal, the Lees–Edwards direction), z ∥ [1-10]. The
+/// orthorhombic cell √3 × √6 × 1 (in ℓ₀) holds 6 vertices; N₁ × N₂ × N₃ cells with sides
+/// closest to the cubic box n√2: N₁ = round(n√(2/3)), N₂ = round(n/√3), N₃ = round(n√2).
+/// Under this shear 3 of the 6 ⟨110⟩ directions stretch at first order (cube-face shear: 2).
+pub(crate) fn lattice_111(n: usize) -> Lattice {
+    let r = |x: f64| (x.round() as i64).max(1);
+    let nf = n as f64;
+    let cells = [
+        r(nf * (2.0f64 / 3.0).sqrt()),
+        r(nf / 3f64.sqrt()),
+        r(nf * 2f64.sqrt()),
+    ];
+    // Integer coordinates of vertex (i, j, k) (i + j + k even): s = i + j − 2k, q = i + j + k,
+    // p = i − j; position (s/(2√3), q/√6, p/2); periods 6N₁, 6N₂, 2N₃.
+    let per = [6 * cells[0], 6 * cells[1], 2 * cells[2]];
+    let index = |c: [i64; 3]| ((c[2] * per[1] + c[1]) * per[0] + c[0]) as usize;
+    let mut grid = vec![u32::MAX; (per[0] * per[1] * per[2]) as usize];
+    let mut coords = Vec::new();
+    for p in 0..per[2] {
+        for q in (0..per[1]).step_by(2) {
+            for s in 0..per[0] {
+                let k3 = q - s;
+                if k3.rem_euclid(3) == 0 && (p - (q - k3 / 3)).rem_euclid(2) == 0 {
+                    grid[index([s, q, p])] = coords.len() as u32;
+                    coords.push([s, q, p]);
+                }
+            }
+        }
+    }
+    let scale = [1.0 / (2.0 * 3f64.sqrt()), 1.0 / 6f64.sqrt(), 0.5];
+    let real = |c: [i64; 3]| std::array::from_fn(|x| c[x] as f64 * scale[x]);
+    let vertices = coords.iter().map(|&c| real(c)).collect();
+    let step = |v: usize, dir: usize| {
+        let (c, d) = (coords[v], DIRS[dir]);
+        let delta = [d[0] + d[1] - 2 * d[2], d[0] + d[1] + d[2], d[0] - d[1]];
+        let next: [i64; 3] = std::array::from_fn(|x| (c[x] + delta[x]).rem_euclid(per[x]));
+        (grid[index(next)] as usize, real(delta))
+    };
+    let sides = std::array::from_fn(|x| per[x] as f64 * scale[x]);
+    Lattice::new(3, sides, vertices, 6, 3, step)
+}
+
 /// A uniformly random pairing of the six fibers at a vertex into three cross-links.
 pub(crate) fn phantomize(rng: &mut ChaCha8Rng, slots: &mut [u8]) {
     let mut order = [0usize, 1, 2, 3, 4, 5];
@@ -72,6 +115,53 @@ mod tests {
         assert_eq!(lat.vertices.len(), 4 * 27);
         assert!(lat.lines.iter().all(|l| l.vertices.len() == 6));
         assert_eq!(lat.n_bonds(), 6 * 4 * 27);
+    }
+
+    #[test]
+    fn the_111_lattice_has_six_vertices_per_cell_and_unit_bonds() {
+        for n in [3, 6] {
+            let lat = lattice_111(n);
+            let cells: f64 = lat.box_lengths.iter().product::<f64>() / (3f64.sqrt() * 6f64.sqrt());
+            assert_eq!(lat.vertices.len() as f64, 6.0 * cells.round());
+            // Every vertex on six lines, every bond a nearest-neighbour vector of length ℓ₀ = 1.
+            assert_eq!(lat.n_bonds(), 6 * lat.vertices.len());
+            for line in &lat.lines {
+                for (k, &v) in line.vertices.iter().enumerate() {
+                    let w = line.vertices[(k + 1) % line.vertices.len()] as usize;
+                    let d: f64 = (0..3)
+                        .map(|x| {
+                            let dx = lat.vertices[w][x] - lat.vertices[v as usize][x]
+                                + line.shifts[k][x] as f64 * lat.box_lengths[x];
+                            dx * dx
+                        })
+                        .sum();
+                    assert!((d.sqrt() - 1.0).abs() < 1e-12, "bond length {}", d.sqrt());
+                }
+            }
+        }
+    }
+
+    /// Directions whose length changes at first order under xy shear: t̂_x t̂_y ≠ 0.
+    fn stretched_directions(lat: &Lattice) -> usize {
+        (0..6)
+            .filter(|&dir| {
+                let line = lat.lines.iter().find(|l| l.dir == dir).unwrap();
+                let (v, w) = (line.vertices[0] as usize, line.vertices[1] as usize);
+                let d: Vec<f64> = (0..3)
+                    .map(|x| {
+                        lat.vertices[w][x] - lat.vertices[v][x]
+                            + line.shifts[0][x] as f64 * lat.box_lengths[x]
+                    })
+                    .collect();
+                (d[0] * d[1]).abs() > 1e-9
+            })
+            .count()
+    }
+
+    #[test]
+    fn shear_in_a_111_plane_stretches_three_fiber_directions_a_cube_face_two() {
+        assert_eq!(stretched_directions(&lattice(3)), 2);
+        assert_eq!(stretched_directions(&lattice_111(3)), 3);
     }
 
     #[test]

@@ -36,8 +36,11 @@ pub fn generate(spec: &NetworkSpec, seed: u64) -> Result<Generated, NetworkError
             let q = Quenched::draw(&lat, &mut rng, triangular::phantomize);
             solve_lattice(&lat, &q, spec)
         }
-        Architecture::Fcc { n } => {
-            let lat = fcc::lattice(n);
+        Architecture::Fcc { n } | Architecture::Fcc111 { n } => {
+            let lat = match spec.arch {
+                Architecture::Fcc111 { .. } => fcc::lattice_111(n),
+                _ => fcc::lattice(n),
+            };
             let q = Quenched::draw(&lat, &mut rng, fcc::phantomize);
             solve_lattice(&lat, &q, spec)
         }
@@ -229,6 +232,21 @@ mod tests {
             rho / 8.0
         );
         assert!((g_aff(&net) - 3f64.sqrt() / 4.0).abs() < 1e-12);
+    }
+
+    /// Σ_bonds (t̂·x)²(t̂·y)² over the six ⟨110⟩ directions is 1/3 in a {111} plane against 1/2
+    /// in a cube face (for central springs C₁₁ = 2C₁₂ = 2C₄₄, G₁₁₁ = (C₁₁ − C₁₂ + C₄₄)/3 = ⅔C₄₄).
+    #[test]
+    fn full_fcc_lattice_g_aff_in_a_111_plane_is_two_thirds_of_the_cube_face() {
+        for n in [3, 5] {
+            let net = full(&fcc::lattice_111(n));
+            let expect = 2.0 / 3.0 / 2f64.sqrt();
+            assert!(
+                (g_aff(&net) - expect).abs() < 1e-12,
+                "{} vs {expect}",
+                g_aff(&net)
+            );
+        }
     }
 
     #[test]

@@ -13,6 +13,8 @@ pub enum Arch {
     Triangular,
     /// 3D phantom FCC lattice (needs --n).
     Fcc,
+    /// The 3D phantom FCC lattice sheared in a {111} plane (needs --n; box ≈ the cubic n's).
+    Fcc111,
     /// 2D Mikado rods of length L = 1 (needs --W).
     Mikado,
 }
@@ -22,13 +24,19 @@ impl Arch {
         match self {
             Arch::Triangular => "triangular",
             Arch::Fcc => "fcc",
+            Arch::Fcc111 => "fcc111",
             Arch::Mikado => "mikado",
         }
     }
 
+    /// Whether the architecture is one of the two FCC orientations.
+    pub fn is_fcc(self) -> bool {
+        matches!(self, Arch::Fcc | Arch::Fcc111)
+    }
+
     /// The architecture called `name` (as in a table's `arch` column).
     pub fn from_name(name: &str) -> Option<Arch> {
-        [Arch::Triangular, Arch::Fcc, Arch::Mikado]
+        [Arch::Triangular, Arch::Fcc, Arch::Fcc111, Arch::Mikado]
             .into_iter()
             .find(|a| a.as_str() == name)
     }
@@ -38,6 +46,7 @@ impl Arch {
         match self {
             Arch::Triangular => Architecture::Triangular { w: size as usize },
             Arch::Fcc => Architecture::Fcc { n: size as usize },
+            Arch::Fcc111 => Architecture::Fcc111 { n: size as usize },
             Arch::Mikado => Architecture::Mikado { w: size },
         }
     }
@@ -47,7 +56,7 @@ impl Arch {
     pub fn kappa(self, kappa_tilde: f64, l_c: f64) -> f64 {
         match self {
             Arch::Mikado => kappa_tilde * l_c * l_c,
-            Arch::Triangular | Arch::Fcc => kappa_tilde,
+            Arch::Triangular | Arch::Fcc | Arch::Fcc111 => kappa_tilde,
         }
     }
 }
@@ -59,6 +68,9 @@ pub enum Architecture {
     Triangular { w: usize },
     /// 3D phantom FCC lattice of n × n × n conventional cells (n ≥ 2), ℓ₀ = 1.
     Fcc { n: usize },
+    /// The FCC lattice with y ∥ [111], in the orthorhombic box closest to the cubic n's
+    /// (`fcc::lattice_111`), n ≥ 3.
+    Fcc111 { n: usize },
     /// 2D Mikado rods of length L = 1 in a periodic W × W box (1 ≤ W ≤ 1000).
     Mikado { w: f64 },
 }
@@ -68,6 +80,7 @@ impl Architecture {
         match self {
             Architecture::Triangular { .. } => Arch::Triangular,
             Architecture::Fcc { .. } => Arch::Fcc,
+            Architecture::Fcc111 { .. } => Arch::Fcc111,
             Architecture::Mikado { .. } => Arch::Mikado,
         }
     }
@@ -150,6 +163,15 @@ impl NetworkSpec {
                         "n",
                         n,
                         "an integer in [2, 256] (FCC cells per side)",
+                    ));
+                }
+            }
+            Architecture::Fcc111 { n } => {
+                if !(3..=256).contains(&n) {
+                    return Err(NetworkError::range(
+                        "n",
+                        n,
+                        "an integer in [3, 256] (FCC {111}: the cubic box's cells per side)",
                     ));
                 }
             }

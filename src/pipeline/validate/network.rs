@@ -21,6 +21,13 @@ impl At<'_> {
                 |x| x.fract() == 0.0 && (2.0..=256.0).contains(&x),
                 "an integer 2 ..= 256 (conventional cells per side)",
             )?
+        } else if arch == Arch::Fcc111 {
+            self.check(
+                &n.size,
+                &format!("{pre}.size"),
+                |x| x.fract() == 0.0 && (3.0..=256.0).contains(&x),
+                "an integer 3 ..= 256 (the cubic box's cells per side)",
+            )?
         } else {
             self.check(
                 &n.size,
@@ -47,7 +54,7 @@ impl At<'_> {
             ));
         };
         let key = format!("{pre}.{kind}");
-        let z_max = if arch == Arch::Fcc {
+        let z_max = if arch.is_fcc() {
             12.0
         } else if arch == Arch::Triangular {
             6.0

@@ -36,6 +36,7 @@ fn describe(t: &TableSet, set: &str) -> Result<(String, f64, Marker, plotters::s
     let l = o.scalar(col::L_OVER_LC)?;
     let name = match arch.as_str() {
         "fcc" => format!("3D lattice, L/l_{{c}} ≈ {l:.1}"),
+        "fcc111" => format!("3D lattice, {{111}} shear, L/l_{{c}} ≈ {l:.1}"),
         "mikado" => format!("Mikado, L/l_{{c}} ≈ {l:.1}"),
         _ => format!("L/l_{{c}} = {l:.1}"),
     };

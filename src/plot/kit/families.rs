@@ -43,10 +43,12 @@ pub fn l_color(l: f64) -> RGBColor {
 }
 
 /// Marker of a set, in the order of the caption of Fig. 6 (○ △ ◇ □ for increasing L/l_c),
-/// by the measured L/l_c of fibernet's 2D lattices (≈ 4, 9, 15, 19); × FCC, + Mikado.
+/// by the measured L/l_c of fibernet's 2D lattices (≈ 4, 9, 15, 19); × FCC, ▽ FCC sheared in
+/// a {111} plane, + Mikado.
 pub fn set_marker(arch: &str, l: f64) -> Marker {
     match arch {
         "fcc" => Marker::Cross,
+        "fcc111" => Marker::TriangleDown,
         "mikado" => Marker::Plus,
         _ if l < 6.0 => Marker::Circle,
         _ if l < 12.0 => Marker::TriangleUp,
