@@ -347,6 +347,14 @@ pub const CLAIMS: &[ClaimSpec] = &[
         Tolerance::AtMost(0.2),
     ),
     c(
+        "gamma_c_2d_3d_111",
+        "equal γ_c for 2D and 3D lattices at z = 3.2, the FCC sheared in a {111} plane",
+        "Fig. 1c; issue 20",
+        "equal",
+        "relative difference of the bracketed γ_c",
+        Tolerance::AtMost(0.2),
+    ),
+    c(
         "gamma_c_mikado_2d",
         "equal γ_c for Mikado and 2D lattice at z = 3.6",
         "Fig. 1b",

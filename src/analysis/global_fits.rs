@@ -324,6 +324,7 @@ fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, Resu
 fn gamma_c_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let pairs = [
         ("gamma_c_2d_3d", ("triangular", "fcc"), 3.2),
+        ("gamma_c_2d_3d_111", ("triangular", "fcc111"), 3.2),
         ("gamma_c_mikado_2d", ("mikado", "triangular"), 3.6),
     ];
     pairs
@@ -380,6 +381,23 @@ mod tests {
             .unwrap();
         assert!(mik.value.is_nan());
         assert_eq!(mik.method, "gamma_c(mikado_z36) unresolved: r0: stalled");
+        // No FCC {111} family: no row for its pair.
+        assert!(!rows.iter().any(|r| r.quantity == "gamma_c_2d_3d_111"));
+    }
+
+    /// The {111} pair is its own row beside the cube-face one, and fails the claim's ≤ 0.2
+    /// when the orientations differ as 0.16 against 0.32.
+    #[test]
+    fn the_111_orientation_is_paired_with_the_2d_lattice_on_its_own() {
+        let obs = [
+            row("tri_z32", "triangular", 3.2, Some(0.16), ""),
+            row("fcc_z32", "fcc", 3.2, Some(0.17), ""),
+            row("fcc111_z32", "fcc111", 3.2, Some(0.32), ""),
+        ];
+        let rows = gamma_c_rows(&obs);
+        let of = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap().value;
+        assert!((of("gamma_c_2d_3d") - relative_difference(0.16, 0.17)).abs() < 1e-15);
+        assert!(of("gamma_c_2d_3d_111") > 0.2, "{}", of("gamma_c_2d_3d_111"));
     }
 
     #[test]

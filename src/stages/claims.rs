@@ -101,7 +101,8 @@ impl Stage for Claims {
         // 11: the pre-registered definitions of docs/claims.md (claim_rules), row kinds
         // 12: explanations from the issue-16 paper run; unresolved γ_c pairs and empty
         //     windows named in the notes
-        12
+        // 13: gamma_c_2d_3d_111 (the FCC sheared in a {111} plane, issue 20)
+        13
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

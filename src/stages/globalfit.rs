@@ -24,7 +24,8 @@ impl Stage for GlobalFit {
         // 5: L_r also in lattice spacings (l_r_ell0)
         // 6: a γ_c pair with an unresolved γ_c is a NaN row giving the reason
         // 7: collapse bootstrap errors only from >= 5 realizations
-        7
+        // 8: the γ_c pair of the 2D lattice and the FCC sheared in a {111} plane
+        8
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")

@@ -35,6 +35,7 @@ const ALIASES: &[(&str, &str, &str)] = &[
     ("b_onset_all", "b_onset", "all"),
     ("b_onset", "b_onset", ONSET_ARCH),
     ("gamma_c_2d_3d", "gamma_c_2d_3d", "global"),
+    ("gamma_c_2d_3d_111", "gamma_c_2d_3d_111", "global"),
     ("gamma_c_mikado_2d", "gamma_c_mikado_2d", "global"),
 ];
 

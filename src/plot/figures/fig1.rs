@@ -177,6 +177,20 @@ pub fn fig1c(t: &TableSet) -> Result<Figure> {
     })
 }
 
+/// Fig. 1(c) with the FCC lattice sheared in a {111} plane (3 of its 6 fiber directions
+/// stretched at first order, against 2 in a cube face): the orientation test of issue 20.
+pub fn fig1c_111(t: &TableSet) -> Result<Figure> {
+    let main = compare(
+        t,
+        (sets::FCC111, "3D FCC, {111} shear, z = 3.2"),
+        (sets::TRI_Z32, "2D lattice, z = 3.2"),
+    )?;
+    Ok(Figure {
+        main,
+        insets: vec![],
+    })
+}
+
 /// Inset of Fig. 1(c): G/ρ̃ vs κ/(μ l_c²) with the measured l_c of the 3D (filled) and 2D
 /// (open) lattice.
 pub fn fig1c_inset(t: &TableSet) -> Result<Figure> {

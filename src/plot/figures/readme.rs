@@ -36,6 +36,11 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
         "Linear modulus G/ρ̃ vs κ/(μ l_c²) of the 3D FCC (filled) and 2D (open) lattice at z = 3.2, all realizations, each with its measured l_c (mean over realizations in the legend, in lattice spacings ℓ₀).",
     ),
     (
+        "fig1c_111",
+        "Fig. 1(c), {111} shear",
+        "As Fig. 1(c) with the FCC lattice sheared in a {111} plane (y ∥ [111], x ∥ [11-2]; filled) against the 2D lattice (open), both z = 3.2: the orientation test of issue 20.",
+    ),
+    (
         "fig2a",
         "Fig. 2(a)",
         "G/G_aff vs L/λ_NA, λ_NA = l_c (l_c/l_b)^ζ, all sets; dashed: slope 2/ζ. Floppy networks (G/G_aff below 10⁻¹², i.e. zero to rounding, at some κ̃) are left out.",
@@ -141,6 +146,7 @@ pub const CLAIMS_OF: &[(&str, &[&str])] = &[
     ),
     ("fig1b", &["gamma_c_mikado_2d"]),
     ("fig1c", &["gamma_c_2d_3d"]),
+    ("fig1c_111", &["gamma_c_2d_3d_111"]),
     ("fig1c_inset", &["g_collapse_2d_3d"]),
     ("fig2a", &["zeta_mikado"]),
     ("fig2b", &["zeta_lattice", "l_r_lc", "l_r"]),

@@ -13,6 +13,8 @@ pub const TRI_LC15: &str = "tri_lc15";
 pub const MIKADO: &str = "mikado_z36";
 /// 3D FCC lattice, z = 3.2 (measured L/l_c ≈ 4).
 pub const FCC: &str = "fcc_z32";
+/// The same FCC family sheared in a {111} plane (arch fcc111, issue 20).
+pub const FCC111: &str = "fcc111_z32";
 
 /// The 2D lattice sets in order of L/l_c (z = 3.2, 3.6, 3.8 give L/l_c ≈ 4, 9, 19).
 pub const LATTICES: [&str; 4] = [TRI_Z32, TRI_Z36, TRI_Z38, TRI_LC15];
