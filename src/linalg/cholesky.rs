@@ -48,6 +48,17 @@ pub enum Ordering {
     Natural,
 }
 
+impl Ordering {
+    /// The name: amd | metis | natural.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Ordering::Amd => "amd",
+            Ordering::Metis => "metis",
+            Ordering::Natural => "natural",
+        }
+    }
+}
+
 /// Simplicial (column by column) or supernodal (dense blocks) numeric factorization.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Structure {

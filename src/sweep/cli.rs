@@ -150,7 +150,7 @@ impl SweepArgs {
         let g = self.grid();
         format!(
             "sweep {}: {} nodes, {} segments, {}D; {rigidity}; {} strains gamma = {:e} .. {:e} \
-             ({} per decade, refine {}); mode {}, solver {} (tol {:e}, ordering {:?})",
+             ({} per decade, refine {}); mode {}, solver {} (tol {:e}, ordering {})",
             self.network.display(),
             net.n_nodes(),
             net.segments.len(),
@@ -163,7 +163,7 @@ impl SweepArgs {
             p.mode,
             p.solver,
             p.tol,
-            p.ordering,
+            p.ordering.as_str(),
         )
     }
 }
