@@ -14,13 +14,14 @@ use super::tables::TableSet;
 use crate::plot::figures::sets;
 
 /// (set, arch, L/l_c, z, ρ̃, l_c)
-const SETS: [(&str, &str, f64, f64, f64, f64); 6] = [
+const SETS: [(&str, &str, f64, f64, f64, f64); 7] = [
     (sets::TRI_Z32, "triangular", 3.0, 3.2, 0.55, 1.4),
     (sets::TRI_Z36, "triangular", 6.0, 3.6, 0.75, 1.2),
     (sets::TRI_Z38, "triangular", 9.0, 3.8, 0.85, 1.1),
     (sets::TRI_LC15, "triangular", 15.0, 3.9, 0.92, 1.05),
     (sets::MIKADO, "mikado", 11.0, 3.6, 0.40, 0.09),
     (sets::FCC, "fcc", 3.0, 3.2, 0.35, 1.0),
+    (sets::FCC111, "fcc111", 3.0, 3.2, 0.33, 1.0),
 ];
 const ZETA: f64 = 0.4;
 const L_R: f64 = 1.5;
