@@ -102,7 +102,8 @@ impl Stage for Claims {
         // 12: explanations from the issue-16 paper run; unresolved γ_c pairs and empty
         //     windows named in the notes
         // 13: gamma_c_2d_3d_111 (the FCC sheared in a {111} plane, issue 20)
-        13
+        // 14: its explanation from the paper run
+        14
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
