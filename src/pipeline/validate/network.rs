@@ -14,19 +14,17 @@ impl At<'_> {
                 |x| x > 0.0 && x <= 1e4,
                 "0 < size ≤ 10000 (box width in rod lengths)",
             )?
-        } else if arch == Arch::Fcc {
+        } else if arch.is_fcc() {
+            let (min, allowed) = if arch == Arch::Fcc {
+                (2.0, "an integer 2 ..= 256 (conventional cells per side)")
+            } else {
+                (3.0, "an integer 3 ..= 256 (the cubic box's cells per side)")
+            };
             self.check(
                 &n.size,
                 &format!("{pre}.size"),
-                |x| x.fract() == 0.0 && (2.0..=256.0).contains(&x),
-                "an integer 2 ..= 256 (conventional cells per side)",
-            )?
-        } else if arch == Arch::Fcc111 {
-            self.check(
-                &n.size,
-                &format!("{pre}.size"),
-                |x| x.fract() == 0.0 && (3.0..=256.0).contains(&x),
-                "an integer 3 ..= 256 (the cubic box's cells per side)",
+                |x| x.fract() == 0.0 && (min..=256.0).contains(&x),
+                allowed,
             )?
         } else {
             self.check(

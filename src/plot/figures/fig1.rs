@@ -153,42 +153,38 @@ fn compare(t: &TableSet, a: (&str, &str), b: (&str, &str)) -> Result<Panel> {
     Ok(p)
 }
 
-pub fn fig1b(t: &TableSet) -> Result<Figure> {
-    let main = compare(
-        t,
-        (sets::MIKADO, "Mikado, z = 3.6"),
-        (sets::TRI_Z36, "lattice, z = 3.6"),
-    )?;
+/// A figure of one `compare` panel.
+fn comparison(t: &TableSet, a: (&str, &str), b: (&str, &str)) -> Result<Figure> {
     Ok(Figure {
-        main,
+        main: compare(t, a, b)?,
         insets: vec![],
     })
 }
 
+pub fn fig1b(t: &TableSet) -> Result<Figure> {
+    comparison(
+        t,
+        (sets::MIKADO, "Mikado, z = 3.6"),
+        (sets::TRI_Z36, "lattice, z = 3.6"),
+    )
+}
+
 pub fn fig1c(t: &TableSet) -> Result<Figure> {
-    let main = compare(
+    comparison(
         t,
         (sets::FCC, "3D FCC, z = 3.2"),
         (sets::TRI_Z32, "2D lattice, z = 3.2"),
-    )?;
-    Ok(Figure {
-        main,
-        insets: vec![],
-    })
+    )
 }
 
 /// Fig. 1(c) with the FCC lattice sheared in a {111} plane (3 of its 6 fiber directions
 /// stretched at first order, against 2 in a cube face): the orientation test of issue 20.
 pub fn fig1c_111(t: &TableSet) -> Result<Figure> {
-    let main = compare(
+    comparison(
         t,
         (sets::FCC111, "3D FCC, {111} shear, z = 3.2"),
         (sets::TRI_Z32, "2D lattice, z = 3.2"),
-    )?;
-    Ok(Figure {
-        main,
-        insets: vec![],
-    })
+    )
 }
 
 /// Inset of Fig. 1(c): G/ρ̃ vs κ/(μ l_c²) with the measured l_c of the 3D (filled) and 2D
