@@ -6,33 +6,10 @@
 use faer::sparse::SymbolicSparseColMatRef;
 use metis_sys::idx_t;
 
-/// The adjacency of the full symmetric graph of the upper pattern, grouped into `b`-column
-/// supervariables: sorted neighbour groups of each group, without itself.
-fn group_adjacency(pattern: SymbolicSparseColMatRef<'_, usize>, b: usize) -> Vec<Vec<usize>> {
+/// Per column, the sorted `b`-column groups of its neighbours in the full symmetric graph of
+/// the upper pattern (its own group included).
+fn grouped_columns(pattern: SymbolicSparseColMatRef<'_, usize>, b: usize) -> Vec<Vec<usize>> {
     let n = pattern.nrows();
-    let mut adj = vec![Vec::new(); n / b];
-    for c in 0..n {
-        for &r in &pattern.row_idx()[pattern.col_ptr()[c]..pattern.col_ptr()[c + 1]] {
-            let (gr, gc) = (r / b, c / b);
-            if gr != gc {
-                adj[gr].push(gc);
-                adj[gc].push(gr);
-            }
-        }
-    }
-    for a in &mut adj {
-        a.sort_unstable();
-        a.dedup();
-    }
-    adj
-}
-
-/// Whether every run of `b` columns has one adjacency pattern (so grouping adds no fill).
-fn is_blocked(pattern: SymbolicSparseColMatRef<'_, usize>, b: usize) -> bool {
-    let n = pattern.nrows();
-    if n % b != 0 {
-        return false;
-    }
     let mut cols: Vec<Vec<usize>> = vec![Vec::new(); n];
     for c in 0..n {
         for &r in &pattern.row_idx()[pattern.col_ptr()[c]..pattern.col_ptr()[c + 1]] {
@@ -44,7 +21,29 @@ fn is_blocked(pattern: SymbolicSparseColMatRef<'_, usize>, b: usize) -> bool {
         c.sort_unstable();
         c.dedup();
     }
-    cols.chunks_exact(b).all(|g| g.iter().all(|c| *c == g[0]))
+    cols
+}
+
+/// The graph of `b`-column supervariables if every run of `b` columns has one adjacency
+/// pattern (so grouping adds no fill): neighbour groups of each group, without itself.
+fn supervariable_graph(
+    pattern: SymbolicSparseColMatRef<'_, usize>,
+    b: usize,
+) -> Option<Vec<Vec<usize>>> {
+    if pattern.nrows() % b != 0 {
+        return None;
+    }
+    let cols = grouped_columns(pattern, b);
+    let groups = cols.chunks_exact(b);
+    if !groups.clone().all(|g| g.iter().all(|c| *c == g[0])) {
+        return None;
+    }
+    Some(
+        groups
+            .enumerate()
+            .map(|(id, g)| g[0].iter().copied().filter(|&v| v != id).collect())
+            .collect(),
+    )
 }
 
 /// The forward and inverse permutation (fwd[new] = old) of METIS's nested dissection.
@@ -52,11 +51,10 @@ pub fn metis_nested_dissection(
     pattern: SymbolicSparseColMatRef<'_, usize>,
 ) -> (Vec<usize>, Vec<usize>) {
     let n = pattern.nrows();
-    let b = [3, 2]
+    let (b, adj) = [3, 2, 1]
         .into_iter()
-        .find(|&b| is_blocked(pattern, b))
-        .unwrap_or(1);
-    let adj = group_adjacency(pattern, b);
+        .find_map(|b| supervariable_graph(pattern, b).map(|g| (b, g)))
+        .expect("single columns always form a supervariable graph");
     let groups = adj.len();
     let perm: Vec<usize> = if groups < 2 {
         (0..groups).collect()
@@ -132,7 +130,8 @@ mod tests {
     #[test]
     fn is_a_permutation_that_keeps_each_node_together() {
         let h = blocked_grid(30);
-        assert!(is_blocked(h.symbolic(), 2) && !is_blocked(h.symbolic(), 3));
+        let s = h.symbolic();
+        assert!(supervariable_graph(s, 2).is_some() && supervariable_graph(s, 3).is_none());
         let (fwd, inv) = metis_nested_dissection(h.symbolic());
         let n = h.nrows();
         let mut seen = vec![false; n];

@@ -13,30 +13,37 @@ use super::problem::FiberProblem;
 impl FiberProblem<'_> {
     /// k_j δ_j(x) per segment.
     pub fn tensions(&self, x: &[f64]) -> Vec<f64> {
-        let zero = vec![0.0; x.len()];
-        self.linearized_tensions(x, &zero)
+        self.linearized_by_dim(x, None)
     }
 
     /// k_j (δ_j(x) + t̂_j(x)·(B dx)_j) per segment: the tensions the linearized segment lengths
     /// predict after the step dx.
     pub fn linearized_tensions(&self, x: &[f64], dx: &[f64]) -> Vec<f64> {
+        self.linearized_by_dim(x, Some(dx))
+    }
+
+    fn linearized_by_dim(&self, x: &[f64], dx: Option<&[f64]>) -> Vec<f64> {
         match self.dim {
             2 => self.linearized::<2>(x, dx),
             _ => self.linearized::<3>(x, dx),
         }
     }
 
-    fn linearized<const D: usize>(&self, x: &[f64], dx: &[f64]) -> Vec<f64> {
+    /// k_j (δ_j + t̂_j·(B dx)_j), or k_j δ_j without a step.
+    fn linearized<const D: usize>(&self, x: &[f64], dx: Option<&[f64]>) -> Vec<f64> {
         self.check_len(x);
-        let bdx = self.gather(dx);
+        let bdx = dx.map(|dx| self.gather(dx));
         (0..self.seg_nodes.len())
             .map(|j| {
                 let d0: [f64; D] = self.d0[j * D..j * D + D].try_into().unwrap();
                 let e = self.increment::<D>(x, j);
                 let k = self.k_stretch[j];
                 let st = stretch::<D>(&d0, &e, self.l0[j], self.rest[j], k);
-                let w: [f64; D] = bdx[j * D..j * D + D].try_into().unwrap();
-                k * (st.delta + dot(&st.t, &w))
+                let along = bdx.as_ref().map_or(0.0, |b| {
+                    let w: [f64; D] = b[j * D..j * D + D].try_into().unwrap();
+                    dot(&st.t, &w)
+                });
+                k * (st.delta + along)
             })
             .collect()
     }

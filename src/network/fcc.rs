@@ -106,6 +106,7 @@ pub(crate) fn phantomize(rng: &mut ChaCha8Rng, slots: &mut [u8]) {
 
 #[cfg(test)]
 mod tests {
+    use super::super::lattice::Line;
     use super::*;
     use rand::SeedableRng;
 
@@ -117,6 +118,17 @@ mod tests {
         assert_eq!(lat.n_bonds(), 6 * 4 * 27);
     }
 
+    /// The vector of bond k of `line`, across the periodic boundary by its image shift.
+    fn bond(lat: &Lattice, line: &Line, k: usize) -> [f64; 3] {
+        let (v, w) = (
+            line.vertices[k] as usize,
+            line.vertices[(k + 1) % line.vertices.len()] as usize,
+        );
+        std::array::from_fn(|x| {
+            lat.vertices[w][x] - lat.vertices[v][x] + line.shifts[k][x] as f64 * lat.box_lengths[x]
+        })
+    }
+
     #[test]
     fn the_111_lattice_has_six_vertices_per_cell_and_unit_bonds() {
         for n in [3, 6] {
@@ -126,16 +138,10 @@ mod tests {
             // Every vertex on six lines, every bond a nearest-neighbour vector of length ℓ₀ = 1.
             assert_eq!(lat.n_bonds(), 6 * lat.vertices.len());
             for line in &lat.lines {
-                for (k, &v) in line.vertices.iter().enumerate() {
-                    let w = line.vertices[(k + 1) % line.vertices.len()] as usize;
-                    let d: f64 = (0..3)
-                        .map(|x| {
-                            let dx = lat.vertices[w][x] - lat.vertices[v as usize][x]
-                                + line.shifts[k][x] as f64 * lat.box_lengths[x];
-                            dx * dx
-                        })
-                        .sum();
-                    assert!((d.sqrt() - 1.0).abs() < 1e-12, "bond length {}", d.sqrt());
+                for k in 0..line.vertices.len() {
+                    let d = bond(&lat, line, k);
+                    let len = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    assert!((len - 1.0).abs() < 1e-12, "bond length {len}");
                 }
             }
         }
@@ -145,14 +151,7 @@ mod tests {
     fn stretched_directions(lat: &Lattice) -> usize {
         (0..6)
             .filter(|&dir| {
-                let line = lat.lines.iter().find(|l| l.dir == dir).unwrap();
-                let (v, w) = (line.vertices[0] as usize, line.vertices[1] as usize);
-                let d: Vec<f64> = (0..3)
-                    .map(|x| {
-                        lat.vertices[w][x] - lat.vertices[v][x]
-                            + line.shifts[0][x] as f64 * lat.box_lengths[x]
-                    })
-                    .collect();
+                let d = bond(lat, lat.lines.iter().find(|l| l.dir == dir).unwrap(), 0);
                 (d[0] * d[1]).abs() > 1e-9
             })
             .count()

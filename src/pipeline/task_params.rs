@@ -55,20 +55,16 @@ pub struct SweepParams {
     pub refine: bool,
     /// Recorded refinement (`sweep::record`); absent from the key when off, so that the keys of
     /// sweeps without it are those from before it existed.
-    #[serde(default, skip_serializing_if = "is_false")]
+    #[serde(default, skip_serializing_if = "is_default")]
     pub record_refine: bool,
     /// Dense recording across the stiffening window up to the family's κ = 0 rigidity: the
     /// inputs after the network are the family's κ = 0 sweeps (`sweep::record::WindowRule`).
-    #[serde(default, skip_serializing_if = "is_false")]
+    #[serde(default, skip_serializing_if = "is_default")]
     pub window: bool,
     /// Fill-reducing ordering of the factorizations; absent from the key at the default (AMD),
     /// so that the keys of sweeps without it are those from before it existed.
     #[serde(default, skip_serializing_if = "is_default")]
     pub ordering: Ordering,
-}
-
-fn is_false(b: &bool) -> bool {
-    !b
 }
 
 fn is_default<T: Default + PartialEq>(v: &T) -> bool {

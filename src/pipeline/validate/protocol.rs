@@ -64,7 +64,8 @@ impl At<'_> {
             ordering: p
                 .ordering
                 .as_ref()
-                .map_or(Ordering::default(), |o| *o.get_ref()),
+                .map(|o| *o.get_ref())
+                .unwrap_or_default(),
             tol,
             max_iter,
             refine: p.refine.as_ref().is_none_or(|r| *r.get_ref()),
