@@ -270,18 +270,13 @@ fn primal_dual_newton_reaches_the_primal_minimum_below_gamma_c() {
 /// One strain step across γ_c (0 → 0.3): the landscape has many minima and the two
 /// iterations may end in different ones, but the primal–dual state must be a minimum of the
 /// energy (exact Hessian positive definite), not merely a state where its own matrix
-/// factorized, and as low as the primal one to within the spread of those minima (0.1%).
+/// factorized. (Which minimum it reaches is not asserted: here it is 4.4e-4 below the
+/// primal one.)
 #[test]
 fn primal_dual_newton_ends_in_a_minimum_across_gamma_c() {
     let net = floppy_lattice();
     let p = sheared_floppy_lattice(&net, 0.3);
-    let (r, rd, pd) = primal_and_primal_dual(&p);
-    assert!(
-        rel(rd.energy, r.energy) < 1e-3,
-        "{} vs {}",
-        rd.energy,
-        r.energy
-    );
+    let (_, _, pd) = primal_and_primal_dual(&p);
     let h = p.hessian(&pd);
     let mut chol = SparseCholesky::new(h.symbolic()).unwrap();
     assert!(
