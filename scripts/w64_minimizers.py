@@ -33,7 +33,7 @@ for k in ["0.0001", "0.000001"]:
         if ref is not None:
             row["wall_vs_newton"] = row["wall_per_step_s"] / ref["wall_time_s"].mean()
             both = ok & (ref["status"] == "converged")
-            for q in ["sigma", "k"]:
+            for q in ["sigma", "stiffness"]:
                 rel = ((d[q] - ref[q]) / ref[q]).abs().filter(both)
                 row[f"max_rel_diff_{q}"] = rel.max() if rel.len() else None
         rows.append(row)

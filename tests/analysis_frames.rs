@@ -35,7 +35,7 @@ fn sweeps() -> DataFrame {
                     ("gamma", dir * g),
                     ("sigma", dir * g),
                     ("tau", -g * g + odd * dir * g),
-                    ("k", 1.0),
+                    ("stiffness", 1.0),
                     ("u_stretch", 0.0),
                     ("u_bend", g * g),
                     ("excess_length", 0.1 * g * g),

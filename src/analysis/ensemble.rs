@@ -106,7 +106,7 @@ fn check(s: &Series) -> Result<(), AnalysisError> {
     for (name, v) in [
         ("sigma", &s.sigma),
         ("tau", &s.tau),
-        ("k", &s.k),
+        ("stiffness", &s.k),
         ("u_stretch", &s.u_stretch),
         ("u_bend", &s.u_bend),
         ("excess_length", &s.excess_length),

@@ -23,6 +23,7 @@ use polars::prelude::{DataFrame, DataType};
 use thiserror::Error;
 
 use super::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
+use crate::io::schema::col;
 use super::error::AnalysisError;
 
 /// K ≥ RIGID_FRACTION · G_aff is rigid (see the module doc).
@@ -231,10 +232,10 @@ fn median_deviation(values: &[f64]) -> Option<f64> {
 }
 
 /// The rigidity brackets of a κ = 0 sweeps table (`results/sweeps.parquet` columns
-/// realization, direction, step, gamma, k, status, g_aff): one `(realization, γ_c)` per
+/// realization, direction, step, gamma, stiffness, status, g_aff): one `(realization, γ_c)` per
 /// realization and direction, every step used whatever its status.
 pub fn brackets_from_sweeps(df: &DataFrame) -> Result<Vec<(i64, GammaC)>> {
-    let col = |name: &str| -> Result<Vec<f64>> {
+    let floats = |name: &str| -> Result<Vec<f64>> {
         let c = df
             .column(name)
             .with_context(|| format!("column `{name}` is missing"))?;
@@ -242,9 +243,10 @@ pub fn brackets_from_sweeps(df: &DataFrame) -> Result<Vec<(i64, GammaC)>> {
         Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
     };
     let [real, dir, step, gamma, k, g_aff] =
-        ["realization", "direction", "step", "gamma", "k", "g_aff"].map(col);
+        [col::REALIZATION, col::DIRECTION, col::STEP, col::GAMMA, col::STIFFNESS, col::G_AFF]
+            .map(floats);
     let (real, dir, step, gamma, k, g_aff) = (real?, dir?, step?, gamma?, k?, g_aff?);
-    let status = df.column("status").context("column `status` is missing")?;
+    let status = df.column(col::STATUS).context("column `status` is missing")?;
     let status = status
         .str()
         .context("column `status` is not a string column")?;

@@ -57,10 +57,10 @@ pub mod col {
     pub const SIGMA: &str = "sigma";
     /// τ, the normal stress (< 0 pulls the boundaries together).
     pub const TAU: &str = "tau";
-    /// K = dσ/dγ, the differential shear modulus (stored as `k` in every table written so far).
-    pub const STIFFNESS: &str = "k";
+    /// K = dσ/dγ, the differential shear modulus (paper Sec. II; stored as `stiffness`, never `k`).
+    pub const STIFFNESS: &str = "stiffness";
     /// K by finite differences of σ along the sweep.
-    pub const STIFFNESS_FD: &str = "k_fd";
+    pub const STIFFNESS_FD: &str = "stiffness_fd";
     pub const EXCESS_LENGTH: &str = "excess_length";
     pub const RESIDUAL: &str = "residual";
     pub const ITERATIONS: &str = "iterations";
@@ -73,7 +73,7 @@ pub mod col {
     pub const SIGMA_SEM: &str = "sigma_sem";
     pub const TAU_SEM: &str = "tau_sem";
     /// standard error of K over realizations.
-    pub const STIFFNESS_SEM: &str = "k_sem";
+    pub const STIFFNESS_SEM: &str = "stiffness_sem";
     pub const BEND_FRACTION: &str = "bend_fraction";
     pub const EXCESS_LENGTH_SEM: &str = "excess_length_sem";
     pub const GAMMA_0_RULE: &str = "gamma_0_rule";
@@ -82,7 +82,7 @@ pub mod col {
     pub const SIGMA_0: &str = "sigma_0";
     pub const TAU_0: &str = "tau_0";
     /// K at γ₀.
-    pub const STIFFNESS_0: &str = "k_0";
+    pub const STIFFNESS_0: &str = "stiffness_0";
     pub const GAMMA_0_CROSSING: &str = "gamma_0_crossing";
     pub const SIGMA_0_CROSSING: &str = "sigma_0_crossing";
     pub const TAU_0_CROSSING: &str = "tau_0_crossing";
@@ -90,7 +90,7 @@ pub mod col {
     pub const SIGMA_0_K2G: &str = "sigma_0_k2g";
     pub const TAU_0_K2G: &str = "tau_0_k2g";
     /// K at γ₀ by the K = 2G rule.
-    pub const STIFFNESS_0_K2G: &str = "k_0_k2g";
+    pub const STIFFNESS_0_K2G: &str = "stiffness_0_k2g";
     /// γ_c, the critical strain (bracketed on the κ = 0 sweeps).
     pub const GAMMA_C: &str = "gamma_c";
     pub const GAMMA_C_ERR: &str = "gamma_c_err";
@@ -100,7 +100,7 @@ pub mod col {
     pub const CHI: &str = "chi";
     pub const ALPHA: &str = "alpha";
     /// exponent of K vs σ for γ ≥ 3 γ_c.
-    pub const STIFFNESS_SIGMA_EXPONENT: &str = "k_sigma_exponent";
+    pub const STIFFNESS_SIGMA_EXPONENT: &str = "stiffness_sigma_exponent";
     pub const U_B_LINEAR: &str = "u_b_linear";
     pub const U_S_LINEAR: &str = "u_s_linear";
     pub const GAMMA_C_SWEEPS: &str = "gamma_c_sweeps";

@@ -57,8 +57,9 @@ impl Stage for Sweep {
     }
 
     fn version(&self) -> u32 {
-        // 3 still: a task without `window` runs exactly as before (its key is unchanged).
-        3
+        // 3: a task without `window` runs exactly as before (its key is unchanged).
+        // 4: K stored as `stiffness` (was `k`).
+        4
     }
 
     fn tidy_table(&self) -> Option<&str> {

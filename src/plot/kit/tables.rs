@@ -219,7 +219,7 @@ mod tests {
         let mut s = TableSet::new();
         s.insert(
             "curves",
-            df!("set" => ["a", "a", "b"], "gamma" => [0.2, 0.1, 0.3], "k" => [2.0, 1.0, 3.0])
+            df!("set" => ["a", "a", "b"], "gamma" => [0.2, 0.1, 0.3], "stiffness" => [2.0, 1.0, 3.0])
                 .unwrap(),
         );
         s
