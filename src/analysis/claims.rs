@@ -355,6 +355,22 @@ pub const CLAIMS: &[ClaimSpec] = &[
         Tolerance::AtMost(0.2),
     ),
     c(
+        "size_step_gamma_c",
+        "the compared families' γ_c converged in box size",
+        "issue 20",
+        "0",
+        "max over families of the relative γ_c change one size step away",
+        Tolerance::AtMost(0.2),
+    ),
+    c(
+        "size_step_g",
+        "the compared families' linear G converged in box size",
+        "issue 20",
+        "0",
+        "max over families and κ̃ of the relative change of the mean G",
+        Tolerance::AtMost(0.2),
+    ),
+    c(
         "gamma_c_mikado_2d",
         "equal γ_c for Mikado and 2D lattice at z = 3.6",
         "Fig. 1b",

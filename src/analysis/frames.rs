@@ -612,7 +612,7 @@ pub fn network_columns(df: &DataFrame) -> Result<BTreeMap<i64, NetworkColumns>> 
 }
 
 /// One row of `results/linear.parquet` (the columns the collapse needs).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct LinearPoint {
     pub set: String,
     pub arch: String,

@@ -15,6 +15,7 @@ use crate::analysis::fit_options::FitOptions;
 use crate::analysis::fit_rows::{plain, se_row, slope_row};
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
 use crate::analysis::onset_fit::{ONSET_ARCH, OnsetSample, fit_gamma_g, fit_onset};
+use crate::analysis::size_step::{family_gamma_c, size_step_rows};
 use crate::analysis::susceptibility::{chi_exponent, chi_gamma0_spread};
 use crate::network::Arch;
 
@@ -24,10 +25,20 @@ pub const ONSET_GAMMA_MAX: f64 = 0.5;
 pub const Z_MATCH: f64 = 0.05;
 
 /// Every cross-family fit from the linear responses and the observables of every family.
-pub fn global_fits(lin: &[LinearPoint], obs: &[ObservableRow], s: &FitOptions) -> Vec<FitRow> {
-    let mut rows = collapse_rows(lin, obs, s);
-    rows.extend(onset_rows(obs));
-    rows.extend(gamma_c_rows(obs));
+/// `size_steps` (family → the same network at another size) feed only the size-step rows.
+pub fn global_fits(
+    lin: &[LinearPoint],
+    obs: &[ObservableRow],
+    s: &FitOptions,
+    size_steps: &BTreeMap<String, String>,
+) -> Vec<FitRow> {
+    let is_step = |set: &str| size_steps.values().any(|v| v == set);
+    let main_lin: Vec<LinearPoint> = lin.iter().filter(|p| !is_step(&p.set)).cloned().collect();
+    let main_obs: Vec<ObservableRow> = obs.iter().filter(|o| !is_step(&o.set)).cloned().collect();
+    let mut rows = collapse_rows(&main_lin, &main_obs, s);
+    rows.extend(onset_rows(&main_obs));
+    rows.extend(gamma_c_rows(&main_obs));
+    rows.extend(size_step_rows(lin, obs, size_steps));
     rows
 }
 
@@ -303,16 +314,7 @@ fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, Resu
         .filter_map(|(set, rows)| {
             let first = rows.first()?;
             let dz = (first.z - z).abs();
-            let g = rows.iter().find_map(|o| o.gamma_c).ok_or_else(|| {
-                let note = rows
-                    .iter()
-                    .map(|o| o.gamma_c_note.as_str())
-                    .find(|n| !n.is_empty());
-                format!(
-                    "gamma_c({set}) unresolved: {}",
-                    note.unwrap_or("no bracket")
-                )
-            });
+            let g = family_gamma_c(obs, &set);
             (first.arch == arch && dz <= Z_MATCH).then_some((dz, set, g))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
@@ -398,6 +400,30 @@ mod tests {
         let of = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap().value;
         assert!((of("gamma_c_2d_3d") - relative_difference(0.16, 0.17)).abs() < 1e-15);
         assert!(of("gamma_c_2d_3d_111") > 0.2, "{}", of("gamma_c_2d_3d_111"));
+    }
+
+    /// A size step of the same arch and z (here closer in z) pairs with nobody: only the
+    /// size-step rows see it.
+    #[test]
+    fn a_size_step_is_not_a_gamma_c_partner() {
+        let obs = [
+            row("tri_z32", "triangular", 3.201, Some(0.16), ""),
+            row("tri_z32_w64", "triangular", 3.2, Some(0.3), ""),
+            row("fcc_z32", "fcc", 3.2, Some(0.17), ""),
+        ];
+        let steps = BTreeMap::from([("tri_z32".to_string(), "tri_z32_w64".to_string())]);
+        let s = FitOptions {
+            resamples: 10,
+            seed: 1,
+            kappa_tilde_max: f64::INFINITY,
+        };
+        let rows = global_fits(&[], &obs, &s, &steps);
+        let of = |q: &str, scope: &str| {
+            let r = rows.iter().find(|r| r.quantity == q && r.scope == scope);
+            r.unwrap().value
+        };
+        assert!((of("gamma_c_2d_3d", "global") - relative_difference(0.16, 0.17)).abs() < 1e-15);
+        assert!((of("size_step_gamma_c", "tri_z32") - relative_difference(0.16, 0.3)).abs() < 1e-15);
     }
 
     #[test]

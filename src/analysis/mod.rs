@@ -25,6 +25,7 @@ pub mod regime_ii;
 pub mod regression;
 pub mod rigidity;
 pub mod scorecard;
+pub mod size_step;
 pub mod susceptibility;
 pub mod window;
 

@@ -89,7 +89,8 @@ pub struct RawProfile {
     pub figures: BTreeMap<String, Spanned<RawFigure>>,
     pub bench: Option<Spanned<RawBench>>,
     /// CI tolerances of the claims scorecard: claim id = { min = …, max = … } (see analysis::claims),
-    /// the sub-table `families`: claim id = "set" | "set/protocol", and `needs`: linear needs.
+    /// the sub-table `families`: claim id = "set" | "set/protocol", `size_steps`: family =
+    /// "its size step", and `needs`: linear needs.
     pub claims: Option<Params>,
 }
 
@@ -349,6 +350,9 @@ pub struct Config {
     /// Linear-response tasks only the claims task reads (`[profile.<p>.claims] needs`: the Mikado
     /// collapse of ζ ≈ 2/5); every entry is a `Need::Linear`.
     pub claim_needs: Vec<Need>,
+    /// Each compared family's size step (`[profile.<p>.claims.size_steps]`, issue 20): the
+    /// same network one size up, whose γ_c and G the size_step claims compare with the family's.
+    pub size_steps: BTreeMap<String, String>,
     /// The file's `[slurm]` table (defaults when absent); never part of a task key.
     pub slurm: SlurmSettings,
 }

@@ -267,10 +267,16 @@ impl Planner<'_> {
         let p = GlobalFitParams {
             settings: cfg.fit.clone(),
             profile: cfg.profile.clone(),
+            size_steps: cfg.size_steps.clone(),
         };
         let inputs = got.fits.iter().chain(&got.global_inputs).cloned().collect();
         let global = self.add("fit/global".into(), "globalfit", &p, inputs);
-        // The scorecard measures some claims from the linear, observables and curves tables.
+        // The scorecard measures some claims from the linear, observables and curves tables;
+        // a size step's tasks reach it only through fit/global's size-step rows.
+        let of_step = |t: &String| {
+            let set = t.split('/').nth(1).unwrap_or("");
+            cfg.size_steps.values().any(|s| s == set)
+        };
         let mut claim_inputs = vec![global];
         claim_inputs.extend(got.fits.iter().chain(&got.global_inputs).cloned());
         claim_inputs.extend(
@@ -279,6 +285,7 @@ impl Planner<'_> {
                 .filter(|c| seen.insert((*c).clone()))
                 .cloned(),
         );
+        claim_inputs.retain(|t| !of_step(t));
         for need in &cfg.claim_needs {
             if let Need::Linear {
                 network,
@@ -323,6 +330,7 @@ impl Planner<'_> {
             let p = GlobalFitParams {
                 settings: self.cfg.fit.clone(),
                 profile: self.cfg.profile.clone(),
+                size_steps: BTreeMap::new(),
             };
             self.add("fit/collapse".into(), "globalfit", &p, linears);
         }

@@ -137,6 +137,9 @@ pub struct GlobalFitParams {
     #[serde(flatten)]
     pub settings: FitSettings,
     pub profile: String,
+    /// family → its size step (`claims.size_steps`); absent from the key when empty.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub size_steps: BTreeMap<String, String>,
 }
 
 /// The family a single-family claim is measured on (`[profile.P.claims.families]`).

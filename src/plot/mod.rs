@@ -15,7 +15,9 @@ use anyhow::{Context, Result, anyhow, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use figures::{fig1, fig2, fig3, fig5, fig6, fig8, fig9, fig10, network_view, readme, speed};
+use figures::{
+    fig1, fig2, fig3, fig5, fig6, fig8, fig9, fig10, network_view, readme, size_step, speed,
+};
 pub use kit::tables::{Table, TableSet};
 use kit::{chart, data, style};
 
@@ -27,6 +29,7 @@ pub const STEMS: &[&str] = &[
     "fig1c",
     "fig1c_inset",
     "fig1c_111",
+    "size_step",
     "fig2a",
     "fig2b",
     "fig3a",
@@ -133,6 +136,7 @@ pub fn render(stem: &str, tables: &TableSet, out_dir: &Path) -> Result<Vec<PathB
         (_, Some(arch)) if STEMS.contains(&stem) => {
             network_view::view(tables, arch).and_then(|v| write_all(stem, &v, out_dir))
         }
+        ("size_step", _) => size_step::size_step(tables).and_then(|f| write_all(stem, &f, out_dir)),
         ("speed_vs_error", _) => {
             speed::speed_vs_error(tables).and_then(|f| write_all(stem, &f, out_dir))
         }

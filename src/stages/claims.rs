@@ -103,7 +103,8 @@ impl Stage for Claims {
         //     windows named in the notes
         // 13: gamma_c_2d_3d_111 (the FCC sheared in a {111} plane, issue 20)
         // 14: its explanation from the paper run
-        14
+        // 15: size_step_gamma_c, size_step_g (issue 20)
+        15
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

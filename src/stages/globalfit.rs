@@ -25,7 +25,8 @@ impl Stage for GlobalFit {
         // 6: a γ_c pair with an unresolved γ_c is a NaN row giving the reason
         // 7: collapse bootstrap errors only from >= 5 realizations
         // 8: the γ_c pair of the 2D lattice and the FCC sheared in a {111} plane
-        8
+        // 9: size-step rows (claims.size_steps); the steps' sets out of every other row
+        9
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
@@ -54,6 +55,6 @@ impl Stage for GlobalFit {
         } else {
             linear_from_frame(&concat(&linears)?)?
         };
-        fits_frame(&global_fits(&lin, &obs, &s))
+        fits_frame(&global_fits(&lin, &obs, &s, &p.size_steps))
     }
 }

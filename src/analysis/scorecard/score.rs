@@ -37,6 +37,8 @@ const ALIASES: &[(&str, &str, &str)] = &[
     ("gamma_c_2d_3d", "gamma_c_2d_3d", "global"),
     ("gamma_c_2d_3d_111", "gamma_c_2d_3d_111", "global"),
     ("gamma_c_mikado_2d", "gamma_c_mikado_2d", "global"),
+    ("size_step_gamma_c", "size_step_gamma_c", "global"),
+    ("size_step_g", "size_step_g", "global"),
 ];
 
 /// Measurements keyed by claim id from the fit rows of `ALIASES`: the first finite row wins;

@@ -21,7 +21,16 @@ struct Profile {
 struct Claims {
     #[serde(default)]
     families: BTreeMap<String, Spanned<String>>,
+    #[serde(default)]
+    size_steps: BTreeMap<String, Spanned<String>>,
     needs: Option<Spanned<Vec<Spanned<RawNeed>>>>,
+}
+
+/// What the `[profile.<p>.claims]` sub-tables declare, checked.
+pub(super) struct ClaimSections {
+    pub families: BTreeMap<String, ClaimFamily>,
+    pub needs: Vec<Need>,
+    pub size_steps: BTreeMap<String, String>,
 }
 
 impl At<'_> {
@@ -34,7 +43,7 @@ impl At<'_> {
         name: &str,
         nets: &BTreeMap<String, Network>,
         protos: &BTreeMap<String, Protocol>,
-    ) -> R<(BTreeMap<String, ClaimFamily>, Vec<Need>)> {
+    ) -> R<ClaimSections> {
         let pre = format!("profile.{name}.claims.families");
         let mut file: File = toml::from_str(self.src).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
@@ -48,18 +57,58 @@ impl At<'_> {
             )
         })?;
         let Some(claims) = file.profile.remove(name).and_then(|p| p.claims) else {
-            return Ok((BTreeMap::new(), Vec::new()));
+            return Ok(ClaimSections {
+                families: BTreeMap::new(),
+                needs: Vec::new(),
+                size_steps: BTreeMap::new(),
+            });
         };
         let needs = match claims.needs {
             None => Vec::new(),
             Some(n) => self.claim_needs(name, n, nets, protos)?,
         };
-        let mut out = BTreeMap::new();
+        let mut families = BTreeMap::new();
         for (id, v) in &claims.families {
             let family = self.claim_family(&format!("{pre}.{id}"), id, v, nets, protos)?;
-            out.insert(id.clone(), family);
+            families.insert(id.clone(), family);
         }
-        Ok((out, needs))
+        let size_steps = self.size_steps(name, &claims.size_steps, nets)?;
+        Ok(ClaimSections {
+            families,
+            needs,
+            size_steps,
+        })
+    }
+
+    /// `[profile.<name>.claims.size_steps]`: family = "its size step", both defined networks of
+    /// one architecture and target at different sizes; a step is nobody's family and has one.
+    fn size_steps(
+        &self,
+        name: &str,
+        steps: &BTreeMap<String, Spanned<String>>,
+        nets: &BTreeMap<String, Network>,
+    ) -> R<BTreeMap<String, String>> {
+        let mut out = BTreeMap::new();
+        for (family, v) in steps {
+            let key = format!("profile.{name}.claims.size_steps.{family}");
+            let err = |m: String| Err(self.err(v.span(), key.clone(), m));
+            let step = v.get_ref();
+            let (Some(f), Some(s)) = (nets.get(family), nets.get(step)) else {
+                let missing = if nets.contains_key(family) { step } else { family };
+                return err(undefined("network", missing, nets));
+            };
+            if f.arch != s.arch || f.target != s.target || f.size == s.size {
+                return err(format!(
+                    "`{step}` must be `{family}` at another size: same arch and target, size ≠ {}",
+                    f.size
+                ));
+            }
+            if steps.contains_key(step) || out.values().any(|o: &String| o == step) {
+                return err(format!("`{step}` is already a family or another family's step"));
+            }
+            out.insert(family.clone(), step.clone());
+        }
+        Ok(out)
     }
 
     /// The claims task's own needs: linear responses only, checked as a figure's needs.

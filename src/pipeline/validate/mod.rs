@@ -207,9 +207,10 @@ impl At<'_> {
             }
         };
         let mut claims = raw.claims.clone().unwrap_or_default();
-        claims.remove("families");
-        claims.remove("needs");
-        let (claim_families, claim_needs) = self.claim_families(name, &networks, &protocols)?;
+        for sub in ["families", "needs", "size_steps"] {
+            claims.remove(sub);
+        }
+        let sections = self.claim_families(name, &networks, &protocols)?;
         Ok(Config {
             profile: name.into(),
             networks,
@@ -219,8 +220,9 @@ impl At<'_> {
             figures,
             bench,
             claims,
-            claim_families,
-            claim_needs,
+            claim_families: sections.families,
+            claim_needs: sections.needs,
+            size_steps: sections.size_steps,
             slurm: SlurmSettings::default(),
         })
     }
@@ -402,6 +404,27 @@ mod tests {
     }
 
     const TRI: &str = "[profile.x.networks.t]\narch = \"triangular\"\nsize = 8\nz = 3.2\nrealizations = 1\nseed = 0\n[profile.x.protocols.fixed]\ngamma_min = 0.001\ngamma_max = 1.0\nper_decade = 2\nkappa_tilde = [0.001]\nmode = \"fixed\"\ndirections = [1]\nsolver = \"newton\"\ntol = 1e-8\n";
+
+    #[test]
+    fn size_steps_pair_a_network_with_itself_at_another_size() {
+        let nets = "[profile.x.networks.t16]\narch = \"triangular\"\nsize = 16\nz = 3.2\nrealizations = 1\nseed = 0\n[profile.x.networks.t36]\narch = \"triangular\"\nsize = 16\nz = 3.6\nrealizations = 1\nseed = 0\n";
+        let ok = format!("{TRI}{nets}[profile.x.claims.size_steps]\nt = \"t16\"\n");
+        let cfg = parse("f.toml", &ok, "x").unwrap();
+        assert_eq!(cfg.size_steps["t"], "t16");
+        assert!(!cfg.claims.contains_key("size_steps"));
+        for (bad, msg) in [
+            ("t = \"t36\"", "at another size"),
+            ("t = \"t\"", "at another size"),
+            ("t = \"u\"", "undefined network `u`"),
+            ("u = \"t16\"", "undefined network `u`"),
+        ] {
+            let src = ok.replace("t = \"t16\"", bad);
+            let err = parse("f.toml", &src, "x").unwrap_err();
+            let id = bad.split(' ').next().unwrap();
+            assert_eq!(err.key, format!("profile.x.claims.size_steps.{id}"), "{err}");
+            assert!(err.to_string().contains(msg), "{err}");
+        }
+    }
 
     #[test]
     fn claim_families_are_checked_and_errors_name_their_line() {

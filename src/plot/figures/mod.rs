@@ -13,4 +13,5 @@ pub mod fig9;
 pub mod network_view;
 pub mod readme;
 pub mod sets;
+pub mod size_step;
 pub mod speed;

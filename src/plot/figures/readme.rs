@@ -41,6 +41,11 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
         "As Fig. 1(c) with the FCC lattice sheared in a {111} plane (y ∥ [111], x ∥ [11-2]; filled) against the 2D lattice (open), both z = 3.2: the orientation test of issue 20.",
     ),
     (
+        "size_step",
+        "— (issue 20)",
+        "Box-size convergence of the compared families. Top: bracketed γ_c (κ = 0 sweeps) against the box size, W for 2D, n cells for FCC, W in rod lengths for Mikado; filled: the ensemble γ_c (median over sweeps) at the family's size and one size step away, open: each realization. Bottom: Ḡ at the size step over Ḡ at the family's size vs κ̃ (Ḡ the mean linear G over realizations); dashed: the claims' |ΔG|/mean = 0.2.",
+    ),
+    (
         "fig2a",
         "Fig. 2(a)",
         "G/G_aff vs L/λ_NA, λ_NA = l_c (l_c/l_b)^ζ, all sets; dashed: slope 2/ζ. Floppy networks (G/G_aff below 10⁻¹², i.e. zero to rounding, at some κ̃) are left out.",
@@ -147,6 +152,7 @@ pub const CLAIMS_OF: &[(&str, &[&str])] = &[
     ("fig1b", &["gamma_c_mikado_2d"]),
     ("fig1c", &["gamma_c_2d_3d"]),
     ("fig1c_111", &["gamma_c_2d_3d_111"]),
+    ("size_step", &["size_step_gamma_c", "size_step_g"]),
     ("fig1c_inset", &["g_collapse_2d_3d"]),
     ("fig2a", &["zeta_mikado"]),
     ("fig2b", &["zeta_lattice", "l_r_lc", "l_r"]),

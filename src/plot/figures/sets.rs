@@ -16,5 +16,14 @@ pub const FCC: &str = "fcc_z32";
 /// The same FCC family sheared in a {111} plane (arch fcc111, issue 20).
 pub const FCC111: &str = "fcc111_z32";
 
+/// Each compared family and its size step (pipeline.toml `claims.size_steps`, issue 20).
+pub const SIZE_STEPS: [(&str, &str); 5] = [
+    (TRI_Z32, "tri_z32_w64"),
+    (TRI_Z36, "tri_z36_w64"),
+    (FCC, "fcc_z32_n7"),
+    (FCC111, "fcc111_z32_n6"),
+    (MIKADO, "mikado_z36_w7"),
+];
+
 /// The 2D lattice sets in order of L/l_c (z = 3.2, 3.6, 3.8 give L/l_c ≈ 4, 9, 19).
 pub const LATTICES: [&str; 4] = [TRI_Z32, TRI_Z36, TRI_Z38, TRI_LC15];

@@ -13,8 +13,8 @@ use rand_chacha::ChaCha8Rng;
 use super::tables::TableSet;
 use crate::plot::figures::sets;
 
-/// (set, arch, L/l_c, z, ρ̃, l_c)
-const SETS: [(&str, &str, f64, f64, f64, f64); 7] = [
+/// (set, arch, L/l_c, z, ρ̃, l_c); the size steps (`sets::SIZE_STEPS`) a little off their family.
+const SETS: [(&str, &str, f64, f64, f64, f64); 12] = [
     (sets::TRI_Z32, "triangular", 3.0, 3.2, 0.55, 1.4),
     (sets::TRI_Z36, "triangular", 6.0, 3.6, 0.75, 1.2),
     (sets::TRI_Z38, "triangular", 9.0, 3.8, 0.85, 1.1),
@@ -22,6 +22,26 @@ const SETS: [(&str, &str, f64, f64, f64, f64); 7] = [
     (sets::MIKADO, "mikado", 11.0, 3.6, 0.40, 0.09),
     (sets::FCC, "fcc", 3.0, 3.2, 0.35, 1.0),
     (sets::FCC111, "fcc111", 3.0, 3.2, 0.33, 1.0),
+    (sets::SIZE_STEPS[0].1, "triangular", 3.1, 3.2, 0.56, 1.4),
+    (sets::SIZE_STEPS[1].1, "triangular", 6.1, 3.6, 0.76, 1.2),
+    (sets::SIZE_STEPS[2].1, "fcc", 3.1, 3.2, 0.36, 1.0),
+    (sets::SIZE_STEPS[3].1, "fcc111", 3.1, 3.2, 0.34, 1.0),
+    (sets::SIZE_STEPS[4].1, "mikado", 11.1, 3.6, 0.41, 0.09),
+];
+/// Box size (W or n cells) per set, for the networks table.
+const SIZES: [(&str, f64); 12] = [
+    (sets::TRI_Z32, 32.0),
+    (sets::TRI_Z36, 32.0),
+    (sets::TRI_Z38, 64.0),
+    (sets::TRI_LC15, 64.0),
+    (sets::MIKADO, 5.0),
+    (sets::FCC, 6.0),
+    (sets::FCC111, 7.0),
+    (sets::SIZE_STEPS[0].1, 64.0),
+    (sets::SIZE_STEPS[1].1, 64.0),
+    (sets::SIZE_STEPS[2].1, 7.0),
+    (sets::SIZE_STEPS[3].1, 6.0),
+    (sets::SIZE_STEPS[4].1, 7.0),
 ];
 const ZETA: f64 = 0.4;
 const L_R: f64 = 1.5;
@@ -152,6 +172,19 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
                     }
                 }
                 if kt == 0.0 {
+                    // κ = 0: γ_c only, the ensemble row and two realizations 5% either side
+                    for (r, f) in [(-1.0, 1.0), (0.0, 0.95), (1.0, 1.05)] {
+                        let mut vals = [f64::NAN; 20];
+                        (vals[0], vals[1], vals[2], vals[3]) = (0.0, r, z, l);
+                        vals[12] = f * gamma_c(l);
+                        for (col, v) in o.iter_mut().zip(vals) {
+                            col.push(v);
+                        }
+                        os.push(set);
+                        oa.push(arch);
+                        om.push(mode);
+                        orule.push("");
+                    }
                     continue;
                 }
                 let (g, g0) = (g_linear(l, rho, kt), gamma_0(l, kt));
@@ -560,8 +593,22 @@ fn view(arch: &str) -> DataFrame {
 }
 
 /// Every table the figures read, synthetic.
+/// One networks row per set: set, arch, size, L/l_c.
+fn networks() -> DataFrame {
+    let arch: Vec<&str> = SETS.iter().map(|s| s.1).collect();
+    let l: Vec<f64> = SETS.iter().map(|s| s.2).collect();
+    df!(
+        col::SET => SIZES.iter().map(|s| s.0).collect::<Vec<_>>(),
+        col::ARCH => arch,
+        col::SIZE => SIZES.iter().map(|s| s.1).collect::<Vec<_>>(),
+        col::L_OVER_LC => l,
+    )
+    .expect("networks columns have equal length")
+}
+
 pub fn synthetic() -> TableSet {
     let mut t = TableSet::new();
+    t.insert("networks", networks());
     let (curves, observables) = curves_and_observables();
     t.insert("curves", curves);
     t.insert("observables", observables);
