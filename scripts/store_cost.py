@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""The paper profile's cost from its store (issue 20): CPU-hours of the stored sweep tasks, an
+estimate for the ones not yet stored, and the wall time by dependency waves (as both executors
+run them: a wave's tasks pulled in plan order by `cores` workers, the next wave after the last).
+
+Usage: scripts/store_cost.py [FIBERNET] [PROFILE] [CORES...]   (default target/release/fibernet
+paper 2 16 64). A sweep task's time is the sum of its per-step wall times (timing.parquet); other
+tasks are counted as 0 s (each is seconds against the sweeps' minutes to hours). A sweep not yet
+stored is estimated by the mean of the stored sweeps of the same set, protocol and κ̃ (then same
+set and protocol); with none, it is counted as unestimated.
+"""
+import glob
+import re
+import subprocess
+import sys
+import tomllib
+from collections import defaultdict
+
+import pyarrow.parquet as pq
+
+binary = sys.argv[1] if len(sys.argv) > 1 else "target/release/fibernet"
+profile = sys.argv[2] if len(sys.argv) > 2 else "paper"
+cores = [int(c) for c in sys.argv[3:]] or [2, 16, 64]
+
+dag = subprocess.run([binary, "dag", "--profile", profile], check=True,
+                     capture_output=True, text=True).stdout
+tasks, inputs = [], defaultdict(list)
+for line in dag.splitlines():
+    m = re.match(r"^(\S+)\s+\[(\w+) v\d+\] ([0-9a-f]+)$", line)
+    if m:
+        tasks.append(m.groups())
+    elif line.startswith("    <- "):
+        inputs[tasks[-1][0]].append(line[7:].strip())
+
+def sweep_seconds(key_prefix):
+    for t in glob.glob(f"results/store/sweep/{key_prefix}*.toml"):
+        files = t[:-5] + ".files/timing.parquet"
+        try:
+            return sum(pq.read_table(files).column("wall_time_s").to_pylist())
+        except FileNotFoundError:
+            return None
+    return None
+
+def groups(name):  # sweep/<set>/r<r>/<protocol>/k<κ̃>/<dir>
+    p = name.split("/")
+    return (p[1], p[3], p[4]), (p[1], p[3])
+
+seconds, stored = {}, set()
+for name, stage, key in tasks:
+    if stage == "sweep":
+        s = sweep_seconds(key)
+        if s is not None:
+            seconds[name] = s
+            stored.add(name)
+by_group = defaultdict(list)
+for name in stored:
+    for g in groups(name):
+        by_group[g].append(seconds[name])
+unestimated = 0
+for name, stage, _ in tasks:
+    if name in seconds:
+        continue
+    if stage != "sweep":
+        seconds[name] = 0.0
+        continue
+    est = next((by_group[g] for g in groups(name) if by_group[g]), None)
+    if est is None:
+        unestimated += 1
+        seconds[name] = 0.0
+    else:
+        seconds[name] = sum(est) / len(est)
+
+wave = {}
+for name, _, _ in tasks:
+    wave[name] = max((wave[i] + 1 for i in inputs[name]), default=0)
+waves = defaultdict(list)
+for name, _, _ in tasks:
+    waves[wave[name]].append(name)
+
+def makespan(names, c):
+    free = [0.0] * c
+    for n in names:
+        i = free.index(min(free))
+        free[i] += seconds[n]
+    return max(free)
+
+sweeps = [n for n, s, _ in tasks if s == "sweep"]
+done_h = sum(seconds[n] for n in stored) / 3600
+left_h = sum(seconds[n] for n in sweeps if n not in stored) / 3600
+print(f"profile {profile}: {len(tasks)} tasks, {len(sweeps)} sweeps, {len(stored)} stored")
+print(f"CPU-h stored sweeps: {done_h:.2f}; estimated for the {len(sweeps) - len(stored)} others: "
+      f"{left_h:.2f} ({unestimated} without an estimate, counted 0); total {done_h + left_h:.2f}")
+print(f"longest sweep task: {max(seconds[n] for n in sweeps) / 3600:.2f} h; "
+      f"{len(waves)} dependency waves")
+for c in cores:
+    wall = sum(makespan(waves[w], c) for w in sorted(waves))
+    print(f"wall on {c} cores by waves (from scratch): {wall / 3600:.1f} h")
