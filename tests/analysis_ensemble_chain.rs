@@ -47,7 +47,7 @@ fn realization(r: i64, odd: f64, rng: &mut ChaCha8Rng) -> [Series; 2] {
                 .zip(&s0)
                 .map(|(t, s)| t * noise() + odd * dir * s)
                 .collect(),
-            k: t0.iter().map(|t| (G + CHI * t.abs()) * noise()).collect(),
+            stiffness: t0.iter().map(|t| (G + CHI * t.abs()) * noise()).collect(),
             u_stretch: vec![0.0; gm.len()],
             u_bend: gm.iter().map(|x| G * x * x).collect(),
             excess_length: gm
@@ -73,7 +73,7 @@ fn onset_of(curve: &[CurvePoint]) -> (f64, OnsetRule, f64) {
         col(|p| p.gamma),
         col(|p| p.sigma),
         col(|p| p.tau),
-        col(|p| p.k),
+        col(|p| p.stiffness),
     );
     let g = linear_modulus(&gm, &k, 0.05).unwrap().g;
     let o = extract_onset(&gm, &s, &t, &k, g, &OnsetOptions::default()).unwrap();
@@ -109,7 +109,7 @@ fn extraction_chain_recovers_the_built_in_values() {
         "γc_alt = {gc_alt}"
     );
 
-    let chi = fit_chi(&gm, &col(|p| p.tau), &col(|p| p.k), g, gamma_0, gc).unwrap();
+    let chi = fit_chi(&gm, &col(|p| p.tau), &col(|p| p.stiffness), g, gamma_0, gc).unwrap();
     assert!(
         (chi.chi - CHI).abs() / CHI < 0.03 && chi.median_rel_dev < 0.02,
         "{chi:?}"

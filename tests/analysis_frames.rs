@@ -74,7 +74,7 @@ fn sweeps_to_curves_and_back() {
     let curve = ensemble_curve(&grouped[0].1).unwrap();
     assert_eq!(curve.len(), 4, "no strain is dropped");
     assert!(
-        !curve[3].resolved && curve[3].n == 1 && curve[3].k.is_nan(),
+        !curve[3].resolved && curve[3].n == 1 && curve[3].stiffness.is_nan(),
         "the strain with an unconverged step is kept as unresolved"
     );
     assert!(

@@ -194,7 +194,7 @@ fn crosscheck(name: &str, arch: Architecture, seed: u64) {
                     + net.segments[h.seg_out as usize].rest_length)
             })
             .sum::<f64>();
-    let g0 = rows[0].k;
+    let g0 = rows[0].stiffness;
     let (mut linear, mut differ) = (0, 0);
     for (i, (row, lmp)) in rows.iter().zip(&steps[1..]).enumerate() {
         assert_eq!(row.status, Status::Converged, "fibernet step {i}");
@@ -223,7 +223,7 @@ fn crosscheck(name: &str, arch: Architecture, seed: u64) {
             "{name} γ = {gamma:.4}: U {:.6e} vs {:.6e}, σ {:.6e} vs {:.6e}, τ {:.6e} vs {:.6e} (max rel {worst:.1e})",
             row.energy_density, lmp.energy_density, row.sigma, lmp.sigma, row.tau, lmp.tau
         );
-        if rel(row.k, g0) <= LINEAR {
+        if rel(row.stiffness, g0) <= LINEAR {
             linear += 1;
             assert!(
                 worst <= AGREE,

@@ -107,11 +107,11 @@ fn exact_k_matches_fd_on_generated_networks() {
             relax(gamma + s * h, &mut x)
         };
         let k_fd = (sig(1.0) - sig(-1.0)) / (2.0 * h);
-        let rel = (r.k - k_fd).abs() / k_fd.abs();
+        let rel = (r.stiffness - k_fd).abs() / k_fd.abs();
         assert!(
             rel <= 1e-4,
             "{name}: K = {} vs FD {k_fd} (rel {rel:e})",
-            r.k
+            r.stiffness
         );
     }
 }

@@ -64,15 +64,15 @@ fn tiny_kappa_converges_and_k_matches_fd() {
     };
     let k_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
     assert!(
-        resp.k.abs() < 1e-3 * affine_modulus(&net, 1.0),
+        resp.stiffness.abs() < 1e-3 * affine_modulus(&net, 1.0),
         "bending-dominated K = {}",
-        resp.k
+        resp.stiffness
     );
     assert!(
-        rel(resp.k, k_fd) <= 1e-4,
+        rel(resp.stiffness, k_fd) <= 1e-4,
         "K = {} vs FD {k_fd} (rel {:e})",
-        resp.k,
-        rel(resp.k, k_fd)
+        resp.stiffness,
+        rel(resp.stiffness, k_fd)
     );
 }
 
@@ -161,7 +161,7 @@ fn segment_lengths_differing_by_1e3_relax_and_respond() {
     let p = FiberProblem::new(&net, mat, Deformation::shear(0.3)).unwrap();
     let resp = linear_response(&p, &u);
     assert_ne!(resp.status, ResponseStatus::Failed);
-    assert!(resp.k.is_finite() && resp.k > 0.0);
+    assert!(resp.stiffness.is_finite() && resp.stiffness > 0.0);
 }
 
 #[test]
@@ -185,8 +185,8 @@ fn singular_hessian_in_linear_response_is_regularized_not_garbage() {
             "W={w}: {status:?}"
         );
         assert!(r.residual <= 1e-8, "W={w}: residual {:e}", r.residual);
-        let err = rel(r.k, 3f64.sqrt() / 4.0);
-        assert!(err <= 1e-8, "W={w}: K = {} (rel {err:e})", r.k);
+        let err = rel(r.stiffness, 3f64.sqrt() / 4.0);
+        assert!(err <= 1e-8, "W={w}: K = {} (rel {err:e})", r.stiffness);
         // The tangent is unique only up to zero modes; rounding noise in Ξ (~1e-16) along
         // them is amplified by 1/shift, so only finiteness and the residual are asserted.
         assert!(r.tangent.iter().all(|t| t.is_finite()));

@@ -39,7 +39,11 @@ fn full_triangular_lattice_is_affine_with_g_sqrt3_over_4() {
     assert_eq!(r.status, ResponseStatus::Exact);
     let g_aff = affine_modulus(&net, 1.0);
     assert!(rel(g_aff, 3f64.sqrt() / 4.0) < 1e-14);
-    assert!(rel(r.k, g_aff) < 1e-10, "K = {} vs G_aff = {g_aff}", r.k);
+    assert!(
+        rel(r.stiffness, g_aff) < 1e-10,
+        "K = {} vs G_aff = {g_aff}",
+        r.stiffness
+    );
     // The non-affine tangent vanishes: every node is a centre of inversion symmetry.
     assert!(r.tangent.iter().all(|t| t.abs() < 1e-10));
 }
@@ -96,10 +100,10 @@ fn exact_k_matches_finite_difference_of_sigma() {
         };
         let k_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
         assert!(
-            rel(r.k, k_fd) <= 1e-4,
+            rel(r.stiffness, k_fd) <= 1e-4,
             "{name}: K = {} vs FD {k_fd} (rel {:e})",
-            r.k,
-            rel(r.k, k_fd)
+            r.stiffness,
+            rel(r.stiffness, k_fd)
         );
         // The point is genuinely non-affine: the relaxed u and the tangent are not zero.
         let tn: f64 = r.tangent.iter().map(|t| t * t).sum::<f64>().sqrt();
@@ -193,7 +197,7 @@ fn scaling_mu_and_kappa_scales_stresses_and_moduli() {
     for (what, a, b) in [
         ("σ", o1.sigma, o2.sigma),
         ("τ", o1.tau, o2.tau),
-        ("K", r1.k, r2.k),
+        ("K", r1.stiffness, r2.stiffness),
     ] {
         assert!(
             rel(b, c * a) <= 1e-9,

@@ -417,9 +417,9 @@ fn the_five_stages_recover_the_built_in_physics() {
     assert!(e.window_points.unwrap() >= 8, "{e:?}");
     assert!(rel(e.chi.unwrap(), l * l) < 0.03, "χ = {:?}", e.chi);
     assert!(
-        rel(e.k_sigma_exponent.unwrap(), 0.5) < 0.05,
+        rel(e.stiffness_sigma_exponent.unwrap(), 0.5) < 0.05,
         "K∼σ^e: {:?}",
-        e.k_sigma_exponent
+        e.stiffness_sigma_exponent
     );
     assert!(
         rel(e.z, 3.2) < 1e-12 && rel(e.l_over_lc, 6.0) < 1e-12 && rel(e.l_c, L_C) < 1e-12,

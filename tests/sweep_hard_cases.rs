@@ -15,12 +15,12 @@ fn floppy_network_at_kappa_zero_has_no_energy_and_no_nan() {
     for r in &rows {
         eprintln!(
             "γ {:.1e} U {:.3e} σ {:.3e} K {:.3e} {:?} res {:.1e} it {}",
-            r.gamma, r.energy_density, r.sigma, r.k, r.status, r.residual, r.iterations
+            r.gamma, r.energy_density, r.sigma, r.stiffness, r.status, r.residual, r.iterations
         );
         assert!(
             r.energy_density.is_finite()
                 && r.sigma.is_finite()
-                && r.k.is_finite()
+                && r.stiffness.is_finite()
                 && r.tau.is_finite()
         );
         // Below γ_c a sub-isostatic spring network deforms without stretching anything.
@@ -40,17 +40,17 @@ fn a_step_across_gamma_c_of_a_floppy_network_lands_on_the_stiff_branch() {
     for r in &rows {
         eprintln!(
             "γ {:.2} U {:.3e} σ {:.3e} K {:.3e} {:?} it {}",
-            r.gamma, r.energy_density, r.sigma, r.k, r.status, r.iterations
+            r.gamma, r.energy_density, r.sigma, r.stiffness, r.status, r.iterations
         );
         assert_eq!(r.status, Status::Converged);
     }
     assert!(rows[0].energy_density <= 1e-12);
     // Past γ_c the stretching network carries stress and has a stiffness of order μ.
     assert!(
-        rows[1].sigma > 1e-3 && rows[1].k > 1e-2,
+        rows[1].sigma > 1e-3 && rows[1].stiffness > 1e-2,
         "σ = {}, K = {}",
         rows[1].sigma,
-        rows[1].k
+        rows[1].stiffness
     );
 }
 
@@ -62,7 +62,7 @@ fn sweep_reaches_gamma_ten() {
     assert_eq!(last.gamma, 10.0);
     for r in &rows {
         assert_eq!(r.status, Status::Converged, "γ = {}", r.gamma);
-        assert!(r.sigma > 0.0 && r.k > 0.0 && r.k.is_finite());
+        assert!(r.sigma > 0.0 && r.stiffness > 0.0 && r.stiffness.is_finite());
     }
     // Stress keeps rising with strain on the stretching-dominated branch.
     assert!(rows.windows(2).all(|w| w[1].sigma > w[0].sigma));
@@ -87,6 +87,11 @@ fn mikado_sweep_at_kappa_tilde_1e3_converges_with_finite_k() {
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
     for r in &rows {
         assert_eq!(r.status, Status::Converged, "γ {}: {:?}", r.gamma, r.status);
-        assert!(r.k.is_finite() && r.k > 0.0, "γ {}: K {}", r.gamma, r.k);
+        assert!(
+            r.stiffness.is_finite() && r.stiffness > 0.0,
+            "γ {}: K {}",
+            r.gamma,
+            r.stiffness
+        );
     }
 }

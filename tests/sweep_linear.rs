@@ -30,10 +30,10 @@ fn linear_modulus_is_the_small_strain_limit_of_the_sweep() {
     );
     for r in &rows {
         assert!(
-            (r.k - g.g).abs() <= 1e-2 * g.g,
+            (r.stiffness - g.g).abs() <= 1e-2 * g.g,
             "K(γ = {}) = {} vs G = {}",
             r.gamma,
-            r.k,
+            r.stiffness,
             g.g
         );
         assert!((r.sigma - g.g * r.gamma).abs() <= 1e-2 * r.sigma, "σ ≈ Gγ");

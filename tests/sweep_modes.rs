@@ -48,7 +48,7 @@ fn prestrain_holds_the_compression_and_fixed_holds_zero() {
     for r in &rows {
         assert_eq!(r.eps, -0.005);
         assert_eq!(r.status, Status::Converged);
-        assert!(r.sigma.is_finite() && r.tau.is_finite() && r.k.is_finite());
+        assert!(r.sigma.is_finite() && r.tau.is_finite() && r.stiffness.is_finite());
     }
     p.mode = Mode::Fixed;
     assert!(
@@ -75,7 +75,7 @@ fn shearing_by_minus_gamma_records_the_signed_strain() {
             a.sigma,
             b.sigma
         );
-        assert!((a.k - b.k).abs() <= 0.05 * a.k);
+        assert!((a.stiffness - b.stiffness).abs() <= 0.05 * a.stiffness);
     }
 }
 

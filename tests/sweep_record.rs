@@ -13,7 +13,7 @@ fn steps(rows: &[SweepRow]) -> Vec<RigidityStep> {
     rows.iter()
         .map(|r| RigidityStep {
             gamma: r.gamma.abs(),
-            k: r.k,
+            stiffness: r.stiffness,
             converged: r.status == Status::Converged,
         })
         .collect()
@@ -95,7 +95,7 @@ fn sweeps_without_the_rule_are_unchanged() {
     for (a, b) in plain.iter().zip(&idle) {
         assert_eq!(physics(a), physics(b));
         assert_eq!(a.gamma.to_bits(), b.gamma.to_bits());
-        assert_eq!(a.k.to_bits(), b.k.to_bits());
+        assert_eq!(a.stiffness.to_bits(), b.stiffness.to_bits());
         assert_eq!(a.sigma.to_bits(), b.sigma.to_bits());
     }
     // Without the rule the table has no `inserted` column (the stored tables' columns).
@@ -107,12 +107,12 @@ fn sweeps_without_the_rule_are_unchanged() {
 
 /// K = 2G on a recorded curve: the first strain where K ≥ 2 K(γ_min), interpolated in log–log.
 fn k_doubling(rows: &[SweepRow]) -> Option<f64> {
-    let g = rows[0].k;
+    let g = rows[0].stiffness;
     let i = rows
         .windows(2)
-        .position(|w| w[0].k < 2.0 * g && w[1].k >= 2.0 * g)?;
+        .position(|w| w[0].stiffness < 2.0 * g && w[1].stiffness >= 2.0 * g)?;
     let (a, b) = (&rows[i], &rows[i + 1]);
-    let t = ((2.0 * g).ln() - a.k.ln()) / (b.k.ln() - a.k.ln());
+    let t = ((2.0 * g).ln() - a.stiffness.ln()) / (b.stiffness.ln() - a.stiffness.ln());
     Some((a.gamma.ln() + t * (b.gamma.ln() - a.gamma.ln())).exp())
 }
 

@@ -23,7 +23,7 @@ pub struct Series {
     pub gamma: Vec<f64>,
     pub sigma: Vec<f64>,
     pub tau: Vec<f64>,
-    pub k: Vec<f64>,
+    pub stiffness: Vec<f64>,
     pub u_stretch: Vec<f64>,
     pub u_bend: Vec<f64>,
     pub excess_length: Vec<f64>,
@@ -48,8 +48,8 @@ pub struct CurvePoint {
     pub sigma_sem: f64,
     pub tau: f64,
     pub tau_sem: f64,
-    pub k: f64,
-    pub k_sem: f64,
+    pub stiffness: f64,
+    pub stiffness_sem: f64,
     pub u_stretch: f64,
     pub u_bend: f64,
     /// U_b/(U_b + U_s) of the mean energies; `None` where no energy is stored.
@@ -61,7 +61,7 @@ pub struct CurvePoint {
 impl CurvePoint {
     /// A resolved grid point of one realization with the given σ, τ, K and no errors or
     /// energies (synthetic curves in tests and examples).
-    pub fn resolved(gamma: f64, sigma: f64, tau: f64, k: f64) -> Self {
+    pub fn resolved(gamma: f64, sigma: f64, tau: f64, stiffness: f64) -> Self {
         CurvePoint {
             gamma,
             n: 1,
@@ -71,8 +71,8 @@ impl CurvePoint {
             sigma_sem: 0.0,
             tau,
             tau_sem: 0.0,
-            k,
-            k_sem: 0.0,
+            stiffness,
+            stiffness_sem: 0.0,
             u_stretch: 0.0,
             u_bend: 0.0,
             bend_fraction: None,
@@ -106,7 +106,7 @@ fn check(s: &Series) -> Result<(), AnalysisError> {
     for (name, v) in [
         ("sigma", &s.sigma),
         ("tau", &s.tau),
-        ("stiffness", &s.k),
+        ("stiffness", &s.stiffness),
         ("u_stretch", &s.u_stretch),
         ("u_bend", &s.u_bend),
         ("excess_length", &s.excess_length),
@@ -140,7 +140,7 @@ fn sample(s: &Series, i: usize) -> Sample {
     [
         s.sigma[i],
         s.tau[i],
-        s.k[i],
+        s.stiffness[i],
         s.u_stretch[i],
         s.u_bend[i],
         s.excess_length[i],
@@ -201,7 +201,7 @@ fn series_from(realization: i64, strains: &[(f64, bool)], states: &[Option<Sampl
         gamma: strains.iter().map(|x| x.0).collect(),
         sigma: v(0),
         tau: v(1),
-        k: v(2),
+        stiffness: v(2),
         u_stretch: v(3),
         u_bend: v(4),
         excess_length: v(5),
@@ -317,7 +317,7 @@ fn point(gamma: f64, inserted: bool, got: &[Sample], resolved: bool) -> CurvePoi
     let [
         (sigma, sigma_sem),
         (tau, tau_sem),
-        (k, k_sem),
+        (stiffness, stiffness_sem),
         (u_stretch, _),
         (u_bend, _),
         (excess_length, excess_length_sem),
@@ -331,8 +331,8 @@ fn point(gamma: f64, inserted: bool, got: &[Sample], resolved: bool) -> CurvePoi
         sigma_sem,
         tau,
         tau_sem,
-        k,
-        k_sem,
+        stiffness,
+        stiffness_sem,
         u_stretch,
         u_bend,
         bend_fraction: bend_fraction(u_bend, u_stretch),
@@ -356,7 +356,7 @@ mod tests {
             gamma: g.clone(),
             sigma: s,
             tau: t,
-            k: vec![1.0; 5],
+            stiffness: vec![1.0; 5],
             u_stretch: vec![0.0; 5],
             u_bend: g.iter().map(|x| x * x).collect(),
             excess_length: g.iter().map(|x| 0.1 * x * x).collect(),
@@ -429,7 +429,7 @@ mod tests {
             c2[4]
         );
         // 0.07: beyond `one`'s sweep, so unresolved, kept with n = 1 and NaN values.
-        assert!(!c2[5].resolved && c2[5].inserted && c2[5].n == 1 && c2[5].k.is_nan());
+        assert!(!c2[5].resolved && c2[5].inserted && c2[5].n == 1 && c2[5].stiffness.is_nan());
     }
 
     #[test]
@@ -441,7 +441,7 @@ mod tests {
         minus.sigma.insert(3, -0.035);
         minus.tau.insert(3, -0.035f64.powi(2));
         for v in [
-            &mut minus.k,
+            &mut minus.stiffness,
             &mut minus.u_stretch,
             &mut minus.u_bend,
             &mut minus.excess_length,

@@ -150,7 +150,7 @@ fn large_strain_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
         |r| {
             median(
                 &r.iter()
-                    .filter_map(|r| r.k_sigma_exponent)
+                    .filter_map(|r| r.stiffness_sigma_exponent)
                     .collect::<Vec<f64>>(),
             )
         },
@@ -243,12 +243,12 @@ impl Family {
                     gamma_0: m(|r| r.gamma_0),
                     sigma_0: m(|r| r.sigma_0),
                     tau_0: m(|r| r.tau_0),
-                    k_0: m(|r| r.k_0),
+                    stiffness_0: m(|r| r.stiffness_0),
                     gamma_c: m(|r| r.gamma_c),
                     gamma_c_alt: m(|r| r.gamma_c_alt),
                     chi: m(|r| r.chi),
                     alpha: m(|r| r.alpha),
-                    k_sigma_exponent: m(|r| r.k_sigma_exponent),
+                    stiffness_sigma_exponent: m(|r| r.stiffness_sigma_exponent),
                     u_b_linear: m(|r| r.u_b_linear),
                     u_s_linear: m(|r| r.u_s_linear),
                     ..e.clone()
@@ -352,7 +352,7 @@ fn curve_tests(
             continue;
         };
         let col = |f: fn(&CurvePoint) -> f64| c.iter().map(f).collect::<Vec<f64>>();
-        let (gamma, tau, kk) = (col(|p| p.gamma), col(|p| p.tau), col(|p| p.k));
+        let (gamma, tau, kk) = (col(|p| p.gamma), col(|p| p.tau), col(|p| p.stiffness));
         if let (Some(g0), Some(gc)) = (o.gamma_0, o.gamma_c)
             && let Ok(x) = fit_chi(&gamma, &tau, &kk, g, g0, gc)
         {

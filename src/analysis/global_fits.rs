@@ -423,7 +423,9 @@ mod tests {
             r.unwrap().value
         };
         assert!((of("gamma_c_2d_3d", "global") - relative_difference(0.16, 0.17)).abs() < 1e-15);
-        assert!((of("size_step_gamma_c", "tri_z32") - relative_difference(0.16, 0.3)).abs() < 1e-15);
+        assert!(
+            (of("size_step_gamma_c", "tri_z32") - relative_difference(0.16, 0.3)).abs() < 1e-15
+        );
     }
 
     #[test]

@@ -19,8 +19,12 @@ pub struct Plateau {
 /// G from a K(γ) curve (strains increasing). The plateau starts with the three smallest-strain
 /// finite K and extends while each next K stays within `rel_tol` of the running plateau median;
 /// G is the median of the plateau, so a single noisy step does not move it.
-pub fn linear_modulus(gamma: &[f64], k: &[f64], rel_tol: f64) -> Result<Plateau, AnalysisError> {
-    same_len("k", k.len(), gamma.len())?;
+pub fn linear_modulus(
+    gamma: &[f64],
+    stiffness: &[f64],
+    rel_tol: f64,
+) -> Result<Plateau, AnalysisError> {
+    same_len("stiffness", stiffness.len(), gamma.len())?;
     if !(rel_tol > 0.0 && rel_tol < 1.0) {
         return Err(AnalysisError::Range {
             name: "rel_tol",
@@ -30,13 +34,13 @@ pub fn linear_modulus(gamma: &[f64], k: &[f64], rel_tol: f64) -> Result<Plateau,
     }
     let pts: Vec<(f64, f64)> = gamma
         .iter()
-        .zip(k)
-        .filter(|(g, k)| g.is_finite() && k.is_finite())
-        .map(|(g, k)| (*g, *k))
+        .zip(stiffness)
+        .filter(|(g, stiffness)| g.is_finite() && stiffness.is_finite())
+        .map(|(g, stiffness)| (*g, *stiffness))
         .collect();
     if pts.is_empty() {
         return Err(AnalysisError::TooFew {
-            name: "k",
+            name: "stiffness",
             have: 0,
             need: 1,
         });
@@ -62,7 +66,7 @@ pub fn linear_modulus(gamma: &[f64], k: &[f64], rel_tol: f64) -> Result<Plateau,
 
 /// Softening dip (Fig. 10): 1 − min K/G over the strains before K first exceeds 2G, clipped
 /// at 0. A curve that never dips gives 0.
-pub fn softening_dip(k: &[f64], g: f64) -> Result<f64, AnalysisError> {
+pub fn softening_dip(stiffness: &[f64], g: f64) -> Result<f64, AnalysisError> {
     if !(g.is_finite() && g > 0.0) {
         return Err(AnalysisError::Range {
             name: "g",
@@ -70,7 +74,7 @@ pub fn softening_dip(k: &[f64], g: f64) -> Result<f64, AnalysisError> {
             allowed: "finite and > 0",
         });
     }
-    let min_ratio = k
+    let min_ratio = stiffness
         .iter()
         .filter(|v| v.is_finite())
         .take_while(|v| **v <= 2.0 * g)
@@ -86,11 +90,11 @@ pub fn softening_dip(k: &[f64], g: f64) -> Result<f64, AnalysisError> {
 /// clamped near G below γ_c). Errors when no step lies below `gamma_end`.
 pub fn max_stiffening_below(
     gamma: &[f64],
-    k: &[f64],
+    stiffness: &[f64],
     g: f64,
     gamma_end: f64,
 ) -> Result<f64, AnalysisError> {
-    same_len("k", k.len(), gamma.len())?;
+    same_len("stiffness", stiffness.len(), gamma.len())?;
     if !(g.is_finite() && g > 0.0) {
         return Err(AnalysisError::Range {
             name: "g",
@@ -100,7 +104,7 @@ pub fn max_stiffening_below(
     }
     let ratios: Vec<f64> = gamma
         .iter()
-        .zip(k)
+        .zip(stiffness)
         .filter(|(x, v)| **x < gamma_end && v.is_finite())
         .map(|(_, v)| v / g)
         .collect();

@@ -33,7 +33,7 @@ pub struct CurveObservables {
     pub window_points: Option<usize>,
     pub chi: Option<Susceptibility>,
     pub alpha: Option<LineFit>,
-    pub k_sigma_exponent: Option<LineFit>,
+    pub stiffness_sigma_exponent: Option<LineFit>,
 }
 
 /// The columns γ, σ, τ, K of a run of curve points.
@@ -43,7 +43,7 @@ fn columns(points: &[CurvePoint]) -> [Vec<f64>; 4] {
         col(|p| p.gamma),
         col(|p| p.sigma),
         col(|p| p.tau),
-        col(|p| p.k),
+        col(|p| p.stiffness),
     ]
 }
 
@@ -75,7 +75,15 @@ pub fn observe(
         window.map(|(p, gc)| gamma.iter().filter(|g| **g > p.gamma_0 && **g < gc).count());
     let chi = window.and_then(|(p, gc)| fit_chi(&gamma, &tau, &k, plateau.g, p.gamma_0, gc).ok());
     let alpha = window.and_then(|(p, gc)| {
-        stiffening_exponent(&gamma, &sigma, &k, (p.sigma_0, p.k_0), p.gamma_0, gc).ok()
+        stiffening_exponent(
+            &gamma,
+            &sigma,
+            &k,
+            (p.sigma_0, p.stiffness_0),
+            p.gamma_0,
+            gc,
+        )
+        .ok()
     });
     let k_sigma_exponent = gamma_c
         .and_then(|gc| large_strain_exponent(&gamma, &sigma, &k, LARGE_STRAIN_FACTOR * gc).ok());
@@ -89,7 +97,7 @@ pub fn observe(
         window_points,
         chi,
         alpha,
-        k_sigma_exponent,
+        stiffness_sigma_exponent: k_sigma_exponent,
     })
 }
 
@@ -124,7 +132,7 @@ mod tests {
         let chi = o.chi.unwrap().chi;
         println!("G = {}, chi = {chi}", o.plateau.g);
         assert!((chi - 5.0).abs() / 5.0 < 0.01, "chi = {chi}");
-        assert!(o.alpha.is_some() && o.k_sigma_exponent.is_some());
+        assert!(o.alpha.is_some() && o.stiffness_sigma_exponent.is_some());
     }
 
     #[test]
@@ -134,7 +142,7 @@ mod tests {
             .collect();
         let o = observe(&curve, None, &OnsetOptions::default()).unwrap();
         assert_eq!(
-            (o.onset.rule, o.chi, o.alpha, o.k_sigma_exponent),
+            (o.onset.rule, o.chi, o.alpha, o.stiffness_sigma_exponent),
             (OnsetRule::None, None, None, None)
         );
         assert!(o.small_strain.is_none(), "τ = 0 has no −τ ∼ γ² slope");

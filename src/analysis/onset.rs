@@ -61,7 +61,7 @@ pub struct OnsetPoint {
     pub gamma_0: f64,
     pub sigma_0: f64,
     pub tau_0: f64,
-    pub k_0: f64,
+    pub stiffness_0: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,11 +73,16 @@ pub struct Onset {
     pub at: Option<OnsetPoint>,
 }
 
-fn check_curve(gamma: &[f64], sigma: &[f64], tau: &[f64], k: &[f64]) -> Result<(), AnalysisError> {
+fn check_curve(
+    gamma: &[f64],
+    sigma: &[f64],
+    tau: &[f64],
+    stiffness: &[f64],
+) -> Result<(), AnalysisError> {
     let n = gamma.len();
     same_len("sigma", sigma.len(), n)?;
     same_len("tau", tau.len(), n)?;
-    same_len("k", k.len(), n)?;
+    same_len("stiffness", stiffness.len(), n)?;
     if gamma.iter().any(|x| !(x.is_finite() && *x > 0.0)) || gamma.windows(2).any(|w| w[1] <= w[0])
     {
         return Err(AnalysisError::Degenerate {
@@ -108,7 +113,7 @@ fn state_at(gamma: &[f64], sigma: &[f64], tau: &[f64], k: &[f64], g0: f64) -> On
         gamma_0: g0,
         sigma_0: value_at(gamma, sigma, g0),
         tau_0: value_at(gamma, tau, g0),
-        k_0: value_at(gamma, k, g0),
+        stiffness_0: value_at(gamma, k, g0),
     }
 }
 
@@ -251,7 +256,7 @@ mod tests {
             p.sigma_0,
             p.tau_0
         );
-        assert!((p.k_0 - 0.04).abs() / 0.04 < 0.05);
+        assert!((p.stiffness_0 - 0.04).abs() / 0.04 < 0.05);
     }
 
     #[test]

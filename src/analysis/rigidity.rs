@@ -23,8 +23,8 @@ use polars::prelude::{DataFrame, DataType};
 use thiserror::Error;
 
 use super::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
-use crate::io::schema::col;
 use super::error::AnalysisError;
+use crate::io::schema::col;
 
 /// K ≥ RIGID_FRACTION · G_aff is rigid (see the module doc).
 pub const RIGID_FRACTION: f64 = 1e-4;
@@ -36,7 +36,7 @@ pub const BRACKET_WIDTH: f64 = 0.02;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RigidityStep {
     pub gamma: f64,
-    pub k: f64,
+    pub stiffness: f64,
     pub converged: bool,
 }
 
@@ -50,9 +50,9 @@ pub enum StepClass {
 
 /// The class of one step; `g_aff` > 0 is the network's affine modulus.
 pub fn classify(s: &RigidityStep, g_aff: f64) -> StepClass {
-    if !s.converged || !s.k.is_finite() {
+    if !s.converged || !s.stiffness.is_finite() {
         StepClass::Unresolved
-    } else if s.k >= RIGID_FRACTION * g_aff {
+    } else if s.stiffness >= RIGID_FRACTION * g_aff {
         StepClass::Rigid
     } else {
         StepClass::Floppy
@@ -242,11 +242,19 @@ pub fn brackets_from_sweeps(df: &DataFrame) -> Result<Vec<(i64, GammaC)>> {
         let c = c.cast(&DataType::Float64)?;
         Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
     };
-    let [real, dir, step, gamma, k, g_aff] =
-        [col::REALIZATION, col::DIRECTION, col::STEP, col::GAMMA, col::STIFFNESS, col::G_AFF]
-            .map(floats);
+    let [real, dir, step, gamma, k, g_aff] = [
+        col::REALIZATION,
+        col::DIRECTION,
+        col::STEP,
+        col::GAMMA,
+        col::STIFFNESS,
+        col::G_AFF,
+    ]
+    .map(floats);
     let (real, dir, step, gamma, k, g_aff) = (real?, dir?, step?, gamma?, k?, g_aff?);
-    let status = df.column(col::STATUS).context("column `status` is missing")?;
+    let status = df
+        .column(col::STATUS)
+        .context("column `status` is missing")?;
     let status = status
         .str()
         .context("column `status` is not a string column")?;
@@ -265,7 +273,7 @@ pub fn brackets_from_sweeps(df: &DataFrame) -> Result<Vec<(i64, GammaC)>> {
                 .iter()
                 .map(|&i| RigidityStep {
                     gamma: gamma[i].abs(),
-                    k: k[i],
+                    stiffness: k[i],
                     converged: status.get(i) == Some("converged"),
                 })
                 .collect();
@@ -287,7 +295,7 @@ mod tests {
             .enumerate()
             .map(|(i, &gamma)| RigidityStep {
                 gamma,
-                k: if gamma >= gc {
+                stiffness: if gamma >= gc {
                     0.1
                 } else {
                     1e-12 * (-1f64).powi(i as i32)
@@ -318,7 +326,7 @@ mod tests {
     fn a_dropped_step_inside_the_bracket_is_unresolved() {
         let g = fine_grid(0.1, 0.2, 70);
         let mut steps = jump(&g, 0.143);
-        let i = steps.iter().position(|s| s.k == 0.1).unwrap();
+        let i = steps.iter().position(|s| s.stiffness == 0.1).unwrap();
         steps[i - 1].converged = false;
         let got = gamma_c_bracket(&steps, 1.0).unwrap();
         let gamma = steps[i - 1].gamma;
@@ -336,7 +344,7 @@ mod tests {
         );
         // A NaN K (a refused response) is unresolved too.
         let mut steps = jump(&g, 0.143);
-        steps[i - 1].k = f64::NAN;
+        steps[i - 1].stiffness = f64::NAN;
         assert!(matches!(
             gamma_c_bracket(&steps, 1.0).unwrap(),
             GammaC::Unresolved(Unresolved::UnresolvedStep { .. })
@@ -351,7 +359,7 @@ mod tests {
             .iter()
             .map(|&gamma| RigidityStep {
                 gamma,
-                k: -7.8e-11 * gamma,
+                stiffness: -7.8e-11 * gamma,
                 converged: true,
             })
             .collect();
@@ -361,7 +369,7 @@ mod tests {
         // Rigidity counts against G_aff, not against the sweep's own maximum.
         let tiny = RigidityStep {
             gamma: 0.1,
-            k: 1e-6,
+            stiffness: 1e-6,
             converged: true,
         };
         assert_eq!(classify(&tiny, 1.0), StepClass::Floppy);
@@ -376,7 +384,7 @@ mod tests {
         };
         assert_eq!(u(&jump(&g, 0.05)), Unresolved::RigidAtStart);
         let mut steps = jump(&g, 0.143);
-        steps[60].k = 0.0;
+        steps[60].stiffness = 0.0;
         assert_eq!(u(&steps), Unresolved::Reentrant { gamma: g[60] });
         let coarse = fine_grid(1e-3, 1.0, 19); // 6 per decade
         assert!(matches!(

@@ -19,14 +19,20 @@ pub fn family_gamma_c(obs: &[ObservableRow], set: &str) -> Result<f64, String> {
             .iter()
             .map(|o| o.gamma_c_note.as_str())
             .find(|n| !n.is_empty());
-        format!("gamma_c({set}) unresolved: {}", note.unwrap_or("no bracket"))
+        format!(
+            "gamma_c({set}) unresolved: {}",
+            note.unwrap_or("no bracket")
+        )
     })
 }
 
 /// Mean linear G of `set` per κ (converged points only), with the number of realizations.
 fn mean_g(lin: &[LinearPoint], set: &str) -> BTreeMap<u64, (f64, usize)> {
     let mut sums: BTreeMap<u64, (f64, usize)> = BTreeMap::new();
-    for p in lin.iter().filter(|p| p.set == set && p.converged && p.g.is_finite()) {
+    for p in lin
+        .iter()
+        .filter(|p| p.set == set && p.converged && p.g.is_finite())
+    {
         let e = sums.entry(p.kappa.to_bits()).or_default();
         e.0 += p.g;
         e.1 += 1;
@@ -90,7 +96,10 @@ fn rows_of(quantity: &str, per: Vec<(String, Result<(f64, String), String>)>) ->
     let (value, method) = match worst {
         Some((v, f)) => {
             let each = measured.join(", ");
-            (v, format!("max over {n} families ({each}), largest on {f}{unmeasured}"))
+            (
+                v,
+                format!("max over {n} families ({each}), largest on {f}{unmeasured}"),
+            )
         }
         None => (f64::NAN, format!("no family measured{unmeasured}")),
     };
@@ -135,7 +144,11 @@ mod tests {
         ObservableRow {
             set: set.into(),
             gamma_c,
-            gamma_c_note: if gamma_c.is_none() { "stalled".into() } else { String::new() },
+            gamma_c_note: if gamma_c.is_none() {
+                "stalled".into()
+            } else {
+                String::new()
+            },
             ..ObservableRow::default()
         }
     }
@@ -151,33 +164,69 @@ mod tests {
     }
 
     fn steps(pairs: &[(&str, &str)]) -> BTreeMap<String, String> {
-        pairs.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect()
+        pairs
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect()
     }
 
     fn global<'a>(rows: &'a [FitRow], q: &str) -> &'a FitRow {
-        rows.iter().find(|r| r.quantity == q && r.scope == "global").unwrap()
+        rows.iter()
+            .find(|r| r.quantity == q && r.scope == "global")
+            .unwrap()
     }
 
     #[test]
     fn a_moved_gamma_c_or_g_is_the_largest_difference() {
-        let o = [obs("a", Some(0.16)), obs("a64", Some(0.24)), obs("b", Some(0.3)), obs("b7", Some(0.3))];
-        let l = [lin("a", 1e-4, 1.0), lin("a", 1e-4, 3.0), lin("a64", 1e-4, 2.0), lin("b", 1e-4, 1.0), lin("b7", 1e-4, 1.5)];
+        let o = [
+            obs("a", Some(0.16)),
+            obs("a64", Some(0.24)),
+            obs("b", Some(0.3)),
+            obs("b7", Some(0.3)),
+        ];
+        let l = [
+            lin("a", 1e-4, 1.0),
+            lin("a", 1e-4, 3.0),
+            lin("a64", 1e-4, 2.0),
+            lin("b", 1e-4, 1.0),
+            lin("b7", 1e-4, 1.5),
+        ];
         let rows = size_step_rows(&l, &o, &steps(&[("a", "a64"), ("b", "b7")]));
         let gc = global(&rows, "size_step_gamma_c");
         assert!((gc.value - 0.4).abs() < 1e-12 && gc.n == 2, "{gc:?}");
-        assert!(gc.value > 0.2, "a 50% larger γ_c one size up must fail ≤ 0.2");
+        assert!(
+            gc.value > 0.2,
+            "a 50% larger γ_c one size up must fail ≤ 0.2"
+        );
         let g = global(&rows, "size_step_g");
-        assert!((g.value - 0.4).abs() < 1e-12 && g.method.contains("on b"), "{g:?}");
+        assert!(
+            (g.value - 0.4).abs() < 1e-12 && g.method.contains("on b"),
+            "{g:?}"
+        );
     }
 
     #[test]
     fn an_unresolved_family_is_named_and_left_out() {
-        let o = [obs("a", Some(0.16)), obs("a64", Some(0.17)), obs("m", None), obs("m7", Some(0.1))];
+        let o = [
+            obs("a", Some(0.16)),
+            obs("a64", Some(0.17)),
+            obs("m", None),
+            obs("m7", Some(0.1)),
+        ];
         let rows = size_step_rows(&[], &o, &steps(&[("a", "a64"), ("m", "m7")]));
         let gc = global(&rows, "size_step_gamma_c");
-        assert!(gc.value < 0.2 && gc.n == 1 && gc.method.contains("gamma_c(m) unresolved"), "{gc:?}");
-        let m = rows.iter().find(|r| r.scope == "m" && r.quantity == "size_step_gamma_c").unwrap();
+        assert!(
+            gc.value < 0.2 && gc.n == 1 && gc.method.contains("gamma_c(m) unresolved"),
+            "{gc:?}"
+        );
+        let m = rows
+            .iter()
+            .find(|r| r.scope == "m" && r.quantity == "size_step_gamma_c")
+            .unwrap();
         assert!(m.value.is_nan());
-        assert!(global(&rows, "size_step_g").value.is_nan(), "no G at all: not measured");
+        assert!(
+            global(&rows, "size_step_g").value.is_nan(),
+            "no G at all: not measured"
+        );
     }
 }

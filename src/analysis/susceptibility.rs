@@ -21,13 +21,13 @@ pub struct Susceptibility {
 pub fn fit_chi(
     gamma: &[f64],
     tau: &[f64],
-    k: &[f64],
+    stiffness: &[f64],
     g: f64,
     gamma_0: f64,
     gamma_c: f64,
 ) -> Result<Susceptibility, AnalysisError> {
     same_len("tau", tau.len(), gamma.len())?;
-    same_len("k", k.len(), gamma.len())?;
+    same_len("stiffness", stiffness.len(), gamma.len())?;
     if !(gamma_0 > 0.0 && gamma_c > gamma_0) {
         return Err(AnalysisError::Range {
             name: "gamma_c",
@@ -37,9 +37,12 @@ pub fn fit_chi(
     }
     let window: Vec<(f64, f64)> = (0..gamma.len())
         .filter(|&i| {
-            gamma[i] >= gamma_0 && gamma[i] <= gamma_c && tau[i].is_finite() && k[i].is_finite()
+            gamma[i] >= gamma_0
+                && gamma[i] <= gamma_c
+                && tau[i].is_finite()
+                && stiffness[i].is_finite()
         })
-        .map(|i| (tau[i].abs(), k[i]))
+        .map(|i| (tau[i].abs(), stiffness[i]))
         .collect();
     chi_of_window(&window, g)
 }
@@ -86,7 +89,7 @@ fn chi_of_window(window: &[(f64, f64)], g: f64) -> Result<Susceptibility, Analys
 pub struct OnsetState {
     pub gamma_0: f64,
     pub tau_0: f64,
-    pub k_0: f64,
+    pub stiffness_0: f64,
 }
 
 /// χ as in [`fit_chi`], on the window of `regime_ii::window_with_ends`: the onset state
@@ -94,14 +97,14 @@ pub struct OnsetState {
 pub fn fit_chi_with_ends(
     gamma: &[f64],
     tau: &[f64],
-    k: &[f64],
+    stiffness: &[f64],
     g: f64,
     onset: OnsetState,
     gamma_c: f64,
 ) -> Result<Susceptibility, AnalysisError> {
     let tau_abs: Vec<f64> = tau.iter().map(|t| t.abs()).collect();
-    let start = (onset.tau_0.abs(), onset.k_0);
-    let window = window_with_ends(gamma, &tau_abs, k, start, onset.gamma_0, gamma_c)?;
+    let start = (onset.tau_0.abs(), onset.stiffness_0);
+    let window = window_with_ends(gamma, &tau_abs, stiffness, start, onset.gamma_0, gamma_c)?;
     chi_of_window(&window, g)
 }
 
@@ -182,7 +185,7 @@ mod tests {
         let onset = OnsetState {
             gamma_0: 0.06,
             tau_0: t0,
-            k_0: 1e-3 + 9.0 * t0.abs(),
+            stiffness_0: 1e-3 + 9.0 * t0.abs(),
         };
         let s = fit_chi_with_ends(&gm, &tau, &k, 1e-3, onset, 0.09).unwrap();
         // The γ_c end is interpolated in log–log: exact for the power law τ ∝ γ², close for K.

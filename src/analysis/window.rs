@@ -26,7 +26,7 @@ pub fn window(
     let pts: Vec<(f64, f64)> = curve
         .iter()
         .filter(|p| p.resolved && p.gamma > gamma_0 && p.gamma < gamma_c)
-        .map(|p| (p.tau.abs(), p.k))
+        .map(|p| (p.tau.abs(), p.stiffness))
         .collect();
     if pts.len() < MIN_WINDOW_POINTS {
         return Err(AnalysisError::TooFew {

@@ -54,7 +54,7 @@ impl ResponseStatus {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Response {
     /// K = dσ/dγ.
-    pub k: f64,
+    pub stiffness: f64,
     /// dσ/dε.
     pub dsigma_deps: f64,
     /// dτ/dγ.
@@ -135,7 +135,7 @@ impl ResponseSolver {
             }
         };
         Response {
-            k: nan_if_failed((egg - dot(&xg, &zg)) / v),
+            stiffness: nan_if_failed((egg - dot(&xg, &zg)) / v),
             dsigma_deps: nan_if_failed(-obs.sigma / (1.0 + eps) + mge / v),
             dtau_dgamma: nan_if_failed(-mge / v),
             dtau_deps: nan_if_failed(-obs.tau / (1.0 + eps) - (eee - dot(&xe, &ze)) / v),

@@ -146,7 +146,7 @@ fn extract(rows: &[SweepRow], kappa_tilde: f64) -> Extracted {
         col(|r| r.gamma.abs()),
         col(|r| r.sigma),
         col(|r| r.tau),
-        col(|r| r.k),
+        col(|r| r.stiffness),
     );
     if kappa_tilde == 0.0 {
         let gamma_c = gamma_c_rigidity(&gamma, &k, GAMMA_C_FRACTION).unwrap_or(f64::NAN);
@@ -436,7 +436,7 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame], p: &BenchCase) -> Result<DataFr
     for (s, rows) in &curves {
         let (sm, sd) = curve_err(rows, ref_rows, |r| r.sigma);
         let (tm, td) = curve_err(rows, ref_rows, |r| r.tau);
-        let (km, kd) = curve_err(rows, ref_rows, |r| r.k);
+        let (km, kd) = curve_err(rows, ref_rows, |r| r.stiffness);
         let x = extract(rows, kappa_tilde);
         let errors = [
             sm,

@@ -161,7 +161,7 @@ fn row(
         out.gamma_0 = finite(at.gamma_0);
         out.sigma_0 = finite(at.sigma_0);
         out.tau_0 = finite(at.tau_0);
-        out.k_0 = finite(at.k_0);
+        out.stiffness_0 = finite(at.stiffness_0);
     }
     if let Some(at) = o.crossing {
         out.gamma_0_crossing = finite(at.gamma_0);
@@ -172,14 +172,14 @@ fn row(
         out.gamma_0_k2g = finite(at.gamma_0);
         out.sigma_0_k2g = finite(at.sigma_0);
         out.tau_0_k2g = finite(at.tau_0);
-        out.k_0_k2g = finite(at.k_0);
+        out.stiffness_0_k2g = finite(at.stiffness_0);
     }
     out.resolved_to = o.resolved_to;
     out.window_points = o.window_points.map(|n| n as u32);
     out.chi = o.chi.map(|c| c.chi).filter(|v| v.is_finite());
     out.alpha = o.alpha.map(|f| f.slope).filter(|v| v.is_finite());
-    out.k_sigma_exponent = o
-        .k_sigma_exponent
+    out.stiffness_sigma_exponent = o
+        .stiffness_sigma_exponent
         .map(|f| f.slope)
         .filter(|v| v.is_finite());
     out

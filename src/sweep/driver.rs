@@ -132,7 +132,7 @@ pub fn run_sweep_to_state(
         .iter_mut()
         .zip(finite_difference_k((start.gamma, start.obs.sigma), &points))
     {
-        r.k_fd = k;
+        r.stiffness_fd = k;
     }
     Ok((
         rows,
@@ -158,7 +158,7 @@ impl AddAssign for Work {
     }
 }
 
-fn row(s: &State, k: f64, w: Work, inserted: bool) -> SweepRow {
+fn row(s: &State, stiffness: f64, w: Work, inserted: bool) -> SweepRow {
     let c = w.cost;
     SweepRow {
         gamma: s.gamma,
@@ -168,8 +168,8 @@ fn row(s: &State, k: f64, w: Work, inserted: bool) -> SweepRow {
         u_bend: s.obs.u_bend,
         sigma: s.obs.sigma,
         tau: s.obs.tau,
-        k,
-        k_fd: f64::NAN,
+        stiffness,
+        stiffness_fd: f64::NAN,
         excess_length: s.obs.excess_length,
         status: s.status,
         residual: s.residual,
@@ -206,7 +206,7 @@ impl Path for Sweep<'_> {
         Point {
             gamma: s.gamma,
             sigma: s.obs.sigma,
-            k: self.path_k(s),
+            stiffness: self.path_k(s),
         }
     }
 
@@ -253,9 +253,9 @@ impl Sweep<'_> {
     fn path_k(&self, s: &State) -> f64 {
         let r = &s.response;
         if self.free() {
-            r.k + r.dsigma_deps * self.eps_rate(s)
+            r.stiffness + r.dsigma_deps * self.eps_rate(s)
         } else {
-            r.k
+            r.stiffness
         }
     }
 

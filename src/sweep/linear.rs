@@ -23,7 +23,7 @@ pub fn linear_modulus(net: &Network, kappa: f64) -> Result<LinearRow> {
     let u = vec![0.0; p.n_dof()];
     let r = linear_response(&p, &u);
     Ok(LinearRow {
-        g: r.k,
+        g: r.stiffness,
         g_aff: g_aff(net),
         status: response_status(r.status),
     })

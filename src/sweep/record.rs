@@ -66,7 +66,7 @@ pub const MAX_RECORD_DEPTH: usize = 12;
 pub struct Point {
     pub gamma: f64,
     pub sigma: f64,
-    pub k: f64,
+    pub stiffness: f64,
 }
 
 impl RecordRule {
@@ -108,12 +108,12 @@ impl RecordRule {
         let ln = |x: f64| x.max(floor).ln();
         let secant = |p: Point| {
             if p.gamma == 0.0 {
-                p.k
+                p.stiffness
             } else {
                 p.sigma / p.gamma
             }
         };
-        (ln(b.k) - ln(a.k)).abs() > self.max_dln_k
+        (ln(b.stiffness) - ln(a.stiffness)).abs() > self.max_dln_k
             || (ln(secant(b)) - ln(secant(a))).abs() > self.max_dln_secant
     }
 }
@@ -166,9 +166,9 @@ impl WindowState {
     pub fn observe(&mut self, p: Point) {
         let g = p.gamma.abs();
         match self.k_ref {
-            None => self.k_ref = Some(p.k),
+            None => self.k_ref = Some(p.stiffness),
             Some(k0) if self.max_dln_gamma.is_none() && k0 > 0.0 => {
-                if p.k >= self.rule.onset_ratio * k0 && g > 0.0 && g < self.rule.gamma_end {
+                if p.stiffness >= self.rule.onset_ratio * k0 && g > 0.0 && g < self.rule.gamma_end {
                     let n = self.rule.points.max(1) as f64;
                     self.max_dln_gamma = Some((self.rule.gamma_end / g).ln() / n);
                 }
@@ -295,7 +295,7 @@ mod tests {
             Point {
                 gamma: *g,
                 sigma,
-                k,
+                stiffness: k,
             }
         }
         fn record(&mut self, g: &f64, work: usize, inserted: bool) {
@@ -416,11 +416,11 @@ mod tests {
     }
 
     /// A recorded point with secant modulus K.
-    fn pt(gamma: f64, k: f64) -> Point {
+    fn pt(gamma: f64, stiffness: f64) -> Point {
         Point {
             gamma,
-            sigma: k * gamma,
-            k,
+            sigma: stiffness * gamma,
+            stiffness,
         }
     }
 

@@ -22,9 +22,9 @@ pub struct SweepRow {
     pub sigma: f64,
     pub tau: f64,
     /// Exact K = dσ/dγ by linear response.
-    pub k: f64,
+    pub stiffness: f64,
     /// K from the three-point derivative of σ over the neighbouring recorded steps.
-    pub k_fd: f64,
+    pub stiffness_fd: f64,
     /// Mean excess length of the strands between adjacent cross-links (Eq. 14).
     pub excess_length: f64,
     pub status: Status,
@@ -104,8 +104,8 @@ fn grid_dataframe(rows: &[SweepRow], p: &SweepProtocol) -> PolarsResult<DataFram
             f(col::U_BEND, |r| r.u_bend),
             f(col::SIGMA, |r| r.sigma),
             f(col::TAU, |r| r.tau),
-            f(col::STIFFNESS, |r| r.k),
-            f(col::STIFFNESS_FD, |r| r.k_fd),
+            f(col::STIFFNESS, |r| r.stiffness),
+            f(col::STIFFNESS_FD, |r| r.stiffness_fd),
             f(col::EXCESS_LENGTH, |r| r.excess_length),
             Column::new(
                 "status".into(),

@@ -61,8 +61,8 @@ pub fn modulus_slope(t: &Tables, set: &str, bend: bool, s: &FitOptions) -> Measu
 /// χ of Eq. 17 on one ensemble curve, with the row's G, onset state and γ_c
 /// (`fit_chi_with_ends`).
 fn chi_of(o: &ObservableRow, curve: &[CurvePoint]) -> Result<Susceptibility, String> {
-    let (Some(g), Some(gamma_0), Some(tau_0), Some(k_0), Some(gamma_c)) =
-        (o.g, o.gamma_0, o.tau_0, o.k_0, o.gamma_c)
+    let (Some(g), Some(gamma_0), Some(tau_0), Some(stiffness_0), Some(gamma_c)) =
+        (o.g, o.gamma_0, o.tau_0, o.stiffness_0, o.gamma_c)
     else {
         return Err("G, gamma_0, tau_0, K_0 or gamma_c not measured".into());
     };
@@ -70,12 +70,12 @@ fn chi_of(o: &ObservableRow, curve: &[CurvePoint]) -> Result<Susceptibility, Str
     fit_chi_with_ends(
         &col(|p| p.gamma),
         &col(|p| p.tau),
-        &col(|p| p.k),
+        &col(|p| p.stiffness),
         g,
         OnsetState {
             gamma_0,
             tau_0,
-            k_0,
+            stiffness_0,
         },
         gamma_c,
     )
@@ -158,7 +158,8 @@ pub fn free_normal(t: &Tables, fam: &Family) -> Measurement {
         };
         let col = |f: fn(&CurvePoint) -> f64| c.iter().map(f).collect::<Vec<f64>>();
         if let Some(g) = o.g
-            && let Ok(r) = max_stiffening_below(&col(|p| p.gamma), &col(|p| p.k), g, gamma_c)
+            && let Ok(r) =
+                max_stiffening_below(&col(|p| p.gamma), &col(|p| p.stiffness), g, gamma_c)
         {
             ratios.push(r);
         }
@@ -479,7 +480,7 @@ pub(crate) mod tests {
             g: Some(g),
             gamma_0: Some(gamma_0),
             tau_0: Some(tau(gamma_0)),
-            k_0: Some(g + chi * tau(gamma_0).abs()),
+            stiffness_0: Some(g + chi * tau(gamma_0).abs()),
             gamma_c: Some(gamma_c),
             l_over_lc: l,
             ..obs(set, -1, kt)

@@ -466,7 +466,7 @@ pub fn free_normal_two_sided(t: &Tables, fam: &Family) -> Measurement {
         let r: Vec<f64> = c
             .iter()
             .filter(|p| p.resolved && p.gamma < gamma_c && g > 0.0)
-            .map(|p| p.k / g)
+            .map(|p| p.stiffness / g)
             .collect();
         let (lo, hi) = r
             .iter()
@@ -506,7 +506,11 @@ pub fn softening_vs_initial(t: &Tables, fam: &Family) -> Measurement {
         let Some((_, c)) = ensemble_at(t, &fam.set, mode, o.kappa_tilde) else {
             continue;
         };
-        let k: Vec<f64> = c.iter().take_while(|p| p.resolved).map(|p| p.k).collect();
+        let k: Vec<f64> = c
+            .iter()
+            .take_while(|p| p.resolved)
+            .map(|p| p.stiffness)
+            .collect();
         if let Some(&k0) = k.first()
             && let Ok(d) = softening_dip(&k, k0)
         {
@@ -784,7 +788,7 @@ mod tests {
         let mut soft = flat;
         soft.iter_mut()
             .filter(|p| p.gamma > 0.05)
-            .for_each(|p| p.k = 0.4);
+            .for_each(|p| p.stiffness = 0.4);
         t.curves[0].1 = soft;
         let m = free_normal_two_sided(&t, &fam("a", "free"));
         assert!((m.value - 0.4f64.ln().abs()).abs() < 1e-12, "{m:?}");

@@ -94,7 +94,11 @@ impl At<'_> {
             let err = |m: String| Err(self.err(v.span(), key.clone(), m));
             let step = v.get_ref();
             let (Some(f), Some(s)) = (nets.get(family), nets.get(step)) else {
-                let missing = if nets.contains_key(family) { step } else { family };
+                let missing = if nets.contains_key(family) {
+                    step
+                } else {
+                    family
+                };
                 return err(undefined("network", missing, nets));
             };
             if f.arch != s.arch || f.target != s.target || f.size == s.size {
@@ -104,7 +108,9 @@ impl At<'_> {
                 ));
             }
             if steps.contains_key(step) || out.values().any(|o: &String| o == step) {
-                return err(format!("`{step}` is already a family or another family's step"));
+                return err(format!(
+                    "`{step}` is already a family or another family's step"
+                ));
             }
             out.insert(family.clone(), step.clone());
         }

@@ -421,7 +421,11 @@ mod tests {
             let src = ok.replace("t = \"t16\"", bad);
             let err = parse("f.toml", &src, "x").unwrap_err();
             let id = bad.split(' ').next().unwrap();
-            assert_eq!(err.key, format!("profile.x.claims.size_steps.{id}"), "{err}");
+            assert_eq!(
+                err.key,
+                format!("profile.x.claims.size_steps.{id}"),
+                "{err}"
+            );
             assert!(err.to_string().contains(msg), "{err}");
         }
     }

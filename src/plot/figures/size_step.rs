@@ -27,14 +27,24 @@ fn gamma_cs(t: &TableSet, set: &str) -> Result<(f64, Vec<f64>)> {
     let o = t.table("observables")?.eq(col::SET, set)?;
     let o = o.eq(col::KAPPA_TILDE, "0")?.nonempty()?;
     let (real, gc) = (o.f64(col::REALIZATION)?, o.f64(col::GAMMA_C)?);
-    let ensemble = real.iter().zip(&gc).find(|(r, _)| **r < 0.0).map_or(f64::NAN, |(_, g)| *g);
-    let each = real.iter().zip(&gc).filter(|(r, g)| **r >= 0.0 && g.is_finite());
+    let ensemble = real
+        .iter()
+        .zip(&gc)
+        .find(|(r, _)| **r < 0.0)
+        .map_or(f64::NAN, |(_, g)| *g);
+    let each = real
+        .iter()
+        .zip(&gc)
+        .filter(|(r, g)| **r >= 0.0 && g.is_finite());
     Ok((ensemble, each.map(|(_, g)| *g).collect()))
 }
 
 /// Mean converged linear G of `set` per κ̃, in κ̃ order.
 fn mean_g(t: &TableSet, set: &str) -> Result<Vec<(f64, f64)>> {
-    let l = t.table("linear")?.eq(col::SET, set)?.eq(col::STATUS, "converged")?;
+    let l = t
+        .table("linear")?
+        .eq(col::SET, set)?
+        .eq(col::STATUS, "converged")?;
     let mut out = Vec::new();
     for kt in l.distinct(col::KAPPA_TILDE)? {
         let g = l.near(col::KAPPA_TILDE, kt)?.f64(col::G)?;
@@ -54,11 +64,25 @@ fn gamma_c_panel(t: &TableSet) -> Result<Panel> {
             sizes.push(size);
             ensemble.push(g);
             let marker = set_marker(&arch, l);
-            p.series.push(Series::scatter("", vec![size; each.len()], each, color, marker, false));
+            p.series.push(Series::scatter(
+                "",
+                vec![size; each.len()],
+                each,
+                color,
+                marker,
+                false,
+            ));
         }
         let (_, arch, l) = size_of(t, family)?;
         let marker = set_marker(&arch, l);
-        p.series.push(Series::points(*family, sizes, ensemble, color, marker, Dash::Solid));
+        p.series.push(Series::points(
+            *family,
+            sizes,
+            ensemble,
+            color,
+            marker,
+            Dash::Solid,
+        ));
     }
     Ok(p)
 }
@@ -70,7 +94,11 @@ fn g_panel(t: &TableSet) -> Result<Panel> {
         let (a, b) = (mean_g(t, family)?, mean_g(t, step)?);
         let pairs: Vec<(f64, f64)> = a
             .iter()
-            .filter_map(|(k, ga)| b.iter().find(|(kb, _)| kb == k).map(|(_, gb)| (*k, gb / ga)))
+            .filter_map(|(k, ga)| {
+                b.iter()
+                    .find(|(kb, _)| kb == k)
+                    .map(|(_, gb)| (*k, gb / ga))
+            })
             .collect();
         for (k, _) in &pairs {
             span = (span.0.min(*k), span.1.max(*k));
@@ -78,14 +106,36 @@ fn g_panel(t: &TableSet) -> Result<Panel> {
         let (_, arch, l) = size_of(t, family)?;
         let (x, y) = pairs.into_iter().unzip();
         let color = style::categorical(i);
-        p.series.push(Series::points(*family, x, y, color, set_marker(&arch, l), Dash::Solid));
+        p.series.push(Series::points(
+            *family,
+            x,
+            y,
+            color,
+            set_marker(&arch, l),
+            Dash::Solid,
+        ));
     }
     if span.1 > 0.0 {
-        for (label, r, dash) in [("", 1.0, Dash::Dotted), ("|ΔG|/mean = 0.2", BAND, Dash::Dashed)] {
-            p.guides.push(Series::line(label, vec![span.0, span.1], vec![r, r], style::GREY, dash));
+        for (label, r, dash) in [
+            ("", 1.0, Dash::Dotted),
+            ("|ΔG|/mean = 0.2", BAND, Dash::Dashed),
+        ] {
+            p.guides.push(Series::line(
+                label,
+                vec![span.0, span.1],
+                vec![r, r],
+                style::GREY,
+                dash,
+            ));
         }
         let x = vec![span.0, span.1];
-        p.guides.push(Series::line("", x, vec![1.0 / BAND; 2], style::GREY, Dash::Dashed));
+        p.guides.push(Series::line(
+            "",
+            x,
+            vec![1.0 / BAND; 2],
+            style::GREY,
+            Dash::Dashed,
+        ));
     }
     Ok(p)
 }
