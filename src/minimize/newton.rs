@@ -46,7 +46,8 @@ pub struct NewtonOptions {
     /// the segment tensions) as unknowns, build each matrix at them and update them to the
     /// linearized prediction of the accepted step, y ← y + α(ŷ − y). The right-hand side is the
     /// true gradient, so the step is a descent direction wherever the matrix factorizes; a
-    /// state it converges to is tested with the exact Hessian (the saddle test).
+    /// state it converges to is tested with the exact Hessian (the saddle test). A run that
+    /// stagnates goes on once as the primal iteration.
     pub primal_dual: bool,
 }
 
@@ -83,6 +84,15 @@ struct Damping {
 }
 
 impl Damping {
+    /// No shift, the default restart value: the start of every `minimize`.
+    fn fresh() -> Self {
+        Damping {
+            lambda: 0.0,
+            nu: 2.0,
+            start: LAMBDA_START_REL,
+        }
+    }
+
     fn raise(&mut self) {
         self.lambda = if self.lambda == 0.0 {
             self.start
@@ -224,11 +234,7 @@ impl Minimizer for Newton {
             residual: f64::NAN,
             energy: e,
         };
-        let mut damp = Damping {
-            lambda: 0.0,
-            nu: 2.0,
-            start: LAMBDA_START_REL,
-        };
+        let mut damp = Damping::fresh();
         let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
         let mut work = Work {
             trial: vec![0.0; n],
@@ -266,6 +272,13 @@ impl Minimizer for Newton {
             best_e = best_e.min(e);
             since_best = if progress { 0 } else { since_best + 1 };
             if since_best >= STAGNATION_ITERS {
+                // A stagnating primal–dual run goes on once as the primal iteration, from a
+                // fresh shift (its matrix the exact Hessian): a run that never stagnates is
+                // unchanged.
+                if duals.take().is_some() {
+                    (since_best, damp) = (0, Damping::fresh());
+                    continue;
+                }
                 rep.status = Status::Stalled;
                 return rep;
             }
@@ -597,6 +610,63 @@ mod tests {
             (r.iterations, r.grad_evals, r.energy),
             (primal.iterations, primal.grad_evals, primal.energy)
         );
+    }
+
+    /// E = ½|x|² with a fake multiplier whose primal–dual matrix is 1e14·I: each step lowers E
+    /// by less than rounding, so the primal–dual run stagnates; it then goes on as the primal
+    /// iteration (exact Hessian I) and converges.
+    struct BadMultiplier;
+
+    impl Problem for BadMultiplier {
+        fn n_dof(&self) -> usize {
+            2
+        }
+        fn energy(&self, x: &[f64]) -> f64 {
+            0.5 * (x[0] * x[0] + x[1] * x[1])
+        }
+        fn energy_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+            g.copy_from_slice(x);
+            self.energy(x)
+        }
+        fn hessian(&self, _x: &[f64]) -> SparseColMat<usize, f64> {
+            self.diagonal(1.0)
+        }
+        fn force_scale(&self, _x: &[f64]) -> f64 {
+            1.0
+        }
+        fn multipliers(&self, _x: &[f64]) -> Option<Vec<f64>> {
+            Some(vec![0.0])
+        }
+        fn linearized_multipliers(&self, _x: &[f64], _dx: &[f64]) -> Vec<f64> {
+            vec![0.0]
+        }
+        fn hessian_at_multipliers(&self, _x: &[f64], _y: &[f64]) -> SparseColMat<usize, f64> {
+            self.diagonal(1e14)
+        }
+    }
+
+    impl BadMultiplier {
+        fn diagonal(&self, d: f64) -> SparseColMat<usize, f64> {
+            let t = [
+                Triplet::new(0, 0, d),
+                Triplet::new(0, 1, 0.0),
+                Triplet::new(1, 1, d),
+            ];
+            SparseColMat::try_new_from_triplets(2, 2, &t).unwrap()
+        }
+    }
+
+    #[test]
+    fn a_stagnating_primal_dual_run_goes_on_as_the_primal_iteration() {
+        let pd = NewtonOptions {
+            primal_dual: true,
+            ..NewtonOptions::default()
+        };
+        let mut x = vec![1.0, -2.0];
+        let r = Newton::with_options(pd).minimize(&BadMultiplier, &mut x, &crit(1e-10));
+        assert_eq!(r.status, Status::Converged, "{r:?}");
+        assert!(r.iterations > STAGNATION_ITERS, "{r:?}: it stagnated first");
+        assert!(x.iter().all(|v| v.abs() < 1e-10), "{x:?}");
     }
 
     #[test]

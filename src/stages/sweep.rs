@@ -59,7 +59,8 @@ impl Stage for Sweep {
     fn version(&self) -> u32 {
         // 3: a task without `window` runs exactly as before (its key is unchanged).
         // 4: K stored as `stiffness` (was `k`).
-        4
+        // 5: newton-pd goes on as primal Newton where it stagnates (minimize::newton).
+        5
     }
 
     fn tidy_table(&self) -> Option<&str> {
