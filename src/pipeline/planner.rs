@@ -38,6 +38,14 @@ struct Planner<'a> {
 }
 
 /// Names of the tasks one `Need::Sweep` brings in (in protocol order of κ̃).
+/// Which sweep of a protocol: realization, κ̃ and direction (±1).
+#[derive(Clone, Copy)]
+struct SweepAt {
+    realization: u32,
+    kappa_tilde: f64,
+    direction: i64,
+}
+
 struct SweepFamily {
     curves: Vec<String>,
     extracts: Vec<String>,
@@ -86,6 +94,42 @@ impl Planner<'_> {
         self.add(format!("generate/{net}/r{r}"), "generate", &p, vec![])
     }
 
+    /// The sweep task of one realization, κ̃ and direction; `floppy` (the κ = 0 sweeps of the
+    /// protocol) are inputs that set its stiffening window when recorded refinement is on.
+    fn sweep(&mut self, network: &str, protocol: &str, at: SweepAt, floppy: &[String]) -> String {
+        let pr = &self.cfg.protocols[protocol];
+        let window = pr.record_refine && at.kappa_tilde > 0.0 && !floppy.is_empty();
+        let p = SweepParams {
+            set: network.into(),
+            realization: i64::from(at.realization),
+            protocol: protocol.into(),
+            grid: StrainGrid {
+                gamma_min: pr.gamma_min,
+                gamma_max: pr.gamma_max,
+                per_decade: pr.per_decade,
+            },
+            kappa_tilde: at.kappa_tilde,
+            mode: pr.mode,
+            eps0: pr.eps0,
+            direction: at.direction,
+            solver: pr.solver,
+            tol: pr.tol,
+            max_iter: pr.max_iter,
+            refine: pr.refine,
+            record_refine: pr.record_refine,
+            window,
+            ordering: pr.ordering,
+        };
+        let (r, k) = (at.realization, at.kappa_tilde);
+        let sign = if at.direction > 0 { "+1" } else { "-1" };
+        let name = format!("sweep/{network}/r{r}/{protocol}/k{k}/{sign}");
+        let mut inputs = vec![self.generate(network, r)];
+        if window {
+            inputs.extend(floppy.iter().cloned());
+        }
+        self.add(name, "sweep", &p, inputs)
+    }
+
     /// The sweeps, curves, extractions and fit of `network` under `protocol`.
     fn sweep_family(&mut self, network: &str, protocol: &str) -> SweepFamily {
         let cfg = self.cfg;
@@ -95,45 +139,21 @@ impl Planner<'_> {
         // κ = 0 first: with recorded refinement its sweeps set the window of the others.
         let mut order: Vec<f64> = pr.kappa_tilde.clone();
         order.sort_by_key(|k| *k != 0.0);
-        let mut floppy_sweeps: Vec<String> = Vec::new();
+        let mut floppy: Vec<String> = Vec::new();
         for kappa_tilde in order {
-            let window = pr.record_refine && kappa_tilde > 0.0 && !floppy_sweeps.is_empty();
             let mut sweeps = Vec::new();
-            for r in 0..pr.realizations.map_or(n, |m| m.min(n)) {
-                let g = self.generate(network, r);
+            for realization in 0..pr.realizations.map_or(n, |m| m.min(n)) {
                 for &direction in &pr.directions {
-                    let p = SweepParams {
-                        set: network.into(),
-                        realization: i64::from(r),
-                        protocol: protocol.into(),
-                        grid: StrainGrid {
-                            gamma_min: pr.gamma_min,
-                            gamma_max: pr.gamma_max,
-                            per_decade: pr.per_decade,
-                        },
+                    let at = SweepAt {
+                        realization,
                         kappa_tilde,
-                        mode: pr.mode,
-                        eps0: pr.eps0,
                         direction,
-                        solver: pr.solver,
-                        tol: pr.tol,
-                        max_iter: pr.max_iter,
-                        refine: pr.refine,
-                        record_refine: pr.record_refine,
-                        window,
-                        ordering: pr.ordering,
                     };
-                    let sign = if direction > 0 { "+1" } else { "-1" };
-                    let name = format!("sweep/{network}/r{r}/{protocol}/k{kappa_tilde}/{sign}");
-                    let mut inputs = vec![g.clone()];
-                    if window {
-                        inputs.extend(floppy_sweeps.iter().cloned());
-                    }
-                    sweeps.push(self.add(name, "sweep", &p, inputs));
+                    sweeps.push(self.sweep(network, protocol, at, &floppy));
                 }
             }
             if kappa_tilde == 0.0 {
-                floppy_sweeps = sweeps.clone();
+                floppy = sweeps.clone();
             }
             sweeps_by_k.push((kappa_tilde, sweeps));
         }
