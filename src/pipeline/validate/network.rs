@@ -7,33 +7,59 @@ impl At<'_> {
     pub(super) fn network(&self, pre: &str, v: &Spanned<RawNetwork>) -> R<Network> {
         let n = v.get_ref();
         let arch = *n.arch.get_ref();
-        let size = if arch == Arch::Mikado {
-            self.check(
-                &n.size,
-                &format!("{pre}.size"),
+        let size = self.network_size(pre, arch, &n.size)?;
+        let target = self.network_target(pre, arch, v)?;
+        let realizations = self.check(
+            &n.realizations,
+            &format!("{pre}.realizations"),
+            |r| (1..=10_000).contains(&r),
+            "1 ..= 10000",
+        )?;
+        let seed = self.check(&n.seed, &format!("{pre}.seed"), |s| s >= 0, "≥ 0")?;
+        Ok(Network {
+            arch,
+            size,
+            target,
+            realizations: realizations as u32,
+            seed: seed as u64,
+        })
+    }
+
+    /// `size`: the box in rod lengths (Mikado), cells per side (FCC), vertices per side (2D).
+    fn network_size(&self, pre: &str, arch: Arch, size: &Spanned<f64>) -> R<f64> {
+        let key = format!("{pre}.size");
+        if arch == Arch::Mikado {
+            return self.check(
+                size,
+                &key,
                 |x| x > 0.0 && x <= 1e4,
                 "0 < size ≤ 10000 (box width in rod lengths)",
-            )?
-        } else if arch.is_fcc() {
+            );
+        }
+        if arch.is_fcc() {
             let (min, allowed) = if arch == Arch::Fcc {
                 (2.0, "an integer 2 ..= 256 (conventional cells per side)")
             } else {
                 (3.0, "an integer 3 ..= 256 (the cubic box's cells per side)")
             };
-            self.check(
-                &n.size,
-                &format!("{pre}.size"),
+            return self.check(
+                size,
+                &key,
                 |x| x.fract() == 0.0 && (min..=256.0).contains(&x),
                 allowed,
-            )?
-        } else {
-            self.check(
-                &n.size,
-                &format!("{pre}.size"),
-                |x| x.fract() == 0.0 && x % 2.0 == 0.0 && (4.0..=4096.0).contains(&x),
-                "an even integer 4 ..= 4096 (vertices per side)",
-            )?
-        };
+            );
+        }
+        self.check(
+            size,
+            &key,
+            |x| x.fract() == 0.0 && x % 2.0 == 0.0 && (4.0..=4096.0).contains(&x),
+            "an even integer 4 ..= 4096 (vertices per side)",
+        )
+    }
+
+    /// Exactly one of p | z | l_over_lc | density, in the range the architecture allows.
+    fn network_target(&self, pre: &str, arch: Arch, v: &Spanned<RawNetwork>) -> R<Target> {
+        let n = v.get_ref();
         let given: Vec<(&str, &Spanned<f64>)> = [
             ("p", &n.p),
             ("z", &n.z),
@@ -59,7 +85,7 @@ impl At<'_> {
         } else {
             4.0
         };
-        let target = match kind {
+        Ok(match kind {
             "p" if arch == Arch::Mikado => {
                 return Err(self.err(
                     x.span(),
@@ -87,20 +113,6 @@ impl At<'_> {
             _ => {
                 Target::Density(self.check(x, &key, |d| d > 0.0 && d.is_finite(), "> 0 (n L²)")?)
             }
-        };
-        let realizations = self.check(
-            &n.realizations,
-            &format!("{pre}.realizations"),
-            |r| (1..=10_000).contains(&r),
-            "1 ..= 10000",
-        )?;
-        let seed = self.check(&n.seed, &format!("{pre}.seed"), |s| s >= 0, "≥ 0")?;
-        Ok(Network {
-            arch,
-            size,
-            target,
-            realizations: realizations as u32,
-            seed: seed as u64,
         })
     }
 }
