@@ -76,6 +76,34 @@ const MAX_ESCAPES: usize = 10;
 /// Relative shift of the convex stand-in in the saddle test (its floppy modes).
 const CONVEX_SHIFT_REL: f64 = 1e-12;
 
+/// The best residual and energy so far and the iterations since either improved.
+struct Progress {
+    residual: f64,
+    energy: f64,
+    since: usize,
+}
+
+impl Progress {
+    fn new() -> Self {
+        Progress {
+            residual: f64::INFINITY,
+            energy: f64::INFINITY,
+            since: 0,
+        }
+    }
+
+    /// Records (residual, energy); true after `STAGNATION_ITERS` without progress (a 10%
+    /// lower residual or a lower energy beyond rounding).
+    fn stagnated(&mut self, residual: f64, energy: f64) -> bool {
+        let better = residual < 0.9 * self.residual
+            || energy < self.energy - ROUNDING_REL * self.energy.abs();
+        self.residual = self.residual.min(residual);
+        self.energy = self.energy.min(energy);
+        self.since = if better { 0 } else { self.since + 1 };
+        self.since >= STAGNATION_ITERS
+    }
+}
+
 /// The relative LM shift, its growth factor ν and its restart value.
 struct Damping {
     lambda: f64,
@@ -235,7 +263,7 @@ impl Minimizer for Newton {
             energy: e,
         };
         let mut damp = Damping::fresh();
-        let (mut best, mut best_e, mut since_best) = (f64::INFINITY, f64::INFINITY, 0usize);
+        let mut progress = Progress::new();
         let mut work = Work {
             trial: vec![0.0; n],
             g_trial: vec![0.0; n],
@@ -266,17 +294,11 @@ impl Minimizer for Newton {
                     None => return rep,
                 }
             }
-            // Progress is a 10% lower residual or a lower energy beyond rounding.
-            let progress = rep.residual < 0.9 * best || e < best_e - ROUNDING_REL * best_e.abs();
-            best = best.min(rep.residual);
-            best_e = best_e.min(e);
-            since_best = if progress { 0 } else { since_best + 1 };
-            if since_best >= STAGNATION_ITERS {
+            if progress.stagnated(rep.residual, e) {
                 // A stagnating primal–dual run goes on once as the primal iteration, from a
-                // fresh shift (its matrix the exact Hessian): a run that never stagnates is
-                // unchanged.
+                // fresh shift (its matrix the exact Hessian).
                 if duals.take().is_some() {
-                    (since_best, damp) = (0, Damping::fresh());
+                    (progress.since, damp) = (0, Damping::fresh());
                     continue;
                 }
                 rep.status = Status::Stalled;
