@@ -232,10 +232,10 @@ fn load_dag(registry: &Registry, p: &PlanArgs) -> Result<Dag> {
     Dag::new(planner::plan(&cfg), registry)
 }
 
-fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
-    let cfg = validate::load(&a.plan.config, &a.plan.profile, registry.claim_rules())?;
-    let dag = Dag::new(planner::plan(&cfg), registry)?;
-    let selected = match (&a.stage, &a.only) {
+/// The tasks `run` selects: a stage and what it needs, a figure and what it needs, or (by
+/// default) everything but the speed report and the figures drawn from it.
+fn selection(dag: &Dag, a: &RunArgs) -> Result<Vec<bool>> {
+    Ok(match (&a.stage, &a.only) {
         (Some(_), Some(_)) => bail!("give at most one of --stage and --only"),
         (Some(s), None) => {
             if !dag.nodes.iter().any(|n| &n.task.stage == s) {
@@ -257,8 +257,6 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
             dag.closure(|n| n.task.name == name)
         }
         (None, None) => {
-            // The speed report and the figures drawn from it run only when asked for
-            // (--stage bench, --only <figure>).
             let mut on_bench = vec![false; dag.nodes.len()];
             for (i, n) in dag.nodes.iter().enumerate() {
                 on_bench[i] = n.task.stage == "bench" || n.inputs.iter().any(|&j| on_bench[j]);
@@ -272,7 +270,13 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
                 .collect();
             dag.closure(|n| !skip.contains(n.task.name.as_str()))
         }
-    };
+    })
+}
+
+fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
+    let cfg = validate::load(&a.plan.config, &a.plan.profile, registry.claim_rules())?;
+    let dag = Dag::new(planner::plan(&cfg), registry)?;
+    let selected = selection(&dag, a)?;
     if a.executor == ExecutorKind::Slurm {
         if a.keep_going {
             bail!("--keep-going works with --executor local only");
