@@ -166,7 +166,7 @@ fn sweep_cmd(a: &[String]) -> Result<()> {
                 s.iterations,
                 s.energy,
                 s.state.obs.sigma,
-                s.state.response.k,
+                s.state.response.stiffness,
                 s.state.residual,
                 s.state.status.as_str(),
                 response_str(s.state.response.status),
@@ -189,7 +189,7 @@ fn sweep_cmd(a: &[String]) -> Result<()> {
         for (s, b) in steps.iter().zip(base) {
             de_up = de_up.max((s.energy - b.energy) / b.energy.abs());
             ds = ds.max(rel(s.state.obs.sigma, b.state.obs.sigma));
-            dk = dk.max(rel(s.state.response.k, b.state.response.k));
+            dk = dk.max(rel(s.state.response.stiffness, b.state.response.stiffness));
             de = de.max(rel(s.energy, b.energy));
         }
         let ok = steps.iter().all(|s| {

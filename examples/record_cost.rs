@@ -78,7 +78,7 @@ fn main() -> Result<()> {
                 .iter()
                 .map(|r| RigidityStep {
                     gamma: r.gamma,
-                    k: r.k,
+                    stiffness: r.stiffness,
                     converged: r.status == Status::Converged,
                 })
                 .collect();
@@ -96,8 +96,8 @@ fn main() -> Result<()> {
                 it2 as f64 / it0 as f64,
                 t2 / t0
             );
-            let (g, gc) = (rec[0].k, b.centre());
-            let Some(g0) = rec.iter().find(|r| r.k >= 2.0 * g).map(|r| r.gamma) else {
+            let (g, gc) = (rec[0].stiffness, b.centre());
+            let Some(g0) = rec.iter().find(|r| r.stiffness >= 2.0 * g).map(|r| r.gamma) else {
                 continue;
             };
             let inside =
