@@ -7,7 +7,7 @@ use anyhow::{Result, bail};
 use clap::{Args, Parser, Subcommand};
 
 use crate::mechanics::defect::Defect;
-use crate::pipeline::dag::Dag;
+use crate::pipeline::dag::{Dag, Node};
 use crate::pipeline::executor::{self, RunOptions};
 use crate::pipeline::key::KEY_SALT_VAR;
 use crate::pipeline::slurm_executor::SlurmExecutor;
@@ -77,6 +77,10 @@ struct RunArgs {
     /// Run only what this figure needs.
     #[arg(long)]
     only: Option<String>,
+    /// Run only the tasks of this network set (with --stage: its tasks of that stage) and what
+    /// they need: a profile computed family by family, tables published once all is stored.
+    #[arg(long)]
+    set: Option<String>,
     /// Rerun the selected tasks even if they are cached.
     #[arg(long)]
     force: bool,
@@ -235,8 +239,22 @@ fn load_dag(registry: &Registry, p: &PlanArgs) -> Result<Dag> {
 /// The tasks `run` selects: a stage and what it needs, a figure and what it needs, or (by
 /// default) everything but the speed report and the figures drawn from it.
 fn selection(dag: &Dag, a: &RunArgs) -> Result<Vec<bool>> {
+    let set_of = |n: &Node| n.task.name.split('/').nth(1).map(str::to_string);
+    if let Some(s) = &a.set {
+        if a.only.is_some() {
+            bail!("give at most one of --set and --only");
+        }
+        if !dag.nodes.iter().any(|n| set_of(n).as_ref() == Some(s)) {
+            bail!(
+                "--set {s}: no task of that network set in profile `{}`",
+                a.plan.profile
+            );
+        }
+    }
+    let in_set = |n: &Node| a.set.is_none() || set_of(n) == a.set;
     Ok(match (&a.stage, &a.only) {
         (Some(_), Some(_)) => bail!("give at most one of --stage and --only"),
+        (None, None) if a.set.is_some() => dag.closure(in_set),
         (Some(s), None) => {
             if !dag.nodes.iter().any(|n| &n.task.stage == s) {
                 let mut stages: Vec<&str> =
@@ -247,7 +265,7 @@ fn selection(dag: &Dag, a: &RunArgs) -> Result<Vec<bool>> {
                     stages.join(", ")
                 );
             }
-            dag.closure(|n| &n.task.stage == s)
+            dag.closure(|n| &n.task.stage == s && in_set(n))
         }
         (None, Some(f)) => {
             let name = format!("plot/{f}");

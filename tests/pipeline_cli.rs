@@ -197,6 +197,24 @@ fn only_and_stage_select_what_they_need() {
 }
 
 #[test]
+fn set_selects_one_network_family() {
+    let dir = tempfile::tempdir().unwrap();
+    let two = TINY.replace(
+        "[profile.tiny.figures.linfig]",
+        "[profile.tiny.networks.tri2]\narch = \"triangular\"\nsize = 8\np = 0.6\nrealizations = 2\nseed = 12\n\n[profile.tiny.figures.fig2]\nneeds = [{ network = \"tri2\", protocol = \"fixed\" }]\n\n[profile.tiny.figures.linfig]",
+    );
+    write_config(dir.path(), &two);
+    fn sweeps_of(set: &str) -> Vec<&str> {
+        [RUN, &["--set", set, "--stage", "sweep"]].concat()
+    }
+    // tri2's 2 generates and 8 sweeps, none of tri's; then tri's, none cached
+    assert_eq!(counts(&fibernet(dir.path(), &sweeps_of("tri2"))), (10, 0));
+    assert_eq!(counts(&fibernet(dir.path(), &sweeps_of("tri"))), (10, 0));
+    let bad = fibernet(dir.path(), &[RUN, &["--set", "nope"]].concat());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("error: --set nope"));
+}
+
+#[test]
 fn run_task_runs_exactly_one_task_by_key() {
     let dir = tempfile::tempdir().unwrap();
     write_config(dir.path(), TINY);
