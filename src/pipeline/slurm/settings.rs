@@ -85,109 +85,118 @@ const RESERVED_FLAGS: &[&str] = &[
 impl SlurmSettings {
     /// Checks every field; the error names the field and its allowed range.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        let bad = |name, value: String, allowed| {
-            Err(SettingsError {
+        match self.checks().into_iter().find(|c| !c.0) {
+            Some((_, name, value, allowed)) => Err(SettingsError {
                 name,
                 value,
                 allowed,
-            })
-        };
-        if let Some(p) = &self.partition
-            && (p.is_empty() || p.chars().any(|c| c.is_whitespace() || c == ','))
-        {
-            return bad(
-                "partition",
-                format!("{p:?}"),
-                "a single partition name without spaces or commas",
-            );
+            }),
+            None => Ok(()),
         }
-        let Some(time_s) = parse_time_seconds(&self.time) else {
-            return bad(
+    }
+
+    /// (holds, setting, its value, what is allowed), in the order they are reported.
+    fn checks(&self) -> Vec<(bool, &'static str, String, &'static str)> {
+        let time_s = parse_time_seconds(&self.time);
+        let partition_ok = self
+            .partition
+            .as_ref()
+            .is_none_or(|p| !(p.is_empty() || p.chars().any(|c| c.is_whitespace() || c == ',')));
+        let bad_flag = self.extra_flags.iter().find(|f| {
+            let name = f.split('=').next().unwrap_or(f);
+            !f.starts_with('-') || RESERVED_FLAGS.contains(&name)
+        });
+        let pack_ok = time_s.is_some_and(|t| {
+            self.pack_seconds.is_finite()
+                && self.pack_seconds >= 0.0
+                && self.pack_seconds <= t as f64
+        });
+        let poll_ok =
+            self.poll_seconds.is_finite() && self.poll_seconds > 0.0 && self.poll_seconds <= 3600.0;
+        let wait_ok = self
+            .wait_limit_seconds
+            .is_none_or(|w| w.is_finite() && w > 0.0);
+        let binary_ok = self.binary.as_ref().is_none_or(|b| b.is_absolute());
+        vec![
+            (
+                partition_ok,
+                "partition",
+                format!("{:?}", self.partition.clone().unwrap_or_default()),
+                "a single partition name without spaces or commas",
+            ),
+            (
+                time_s.is_some(),
                 "time",
                 format!("{:?}", self.time),
                 "a positive Slurm time: M, M:S, H:M:S, D-H, D-H:M or D-H:M:S",
-            );
-        };
-        if !is_memory(&self.mem) {
-            return bad(
+            ),
+            (
+                is_memory(&self.mem),
                 "mem",
                 format!("{:?}", self.mem),
                 "a positive integer with optional unit K, M, G or T (e.g. \"2G\")",
-            );
-        }
-        if self.throttle == Some(0) {
-            return bad(
+            ),
+            (
+                self.throttle != Some(0),
                 "throttle",
                 "0".into(),
                 "an integer >= 1, or absent for no limit",
-            );
-        }
-        for f in &self.extra_flags {
-            let name = f.split('=').next().unwrap_or(f);
-            if !f.starts_with('-') || RESERVED_FLAGS.contains(&name) {
-                return bad(
-                    "extra_flags",
-                    format!("{f:?}"),
-                    "sbatch flags starting with '-', other than --array, --output, --error, --parsable, --wait, --wrap",
-                );
-            }
-        }
-        if self.tasks_per_element == 0 {
-            return bad("tasks_per_element", "0".into(), "an integer >= 1");
-        }
-        if !(self.pack_seconds.is_finite()
-            && self.pack_seconds >= 0.0
-            && self.pack_seconds <= time_s as f64)
-        {
-            return bad(
+            ),
+            (
+                bad_flag.is_none(),
+                "extra_flags",
+                format!("{:?}", bad_flag.cloned().unwrap_or_default()),
+                "sbatch flags starting with '-', other than --array, --output, --error, --parsable, --wait, --wrap",
+            ),
+            (
+                self.tasks_per_element != 0,
+                "tasks_per_element",
+                "0".into(),
+                "an integer >= 1",
+            ),
+            (
+                pack_ok,
                 "pack_seconds",
                 self.pack_seconds.to_string(),
                 "a number of seconds in [0, slurm.time]",
-            );
-        }
-        if !(self.poll_seconds.is_finite()
-            && self.poll_seconds > 0.0
-            && self.poll_seconds <= 3600.0)
-        {
-            return bad(
+            ),
+            (
+                poll_ok,
                 "poll_seconds",
                 self.poll_seconds.to_string(),
                 "a number of seconds in (0, 3600]",
-            );
-        }
-        if let Some(w) = self.wait_limit_seconds
-            && !(w.is_finite() && w > 0.0)
-        {
-            return bad(
+            ),
+            (
+                wait_ok,
                 "wait_limit_seconds",
-                w.to_string(),
+                self.wait_limit_seconds.unwrap_or_default().to_string(),
                 "a positive number of seconds, or absent to wait without limit",
-            );
-        }
-        if self.max_array_size == 0 {
-            return bad(
+            ),
+            (
+                self.max_array_size != 0,
                 "max_array_size",
                 "0".into(),
                 "an integer >= 1 (the cluster's MaxArraySize - 1)",
-            );
-        }
-        if self.log_dir.as_os_str().is_empty() {
-            return bad(
+            ),
+            (
+                !self.log_dir.as_os_str().is_empty(),
                 "log_dir",
                 "\"\"".into(),
                 "a directory path shared with the compute nodes",
-            );
-        }
-        if let Some(b) = &self.binary
-            && !b.is_absolute()
-        {
-            return bad(
+            ),
+            (
+                binary_ok,
                 "binary",
-                format!("{:?}", b.display().to_string()),
+                format!(
+                    "{:?}",
+                    self.binary
+                        .as_ref()
+                        .map(|b| b.display().to_string())
+                        .unwrap_or_default()
+                ),
                 "an absolute path to the fibernet binary, visible from the compute nodes",
-            );
-        }
-        Ok(())
+            ),
+        ]
     }
 }
 
