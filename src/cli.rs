@@ -157,16 +157,7 @@ where
     let store = Store::new(&cli.results);
     match cli.command {
         Command::Run(a) => run(registry, &store, &a),
-        Command::Status(p) => {
-            let dag = load_dag(registry, &p)?;
-            for n in &dag.nodes {
-                match state_of(&store, n) {
-                    State::Cached => println!("cached  {}", n.task.name),
-                    State::Stale(r) => println!("stale   {}  ({r})", n.task.name),
-                }
-            }
-            Ok(())
-        }
+        Command::Status(p) => status(registry, &store, &p),
         Command::Dag(p) => {
             print!("{}", load_dag(registry, &p)?.render());
             Ok(())
@@ -177,29 +168,7 @@ where
             println!("removed {}", store.root().display());
             Ok(())
         }
-        Command::Gc(a) => {
-            let dag = load_dag(registry, &a.plan)?;
-            let _lock = lock::acquire(&cli.results, true)?;
-            let keys = dag.nodes.iter().map(|n| n.key.clone()).collect();
-            let names = dag.nodes.iter().map(|n| n.task.name.clone()).collect();
-            let c = crate::pipeline::gc::collect(&store, &keys, &names, a.dry_run)?;
-            for p in &c.removed {
-                println!(
-                    "{} {}",
-                    if a.dry_run { "would remove" } else { "removed" },
-                    p.display()
-                );
-            }
-            println!(
-                "{} {} entries ({:.1} MB) not in the plan of profile `{}`; {} kept",
-                if a.dry_run { "would remove" } else { "removed" },
-                c.removed.len(),
-                c.bytes as f64 / 1e6,
-                a.plan.profile,
-                c.kept
-            );
-            Ok(())
-        }
+        Command::Gc(a) => gc(registry, &store, &cli.results, &a),
         Command::Check => {
             let path = cli.results.join("claims.parquet");
             crate::stages::claims::check_claims(&path)?;
@@ -212,23 +181,59 @@ where
         Command::Generate(a) => crate::network::run_generate(&a),
         Command::Sweep(a) => crate::sweep::run_sweep_cmd(&a),
         Command::Export(a) => crate::export::run_export(&a),
-        Command::RunTask(a) => {
-            let dag = load_dag(registry, &a.plan)?;
-            let matches: Vec<usize> = (0..dag.nodes.len())
-                .filter(|&i| dag.nodes[i].key.starts_with(&a.key))
-                .collect();
-            let &[i] = &matches[..] else {
-                bail!(
-                    "--key {}: {} tasks of the plan match; give a unique key prefix (see `fibernet dag`)",
-                    a.key,
-                    matches.len()
-                );
-            };
-            executor::run_one(&dag, registry, &store, &dag.nodes[i])?;
-            println!("ran {}", dag.nodes[i].task.name);
-            Ok(())
+        Command::RunTask(a) => run_task(registry, &store, &a),
+    }
+}
+
+/// `fibernet status`: every task of the plan, cached or stale and why.
+fn status(registry: &Registry, store: &Store, p: &PlanArgs) -> Result<()> {
+    let dag = load_dag(registry, p)?;
+    for n in &dag.nodes {
+        match state_of(store, n) {
+            State::Cached => println!("cached  {}", n.task.name),
+            State::Stale(r) => println!("stale   {}  ({r})", n.task.name),
         }
     }
+    Ok(())
+}
+
+/// `fibernet gc`: remove the store entries the plan does not use.
+fn gc(registry: &Registry, store: &Store, results: &Path, a: &GcArgs) -> Result<()> {
+    let dag = load_dag(registry, &a.plan)?;
+    let _lock = lock::acquire(results, true)?;
+    let keys = dag.nodes.iter().map(|n| n.key.clone()).collect();
+    let names = dag.nodes.iter().map(|n| n.task.name.clone()).collect();
+    let c = crate::pipeline::gc::collect(store, &keys, &names, a.dry_run)?;
+    let verb = if a.dry_run { "would remove" } else { "removed" };
+    for p in &c.removed {
+        println!("{verb} {}", p.display());
+    }
+    println!(
+        "{verb} {} entries ({:.1} MB) not in the plan of profile `{}`; {} kept",
+        c.removed.len(),
+        c.bytes as f64 / 1e6,
+        a.plan.profile,
+        c.kept
+    );
+    Ok(())
+}
+
+/// `fibernet run-task --key K`: exactly one task of the plan, by a unique key prefix.
+fn run_task(registry: &Registry, store: &Store, a: &RunTaskArgs) -> Result<()> {
+    let dag = load_dag(registry, &a.plan)?;
+    let matches: Vec<usize> = (0..dag.nodes.len())
+        .filter(|&i| dag.nodes[i].key.starts_with(&a.key))
+        .collect();
+    let &[i] = &matches[..] else {
+        bail!(
+            "--key {}: {} tasks of the plan match; give a unique key prefix (see `fibernet dag`)",
+            a.key,
+            matches.len()
+        );
+    };
+    executor::run_one(&dag, registry, store, &dag.nodes[i])?;
+    println!("ran {}", dag.nodes[i].task.name);
+    Ok(())
 }
 
 fn load_dag(registry: &Registry, p: &PlanArgs) -> Result<Dag> {
