@@ -151,41 +151,8 @@ impl At<'_> {
                 self.protocol(&format!("{pre}.protocols.{n}"), v)?,
             );
         }
-        let mut extract = ExtractSettings::default();
-        if let Some(r) = raw.extract.as_ref().and_then(|e| e.gamma_0_ratio.as_ref()) {
-            let v = self.check(
-                r,
-                &format!("{pre}.extract.gamma_0_ratio"),
-                |x| x > 1.0 && x.is_finite(),
-                "> 1 (γ0 is where K/G first exceeds it)",
-            )?;
-            extract.gamma_0_ratio = Some(v);
-        }
-        let mut fit = FitSettings::default();
-        if let Some(f) = &raw.fit {
-            if let Some(r) = &f.kappa_tilde_max {
-                let v = self.check(
-                    r,
-                    &format!("{pre}.fit.kappa_tilde_max"),
-                    |x| x > 0.0 && x.is_finite(),
-                    "> 0",
-                )?;
-                fit.kappa_tilde_max = Some(v);
-            }
-            if let Some(r) = &f.bootstrap {
-                let v = self.check(
-                    r,
-                    &format!("{pre}.fit.bootstrap"),
-                    |x| (0..=100_000).contains(&x),
-                    "0 ..= 100000",
-                )?;
-                fit.bootstrap = Some(v);
-            }
-            if let Some(r) = &f.seed {
-                let v = self.check(r, &format!("{pre}.fit.seed"), |x| x >= 0, "≥ 0")?;
-                fit.seed = Some(v);
-            }
-        }
+        let extract = self.extract_settings(&pre, raw.extract.as_ref())?;
+        let fit = self.fit_settings(&pre, raw.fit.as_ref())?;
         let mut figures = BTreeMap::new();
         for (n, v) in &raw.figures {
             figures.insert(
@@ -225,6 +192,51 @@ impl At<'_> {
             size_steps: sections.size_steps,
             slurm: SlurmSettings::default(),
         })
+    }
+
+    /// `[extract]`: γ₀'s K/G ratio.
+    fn extract_settings(&self, pre: &str, raw: Option<&RawExtract>) -> R<ExtractSettings> {
+        let mut extract = ExtractSettings::default();
+        if let Some(r) = raw.and_then(|e| e.gamma_0_ratio.as_ref()) {
+            let v = self.check(
+                r,
+                &format!("{pre}.extract.gamma_0_ratio"),
+                |x| x > 1.0 && x.is_finite(),
+                "> 1 (γ0 is where K/G first exceeds it)",
+            )?;
+            extract.gamma_0_ratio = Some(v);
+        }
+        Ok(extract)
+    }
+
+    /// `[fit]`: the κ̃ range of the κ̃-scaling fits, bootstrap resamples and seed.
+    fn fit_settings(&self, pre: &str, raw: Option<&RawFit>) -> R<FitSettings> {
+        let mut fit = FitSettings::default();
+        if let Some(f) = raw {
+            if let Some(r) = &f.kappa_tilde_max {
+                let v = self.check(
+                    r,
+                    &format!("{pre}.fit.kappa_tilde_max"),
+                    |x| x > 0.0 && x.is_finite(),
+                    "> 0",
+                )?;
+                fit.kappa_tilde_max = Some(v);
+            }
+            if let Some(r) = &f.bootstrap {
+                let v = self.check(
+                    r,
+                    &format!("{pre}.fit.bootstrap"),
+                    |x| (0..=100_000).contains(&x),
+                    "0 ..= 100000",
+                )?;
+                fit.bootstrap = Some(v);
+            }
+            if let Some(r) = &f.seed {
+                let v = self.check(r, &format!("{pre}.fit.seed"), |x| x >= 0, "≥ 0")?;
+                fit.seed = Some(v);
+            }
+        }
+        Ok(fit)
     }
 
     /// A non-empty list whose every entry satisfies `ok`.
