@@ -1,4 +1,4 @@
-//! The imposed homogeneous deformation of the periodic box and the material constants.
+//! The imposed homogeneous deformation of the periodic box.
 //!
 //! F(γ, ε) = I + γ e_x⊗e_y + ε e_y⊗e_y (docs/model.md, "Deformation and box"): x += γ y,
 //! y → (1+ε) y, in 2D and 3D alike (y is the gradient direction). A reference segment vector
@@ -73,35 +73,6 @@ impl Strain {
     }
 }
 
-/// Stretch modulus μ and bending rigidity κ (paper Eq. 3). Units: μ = 1, ℓ₀ = 1.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Material {
-    pub mu: f64,
-    pub kappa: f64,
-}
-
-impl Material {
-    pub fn new(mu: f64, kappa: f64) -> Result<Self, MechanicsError> {
-        let m = Material { mu, kappa };
-        m.validate()?;
-        Ok(m)
-    }
-
-    pub fn validate(&self) -> Result<(), MechanicsError> {
-        if !(self.mu.is_finite() && self.mu > 0.0) {
-            return Err(MechanicsError::param("mu", self.mu, "finite and > 0"));
-        }
-        if !(self.kappa.is_finite() && self.kappa >= 0.0) {
-            return Err(MechanicsError::param(
-                "kappa",
-                self.kappa,
-                "finite and >= 0",
-            ));
-        }
-        Ok(())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -142,18 +113,6 @@ mod tests {
                 .unwrap_err()
                 .to_string()
                 .contains("eps")
-        );
-        assert!(
-            Material::new(0.0, 1.0)
-                .unwrap_err()
-                .to_string()
-                .contains("mu")
-        );
-        assert!(
-            Material::new(1.0, -1e-3)
-                .unwrap_err()
-                .to_string()
-                .contains("kappa")
         );
     }
 }

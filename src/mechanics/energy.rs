@@ -7,6 +7,37 @@
 //! Bending at a hinge: κ/(2 l) |t̂₂ − t̂₁|² with l = (ℓ_in + ℓ_out)/2, t̂ = d/|d| of the incoming
 //! (1) and outgoing (2) segment; with c = t̂₁·t̂₂ this is (κ/l)(1 − c).
 
+use super::MechanicsError;
+
+/// Stretch modulus μ and bending rigidity κ (paper Eq. 3). Units: μ = 1, ℓ₀ = 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    pub mu: f64,
+    pub kappa: f64,
+}
+
+impl Material {
+    pub fn new(mu: f64, kappa: f64) -> Result<Self, MechanicsError> {
+        let m = Material { mu, kappa };
+        m.validate()?;
+        Ok(m)
+    }
+
+    pub fn validate(&self) -> Result<(), MechanicsError> {
+        if !(self.mu.is_finite() && self.mu > 0.0) {
+            return Err(MechanicsError::param("mu", self.mu, "finite and > 0"));
+        }
+        if !(self.kappa.is_finite() && self.kappa >= 0.0) {
+            return Err(MechanicsError::param(
+                "kappa",
+                self.kappa,
+                "finite and >= 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// A D×D block.
 pub type Block<const D: usize> = [[f64; D]; D];
 
@@ -152,6 +183,15 @@ pub fn bend_hessian<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bad_material_names_the_parameter() {
+        let message = |mu, kappa| Material::new(mu, kappa).unwrap_err().to_string();
+        assert!(message(0.0, 1.0).contains("mu"));
+        assert!(message(1.0, -1e-3).contains("kappa"));
+        assert!(message(1.0, f64::NAN).contains("kappa"));
+        assert!(Material::new(1.0, 0.0).is_ok());
+    }
 
     fn unit(d: &[f64; 3]) -> ([f64; 3], f64) {
         let r = dot(d, d).sqrt();

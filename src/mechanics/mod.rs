@@ -13,7 +13,8 @@ pub mod response;
 pub mod stress;
 pub mod tension;
 
-pub use deformation::{Deformation, Material, Strain};
+pub use deformation::{Deformation, Strain};
+pub use energy::Material;
 pub use problem::FiberProblem;
 pub use response::{Response, ResponseSolver, ResponseStatus, linear_response};
 pub use stress::{Observables, affine_modulus};
