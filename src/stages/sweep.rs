@@ -60,7 +60,8 @@ impl Stage for Sweep {
         // 3: a task without `window` runs exactly as before (its key is unchanged).
         // 4: K stored as `stiffness` (was `k`).
         // 5: newton-pd goes on as primal Newton where it stagnates (minimize::newton).
-        5
+        // 6: attempts from a floppy state are probes with an iteration cap (sweep::record).
+        6
     }
 
     fn tidy_table(&self) -> Option<&str> {

@@ -194,12 +194,18 @@ impl Path for Sweep<'_> {
     type State = State;
     type Work = Work;
 
-    fn step(&mut self, from: &State, target: f64) -> Result<(State, Work)> {
+    fn step(&mut self, from: &State, target: f64, cap: Option<usize>) -> Result<(State, Work)> {
         let clock = Instant::now();
         let mut cost = Cost::default();
-        let s = self.advance(from, target, 0, &mut cost)?;
+        self.rx.cap = cap;
+        let s = self.advance(from, target, 0, &mut cost);
+        self.rx.cap = None;
         let wall_time_s = clock.elapsed().as_secs_f64();
-        Ok((s, Work { cost, wall_time_s }))
+        Ok((s?, Work { cost, wall_time_s }))
+    }
+
+    fn capped(&self, s: &State) -> bool {
+        s.status == Status::MaxIterations
     }
 
     fn point(&self, s: &State) -> Point {

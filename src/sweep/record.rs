@@ -6,6 +6,13 @@
 //! Quasi-static path consistency: when an interval is bisected its first attempt at the end
 //! point is discarded (its work is carried to the end point's row) and the end point is
 //! re-reached from the recorded midpoint state.
+//!
+//! Probes (session 12): from a state at the K floor (a floppy κ = 0 network), an attempt that
+//! could still be bisected runs with an iteration cap, and one that reaches the cap is bisected
+//! like a jump without being finished: there it can only end rigid (a jump, bisected anyway)
+//! or as a floppy relaxation slower than any measured one (then bisecting records one more
+//! strain). Every recorded state is one the uncapped rule would reach wherever floppy
+//! relaxations finish within the cap.
 
 use std::ops::AddAssign;
 
@@ -33,8 +40,14 @@ use super::protocol::ProtocolError;
 ///   curve has K ≥ 9e-6 G_aff and a κ = 0 network that turns rigid jumps to K ≥ 0.047 G_aff:
 ///   rounding noise never triggers a bisection, the rigidity jump always does.
 ///
-/// The rule reads the curve only: a relaxation that did not converge is the business of the
-/// unrecorded substeps of `SweepProtocol::refine`.
+/// - `probe_iters = 500`: floppy κ = 0 relaxations of the paper store (897 recorded rows at the
+///   K floor, sessions 7–11, every family) took at most 253 Newton iterations (p99: 50); a
+///   κ = 0 network's first rigid state took 2,500–5,000 from its floppy neighbour (W = 32,
+///   tri_z36 r0: 4,387), and the rule used to discard up to `max_depth` such attempts per
+///   rigidity jump (29,851 iterations at one recorded strain).
+///
+/// The rule reads the curve (and, from the floor, whether the probe finished): a relaxation
+/// that did not converge is the business of the unrecorded substeps of `SweepProtocol::refine`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecordRule {
     /// Largest |Δ ln K| between consecutive recorded strains.
@@ -45,6 +58,8 @@ pub struct RecordRule {
     pub max_depth: usize,
     /// Floor of K and σ/γ in units of the network's affine modulus G_aff.
     pub k_floor: f64,
+    /// Iteration cap of a probe: an attempt from a state at the K floor (module doc).
+    pub probe_iters: usize,
 }
 
 impl Default for RecordRule {
@@ -54,6 +69,7 @@ impl Default for RecordRule {
             max_dln_secant: 0.5,
             max_depth: 5,
             k_floor: 1e-8,
+            probe_iters: 500,
         }
     }
 }
@@ -98,7 +114,15 @@ impl RecordRule {
         if !(self.k_floor > 0.0 && self.k_floor < 1.0) {
             return bad("k_floor", self.k_floor.to_string(), "0 < k_floor < 1");
         }
+        if self.probe_iters == 0 {
+            return bad("probe_iters", "0".into(), "an integer ≥ 1");
+        }
         Ok(())
+    }
+
+    /// Whether an attempt from `a` is a probe: K at the floor (`g_aff` its scale).
+    pub fn probes_from(&self, a: Point, g_aff: f64) -> bool {
+        a.stiffness <= self.k_floor * g_aff
     }
 
     /// Whether the step a → b changes ln K or ln(σ/γ) by more than the bounds; `g_aff` is the
@@ -208,8 +232,16 @@ pub trait Path {
     type State;
     /// Work of one attempt (iterations, wall time), summed into the recorded row.
     type Work: Default + AddAssign;
-    /// The state at applied shear `target`, reached from `from`.
-    fn step(&mut self, from: &Self::State, target: f64) -> Result<(Self::State, Self::Work)>;
+    /// The state at applied shear `target`, reached from `from` within at most `cap`
+    /// iterations per relaxation when given.
+    fn step(
+        &mut self,
+        from: &Self::State,
+        target: f64,
+        cap: Option<usize>,
+    ) -> Result<(Self::State, Self::Work)>;
+    /// Whether `s` ended at its iteration cap unconverged.
+    fn capped(&self, s: &Self::State) -> bool;
     fn point(&self, s: &Self::State) -> Point;
     /// Records a state with the work that produced it and whether it was inserted.
     fn record(&mut self, s: &Self::State, work: Self::Work, inserted: bool);
@@ -258,11 +290,12 @@ fn reach_at<P: Path>(
     carried: P::Work,
     inserted: bool,
 ) -> Result<P::State> {
-    let (s, mut work) = path.step(from, target)?;
+    let open = rule.filter(|r| depth < r.max_depth);
+    let probe = open.filter(|r| r.probes_from(path.point(from), g_aff));
+    let (s, mut work) = path.step(from, target, probe.map(|r| r.probe_iters))?;
     work += carried;
-    let bisect = rule
-        .filter(|r| depth < r.max_depth)
-        .is_some_and(|r| r.exceeded(path.point(from), path.point(&s), g_aff));
+    let bisect = (probe.is_some() && path.capped(&s))
+        || open.is_some_and(|r| r.exceeded(path.point(from), path.point(&s), g_aff));
     if !bisect {
         path.record(&s, work, inserted);
         return Ok(s);
@@ -278,41 +311,61 @@ fn reach_at<P: Path>(
 mod tests {
     use super::*;
 
-    /// A synthetic curve σ(γ), K(γ) standing in for the sweep; work = attempts.
+    /// A synthetic curve σ(γ), K(γ) standing in for the sweep; work = attempts, or with
+    /// `cost = Some((n, k))`, iterations: n per attempt at a strain with K > k (at most the
+    /// cap), 1 per other attempt.
     struct Curve<F: Fn(f64) -> (f64, f64)> {
         f: F,
         recorded: Vec<(f64, usize, bool)>,
+        cost: Option<(usize, f64)>,
     }
 
     impl<F: Fn(f64) -> (f64, f64)> Path for Curve<F> {
-        type State = f64;
+        type State = (f64, bool);
         type Work = usize;
-        fn step(&mut self, _: &f64, target: f64) -> Result<(f64, usize)> {
-            Ok((target, 1))
+        fn step(&mut self, _: &(f64, bool), t: f64, cap: Option<usize>) -> Result<((f64, bool), usize)> {
+            let Some((cost, _)) = self.cost.filter(|c| (self.f)(t).1 > c.1) else {
+                return Ok(((t, false), 1));
+            };
+            let cap = cap.unwrap_or(usize::MAX);
+            Ok(((t, cost > cap), cost.min(cap)))
         }
-        fn point(&self, g: &f64) -> Point {
-            let (sigma, k) = (self.f)(*g);
+        fn capped(&self, s: &(f64, bool)) -> bool {
+            s.1
+        }
+        fn point(&self, s: &(f64, bool)) -> Point {
+            let (sigma, k) = (self.f)(s.0);
             Point {
-                gamma: *g,
+                gamma: s.0,
                 sigma,
                 stiffness: k,
             }
         }
-        fn record(&mut self, g: &f64, work: usize, inserted: bool) {
-            self.recorded.push((*g, work, inserted));
+        fn record(&mut self, s: &(f64, bool), work: usize, inserted: bool) {
+            self.recorded.push((s.0, work, inserted));
         }
     }
 
-    fn run<F: Fn(f64) -> (f64, f64)>(f: F, grid: &[f64], rule: &RecordRule) -> Curve<F> {
+    fn run_costed<F: Fn(f64) -> (f64, f64)>(
+        f: F,
+        grid: &[f64],
+        rule: &RecordRule,
+        cost: Option<(usize, f64)>,
+    ) -> Curve<F> {
         let mut c = Curve {
             f,
             recorded: Vec::new(),
+            cost,
         };
-        let mut at = 0.0;
+        let mut at = (0.0, false);
         for &g in grid {
             at = reach(&mut c, Some(rule), 1.0, &at, g).unwrap();
         }
         c
+    }
+
+    fn run<F: Fn(f64) -> (f64, f64)>(f: F, grid: &[f64], rule: &RecordRule) -> Curve<F> {
+        run_costed(f, grid, rule, None)
     }
 
     fn grid() -> Vec<f64> {
@@ -365,7 +418,7 @@ mod tests {
         assert!(c.recorded.windows(2).all(|w| w[1].0 > w[0].0));
         // Between consecutive recorded strains the bounds hold (depth was not exhausted).
         for w in c.recorded.windows(2) {
-            let p = |g| c.point(&g);
+            let p = |g| c.point(&(g, false));
             assert!(!rule.exceeded(p(w[0].0), p(w[1].0), 1.0), "{:?}", w);
         }
         // Discarded attempts are counted: total work = recorded rows + discarded end points.
@@ -374,18 +427,22 @@ mod tests {
         assert_eq!(work, c.recorded.len() + inserted);
     }
 
+    const JUMP_AT: f64 = 0.1234;
+
+    /// (σ, K) of a rigidity jump at γ = `JUMP_AT` from rounding-level K to 0.1.
+    fn jump(g: f64) -> (f64, f64) {
+        if g < JUMP_AT {
+            (1e-14 * g, -1e-15)
+        } else {
+            (0.1 * (g - JUMP_AT), 0.1)
+        }
+    }
+
     #[test]
     fn depth_bounds_the_insertions_at_a_jump() {
         // A rigidity jump from rounding-level K to 0.1: bisected to max_depth, one jump
         // interval per level, each level inserting one midpoint (plus its neighbour's).
-        let gc = 0.1234;
-        let f = |g: f64| {
-            if g < gc {
-                (1e-14 * g, -1e-15)
-            } else {
-                (0.1 * (g - gc), 0.1)
-            }
-        };
+        let (gc, f) = (JUMP_AT, jump);
         let rule = RecordRule::default();
         let c = run(f, &grid(), &rule);
         let inserted: Vec<f64> = c.recorded.iter().filter(|r| r.2).map(|r| r.0).collect();
@@ -393,6 +450,38 @@ mod tests {
         let below = c.recorded.iter().filter(|r| r.0 < gc).last().unwrap().0;
         let above = c.recorded.iter().find(|r| r.0 >= gc).unwrap().0;
         assert!(above / below - 1.0 <= 10f64.powf(1.0 / (6.0 * 32.0)) - 1.0 + 1e-12);
+    }
+
+    #[test]
+    fn probes_from_the_floor_record_the_same_strains_for_less_work() {
+        // The jump above, each rigid attempt costing 4,000 iterations: the unprobed rule
+        // discards max_depth of them at the first rigid strain; probes stop each at the cap.
+        let f = jump;
+        let probed = RecordRule::default();
+        let unprobed = RecordRule {
+            probe_iters: usize::MAX,
+            ..probed
+        };
+        let a = run_costed(f, &grid(), &probed, Some((4000, 1e-8)));
+        let b = run_costed(f, &grid(), &unprobed, Some((4000, 1e-8)));
+        let strains = |c: &Curve<_>| c.recorded.iter().map(|r| (r.0, r.2)).collect::<Vec<_>>();
+        assert_eq!(strains(&a), strains(&b));
+        let work = |c: &Curve<_>| c.recorded.iter().map(|r| r.1).sum::<usize>();
+        let saved = probed.max_depth * (4000 - probed.probe_iters);
+        assert_eq!(work(&b) - work(&a), saved, "{} vs {}", work(&a), work(&b));
+    }
+
+    #[test]
+    fn slow_floppy_relaxations_cost_at_most_a_full_bisection_tree() {
+        // The hard case of the probes: a floppy curve (K at the floor) whose every attempt
+        // takes 4,000 iterations. Each probe reaches the cap, so each grid interval is bisected
+        // to max_depth on both sides: 2^max_depth − 1 inserted strains, each a valid state of
+        // the path, every leaf one full relaxation.
+        let rule = RecordRule::default();
+        let c = run_costed(|g| (1e-9 * g, 1e-9), &grid()[..2], &rule, Some((4000, 0.0)));
+        let per_interval = 2usize.pow(rule.max_depth as u32) - 1;
+        assert_eq!(c.recorded.iter().filter(|r| r.2).count(), 2 * per_interval);
+        assert!(c.recorded.iter().all(|r| r.1 >= 4000));
     }
 
     #[test]
@@ -412,6 +501,11 @@ mod tests {
             ..RecordRule::default()
         };
         assert_eq!(r.validate().unwrap_err().parameter, "max_dln_k");
+        let r = RecordRule {
+            probe_iters: 0,
+            ..RecordRule::default()
+        };
+        assert_eq!(r.validate().unwrap_err().parameter, "probe_iters");
         assert!(RecordRule::default().validate().is_ok());
     }
 

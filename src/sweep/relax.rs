@@ -91,6 +91,8 @@ pub struct Relaxer<'a> {
     pub problem: FiberProblem<'a>,
     pub solver: Solver,
     pub criterion: Criterion,
+    /// An iteration cap below the criterion's (a probe of `sweep::record`), if set.
+    pub cap: Option<usize>,
     /// Kept across relaxations: both reuse the symbolic factorization of the pattern.
     newton: Newton,
     response: ResponseSolver,
@@ -108,6 +110,7 @@ impl<'a> Relaxer<'a> {
             problem,
             solver: p.solver,
             criterion,
+            cap: None,
             newton: Newton::with_options(NewtonOptions {
                 primal_dual: p.solver == Solver::NewtonPd,
                 factor: FactorOptions {
@@ -140,6 +143,7 @@ impl<'a> Relaxer<'a> {
         let g_round = ROUNDING * f64::EPSILON * s * sym_upper_frobenius(h.as_ref());
         Criterion {
             abs_floor: self.criterion.abs_floor.max(g_round / self.criterion.tol),
+            max_iter: self.cap.map_or(self.criterion.max_iter, |c| c.min(self.criterion.max_iter)),
             ..self.criterion
         }
     }
