@@ -20,6 +20,7 @@ use crate::pipeline::{lock, planner, validate};
 #[command(
     name = "fibernet",
     version,
+    long_version = concat!(env!("CARGO_PKG_VERSION"), " (source ", env!("FIBERNET_SOURCE_REVISION"), ")"),
     about = "Reproducible pipeline for sub-isostatic athermal fiber networks"
 )]
 struct Cli {

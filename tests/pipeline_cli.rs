@@ -235,6 +235,32 @@ fn run_task_runs_exactly_one_task_by_key() {
     );
     assert_eq!(stdout(&one).trim(), "ran generate/tri/r1");
     assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS - 1, 1));
+    // The entry names the source the binary was built from, not the HEAD of the directory it
+    // ran in (here none: a temporary directory).
+    let describe = Command::new("git")
+        .args([
+            "describe",
+            "--always",
+            "--dirty",
+            "--abbrev=40",
+            "--match=NONE",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output();
+    if let Some(o) = describe.ok().filter(|o| o.status.success()) {
+        let key = line.split_whitespace().last().unwrap();
+        let sidecar = fs::read_dir(dir.path().join("results/store/generate"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| {
+                p.extension().is_some_and(|x| x == "toml") && p.to_string_lossy().contains(key)
+            })
+            .unwrap();
+        let text = fs::read_to_string(sidecar).unwrap();
+        // The commit (the dirty flag depends on edits since the build, e.g. to the docs).
+        let revision = String::from_utf8_lossy(&o.stdout)[..40].to_string();
+        assert!(text.contains(&format!("git = \"{revision}")), "{text}");
+    }
 }
 
 fn wait_for(child: &mut Child, deadline: Duration) -> std::process::ExitStatus {

@@ -9,7 +9,6 @@
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 use polars::prelude::DataFrame;
@@ -41,6 +40,8 @@ pub struct Sidecar {
     pub params: String,
     pub inputs: Vec<String>,
     pub crate_version: String,
+    /// The source revision of the binary that computed the entry (`-dirty`: with uncommitted
+    /// changes); entries before session 12 hold the HEAD of the directory they ran in.
     pub git: Option<String>,
     /// sha256 of every file in the task's file directory, by relative path.
     #[serde(default)]
@@ -258,14 +259,12 @@ fn hash_tree(base: &Path, dir: &Path, out: &mut BTreeMap<String, String>) -> Res
     Ok(())
 }
 
+/// The source revision of this binary (`build.rs`: `git describe --dirty`), if it was built
+/// from a git checkout.
 fn git_revision() -> Option<String> {
-    let out = Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+    Some(env!("FIBERNET_SOURCE_REVISION"))
+        .filter(|r| !r.is_empty())
+        .map(String::from)
 }
 
 fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {

@@ -323,7 +323,12 @@ mod tests {
     impl<F: Fn(f64) -> (f64, f64)> Path for Curve<F> {
         type State = (f64, bool);
         type Work = usize;
-        fn step(&mut self, _: &(f64, bool), t: f64, cap: Option<usize>) -> Result<((f64, bool), usize)> {
+        fn step(
+            &mut self,
+            _: &(f64, bool),
+            t: f64,
+            cap: Option<usize>,
+        ) -> Result<((f64, bool), usize)> {
             let Some((cost, _)) = self.cost.filter(|c| (self.f)(t).1 > c.1) else {
                 return Ok(((t, false), 1));
             };

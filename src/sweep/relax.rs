@@ -143,7 +143,9 @@ impl<'a> Relaxer<'a> {
         let g_round = ROUNDING * f64::EPSILON * s * sym_upper_frobenius(h.as_ref());
         Criterion {
             abs_floor: self.criterion.abs_floor.max(g_round / self.criterion.tol),
-            max_iter: self.cap.map_or(self.criterion.max_iter, |c| c.min(self.criterion.max_iter)),
+            max_iter: self
+                .cap
+                .map_or(self.criterion.max_iter, |c| c.min(self.criterion.max_iter)),
             ..self.criterion
         }
     }
