@@ -257,7 +257,7 @@ fn run_task_runs_exactly_one_task_by_key() {
             })
             .unwrap();
         let text = fs::read_to_string(sidecar).unwrap();
-        // The commit (the dirty flag depends on edits since the build, e.g. to the docs).
+        // The commit; `-dirty` may follow (uncommitted code).
         let revision = String::from_utf8_lossy(&o.stdout)[..40].to_string();
         assert!(text.contains(&format!("git = \"{revision}")), "{text}");
     }
