@@ -128,9 +128,25 @@ impl FiberProblem<'_> {
             NODE => self.check_len(out),
             _ => {}
         }
-        let mut tr = vec![0.0; nseg * (D + 1)];
         out.fill(0.0);
         let mut s = Sums::default();
+        let tangents = self.stretch_pass::<D, OUT>(x, out, &mut s);
+        if self.mat.kappa > 0.0 {
+            self.bend_pass::<D, OUT>(&tangents, out, &mut s);
+        }
+        s
+    }
+
+    /// The stretching terms of `pass`, adding into `out` and `s`; returns each segment's unit
+    /// tangent and 1/|d| (stride D + 1), which the bending terms read.
+    #[inline(always)]
+    fn stretch_pass<const D: usize, const OUT: u8>(
+        &self,
+        x: &[f64],
+        out: &mut [f64],
+        s: &mut Sums,
+    ) -> Vec<f64> {
+        let mut tr = vec![0.0; self.seg_nodes.len() * (D + 1)];
         let segs = self
             .seg_nodes
             .iter()
@@ -161,55 +177,57 @@ impl FiberProblem<'_> {
                 _ => {}
             }
         }
+        tr
+    }
+
+    /// The bending terms of `pass` from the segments' tangents `tr`, adding into `out`, `s`.
+    #[inline(always)]
+    fn bend_pass<const D: usize, const OUT: u8>(&self, tr: &[f64], out: &mut [f64], s: &mut Sums) {
         let kappa = self.mat.kappa;
-        if kappa > 0.0 {
-            let hinge_nodes = self.term_nodes[2 * nseg..].chunks_exact(3);
-            for ((&[i, o], &inv_l), nodes) in self
-                .hinge_segs
-                .iter()
-                .zip(&self.hinge_inv_l)
-                .zip(hinge_nodes)
-            {
-                let (i, o) = (i as usize, o as usize);
-                // SAFETY: hinge segments are < nseg (`FiberProblem::new`) and `tr` holds
-                // D + 1 entries per segment.
-                let (ta, tb) = unsafe {
-                    (
-                        tr.get_unchecked(i * (D + 1)..(i + 1) * (D + 1)),
-                        tr.get_unchecked(o * (D + 1)..(o + 1) * (D + 1)),
-                    )
-                };
-                let bd = bend::<D>(
-                    ta[..D].try_into().unwrap(),
-                    ta[D],
-                    tb[..D].try_into().unwrap(),
-                    tb[D],
-                    kappa * inv_l,
-                );
-                s.e_bend += bd.energy;
-                s.force_sq += dot(&bd.force_in, &bd.force_in) + dot(&bd.force_out, &bd.force_out);
-                match OUT {
-                    BOND => {
-                        add(out, i, &bd.force_in);
-                        add(out, o, &bd.force_out);
-                    }
-                    // d₁ = u_n − u_p, d₂ = u_q − u_n.
-                    NODE => {
-                        let f_n: [f64; D] =
-                            std::array::from_fn(|k| bd.force_in[k] - bd.force_out[k]);
-                        // SAFETY: hinge nodes are segment nodes (< n_nodes); `out` passed
-                        // `check_len`.
-                        unsafe {
-                            node_apply(out, nodes[0], &bd.force_in, minus);
-                            node_apply(out, nodes[1], &f_n, plus);
-                            node_apply(out, nodes[2], &bd.force_out, plus);
-                        }
-                    }
-                    _ => {}
+        let hinge_nodes = self.term_nodes[2 * self.seg_nodes.len()..].chunks_exact(3);
+        for ((&[i, o], &inv_l), nodes) in self
+            .hinge_segs
+            .iter()
+            .zip(&self.hinge_inv_l)
+            .zip(hinge_nodes)
+        {
+            let (i, o) = (i as usize, o as usize);
+            // SAFETY: hinge segments are < nseg (`FiberProblem::new`) and `tr` holds
+            // D + 1 entries per segment.
+            let (ta, tb) = unsafe {
+                (
+                    tr.get_unchecked(i * (D + 1)..(i + 1) * (D + 1)),
+                    tr.get_unchecked(o * (D + 1)..(o + 1) * (D + 1)),
+                )
+            };
+            let bd = bend::<D>(
+                ta[..D].try_into().unwrap(),
+                ta[D],
+                tb[..D].try_into().unwrap(),
+                tb[D],
+                kappa * inv_l,
+            );
+            s.e_bend += bd.energy;
+            s.force_sq += dot(&bd.force_in, &bd.force_in) + dot(&bd.force_out, &bd.force_out);
+            match OUT {
+                BOND => {
+                    add(out, i, &bd.force_in);
+                    add(out, o, &bd.force_out);
                 }
+                // d₁ = u_n − u_p, d₂ = u_q − u_n.
+                NODE => {
+                    let f_n: [f64; D] = std::array::from_fn(|k| bd.force_in[k] - bd.force_out[k]);
+                    // SAFETY: hinge nodes are segment nodes (< n_nodes); `out` passed
+                    // `check_len`.
+                    unsafe {
+                        node_apply(out, nodes[0], &bd.force_in, minus);
+                        node_apply(out, nodes[1], &f_n, plus);
+                        node_apply(out, nodes[2], &bd.force_out, plus);
+                    }
+                }
+                _ => {}
             }
         }
-        s
     }
 
     pub fn sums(&self, x: &[f64]) -> Sums {

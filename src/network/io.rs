@@ -177,6 +177,21 @@ pub fn read_network(dir: &Path) -> Result<Network> {
     for (k, v) in get("box")?.split(',').enumerate().take(dim) {
         box_lengths[k] = v.parse().context("fibernet.box")?;
     }
+    let (positions, kinds) = nodes_of(&nodes, dim)?;
+    let net = Network {
+        dim,
+        box_lengths,
+        positions,
+        kinds,
+        segments: segments_of(&segs, dim)?,
+        hinges: hinges_of(&hinges)?,
+    };
+    check_indices(&net).with_context(|| format!("reading network {}", dir.display()))?;
+    Ok(net)
+}
+
+/// Node positions (`dim` coordinates) and kinds of the nodes table.
+fn nodes_of(nodes: &DataFrame, dim: usize) -> Result<(Vec<[f64; 3]>, Vec<NodeKind>)> {
     let mut positions = vec![[0.0; 3]; nodes.height()];
     for (k, axis) in AXES.iter().enumerate().take(dim) {
         for (p, x) in positions
@@ -195,6 +210,11 @@ pub fn read_network(dir: &Path) -> Result<Network> {
                 .with_context(|| format!("unknown node kind {s:?}"))
         })
         .collect::<Result<Vec<_>>>()?;
+    Ok((positions, kinds))
+}
+
+/// The segments of the segments table (`dim` image shifts each).
+fn segments_of(segs: &DataFrame, dim: usize) -> Result<Vec<Segment>> {
     let mut shifts = vec![[0i32; 3]; segs.height()];
     for (k, name) in SHIFTS.iter().enumerate().take(dim) {
         for (s, v) in shifts
@@ -210,11 +230,11 @@ pub fn read_network(dir: &Path) -> Result<Network> {
         .into_no_null_iter()
         .collect();
     let (fiber, a, b) = (
-        u32s(&segs, "fiber")?,
-        u32s(&segs, "node_a")?,
-        u32s(&segs, "node_b")?,
+        u32s(segs, "fiber")?,
+        u32s(segs, "node_a")?,
+        u32s(segs, "node_b")?,
     );
-    let segments = (0..segs.height())
+    Ok((0..segs.height())
         .map(|i| Segment {
             fiber: fiber[i],
             a: a[i],
@@ -222,29 +242,23 @@ pub fn read_network(dir: &Path) -> Result<Network> {
             shift: shifts[i],
             rest_length: rest[i],
         })
-        .collect();
+        .collect())
+}
+
+/// The hinges of the hinges table.
+fn hinges_of(hinges: &DataFrame) -> Result<Vec<Hinge>> {
     let (hn, hi, ho) = (
-        u32s(&hinges, "node")?,
-        u32s(&hinges, "segment_in")?,
-        u32s(&hinges, "segment_out")?,
+        u32s(hinges, "node")?,
+        u32s(hinges, "segment_in")?,
+        u32s(hinges, "segment_out")?,
     );
-    let hinges = (0..hn.len())
+    Ok((0..hn.len())
         .map(|i| Hinge {
             node: hn[i],
             seg_in: hi[i],
             seg_out: ho[i],
         })
-        .collect();
-    let net = Network {
-        dim,
-        box_lengths,
-        positions,
-        kinds,
-        segments,
-        hinges,
-    };
-    check_indices(&net).with_context(|| format!("reading network {}", dir.display()))?;
-    Ok(net)
+        .collect())
 }
 
 /// Every node and segment index in range and every hinge at the joint of its two segments,

@@ -362,20 +362,7 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame], p: &BenchCase) -> Result<DataFr
         default,
         reference,
     );
-    let budget = p.common.step_budget_s;
-    // FIRE/L-BFGS probe: the first strain step alone; slower than the budget ⇒ skipped.
-    let mut skipped: Vec<(Setting, String)> = Vec::new();
-    for s in settings.iter().filter(|s| !s.solver.is_newton()) {
-        let (_, wall) = sweeps.run(&net, s, vec![sweeps.gamma_min], None)?;
-        if wall > budget {
-            skipped.push((
-                *s,
-                format!(
-                    "skipped: the first strain step took {wall:.3} s > step_budget_s = {budget} s"
-                ),
-            ));
-        }
-    }
+    let skipped = skipped_settings(&sweeps, &net, &settings, p.common.step_budget_s)?;
     let note_of = |s: &Setting| skipped.iter().find(|(t, _)| t == s).map(|(_, n)| n.clone());
     let case_row = |s: &Setting, repeat: i64, rows: &[SweepRow], wall: f64| {
         let mut r = BenchRow::measured("case", n_nodes, kappa_tilde, *s, repeat, rows, wall);
@@ -427,13 +414,46 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame], p: &BenchCase) -> Result<DataFr
     }
     out.iter_mut()
         .for_each(|r| r.wall_time_ratio = r.wall_time_s / default_wall);
+    fill_errors(&mut out, &curves, reference, kappa_tilde)?;
+    to_dataframe(&out, &info.set, info.arch.as_str())
+}
+
+/// FIRE/L-BFGS probe: the first strain step alone; slower than `budget` ⇒ skipped, with why.
+fn skipped_settings(
+    sweeps: &Sweeps,
+    net: &Network,
+    settings: &[Setting],
+    budget: f64,
+) -> Result<Vec<(Setting, String)>> {
+    let mut skipped = Vec::new();
+    for s in settings.iter().filter(|s| !s.solver.is_newton()) {
+        let (_, wall) = sweeps.run(net, s, vec![sweeps.gamma_min], None)?;
+        if wall > budget {
+            skipped.push((
+                *s,
+                format!(
+                    "skipped: the first strain step took {wall:.3} s > step_budget_s = {budget} s"
+                ),
+            ));
+        }
+    }
+    Ok(skipped)
+}
+
+/// Each row's errors against the reference setting's curve and extracted values.
+fn fill_errors(
+    out: &mut [BenchRow],
+    curves: &[(Setting, Vec<SweepRow>)],
+    reference: Setting,
+    kappa_tilde: f64,
+) -> Result<()> {
     let ref_rows = &curves
         .iter()
         .find(|(s, _)| *s == reference)
         .context("the reference sweep did not run")?
         .1;
     let ref_x = extract(ref_rows, kappa_tilde);
-    for (s, rows) in &curves {
+    for (s, rows) in curves {
         let (sm, sd) = curve_err(rows, ref_rows, |r| r.sigma);
         let (tm, td) = curve_err(rows, ref_rows, |r| r.tau);
         let (km, kd) = curve_err(rows, ref_rows, |r| r.stiffness);
@@ -455,7 +475,7 @@ fn run_case(ctx: &TaskCtx, inputs: &[DataFrame], p: &BenchCase) -> Result<DataFr
             .filter(|r| r.setting == *s)
             .for_each(|r| r.errors = errors);
     }
-    to_dataframe(&out, &info.set, info.arch.as_str())
+    Ok(())
 }
 
 /// A scaling task: the default setting at each size, `samples` repeats, and the log–log OLS

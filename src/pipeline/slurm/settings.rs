@@ -96,8 +96,14 @@ impl SlurmSettings {
     }
 
     /// (holds, setting, its value, what is allowed), in the order they are reported.
-    fn checks(&self) -> Vec<(bool, &'static str, String, &'static str)> {
-        let time_s = parse_time_seconds(&self.time);
+    fn checks(&self) -> Vec<Check> {
+        let mut c = self.job_checks();
+        c.extend(self.executor_checks());
+        c
+    }
+
+    /// The checks of what each job asks of Slurm.
+    fn job_checks(&self) -> Vec<Check> {
         let partition_ok = self
             .partition
             .as_ref()
@@ -106,17 +112,6 @@ impl SlurmSettings {
             let name = f.split('=').next().unwrap_or(f);
             !f.starts_with('-') || RESERVED_FLAGS.contains(&name)
         });
-        let pack_ok = time_s.is_some_and(|t| {
-            self.pack_seconds.is_finite()
-                && self.pack_seconds >= 0.0
-                && self.pack_seconds <= t as f64
-        });
-        let poll_ok =
-            self.poll_seconds.is_finite() && self.poll_seconds > 0.0 && self.poll_seconds <= 3600.0;
-        let wait_ok = self
-            .wait_limit_seconds
-            .is_none_or(|w| w.is_finite() && w > 0.0);
-        let binary_ok = self.binary.as_ref().is_none_or(|b| b.is_absolute());
         vec![
             (
                 partition_ok,
@@ -125,7 +120,7 @@ impl SlurmSettings {
                 "a single partition name without spaces or commas",
             ),
             (
-                time_s.is_some(),
+                parse_time_seconds(&self.time).is_some(),
                 "time",
                 format!("{:?}", self.time),
                 "a positive Slurm time: M, M:S, H:M:S, D-H, D-H:M or D-H:M:S",
@@ -148,6 +143,23 @@ impl SlurmSettings {
                 format!("{:?}", bad_flag.cloned().unwrap_or_default()),
                 "sbatch flags starting with '-', other than --array, --output, --error, --parsable, --wait, --wrap",
             ),
+        ]
+    }
+
+    /// The checks of how the executor packs, submits and waits.
+    fn executor_checks(&self) -> Vec<Check> {
+        let pack_ok = parse_time_seconds(&self.time).is_some_and(|t| {
+            self.pack_seconds.is_finite()
+                && self.pack_seconds >= 0.0
+                && self.pack_seconds <= t as f64
+        });
+        let poll_ok =
+            self.poll_seconds.is_finite() && self.poll_seconds > 0.0 && self.poll_seconds <= 3600.0;
+        let wait_ok = self
+            .wait_limit_seconds
+            .is_none_or(|w| w.is_finite() && w > 0.0);
+        let binary = self.binary.as_ref().map(|b| b.display().to_string());
+        vec![
             (
                 self.tasks_per_element != 0,
                 "tasks_per_element",
@@ -185,20 +197,17 @@ impl SlurmSettings {
                 "a directory path shared with the compute nodes",
             ),
             (
-                binary_ok,
+                self.binary.as_ref().is_none_or(|b| b.is_absolute()),
                 "binary",
-                format!(
-                    "{:?}",
-                    self.binary
-                        .as_ref()
-                        .map(|b| b.display().to_string())
-                        .unwrap_or_default()
-                ),
+                format!("{:?}", binary.unwrap_or_default()),
                 "an absolute path to the fibernet binary, visible from the compute nodes",
             ),
         ]
     }
 }
+
+/// (holds, setting, its value, what is allowed) of one setting.
+type Check = (bool, &'static str, String, &'static str);
 
 /// Seconds of a Slurm time string, `None` if malformed or zero.
 fn parse_time_seconds(t: &str) -> Option<u64> {
