@@ -174,43 +174,66 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
         .filter(|v| v.is_finite() && *v > 0.0)
         .fold(f64::MIN_POSITIVE, f64::max);
     let top = 5.0 * finite_max;
-    let shown = |v: f64| if v == f64::INFINITY { top } else { v };
     for (ki, &kt) in kappas.iter().enumerate() {
-        let colour = kappa_color(kt);
-        let mut front = Vec::new();
-        for (si, solver) in solvers.iter().enumerate() {
-            for refine in [false, true] {
-                let pts: Vec<(f64, (f64, f64), f64)> = plotted
-                    .iter()
-                    .filter(|s| {
-                        s.kappa_tilde == kt
-                            && &s.solver == solver
-                            && s.refine == refine
-                            && !s.reference
-                    })
-                    .filter_map(|s| s.cost().map(|(m, lo, hi)| (m, (lo, hi), shown(s.err_k))))
-                    .collect();
-                if pts.is_empty() {
-                    continue;
-                }
-                front.extend(pts.iter().filter(|q| q.2 < top).map(|q| (q.0, q.2)));
-                let series = Series::scatter(
-                    "",
-                    pts.iter().map(|q| q.0).collect(),
-                    pts.iter().map(|q| q.2).collect(),
-                    colour,
-                    style::marker(si),
-                    !refine,
-                );
-                p.series
-                    .push(series.with_x_err(pts.iter().map(|q| q.1).collect()));
-            }
-        }
-        let (x, y) = pareto(&front).into_iter().unzip();
-        let label = if ki == 0 { "Pareto front" } else { "" };
-        p.guides
-            .push(Series::line(label, x, y, colour, Dash::Dashed));
+        add_kappa(&mut p, plotted, solvers, kt, ki == 0, top);
     }
+    add_cost_guides(&mut p, plotted, top);
+    add_legend(&mut p, plotted, solvers, &kappas, top);
+    p
+}
+
+/// An error as drawn: ∞ on the line at `top`.
+fn shown(v: f64, top: f64) -> f64 {
+    if v == f64::INFINITY { top } else { v }
+}
+
+/// The settings at κ̃ = `kt`, one series per solver and refinement, and their Pareto front.
+fn add_kappa(
+    p: &mut Panel,
+    plotted: &[&Setting],
+    solvers: &[String],
+    kt: f64,
+    first: bool,
+    top: f64,
+) {
+    let colour = kappa_color(kt);
+    let mut front = Vec::new();
+    for (si, solver) in solvers.iter().enumerate() {
+        for refine in [false, true] {
+            let pts: Vec<(f64, (f64, f64), f64)> = plotted
+                .iter()
+                .filter(|s| {
+                    s.kappa_tilde == kt && &s.solver == solver && s.refine == refine && !s.reference
+                })
+                .filter_map(|s| {
+                    s.cost()
+                        .map(|(m, lo, hi)| (m, (lo, hi), shown(s.err_k, top)))
+                })
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            front.extend(pts.iter().filter(|q| q.2 < top).map(|q| (q.0, q.2)));
+            let series = Series::scatter(
+                "",
+                pts.iter().map(|q| q.0).collect(),
+                pts.iter().map(|q| q.2).collect(),
+                colour,
+                style::marker(si),
+                !refine,
+            );
+            p.series
+                .push(series.with_x_err(pts.iter().map(|q| q.1).collect()));
+        }
+    }
+    let (x, y) = pareto(&front).into_iter().unzip();
+    let label = if first { "Pareto front" } else { "" };
+    p.guides
+        .push(Series::line(label, x, y, colour, Dash::Dashed));
+}
+
+/// The cost axis (covering the references), the references' lines and the line of ∞ errors.
+fn add_cost_guides(p: &mut Panel, plotted: &[&Setting], top: f64) {
     let ys = p.series.iter().flat_map(|s| s.y.iter().copied());
     let (lo, hi) = crate::plot::kit::families::extent(ys).unwrap_or((1e-12, 1.0));
     // the cost axis covers the reference too (its zero error is not a drawable point)
@@ -254,10 +277,14 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
             ));
         }
     }
+}
+
+/// The default settings ringed, and legend entries for solvers, refinement and κ̃.
+fn add_legend(p: &mut Panel, plotted: &[&Setting], solvers: &[String], kappas: &[f64], top: f64) {
     let defaults: Vec<(f64, f64)> = plotted
         .iter()
         .filter(|s| s.default)
-        .filter_map(|s| s.cost().map(|c| (c.0, shown(s.err_k))))
+        .filter_map(|s| s.cost().map(|c| (c.0, shown(s.err_k, top))))
         .collect();
     let (dx, dy) = defaults.into_iter().unzip();
     p.series
@@ -282,7 +309,7 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
             false,
         ));
     }
-    for &kt in &kappas {
+    for &kt in kappas {
         p.series.push(Series::line(
             kappa_label(kt),
             vec![],
@@ -291,7 +318,6 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
             Dash::Solid,
         ));
     }
-    p
 }
 
 /// Footnote and caption text for left-out settings.

@@ -333,71 +333,14 @@ impl Frame {
         y_label: &str,
         scale: f64,
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let tick_px = style::TICK_PX * scale;
-        let stroke = BLACK.stroke_width(2);
         let r = |v: f64| v.round() as i32;
         area.draw(&Rectangle::new(
             [(r(self.left), r(self.top)), (r(self.right), r(self.bottom))],
-            stroke,
+            BLACK.stroke_width(2),
         ))?;
-        let (major_len, minor_len) = (14.0 * scale, 7.0 * scale);
-        // room for a label ~2.6 font sizes wide (x) and 1.5 high (y)
-        let fit = |len: f64, per: f64| (len / (per * tick_px)) as usize;
-        let (xmaj, xmin) = self.x.ticks_at_most(fit(self.right - self.left, 2.6));
-        for (v, len) in xmaj
-            .iter()
-            .map(|t| (t.0, major_len))
-            .chain(xmin.iter().map(|&v| (v, minor_len)))
-        {
-            let px = self.left + self.x.frac(v) * (self.right - self.left);
-            for (y, d) in [(self.bottom, -len), (self.top, len)] {
-                area.draw(&PathElement::new(
-                    vec![(r(px), r(y)), (r(px), r(y + d))],
-                    stroke,
-                ))?;
-            }
-        }
-        for (v, label) in &xmaj {
-            let px = self.left + self.x.frac(*v) * (self.right - self.left);
-            draw_rich(
-                area,
-                label,
-                (px, self.bottom + 0.75 * tick_px),
-                tick_px,
-                0.5,
-                false,
-                &BLACK,
-            )?;
-        }
-        let (ymaj, ymin) = self.y.ticks_at_most(fit(self.bottom - self.top, 1.5));
-        for (v, len) in ymaj
-            .iter()
-            .map(|t| (t.0, major_len))
-            .chain(ymin.iter().map(|&v| (v, minor_len)))
-        {
-            let py = self.bottom - self.y.frac(v) * (self.bottom - self.top);
-            for (x, d) in [(self.left, len), (self.right, -len)] {
-                area.draw(&PathElement::new(
-                    vec![(r(x), r(py)), (r(x + d), r(py))],
-                    stroke,
-                ))?;
-            }
-        }
-        let mut widest: f64 = 0.0;
-        for (v, label) in &ymaj {
-            let py = self.bottom - self.y.frac(*v) * (self.bottom - self.top);
-            widest = widest.max(rich_width(area, label, tick_px));
-            draw_rich(
-                area,
-                label,
-                (self.left - 0.35 * tick_px, py),
-                tick_px,
-                1.0,
-                false,
-                &BLACK,
-            )?;
-        }
-        let label_px = style::LABEL_PX * scale;
+        self.draw_x_ticks(area, scale)?;
+        let widest = self.draw_y_ticks(area, scale)?;
+        let (tick_px, label_px) = (style::TICK_PX * scale, style::LABEL_PX * scale);
         let xc = 0.5 * (self.left + self.right);
         draw_rich(
             area,
@@ -420,6 +363,99 @@ impl Frame {
         )?;
         Ok(())
     }
+
+    /// Major and minor ticks at the bottom and top, labels below the major ones; room for a
+    /// label ~2.6 font sizes wide.
+    fn draw_x_ticks<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        scale: f64,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let tick_px = style::TICK_PX * scale;
+        let fit = ((self.right - self.left) / (2.6 * tick_px)) as usize;
+        let (xmaj, xmin) = self.x.ticks_at_most(fit);
+        draw_ticks(area, &self.x, &xmaj, &xmin, scale, |f, len| {
+            let px = self.left + f * (self.right - self.left);
+            [
+                [(px, self.bottom), (px, self.bottom - len)],
+                [(px, self.top), (px, self.top + len)],
+            ]
+        })?;
+        for (v, label) in &xmaj {
+            let px = self.left + self.x.frac(*v) * (self.right - self.left);
+            draw_rich(
+                area,
+                label,
+                (px, self.bottom + 0.75 * tick_px),
+                tick_px,
+                0.5,
+                false,
+                &BLACK,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Major and minor ticks at the left and right, labels left of the major ones (room for
+    /// ~1.5 font sizes each); returns the widest label's width.
+    fn draw_y_ticks<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        scale: f64,
+    ) -> Result<f64, DrawingAreaErrorKind<DB::ErrorType>> {
+        let tick_px = style::TICK_PX * scale;
+        let fit = ((self.bottom - self.top) / (1.5 * tick_px)) as usize;
+        let (ymaj, ymin) = self.y.ticks_at_most(fit);
+        draw_ticks(area, &self.y, &ymaj, &ymin, scale, |f, len| {
+            let py = self.bottom - f * (self.bottom - self.top);
+            [
+                [(self.left, py), (self.left + len, py)],
+                [(self.right, py), (self.right - len, py)],
+            ]
+        })?;
+        let mut widest: f64 = 0.0;
+        for (v, label) in &ymaj {
+            let py = self.bottom - self.y.frac(*v) * (self.bottom - self.top);
+            widest = widest.max(rich_width(area, label, tick_px));
+            draw_rich(
+                area,
+                label,
+                (self.left - 0.35 * tick_px, py),
+                tick_px,
+                1.0,
+                false,
+                &BLACK,
+            )?;
+        }
+        Ok(widest)
+    }
+}
+
+/// Inward major (14 px) and minor (7 px) ticks, × `scale`: `marks(f, len)` gives the two
+/// segments of a tick at fraction f of the axis.
+fn draw_ticks<DB: DrawingBackend, L>(
+    area: &DrawingArea<DB, Shift>,
+    scale_of_axis: &Scale,
+    major: &[(f64, L)],
+    minor: &[f64],
+    scale: f64,
+    marks: impl Fn(f64, f64) -> [[(f64, f64); 2]; 2],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (stroke, r) = (BLACK.stroke_width(2), |v: f64| v.round() as i32);
+    let (major_len, minor_len) = (14.0 * scale, 7.0 * scale);
+    for (v, len) in major
+        .iter()
+        .map(|t| (t.0, major_len))
+        .chain(minor.iter().map(|&v| (v, minor_len)))
+    {
+        for [a, b] in marks(scale_of_axis.frac(v), len) {
+            area.draw(&PathElement::new(
+                vec![(r(a.0), r(a.1)), (r(b.0), r(b.1))],
+                stroke,
+            ))?;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -130,11 +130,35 @@ fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
     }
 }
 
+/// Column vectors being filled: the (set, arch, mode) labels and `N` value columns.
+struct Rows<const N: usize> {
+    labels: [Vec<&'static str>; 3],
+    values: [Vec<f64>; N],
+}
+
+impl<const N: usize> Rows<N> {
+    fn new() -> Self {
+        Rows {
+            labels: Default::default(),
+            values: std::array::from_fn(|_| Vec::new()),
+        }
+    }
+
+    fn push(&mut self, labels: [&'static str; 3], values: [f64; N]) {
+        self.labels
+            .iter_mut()
+            .zip(labels)
+            .for_each(|(c, l)| c.push(l));
+        self.values
+            .iter_mut()
+            .zip(values)
+            .for_each(|(c, v)| c.push(v));
+    }
+}
+
 fn curves_and_observables() -> (DataFrame, DataFrame) {
-    let mut c: [Vec<f64>; 13] = Default::default();
-    let (mut cs, mut ca, mut cm) = (vec![], vec![], vec![]);
-    let mut o: [Vec<f64>; 20] = Default::default();
-    let (mut os, mut oa, mut om, mut orule) = (vec![], vec![], vec![], vec![]);
+    let (mut c, mut o) = (Rows::<13>::new(), Rows::<20>::new());
+    let mut rule = vec![];
     for &(set, arch, l, z, rho, lc) in &SETS {
         let modes: &[&str] = match set {
             sets::TRI_Z32 => &["fixed", "free"],
@@ -142,34 +166,10 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
             _ => &["fixed"],
         };
         for &mode in modes {
-            for &kt in &CURVE_KAPPAS {
-                if kt == 0.0 && mode != "fixed" {
-                    continue;
-                }
+            for &kt in CURVE_KAPPAS.iter().filter(|&&k| k > 0.0 || mode == "fixed") {
                 let cv = curve(l, rho, kt, mode, set == sets::TRI_Z38 && mode == "fixed");
                 for i in 0..cv.gamma.len() {
-                    cs.push(set);
-                    ca.push(arch);
-                    cm.push(mode);
-                    let u = cv.energy[i];
-                    let vals = [
-                        kt,
-                        cv.gamma[i],
-                        4.0,
-                        cv.sigma[i],
-                        0.05 * cv.sigma[i],
-                        cv.tau[i],
-                        0.05 * cv.tau[i].abs(),
-                        cv.k[i],
-                        0.05 * cv.k[i],
-                        u * (1.0 - cv.bend[i]),
-                        u * cv.bend[i],
-                        cv.bend[i],
-                        cv.excess[i],
-                    ];
-                    for (col, v) in c.iter_mut().zip(vals) {
-                        col.push(v);
-                    }
+                    c.push([set, arch, mode], curve_values(&cv, i, kt));
                 }
                 if kt == 0.0 {
                     // κ = 0: γ_c only, the ensemble row and two realizations 5% either side
@@ -177,99 +177,127 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
                         let mut vals = [f64::NAN; 20];
                         (vals[0], vals[1], vals[2], vals[3]) = (0.0, r, z, l);
                         vals[12] = f * gamma_c(l);
-                        for (col, v) in o.iter_mut().zip(vals) {
-                            col.push(v);
-                        }
-                        os.push(set);
-                        oa.push(arch);
-                        om.push(mode);
-                        orule.push("");
+                        o.push([set, arch, mode], vals);
+                        rule.push("");
                     }
-                    continue;
+                } else {
+                    o.push([set, arch, mode], observable_values(kt, z, l, lc, rho));
+                    rule.push("k_over_g_1.1");
                 }
-                let (g, g0) = (g_linear(l, rho, kt), gamma_0(l, kt));
-                let s0 = 4.0 / 3.0 * g * g0;
-                let alpha = 1.0 + 0.6 / (1.0 + kt / 1e-3);
-                let vals = [
-                    kt,
-                    -1.0,
-                    z,
-                    l,
-                    lc,
-                    rho,
-                    g,
-                    g_aff(rho),
-                    g0,
-                    s0,
-                    -0.4 * s0,
-                    2.0 * g,
-                    gamma_c(l),
-                    1.1 * gamma_c(l),
-                    1.0 / g0,
-                    alpha,
-                    alpha,
-                    0.5 * g,
-                    40.0 * kt * kt * l.powi(4),
-                    0.0,
-                ];
-                for (col, v) in o.iter_mut().zip(vals) {
-                    col.push(v);
-                }
-                os.push(set);
-                oa.push(arch);
-                om.push(mode);
-                orule.push("k_over_g_1.1");
             }
         }
     }
-    let n = |s: &str| s.to_string();
-    let mut cols: Vec<Column> = vec![
-        Column::new(n("set").into(), cs),
-        Column::new(n("arch").into(), ca),
+    (curves_frame(c), observables_frame(o, rule))
+}
+
+/// Row `i` of a curve in the order of `CURVE_VALUE_COLUMNS` (without the excess-length error).
+fn curve_values(cv: &Curve, i: usize, kt: f64) -> [f64; 13] {
+    let u = cv.energy[i];
+    [
+        kt,
+        cv.gamma[i],
+        4.0,
+        cv.sigma[i],
+        0.05 * cv.sigma[i],
+        cv.tau[i],
+        0.05 * cv.tau[i].abs(),
+        cv.k[i],
+        0.05 * cv.k[i],
+        u * (1.0 - cv.bend[i]),
+        u * cv.bend[i],
+        cv.bend[i],
+        cv.excess[i],
+    ]
+}
+
+/// The ensemble observables row of a family at κ̃ = `kt` > 0, in the order of `OBSERVABLES`.
+fn observable_values(kt: f64, z: f64, l: f64, lc: f64, rho: f64) -> [f64; 20] {
+    let (g, g0) = (g_linear(l, rho, kt), gamma_0(l, kt));
+    let s0 = 4.0 / 3.0 * g * g0;
+    let alpha = 1.0 + 0.6 / (1.0 + kt / 1e-3);
+    [
+        kt,
+        -1.0,
+        z,
+        l,
+        lc,
+        rho,
+        g,
+        g_aff(rho),
+        g0,
+        s0,
+        -0.4 * s0,
+        2.0 * g,
+        gamma_c(l),
+        1.1 * gamma_c(l),
+        1.0 / g0,
+        alpha,
+        alpha,
+        0.5 * g,
+        40.0 * kt * kt * l.powi(4),
+        0.0,
+    ]
+}
+
+fn curves_frame(c: Rows<13>) -> DataFrame {
+    let [set, arch, mode] = c.labels;
+    let rows = set.len();
+    let mut cols = vec![
+        Column::new("set".into(), set),
+        Column::new("arch".into(), arch),
+        Column::new(col::MODE.into(), mode),
     ];
-    cols.insert(2, Column::new(col::MODE.into(), cm));
-    let rows = cols[0].len();
     // The fixture has no standard error of the excess length: zero.
     for (name, v) in CURVE_VALUE_COLUMNS
         .iter()
-        .zip(c.into_iter().chain([vec![0.0; rows]]))
+        .zip(c.values.into_iter().chain([vec![0.0; rows]]))
     {
         cols.push(Column::new((*name).into(), v));
     }
-    let curves = DataFrame::new_infer_height(cols).expect("curves columns have equal length");
-    let onames = [
-        "kappa_tilde",
-        "realization",
-        "z",
-        "l_over_lc",
-        "l_c",
-        "rho_tilde",
-        "g",
-        "g_aff",
-        "gamma_0",
-        "sigma_0",
-        "tau_0",
-        "stiffness_0",
-        "gamma_c",
-        "gamma_c_alt",
-        "chi",
-        "alpha",
-        "stiffness_sigma_exponent",
-        "u_b_linear",
-        "u_s_linear",
-        "unused",
+    DataFrame::new_infer_height(cols).expect("curves columns have equal length")
+}
+
+/// The observables columns of `observable_values` ("unused" is left out).
+const OBSERVABLES: [&str; 20] = [
+    "kappa_tilde",
+    "realization",
+    "z",
+    "l_over_lc",
+    "l_c",
+    "rho_tilde",
+    "g",
+    "g_aff",
+    "gamma_0",
+    "sigma_0",
+    "tau_0",
+    "stiffness_0",
+    "gamma_c",
+    "gamma_c_alt",
+    "chi",
+    "alpha",
+    "stiffness_sigma_exponent",
+    "u_b_linear",
+    "u_s_linear",
+    "unused",
+];
+
+fn observables_frame(o: Rows<20>, rule: Vec<&str>) -> DataFrame {
+    let [set, arch, mode] = o.labels;
+    let mut cols = vec![
+        Column::new(col::SET.into(), set),
+        Column::new(col::ARCH.into(), arch),
+        Column::new(col::MODE.into(), mode),
+        Column::new(col::GAMMA_0_RULE.into(), rule),
     ];
-    let mut cols: Vec<Column> = vec![
-        Column::new(col::SET.into(), os),
-        Column::new(col::ARCH.into(), oa),
-        Column::new(col::MODE.into(), om),
-        Column::new(col::GAMMA_0_RULE.into(), orule),
-    ];
-    for (name, v) in onames.iter().zip(o).filter(|(n, _)| **n != "unused") {
+    for (name, v) in OBSERVABLES
+        .iter()
+        .zip(o.values)
+        .filter(|(n, _)| **n != "unused")
+    {
         cols.push(Column::new((*name).into(), v));
     }
     // The stiffening window: γ₀ by K = 2G taken as γ₀, and a resolved window of 12 strains.
-    let gamma_0_k2g = cols[4 + onames
+    let gamma_0_k2g = cols[4 + OBSERVABLES
         .iter()
         .position(|n| *n == "gamma_0")
         .expect("a column")]
@@ -278,9 +306,7 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
     let rows = gamma_0_k2g.len();
     cols.push(gamma_0_k2g);
     cols.push(Column::new(col::WINDOW_POINTS.into(), vec![12u32; rows]));
-    let observables =
-        DataFrame::new_infer_height(cols).expect("observables columns have equal length");
-    (curves, observables)
+    DataFrame::new_infer_height(cols).expect("observables columns have equal length")
 }
 
 fn linear() -> DataFrame {
