@@ -13,7 +13,7 @@ use crate::plot::kit::families::{
     power_guide, vertical,
 };
 use crate::plot::kit::style::{self, Dash, Marker};
-use crate::plot::kit::tables::TableSet;
+use crate::plot::kit::tables::{Table, TableSet};
 
 fn neg(v: Vec<f64>) -> Vec<f64> {
     v.into_iter().map(|x| -x).collect()
@@ -32,6 +32,35 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
         s.filled = false;
     }
     main.series.extend(taus);
+    add_mikado(&mut main, t)?;
+    // A κ = 0 network has no onset (its σ₀ is rounding noise).
+    let o = observables(t, sets::TRI_Z32, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
+    let (g0, s0) = o.xy(col::GAMMA_0, col::SIGMA_0)?;
+    let (_, t0) = o.xy(col::GAMMA_0, col::TAU_0)?;
+    main.series.push(Series::points(
+        "(γ_{0}, σ_{0}), (γ_{0}, −τ_{0})",
+        g0.clone(),
+        s0,
+        style::GREEN,
+        Marker::Diamond,
+        Dash::Dashed,
+    ));
+    main.series
+        .push(Series::points("", g0, neg(t0), style::GREEN, Marker::Diamond, Dash::Dashed).open());
+    main.guides
+        .push(legend_entry("σ (filled), −τ (open)", Marker::Circle, true));
+    let gc = o.f64(col::GAMMA_C)?.into_iter().find(|g| g.is_finite());
+    if let Some(gc) = gc {
+        main.guides.push(vertical(&main, gc, "γ_{c}"));
+    }
+    Ok(Figure {
+        main,
+        insets: vec![onset_inset(&o)?],
+    })
+}
+
+/// σ and −τ of the Mikado network at its largest κ̃ > 0, beside the lattice's.
+fn add_mikado(main: &mut Panel, t: &TableSet) -> Result<()> {
     let mk = curves(t, sets::MIKADO, "fixed")?;
     let kt = mk
         .distinct(col::KAPPA_TILDE)?
@@ -59,26 +88,11 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
             Dash::Dashed,
         ));
     }
-    // A κ = 0 network has no onset (its σ₀ is rounding noise).
-    let o = observables(t, sets::TRI_Z32, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
-    let (g0, s0) = o.xy(col::GAMMA_0, col::SIGMA_0)?;
-    let (_, t0) = o.xy(col::GAMMA_0, col::TAU_0)?;
-    main.series.push(Series::points(
-        "(γ_{0}, σ_{0}), (γ_{0}, −τ_{0})",
-        g0.clone(),
-        s0,
-        style::GREEN,
-        Marker::Diamond,
-        Dash::Dashed,
-    ));
-    main.series
-        .push(Series::points("", g0, neg(t0), style::GREEN, Marker::Diamond, Dash::Dashed).open());
-    main.guides
-        .push(legend_entry("σ (filled), −τ (open)", Marker::Circle, true));
-    let gc = o.f64(col::GAMMA_C)?.into_iter().find(|g| g.is_finite());
-    if let Some(gc) = gc {
-        main.guides.push(vertical(&main, gc, "γ_{c}"));
-    }
+    Ok(())
+}
+
+/// The inset of fig. 3a: σ₀ and −τ₀ against κ̃.
+fn onset_inset(o: &Table) -> Result<Panel> {
     let mut inset = Panel::new("~{κ}", "σ_{0},  −τ_{0}", true, true);
     let (kt, s0) = o.xy(col::KAPPA_TILDE, col::SIGMA_0)?;
     let (_, t0) = o.xy(col::KAPPA_TILDE, col::TAU_0)?;
@@ -97,10 +111,7 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
     inset.series.push(
         Series::points("σ_{0}", kt, s0, style::BLACK, Marker::Circle, Dash::Solid).sized(0.6),
     );
-    Ok(Figure {
-        main,
-        insets: vec![inset],
-    })
+    Ok(inset)
 }
 
 pub fn fig3b(t: &TableSet) -> Result<Figure> {
@@ -119,8 +130,16 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
         Marker::Diamond,
         true,
     ));
-    // σ^α from the onset of the most floppy network with a measured α, σ^{1/2} through the
-    // end of the stiffest.
+    add_power_guides(&mut main, &o)?;
+    Ok(Figure {
+        main,
+        insets: insets_3b(&o)?,
+    })
+}
+
+/// σ^α from the onset of the most floppy network with a measured α, σ^{1/2} through the end
+/// of the stiffest curve.
+fn add_power_guides(main: &mut Panel, o: &Table) -> Result<()> {
     let (kt, alpha, s0, k0) = (
         o.f64(col::KAPPA_TILDE)?,
         o.f64(col::ALPHA)?,
@@ -156,6 +175,11 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
             style::BLUE,
         ));
     }
+    Ok(())
+}
+
+/// The insets of fig. 3b: K₀ against σ₀, and α against κ̃.
+fn insets_3b(o: &Table) -> Result<Vec<Panel>> {
     let mut top = Panel::new("σ_{0}", "K_{0}", true, true).without_legend();
     let (s0, k0) = o.xy(col::SIGMA_0, col::STIFFNESS_0)?;
     top.series.push(Series::points(
@@ -181,8 +205,5 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
             .sized(0.7),
         );
     }
-    Ok(Figure {
-        main,
-        insets: vec![top, bottom],
-    })
+    Ok(vec![top, bottom])
 }
