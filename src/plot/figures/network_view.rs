@@ -223,49 +223,7 @@ impl Drawable for NetworkView {
                 ))?;
             }
         }
-        // colour bar
-        let (bx, b0, b1) = (w - BAR_W + 20.0, TOP + 40.0, h - 60.0);
-        for i in 0..100 {
-            let f = 1.0 - 2.0 * i as f64 / 99.0;
-            let y = b0 + (b1 - b0) * i as f64 / 100.0;
-            let y2 = b0 + (b1 - b0) * (i + 1) as f64 / 100.0;
-            area.draw(&Rectangle::new(
-                [
-                    (bx as i32, y as i32),
-                    ((bx + 28.0) as i32, y2.ceil() as i32),
-                ],
-                tension_color(f).filled(),
-            ))?;
-        }
-        let lab = |v: f64| crate::plot::kit::families::number(v);
-        draw_rich(
-            area,
-            &lab(self.t_max),
-            (bx + 14.0, b0 - 22.0),
-            style::LEGEND_PX,
-            0.5,
-            false,
-            &BLACK,
-        )?;
-        draw_rich(
-            area,
-            &lab(-self.t_max),
-            (bx + 14.0, b1 + 22.0),
-            style::LEGEND_PX,
-            0.5,
-            false,
-            &BLACK,
-        )?;
-        draw_rich(
-            area,
-            "tension",
-            (bx + 14.0, TOP - 25.0),
-            style::LEGEND_PX,
-            0.5,
-            false,
-            &BLACK,
-        )?;
-        Ok(())
+        draw_colour_bar(area, self.t_max, w, h)
     }
 
     fn caption_note(&self) -> String {
@@ -301,4 +259,55 @@ impl Drawable for NetworkView {
             polars::prelude::df!("state" => state, "gamma" => gamma, "x0" => x0, "y0" => y0, "x1" => x1, "y1" => y1, "tension" => tension)?,
         )
     }
+}
+
+/// The tension colour bar at the right edge, from −t_max to t_max.
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    t_max: f64,
+    w: f64,
+    h: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (bx, b0, b1) = (w - BAR_W + 20.0, TOP + 40.0, h - 60.0);
+    for i in 0..100 {
+        let f = 1.0 - 2.0 * i as f64 / 99.0;
+        let y = b0 + (b1 - b0) * i as f64 / 100.0;
+        let y2 = b0 + (b1 - b0) * (i + 1) as f64 / 100.0;
+        area.draw(&Rectangle::new(
+            [
+                (bx as i32, y as i32),
+                ((bx + 28.0) as i32, y2.ceil() as i32),
+            ],
+            tension_color(f).filled(),
+        ))?;
+    }
+    let lab = |v: f64| crate::plot::kit::families::number(v);
+    draw_rich(
+        area,
+        &lab(t_max),
+        (bx + 14.0, b0 - 22.0),
+        style::LEGEND_PX,
+        0.5,
+        false,
+        &BLACK,
+    )?;
+    draw_rich(
+        area,
+        &lab(-t_max),
+        (bx + 14.0, b1 + 22.0),
+        style::LEGEND_PX,
+        0.5,
+        false,
+        &BLACK,
+    )?;
+    draw_rich(
+        area,
+        "tension",
+        (bx + 14.0, TOP - 25.0),
+        style::LEGEND_PX,
+        0.5,
+        false,
+        &BLACK,
+    )?;
+    Ok(())
 }

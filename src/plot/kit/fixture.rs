@@ -386,6 +386,13 @@ fn fits() -> DataFrame {
 fn speed() -> DataFrame {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut c = SpeedColumns::default();
+    speed_cases(&mut c, &mut rng);
+    speed_scaling(&mut c, &mut rng);
+    c.frame()
+}
+
+/// The bench's cases: every solver setting against the reference, two repeats.
+fn speed_cases(c: &mut SpeedColumns, rng: &mut ChaCha8Rng) {
     for (set, kt, n) in [("tri_z32", 1e-4, 256u64), ("tri_z32", 1e-6, 256)] {
         for repeat in 0..2i64 {
             c.row(
@@ -442,6 +449,10 @@ fn speed() -> DataFrame {
             }
         }
     }
+}
+
+/// The bench's scaling rows: cost against size with a fitted exponent.
+fn speed_scaling(c: &mut SpeedColumns, rng: &mut ChaCha8Rng) {
     for (set, p, sizes) in [
         ("tri_z32", 1.15, [64u64, 256, 1024, 4096]),
         ("fcc_z32", 1.4, [108, 256, 500, 864]),
@@ -464,7 +475,6 @@ fn speed() -> DataFrame {
             }
         }
     }
-    c.frame()
 }
 
 /// Columns of the synthetic speed table, filled row by row.
