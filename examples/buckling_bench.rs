@@ -81,11 +81,7 @@ fn saddle_test(p: &FiberProblem, u: &[f64]) -> &'static str {
 }
 
 fn run(net: &Network, proto: &SweepProtocol, o: NewtonOptions) -> Result<Vec<Step>> {
-    let problem = FiberProblem::new(
-        net,
-        Material::new(1.0, proto.kappa)?,
-        Deformation::default(),
-    )?;
+    let problem = FiberProblem::new(net, proto.material, Deformation::default())?;
     let mut rx = Relaxer::new(problem, proto).with_newton(o);
     let mut cost = Cost::default();
     let u0 = vec![0.0; rx.problem.n_dof()];
@@ -142,7 +138,7 @@ fn sweep_cmd(a: &[String]) -> Result<()> {
     let net = read_network(Path::new(&a[0]))?;
     let kappa: f64 = a[1].parse()?;
     let mut proto = SweepProtocol::new(
-        kappa,
+        Material::new(1.0, kappa)?,
         StrainGrid {
             gamma_min: a[2].parse()?,
             gamma_max: a[3].parse()?,

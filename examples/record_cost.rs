@@ -15,6 +15,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use fibernet::analysis::rigidity::{GammaC, RigidityStep, gamma_c_bracket};
+use fibernet::mechanics::Material;
 use fibernet::minimize::Status;
 use fibernet::network::generate::generate;
 use fibernet::network::spec::{Architecture, NetworkSpec, Target};
@@ -58,7 +59,7 @@ fn main() -> Result<()> {
     let g_aff = g_aff(&net);
     let mut bracket = None;
     for kappa in [0.0, kappa_tilde] {
-        let mut p = SweepProtocol::new(kappa, grid.steps());
+        let mut p = SweepProtocol::new(Material::new(1.0, kappa)?, grid.steps());
         p.refine = false;
         p.tol = 1e-8;
         let (grid, it0, t0) = sweep(&net, &p)?;

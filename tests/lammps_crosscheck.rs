@@ -51,7 +51,7 @@ fn rel(a: f64, b: f64) -> f64 {
 fn protocol(gammas: Vec<f64>) -> SweepProtocol {
     SweepProtocol {
         refine: false,
-        ..SweepProtocol::new(KAPPA_TILDE, gammas)
+        ..SweepProtocol::new(Material::new(1.0, KAPPA_TILDE).unwrap(), gammas)
     }
 }
 

@@ -4,7 +4,7 @@ mod sweep_support;
 
 use fibernet::minimize::Status;
 use fibernet::sweep::{SweepProtocol, run_sweep};
-use sweep_support::{lattice, protocol};
+use sweep_support::{lattice, material, protocol};
 
 #[test]
 fn floppy_network_at_kappa_zero_has_no_energy_and_no_nan() {
@@ -35,7 +35,7 @@ fn floppy_network_at_kappa_zero_has_no_energy_and_no_nan() {
 #[test]
 fn a_step_across_gamma_c_of_a_floppy_network_lands_on_the_stiff_branch() {
     let net = lattice(8, 3.4, 7);
-    let p = SweepProtocol::new(0.0, vec![0.02, 1.0]);
+    let p = SweepProtocol::new(material(0.0), vec![0.02, 1.0]);
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
     for r in &rows {
         eprintln!(

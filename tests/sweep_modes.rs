@@ -5,7 +5,7 @@ mod sweep_support;
 use fibernet::minimize::Status;
 use fibernet::sweep::driver::{TAU_FLOOR, TAU_TOL};
 use fibernet::sweep::{Mode, run_sweep};
-use sweep_support::{lattice, protocol};
+use sweep_support::{lattice, material, protocol};
 
 #[test]
 fn free_normal_boundaries_leave_tau_below_tolerance_at_every_step() {
@@ -81,23 +81,15 @@ fn shearing_by_minus_gamma_records_the_signed_strain() {
 
 #[test]
 fn prestrain_relaxes_into_undulations_below_the_straight_compressed_state() {
-    use fibernet::mechanics::{Deformation, FiberProblem, Material};
+    use fibernet::mechanics::{Deformation, FiberProblem};
     use fibernet::minimize::Problem;
     use fibernet::sweep::relax::{Cost, Relaxer};
     let net = lattice(8, 3.4, 3);
-    let mut p = fibernet::sweep::SweepProtocol::new(1e-4, vec![1e-3]);
+    let mut p = fibernet::sweep::SweepProtocol::new(material(1e-4), vec![1e-3]);
     p.mode = Mode::Prestrain;
     p.eps0 = 0.005;
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
-    let problem = FiberProblem::new(
-        &net,
-        Material {
-            mu: 1.0,
-            kappa: p.kappa,
-        },
-        Deformation::default(),
-    )
-    .unwrap();
+    let problem = FiberProblem::new(&net, p.material, Deformation::default()).unwrap();
     let mut rx = Relaxer::new(problem, &p);
     let n = rx.problem.n_dof();
     let straight = rx

@@ -7,7 +7,7 @@ use fibernet::analysis::rigidity::{BRACKET_WIDTH, GammaC, RigidityStep, gamma_c_
 use fibernet::minimize::Status;
 use fibernet::network::stats::g_aff;
 use fibernet::sweep::{RecordRule, SweepRow, WindowRule, rows_to_dataframe, run_sweep};
-use sweep_support::{lattice, protocol};
+use sweep_support::{lattice, material, protocol};
 
 fn steps(rows: &[SweepRow]) -> Vec<RigidityStep> {
     rows.iter()
@@ -126,7 +126,7 @@ fn the_window_rule_records_at_least_eight_strains_inside_the_stiffening_window()
     let GammaC::Bracket(b) = gamma_c_bracket(&steps(&floppy), g_aff(&net)).unwrap() else {
         panic!("the κ = 0 sweep does not bracket γ_c");
     };
-    p.kappa = 1e-3;
+    p.material = material(1e-3);
     let rule_only = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
     p.window = Some(WindowRule::up_to(b.first_rigid));
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();

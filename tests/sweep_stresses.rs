@@ -2,7 +2,7 @@
 
 mod sweep_support;
 
-use fibernet::mechanics::{Deformation, FiberProblem, Material};
+use fibernet::mechanics::{Deformation, FiberProblem};
 use fibernet::minimize::{Problem, Status};
 use fibernet::sweep::relax::{Cost, Relaxer, State};
 use sweep_support::{lattice, protocol};
@@ -21,15 +21,7 @@ fn stresses_are_derivatives_of_the_relaxed_energy() {
     let net = lattice(8, 3.4, 11);
     let mut p = protocol(1e-2, 0.1, 0.3, 10);
     p.tol = 1e-12;
-    let problem = FiberProblem::new(
-        &net,
-        Material {
-            mu: 1.0,
-            kappa: p.kappa,
-        },
-        Deformation::default(),
-    )
-    .unwrap();
+    let problem = FiberProblem::new(&net, p.material, Deformation::default()).unwrap();
     let mut rx = Relaxer::new(problem, &p);
     let mut u = vec![0.0; rx.problem.n_dof()];
     let mut s: Option<State> = None;

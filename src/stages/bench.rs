@@ -16,6 +16,7 @@ use crate::analysis::linear::linear_modulus;
 use crate::analysis::onset::{OnsetOptions, extract_onset};
 use crate::analysis::regression::{median, power_law};
 use crate::analysis::susceptibility::fit_chi;
+use crate::mechanics::Material;
 use crate::minimize::Status;
 use crate::network::graph::Network;
 use crate::network::{NetworkSpec, generate};
@@ -114,7 +115,7 @@ impl Sweeps {
         gammas: Vec<f64>,
         limit_s: Option<f64>,
     ) -> Result<(Vec<SweepRow>, f64)> {
-        let mut pr = SweepProtocol::new(self.kappa, gammas);
+        let mut pr = SweepProtocol::new(Material::new(1.0, self.kappa)?, gammas);
         pr.mode = self.mode;
         pr.eps0 = self.eps0;
         pr.solver = s.solver;

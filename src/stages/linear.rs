@@ -6,6 +6,7 @@ use anyhow::Result;
 use polars::prelude::{Column, DataFrame};
 
 use super::network_task::load;
+use crate::mechanics::Material;
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{LinearParams, from_params};
 use crate::sweep::linear_modulus;
@@ -28,8 +29,8 @@ impl Stage for Linear {
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let LinearParams { kappa_tilde, .. } = from_params("linear", ctx.params)?;
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
-        let kappa = info.arch.kappa(kappa_tilde, info.l_c);
-        let row = linear_modulus(&net, kappa)?;
+        let material = Material::new(1.0, info.arch.kappa(kappa_tilde, info.l_c))?;
+        let row = linear_modulus(&net, material)?;
         let s = |n: &str, v: &str| Column::new(n.into(), [v]);
         let f = |n: &str, v: f64| Column::new(n.into(), [v]);
         let cols = vec![
@@ -38,7 +39,7 @@ impl Stage for Linear {
             s(col::ARCH, info.arch.as_str()),
             Column::new(col::REALIZATION.into(), [info.realization]),
             f(col::KAPPA_TILDE, kappa_tilde),
-            f(col::KAPPA, kappa),
+            f(col::KAPPA, material.kappa),
             f(col::G, row.g),
             f(col::G_AFF, row.g_aff),
             f(col::RHO_TILDE, info.rho_tilde),

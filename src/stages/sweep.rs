@@ -11,6 +11,7 @@ use super::network_task::{NetworkInfo, load};
 use crate::analysis::frames::concat;
 use crate::analysis::rigidity::{GammaC, brackets_from_sweeps};
 use crate::io::parquet::{Metadata, write_atomic};
+use crate::mechanics::Material;
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{SweepParams, from_params};
 use crate::sweep::{RecordRule, SweepProtocol, WindowRule, rows_to_dataframe, run_sweep};
@@ -18,8 +19,9 @@ use crate::sweep::{RecordRule, SweepProtocol, WindowRule, rows_to_dataframe, run
 pub struct Sweep;
 
 /// The sweep protocol of a task's parameters, with κ from κ̃ for this network.
-fn protocol_of(p: &SweepParams, info: &NetworkInfo, seed: u64) -> SweepProtocol {
-    let mut pr = SweepProtocol::new(info.arch.kappa(p.kappa_tilde, info.l_c), p.grid.steps());
+fn protocol_of(p: &SweepParams, info: &NetworkInfo, seed: u64) -> Result<SweepProtocol> {
+    let material = Material::new(1.0, info.arch.kappa(p.kappa_tilde, info.l_c))?;
+    let mut pr = SweepProtocol::new(material, p.grid.steps());
     pr.direction = p.direction as f64;
     pr.mode = p.mode;
     pr.eps0 = p.eps0;
@@ -30,7 +32,7 @@ fn protocol_of(p: &SweepParams, info: &NetworkInfo, seed: u64) -> SweepProtocol 
     pr.refine = p.refine;
     pr.record_refine = p.record_refine.then(RecordRule::default);
     pr.seed = seed;
-    pr
+    Ok(pr)
 }
 
 /// The window rule from the family's κ = 0 sweeps: up to the largest first-rigid strain of
@@ -77,7 +79,7 @@ impl Stage for Sweep {
             .get(0)
             .unwrap_or(0);
         let p: SweepParams = from_params("sweep", ctx.params)?;
-        let mut pr = protocol_of(&p, &info, seed);
+        let mut pr = protocol_of(&p, &info, seed)?;
         if p.window {
             pr.window = window_of(&inputs[1..])?;
         }

@@ -7,7 +7,7 @@ use anyhow::Result;
 use polars::prelude::{Column, DataFrame, DataType};
 
 use super::network_task::load;
-use crate::mechanics::Deformation;
+use crate::mechanics::{Deformation, Material};
 use crate::network::graph::Network;
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{ViewParams, from_params};
@@ -89,7 +89,10 @@ impl Stage for View {
             gamma_max: p.gamma,
             per_decade: 4,
         };
-        let mut pr = SweepProtocol::new(info.arch.kappa(p.kappa_tilde, info.l_c), grid.steps());
+        let mut pr = SweepProtocol::new(
+            Material::new(1.0, info.arch.kappa(p.kappa_tilde, info.l_c))?,
+            grid.steps(),
+        );
         pr.seed = seed;
         pr.tol = 1e-8;
         let (_, last) = run_sweep_to_state(&net, &pr, &mut |_, _| {})?;

@@ -9,6 +9,7 @@ use super::driver::run_sweep;
 use super::protocol::{Mode, Ordering, Solver, StrainGrid, SweepProtocol};
 use super::row::rows_to_dataframe;
 use crate::io::parquet::{Metadata, write_atomic};
+use crate::mechanics::Material;
 use crate::network::graph::Network;
 use crate::network::io::{read_arch_and_l_c, read_network};
 
@@ -79,7 +80,7 @@ impl SweepArgs {
         let grid = self.grid();
         grid.validate()?;
         let p = SweepProtocol {
-            kappa,
+            material: Material::new(1.0, kappa)?,
             gammas: grid.steps(),
             direction: self.direction,
             mode: self.mode,
@@ -143,9 +144,12 @@ impl SweepArgs {
     fn summary(&self, net: &Network, p: &SweepProtocol) -> String {
         let rigidity = match self.kappa_tilde {
             Some(kappa_tilde) if self.kappa.is_none() => {
-                format!("kappa_tilde = {kappa_tilde:e} (kappa = {:e})", p.kappa)
+                format!(
+                    "kappa_tilde = {kappa_tilde:e} (kappa = {:e})",
+                    p.material.kappa
+                )
             }
-            _ => format!("kappa = {:e}", p.kappa),
+            _ => format!("kappa = {:e}", p.material.kappa),
         };
         let g = self.grid();
         format!(

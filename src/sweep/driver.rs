@@ -19,7 +19,7 @@ use super::protocol::{Mode, SweepProtocol};
 use super::record::{Path, Point, WindowState, log_midpoint, reach, reach_inserted};
 use super::relax::{Cost, Relaxer, State, worse};
 use super::row::{SweepRow, finite_difference_k};
-use crate::mechanics::{Deformation, FiberProblem, Material};
+use crate::mechanics::{Deformation, FiberProblem};
 use crate::minimize::{Problem, Status};
 use crate::network::graph::Network;
 use crate::network::stats::g_aff;
@@ -78,7 +78,7 @@ pub fn run_sweep_to_state(
     let eps_start = -p.prestrain();
     let problem = FiberProblem::new(
         net,
-        Material::new(1.0, p.kappa)?,
+        p.material,
         Deformation {
             gamma: 0.0,
             eps: eps_start,

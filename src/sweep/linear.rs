@@ -10,11 +10,11 @@ use crate::minimize::Problem;
 use crate::network::graph::Network;
 use crate::network::stats::g_aff;
 
-/// G = K(γ = 0) and G_aff of `net` with μ = 1 and bending rigidity `kappa`.
-pub fn linear_modulus(net: &Network, kappa: f64) -> Result<LinearRow> {
+/// G = K(γ = 0) and G_aff of `net` of fibers of `material`.
+pub fn linear_modulus(net: &Network, material: Material) -> Result<LinearRow> {
     let p = FiberProblem::new(
         net,
-        Material::new(1.0, kappa)?,
+        material,
         Deformation {
             gamma: 0.0,
             eps: 0.0,

@@ -7,6 +7,7 @@ use thiserror::Error;
 
 use super::record::{RecordRule, WindowRule};
 pub use crate::linalg::Ordering;
+use crate::mechanics::Material;
 
 /// How the normal strain ε of the box is set while shearing; the name is the one written in
 /// pipeline.toml, on the command line and in the tables.
@@ -84,8 +85,9 @@ impl fmt::Display for Solver {
 /// A quasi-static shear protocol.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepProtocol {
-    /// Bending rigidity κ (units μℓ₀²); κ̃ = κ/(μ ℓ₀²) for lattices (docs/model.md).
-    pub kappa: f64,
+    /// The fibers' material: μ = 1 (the energy unit) and κ in units μℓ₀², from κ̃ by
+    /// `network::Arch::kappa` (docs/model.md); checked by `Material::new`.
+    pub material: Material,
     /// Recorded shear strains: positive and strictly increasing.
     pub gammas: Vec<f64>,
     /// +1 or −1: the applied shear is `direction · γ`.
@@ -116,9 +118,9 @@ pub struct SweepProtocol {
 
 impl SweepProtocol {
     /// A fixed-boundary Newton protocol on `gammas` with tolerance 1e-10.
-    pub fn new(kappa: f64, gammas: Vec<f64>) -> Self {
+    pub fn new(material: Material, gammas: Vec<f64>) -> Self {
         SweepProtocol {
-            kappa,
+            material,
             gammas,
             direction: 1.0,
             mode: Mode::Fixed,
@@ -143,7 +145,7 @@ impl SweepProtocol {
         }
     }
 
-    /// Checks every parameter against its allowed range (κ is checked once, by
+    /// Checks every parameter against its allowed range (the material is checked by
     /// `mechanics::Material::new`).
     pub fn validate(&self) -> Result<(), ProtocolError> {
         let bad = |parameter: &'static str, value: String, allowed: &'static str| {
@@ -295,7 +297,7 @@ mod tests {
             grid(1e-3, 1.0, 0).validate().unwrap_err().parameter,
             "per_decade"
         );
-        let mut p = SweepProtocol::new(1e-3, vec![0.1, 0.05]);
+        let mut p = SweepProtocol::new(Material::new(1.0, 1e-3).unwrap(), vec![0.1, 0.05]);
         assert_eq!(p.validate().unwrap_err().parameter, "gammas");
         p.gammas = vec![0.1];
         p.mode = Mode::Prestrain;

@@ -92,7 +92,7 @@ fn grid_dataframe(rows: &[SweepRow], p: &SweepProtocol) -> PolarsResult<DataFram
     DataFrame::new(
         n,
         vec![
-            Column::new(col::KAPPA.into(), vec![p.kappa; n]),
+            Column::new(col::KAPPA.into(), vec![p.material.kappa; n]),
             Column::new(col::MODE.into(), vec![p.mode.as_str(); n]),
             Column::new(col::EPS0.into(), vec![p.prestrain(); n]),
             Column::new(col::DIRECTION.into(), vec![p.direction as i32; n]),

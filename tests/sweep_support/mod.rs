@@ -1,6 +1,7 @@
 //! Small networks and protocols shared by the sweep integration tests.
 #![allow(dead_code)]
 
+use fibernet::mechanics::Material;
 use fibernet::network::generate::generate;
 use fibernet::network::graph::Network;
 use fibernet::network::spec::{Architecture, NetworkSpec, Target};
@@ -26,5 +27,10 @@ pub fn protocol(kappa: f64, gamma_min: f64, gamma_max: f64, per_decade: u32) -> 
         gamma_max,
         per_decade,
     };
-    SweepProtocol::new(kappa, grid.steps())
+    SweepProtocol::new(material(kappa), grid.steps())
+}
+
+/// Fibers of bending rigidity `kappa` (μ = 1, the energy unit).
+pub fn material(kappa: f64) -> Material {
+    Material::new(1.0, kappa).unwrap()
 }
