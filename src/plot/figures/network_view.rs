@@ -282,32 +282,21 @@ fn draw_colour_bar<DB: DrawingBackend>(
         ))?;
     }
     let lab = |v: f64| crate::plot::kit::families::number(v);
-    draw_rich(
-        area,
-        &lab(t_max),
-        (bx + 14.0, b0 - 22.0),
-        style::LEGEND_PX,
-        0.5,
-        false,
-        &BLACK,
-    )?;
-    draw_rich(
-        area,
-        &lab(-t_max),
-        (bx + 14.0, b1 + 22.0),
-        style::LEGEND_PX,
-        0.5,
-        false,
-        &BLACK,
-    )?;
-    draw_rich(
-        area,
-        "tension",
-        (bx + 14.0, TOP - 25.0),
-        style::LEGEND_PX,
-        0.5,
-        false,
-        &BLACK,
-    )?;
+    let labels = [
+        (lab(t_max), b0 - 22.0),
+        (lab(-t_max), b1 + 22.0),
+        ("tension".to_string(), TOP - 25.0),
+    ];
+    for (text, y) in labels {
+        draw_rich(
+            area,
+            &text,
+            (bx + 14.0, y),
+            style::LEGEND_PX,
+            0.5,
+            false,
+            &BLACK,
+        )?;
+    }
     Ok(())
 }
