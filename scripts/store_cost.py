@@ -6,8 +6,11 @@ run them: a wave's tasks pulled in plan order by `cores` workers, the next wave 
 Usage: scripts/store_cost.py [FIBERNET] [PROFILE] [CORES...]   (default target/release/fibernet
 paper 2 16 64). A sweep task's time is the sum of its per-step wall times (timing.parquet); other
 tasks are counted as 0 s (each is seconds against the sweeps' minutes to hours). A sweep not yet
-stored is estimated by the mean of the stored sweeps of the same set, protocol and κ̃ (then same
-set and protocol); with none, it is counted as unestimated.
+stored is estimated by the mean of the stored sweeps of the same set, protocol and κ̃; failing
+that, by the store's entries of an *older* code version (or size) of the same set, protocol and
+κ̃, times the set's ratio of current to older time measured on the task names stored in both
+(the median; sizes and solvers changed, so this is a scaled estimate, printed apart); then by
+the same set and protocol; with none, it is counted as unestimated.
 """
 import glob
 import re
@@ -45,6 +48,23 @@ def groups(name):  # sweep/<set>/r<r>/<protocol>/k<κ̃>/<dir>
     p = name.split("/")
     return (p[1], p[3], p[4]), (p[1], p[3])
 
+def older_seconds(current_keys):
+    """Per task name, the time of its newest stored entry whose key the plan no longer has."""
+    out = {}
+    for t in sorted(glob.glob("results/store/sweep/*.toml")):
+        with open(t, "rb") as f:
+            meta = tomllib.load(f)
+        if meta["key"][:12] in current_keys:
+            continue
+        try:
+            s = sum(pq.read_table(t[:-5] + ".files/timing.parquet").column("wall_time_s").to_pylist())
+        except FileNotFoundError:
+            continue
+        v = meta.get("version", 0)
+        if meta["name"] not in out or out[meta["name"]][0] < v:
+            out[meta["name"]] = (v, s)
+    return {n: s for n, (_, s) in out.items()}
+
 seconds, stored = {}, set()
 for name, stage, key in tasks:
     if stage == "sweep":
@@ -56,19 +76,35 @@ by_group = defaultdict(list)
 for name in stored:
     for g in groups(name):
         by_group[g].append(seconds[name])
-unestimated = 0
+older = older_seconds({k for _, _, k in tasks})
+old_group = defaultdict(list)
+for name, s in older.items():
+    old_group[groups(name)[0]].append(s)
+ratios = defaultdict(list)
+for name in stored:
+    if name in older and older[name] > 0:
+        ratios[name.split("/")[1]].append(seconds[name] / older[name])
+ratio = {k: sorted(v)[len(v) // 2] for k, v in ratios.items()}
+unestimated, scaled = 0, defaultdict(float)
 for name, stage, _ in tasks:
     if name in seconds:
         continue
     if stage != "sweep":
         seconds[name] = 0.0
         continue
-    est = next((by_group[g] for g in groups(name) if by_group[g]), None)
-    if est is None:
+    same, near = (by_group[g] for g in groups(name))
+    old = old_group.get(groups(name)[0])
+    family = name.split("/")[1]
+    if same:
+        seconds[name] = sum(same) / len(same)
+    elif old and family in ratio:
+        seconds[name] = sum(old) / len(old) * ratio[family]
+        scaled[family] += seconds[name]
+    elif near:
+        seconds[name] = sum(near) / len(near)
+    else:
         unestimated += 1
         seconds[name] = 0.0
-    else:
-        seconds[name] = sum(est) / len(est)
 
 wave = {}
 for name, _, _ in tasks:
@@ -90,6 +126,9 @@ left_h = sum(seconds[n] for n in sweeps if n not in stored) / 3600
 print(f"profile {profile}: {len(tasks)} tasks, {len(sweeps)} sweeps, {len(stored)} stored")
 print(f"CPU-h stored sweeps: {done_h:.2f}; estimated for the {len(sweeps) - len(stored)} others: "
       f"{left_h:.2f} ({unestimated} without an estimate, counted 0); total {done_h + left_h:.2f}")
+for family in sorted(scaled):
+    print(f"  of which {family}: {scaled[family] / 3600:.2f} CPU-h scaled from older entries "
+          f"by {ratio[family]:.2f} (median of {len(ratios[family])} task names)")
 print(f"longest sweep task: {max(seconds[n] for n in sweeps) / 3600:.2f} h; "
       f"{len(waves)} dependency waves")
 for c in cores:
