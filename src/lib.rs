@@ -4,7 +4,8 @@
 //! Rooms: `network` (generation), `mechanics` (energy, stresses, linear response),
 //! `linalg` (sparse factorizations), `minimize` (solvers), `sweep` (quasi-static protocols),
 //! `pipeline` (config, tasks, store, executors), `analysis` (extraction, fits, claims),
-//! `plot` (figures), `io` (Parquet). See `docs/architecture.md`.
+//! `plot` (figures), `speed` (the speed-against-error report), `io` (Parquet). See
+//! `docs/architecture.md`.
 
 pub mod analysis;
 pub mod cli;
@@ -16,5 +17,6 @@ pub mod minimize;
 pub mod network;
 pub mod pipeline;
 pub mod plot;
+pub mod speed;
 pub mod stages;
 pub mod sweep;

@@ -56,6 +56,15 @@ impl NetworkInfo {
     }
 }
 
+/// An unsigned integer column of a generate row (`seed`, `n_nodes`).
+pub fn u64_of(row: &DataFrame, column: &str) -> Result<u64> {
+    row.column(column)?
+        .cast(&DataType::UInt64)?
+        .u64()?
+        .get(0)
+        .with_context(|| format!("generate row: `{column}` is null"))
+}
+
 /// The network and its descriptors from a generate task's row and stored files.
 pub fn load(row: &DataFrame, files: &Path) -> Result<(Network, NetworkInfo)> {
     let info = NetworkInfo::from_row(row)?;

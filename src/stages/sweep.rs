@@ -5,9 +5,9 @@
 
 use crate::io::schema::col;
 use anyhow::{Result, bail};
-use polars::prelude::{Column, DataFrame, DataType};
+use polars::prelude::{Column, DataFrame};
 
-use super::network_task::{NetworkInfo, load};
+use super::network_task::{NetworkInfo, load, u64_of};
 use crate::analysis::frames::concat;
 use crate::analysis::rigidity::{GammaC, brackets_from_sweeps};
 use crate::io::parquet::{Metadata, write_atomic};
@@ -72,12 +72,7 @@ impl Stage for Sweep {
 
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
-        let seed = inputs[0]
-            .column(col::SEED)?
-            .cast(&DataType::UInt64)?
-            .u64()?
-            .get(0)
-            .unwrap_or(0);
+        let seed = u64_of(&inputs[0], col::SEED)?;
         let p: SweepParams = from_params("sweep", ctx.params)?;
         let mut pr = protocol_of(&p, &info, seed)?;
         if p.window {

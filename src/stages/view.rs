@@ -4,9 +4,10 @@
 //! from γ = 1e-3 to the requested γ at the requested κ̃.
 
 use anyhow::Result;
-use polars::prelude::{Column, DataFrame, DataType};
+use polars::prelude::{Column, DataFrame};
 
-use super::network_task::load;
+use super::network_task::{load, u64_of};
+use crate::io::schema::col;
 use crate::mechanics::{Deformation, Material};
 use crate::network::graph::Network;
 use crate::pipeline::stage::{Stage, TaskCtx};
@@ -78,12 +79,7 @@ impl Stage for View {
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
         let p: ViewParams = from_params("view", ctx.params)?;
-        let seed = inputs[0]
-            .column("seed")?
-            .cast(&DataType::UInt64)?
-            .u64()?
-            .get(0)
-            .unwrap_or(0);
+        let seed = u64_of(&inputs[0], col::SEED)?;
         let grid = StrainGrid {
             gamma_min: 1e-3,
             gamma_max: p.gamma,
