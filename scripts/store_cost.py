@@ -9,7 +9,8 @@ tasks are counted as 0 s (each is seconds against the sweeps' minutes to hours).
 stored is estimated by the mean of the stored sweeps of the same set, protocol and κ̃; failing
 that, by the store's entries of an *older* code version (or size) of the same set, protocol and
 κ̃, times the set's ratio of current to older time measured on the task names stored in both
-(the median; sizes and solvers changed, so this is a scaled estimate, printed apart); then by
+(the median, κ = 0 and κ̃ > 0 tasks apart; sizes and solvers changed, so this is a scaled
+estimate, printed apart); then by
 the same set and protocol; with none, it is counted as unestimated.
 """
 import glob
@@ -80,10 +81,14 @@ older = older_seconds({k for _, _, k in tasks})
 old_group = defaultdict(list)
 for name, s in older.items():
     old_group[groups(name)[0]].append(s)
+def scale_group(name):  # κ = 0 tasks scale apart: their cost is the marginally rigid states
+    p = name.split("/")
+    return p[1], p[4] == "k0"
+
 ratios = defaultdict(list)
 for name in stored:
     if name in older and older[name] > 0:
-        ratios[name.split("/")[1]].append(seconds[name] / older[name])
+        ratios[scale_group(name)].append(seconds[name] / older[name])
 ratio = {k: sorted(v)[len(v) // 2] for k, v in ratios.items()}
 unestimated, scaled = 0, defaultdict(float)
 for name, stage, _ in tasks:
@@ -94,7 +99,7 @@ for name, stage, _ in tasks:
         continue
     same, near = (by_group[g] for g in groups(name))
     old = old_group.get(groups(name)[0])
-    family = name.split("/")[1]
+    family = scale_group(name)
     if same:
         seconds[name] = sum(same) / len(same)
     elif old and family in ratio:
@@ -127,8 +132,14 @@ print(f"profile {profile}: {len(tasks)} tasks, {len(sweeps)} sweeps, {len(stored
 print(f"CPU-h stored sweeps: {done_h:.2f}; estimated for the {len(sweeps) - len(stored)} others: "
       f"{left_h:.2f} ({unestimated} without an estimate, counted 0); total {done_h + left_h:.2f}")
 for family in sorted(scaled):
-    print(f"  of which {family}: {scaled[family] / 3600:.2f} CPU-h scaled from older entries "
-          f"by {ratio[family]:.2f} (median of {len(ratios[family])} task names)")
+    which = "κ = 0" if family[1] else "κ̃ > 0"
+    print(f"  of which {family[0]} {which}: {scaled[family] / 3600:.2f} CPU-h scaled from older "
+          f"entries by {ratio[family]:.2f} (median of {len(ratios[family])} task names)")
+per_set = defaultdict(float)
+for n in sweeps:
+    per_set[n.split("/")[1]] += seconds[n]
+print("per set, CPU-h (stored + estimated; 0 where nothing estimates it): " + ", ".join(
+    f"{k} {v / 3600:.1f}" for k, v in sorted(per_set.items())))
 print(f"longest sweep task: {max(seconds[n] for n in sweeps) / 3600:.2f} h; "
       f"{len(waves)} dependency waves")
 for c in cores:
