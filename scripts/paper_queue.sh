@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
 # Issue 20: the paper profile's sweeps family by family, in priority order, then everything else.
 # Each `fibernet run --set` skips what the store holds and publishes no partial table; a session
-# that ends mid-task loses only the running tasks. Usage: scripts/paper_queue.sh [BIN] [JOBS]
-# (copy the binary first, so that a rebuild does not change it under a running queue).
+# that ends mid-task loses only the running tasks. Usage: scripts/paper_queue.sh [BIN] [JOBS] [CONFIG]
+# Copy the binary and the configuration first (a rebuild or an edit of pipeline.toml must not
+# change them under a running queue; a binary rejects a configuration it does not know).
 set -u
 BIN=${1:-target/release/fibernet}
 JOBS=${2:-2}
+CONFIG=${3:-pipeline.toml}
 SETS="tri_z32 tri_z36 mikado_z36 tri_z32_w64 tri_z36_w64 mikado_z36_w7 fcc_z32 fcc_z32_n7
       fcc111_z32 fcc111_z32_n6 tri_z38 tri_lc15"
 for set in $SETS; do
   echo "=== $(date -u +%FT%TZ) $set"
-  "$BIN" run --set "$set" --stage sweep -j "$JOBS" -k --quiet || echo "=== $set: failed tasks above"
+  "$BIN" run --config "$CONFIG" --set "$set" --stage sweep -j "$JOBS" -k --quiet ||
+    echo "=== $set: failed tasks above"
 done
 echo "=== $(date -u +%FT%TZ) the rest (linear, fits, figures)"
-"$BIN" run -j "$JOBS" -k --quiet
+"$BIN" run --config "$CONFIG" -j "$JOBS" -k --quiet
