@@ -53,7 +53,7 @@ def case_table(name, d):
         note = (r.note or "").replace("|", "/")[:60]
         out.append(
             f"| {setting} | {fmt(r.wall_time_ratio)} | {r.iterations} | {r.n_unconverged} | "
-            f"{fmt(r.err_k_max)} | {fmt(r.err_sigma_max)} | {fmt(r.err_tau_max)} | "
+            f"{fmt(r.err_stiffness_max)} | {fmt(r.err_sigma_max)} | {fmt(r.err_tau_max)} | "
             f"{fmt(r.err_g)} | {fmt(r.err_gamma_0)} | {note} |"
         )
     return out

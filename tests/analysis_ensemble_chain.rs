@@ -69,14 +69,14 @@ fn ensemble(n: usize) -> Vec<Series> {
 
 fn onset_of(curve: &[CurvePoint]) -> (f64, OnsetRule, f64) {
     let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
-    let (gm, s, t, k) = (
+    let (gm, s, t, stiffness) = (
         col(|p| p.gamma),
         col(|p| p.sigma),
         col(|p| p.tau),
         col(|p| p.stiffness),
     );
-    let g = linear_modulus(&gm, &k, 0.05).unwrap().g;
-    let o = extract_onset(&gm, &s, &t, &k, g, &OnsetOptions::default()).unwrap();
+    let g = linear_modulus(&gm, &stiffness, 0.05).unwrap().g;
+    let o = extract_onset(&gm, &s, &t, &stiffness, g, &OnsetOptions::default()).unwrap();
     (o.at.map_or(f64::NAN, |p| p.gamma_0), o.rule, g)
 }
 
@@ -91,7 +91,7 @@ fn extraction_chain_recovers_the_built_in_values() {
 
     let col = |f: fn(&CurvePoint) -> f64| curve.iter().map(f).collect::<Vec<f64>>();
     let gm = col(|p| p.gamma);
-    let k_zero: Vec<f64> = gm
+    let stiffness: Vec<f64> = gm
         .iter()
         .map(|x| {
             if *x > GAMMA_C {
@@ -101,7 +101,7 @@ fn extraction_chain_recovers_the_built_in_values() {
             }
         })
         .collect();
-    let gc = gamma_c_rigidity(&gm, &k_zero, 1e-3).unwrap();
+    let gc = gamma_c_rigidity(&gm, &stiffness, 1e-3).unwrap();
     let gc_alt = gamma_c_excess_peak(&gm, &col(|p| p.excess_length)).unwrap();
     assert!(relative_difference(gc, gc_alt) < 0.1, "γc = {gc}, {gc_alt}");
     assert!(

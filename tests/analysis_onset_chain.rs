@@ -21,11 +21,11 @@ fn curve(g: f64, gamma_0: f64) -> [Vec<f64>; 4] {
         .iter()
         .map(|x| -g / gamma_0 * x * x * (1.0 + (x / gamma_0).powi(2)))
         .collect();
-    let k = gm
+    let stiffness = gm
         .iter()
         .map(|x| g * (1.0 + 3.0 * (x / gamma_0).powi(2)))
         .collect();
-    [gm, s, t, k]
+    [gm, s, t, stiffness]
 }
 
 #[test]
@@ -35,11 +35,11 @@ fn known_a_and_b_are_recovered_through_extraction() {
     let mut floppy = (Vec::new(), Vec::new());
     for l in [3.0, 6.0, 9.0, 15.0] {
         for j in 0..6 {
-            let kt = 1e-6 * 10f64.powi(j);
-            let g0 = a / (l * l) + b * kt;
-            let [gm, s, t, k] = curve(kt, g0);
-            let g = linear_modulus(&gm, &k, 0.05).unwrap().g;
-            let o = extract_onset(&gm, &s, &t, &k, g, &OnsetOptions::default()).unwrap();
+            let kappa_tilde = 1e-6 * 10f64.powi(j);
+            let g0 = a / (l * l) + b * kappa_tilde;
+            let [gm, s, t, stiffness] = curve(kappa_tilde, g0);
+            let g = linear_modulus(&gm, &stiffness, 0.05).unwrap().g;
+            let o = extract_onset(&gm, &s, &t, &stiffness, g, &OnsetOptions::default()).unwrap();
             assert_eq!(o.rule, OnsetRule::Crossing);
             let p = o.at.unwrap();
             assert!(
@@ -50,7 +50,7 @@ fn known_a_and_b_are_recovered_through_extraction() {
             );
             samples.push(OnsetSample {
                 l_over_lc: l,
-                kappa_tilde: kt,
+                kappa_tilde,
                 gamma_0: p.gamma_0,
             });
             if j == 0 {

@@ -81,7 +81,7 @@ fn gradient_and_reference_state_on_generated_networks() {
 }
 
 #[test]
-fn exact_k_matches_fd_on_generated_networks() {
+fn exact_stiffness_matches_fd_on_generated_networks() {
     let c = Criterion::default();
     for (name, net) in networks() {
         let mat = Material::new(1.0, 1e-2).unwrap();
@@ -106,11 +106,11 @@ fn exact_k_matches_fd_on_generated_networks() {
                 .collect();
             relax(gamma + s * h, &mut x)
         };
-        let k_fd = (sig(1.0) - sig(-1.0)) / (2.0 * h);
-        let rel = (r.stiffness - k_fd).abs() / k_fd.abs();
+        let stiffness_fd = (sig(1.0) - sig(-1.0)) / (2.0 * h);
+        let rel = (r.stiffness - stiffness_fd).abs() / stiffness_fd.abs();
         assert!(
             rel <= 1e-4,
-            "{name}: K = {} vs FD {k_fd} (rel {rel:e})",
+            "{name}: K = {} vs FD {stiffness_fd} (rel {rel:e})",
             r.stiffness
         );
     }

@@ -34,7 +34,7 @@ fn zero_kappa_case() -> (Network, Material, Criterion) {
 }
 
 #[test]
-fn tiny_kappa_converges_and_k_matches_fd() {
+fn tiny_kappa_converges_and_stiffness_matches_fd() {
     let net = floppy_lattice();
     let mat = Material::new(1.0, 1e-8).unwrap();
     let c = Criterion::default();
@@ -62,17 +62,17 @@ fn tiny_kappa_converges_and_k_matches_fd() {
             .observables(&x)
             .sigma
     };
-    let k_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
+    let stiffness_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
     assert!(
         resp.stiffness.abs() < 1e-3 * affine_modulus(&net, 1.0),
         "bending-dominated K = {}",
         resp.stiffness
     );
     assert!(
-        rel(resp.stiffness, k_fd) <= 1e-4,
-        "K = {} vs FD {k_fd} (rel {:e})",
+        rel(resp.stiffness, stiffness_fd) <= 1e-4,
+        "K = {} vs FD {stiffness_fd} (rel {:e})",
         resp.stiffness,
-        rel(resp.stiffness, k_fd)
+        rel(resp.stiffness, stiffness_fd)
     );
 }
 

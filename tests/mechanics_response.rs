@@ -57,7 +57,7 @@ fn diluted() -> (Network, Material) {
 }
 
 #[test]
-fn exact_k_matches_finite_difference_of_sigma() {
+fn exact_stiffness_matches_finite_difference_of_sigma() {
     for (name, net, mat, gamma) in [
         ("triangular", diluted().0, diluted().1, 0.05),
         (
@@ -98,12 +98,12 @@ fn exact_k_matches_finite_difference_of_sigma() {
                 .observables(&x)
                 .sigma
         };
-        let k_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
+        let stiffness_fd = (sigma_at(gamma + h) - sigma_at(gamma - h)) / (2.0 * h);
         assert!(
-            rel(r.stiffness, k_fd) <= 1e-4,
-            "{name}: K = {} vs FD {k_fd} (rel {:e})",
+            rel(r.stiffness, stiffness_fd) <= 1e-4,
+            "{name}: K = {} vs FD {stiffness_fd} (rel {:e})",
             r.stiffness,
-            rel(r.stiffness, k_fd)
+            rel(r.stiffness, stiffness_fd)
         );
         // The point is genuinely non-affine: the relaxed u and the tangent are not zero.
         let tn: f64 = r.tangent.iter().map(|t| t * t).sum::<f64>().sqrt();

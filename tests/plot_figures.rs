@@ -143,7 +143,7 @@ fn speed_figures_read_the_bench_table_and_name_a_missing_column() {
         "chart markup in the caption: {caption}"
     );
     for (stem, col) in [
-        ("speed_vs_error", "err_k_max"),
+        ("speed_vs_error", "err_stiffness_max"),
         ("speed_scaling", "cost_per_step_s"),
     ] {
         let mut tables = fixture::synthetic();

@@ -27,6 +27,11 @@ fn committed_tables_have_the_schema_columns() {
     ] {
         assert_eq!(columns_of(t), cols, "results/{t}.parquet");
     }
+    assert_eq!(
+        columns_of("speed_vs_error"),
+        schema::speed_vs_error(),
+        "results/speed_vs_error.parquet"
+    );
     let sweeps = columns_of("sweeps");
     assert_eq!(
         sweeps.last().map(String::as_str),

@@ -66,8 +66,8 @@ const COLUMNS: [&str; 27] = [
     "err_sigma_median",
     "err_tau_max",
     "err_tau_median",
-    "err_k_max",
-    "err_k_median",
+    "err_stiffness_max",
+    "err_stiffness_median",
     "err_g",
     "err_gamma_0",
     "err_gamma_c",
@@ -130,8 +130,8 @@ fn bench_table_has_zero_reference_error_and_errors_shrink_with_tol() {
     }
     let (series, solver, tol) = (strs(&df, "series"), strs(&df, "solver"), f64s(&df, "tol"));
     let (is_ref, is_def) = (bools(&df, "is_reference"), bools(&df, "is_default"));
-    let (err_k, err_s, ratio) = (
-        f64s(&df, "err_k_max"),
+    let (err_stiffness, err_s, ratio) = (
+        f64s(&df, "err_stiffness_max"),
         f64s(&df, "err_sigma_max"),
         f64s(&df, "wall_time_ratio"),
     );
@@ -144,7 +144,7 @@ fn bench_table_has_zero_reference_error_and_errors_shrink_with_tol() {
     let r = *cases.iter().find(|&&i| is_ref[i]).unwrap();
     assert_eq!(
         (
-            err_k[r],
+            err_stiffness[r],
             err_s[r],
             f64s(&df, "err_tau_max")[r],
             f64s(&df, "err_g")[r]
@@ -162,10 +162,10 @@ fn bench_table_has_zero_reference_error_and_errors_shrink_with_tol() {
     };
     let (loose, tight) = (newton(1e-3), newton(1e-7));
     assert!(
-        err_k[tight] < err_k[loose],
-        "err_k_max: tol 1e-7 gives {}, tol 1e-3 gives {}",
-        err_k[tight],
-        err_k[loose]
+        err_stiffness[tight] < err_stiffness[loose],
+        "err_stiffness_max: tol 1e-7 gives {}, tol 1e-3 gives {}",
+        err_stiffness[tight],
+        err_stiffness[loose]
     );
     assert!(
         err_s[tight] < err_s[loose],

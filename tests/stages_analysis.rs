@@ -161,7 +161,7 @@ fn network_cols(set: &str, r: i64, n: usize) -> Vec<Column> {
 
 fn sweep_table(t: &Task) -> DataFrame {
     let set = t.params["set"].as_str().unwrap();
-    let (r, kt, dir) = (
+    let (r, kappa_tilde, dir) = (
         num(t, "realization") as i64,
         num(t, "kappa_tilde"),
         num(t, "direction"),
@@ -190,23 +190,23 @@ fn sweep_table(t: &Task) -> DataFrame {
     let (_, l, _) = family(set);
     let flat = t.params["protocol"].as_str() == Some("flat");
     let g_s = 0.5 * 0.1 * g_over_gaff_bend(l, 1.0);
-    let g = g_s * kt / (kt + 0.1);
-    let g0 = A / (l * l) + B * kt / (1.0 + B * kt);
+    let g = g_s * kappa_tilde / (kappa_tilde + 0.1);
+    let g0 = A / (l * l) + B * kappa_tilde / (1.0 + B * kappa_tilde);
     let chi = l * l;
     let odd = [0.6, -0.4, 0.3][r as usize % 3];
     let mut rng = ChaCha8Rng::seed_from_u64(
-        (r as u64) * 1000 + (kt * 1e6) as u64 + if dir > 0.0 { 0 } else { 7 },
+        (r as u64) * 1000 + (kappa_tilde * 1e6) as u64 + if dir > 0.0 { 0 } else { 7 },
     );
     let mut noise = || 1.0 + 0.01 * (rng.random::<f64>() - 0.5);
     let n = gammas.len();
-    let (mut sigma, mut tau, mut k, mut ub, mut us, mut ex) =
+    let (mut sigma, mut tau, mut stiffness, mut ub, mut us, mut ex) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
-    let kc = g + chi * (g / g0) * GAMMA_C * GAMMA_C * (1.0 + (GAMMA_C / g0).powi(2));
+    let stiffness_c = g + chi * (g / g0) * GAMMA_C * GAMMA_C * (1.0 + (GAMMA_C / g0).powi(2));
     let sc = g * GAMMA_C * (1.0 + (GAMMA_C / g0).powi(2));
     for &x in &gammas {
-        let (s0, t0, k0) = if flat {
+        let (s0, t0, stiffness_0) = if flat {
             (g * x, -1e-3 * g * x * x, g)
-        } else if kt == 0.0 {
+        } else if kappa_tilde == 0.0 {
             let s = if x > GAMMA_C {
                 (x - GAMMA_C).powf(1.75)
             } else {
@@ -230,21 +230,21 @@ fn sweep_table(t: &Task) -> DataFrame {
                 if x <= GAMMA_C {
                     g + chi * t.abs()
                 } else {
-                    kc * (s / sc).sqrt()
+                    stiffness_c * (s / sc).sqrt()
                 },
             )
         };
         sigma.push(dir * s0 * noise());
         tau.push(t0 * noise() + odd * dir * s0);
-        k.push(k0 * noise());
+        stiffness.push(stiffness_0 * noise());
         ub.push(0.5 * g * x * x);
-        us.push(kt * kt * x * x);
+        us.push(kappa_tilde * kappa_tilde * x * x);
         ex.push(x * x * (1.0 + 5.0 * (-(x / GAMMA_C).ln().powi(2) / 0.1).exp()));
     }
     let mut cols = network_cols(set, r, n);
     cols.extend([
-        Column::new("kappa_tilde".into(), vec![kt; n]),
-        Column::new("kappa".into(), vec![kt; n]),
+        Column::new("kappa_tilde".into(), vec![kappa_tilde; n]),
+        Column::new("kappa".into(), vec![kappa_tilde; n]),
         Column::new("mode".into(), vec!["fixed"; n]),
         Column::new("eps0".into(), vec![0.0; n]),
         Column::new("direction".into(), vec![dir as i32; n]),
@@ -262,8 +262,8 @@ fn sweep_table(t: &Task) -> DataFrame {
         Column::new("u_bend".into(), ub),
         Column::new("sigma".into(), sigma),
         Column::new("tau".into(), tau),
-        Column::new("stiffness_fd".into(), k.clone()),
-        Column::new("stiffness".into(), k),
+        Column::new("stiffness_fd".into(), stiffness.clone()),
+        Column::new("stiffness".into(), stiffness),
         Column::new("excess_length".into(), ex),
         Column::new("status".into(), vec!["converged"; n]),
     ]);
@@ -275,18 +275,18 @@ fn sweep_table(t: &Task) -> DataFrame {
 
 fn linear_table(t: &Task) -> DataFrame {
     let set = t.params["set"].as_str().unwrap();
-    let (r, kt) = (num(t, "realization") as i64, num(t, "kappa_tilde"));
+    let (r, kappa_tilde) = (num(t, "realization") as i64, num(t, "kappa_tilde"));
     let (_, l, _) = family(set);
     let noise = 1.0 + 0.01 * (r as f64 - 0.5);
     let mut cols = network_cols(set, r, 1);
     cols.retain(|c| c.name().as_str() != "g_aff");
     cols.extend([
-        Column::new("kappa_tilde".into(), [kt]),
-        Column::new("kappa".into(), [kt]),
+        Column::new("kappa_tilde".into(), [kappa_tilde]),
+        Column::new("kappa".into(), [kappa_tilde]),
         // The sweeps' G: the bend branch with the plateau at κ̃ ≳ 0.1.
         Column::new(
             "g".into(),
-            [0.5 * g_over_gaff_bend(l, kt) / (1.0 + kt / 0.1) * noise],
+            [0.5 * g_over_gaff_bend(l, kappa_tilde) / (1.0 + kappa_tilde / 0.1) * noise],
         ),
         Column::new("g_aff".into(), [0.5]),
         Column::new("status".into(), ["converged"]),

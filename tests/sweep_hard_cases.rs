@@ -69,7 +69,7 @@ fn sweep_reaches_gamma_ten() {
 }
 
 #[test]
-fn mikado_sweep_at_kappa_tilde_1e3_converges_with_finite_k() {
+fn mikado_sweep_at_kappa_tilde_1e3_converges_with_finite_stiffness() {
     // Segment lengths here span 1e-5 … 0.4 L: the gradient's rounding floor and the
     // ill-conditioned response solve must both be handled (docs/model.md).
     let net = fibernet::network::generate::generate(

@@ -84,7 +84,7 @@ fn sweeps_without_the_rule_are_unchanged() {
     let plain = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
     // A rule that never fires goes through the same relaxations, bit for bit.
     p.record_refine = Some(RecordRule {
-        max_dln_k: 1e300,
+        max_dln_stiffness: 1e300,
         max_dln_secant: 1e300,
         ..RecordRule::default()
     });
@@ -106,7 +106,7 @@ fn sweeps_without_the_rule_are_unchanged() {
 }
 
 /// K = 2G on a recorded curve: the first strain where K ≥ 2 K(γ_min), interpolated in log–log.
-fn k_doubling(rows: &[SweepRow]) -> Option<f64> {
+fn stiffness_doubling(rows: &[SweepRow]) -> Option<f64> {
     let g = rows[0].stiffness;
     let i = rows
         .windows(2)
@@ -131,7 +131,7 @@ fn the_window_rule_records_at_least_eight_strains_inside_the_stiffening_window()
     p.window = Some(WindowRule::up_to(b.first_rigid));
     let rows = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
     let inside = |rows: &[SweepRow]| {
-        let g0 = k_doubling(rows).expect("K doubles before γ_c");
+        let g0 = stiffness_doubling(rows).expect("K doubles before γ_c");
         rows.iter()
             .filter(|r| r.gamma > g0 && r.gamma < b.centre())
             .count()

@@ -131,87 +131,108 @@ mod tests {
 
     #[test]
     fn exact_power_laws_give_their_exponents() {
-        let kt = scan();
-        let g: Vec<f64> = kt.iter().map(|k| 3.0 * k).collect();
+        let kappa_tilde = scan();
+        let g: Vec<f64> = kappa_tilde
+            .iter()
+            .map(|kappa_tilde| 3.0 * kappa_tilde)
+            .collect();
         // G = 3 κ̃ exactly: every step is on the bend branch but the largest.
-        let b = modulus_branch_slope(&kt, &g, BEND).unwrap();
+        let b = modulus_branch_slope(&kappa_tilde, &g, BEND).unwrap();
         assert!((b.slope - 1.0).abs() < 1e-12 && b.n == 5, "{b:?}");
         let flat = vec![0.2; 7];
-        let s = modulus_branch_slope(&kt, &flat, STRETCH).unwrap();
+        let s = modulus_branch_slope(&kappa_tilde, &flat, STRETCH).unwrap();
         assert!(s.slope.abs() < 1e-12 && s.n == 7);
     }
 
     #[test]
     fn crossover_splits_into_two_branches() {
-        let kt: Vec<f64> = (0..25).map(|i| 1e-7 * 10f64.powf(i as f64 / 4.0)).collect();
-        let g: Vec<f64> = kt.iter().map(|k| 1.0 / (1.0 + 1e-3 / k)).collect();
-        let b = modulus_branch_slope(&kt, &g, BEND).unwrap();
-        let s = modulus_branch_slope(&kt, &g, STRETCH).unwrap();
+        let kappa_tilde: Vec<f64> = (0..25).map(|i| 1e-7 * 10f64.powf(i as f64 / 4.0)).collect();
+        let g: Vec<f64> = kappa_tilde
+            .iter()
+            .map(|kappa_tilde| 1.0 / (1.0 + 1e-3 / kappa_tilde))
+            .collect();
+        let b = modulus_branch_slope(&kappa_tilde, &g, BEND).unwrap();
+        let s = modulus_branch_slope(&kappa_tilde, &g, STRETCH).unwrap();
         assert!(
             (b.slope - 1.0).abs() < 0.05 && s.slope.abs() < 0.1,
             "{b:?} {s:?}"
         );
-        let (_, p) = crossover_branch(&kt, &g, Side::Bend);
-        assert!(p.len() >= 4 && kt[*p.last().unwrap()] < 2e-4, "{p:?}");
+        let (_, p) = crossover_branch(&kappa_tilde, &g, Side::Bend);
+        assert!(
+            p.len() >= 4 && kappa_tilde[*p.last().unwrap()] < 2e-4,
+            "{p:?}"
+        );
     }
 
     #[test]
     fn noisy_bend_branch() {
-        let kt = scan();
-        let g: Vec<f64> = kt
+        let kappa_tilde = scan();
+        let g: Vec<f64> = kappa_tilde
             .iter()
             .enumerate()
-            .map(|(i, k)| 2.0 * k * (1.0 + 0.03 * ((i % 3) as f64 - 1.0)) / (1.0 + k))
+            .map(|(i, kappa_tilde)| {
+                2.0 * kappa_tilde * (1.0 + 0.03 * ((i % 3) as f64 - 1.0)) / (1.0 + kappa_tilde)
+            })
             .collect();
-        let b = modulus_branch_slope(&kt, &g, BEND).unwrap();
+        let b = modulus_branch_slope(&kappa_tilde, &g, BEND).unwrap();
         assert!((b.slope - 1.0).abs() < 0.03 && b.slope_se > 0.0, "{b:?}");
     }
 
     #[test]
     fn degenerate_scans_are_errors_not_panics() {
-        let kt = scan();
+        let kappa_tilde = scan();
         assert!(
-            modulus_branch_slope(&kt, &[0.2; 7], BEND).is_err(),
+            modulus_branch_slope(&kappa_tilde, &[0.2; 7], BEND).is_err(),
             "flat G has no bend branch"
         );
         assert!(modulus_branch_slope(&[1e-4], &[1e-3], STRETCH).is_err());
         assert!(modulus_branch_slope(&[], &[], BEND).is_err());
         let floppy = vec![0.0; 7];
-        assert!(modulus_branch(&kt, &floppy, STRETCH).is_empty());
-        assert!(crossover_branch(&kt, &floppy, Side::Bend).1.is_empty());
-        assert!(modulus_branch_slope(&kt, &[1.0; 3], BEND).is_err());
-        let zero_k = [0.0, 0.0];
-        assert!(slope_on("y", &zero_k, &[1.0, 2.0], &[0, 1]).is_err());
+        assert!(modulus_branch(&kappa_tilde, &floppy, STRETCH).is_empty());
+        assert!(
+            crossover_branch(&kappa_tilde, &floppy, Side::Bend)
+                .1
+                .is_empty()
+        );
+        assert!(modulus_branch_slope(&kappa_tilde, &[1.0; 3], BEND).is_err());
+        let zero_kappa_tilde = [0.0, 0.0];
+        assert!(slope_on("y", &zero_kappa_tilde, &[1.0, 2.0], &[0, 1]).is_err());
     }
 
     /// G = G_s κ̃/(κ̃ + κ̃_s): bend branch G ∝ κ̃ below κ̃_s, plateau G_s above.
-    fn crossover_scan(kt: &[f64], ks: f64) -> Vec<f64> {
-        kt.iter().map(|k| 0.4 * k / (k + ks)).collect()
+    fn crossover_scan(kappa_tilde: &[f64], kappa_tilde_s: f64) -> Vec<f64> {
+        kappa_tilde
+            .iter()
+            .map(|kappa_tilde| 0.4 * kappa_tilde / (kappa_tilde + kappa_tilde_s))
+            .collect()
     }
 
     #[test]
     fn the_crossover_branches_are_windows_in_kappa() {
-        let kt: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
-        let g = crossover_scan(&kt, 2e-3);
-        let (x, bend) = crossover_branch(&kt, &g, Side::Bend);
+        let kappa_tilde: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
+        let g = crossover_scan(&kappa_tilde, 2e-3);
+        let (x, bend) = crossover_branch(&kappa_tilde, &g, Side::Bend);
         // κ̃× ≈ κ̃_s = 2e-3: bend branch κ̃ ≤ 2e-4 (5 κ̃), stretch branch κ̃ ≥ 2e-2 (4 κ̃).
         assert!((x.unwrap() / 2e-3 - 1.0).abs() < 0.01, "{x:?}");
         assert_eq!(bend.len(), 5);
-        let s = slope_on("G", &kt, &g, &bend).unwrap();
+        let s = slope_on("G", &kappa_tilde, &g, &bend).unwrap();
         assert!((s.slope - 1.0).abs() < 0.05, "{s:?}");
-        let (_, stretch) = crossover_branch(&kt, &g, Side::Stretch);
+        let (_, stretch) = crossover_branch(&kappa_tilde, &g, Side::Stretch);
         assert_eq!(stretch.len(), 4);
-        let s = slope_on("G", &kt, &g, &stretch).unwrap();
+        let s = slope_on("G", &kappa_tilde, &g, &stretch).unwrap();
         assert!(s.slope.abs() < 0.1, "{s:?}");
     }
 
     #[test]
     fn a_scan_that_never_plateaus_has_no_flat_stretch_branch() {
         // G ∝ κ̃^0.5 everywhere: κ̃× = κ̃_max^0.5 κ̃_min^0.5 … the stretch side slope stays 0.5.
-        let kt: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
-        let g: Vec<f64> = kt.iter().map(|k| k.sqrt()).collect();
-        let (_, stretch) = crossover_branch(&kt, &g, Side::Stretch);
-        let s = slope_on("G", &kt, &g, &stretch).unwrap();
+        let kappa_tilde: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
+        let g: Vec<f64> = kappa_tilde
+            .iter()
+            .map(|kappa_tilde| kappa_tilde.sqrt())
+            .collect();
+        let (_, stretch) = crossover_branch(&kappa_tilde, &g, Side::Stretch);
+        let s = slope_on("G", &kappa_tilde, &g, &stretch).unwrap();
         assert!(
             (s.slope - 0.5).abs() < 1e-9,
             "the G ∼ κ̃⁰ claim must fail here: {s:?}"

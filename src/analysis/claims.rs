@@ -331,7 +331,7 @@ pub const CLAIMS: &[ClaimSpec] = &[
         SUPERSEDED,
     ),
     c(
-        "k_sigma_half",
+        "stiffness_sigma_half",
         "K ∼ σ^{1/2} for γ ≫ γ_c",
         "Fig. 3b",
         "0.5",
@@ -498,7 +498,7 @@ pub fn family_kind(id: &str) -> Option<FamilyKind> {
         | "gamma0_rigid"
         | "onset_stress_kappa"
         | "onset_stress_ratio"
-        | "k_sigma_half"
+        | "stiffness_sigma_half"
         | "softening_dip"
         | "softening_absent_z32"
         | "u_b_kappa"

@@ -13,10 +13,10 @@ use super::regression::log_parabola_peak;
 /// in (ln γ, K) when the floppy K is not positive.
 pub fn gamma_c_rigidity(
     gamma: &[f64],
-    k_zero: &[f64],
+    stiffness: &[f64],
     fraction: f64,
 ) -> Result<f64, AnalysisError> {
-    same_len("k_zero", k_zero.len(), gamma.len())?;
+    same_len("stiffness", stiffness.len(), gamma.len())?;
     if !(fraction > 0.0 && fraction < 1.0) {
         return Err(AnalysisError::Range {
             name: "fraction",
@@ -24,38 +24,38 @@ pub fn gamma_c_rigidity(
             allowed: "0 < fraction < 1",
         });
     }
-    let k_max = k_zero
+    let stiffness_max = stiffness
         .iter()
         .copied()
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max);
-    if k_max <= 0.0 {
+    if stiffness_max <= 0.0 {
         return Err(AnalysisError::Degenerate {
-            name: "k_zero",
+            name: "stiffness",
             why: "the kappa = 0 network never becomes rigid on this sweep",
         });
     }
-    let level = fraction * k_max;
-    let i = k_zero
+    let level = fraction * stiffness_max;
+    let i = stiffness
         .iter()
         .position(|v| v.is_finite() && *v >= level)
-        .expect("k_max is attained");
+        .expect("stiffness_max is attained");
     if i == 0 {
         return Err(AnalysisError::Degenerate {
-            name: "k_zero",
+            name: "stiffness",
             why: "rigid already at the smallest strain; extend the sweep downwards",
         });
     }
     let (x0, x1) = (gamma[i - 1].ln(), gamma[i].ln());
-    let k0 = if k_zero[i - 1].is_finite() {
-        k_zero[i - 1]
+    let stiffness_prev = if stiffness[i - 1].is_finite() {
+        stiffness[i - 1]
     } else {
         0.0
     };
-    let t = if k0 > 0.0 {
-        (level.ln() - k0.ln()) / (k_zero[i].ln() - k0.ln())
+    let t = if stiffness_prev > 0.0 {
+        (level.ln() - stiffness_prev.ln()) / (stiffness[i].ln() - stiffness_prev.ln())
     } else {
-        (level - k0) / (k_zero[i] - k0)
+        (level - stiffness_prev) / (stiffness[i] - stiffness_prev)
     };
     Ok((x0 + t * (x1 - x0)).exp())
 }
@@ -113,7 +113,7 @@ mod tests {
     fn rigidity_onset_of_a_power_law_rise() {
         let g = grid();
         // K = 0 below γc = 0.31, K = (γ − γc)^0.75 above, with numerical noise 1e-13 below.
-        let k: Vec<f64> = g
+        let stiffness: Vec<f64> = g
             .iter()
             .map(|x| {
                 if *x > 0.31 {
@@ -123,7 +123,7 @@ mod tests {
                 }
             })
             .collect();
-        let gc = gamma_c_rigidity(&g, &k, 1e-3).unwrap();
+        let gc = gamma_c_rigidity(&g, &stiffness, 1e-3).unwrap();
         assert!((gc - 0.31).abs() / 0.31 < 0.05, "γc = {gc}");
     }
 
@@ -141,7 +141,7 @@ mod tests {
     #[test]
     fn the_two_estimators_agree_on_a_consistent_synthetic_network() {
         let g = grid();
-        let k: Vec<f64> = g
+        let stiffness: Vec<f64> = g
             .iter()
             .map(|x| {
                 if *x > 0.3 {
@@ -156,7 +156,7 @@ mod tests {
             .map(|x| x * x * (1.0 + 5.0 * (-(x / 0.3f64).ln().powi(2) / 0.1).exp()))
             .collect();
         let d = relative_difference(
-            gamma_c_rigidity(&g, &k, 1e-3).unwrap(),
+            gamma_c_rigidity(&g, &stiffness, 1e-3).unwrap(),
             gamma_c_excess_peak(&g, &e).unwrap(),
         );
         assert!(d < 0.1, "relative difference {d}");

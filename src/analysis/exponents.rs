@@ -31,12 +31,12 @@ fn windowed(
 pub fn stiffening_exponent(
     gamma: &[f64],
     sigma: &[f64],
-    k: &[f64],
+    stiffness: &[f64],
     onset: (f64, f64),
     gamma_0: f64,
     gamma_c: f64,
 ) -> Result<LineFit, AnalysisError> {
-    let window = window_with_ends(gamma, sigma, k, onset, gamma_0, gamma_c)?;
+    let window = window_with_ends(gamma, sigma, stiffness, onset, gamma_0, gamma_c)?;
     let (xs, ys): (Vec<f64>, Vec<f64>) = window.into_iter().unzip();
     power_law("alpha (K vs sigma, gamma_0..gamma_c)", &xs, &ys)
 }
@@ -46,14 +46,14 @@ pub fn stiffening_exponent(
 pub fn large_strain_exponent(
     gamma: &[f64],
     sigma: &[f64],
-    k: &[f64],
+    stiffness: &[f64],
     gamma_min: f64,
 ) -> Result<LineFit, AnalysisError> {
     windowed(
         "K vs sigma, gamma >= gamma_min",
         gamma,
         sigma,
-        k,
+        stiffness,
         gamma_min,
         f64::INFINITY,
     )
@@ -108,14 +108,21 @@ mod tests {
         let g = gm();
         // σ ∝ γ^4 in regime II (0.05..0.3) with K ∝ σ^0.75 ⇔ K ∝ γ^3.
         let sigma: Vec<f64> = g.iter().map(|x| x.powi(4)).collect();
-        let k: Vec<f64> = g.iter().map(|x| 4.0 * x.powi(3)).collect();
+        let stiffness: Vec<f64> = g.iter().map(|x| 4.0 * x.powi(3)).collect();
         // The onset point on the same law, γ₀ = 0.05; the γ_c end interpolated at 0.3.
         let onset = (0.05f64.powi(4), 4.0 * 0.05f64.powi(3));
-        let a = stiffening_exponent(&g, &sigma, &k, onset, 0.05, 0.3).unwrap();
+        let a = stiffening_exponent(&g, &sigma, &stiffness, onset, 0.05, 0.3).unwrap();
         assert!((a.slope - 0.75).abs() < 1e-10, "{a:?}");
         let s2: Vec<f64> = g.iter().map(|x| x * x).collect();
-        let k2: Vec<f64> = g.iter().map(|x| 2.0 * x).collect();
-        assert!((large_strain_exponent(&g, &s2, &k2, 1.0).unwrap().slope - 0.5).abs() < 1e-10);
+        let stiffness2: Vec<f64> = g.iter().map(|x| 2.0 * x).collect();
+        assert!(
+            (large_strain_exponent(&g, &s2, &stiffness2, 1.0)
+                .unwrap()
+                .slope
+                - 0.5)
+                .abs()
+                < 1e-10
+        );
     }
 
     #[test]
@@ -131,13 +138,19 @@ mod tests {
 
     #[test]
     fn energy_slopes_of_the_floppy_limit() {
-        let kt = [1e-6, 1e-5, 1e-4];
-        let ub: Vec<f64> = kt.iter().map(|k| 3.0 * k).collect();
-        let us: Vec<f64> = kt.iter().map(|k| 50.0 * k * k).collect();
-        let (b, s) = energy_kappa_slopes(&kt, &ub, &us).unwrap();
+        let kappa_tilde = [1e-6, 1e-5, 1e-4];
+        let ub: Vec<f64> = kappa_tilde
+            .iter()
+            .map(|kappa_tilde| 3.0 * kappa_tilde)
+            .collect();
+        let us: Vec<f64> = kappa_tilde
+            .iter()
+            .map(|kappa_tilde| 50.0 * kappa_tilde * kappa_tilde)
+            .collect();
+        let (b, s) = energy_kappa_slopes(&kappa_tilde, &ub, &us).unwrap();
         assert!((b.slope - 1.0).abs() < 1e-12 && (s.slope - 2.0).abs() < 1e-12);
         assert!(
-            energy_kappa_slopes(&kt, &ub, &[0.0; 3]).is_err(),
+            energy_kappa_slopes(&kappa_tilde, &ub, &[0.0; 3]).is_err(),
             "no stretching energy: no slope"
         );
     }

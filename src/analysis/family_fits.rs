@@ -47,7 +47,7 @@ pub fn family_fits(
 
 /// σ ∼ γ and −τ ∼ γ² on the ensemble curve of the smallest κ̃ > 0 (Fig. 2a).
 fn small_strain_rows(curves: &[(f64, Vec<CurvePoint>)], scope: &str) -> Vec<FitRow> {
-    let Some((k, c)) = curves.iter().find(|(k, _)| *k > 0.0) else {
+    let Some((kappa_tilde, c)) = curves.iter().find(|(kappa_tilde, _)| *kappa_tilde > 0.0) else {
         return Vec::new();
     };
     let Some((fs, ft)) = observe(c, None, &OnsetOptions::default())
@@ -56,7 +56,9 @@ fn small_strain_rows(curves: &[(f64, Vec<CurvePoint>)], scope: &str) -> Vec<FitR
     else {
         return Vec::new();
     };
-    let m = format!("log-log OLS over the G plateau of the ensemble curve at kappa_tilde = {k}");
+    let m = format!(
+        "log-log OLS over the G plateau of the ensemble curve at kappa_tilde = {kappa_tilde}"
+    );
     vec![
         slope_row("sigma_gamma", scope, &fs, &m),
         slope_row("tau_gamma2", scope, &ft, &m),
@@ -68,9 +70,11 @@ fn small_strain_rows(curves: &[(f64, Vec<CurvePoint>)], scope: &str) -> Vec<FitR
 fn modulus_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
     let slope = |side: Side| {
         move |rows: &[ObservableRow]| {
-            let (kt, g) = column(rows, |r| r.kappa_tilde > 0.0, |r| r.g);
+            let (kappa_tilde, g) = column(rows, |r| r.kappa_tilde > 0.0, |r| r.g);
             // two κ̃ (a slope), not the claims' 3 or 4: these rows are not scored
-            branch_slope(&kt, &g, side, 2).ok().map(|f| f.slope)
+            branch_slope(&kappa_tilde, &g, side, 2)
+                .ok()
+                .map(|f| f.slope)
         }
     };
     let mut rows = Vec::new();
@@ -94,14 +98,15 @@ fn modulus_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
 /// On the bend branch (κ̃ ≤ `kappa_tilde_max`): σ₀ ∝ κ̃ and σ₀/(−τ₀) (Fig. 2a inset), U_b ∼ κ̃
 /// and U_s ∼ κ̃² at the smallest strain (Eqs. 14–15).
 fn bend_branch_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
-    let kmax = s.kappa_tilde_max;
+    let kappa_tilde_max = s.kappa_tilde_max;
     let onset = |rows: &[ObservableRow]| {
-        let [kt, s0, t0] = bend_pairs(rows, kmax, |r| r.sigma_0, |r| r.tau_0);
-        onset_stress_scaling(&kt, &s0, &t0).ok()
+        let [kappa_tilde, s0, t0] = bend_pairs(rows, kappa_tilde_max, |r| r.sigma_0, |r| r.tau_0);
+        onset_stress_scaling(&kappa_tilde, &s0, &t0).ok()
     };
     let energy = |rows: &[ObservableRow]| {
-        let [kt, ub, us] = bend_pairs(rows, kmax, |r| r.u_b_linear, |r| r.u_s_linear);
-        energy_kappa_slopes(&kt, &ub, &us).ok()
+        let [kappa_tilde, ub, us] =
+            bend_pairs(rows, kappa_tilde_max, |r| r.u_b_linear, |r| r.u_s_linear);
+        energy_kappa_slopes(&kappa_tilde, &ub, &us).ok()
     };
     type Stat<'a> = &'a dyn Fn(&[ObservableRow]) -> Option<f64>;
     let stats: [(&str, &str, Stat); 4] = [
@@ -144,7 +149,7 @@ fn large_strain_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
     ));
     rows.extend(fam.estimate(
         s,
-        "k_sigma_half",
+        "stiffness_sigma_half",
         scope,
         "median over kappa_tilde of the K vs sigma exponent, gamma >= 3 gamma_c",
         |r| {
@@ -156,13 +161,17 @@ fn large_strain_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
         },
     ));
     for e in fam.ensemble.iter().filter(|r| r.alpha.is_some()) {
-        let k = e.kappa_tilde;
+        let kappa_tilde = e.kappa_tilde;
         rows.extend(fam.estimate(
             s,
             "alpha",
-            &format!("{scope}/k{k}"),
+            &format!("{scope}/k{kappa_tilde}"),
             "exponent of K vs sigma, gamma_0 <= gamma <= gamma_c",
-            |r| r.iter().find(|r| r.kappa_tilde == k).and_then(|r| r.alpha),
+            |r| {
+                r.iter()
+                    .find(|r| r.kappa_tilde == kappa_tilde)
+                    .and_then(|r| r.alpha)
+            },
         ));
     }
     rows
@@ -308,21 +317,21 @@ fn column(
 }
 
 /// κ̃, a and b of the rows in the bend-dominated regime of Eqs. 14–15 and Fig. 2a inset
-/// (κ̃ ≤ `kmax` on the bend branch κ̃ ≤ κ̃×/10 of G) where both a and b are measured.
+/// (κ̃ ≤ `kappa_tilde_max` on the bend branch κ̃ ≤ κ̃×/10 of G) where both a and b are measured.
 fn bend_pairs(
     rows: &[ObservableRow],
-    kmax: f64,
+    kappa_tilde_max: f64,
     a: fn(&ObservableRow) -> Option<f64>,
     b: fn(&ObservableRow) -> Option<f64>,
 ) -> [Vec<f64>; 3] {
-    let kt: Vec<f64> = rows.iter().map(|r| r.kappa_tilde).collect();
+    let kappa_tilde: Vec<f64> = rows.iter().map(|r| r.kappa_tilde).collect();
     let g: Vec<f64> = rows.iter().map(|r| r.g.unwrap_or(f64::NAN)).collect();
-    let (_, bend) = crossover_branch(&kt, &g, Side::Bend);
+    let (_, bend) = crossover_branch(&kappa_tilde, &g, Side::Bend);
     let mut out = [Vec::new(), Vec::new(), Vec::new()];
     for r in bend
         .iter()
         .map(|&i| &rows[i])
-        .filter(|r| r.kappa_tilde <= kmax)
+        .filter(|r| r.kappa_tilde <= kappa_tilde_max)
     {
         if let (Some(x), Some(y)) = (a(r), b(r)) {
             out[0].push(r.kappa_tilde);
@@ -344,26 +353,26 @@ fn curve_tests(
     let mut dev = Vec::new();
     let mut free = Vec::new();
     let mut dip = Vec::new();
-    for (k, c) in curves.iter().filter(|(k, _)| *k > 0.0) {
-        let Some(o) = ensemble.iter().find(|r| r.kappa_tilde == *k) else {
+    for (kappa_tilde, c) in curves.iter().filter(|(kappa_tilde, _)| *kappa_tilde > 0.0) {
+        let Some(o) = ensemble.iter().find(|r| r.kappa_tilde == *kappa_tilde) else {
             continue;
         };
         let Some(g) = o.g.filter(|g| *g > 0.0) else {
             continue;
         };
         let col = |f: fn(&CurvePoint) -> f64| c.iter().map(f).collect::<Vec<f64>>();
-        let (gamma, tau, kk) = (col(|p| p.gamma), col(|p| p.tau), col(|p| p.stiffness));
+        let (gamma, tau, stiffness) = (col(|p| p.gamma), col(|p| p.tau), col(|p| p.stiffness));
         if let (Some(g0), Some(gc)) = (o.gamma_0, o.gamma_c)
-            && let Ok(x) = fit_chi(&gamma, &tau, &kk, g, g0, gc)
+            && let Ok(x) = fit_chi(&gamma, &tau, &stiffness, g, g0, gc)
         {
             dev.push(x.median_rel_dev);
         }
         if let Some(gc) = o.gamma_c
-            && let Ok(x) = max_stiffening_below(&gamma, &kk, g, gc)
+            && let Ok(x) = max_stiffening_below(&gamma, &stiffness, g, gc)
         {
             free.push(x);
         }
-        dip.extend(softening_dip(&kk, g).ok());
+        dip.extend(softening_dip(&stiffness, g).ok());
     }
     let mut out = Vec::new();
     if let Some(m) = median(&dev) {
@@ -428,19 +437,24 @@ mod tests {
 
     /// The same with `n` realizations, realization r's G scaled by 1 + r/100.
     fn family_of(g: impl Fn(f64) -> f64, n: i64) -> Vec<ObservableRow> {
-        let kts: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
+        let kappa_tilde: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
         (-1..n)
-            .flat_map(|r| kts.iter().map(move |&kt| (r, kt)).collect::<Vec<_>>())
-            .map(|(r, kt)| ObservableRow {
+            .flat_map(|r| {
+                kappa_tilde
+                    .iter()
+                    .map(move |&kappa_tilde| (r, kappa_tilde))
+                    .collect::<Vec<_>>()
+            })
+            .map(|(r, kappa_tilde)| ObservableRow {
                 set: "a".into(),
                 arch: "triangular".into(),
                 mode: "fixed".into(),
                 realization: r,
-                kappa_tilde: kt,
-                g: Some(g(kt) * (1.0 + r.max(0) as f64 / 100.0)),
+                kappa_tilde,
+                g: Some(g(kappa_tilde) * (1.0 + r.max(0) as f64 / 100.0)),
                 // Eqs. 14–15 on the bend branch (κ̃ ≤ 1e-4 here), flat beyond it.
-                u_b_linear: Some(3.0 * kt.min(1e-4)),
-                u_s_linear: Some(50.0 * kt.min(1e-4).powi(2)),
+                u_b_linear: Some(3.0 * kappa_tilde.min(1e-4)),
+                u_s_linear: Some(50.0 * kappa_tilde.min(1e-4).powi(2)),
                 ..ObservableRow::default()
             })
             .collect()
@@ -455,18 +469,36 @@ mod tests {
     #[test]
     fn modulus_branches_of_a_crossover_and_of_a_power_law() {
         let s = options();
-        let cross = family_fits(family(|k| k / (k + 1e-3)), Vec::new(), "fixed", "a/f", &s);
+        let cross = family_fits(
+            family(|kappa_tilde| kappa_tilde / (kappa_tilde + 1e-3)),
+            Vec::new(),
+            "fixed",
+            "a/f",
+            &s,
+        );
         assert!((value(&cross, "g_kappa_bend") - 1.0).abs() < 0.02);
         assert!(value(&cross, "g_kappa_stretch").abs() < 0.05);
         // G ∼ κ̃^0.5 everywhere: the bend-branch slope is 0.5, not a pass for G ∼ κ̃.
-        let half = family_fits(family(|k| k.sqrt()), Vec::new(), "fixed", "a/f", &s);
+        let half = family_fits(
+            family(|kappa_tilde| kappa_tilde.sqrt()),
+            Vec::new(),
+            "fixed",
+            "a/f",
+            &s,
+        );
         assert!((value(&half, "g_kappa_bend") - 0.5).abs() < 1e-9);
     }
 
     #[test]
     fn energy_slopes_use_the_bend_branch_only() {
         let s = options();
-        let rows = family_fits(family(|k| k / (k + 1e-3)), Vec::new(), "fixed", "a/f", &s);
+        let rows = family_fits(
+            family(|kappa_tilde| kappa_tilde / (kappa_tilde + 1e-3)),
+            Vec::new(),
+            "fixed",
+            "a/f",
+            &s,
+        );
         // κ̃× = 1e-3: U_b = 3κ̃ and U_s = 50κ̃² hold on κ̃ ≤ 1e-4 only, so any κ̃ beyond the
         // bend branch would pull the slopes below 1 and 2.
         assert!((value(&rows, "u_b_kappa") - 1.0).abs() < 1e-9);
@@ -478,7 +510,7 @@ mod tests {
     #[test]
     fn errors_only_from_five_realizations() {
         let s = options();
-        let g = |k: f64| k / (k + 1e-3);
+        let g = |kappa_tilde: f64| kappa_tilde / (kappa_tilde + 1e-3);
         let stderr = |rows: &[FitRow]| {
             rows.iter()
                 .find(|r| r.quantity == "g_kappa_bend")

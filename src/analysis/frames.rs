@@ -71,7 +71,19 @@ pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>
         strs(df, col::ARCH)?,
         strs(df, col::MODE)?,
     );
-    let [kt, real, dir, step, gamma, sigma, tau, k, us, ub, ex] = [
+    let [
+        kappa_tilde,
+        real,
+        dir,
+        step,
+        gamma,
+        sigma,
+        tau,
+        stiffness,
+        us,
+        ub,
+        ex,
+    ] = [
         col::KAPPA_TILDE,
         col::REALIZATION,
         col::DIRECTION,
@@ -85,17 +97,18 @@ pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>
         col::EXCESS_LENGTH,
     ]
     .map(|c| f64s(df, c));
-    let (kt, real, dir, step) = (kt?, real?, dir?, step?);
+    let (kappa_tilde, real, dir, step) = (kappa_tilde?, real?, dir?, step?);
     let status = strs(df, col::STATUS)?;
     let inserted = bools_or_false(df, col::INSERTED)?;
-    let (gamma, sigma, tau, k, us, ub, ex) = (gamma?, sigma?, tau?, k?, us?, ub?, ex?);
+    let (gamma, sigma, tau, stiffness, us, ub, ex) =
+        (gamma?, sigma?, tau?, stiffness?, us?, ub?, ex?);
     let mut rows: BTreeMap<(MapKey, i64, i64), Vec<usize>> = BTreeMap::new();
     let mut keys: BTreeMap<MapKey, CurveKey> = BTreeMap::new();
     for i in 0..df.height() {
         let key = CurveKey {
             set: set[i].clone(),
             arch: arch[i].clone(),
-            kappa_tilde: kt[i],
+            kappa_tilde: kappa_tilde[i],
             mode: mode[i].clone(),
         };
         let mk = map_key(&key);
@@ -114,7 +127,7 @@ pub fn series_from_sweeps(df: &DataFrame) -> Result<Vec<(CurveKey, Vec<Series>)>
             gamma: pick(&gamma),
             sigma: pick(&sigma),
             tau: pick(&tau),
-            stiffness: pick(&k),
+            stiffness: pick(&stiffness),
             u_stretch: pick(&us),
             u_bend: pick(&ub),
             excess_length: pick(&ex),
@@ -489,7 +502,7 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
     ]
     .map(|c| strs(df, c));
     let (set, arch, mode, rule, note) = (set?, arch?, mode?, rule?, note?);
-    let [kt, real, z, llc, lc, rho, gaff, sweeps] = [
+    let [kappa_tilde, real, z, llc, lc, rho, gaff, sweeps] = [
         col::KAPPA_TILDE,
         col::REALIZATION,
         col::Z,
@@ -500,8 +513,8 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
         col::GAMMA_C_SWEEPS,
     ]
     .map(|c| f64s(df, c));
-    let (kt, real, z, llc, lc, rho, gaff, sweeps) =
-        (kt?, real?, z?, llc?, lc?, rho?, gaff?, sweeps?);
+    let (kappa_tilde, real, z, llc, lc, rho, gaff, sweeps) =
+        (kappa_tilde?, real?, z?, llc?, lc?, rho?, gaff?, sweeps?);
     let g = opt_f64s(df, col::G)?;
     let window = opt_f64s(df, col::WINDOW_POINTS)?;
     let o: Vec<Vec<Option<f64>>> = OBSERVABLE_OPTIONAL
@@ -513,7 +526,7 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
             let mut r = ObservableRow {
                 set: set[i].clone(),
                 arch: arch[i].clone(),
-                kappa_tilde: kt[i],
+                kappa_tilde: kappa_tilde[i],
                 mode: mode[i].clone(),
                 realization: real[i] as i64,
                 z: z[i],

@@ -132,8 +132,8 @@ mod tests {
     #[test]
     fn plateau_of_a_stiffening_curve_is_g() {
         let g: Vec<f64> = grid();
-        let k: Vec<f64> = g.iter().map(|x| 0.02 * (1.0 + (x / 0.1).powi(3))).collect();
-        let p = linear_modulus(&g, &k, 0.05).unwrap();
+        let stiffness: Vec<f64> = g.iter().map(|x| 0.02 * (1.0 + (x / 0.1).powi(3))).collect();
+        let p = linear_modulus(&g, &stiffness, 0.05).unwrap();
         assert!((p.g - 0.02).abs() / 0.02 < 0.01, "G = {}", p.g);
         assert!(p.gamma_max < 0.05 && p.n >= 10);
     }
@@ -141,11 +141,11 @@ mod tests {
     #[test]
     fn noisy_plateau_and_an_outlier() {
         let g: Vec<f64> = grid()[..15].to_vec();
-        let mut k: Vec<f64> = (0..15)
+        let mut stiffness: Vec<f64> = (0..15)
             .map(|i| 1.0 + 0.01 * ((i * 7 % 5) as f64 - 2.0))
             .collect();
-        k[1] = 5.0;
-        let p = linear_modulus(&g, &k, 0.1).unwrap();
+        stiffness[1] = 5.0;
+        let p = linear_modulus(&g, &stiffness, 0.1).unwrap();
         assert!((p.g - 1.0).abs() < 0.02, "G = {}", p.g);
     }
 
@@ -160,8 +160,8 @@ mod tests {
 
     #[test]
     fn dip_and_free_normal_ratio() {
-        let k = [1.0, 0.99, 0.97, 0.98, 1.5, 3.0, 0.5];
-        assert!((softening_dip(&k, 1.0).unwrap() - 0.03).abs() < 1e-12);
+        let stiffness = [1.0, 0.99, 0.97, 0.98, 1.5, 3.0, 0.5];
+        assert!((softening_dip(&stiffness, 1.0).unwrap() - 0.03).abs() < 1e-12);
         assert_eq!(softening_dip(&[1.0, 1.1, 4.0], 1.0).unwrap(), 0.0);
         let gm = [0.01, 0.1, 0.2, 0.5];
         assert_eq!(
@@ -169,6 +169,6 @@ mod tests {
             1.2
         );
         assert!(max_stiffening_below(&gm, &[1.0; 4], 1.0, 0.001).is_err());
-        assert!(softening_dip(&k, 0.0).is_err());
+        assert!(softening_dip(&stiffness, 0.0).is_err());
     }
 }

@@ -24,7 +24,7 @@ pub struct CurveObservables {
     pub onset: Onset,
     /// γ₀ by the crossing alone and by K = 2G alone (docs/claims.md, "γ₀ (onset)").
     pub crossing: Option<OnsetPoint>,
-    pub k_doubling: Option<OnsetPoint>,
+    pub stiffness_doubling: Option<OnsetPoint>,
     /// The largest strain of the resolved run of points that starts at the first strain.
     pub resolved_to: Option<f64>,
     /// Slopes of σ ∼ γ and −τ ∼ γ² over the plateau.
@@ -61,43 +61,47 @@ pub fn observe(
         .iter()
         .position(|p| !p.resolved)
         .unwrap_or(curve.len());
-    let [gamma, sigma, tau, k] = columns(&curve[..head_len]);
-    let plateau = linear_modulus(&gamma, &k, PLATEAU_REL_TOL)?;
-    let onset = extract_onset(&gamma, &sigma, &tau, &k, plateau.g, opts)?;
-    let head = (&gamma[..], &sigma[..], &tau[..], &k[..]);
+    let [gamma, sigma, tau, stiffness] = columns(&curve[..head_len]);
+    let plateau = linear_modulus(&gamma, &stiffness, PLATEAU_REL_TOL)?;
+    let onset = extract_onset(&gamma, &sigma, &tau, &stiffness, plateau.g, opts)?;
+    let head = (&gamma[..], &sigma[..], &tau[..], &stiffness[..]);
     let crossing = onset_by(OnsetRule::Crossing, head, plateau.g, opts)?;
-    let k_doubling = onset_by(OnsetRule::KDoubling, head, plateau.g, opts)?;
+    let stiffness_doubling = onset_by(OnsetRule::StiffnessDoubling, head, plateau.g, opts)?;
     let small_strain = small_strain_slopes(&gamma, &sigma, &tau, plateau.gamma_max).ok();
     let resolved: Vec<CurvePoint> = curve.iter().filter(|p| p.resolved).cloned().collect();
-    let [gamma, sigma, tau, k] = columns(&resolved);
-    let window = k_doubling.zip(gamma_c).filter(|(p, gc)| *gc > p.gamma_0);
+    let [gamma, sigma, tau, stiffness] = columns(&resolved);
+    let window = stiffness_doubling
+        .zip(gamma_c)
+        .filter(|(p, gc)| *gc > p.gamma_0);
     let window_points =
         window.map(|(p, gc)| gamma.iter().filter(|g| **g > p.gamma_0 && **g < gc).count());
-    let chi = window.and_then(|(p, gc)| fit_chi(&gamma, &tau, &k, plateau.g, p.gamma_0, gc).ok());
+    let chi =
+        window.and_then(|(p, gc)| fit_chi(&gamma, &tau, &stiffness, plateau.g, p.gamma_0, gc).ok());
     let alpha = window.and_then(|(p, gc)| {
         stiffening_exponent(
             &gamma,
             &sigma,
-            &k,
+            &stiffness,
             (p.sigma_0, p.stiffness_0),
             p.gamma_0,
             gc,
         )
         .ok()
     });
-    let k_sigma_exponent = gamma_c
-        .and_then(|gc| large_strain_exponent(&gamma, &sigma, &k, LARGE_STRAIN_FACTOR * gc).ok());
+    let stiffness_sigma_exponent = gamma_c.and_then(|gc| {
+        large_strain_exponent(&gamma, &sigma, &stiffness, LARGE_STRAIN_FACTOR * gc).ok()
+    });
     Ok(CurveObservables {
         plateau,
         onset,
         crossing,
-        k_doubling,
+        stiffness_doubling,
         resolved_to: curve[..head_len].last().map(|p| p.gamma),
         small_strain,
         window_points,
         chi,
         alpha,
-        stiffness_sigma_exponent: k_sigma_exponent,
+        stiffness_sigma_exponent,
     })
 }
 
@@ -105,8 +109,8 @@ pub fn observe(
 mod tests {
     use super::*;
 
-    fn point(gamma: f64, sigma: f64, tau: f64, k: f64) -> CurvePoint {
-        CurvePoint::resolved(gamma, sigma, tau, k)
+    fn point(gamma: f64, sigma: f64, tau: f64, stiffness: f64) -> CurvePoint {
+        CurvePoint::resolved(gamma, sigma, tau, stiffness)
     }
 
     #[test]

@@ -16,8 +16,9 @@ pub enum OnsetRule {
     /// (a maximum at the end of the sweep is no peak): γ₀ is the strain of the maximum
     /// (parabola in ln γ through the three steps around it).
     RatioPeak,
-    /// Neither: γ₀ is the first strain where K = `k_ratio`·G, default 2G (log–log interpolation).
-    KDoubling,
+    /// Neither: γ₀ is the first strain where K = `stiffness_ratio`·G, default 2G (log–log
+    /// interpolation).
+    StiffnessDoubling,
     /// No rule applies (|τ| stays small and K never reaches 2G): γ₀ is not measured.
     None,
 }
@@ -27,7 +28,7 @@ impl OnsetRule {
         match self {
             OnsetRule::Crossing => "crossing",
             OnsetRule::RatioPeak => "ratio_peak",
-            OnsetRule::KDoubling => "k_2g",
+            OnsetRule::StiffnessDoubling => "k_2g",
             OnsetRule::None => "none",
         }
     }
@@ -42,7 +43,7 @@ pub struct OnsetOptions {
     /// Smallest max |τ|/|σ| for the peak rule. Default 0.7.
     pub peak_threshold: f64,
     /// K/G that marks the onset in the `k_2g` rule (config `extract.gamma_0_ratio`). Default 2.
-    pub k_ratio: f64,
+    pub stiffness_ratio: f64,
 }
 
 impl Default for OnsetOptions {
@@ -50,7 +51,7 @@ impl Default for OnsetOptions {
         OnsetOptions {
             min_log_slope: 0.25,
             peak_threshold: 0.7,
-            k_ratio: 2.0,
+            stiffness_ratio: 2.0,
         }
     }
 }
@@ -108,12 +109,12 @@ fn stress_ratio(sigma: &[f64], tau: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-fn state_at(gamma: &[f64], sigma: &[f64], tau: &[f64], k: &[f64], g0: f64) -> OnsetPoint {
+fn state_at(gamma: &[f64], sigma: &[f64], tau: &[f64], stiffness: &[f64], g0: f64) -> OnsetPoint {
     OnsetPoint {
         gamma_0: g0,
         sigma_0: value_at(gamma, sigma, g0),
         tau_0: value_at(gamma, tau, g0),
-        stiffness_0: value_at(gamma, k, g0),
+        stiffness_0: value_at(gamma, stiffness, g0),
     }
 }
 
@@ -124,11 +125,11 @@ pub fn extract_onset(
     gamma: &[f64],
     sigma: &[f64],
     tau: &[f64],
-    k: &[f64],
+    stiffness: &[f64],
     g: f64,
     opts: &OnsetOptions,
 ) -> Result<Onset, AnalysisError> {
-    check_curve(gamma, sigma, tau, k)?;
+    check_curve(gamma, sigma, tau, stiffness)?;
     let n = gamma.len();
     let ratio = stress_ratio(sigma, tau);
     let (imax, ratio_max) = ratio
@@ -143,31 +144,33 @@ pub fn extract_onset(
             OnsetRule::RatioPeak,
             Some(log_parabola_peak(gamma, &ratio, imax)),
         )
-    } else if let Some(g0) = k_doubling(gamma, k, opts.k_ratio * g) {
-        (OnsetRule::KDoubling, Some(g0))
+    } else if let Some(g0) = stiffness_doubling(gamma, stiffness, opts.stiffness_ratio * g) {
+        (OnsetRule::StiffnessDoubling, Some(g0))
     } else {
         (OnsetRule::None, None)
     };
     Ok(Onset {
         rule,
         ratio_max,
-        at: gamma_0.map(|g0| state_at(gamma, sigma, tau, k, g0)),
+        at: gamma_0.map(|g0| state_at(gamma, sigma, tau, stiffness, g0)),
     })
 }
 
 /// γ₀ by one rule alone, without fallback (docs/claims.md): `Crossing` (|τ| = |σ|) or
-/// `KDoubling` (K = k_ratio·G); None where that rule finds no onset.
+/// `StiffnessDoubling` (K = stiffness_ratio·G); None where that rule finds no onset.
 pub fn onset_by(
     rule: OnsetRule,
     curve: (&[f64], &[f64], &[f64], &[f64]),
     g: f64,
     opts: &OnsetOptions,
 ) -> Result<Option<OnsetPoint>, AnalysisError> {
-    let (gamma, sigma, tau, k) = curve;
-    check_curve(gamma, sigma, tau, k)?;
+    let (gamma, sigma, tau, stiffness) = curve;
+    check_curve(gamma, sigma, tau, stiffness)?;
     let g0 = match rule {
         OnsetRule::Crossing => crossing(gamma, &stress_ratio(sigma, tau), opts.min_log_slope),
-        OnsetRule::KDoubling => k_doubling(gamma, k, opts.k_ratio * g),
+        OnsetRule::StiffnessDoubling => {
+            stiffness_doubling(gamma, stiffness, opts.stiffness_ratio * g)
+        }
         OnsetRule::RatioPeak | OnsetRule::None => {
             return Err(AnalysisError::Degenerate {
                 name: "rule",
@@ -175,7 +178,7 @@ pub fn onset_by(
             });
         }
     };
-    Ok(g0.map(|g0| state_at(gamma, sigma, tau, k, g0)))
+    Ok(g0.map(|g0| state_at(gamma, sigma, tau, stiffness, g0)))
 }
 
 /// First upward crossing of ratio = 1 with a log–log slope ≥ `min_slope`.
@@ -190,16 +193,17 @@ fn crossing(gamma: &[f64], ratio: &[f64], min_slope: f64) -> Option<f64> {
     Some((x0 + (-l0) / (l1 - l0) * (x1 - x0)).exp())
 }
 
-/// First strain where K reaches `level` (k_ratio·G), interpolated in log–log.
-fn k_doubling(gamma: &[f64], k: &[f64], level: f64) -> Option<f64> {
+/// First strain where K reaches `level` (stiffness_ratio·G), interpolated in log–log.
+fn stiffness_doubling(gamma: &[f64], stiffness: &[f64], level: f64) -> Option<f64> {
     if !(level.is_finite() && level > 0.0) {
         return None;
     }
-    let i = (0..gamma.len().saturating_sub(1)).find(|&i| k[i] < level && k[i + 1] >= level)?;
-    if k[i] <= 0.0 {
+    let i = (0..gamma.len().saturating_sub(1))
+        .find(|&i| stiffness[i] < level && stiffness[i + 1] >= level)?;
+    if stiffness[i] <= 0.0 {
         return Some(gamma[i + 1]);
     }
-    let t = (level.ln() - k[i].ln()) / (k[i + 1].ln() - k[i].ln());
+    let t = (level.ln() - stiffness[i].ln()) / (stiffness[i + 1].ln() - stiffness[i].ln());
     Some((gamma[i].ln() + t * (gamma[i + 1].ln() - gamma[i].ln())).exp())
 }
 
@@ -232,17 +236,17 @@ mod tests {
             .iter()
             .map(|x| -c * x * x * (1.0 + (x / g0).powi(2)))
             .collect();
-        let k: Vec<f64> = gm
+        let stiffness: Vec<f64> = gm
             .iter()
             .map(|x| g * (1.0 + 3.0 * (x / g0).powi(2)))
             .collect();
-        (gm, s, t, k)
+        (gm, s, t, stiffness)
     }
 
     #[test]
     fn crossing_recovers_known_gamma_0() {
-        let (gm, s, t, k) = curve(0.137);
-        let o = extract_onset(&gm, &s, &t, &k, 0.01, &OnsetOptions::default()).unwrap();
+        let (gm, s, t, stiffness) = curve(0.137);
+        let o = extract_onset(&gm, &s, &t, &stiffness, 0.01, &OnsetOptions::default()).unwrap();
         assert_eq!(o.rule, OnsetRule::Crossing);
         let p = o.at.unwrap();
         assert!(
@@ -270,8 +274,8 @@ mod tests {
             .iter()
             .map(|x| -x * 0.87 * (-(x / 0.3).ln().powi(2)).exp())
             .collect();
-        let k = vec![1.0; gm.len()];
-        let o = extract_onset(&gm, &s, &t, &k, 1.0, &OnsetOptions::default()).unwrap();
+        let stiffness = vec![1.0; gm.len()];
+        let o = extract_onset(&gm, &s, &t, &stiffness, 1.0, &OnsetOptions::default()).unwrap();
         assert_eq!(o.rule, OnsetRule::RatioPeak);
         assert!((o.ratio_max - 0.87).abs() < 0.01);
         assert!(
@@ -295,15 +299,15 @@ mod tests {
     }
 
     #[test]
-    fn no_crossing_small_tau_uses_k_doubling_or_none() {
+    fn no_crossing_small_tau_uses_stiffness_doubling_or_none() {
         let gm: Vec<f64> = (0..40)
             .map(|i| 1e-3 * 10f64.powf(i as f64 / 10.0))
             .collect();
         let t: Vec<f64> = gm.iter().map(|x| -0.1 * x * x).collect();
         // |τ|/σ = 0.1 γ rises to 0.79 at the last step: above the threshold, but no peak.
-        let k: Vec<f64> = gm.iter().map(|x| 1.0 + (x / 0.2).powi(2)).collect();
-        let o = extract_onset(&gm, &gm, &t, &k, 1.0, &OnsetOptions::default()).unwrap();
-        assert_eq!(o.rule, OnsetRule::KDoubling);
+        let stiffness: Vec<f64> = gm.iter().map(|x| 1.0 + (x / 0.2).powi(2)).collect();
+        let o = extract_onset(&gm, &gm, &t, &stiffness, 1.0, &OnsetOptions::default()).unwrap();
+        assert_eq!(o.rule, OnsetRule::StiffnessDoubling);
         assert!((o.at.unwrap().gamma_0 - 0.2).abs() / 0.2 < 0.05);
         let flat = extract_onset(
             &gm,
@@ -346,21 +350,21 @@ mod tests {
 
     #[test]
     fn single_rules_have_no_fallback() {
-        let (gm, s, t, k) = curve(0.1);
-        let c = (&gm[..], &s[..], &t[..], &k[..]);
+        let (gm, s, t, stiffness) = curve(0.1);
+        let c = (&gm[..], &s[..], &t[..], &stiffness[..]);
         let opts = OnsetOptions::default();
         let x = onset_by(OnsetRule::Crossing, c, 0.01, &opts)
             .unwrap()
             .unwrap();
         assert!((x.gamma_0 / 0.1 - 1.0).abs() < 0.02, "{x:?}");
         // K = G(1 + 3(γ/γ₀)²) doubles at γ₀/√3.
-        let d = onset_by(OnsetRule::KDoubling, c, 0.01, &opts)
+        let d = onset_by(OnsetRule::StiffnessDoubling, c, 0.01, &opts)
             .unwrap()
             .unwrap();
         assert!((d.gamma_0 * 3f64.sqrt() / 0.1 - 1.0).abs() < 0.02, "{d:?}");
         // τ = 0: no crossing, and the crossing rule does not fall back to K = 2G.
         let zero = vec![0.0; gm.len()];
-        let c0 = (&gm[..], &s[..], &zero[..], &k[..]);
+        let c0 = (&gm[..], &s[..], &zero[..], &stiffness[..]);
         assert_eq!(
             onset_by(OnsetRule::Crossing, c0, 0.01, &opts).unwrap(),
             None

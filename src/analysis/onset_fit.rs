@@ -157,11 +157,11 @@ mod tests {
         let mut s = Vec::new();
         for l in [3.0, 6.0, 9.0, 15.0] {
             for j in 0..8 {
-                let kt = 1e-6 * 10f64.powi(j);
-                let g0 = 0.9 / (l * l) + 28.0 * kt;
+                let kappa_tilde = 1e-6 * 10f64.powi(j);
+                let g0 = 0.9 / (l * l) + 28.0 * kappa_tilde;
                 s.push(OnsetSample {
                     l_over_lc: l,
-                    kappa_tilde: kt,
+                    kappa_tilde,
                     gamma_0: g0.min(1.0),
                 });
             }
@@ -202,10 +202,13 @@ mod tests {
 
     #[test]
     fn onset_stresses_scale_with_kappa() {
-        let kt = [1e-5, 1e-4, 1e-3];
-        let s0: Vec<f64> = kt.iter().map(|k| 3.0 * k).collect();
+        let kappa_tilde = [1e-5, 1e-4, 1e-3];
+        let s0: Vec<f64> = kappa_tilde
+            .iter()
+            .map(|kappa_tilde| 3.0 * kappa_tilde)
+            .collect();
         let t0: Vec<f64> = s0.iter().map(|s| -s / 1.1).collect();
-        let (f, r) = onset_stress_scaling(&kt, &s0, &t0).unwrap();
+        let (f, r) = onset_stress_scaling(&kappa_tilde, &s0, &t0).unwrap();
         assert!((f.slope - 1.0).abs() < 1e-12 && (r - 1.1).abs() < 1e-12);
     }
 }

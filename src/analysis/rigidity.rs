@@ -242,7 +242,7 @@ pub fn brackets_from_sweeps(df: &DataFrame) -> Result<Vec<(i64, GammaC)>> {
         let c = c.cast(&DataType::Float64)?;
         Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
     };
-    let [real, dir, step, gamma, k, g_aff] = [
+    let [real, dir, step, gamma, stiffness, g_aff] = [
         col::REALIZATION,
         col::DIRECTION,
         col::STEP,
@@ -251,7 +251,8 @@ pub fn brackets_from_sweeps(df: &DataFrame) -> Result<Vec<(i64, GammaC)>> {
         col::G_AFF,
     ]
     .map(floats);
-    let (real, dir, step, gamma, k, g_aff) = (real?, dir?, step?, gamma?, k?, g_aff?);
+    let (real, dir, step, gamma, stiffness, g_aff) =
+        (real?, dir?, step?, gamma?, stiffness?, g_aff?);
     let status = df
         .column(col::STATUS)
         .context("column `status` is missing")?;
@@ -273,7 +274,7 @@ pub fn brackets_from_sweeps(df: &DataFrame) -> Result<Vec<(i64, GammaC)>> {
                 .iter()
                 .map(|&i| RigidityStep {
                     gamma: gamma[i].abs(),
-                    stiffness: k[i],
+                    stiffness: stiffness[i],
                     converged: status.get(i) == Some("converged"),
                 })
                 .collect();
@@ -352,7 +353,7 @@ mod tests {
     }
 
     #[test]
-    fn rounding_level_k_is_floppy_never_rigid() {
+    fn rounding_level_stiffness_is_floppy_never_rigid() {
         // The Mikado case: |K| ≤ 1e-10 everywhere, never rigid, whatever the largest K.
         let g = fine_grid(0.01, 1.0, 13);
         let steps: Vec<RigidityStep> = g

@@ -144,34 +144,34 @@ mod tests {
             .map(|i| 1e-2 * 10f64.powf(i as f64 / 20.0))
             .collect();
         let tau: Vec<f64> = gm.iter().map(|x| -1e-3 * (x / 0.05).powi(3)).collect();
-        let k: Vec<f64> = tau.iter().map(|t| 1e-3 + chi * t.abs()).collect();
-        (gm, tau, k)
+        let stiffness: Vec<f64> = tau.iter().map(|t| 1e-3 + chi * t.abs()).collect();
+        (gm, tau, stiffness)
     }
 
     #[test]
     fn chi_of_an_exact_stiffening_relation() {
-        let (gm, tau, k) = stiffening(9.0);
-        let s = fit_chi(&gm, &tau, &k, 1e-3, 0.05, 0.3).unwrap();
+        let (gm, tau, stiffness) = stiffening(9.0);
+        let s = fit_chi(&gm, &tau, &stiffness, 1e-3, 0.05, 0.3).unwrap();
         assert!((s.chi - 9.0).abs() < 1e-9 && s.median_rel_dev < 1e-9 && s.n > 5);
     }
 
     #[test]
     fn chi_is_robust_to_outlying_steps() {
-        let (gm, tau, mut k) = stiffening(9.0);
+        let (gm, tau, mut stiffness) = stiffening(9.0);
         let idx: Vec<usize> = (0..gm.len())
             .filter(|&i| gm[i] >= 0.05 && gm[i] <= 0.3)
             .collect();
-        k[idx[2]] *= 5.0;
-        k[idx[5]] *= 0.1;
-        let s = fit_chi(&gm, &tau, &k, 1e-3, 0.05, 0.3).unwrap();
+        stiffness[idx[2]] *= 5.0;
+        stiffness[idx[5]] *= 0.1;
+        let s = fit_chi(&gm, &tau, &stiffness, 1e-3, 0.05, 0.3).unwrap();
         assert!((s.chi - 9.0).abs() / 9.0 < 1e-6, "chi = {}", s.chi);
     }
 
     #[test]
     fn empty_window_and_flat_tau_are_errors() {
-        let (gm, _, k) = stiffening(9.0);
-        assert!(fit_chi(&gm, &vec![0.0; gm.len()], &k, 1e-3, 0.05, 0.3).is_err());
-        assert!(fit_chi(&gm, &k, &k, 1e-3, 0.3, 0.05).is_err());
+        let (gm, _, stiffness) = stiffening(9.0);
+        assert!(fit_chi(&gm, &vec![0.0; gm.len()], &stiffness, 1e-3, 0.05, 0.3).is_err());
+        assert!(fit_chi(&gm, &stiffness, &stiffness, 1e-3, 0.3, 0.05).is_err());
     }
 
     #[test]
@@ -179,15 +179,15 @@ mod tests {
         // Four steps per decade: no step inside [γ₀, γ_c] = [0.06, 0.09].
         let gm: Vec<f64> = (0..12).map(|i| 1e-3 * 10f64.powf(i as f64 / 4.0)).collect();
         let tau: Vec<f64> = gm.iter().map(|x| -1e-3 * (x / 0.05).powi(2)).collect();
-        let k: Vec<f64> = tau.iter().map(|t| 1e-3 + 9.0 * t.abs()).collect();
-        assert!(fit_chi(&gm, &tau, &k, 1e-3, 0.06, 0.09).is_err());
+        let stiffness: Vec<f64> = tau.iter().map(|t| 1e-3 + 9.0 * t.abs()).collect();
+        assert!(fit_chi(&gm, &tau, &stiffness, 1e-3, 0.06, 0.09).is_err());
         let t0 = -1e-3 * (0.06f64 / 0.05).powi(2);
         let onset = OnsetState {
             gamma_0: 0.06,
             tau_0: t0,
             stiffness_0: 1e-3 + 9.0 * t0.abs(),
         };
-        let s = fit_chi_with_ends(&gm, &tau, &k, 1e-3, onset, 0.09).unwrap();
+        let s = fit_chi_with_ends(&gm, &tau, &stiffness, 1e-3, onset, 0.09).unwrap();
         // The γ_c end is interpolated in log–log: exact for the power law τ ∝ γ², close for K.
         assert!((s.chi - 9.0).abs() < 0.2, "chi = {}", s.chi);
         assert_eq!(s.n, 2);
@@ -197,10 +197,10 @@ mod tests {
             ..onset
         };
         assert!(
-            fit_chi_with_ends(&gm, &vec![0.0; 12], &k, 1e-3, flat, 0.09).is_err(),
+            fit_chi_with_ends(&gm, &vec![0.0; 12], &stiffness, 1e-3, flat, 0.09).is_err(),
             "τ = 0 everywhere: no χ"
         );
-        assert!(fit_chi_with_ends(&gm, &tau, &k, 1e-3, onset, 0.05).is_err());
+        assert!(fit_chi_with_ends(&gm, &tau, &stiffness, 1e-3, onset, 0.05).is_err());
     }
 
     #[test]

@@ -69,8 +69,8 @@ mod tests {
             .map(|i| {
                 let gamma = 0.05 * 10f64.powf(i as f64 / 40.0);
                 let tau = -0.1 * gamma * gamma;
-                let k = 0.01 + chi * tau.abs() * (1.0 + wobble * (-1f64).powi(i));
-                CurvePoint::resolved(gamma, 0.0, tau, k)
+                let stiffness = 0.01 + chi * tau.abs() * (1.0 + wobble * (-1f64).powi(i));
+                CurvePoint::resolved(gamma, 0.0, tau, stiffness)
             })
             .collect()
     }

@@ -126,6 +126,35 @@ pub mod col {
     pub const NOTE: &str = "note";
     pub const CI_PASS: &str = "ci_pass";
     pub const WHY: &str = "why";
+    /// speed_vs_error: `case` (a network set × κ̃) or `scaling` (a size series).
+    pub const SERIES: &str = "series";
+    pub const SOLVER: &str = "solver";
+    pub const TOL: &str = "tol";
+    pub const PER_DECADE: &str = "per_decade";
+    pub const REFINE: &str = "refine";
+    pub const REPEAT: &str = "repeat";
+    pub const IS_REFERENCE: &str = "is_reference";
+    pub const IS_DEFAULT: &str = "is_default";
+    /// wall_time_s over the default setting's in the same repeat of the same task.
+    pub const WALL_TIME_RATIO: &str = "wall_time_ratio";
+    pub const STEPS: &str = "steps";
+    pub const N_UNCONVERGED: &str = "n_unconverged";
+    pub const COST_PER_STEP_S: &str = "cost_per_step_s";
+    /// Relative errors against the reference setting: max and median over shared strains.
+    pub const ERR_SIGMA_MAX: &str = "err_sigma_max";
+    pub const ERR_SIGMA_MEDIAN: &str = "err_sigma_median";
+    pub const ERR_TAU_MAX: &str = "err_tau_max";
+    pub const ERR_TAU_MEDIAN: &str = "err_tau_median";
+    pub const ERR_STIFFNESS_MAX: &str = "err_stiffness_max";
+    pub const ERR_STIFFNESS_MEDIAN: &str = "err_stiffness_median";
+    /// Relative errors of the extracted G, γ₀, γ_c, χ against the reference's.
+    pub const ERR_G: &str = "err_g";
+    pub const ERR_GAMMA_0: &str = "err_gamma_0";
+    pub const ERR_GAMMA_C: &str = "err_gamma_c";
+    pub const ERR_CHI: &str = "err_chi";
+    /// Slope of ln cost_per_step_s vs ln n_nodes over a scaling series, and its standard error.
+    pub const SCALING_EXPONENT: &str = "scaling_exponent";
+    pub const SCALING_EXPONENT_SE: &str = "scaling_exponent_se";
 }
 
 use col::*;
@@ -294,6 +323,51 @@ pub const CLAIMS: &[&str] = &[
     WHY,
 ];
 
+/// The error columns of speed_vs_error, in written order.
+pub const SPEED_ERRORS: [&str; 10] = [
+    ERR_SIGMA_MAX,
+    ERR_SIGMA_MEDIAN,
+    ERR_TAU_MAX,
+    ERR_TAU_MEDIAN,
+    ERR_STIFFNESS_MAX,
+    ERR_STIFFNESS_MEDIAN,
+    ERR_G,
+    ERR_GAMMA_0,
+    ERR_GAMMA_C,
+    ERR_CHI,
+];
+
+/// speed_vs_error's first columns: a bench row's setting and costs.
+pub const SPEED_COSTS: &[&str] = &[
+    SERIES,
+    SET,
+    ARCH,
+    N_NODES,
+    KAPPA_TILDE,
+    SOLVER,
+    TOL,
+    PER_DECADE,
+    REFINE,
+    REPEAT,
+    IS_REFERENCE,
+    IS_DEFAULT,
+    NOTE,
+    WALL_TIME_RATIO,
+    WALL_TIME_S,
+    ITERATIONS,
+    GRAD_EVALS,
+    LINEAR_SOLVES,
+    STEPS,
+    N_UNCONVERGED,
+    COST_PER_STEP_S,
+];
+
+/// results/speed_vs_error.parquet: every column in written order.
+pub fn speed_vs_error() -> Vec<&'static str> {
+    let scaling = [SCALING_EXPONENT, SCALING_EXPONENT_SE];
+    [SPEED_COSTS, &SPEED_ERRORS, &scaling].concat()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -322,6 +396,7 @@ mod tests {
     #[test]
     fn every_table_lists_the_documented_columns_in_order() {
         let sweeps: Vec<&str> = SWEEPS.iter().copied().chain([col::INSERTED]).collect();
+        let speed = speed_vs_error();
         for (name, cols) in [
             ("networks", NETWORKS),
             ("linear", LINEAR),
@@ -330,6 +405,7 @@ mod tests {
             ("observables", OBSERVABLES),
             ("fits", FITS),
             ("claims", CLAIMS),
+            ("speed_vs_error", &speed[..]),
         ] {
             assert_eq!(documented(name), cols, "results/{name}.parquet");
         }

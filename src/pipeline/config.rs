@@ -325,8 +325,13 @@ impl Bench {
         self.networks.iter().flat_map(move |n| {
             self.kappa_tilde
                 .iter()
-                .filter(move |&&k| !self.skip.iter().any(|(sn, sk)| sn == n && *sk == k))
-                .map(move |&k| (n.as_str(), k))
+                .filter(move |&&kappa_tilde| {
+                    !self
+                        .skip
+                        .iter()
+                        .any(|(sn, skipped)| sn == n && *skipped == kappa_tilde)
+                })
+                .map(move |&kappa_tilde| (n.as_str(), kappa_tilde))
         })
     }
 }

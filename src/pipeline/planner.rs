@@ -120,9 +120,9 @@ impl Planner<'_> {
             window,
             ordering: pr.ordering,
         };
-        let (r, k) = (at.realization, at.kappa_tilde);
+        let (r, kappa_tilde) = (at.realization, at.kappa_tilde);
         let sign = if at.direction > 0 { "+1" } else { "-1" };
-        let name = format!("sweep/{network}/r{r}/{protocol}/k{k}/{sign}");
+        let name = format!("sweep/{network}/r{r}/{protocol}/k{kappa_tilde}/{sign}");
         let mut inputs = vec![self.generate(network, r)];
         if window {
             inputs.extend(floppy.iter().cloned());
@@ -130,15 +130,14 @@ impl Planner<'_> {
         self.add(name, "sweep", &p, inputs)
     }
 
-    /// The sweeps, curves, extractions and fit of `network` under `protocol`.
-    fn sweep_family(&mut self, network: &str, protocol: &str) -> SweepFamily {
-        let cfg = self.cfg;
-        let pr = &cfg.protocols[protocol];
-        let n = cfg.networks[network].realizations;
-        let mut sweeps_by_k = Vec::new();
+    /// The sweeps of one family per κ̃ (κ = 0 planned first), in the configuration's κ̃ order.
+    fn family_sweeps(&mut self, network: &str, protocol: &str) -> Vec<(f64, Vec<String>)> {
+        let pr = &self.cfg.protocols[protocol];
+        let n = self.cfg.networks[network].realizations;
+        let mut sweeps_by_kappa_tilde = Vec::new();
         // κ = 0 first: with recorded refinement its sweeps set the window of the others.
         let mut order: Vec<f64> = pr.kappa_tilde.clone();
-        order.sort_by_key(|k| *k != 0.0);
+        order.sort_by_key(|kappa_tilde| *kappa_tilde != 0.0);
         let mut floppy: Vec<String> = Vec::new();
         for kappa_tilde in order {
             let mut sweeps = Vec::new();
@@ -155,46 +154,58 @@ impl Planner<'_> {
             if kappa_tilde == 0.0 {
                 floppy = sweeps.clone();
             }
-            sweeps_by_k.push((kappa_tilde, sweeps));
+            sweeps_by_kappa_tilde.push((kappa_tilde, sweeps));
         }
         // Back to the configuration's κ̃ order (curves, extracts and tables follow it).
-        sweeps_by_k.sort_by_key(|(k, _)| {
+        sweeps_by_kappa_tilde.sort_by_key(|(kappa_tilde, _)| {
             pr.kappa_tilde
                 .iter()
-                .position(|x| x == k)
+                .position(|x| x == kappa_tilde)
                 .expect("a configured κ̃")
         });
+        sweeps_by_kappa_tilde
+    }
+
+    /// The sweeps, curves, extractions and fit of `network` under `protocol`.
+    fn sweep_family(&mut self, network: &str, protocol: &str) -> SweepFamily {
+        let cfg = self.cfg;
+        let pr = &cfg.protocols[protocol];
+        let sweeps_by_kappa_tilde = self.family_sweeps(network, protocol);
         let curve_params = |kappa_tilde: f64| CurvesParams {
             set: network.into(),
             protocol: protocol.into(),
             kappa_tilde,
             mode: pr.mode,
         };
-        let curves: Vec<String> = sweeps_by_k
+        let curves: Vec<String> = sweeps_by_kappa_tilde
             .iter()
-            .map(|(k, sweeps)| {
-                let name = format!("curves/{network}/{protocol}/k{k}");
-                self.add(name, "curves", &curve_params(*k), sweeps.clone())
+            .map(|(kappa_tilde, sweeps)| {
+                let name = format!("curves/{network}/{protocol}/k{kappa_tilde}");
+                self.add(name, "curves", &curve_params(*kappa_tilde), sweeps.clone())
             })
             .collect();
         // The κ = 0 sweeps, when the protocol has them, give γ_c to every finite-κ̃ extraction.
-        let floppy: Vec<String> = sweeps_by_k
+        let floppy: Vec<String> = sweeps_by_kappa_tilde
             .iter()
-            .find(|(k, _)| *k == 0.0)
+            .find(|(kappa_tilde, _)| *kappa_tilde == 0.0)
             .map(|(_, s)| s.clone())
             .unwrap_or_default();
         let mut extracts = Vec::new();
-        for ((k, sweeps), c) in sweeps_by_k.iter().zip(&curves) {
+        for ((kappa_tilde, sweeps), c) in sweeps_by_kappa_tilde.iter().zip(&curves) {
             let mut inputs = vec![c.clone()];
-            let floppy_sweeps = if *k == 0.0 { &[][..] } else { &floppy[..] };
+            let floppy_sweeps = if *kappa_tilde == 0.0 {
+                &[][..]
+            } else {
+                &floppy[..]
+            };
             inputs.extend(floppy_sweeps.iter().cloned());
             inputs.extend(sweeps.iter().cloned());
             let p = ExtractParams {
                 settings: cfg.extract.clone(),
-                curve: curve_params(*k),
+                curve: curve_params(*kappa_tilde),
                 floppy_sweeps: floppy_sweeps.len() as u64,
             };
-            let name = format!("extract/{network}/{protocol}/k{k}");
+            let name = format!("extract/{network}/{protocol}/k{kappa_tilde}");
             extracts.push(self.add(name, "extract", &p, inputs));
         }
         let p = FitParams {
@@ -219,13 +230,13 @@ impl Planner<'_> {
                 let g = self.generate(network, r);
                 let ts = kappa_tilde
                     .iter()
-                    .map(|&k| {
+                    .map(|&kappa_tilde| {
                         let p = LinearParams {
                             set: network.into(),
                             realization: i64::from(r),
-                            kappa_tilde: k,
+                            kappa_tilde,
                         };
-                        let name = format!("linear/{network}/r{r}/k{k}");
+                        let name = format!("linear/{network}/r{r}/k{kappa_tilde}");
                         self.add(name, "linear", &p, vec![g.clone()])
                     })
                     .collect();
@@ -371,19 +382,19 @@ impl Planner<'_> {
             max_cost_ratio: bench.max_cost_ratio,
         };
         let mut tasks = Vec::new();
-        for (net, k) in bench.cases() {
+        for (net, kappa_tilde) in bench.cases() {
             let g = self.generate(net, 0);
             let p = BenchParams::Case(BenchCase {
                 common: common.clone(),
                 set: net.into(),
-                kappa_tilde: k,
+                kappa_tilde,
                 solvers: bench.solvers.clone(),
                 tols: bench.tols.clone(),
                 per_decade: bench.per_decade.clone(),
                 refine: bench.refine.clone(),
                 reference: bench.reference,
             });
-            tasks.push(self.add(format!("bench/{net}/k{k}"), "bench", &p, vec![g]));
+            tasks.push(self.add(format!("bench/{net}/k{kappa_tilde}"), "bench", &p, vec![g]));
         }
         for sc in &bench.scaling {
             let n = &self.cfg.networks[&sc.network];

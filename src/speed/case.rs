@@ -9,14 +9,20 @@ use super::row::BenchRow;
 use super::runner::Sweeps;
 use super::settings::settings_of;
 use crate::analysis::regression::median;
+use crate::mechanics::Material;
 use crate::network::graph::Network;
 use crate::sweep::SweepRow;
 
-/// A case: every setting on `net` (of `n_nodes` nodes, bending rigidity `kappa` from the
-/// case's κ̃), `samples` repeats of the default first, then each other setting once.
-pub fn run_case(net: &Network, n_nodes: u64, kappa: f64, p: &BenchCase) -> Result<Vec<BenchRow>> {
+/// A case: every setting on `net` (of `n_nodes` nodes, fibers of `material`, κ from the case's
+/// κ̃), `samples` repeats of the default first, then each other setting once.
+pub fn run_case(
+    net: &Network,
+    n_nodes: u64,
+    material: Material,
+    p: &BenchCase,
+) -> Result<Vec<BenchRow>> {
     let kappa_tilde = p.kappa_tilde;
-    let sweeps = Sweeps::of(&p.common, kappa);
+    let sweeps = Sweeps::of(&p.common, material);
     let (default, reference) = (p.common.default, p.reference);
     let settings = settings_of(
         &p.solvers,

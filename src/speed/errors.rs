@@ -31,14 +31,14 @@ struct Extracted {
 /// (a bench case has no κ = 0 companion sweep), χ over γ₀ ≤ γ ≤ γ_c.
 fn extract(rows: &[SweepRow], kappa_tilde: f64) -> Extracted {
     let col = |f: fn(&SweepRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
-    let (gamma, sigma, tau, k) = (
+    let (gamma, sigma, tau, stiffness) = (
         col(|r| r.gamma.abs()),
         col(|r| r.sigma),
         col(|r| r.tau),
         col(|r| r.stiffness),
     );
     if kappa_tilde == 0.0 {
-        let gamma_c = gamma_c_rigidity(&gamma, &k, GAMMA_C_FRACTION).unwrap_or(f64::NAN);
+        let gamma_c = gamma_c_rigidity(&gamma, &stiffness, GAMMA_C_FRACTION).unwrap_or(f64::NAN);
         return Extracted {
             g: f64::NAN,
             gamma_0: f64::NAN,
@@ -46,13 +46,20 @@ fn extract(rows: &[SweepRow], kappa_tilde: f64) -> Extracted {
             chi: f64::NAN,
         };
     }
-    let g = linear_modulus(&gamma, &k, G_PLATEAU_TOL).map_or(f64::NAN, |p| p.g);
-    let gamma_0 = extract_onset(&gamma, &sigma, &tau, &k, g, &OnsetOptions::default())
-        .ok()
-        .and_then(|o| o.at)
-        .map_or(f64::NAN, |a| a.gamma_0);
+    let g = linear_modulus(&gamma, &stiffness, G_PLATEAU_TOL).map_or(f64::NAN, |p| p.g);
+    let gamma_0 = extract_onset(
+        &gamma,
+        &sigma,
+        &tau,
+        &stiffness,
+        g,
+        &OnsetOptions::default(),
+    )
+    .ok()
+    .and_then(|o| o.at)
+    .map_or(f64::NAN, |a| a.gamma_0);
     let gamma_c = gamma_c_excess_peak(&gamma, &col(|r| r.excess_length)).unwrap_or(f64::NAN);
-    let chi = fit_chi(&gamma, &tau, &k, g, gamma_0, gamma_c).map_or(f64::NAN, |s| s.chi);
+    let chi = fit_chi(&gamma, &tau, &stiffness, g, gamma_0, gamma_c).map_or(f64::NAN, |s| s.chi);
     Extracted {
         g,
         gamma_0,

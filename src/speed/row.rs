@@ -4,6 +4,7 @@ use anyhow::Result;
 use polars::prelude::{Column, DataFrame};
 
 use super::params::BenchSetting as Setting;
+use crate::io::schema::{SPEED_ERRORS, col};
 use crate::minimize::Status;
 use crate::sweep::SweepRow;
 
@@ -25,25 +26,11 @@ pub struct BenchRow {
     pub(super) linear_solves: u64,
     pub(super) steps: u64,
     pub(super) n_unconverged: u64,
-    /// err_sigma_max, err_sigma_median, err_tau_max, err_tau_median, err_k_max, err_k_median,
-    /// err_g, err_gamma_0, err_gamma_c, err_chi.
+    /// The columns `schema::SPEED_ERRORS`, in order.
     pub(super) errors: [f64; 10],
     pub(super) scaling_exponent: f64,
     pub(super) scaling_exponent_se: f64,
 }
-
-const ERROR_COLUMNS: [&str; 10] = [
-    "err_sigma_max",
-    "err_sigma_median",
-    "err_tau_max",
-    "err_tau_median",
-    "err_k_max",
-    "err_k_median",
-    "err_g",
-    "err_gamma_0",
-    "err_gamma_c",
-    "err_chi",
-];
 
 impl BenchRow {
     /// A row of costs for a finished sweep; errors NaN until compared.
@@ -105,45 +92,45 @@ pub fn rows_to_dataframe(rows: &[BenchRow], set: &str, arch: &str) -> Result<Dat
     };
     let mut cols = vec![
         Column::new(
-            "series".into(),
+            col::SERIES.into(),
             rows.iter().map(|r| r.series).collect::<Vec<&str>>(),
         ),
-        Column::new("set".into(), vec![set; n]),
-        Column::new("arch".into(), vec![arch; n]),
-        u("n_nodes", &|r| r.n_nodes),
-        f("kappa_tilde", &|r| r.kappa_tilde),
+        Column::new(col::SET.into(), vec![set; n]),
+        Column::new(col::ARCH.into(), vec![arch; n]),
+        u(col::N_NODES, &|r| r.n_nodes),
+        f(col::KAPPA_TILDE, &|r| r.kappa_tilde),
         Column::new(
-            "solver".into(),
+            col::SOLVER.into(),
             rows.iter()
                 .map(|r| r.setting.solver.to_string())
                 .collect::<Vec<String>>(),
         ),
-        f("tol", &|r| r.setting.tol),
-        u("per_decade", &|r| u64::from(r.setting.per_decade)),
-        b("refine", &|r| r.setting.refine),
+        f(col::TOL, &|r| r.setting.tol),
+        u(col::PER_DECADE, &|r| u64::from(r.setting.per_decade)),
+        b(col::REFINE, &|r| r.setting.refine),
         Column::new(
-            "repeat".into(),
+            col::REPEAT.into(),
             rows.iter().map(|r| r.repeat).collect::<Vec<i64>>(),
         ),
-        b("is_reference", &|r| r.is_reference),
-        b("is_default", &|r| r.is_default),
+        b(col::IS_REFERENCE, &|r| r.is_reference),
+        b(col::IS_DEFAULT, &|r| r.is_default),
         Column::new(
-            "note".into(),
+            col::NOTE.into(),
             rows.iter().map(|r| r.note.as_str()).collect::<Vec<&str>>(),
         ),
-        f("wall_time_ratio", &|r| r.wall_time_ratio),
-        f("wall_time_s", &|r| r.wall_time_s),
-        u("iterations", &|r| r.iterations),
-        u("grad_evals", &|r| r.grad_evals),
-        u("linear_solves", &|r| r.linear_solves),
-        u("steps", &|r| r.steps),
-        u("n_unconverged", &|r| r.n_unconverged),
-        f("cost_per_step_s", &|r| r.cost_per_step_s()),
+        f(col::WALL_TIME_RATIO, &|r| r.wall_time_ratio),
+        f(col::WALL_TIME_S, &|r| r.wall_time_s),
+        u(col::ITERATIONS, &|r| r.iterations),
+        u(col::GRAD_EVALS, &|r| r.grad_evals),
+        u(col::LINEAR_SOLVES, &|r| r.linear_solves),
+        u(col::STEPS, &|r| r.steps),
+        u(col::N_UNCONVERGED, &|r| r.n_unconverged),
+        f(col::COST_PER_STEP_S, &|r| r.cost_per_step_s()),
     ];
-    for (i, name) in ERROR_COLUMNS.iter().enumerate() {
+    for (i, name) in SPEED_ERRORS.iter().enumerate() {
         cols.push(f(name, &|r| r.errors[i]));
     }
-    cols.push(f("scaling_exponent", &|r| r.scaling_exponent));
-    cols.push(f("scaling_exponent_se", &|r| r.scaling_exponent_se));
+    cols.push(f(col::SCALING_EXPONENT, &|r| r.scaling_exponent));
+    cols.push(f(col::SCALING_EXPONENT_SE, &|r| r.scaling_exponent_se));
     Ok(DataFrame::new(n, cols)?)
 }

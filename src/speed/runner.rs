@@ -9,24 +9,24 @@ use crate::mechanics::Material;
 use crate::network::graph::Network;
 use crate::sweep::{Mode, StrainGrid, SweepProtocol, SweepRow, run_sweep};
 
-/// The fixed parts of every bench sweep: strain range, boundary mode, κ, iteration cap.
+/// The fixed parts of every bench sweep: strain range, boundary mode, material, iteration cap.
 pub(super) struct Sweeps {
     pub(super) gamma_min: f64,
     pub(super) gamma_max: f64,
     pub(super) mode: Mode,
     pub(super) eps0: f64,
-    pub(super) kappa: f64,
+    pub(super) material: Material,
     pub(super) max_iter: usize,
 }
 
 impl Sweeps {
-    pub(super) fn of(p: &BenchCommon, kappa: f64) -> Self {
+    pub(super) fn of(p: &BenchCommon, material: Material) -> Self {
         Sweeps {
             gamma_min: p.gamma_min,
             gamma_max: p.gamma_max,
             mode: p.mode,
             eps0: p.eps0,
-            kappa,
+            material,
             max_iter: p.max_iter as usize,
         }
     }
@@ -49,7 +49,7 @@ impl Sweeps {
         gammas: Vec<f64>,
         limit_s: Option<f64>,
     ) -> Result<(Vec<SweepRow>, f64)> {
-        let mut pr = SweepProtocol::new(Material::new(1.0, self.kappa)?, gammas);
+        let mut pr = SweepProtocol::new(self.material, gammas);
         pr.mode = self.mode;
         pr.eps0 = self.eps0;
         pr.solver = s.solver;

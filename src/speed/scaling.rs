@@ -7,6 +7,8 @@ use super::params::BenchScaling;
 use super::row::BenchRow;
 use super::runner::Sweeps;
 use crate::analysis::regression::power_law;
+use crate::io::schema::col;
+use crate::mechanics::Material;
 use crate::network::{NetworkSpec, generate};
 
 /// A scaling task: the default setting at each size, `samples` repeats, and the log–log OLS
@@ -21,7 +23,8 @@ pub fn run_scaling(p: &BenchScaling) -> Result<Vec<BenchRow>> {
         };
         let g = generate(&spec, p.seed)
             .map_err(|e| anyhow::anyhow!("scaling network `{set}` at size {size}: {e}"))?;
-        let sweeps = Sweeps::of(&p.common, p.arch.kappa(kappa_tilde, g.stats.l_c));
+        let material = Material::new(1.0, p.arch.kappa(kappa_tilde, g.stats.l_c))?;
+        let sweeps = Sweeps::of(&p.common, material);
         for repeat in 0..p.common.samples {
             let (rows, wall) = sweeps.run(&g.network, &default, sweeps.gammas(&default), None)?;
             let mut r = BenchRow::measured(
@@ -39,7 +42,7 @@ pub fn run_scaling(p: &BenchScaling) -> Result<Vec<BenchRow>> {
     }
     let n: Vec<f64> = out.iter().map(|r| r.n_nodes as f64).collect();
     let c: Vec<f64> = out.iter().map(BenchRow::cost_per_step_s).collect();
-    let (e, se) = power_law("cost_per_step_s", &n, &c)
+    let (e, se) = power_law(col::COST_PER_STEP_S, &n, &c)
         .map_or((f64::NAN, f64::NAN), |f| (f.slope, f.slope_se));
     out.iter_mut()
         .for_each(|r| (r.scaling_exponent, r.scaling_exponent_se) = (e, se));

@@ -104,7 +104,8 @@ impl Stage for Claims {
         // 13: gamma_c_2d_3d_111 (the FCC sheared in a {111} plane, issue 20)
         // 14: its explanation from the paper run
         // 15: size_step_gamma_c, size_step_g (issue 20)
-        15
+        // 16: stiffness_sigma_half (was k_sigma_half)
+        16
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

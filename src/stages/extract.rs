@@ -36,7 +36,7 @@ impl Stage for Extract {
         let p: ExtractParams = from_params("extract", ctx.params)?;
         let mut opts = OnsetOptions::default();
         if let Some(ratio) = p.settings.gamma_0_ratio {
-            opts.k_ratio = ratio;
+            opts.stiffness_ratio = ratio;
         }
         let n_floppy = p.floppy_sweeps as usize;
         if inputs.len() <= 1 + n_floppy {
@@ -168,7 +168,7 @@ fn row(
         out.sigma_0_crossing = finite(at.sigma_0);
         out.tau_0_crossing = finite(at.tau_0);
     }
-    if let Some(at) = o.k_doubling {
+    if let Some(at) = o.stiffness_doubling {
         out.gamma_0_k2g = finite(at.gamma_0);
         out.sigma_0_k2g = finite(at.sigma_0);
         out.tau_0_k2g = finite(at.tau_0);

@@ -35,7 +35,8 @@ impl Stage for Fit {
     fn version(&self) -> u32 {
         // 2: G(κ̃) branches, σ₀ and energy slopes on the crossover branches of docs/claims.md
         // 3: bootstrap errors only from >= 5 realizations
-        3
+        // 4: the K vs σ exponent row is stiffness_sigma_half (was k_sigma_half)
+        4
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits")
@@ -54,7 +55,7 @@ impl Stage for Fit {
             curves.extend(
                 curves_from_frame(t)?
                     .into_iter()
-                    .map(|(k, c)| (k.kappa_tilde, c)),
+                    .map(|(key, c)| (key.kappa_tilde, c)),
             );
         }
         let rows = family_fits(

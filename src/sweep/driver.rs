@@ -18,7 +18,7 @@ use super::affine::affine_normal_modulus;
 use super::protocol::{Mode, SweepProtocol};
 use super::record::{Path, Point, WindowState, log_midpoint, reach, reach_inserted};
 use super::relax::{Cost, Relaxer, State, worse};
-use super::row::{SweepRow, finite_difference_k};
+use super::row::{SweepRow, finite_difference_stiffness};
 use crate::mechanics::{Deformation, FiberProblem};
 use crate::minimize::{Problem, Status};
 use crate::network::graph::Network;
@@ -128,11 +128,11 @@ pub fn run_sweep_to_state(
     }
     let mut rows = sweep.rows;
     let points: Vec<_> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
-    for (r, k) in rows
-        .iter_mut()
-        .zip(finite_difference_k((start.gamma, start.obs.sigma), &points))
-    {
-        r.stiffness_fd = k;
+    for (r, stiffness_fd) in rows.iter_mut().zip(finite_difference_stiffness(
+        (start.gamma, start.obs.sigma),
+        &points,
+    )) {
+        r.stiffness_fd = stiffness_fd;
     }
     Ok((
         rows,
@@ -212,13 +212,13 @@ impl Path for Sweep<'_> {
         Point {
             gamma: s.gamma,
             sigma: s.obs.sigma,
-            stiffness: self.path_k(s),
+            stiffness: self.path_stiffness(s),
         }
     }
 
     fn record(&mut self, s: &State, work: Work, inserted: bool) {
-        let k = self.path_k(s);
-        self.rows.push(row(s, k, work, inserted));
+        let stiffness = self.path_stiffness(s);
+        self.rows.push(row(s, stiffness, work, inserted));
     }
 }
 
@@ -256,7 +256,7 @@ impl Sweep<'_> {
     }
 
     /// dσ/dγ along the path: K at fixed ε, plus (dσ/dε)(dε/dγ) with free boundaries.
-    fn path_k(&self, s: &State) -> f64 {
+    fn path_stiffness(&self, s: &State) -> f64 {
         let r = &s.response;
         if self.free() {
             r.stiffness + r.dsigma_deps * self.eps_rate(s)
@@ -350,7 +350,12 @@ impl Sweep<'_> {
         let miss = norm(s.u.iter().zip(predicted).map(|(a, b)| a - b));
         let step = norm(s.u.iter().zip(&from.u).map(|(a, b)| a - b));
         let floor = 1e-12 * (s.u.len() as f64).sqrt();
-        let (k0, k1) = (self.path_k(from).abs(), self.path_k(s).abs());
-        miss > MISS_TOL * step.max(floor) || !(k0.max(k1) <= K_FACTOR * k0.min(k1).max(K_FLOOR))
+        let (stiffness_from, stiffness_to) = (
+            self.path_stiffness(from).abs(),
+            self.path_stiffness(s).abs(),
+        );
+        miss > MISS_TOL * step.max(floor)
+            || !(stiffness_from.max(stiffness_to)
+                <= K_FACTOR * stiffness_from.min(stiffness_to).max(K_FLOOR))
     }
 }

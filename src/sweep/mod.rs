@@ -17,4 +17,4 @@ pub use driver::{FinalState, run_sweep, run_sweep_to_state};
 pub use linear::linear_modulus;
 pub use protocol::{Mode, Ordering, ProtocolError, Solver, StrainGrid, SweepProtocol};
 pub use record::{RecordRule, WindowRule};
-pub use row::{LinearRow, SweepRow, finite_difference_k, rows_to_dataframe};
+pub use row::{LinearRow, SweepRow, finite_difference_stiffness, rows_to_dataframe};

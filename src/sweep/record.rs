@@ -22,23 +22,23 @@ use super::protocol::ProtocolError;
 
 /// When to insert recorded strains. Default bounds (`RecordRule::default`), justified on the
 /// paper profile's curves at 6 strains per decade (grid ratio 10^{1/6} = 1.468, Δln γ = 0.384):
-/// - `max_dln_k = 0.5`: on tri_z32 at κ̃ = 1e-6 the stiffening window γ₀ … γ_c = 0.106 … 0.143
-///   lies inside one grid interval (0.100 … 0.147), where K/G rises from 2.6 to ~1,200
-///   (Δln K ≈ 6.1). At most 0.5 per recorded step needs ≥ 13 steps across it; bisection reaches
-///   depth 4 (16 subintervals of Δln γ = 0.024, about 12 of them inside the window) wherever K
-///   grows at that average rate, deeper where it grows faster: at least 8 recorded strains
-///   strictly inside (γ₀, γ_c).
+/// - `max_dln_stiffness = 0.5`: on tri_z32 at κ̃ = 1e-6 the stiffening window γ₀ … γ_c =
+///   0.106 … 0.143 lies inside one grid interval (0.100 … 0.147), where K/G rises from 2.6 to
+///   ~1,200 (Δln K ≈ 6.1). At most 0.5 per recorded step needs ≥ 13 steps across it; bisection
+///   reaches depth 4 (16 subintervals of Δln γ = 0.024, about 12 of them inside the window)
+///   wherever K grows at that average rate, deeper where it grows faster: at least 8 recorded
+///   strains strictly inside (γ₀, γ_c).
 /// - `max_dln_secant = 0.5` on the secant modulus σ/γ: a straight line σ = Gγ never triggers
 ///   (a bound on Δln σ itself would bisect every linear interval of a grid coarser than e^0.5
 ///   per step); a jump of σ between minima at unchanged K does.
 /// - `max_depth = 5`: 2⁵ = 32 subintervals per grid interval, so a κ = 0 rigidity jump is
 ///   bracketed within 10^{1/(6·32)} − 1 = 1.2% at 6 per decade (1.8% at 4 per decade), below
 ///   the 2% γ_c bracket of `analysis::rigidity`; and depth ≥ 4 for the window above.
-/// - `k_floor = 1e-8`: K and σ/γ below 1e-8 G_aff count as 1e-8 G_aff, so ln K is defined for
-///   K ≤ 0, NaN and rounding-level K. Measured on the paper store: floppy κ = 0 steps have
-///   |K| ≤ 6.6e-9 G_aff (Mikado; ≤ 1e-10 G_aff on lattices, ≤ 3e-14 FCC), while every κ̃ ≥ 1e-6
-///   curve has K ≥ 9e-6 G_aff and a κ = 0 network that turns rigid jumps to K ≥ 0.047 G_aff:
-///   rounding noise never triggers a bisection, the rigidity jump always does.
+/// - `stiffness_floor = 1e-8`: K and σ/γ below 1e-8 G_aff count as 1e-8 G_aff, so ln K is
+///   defined for K ≤ 0, NaN and rounding-level K. Measured on the paper store: floppy κ = 0
+///   steps have |K| ≤ 6.6e-9 G_aff (Mikado; ≤ 1e-10 G_aff on lattices, ≤ 3e-14 FCC), while every
+///   κ̃ ≥ 1e-6 curve has K ≥ 9e-6 G_aff and a κ = 0 network that turns rigid jumps to
+///   K ≥ 0.047 G_aff: rounding noise never triggers a bisection, the rigidity jump always does.
 ///
 /// - `probe_iters = 500`: floppy κ = 0 relaxations of the paper store (897 recorded rows at the
 ///   K floor, sessions 7–11, every family) took at most 253 Newton iterations (p99: 50); a
@@ -51,13 +51,13 @@ use super::protocol::ProtocolError;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecordRule {
     /// Largest |Δ ln K| between consecutive recorded strains.
-    pub max_dln_k: f64,
+    pub max_dln_stiffness: f64,
     /// Largest |Δ ln(σ/γ)| (secant modulus) between consecutive recorded strains.
     pub max_dln_secant: f64,
     /// At most 2^max_depth recorded subintervals per grid interval.
     pub max_depth: usize,
     /// Floor of K and σ/γ in units of the network's affine modulus G_aff.
-    pub k_floor: f64,
+    pub stiffness_floor: f64,
     /// Iteration cap of a probe: an attempt from a state at the K floor (module doc).
     pub probe_iters: usize,
 }
@@ -65,10 +65,10 @@ pub struct RecordRule {
 impl Default for RecordRule {
     fn default() -> Self {
         RecordRule {
-            max_dln_k: 0.5,
+            max_dln_stiffness: 0.5,
             max_dln_secant: 0.5,
             max_depth: 5,
-            k_floor: 1e-8,
+            stiffness_floor: 1e-8,
             probe_iters: 500,
         }
     }
@@ -96,10 +96,10 @@ impl RecordRule {
             })
         };
         let positive = |v: f64| v > 0.0 && v.is_finite();
-        if !positive(self.max_dln_k) {
+        if !positive(self.max_dln_stiffness) {
             return bad(
-                "max_dln_k",
-                self.max_dln_k.to_string(),
+                "max_dln_stiffness",
+                self.max_dln_stiffness.to_string(),
                 "a finite number > 0",
             );
         }
@@ -111,8 +111,12 @@ impl RecordRule {
             let v = self.max_depth.to_string();
             return bad("max_depth", v, "0 ≤ max_depth ≤ 12");
         }
-        if !(self.k_floor > 0.0 && self.k_floor < 1.0) {
-            return bad("k_floor", self.k_floor.to_string(), "0 < k_floor < 1");
+        if !(self.stiffness_floor > 0.0 && self.stiffness_floor < 1.0) {
+            return bad(
+                "stiffness_floor",
+                self.stiffness_floor.to_string(),
+                "0 < stiffness_floor < 1",
+            );
         }
         if self.probe_iters == 0 {
             return bad("probe_iters", "0".into(), "an integer ≥ 1");
@@ -122,13 +126,13 @@ impl RecordRule {
 
     /// Whether an attempt from `a` is a probe: K at the floor (`g_aff` its scale).
     pub fn probes_from(&self, a: Point, g_aff: f64) -> bool {
-        a.stiffness <= self.k_floor * g_aff
+        a.stiffness <= self.stiffness_floor * g_aff
     }
 
     /// Whether the step a → b changes ln K or ln(σ/γ) by more than the bounds; `g_aff` is the
-    /// network's affine modulus (the scale of `k_floor`).
+    /// network's affine modulus (the scale of `stiffness_floor`).
     pub fn exceeded(&self, a: Point, b: Point, g_aff: f64) -> bool {
-        let floor = self.k_floor * g_aff;
+        let floor = self.stiffness_floor * g_aff;
         let ln = |x: f64| x.max(floor).ln();
         let secant = |p: Point| {
             if p.gamma == 0.0 {
@@ -137,7 +141,7 @@ impl RecordRule {
                 p.sigma / p.gamma
             }
         };
-        (ln(b.stiffness) - ln(a.stiffness)).abs() > self.max_dln_k
+        (ln(b.stiffness) - ln(a.stiffness)).abs() > self.max_dln_stiffness
             || (ln(secant(b)) - ln(secant(a))).abs() > self.max_dln_secant
     }
 }
@@ -172,7 +176,7 @@ impl WindowRule {
 #[derive(Clone, Copy, Debug)]
 pub struct WindowState {
     rule: WindowRule,
-    k_ref: Option<f64>,
+    stiffness_ref: Option<f64>,
     max_dln_gamma: Option<f64>,
 }
 
@@ -180,7 +184,7 @@ impl WindowState {
     pub fn new(rule: WindowRule) -> Self {
         WindowState {
             rule,
-            k_ref: None,
+            stiffness_ref: None,
             max_dln_gamma: None,
         }
     }
@@ -189,10 +193,13 @@ impl WindowState {
     /// K ≥ onset_ratio · K(γ_min) below gamma_end.
     pub fn observe(&mut self, p: Point) {
         let g = p.gamma.abs();
-        match self.k_ref {
-            None => self.k_ref = Some(p.stiffness),
-            Some(k0) if self.max_dln_gamma.is_none() && k0 > 0.0 => {
-                if p.stiffness >= self.rule.onset_ratio * k0 && g > 0.0 && g < self.rule.gamma_end {
+        match self.stiffness_ref {
+            None => self.stiffness_ref = Some(p.stiffness),
+            Some(stiffness_ref) if self.max_dln_gamma.is_none() && stiffness_ref > 0.0 => {
+                if p.stiffness >= self.rule.onset_ratio * stiffness_ref
+                    && g > 0.0
+                    && g < self.rule.gamma_end
+                {
                     let n = self.rule.points.max(1) as f64;
                     self.max_dln_gamma = Some((self.rule.gamma_end / g).ln() / n);
                 }
@@ -312,8 +319,8 @@ mod tests {
     use super::*;
 
     /// A synthetic curve σ(γ), K(γ) standing in for the sweep; work = attempts, or with
-    /// `cost = Some((n, k))`, iterations: n per attempt at a strain with K > k (at most the
-    /// cap), 1 per other attempt.
+    /// `cost = Some((n, level))`, iterations: n per attempt at a strain with K > level (at most
+    /// the cap), 1 per other attempt.
     struct Curve<F: Fn(f64) -> (f64, f64)> {
         f: F,
         recorded: Vec<(f64, usize, bool)>,
@@ -339,11 +346,11 @@ mod tests {
             s.1
         }
         fn point(&self, s: &(f64, bool)) -> Point {
-            let (sigma, k) = (self.f)(s.0);
+            let (sigma, stiffness) = (self.f)(s.0);
             Point {
                 gamma: s.0,
                 sigma,
-                stiffness: k,
+                stiffness,
             }
         }
         fn record(&mut self, s: &(f64, bool), work: usize, inserted: bool) {
@@ -396,13 +403,13 @@ mod tests {
         // exponential in γ there, linear elsewhere.
         let (g0, gc) = (0.106f64, 0.143f64);
         let rate = 1200f64.ln() / (gc - g0);
-        let k = move |g: f64| (rate * (g.clamp(g0, gc) - g0)).exp();
+        let stiffness = move |g: f64| (rate * (g.clamp(g0, gc) - g0)).exp();
         let sigma = move |g: f64| {
             let s = |x: f64| x.min(g0) + ((rate * (x.clamp(g0, gc) - g0)).exp() - 1.0) / rate;
-            s(g) + k(gc) * (g - gc).max(0.0)
+            s(g) + stiffness(gc) * (g - gc).max(0.0)
         };
         let rule = RecordRule::default();
-        let c = run(move |g| (sigma(g), k(g)), &grid(), &rule);
+        let c = run(move |g| (sigma(g), stiffness(g)), &grid(), &rule);
         let inside = c.recorded.iter().filter(|r| r.0 > g0 && r.0 < gc).count();
         assert!(inside >= 8, "{inside} recorded strains inside (γ₀, γ_c)");
         assert!(
@@ -497,15 +504,15 @@ mod tests {
         };
         assert_eq!(r.validate().unwrap_err().parameter, "max_depth");
         let r = RecordRule {
-            k_floor: 0.0,
+            stiffness_floor: 0.0,
             ..RecordRule::default()
         };
-        assert_eq!(r.validate().unwrap_err().parameter, "k_floor");
+        assert_eq!(r.validate().unwrap_err().parameter, "stiffness_floor");
         let r = RecordRule {
-            max_dln_k: f64::NAN,
+            max_dln_stiffness: f64::NAN,
             ..RecordRule::default()
         };
-        assert_eq!(r.validate().unwrap_err().parameter, "max_dln_k");
+        assert_eq!(r.validate().unwrap_err().parameter, "max_dln_stiffness");
         let r = RecordRule {
             probe_iters: 0,
             ..RecordRule::default()

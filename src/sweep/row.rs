@@ -49,7 +49,7 @@ pub struct LinearRow {
 /// dσ/dγ at every point from the three-point formula on a non-uniform grid (one-sided at the
 /// ends). `start` is the relaxed state before the first step (γ = 0), used as the left
 /// neighbour of the first point.
-pub fn finite_difference_k(start: (f64, f64), points: &[(f64, f64)]) -> Vec<f64> {
+pub fn finite_difference_stiffness(start: (f64, f64), points: &[(f64, f64)]) -> Vec<f64> {
     let mut all = Vec::with_capacity(points.len() + 1);
     all.push(start);
     all.extend_from_slice(points);
@@ -129,16 +129,16 @@ mod tests {
         let f = |x: f64| 3.0 * x * x - 2.0 * x;
         let xs = [0.01, 0.0215, 0.0464, 0.1];
         let pts: Vec<_> = xs.iter().map(|&x| (x, f(x))).collect();
-        let k = finite_difference_k((0.0, 0.0), &pts);
+        let stiffness_fd = finite_difference_stiffness((0.0, 0.0), &pts);
         for (i, &x) in xs[..3].iter().enumerate() {
             assert!(
-                (k[i] - (6.0 * x - 2.0)).abs() < 1e-12,
+                (stiffness_fd[i] - (6.0 * x - 2.0)).abs() < 1e-12,
                 "{} vs {}",
-                k[i],
+                stiffness_fd[i],
                 6.0 * x - 2.0
             );
         }
         // One-sided at the end: the secant slope.
-        assert!((k[3] - (f(0.1) - f(0.0464)) / (0.1 - 0.0464)).abs() < 1e-12);
+        assert!((stiffness_fd[3] - (f(0.1) - f(0.0464)) / (0.1 - 0.0464)).abs() < 1e-12);
     }
 }

@@ -92,18 +92,24 @@ fn sweep(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         per_decade: f64_param(p, "per_decade") as u32,
     }
     .steps();
-    let (k, d, s) = (
+    let (kappa_tilde, d, s) = (
         f64_param(p, "kappa_tilde"),
         f64_param(p, "direction"),
         col_sum(&inputs[0], "x"),
     );
-    anyhow::ensure!(k != FAILING_KAPPA, "synthetic failure at kappa_tilde = {k}");
-    let sigma: Vec<f64> = gammas.iter().map(|g| d * s * (k + g * g)).collect();
+    anyhow::ensure!(
+        kappa_tilde != FAILING_KAPPA,
+        "synthetic failure at kappa_tilde = {kappa_tilde}"
+    );
+    let sigma: Vec<f64> = gammas
+        .iter()
+        .map(|g| d * s * (kappa_tilde + g * g))
+        .collect();
     let n = gammas.len();
     Ok(df!(
         "set" => vec![p["set"].as_str().unwrap(); n],
         "realization" => vec![p["realization"].as_integer().unwrap(); n],
-        "kappa_tilde" => vec![k; n],
+        "kappa_tilde" => vec![kappa_tilde; n],
         "direction" => vec![d; n],
         "gamma" => gammas,
         "sigma" => sigma

@@ -53,8 +53,8 @@ pub fn modulus_slope(t: &Tables, set: &str, bend: bool, s: &FitOptions) -> Measu
             ),
         )
     };
-    Scan::new(rows).estimate(s, &rule, |kt, c| {
-        modulus_branch_slope(kt, &c[0], branch).map(|f| f.slope)
+    Scan::new(rows).estimate(s, &rule, |kappa_tilde, c| {
+        modulus_branch_slope(kappa_tilde, &c[0], branch).map(|f| f.slope)
     })
 }
 
@@ -195,7 +195,7 @@ pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
         .iter()
         .filter(|o| o.set == fam.set && o.mode == mode && o.kappa_tilde > 0.0)
         .collect();
-    let Some(kt) = rows
+    let Some(kappa_tilde) = rows
         .iter()
         .filter(|o| o.realization < 0 && o.gamma_c.is_some() && o.gamma_c_alt.is_some())
         .map(|o| o.kappa_tilde)
@@ -207,7 +207,10 @@ pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
         ));
     };
     let diff = |o: &ObservableRow| Some(relative_difference(o.gamma_c_alt?, o.gamma_c?));
-    let at: Vec<&ObservableRow> = rows.into_iter().filter(|o| o.kappa_tilde == kt).collect();
+    let at: Vec<&ObservableRow> = rows
+        .into_iter()
+        .filter(|o| o.kappa_tilde == kappa_tilde)
+        .collect();
     let value = at.iter().find(|o| o.realization < 0).and_then(|o| diff(o));
     let per: Vec<f64> = at
         .iter()
@@ -219,7 +222,7 @@ pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
         value: value.unwrap_or(f64::NAN),
         error: if per.len() >= 2 { sem } else { f64::NAN },
         note: format!(
-            "{}: |gamma_c_alt - gamma_c|/mean at kappa_tilde = {kt} (ensemble curve; gamma_c_alt = peak of <excess length>/gamma^2, gamma_c = K rigidity of the kappa = 0 curve); error: SE over {} realizations",
+            "{}: |gamma_c_alt - gamma_c|/mean at kappa_tilde = {kappa_tilde} (ensemble curve; gamma_c_alt = peak of <excess length>/gamma^2, gamma_c = K rigidity of the kappa = 0 curve); error: SE over {} realizations",
             fam.scope(),
             per.len()
         ),
@@ -358,7 +361,7 @@ pub(crate) mod tests {
         }
     }
 
-    fn scan_kt() -> Vec<f64> {
+    fn scan_kappa_tilde() -> Vec<f64> {
         (0..7).map(|i| 1e-6 * 10f64.powi(i)).collect()
     }
 
@@ -366,10 +369,15 @@ pub(crate) mod tests {
     fn g_proportional_to_kappa_has_slope_one() {
         let mut t = Tables::default();
         for r in 0..3 {
-            for k in scan_kt() {
+            for kappa_tilde in scan_kappa_tilde() {
                 // G = c κ̃ exactly, c differing per realization; the stretch plateau at κ̃ = 1.
                 let c = 2.0 + r as f64;
-                t.linear.push(lin("a", r, k, c * k / (1.0 + k * 1e-9)));
+                t.linear.push(lin(
+                    "a",
+                    r,
+                    kappa_tilde,
+                    c * kappa_tilde / (1.0 + kappa_tilde * 1e-9),
+                ));
             }
         }
         let m = modulus_slope(&t, "a", true, &settings());
@@ -385,9 +393,14 @@ pub(crate) mod tests {
     fn noisy_stretch_plateau_and_single_realization() {
         let mut t = Tables::default();
         for r in 0..4 {
-            for (i, k) in scan_kt().into_iter().enumerate() {
+            for (i, kappa_tilde) in scan_kappa_tilde().into_iter().enumerate() {
                 let wiggle = 1.0 + 0.02 * (((i + r as usize) % 3) as f64 - 1.0);
-                t.linear.push(lin("b", r, k, wiggle * k / (k + 1e-3)));
+                t.linear.push(lin(
+                    "b",
+                    r,
+                    kappa_tilde,
+                    wiggle * kappa_tilde / (kappa_tilde + 1e-3),
+                ));
             }
         }
         let m = modulus_slope(&t, "b", false, &settings());
@@ -403,11 +416,11 @@ pub(crate) mod tests {
         assert!(none.value.is_nan() && none.note.starts_with("not measured"));
     }
 
-    fn obs(set: &str, r: i64, kt: f64) -> ObservableRow {
+    fn obs(set: &str, r: i64, kappa_tilde: f64) -> ObservableRow {
         ObservableRow {
             set: set.into(),
             arch: "triangular".into(),
-            kappa_tilde: kt,
+            kappa_tilde,
             mode: "fixed".into(),
             realization: r,
             l_over_lc: 4.0,
@@ -428,12 +441,12 @@ pub(crate) mod tests {
     fn excess_peak_is_compared_with_gamma_c_at_the_smallest_kappa_with_a_peak() {
         let mut t = Tables::default();
         for r in [-1, 0, 1] {
-            for (kt, peak) in [(1e-5, Some(0.22)), (1e-4, Some(0.5)), (1e-3, None)] {
+            for (kappa_tilde, peak) in [(1e-5, Some(0.22)), (1e-4, Some(0.5)), (1e-3, None)] {
                 let wiggle = if r == 1 { 0.02 } else { 0.0 };
                 t.observables.push(ObservableRow {
                     gamma_c: Some(0.2),
                     gamma_c_alt: peak.map(|p| p + wiggle),
-                    ..obs("a", r, kt)
+                    ..obs("a", r, kappa_tilde)
                 });
             }
         }
@@ -451,8 +464,8 @@ pub(crate) mod tests {
         );
     }
 
-    fn point(gamma: f64, tau: f64, k: f64) -> CurvePoint {
-        CurvePoint::resolved(gamma, 0.0, tau, k)
+    fn point(gamma: f64, tau: f64, stiffness: f64) -> CurvePoint {
+        CurvePoint::resolved(gamma, 0.0, tau, stiffness)
     }
 
     /// A family whose curve obeys K = G + χ|τ| exactly, −τ ∝ γ², on 4 steps per decade, with
@@ -466,12 +479,12 @@ pub(crate) mod tests {
             .iter()
             .map(|&x| point(x, tau(x), g + chi * tau(x).abs()))
             .collect();
-        let kt = 1e-4;
+        let kappa_tilde = 1e-4;
         t.curves.push((
             CurveKey {
                 set: set.into(),
                 arch: "triangular".into(),
-                kappa_tilde: kt,
+                kappa_tilde,
                 mode: "fixed".into(),
             },
             curve,
@@ -483,7 +496,7 @@ pub(crate) mod tests {
             stiffness_0: Some(g + chi * tau(gamma_0).abs()),
             gamma_c: Some(gamma_c),
             l_over_lc: l,
-            ..obs(set, -1, kt)
+            ..obs(set, -1, kappa_tilde)
         });
     }
 
@@ -583,7 +596,7 @@ pub(crate) mod tests {
         let curve: Vec<CurvePoint> = [0.01, 0.1, 0.2, 0.5, 1.0]
             .iter()
             .zip([1e-3, 1.2e-3, 1.1e-3, 1.15e-3, 1.0])
-            .map(|(x, k)| point(*x, 0.0, k))
+            .map(|(x, stiffness)| point(*x, 0.0, stiffness))
             .collect();
         let key = CurveKey {
             set: "a".into(),

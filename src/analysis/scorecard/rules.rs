@@ -82,8 +82,8 @@ pub fn g_kappa_branch(
             ">= 10x"
         },
     );
-    linear_scan(t, set).estimate(s, &rule, |kt, c| {
-        branch_slope(kt, &c[0], side, need).map(|f| f.slope)
+    linear_scan(t, set).estimate(s, &rule, |kappa_tilde, c| {
+        branch_slope(kappa_tilde, &c[0], side, need).map(|f| f.slope)
     })
 }
 
@@ -93,13 +93,13 @@ fn smallest_kappa<'a>(
     fam: &Family,
     mode: &str,
 ) -> Option<(&'a ObservableRow, &'a [CurvePoint])> {
-    let kt = t
+    let kappa_tilde = t
         .observables
         .iter()
         .filter(|o| o.set == fam.set && o.mode == mode && o.realization < 0 && o.kappa_tilde > 0.0)
         .map(|o| o.kappa_tilde)
         .reduce(f64::min)?;
-    ensemble_at(t, &fam.set, mode, kt)
+    ensemble_at(t, &fam.set, mode, kappa_tilde)
 }
 
 /// σ ∼ γ (`tau` false) or −τ ∼ γ² (`tau` true) at small strain: the log–log slope over the
@@ -201,12 +201,12 @@ pub fn bend_branch_claim(
             fam.set
         ));
     };
-    let kts = branch_kappa_tildes(t, &fam.set, mode, &kappas);
+    let kappa_tilde = branch_kappa_tildes(t, &fam.set, mode, &kappas);
     let rows = t
         .observables
         .iter()
         .filter(|o| o.set == fam.set && o.mode == mode && o.realization >= 0)
-        .filter(|o| kts.contains(&o.kappa_tilde))
+        .filter(|o| kappa_tilde.contains(&o.kappa_tilde))
         .map(|o| {
             let v = |x: Option<f64>| x.unwrap_or(f64::NAN);
             let ratio = |s: Option<f64>, t: Option<f64>| match (s, t) {
@@ -241,12 +241,14 @@ pub fn bend_branch_claim(
         }
     };
     let rule = format!(
-        "{}: {what}, bend branch kappa_tilde <= kappa_x/10 of the linear responses ({} kappa_tilde: {kts:?}; kappa_x in kappa units {x:.3e})",
+        "{}: {what}, bend branch kappa_tilde <= kappa_x/10 of the linear responses ({} kappa_tilde: {kappa_tilde:?}; kappa_x in kappa units {x:.3e})",
         fam.scope(),
-        kts.len()
+        kappa_tilde.len()
     );
-    Scan::new(rows).estimate(s, &rule, |kt, c| {
-        let ok: Vec<usize> = (0..kt.len()).filter(|&i| c[0][i].is_finite()).collect();
+    Scan::new(rows).estimate(s, &rule, |kappa_tilde, c| {
+        let ok: Vec<usize> = (0..kappa_tilde.len())
+            .filter(|&i| c[0][i].is_finite())
+            .collect();
         if ok.len() < MIN_BRANCH_KAPPA {
             return Err(AnalysisError::TooFew {
                 name: "bend-branch kappa_tilde with the quantity measured",
@@ -259,7 +261,7 @@ pub fn bend_branch_claim(
                 let r: Vec<f64> = ok.iter().map(|&i| c[0][i]).collect();
                 Ok(median(&r).expect("at least MIN_BRANCH_KAPPA values"))
             }
-            _ => slope_on("quantity vs kappa_tilde", kt, &c[0], &ok).map(|f| f.slope),
+            _ => slope_on("quantity vs kappa_tilde", kappa_tilde, &c[0], &ok).map(|f| f.slope),
         }
     })
 }
@@ -506,13 +508,13 @@ pub fn softening_vs_initial(t: &Tables, fam: &Family) -> Measurement {
         let Some((_, c)) = ensemble_at(t, &fam.set, mode, o.kappa_tilde) else {
             continue;
         };
-        let k: Vec<f64> = c
+        let stiffness: Vec<f64> = c
             .iter()
             .take_while(|p| p.resolved)
             .map(|p| p.stiffness)
             .collect();
-        if let Some(&k0) = k.first()
-            && let Ok(d) = softening_dip(&k, k0)
+        if let Some(&stiffness_initial) = stiffness.first()
+            && let Ok(d) = softening_dip(&stiffness, stiffness_initial)
         {
             dips.push((o.kappa_tilde, d));
         }
@@ -521,7 +523,7 @@ pub fn softening_vs_initial(t: &Tables, fam: &Family) -> Measurement {
         "{}: max over kappa_tilde > 0 of 1 - min K/K(gamma_min) before K exceeds 2 K(gamma_min) (ensemble curves, resolved run from gamma_min): {}; error not estimated",
         fam.scope(),
         dips.iter()
-            .map(|(k, d)| format!("k{k} {d:.4}"))
+            .map(|(kappa_tilde, d)| format!("k{kappa_tilde} {d:.4}"))
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -554,11 +556,11 @@ mod tests {
 
     use super::super::measures::tests::lin;
 
-    fn obs(set: &str, mode: &str, r: i64, kt: f64) -> ObservableRow {
+    fn obs(set: &str, mode: &str, r: i64, kappa_tilde: f64) -> ObservableRow {
         ObservableRow {
             set: set.into(),
             arch: "triangular".into(),
-            kappa_tilde: kt,
+            kappa_tilde,
             mode: mode.into(),
             realization: r,
             l_c: 1.4,
@@ -567,15 +569,15 @@ mod tests {
         }
     }
 
-    fn point(gamma: f64, sigma: f64, tau: f64, k: f64) -> CurvePoint {
-        CurvePoint::resolved(gamma, sigma, tau, k)
+    fn point(gamma: f64, sigma: f64, tau: f64, stiffness: f64) -> CurvePoint {
+        CurvePoint::resolved(gamma, sigma, tau, stiffness)
     }
 
-    fn push_curve(t: &mut Tables, set: &str, mode: &str, kt: f64, c: Vec<CurvePoint>) {
+    fn push_curve(t: &mut Tables, set: &str, mode: &str, kappa_tilde: f64, c: Vec<CurvePoint>) {
         let key = CurveKey {
             set: set.into(),
             arch: "triangular".into(),
-            kappa_tilde: kt,
+            kappa_tilde,
             mode: mode.into(),
         };
         t.curves.push((key, c));
@@ -596,10 +598,15 @@ mod tests {
     fn g_kappa_branches_pass_on_a_crossover_and_fail_on_a_power_law() {
         let mut t = Tables::default();
         for r in 0..3 {
-            for k in kappas() {
+            for kappa_tilde in kappas() {
+                t.linear.push(lin(
+                    "a",
+                    r,
+                    kappa_tilde,
+                    (0.4 + 0.01 * r as f64) * kappa_tilde / (kappa_tilde + 2e-3),
+                ));
                 t.linear
-                    .push(lin("a", r, k, (0.4 + 0.01 * r as f64) * k / (k + 2e-3)));
-                t.linear.push(lin("half", r, k, k.sqrt()));
+                    .push(lin("half", r, kappa_tilde, kappa_tilde.sqrt()));
             }
         }
         let bend = g_kappa_branch(&t, "a", Side::Bend, 3, &settings());
@@ -671,17 +678,22 @@ mod tests {
     fn onset_tables(sigma_power: f64) -> Tables {
         let mut t = Tables::default();
         for r in 0..2 {
-            for k in kappas() {
-                t.linear.push(lin("a", r, k, 0.4 * k / (k + 2e-3)));
-                let s0 = 3.0 * k.powf(sigma_power);
+            for kappa_tilde in kappas() {
+                t.linear.push(lin(
+                    "a",
+                    r,
+                    kappa_tilde,
+                    0.4 * kappa_tilde / (kappa_tilde + 2e-3),
+                ));
+                let s0 = 3.0 * kappa_tilde.powf(sigma_power);
                 t.observables.push(ObservableRow {
                     sigma_0_k2g: Some(s0),
                     tau_0_k2g: Some(-s0 / 1.2),
                     sigma_0_crossing: Some(s0),
                     tau_0_crossing: Some(-s0),
-                    u_s_linear: Some(70.0 * k * k),
-                    u_b_linear: Some(5.0 * k),
-                    ..obs("a", "fixed", r, k)
+                    u_s_linear: Some(70.0 * kappa_tilde * kappa_tilde),
+                    u_b_linear: Some(5.0 * kappa_tilde),
+                    ..obs("a", "fixed", r, kappa_tilde)
                 });
             }
         }

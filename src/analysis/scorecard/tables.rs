@@ -112,10 +112,10 @@ impl Scan {
         let mut at: BTreeMap<u64, (f64, Vec<(f64, usize)>)> = BTreeMap::new();
         for &i in idx {
             let r = self.realizations[i];
-            for (_, k, v) in self.rows.iter().filter(|row| row.0 == r) {
+            for (_, kappa_tilde, v) in self.rows.iter().filter(|row| row.0 == r) {
                 let e = at
-                    .entry(k.to_bits())
-                    .or_insert_with(|| (*k, vec![(0.0, 0); fields]));
+                    .entry(kappa_tilde.to_bits())
+                    .or_insert_with(|| (*kappa_tilde, vec![(0.0, 0); fields]));
                 for (acc, x) in e.1.iter_mut().zip(v) {
                     if x.is_finite() {
                         acc.0 += x;
@@ -126,20 +126,20 @@ impl Scan {
         }
         let mut rows: Vec<(f64, Vec<f64>)> = at
             .into_values()
-            .map(|(k, acc)| {
+            .map(|(kappa_tilde, acc)| {
                 let means = acc
                     .iter()
                     .map(|(s, n)| if *n > 0 { s / *n as f64 } else { f64::NAN })
                     .collect();
-                (k, means)
+                (kappa_tilde, means)
             })
             .collect();
         rows.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let kt = rows.iter().map(|r| r.0).collect();
+        let kappa_tilde = rows.iter().map(|r| r.0).collect();
         let cols = (0..fields)
             .map(|f| rows.iter().map(|r| r.1[f]).collect())
             .collect();
-        (kt, cols)
+        (kappa_tilde, cols)
     }
 
     /// `stat` of the realization means, with its bootstrap error over realizations; the note
@@ -155,8 +155,8 @@ impl Scan {
             return not_measured(format!("{rule}: no rows"));
         }
         let all: Vec<usize> = (0..n).collect();
-        let (kt, cols) = self.mean_by_kappa(&all);
-        let value = match stat(&kt, &cols) {
+        let (kappa_tilde, cols) = self.mean_by_kappa(&all);
+        let value = match stat(&kappa_tilde, &cols) {
             Ok(v) if v.is_finite() => v,
             Ok(v) => return not_measured(format!("{rule}: {v}")),
             Err(e) => return not_measured(format!("{rule}: {e}")),
@@ -164,8 +164,8 @@ impl Scan {
         let boot = (n >= 2 && s.resamples >= 2)
             .then(|| {
                 bootstrap(n, s.resamples, s.seed, |idx| {
-                    let (kt, cols) = self.mean_by_kappa(idx);
-                    stat(&kt, &cols).ok()
+                    let (kappa_tilde, cols) = self.mean_by_kappa(idx);
+                    stat(&kappa_tilde, &cols).ok()
                 })
                 .ok()
             })

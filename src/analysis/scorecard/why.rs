@@ -19,7 +19,7 @@ pub fn why(id: &str) -> &'static str {
         "tau_gamma2" => {
             "finite networks: the odd part of tau is removed only to leading order by the ±gamma average"
         }
-        "k_sigma_half" => {
+        "stiffness_sigma_half" => {
             "K saturates at the largest strains (aligned fibers, linear springs): on tri_z32 the K vs sigma exponent is 0.44-0.47 over 3-10 gamma_c for kappa_tilde <= 0.01 and 0.08-0.11 beyond 10 gamma_c (to gamma = 10); the claim's window gamma >= 3 gamma_c spans both"
         }
         "chi_l_exponent" | "chi_gamma0" => {

@@ -228,13 +228,17 @@ impl At<'_> {
                     format!("`{net}` is not a bench case; allowed: one of {pre}.networks"),
                 ));
             }
-            let ks = self.list(
+            let skipped = self.list(
                 &s.kappa_tilde,
                 &format!("{key}.kappa_tilde"),
-                |k| kappa_tilde.contains(&k),
+                |x| kappa_tilde.contains(&x),
                 &format!("values of {pre}.kappa_tilde"),
             )?;
-            skip.extend(ks.into_iter().map(|k| (net.clone(), k)));
+            skip.extend(
+                skipped
+                    .into_iter()
+                    .map(|kappa_tilde| (net.clone(), kappa_tilde)),
+            );
         }
         Ok(skip)
     }

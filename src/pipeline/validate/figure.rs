@@ -154,9 +154,9 @@ impl At<'_> {
             ));
         }
         let mut kappa_tilde = Vec::new();
-        for k in l.get_ref() {
+        for entry in l.get_ref() {
             kappa_tilde.push(self.kappa_tilde(
-                k,
+                entry,
                 &format!("{key}.linear"),
                 KappaTilde::Positive,
             )?);

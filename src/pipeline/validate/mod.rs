@@ -281,10 +281,10 @@ impl At<'_> {
             ));
         }
         let mut kappa_tilde = Vec::new();
-        for k in v.get_ref() {
-            let x = self.kappa_tilde(k, key, KappaTilde::ZeroAllowed)?;
+        for entry in v.get_ref() {
+            let x = self.kappa_tilde(entry, key, KappaTilde::ZeroAllowed)?;
             if kappa_tilde.contains(&x) {
-                return Err(self.err(k.span(), key.into(), format!("{x} is listed twice")));
+                return Err(self.err(entry.span(), key.into(), format!("{x} is listed twice")));
             }
             kappa_tilde.push(x);
         }

@@ -21,10 +21,13 @@ const GAMMA: &str = "γ";
 /// below γ_c): not drawn on the log axis.
 const K_ROUNDING: f64 = 1e-10;
 
-/// The points of (x, k) with k above the rounding floor of the curve.
-fn above_rounding(x: Vec<f64>, k: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
-    let floor = K_ROUNDING * k.iter().copied().fold(0.0, f64::max);
-    x.into_iter().zip(k).filter(|&(_, k)| k > floor).unzip()
+/// The points of (x, K) with K above the rounding floor of the curve.
+fn above_rounding(x: Vec<f64>, stiffness: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
+    let floor = K_ROUNDING * stiffness.iter().copied().fold(0.0, f64::max);
+    x.into_iter()
+        .zip(stiffness)
+        .filter(|&(_, stiffness)| stiffness > floor)
+        .unzip()
 }
 
 /// K vs γ per κ̃ of a set, K divided by `norm`; `open` marks the second set of a comparison.
@@ -32,7 +35,7 @@ fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> R
     let mut s = per_kappa(&curves(t, set, "fixed")?, true, |r| {
         let (x, y) = r.xy(col::GAMMA, col::STIFFNESS)?;
         let (x, y) = above_rounding(x, y);
-        Ok((x, y.into_iter().map(|k| k / norm).collect()))
+        Ok((x, y.into_iter().map(|stiffness| stiffness / norm).collect()))
     })?;
     for series in &mut s {
         if open {
@@ -49,13 +52,16 @@ fn stiffening(t: &TableSet, set: &str, norm: f64, open: bool, labels: bool) -> R
 /// as in the paper: large rings around the curve's point, unlike any κ̃ marker.
 fn onsets(t: &TableSet, set: &str, norm: f64, label: &str) -> Result<Series> {
     let o = observables(t, set, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
-    let (x, k0) = o.xy(col::GAMMA_0, col::STIFFNESS_0)?;
+    let (x, stiffness_0) = o.xy(col::GAMMA_0, col::STIFFNESS_0)?;
     Ok(Series {
         size: 1.8,
         ..Series::scatter(
             label,
             x,
-            k0.into_iter().map(|k| k / norm).collect(),
+            stiffness_0
+                .into_iter()
+                .map(|stiffness| stiffness / norm)
+                .collect(),
             style::GREEN,
             Marker::Ring,
             false,

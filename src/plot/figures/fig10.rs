@@ -11,36 +11,47 @@ use crate::plot::kit::families::{curves, kappa_label, l_color, observables};
 use crate::plot::kit::style::{self, Dash, Marker};
 use crate::plot::kit::tables::TableSet;
 
-fn k_over_g(t: &TableSet, set: &str, mode: &str, kt: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+fn stiffness_over_g(
+    t: &TableSet,
+    set: &str,
+    mode: &str,
+    kappa_tilde: f64,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let g = observables(t, set, mode)?
-        .near(col::KAPPA_TILDE, kt)?
+        .near(col::KAPPA_TILDE, kappa_tilde)?
         .nonempty()?
         .scalar(col::G)?;
-    let (x, k) = curves(t, set, mode)?
-        .near(col::KAPPA_TILDE, kt)?
+    let (x, stiffness) = curves(t, set, mode)?
+        .near(col::KAPPA_TILDE, kappa_tilde)?
         .nonempty()?
         .xy(col::GAMMA, col::STIFFNESS)?;
-    Ok((x, k.into_iter().map(|k| k / g).collect()))
+    Ok((
+        x,
+        stiffness
+            .into_iter()
+            .map(|stiffness| stiffness / g)
+            .collect(),
+    ))
 }
 
 pub fn fig10(t: &TableSet) -> Result<Figure> {
-    let ks = observables(t, sets::TRI_Z38, "prestrain")?.distinct(col::KAPPA_TILDE)?;
-    let kt = ks
+    let all_kappa_tilde = observables(t, sets::TRI_Z38, "prestrain")?.distinct(col::KAPPA_TILDE)?;
+    let kappa_tilde = all_kappa_tilde
         .iter()
         .copied()
         .min_by(|a, b| (a.log10() + 4.0).abs().total_cmp(&(b.log10() + 4.0).abs()))
         .unwrap_or(1e-4);
     let mut main = Panel::new("γ", "K/G", true, false);
-    let (x, y) = k_over_g(t, sets::TRI_Z38, "fixed", kt)?;
+    let (x, y) = stiffness_over_g(t, sets::TRI_Z38, "fixed", kappa_tilde)?;
     main.series.push(Series::points(
-        format!("z = 3.8, {}", kappa_label(kt)),
+        format!("z = 3.8, {}", kappa_label(kappa_tilde)),
         x,
         y,
         l_color(9.0),
         Marker::Diamond,
         Dash::Solid,
     ));
-    let (x, y) = k_over_g(t, sets::TRI_Z38, "prestrain", kt)?;
+    let (x, y) = stiffness_over_g(t, sets::TRI_Z38, "prestrain", kappa_tilde)?;
     main.series.push(
         Series::points(
             "with undulations (ε < 0)",
@@ -52,7 +63,7 @@ pub fn fig10(t: &TableSet) -> Result<Figure> {
         )
         .open(),
     );
-    let (x, y) = k_over_g(t, sets::TRI_Z32, "fixed", kt)?;
+    let (x, y) = stiffness_over_g(t, sets::TRI_Z32, "fixed", kappa_tilde)?;
     main.series.push(Series::points(
         "z = 3.2",
         x,

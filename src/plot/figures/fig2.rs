@@ -20,7 +20,7 @@ fn collapse(t: &TableSet, x_label: &str, x_of: impl Fn(f64, f64) -> f64) -> Resu
     let mut p = Panel::new(x_label, "G/G_{aff}", true, true);
     for set in lin.distinct_str(col::SET)? {
         let r = lin.eq(col::SET, &set)?;
-        let (l, kt, g, ga, real) = (
+        let (l, kappa_tilde, g, ga, real) = (
             r.f64(col::L_OVER_LC)?,
             r.f64(col::KAPPA_TILDE)?,
             r.f64(col::G)?,
@@ -34,7 +34,7 @@ fn collapse(t: &TableSet, x_label: &str, x_of: impl Fn(f64, f64) -> f64) -> Resu
             .collect();
         let mut pts: Vec<(f64, f64)> = (0..l.len())
             .filter(|&i| !floppy.contains(&real[i]))
-            .map(|i| (x_of(l[i], kt[i]), g[i] / ga[i]))
+            .map(|i| (x_of(l[i], kappa_tilde[i]), g[i] / ga[i]))
             .collect();
         if pts.is_empty() {
             continue;
@@ -89,7 +89,9 @@ fn slope_guide(p: &mut Panel, zeta: f64) {
 
 pub fn fig2a(t: &TableSet) -> Result<Figure> {
     let zeta = fit_value(t, "zeta", "triangular")?;
-    let mut main = collapse(t, "L/λ_{NA}", |l, kt| l * kt.powf(zeta / 2.0))?;
+    let mut main = collapse(t, "L/λ_{NA}", |l, kappa_tilde| {
+        l * kappa_tilde.powf(zeta / 2.0)
+    })?;
     slope_guide(&mut main, zeta);
     Ok(Figure {
         main,
@@ -100,12 +102,14 @@ pub fn fig2a(t: &TableSet) -> Result<Figure> {
 pub fn fig2b(t: &TableSet) -> Result<Figure> {
     let zeta = fit_value(t, "zeta_lr", "triangular")?;
     let l_r = fit_value(t, "l_r", "triangular")?;
-    let mut main = collapse(t, "(L − L_{r})/λ_{NA}", |l, kt| {
-        (l - l_r) * kt.powf(zeta / 2.0)
+    let mut main = collapse(t, "(L − L_{r})/λ_{NA}", |l, kappa_tilde| {
+        (l - l_r) * kappa_tilde.powf(zeta / 2.0)
     })?;
     slope_guide(&mut main, zeta);
-    let inset =
-        collapse(t, "~{κ}(L − L_{r})^{2}", |l, kt| kt * (l - l_r).powi(2))?.without_legend();
+    let inset = collapse(t, "~{κ}(L − L_{r})^{2}", |l, kappa_tilde| {
+        kappa_tilde * (l - l_r).powi(2)
+    })?
+    .without_legend();
     Ok(Figure {
         main,
         insets: vec![inset],

@@ -62,17 +62,17 @@ pub fn fig3a(t: &TableSet) -> Result<Figure> {
 /// σ and −τ of the Mikado network at its largest κ̃ > 0, beside the lattice's.
 fn add_mikado(main: &mut Panel, t: &TableSet) -> Result<()> {
     let mk = curves(t, sets::MIKADO, "fixed")?;
-    let kt = mk
+    let kappa_tilde = mk
         .distinct(col::KAPPA_TILDE)?
         .into_iter()
-        .filter(|k| *k > 0.0)
+        .filter(|kappa_tilde| *kappa_tilde > 0.0)
         .next_back();
-    if let Some(kt) = kt {
-        let r = mk.near(col::KAPPA_TILDE, kt)?;
+    if let Some(kappa_tilde) = kappa_tilde {
+        let r = mk.near(col::KAPPA_TILDE, kappa_tilde)?;
         let (x, s) = r.xy(col::GAMMA, col::SIGMA)?;
         let (_, tau) = r.xy(col::GAMMA, col::TAU)?;
         main.series.push(Series::points(
-            format!("Mikado, {}", kappa_label(kt)),
+            format!("Mikado, {}", kappa_label(kappa_tilde)),
             x.clone(),
             s,
             style::RED,
@@ -94,13 +94,13 @@ fn add_mikado(main: &mut Panel, t: &TableSet) -> Result<()> {
 /// The inset of fig. 3a: σ₀ and −τ₀ against κ̃.
 fn onset_inset(o: &Table) -> Result<Panel> {
     let mut inset = Panel::new("~{κ}", "σ_{0},  −τ_{0}", true, true);
-    let (kt, s0) = o.xy(col::KAPPA_TILDE, col::SIGMA_0)?;
+    let (kappa_tilde, s0) = o.xy(col::KAPPA_TILDE, col::SIGMA_0)?;
     let (_, t0) = o.xy(col::KAPPA_TILDE, col::TAU_0)?;
     // σ₀ = −τ₀ at the crossing rule's onset: small filled circles inside the open squares
     inset.series.push(
         Series::points(
             "−τ_{0}",
-            kt.clone(),
+            kappa_tilde.clone(),
             neg(t0),
             style::BLACK,
             Marker::Square,
@@ -109,7 +109,15 @@ fn onset_inset(o: &Table) -> Result<Panel> {
         .open(),
     );
     inset.series.push(
-        Series::points("σ_{0}", kt, s0, style::BLACK, Marker::Circle, Dash::Solid).sized(0.6),
+        Series::points(
+            "σ_{0}",
+            kappa_tilde,
+            s0,
+            style::BLACK,
+            Marker::Circle,
+            Dash::Solid,
+        )
+        .sized(0.6),
     );
     Ok(inset)
 }
@@ -121,11 +129,11 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
         .extend(per_kappa(&c, false, |r| r.xy(col::SIGMA, col::STIFFNESS))?);
     // A κ = 0 network has no onset (its σ₀, K₀ are rounding noise).
     let o = observables(t, sets::TRI_Z32, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
-    let (s0, k0) = o.xy(col::SIGMA_0, col::STIFFNESS_0)?;
+    let (s0, stiffness_0) = o.xy(col::SIGMA_0, col::STIFFNESS_0)?;
     main.series.push(Series::scatter(
         "(σ_{0}, K_{0})",
         s0,
-        k0,
+        stiffness_0,
         style::GREEN,
         Marker::Diamond,
         true,
@@ -140,20 +148,20 @@ pub fn fig3b(t: &TableSet) -> Result<Figure> {
 /// σ^α from the onset of the most floppy network with a measured α, σ^{1/2} through the end
 /// of the stiffest curve.
 fn add_power_guides(main: &mut Panel, o: &Table) -> Result<()> {
-    let (kt, alpha, s0, k0) = (
+    let (kappa_tilde, alpha, s0, stiffness_0) = (
         o.f64(col::KAPPA_TILDE)?,
         o.f64(col::ALPHA)?,
         o.f64(col::SIGMA_0)?,
         o.f64(col::STIFFNESS_0)?,
     );
-    if let Some(i) = (0..kt.len())
+    if let Some(i) = (0..kappa_tilde.len())
         .filter(|&i| alpha[i].is_finite())
-        .min_by(|&a, &b| kt[a].total_cmp(&kt[b]))
+        .min_by(|&a, &b| kappa_tilde[a].total_cmp(&kappa_tilde[b]))
     {
         if s0[i] > 0.0 {
             main.guides.push(power_guide(
                 &format!("σ^{{α}}, α = {:.2}", alpha[i]),
-                k0[i] / s0[i].powf(alpha[i]),
+                stiffness_0[i] / s0[i].powf(alpha[i]),
                 alpha[i],
                 s0[i],
                 30.0 * s0[i],
@@ -164,13 +172,13 @@ fn add_power_guides(main: &mut Panel, o: &Table) -> Result<()> {
     }
     // drawn at 0.4× the curve's end, so that it runs beside the data, not under it
     if let Some(last) = main.series.iter().filter(|s| !s.x.is_empty()).nth_back(1) {
-        let (sx, ky) = (*last.x.last().unwrap(), *last.y.last().unwrap());
+        let (sigma_end, stiffness_end) = (*last.x.last().unwrap(), *last.y.last().unwrap());
         main.guides.push(power_guide(
             "σ^{1/2}",
-            0.4 * ky / sx.sqrt(),
+            0.4 * stiffness_end / sigma_end.sqrt(),
             0.5,
-            sx / 100.0,
-            sx,
+            sigma_end / 100.0,
+            sigma_end,
             Dash::Dashed,
             style::BLUE,
         ));
@@ -181,25 +189,25 @@ fn add_power_guides(main: &mut Panel, o: &Table) -> Result<()> {
 /// The insets of fig. 3b: K₀ against σ₀, and α against κ̃.
 fn insets_3b(o: &Table) -> Result<Vec<Panel>> {
     let mut top = Panel::new("σ_{0}", "K_{0}", true, true).without_legend();
-    let (s0, k0) = o.xy(col::SIGMA_0, col::STIFFNESS_0)?;
+    let (s0, stiffness_0) = o.xy(col::SIGMA_0, col::STIFFNESS_0)?;
     top.series.push(Series::points(
         "",
         s0,
-        k0,
+        stiffness_0,
         style::GREEN,
         Marker::Diamond,
         Dash::Solid,
     ));
     let mut bottom = Panel::new("~{κ}", "α", true, false).without_legend();
-    let (kt, alpha) = o.xy(col::KAPPA_TILDE, col::ALPHA)?;
-    for (k, a) in kt.iter().zip(&alpha) {
+    let (kappa_tilde, alpha) = o.xy(col::KAPPA_TILDE, col::ALPHA)?;
+    for (x, a) in kappa_tilde.iter().zip(&alpha) {
         bottom.series.push(
             Series::scatter(
                 "",
-                vec![*k],
+                vec![*x],
                 vec![*a],
-                kappa_color(*k),
-                kappa_marker(*k),
+                kappa_color(*x),
+                kappa_marker(*x),
                 true,
             )
             .sized(0.7),

@@ -22,12 +22,14 @@ pub fn fig5a(t: &TableSet) -> Result<Figure> {
     })?);
     // Regimes from the most floppy network: I below γ₀, II between γ₀ and γ_c, III above.
     let o = observables(t, sets::TRI_Z32, "fixed")?;
-    let (kt, g0, gc) = (
+    let (kappa_tilde, g0, gc) = (
         o.f64(col::KAPPA_TILDE)?,
         o.f64(col::GAMMA_0)?,
         o.f64(col::GAMMA_C)?,
     );
-    if let Some(i) = (0..kt.len()).min_by(|&a, &b| kt[a].total_cmp(&kt[b])) {
+    if let Some(i) =
+        (0..kappa_tilde.len()).min_by(|&a, &b| kappa_tilde[a].total_cmp(&kappa_tilde[b]))
+    {
         let (lo, hi) = (
             main.series
                 .iter()
@@ -92,43 +94,51 @@ pub fn fig5c(t: &TableSet) -> Result<Figure> {
     let main = fraction(t, "U_{s}/U", false)?;
     let o = observables(t, sets::TRI_Z32, "fixed")?;
     let mut inset = Panel::new("~{κ}", "U_{b},  U_{s}", true, true);
-    let (kt, ub) = o.xy(col::KAPPA_TILDE, col::U_B_LINEAR)?;
+    let (kappa_tilde, ub) = o.xy(col::KAPPA_TILDE, col::U_B_LINEAR)?;
     let (_, us) = o.xy(col::KAPPA_TILDE, col::U_S_LINEAR)?;
-    let (k0, k1) = (
-        kt.first().copied().unwrap_or(1e-5),
-        kt.last().copied().unwrap_or(1e-2),
+    let (x0, x1) = (
+        kappa_tilde.first().copied().unwrap_or(1e-5),
+        kappa_tilde.last().copied().unwrap_or(1e-2),
     );
     if let (Some(&b), Some(&s)) = (ub.first(), us.first()) {
         inset.guides.push(power_guide(
             "",
-            b / k0,
+            b / x0,
             1.0,
-            k0,
-            k1,
+            x0,
+            x1,
             Dash::Dashed,
             style::GREY,
         ));
         inset.guides.push(power_guide(
             "",
-            s / (k0 * k0),
+            s / (x0 * x0),
             2.0,
-            k0,
-            k1,
+            x0,
+            x1,
             Dash::Dotted,
             style::GREY,
         ));
     }
     inset.series.push(Series::points(
         "U_{b}",
-        kt.clone(),
+        kappa_tilde.clone(),
         ub,
         style::BLACK,
         Marker::Circle,
         Dash::Solid,
     ));
-    inset
-        .series
-        .push(Series::points("U_{s}", kt, us, style::RED, Marker::Square, Dash::Solid).open());
+    inset.series.push(
+        Series::points(
+            "U_{s}",
+            kappa_tilde,
+            us,
+            style::RED,
+            Marker::Square,
+            Dash::Solid,
+        )
+        .open(),
+    );
     Ok(Figure {
         main,
         insets: vec![inset],

@@ -49,8 +49,8 @@ pub fn fig6a(t: &TableSet) -> Result<Figure> {
     // the floppy limit is the smallest κ̃ > 0 (a κ = 0 network has no onset)
     for set in sets::LATTICES {
         let o = observables(t, set, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
-        let (kt, g0) = o.xy(col::KAPPA_TILDE, col::GAMMA_0)?;
-        if !kt.is_empty() {
+        let (kappa_tilde, g0) = o.xy(col::KAPPA_TILDE, col::GAMMA_0)?;
+        if !kappa_tilde.is_empty() {
             x.push(o.scalar(col::L_OVER_LC)?);
             y.push(g0[0]);
         }
@@ -97,24 +97,24 @@ pub fn fig6b(t: &TableSet) -> Result<Figure> {
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
         let o = observables(t, set, "fixed")?;
-        let (kt, g0) = o
+        let (kappa_tilde, g0) = o
             .above(col::KAPPA_TILDE, 0.0)?
             .xy(col::KAPPA_TILDE, col::GAMMA_0)?;
         let (gg, b) = onset_law(t, set)?;
         // the fit of the lattices (3D and Mikado are for comparison), sampled densely (a
         // straight line would cut the knee on log axes) up to γ₀ = 1, where rigid fibers saturate
-        let extent = crate::plot::kit::families::extent(kt.iter().copied());
-        if let (true, Some((k0, k1))) = (arch_of(&o)? == ONSET_ARCH, extent) {
-            let (ks, fit): (Vec<f64>, Vec<f64>) = log_space(k0, k1, 40)
+        let extent = crate::plot::kit::families::extent(kappa_tilde.iter().copied());
+        if let (true, Some((x0, x1))) = (arch_of(&o)? == ONSET_ARCH, extent) {
+            let (x, fit): (Vec<f64>, Vec<f64>) = log_space(x0, x1, 40)
                 .into_iter()
-                .map(|k| (k, gg + b * k))
+                .map(|x| (x, gg + b * x))
                 .filter(|&(_, g)| g <= 1.0)
                 .unzip();
             main.guides
-                .push(Series::line("", ks, fit, color, Dash::Dashed));
+                .push(Series::line("", x, fit, color, Dash::Dashed));
         }
         main.series
-            .push(Series::scatter(name, kt, g0, color, marker, false));
+            .push(Series::scatter(name, kappa_tilde, g0, color, marker, false));
     }
     main.guides.push(Series::line(
         "γ_{g} + B~{κ}",
@@ -136,11 +136,14 @@ pub fn fig6c(t: &TableSet) -> Result<Figure> {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for set in ALL {
         let (name, _, marker, color) = describe(t, set)?;
-        let (kt, g0) = observables(t, set, "fixed")?
+        let (kappa_tilde, g0) = observables(t, set, "fixed")?
             .above(col::KAPPA_TILDE, 0.0)?
             .xy(col::KAPPA_TILDE, col::GAMMA_0)?;
         let (gg, b) = onset_law(t, set)?;
-        let x: Vec<f64> = kt.iter().map(|k| b * k / gg).collect();
+        let x: Vec<f64> = kappa_tilde
+            .iter()
+            .map(|kappa_tilde| b * kappa_tilde / gg)
+            .collect();
         let y: Vec<f64> = g0.iter().map(|g| g / gg).collect();
         x.iter().for_each(|&v| {
             lo = lo.min(v);

@@ -18,7 +18,7 @@ use crate::plot::kit::tables::TableSet;
 /// χ over W of `set` at every κ̃ > 0: (κ̃, L/l_c, χ, γ₀ by K = 2G), χ NaN where W is unresolved.
 pub fn window_chis(t: &TableSet, set: &str) -> Result<Vec<(f64, f64, f64, f64)>> {
     let o = observables(t, set, "fixed")?.above(col::KAPPA_TILDE, 0.0)?;
-    let [kt, l, chi, g0, n] = [
+    let [kappa_tilde, l, chi, g0, n] = [
         col::KAPPA_TILDE,
         col::L_OVER_LC,
         col::CHI,
@@ -26,11 +26,16 @@ pub fn window_chis(t: &TableSet, set: &str) -> Result<Vec<(f64, f64, f64, f64)>>
         col::WINDOW_POINTS,
     ]
     .map(|c| o.f64(c));
-    let (kt, l, chi, g0, n) = (kt?, l?, chi?, g0?, n?);
-    Ok((0..kt.len())
+    let (kappa_tilde, l, chi, g0, n) = (kappa_tilde?, l?, chi?, g0?, n?);
+    Ok((0..kappa_tilde.len())
         .map(|i| {
             let resolved = n[i] >= MIN_WINDOW_POINTS as f64;
-            (kt[i], l[i], if resolved { chi[i] } else { f64::NAN }, g0[i])
+            (
+                kappa_tilde[i],
+                l[i],
+                if resolved { chi[i] } else { f64::NAN },
+                g0[i],
+            )
         })
         .collect())
 }
@@ -45,8 +50,8 @@ pub fn fig8(t: &TableSet) -> Result<Figure> {
     let mut kappas: Vec<f64> = rows.iter().map(|r| r.0).collect();
     kappas.sort_by(f64::total_cmp);
     kappas.dedup();
-    for kt in kappas {
-        let mut r: Vec<_> = rows.iter().filter(|r| r.0 == kt).collect();
+    for kappa_tilde in kappas {
+        let mut r: Vec<_> = rows.iter().filter(|r| r.0 == kappa_tilde).collect();
         if !r.iter().any(|r| r.2.is_finite()) {
             continue; // no χ at this κ̃ (γ₀ ≥ γ_c): neither a legend entry nor a 1/γ₀ line
         }
@@ -56,16 +61,16 @@ pub fn fig8(t: &TableSet) -> Result<Figure> {
             "",
             l.clone(),
             r.iter().map(|r| 1.0 / r.3).collect(),
-            kappa_color(kt),
+            kappa_color(kappa_tilde),
             style::Dash::Dotted,
         ));
         main.series.push(Series::points(
-            kappa_label(kt),
+            kappa_label(kappa_tilde),
             l,
             r.iter().map(|r| r.2).collect(),
-            kappa_color(kt),
-            kappa_marker(kt),
-            kappa_dash(kt),
+            kappa_color(kappa_tilde),
+            kappa_marker(kappa_tilde),
+            kappa_dash(kappa_tilde),
         ));
     }
     if let Some((l0, l1)) = crate::plot::kit::families::extent(rows.iter().map(|r| r.1)) {

@@ -18,12 +18,12 @@ use crate::plot::kit::tables::TableSet;
 fn common_kappa(t: &TableSet, sets_: &[&str]) -> Result<f64> {
     let mut common = curves(t, sets_[0], "fixed")?.distinct(col::KAPPA_TILDE)?;
     for s in &sets_[1..] {
-        let k = curves(t, s, "fixed")?.distinct(col::KAPPA_TILDE)?;
-        common.retain(|c| k.iter().any(|x| (x - c).abs() <= 1e-9 * c.abs()));
+        let kappa_tilde = curves(t, s, "fixed")?.distinct(col::KAPPA_TILDE)?;
+        common.retain(|c| kappa_tilde.iter().any(|x| (x - c).abs() <= 1e-9 * c.abs()));
     }
     common
         .into_iter()
-        .filter(|k| *k > 0.0)
+        .filter(|kappa_tilde| *kappa_tilde > 0.0)
         .min_by(f64::total_cmp)
         .ok_or_else(|| {
             anyhow::anyhow!(
@@ -35,11 +35,11 @@ fn common_kappa(t: &TableSet, sets_: &[&str]) -> Result<f64> {
 
 pub fn fig9a(t: &TableSet) -> Result<Figure> {
     let compared = [sets::TRI_Z32, sets::TRI_Z38, sets::MIKADO];
-    let kt = common_kappa(t, &compared)?;
+    let kappa_tilde = common_kappa(t, &compared)?;
     let mut main = Panel::new("σ", "K,  G + χ|τ|", true, true);
     for set in compared {
         let o = observables(t, set, "fixed")?
-            .near(col::KAPPA_TILDE, kt)?
+            .near(col::KAPPA_TILDE, kappa_tilde)?
             .nonempty()?;
         let (g, l, gamma_c) = (
             o.scalar(col::G)?,
@@ -48,8 +48,8 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
         );
         let gamma_0 = o.scalar(col::GAMMA_0_K2G)?;
         let arch = o.str(col::ARCH)?.first().cloned().unwrap_or_default();
-        let c = curves(t, set, "fixed")?.near(col::KAPPA_TILDE, kt)?;
-        let (s, k) = c.xy(col::SIGMA, col::STIFFNESS)?;
+        let c = curves(t, set, "fixed")?.near(col::KAPPA_TILDE, kappa_tilde)?;
+        let (s, stiffness) = c.xy(col::SIGMA, col::STIFFNESS)?;
         let (_, tau) = c.xy(col::SIGMA, col::TAU)?;
         let (_, gamma) = c.xy(col::SIGMA, col::GAMMA)?;
         // Eq. 17 with Eq. 18's χ = (L/l_c)² inside W (none where γ₀ or γ_c is unmeasured).
@@ -76,8 +76,14 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
             format!("L/l_{{c}} = {l:.1}")
         };
         let marker = set_marker(&arch, l);
-        main.series
-            .push(Series::scatter(name, s.clone(), k, color, marker, true));
+        main.series.push(Series::scatter(
+            name,
+            s.clone(),
+            stiffness,
+            color,
+            marker,
+            true,
+        ));
         main.series.push(Series::scatter(
             "",
             s,
@@ -92,7 +98,7 @@ pub fn fig9a(t: &TableSet) -> Result<Figure> {
         ));
     }
     main.guides.push(legend_entry(
-        &format!("K (filled), {}", kappa_label(kt)),
+        &format!("K (filled), {}", kappa_label(kappa_tilde)),
         Marker::Circle,
         true,
     ));

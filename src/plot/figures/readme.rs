@@ -167,7 +167,7 @@ pub const CLAIMS_OF: &[(&str, &[&str])] = &[
             "onset_stress_ratio_v1",
         ],
     ),
-    ("fig3b", &["k_sigma_half"]),
+    ("fig3b", &["stiffness_sigma_half"]),
     ("fig5a", &["excess_peak_gamma_c"]),
     ("fig5c", &["u_b_kappa", "u_s_kappa"]),
     (

@@ -46,9 +46,9 @@ fn mean_g(t: &TableSet, set: &str) -> Result<Vec<(f64, f64)>> {
         .eq(col::SET, set)?
         .eq(col::STATUS, "converged")?;
     let mut out = Vec::new();
-    for kt in l.distinct(col::KAPPA_TILDE)? {
-        let g = l.near(col::KAPPA_TILDE, kt)?.f64(col::G)?;
-        out.push((kt, g.iter().sum::<f64>() / g.len() as f64));
+    for kappa_tilde in l.distinct(col::KAPPA_TILDE)? {
+        let g = l.near(col::KAPPA_TILDE, kappa_tilde)?.f64(col::G)?;
+        out.push((kappa_tilde, g.iter().sum::<f64>() / g.len() as f64));
     }
     Ok(out)
 }
@@ -94,14 +94,14 @@ fn g_panel(t: &TableSet) -> Result<Panel> {
         let (a, b) = (mean_g(t, family)?, mean_g(t, step)?);
         let pairs: Vec<(f64, f64)> = a
             .iter()
-            .filter_map(|(k, ga)| {
+            .filter_map(|(kappa_tilde, ga)| {
                 b.iter()
-                    .find(|(kb, _)| kb == k)
-                    .map(|(_, gb)| (*k, gb / ga))
+                    .find(|(kappa_tilde_b, _)| kappa_tilde_b == kappa_tilde)
+                    .map(|(_, gb)| (*kappa_tilde, gb / ga))
             })
             .collect();
-        for (k, _) in &pairs {
-            span = (span.0.min(*k), span.1.max(*k));
+        for (kappa_tilde, _) in &pairs {
+            span = (span.0.min(*kappa_tilde), span.1.max(*kappa_tilde));
         }
         let (_, arch, l) = size_of(t, family)?;
         let (x, y) = pairs.into_iter().unzip();

@@ -14,6 +14,7 @@
 
 use anyhow::{Result, bail};
 
+use crate::io::schema::col;
 use crate::plot::kit::chart::{Figure, Panel, Series, Stacked};
 use crate::plot::kit::families::{kappa_color, kappa_label, number};
 use crate::plot::kit::style::{self, Dash, Marker};
@@ -21,30 +22,30 @@ use crate::plot::kit::tables::{Table, TableSet};
 
 /// Columns the case figure reads.
 const CASE_COLUMNS: &[&str] = &[
-    "series",
-    "set",
-    "kappa_tilde",
-    "solver",
-    "tol",
-    "per_decade",
-    "refine",
-    "repeat",
-    "is_reference",
-    "is_default",
-    "note",
-    "wall_time_ratio",
-    "err_k_max",
+    col::SERIES,
+    col::SET,
+    col::KAPPA_TILDE,
+    col::SOLVER,
+    col::TOL,
+    col::PER_DECADE,
+    col::REFINE,
+    col::REPEAT,
+    col::IS_REFERENCE,
+    col::IS_DEFAULT,
+    col::NOTE,
+    col::WALL_TIME_RATIO,
+    col::ERR_STIFFNESS_MAX,
 ];
 
 /// Columns the scaling figure reads.
 const SCALING_COLUMNS: &[&str] = &[
-    "series",
-    "set",
-    "n_nodes",
-    "note",
-    "cost_per_step_s",
-    "scaling_exponent",
-    "scaling_exponent_se",
+    col::SERIES,
+    col::SET,
+    col::N_NODES,
+    col::NOTE,
+    col::COST_PER_STEP_S,
+    col::SCALING_EXPONENT,
+    col::SCALING_EXPONENT_SE,
 ];
 
 /// Points not dominated by any other (lower cost and lower error), by increasing cost.
@@ -78,7 +79,8 @@ struct Setting {
     note: String,
     /// wall_time_ratio of each repeat.
     ratios: Vec<f64>,
-    err_k: f64,
+    /// err_stiffness_max (the same in every repeat: sweeps are deterministic).
+    err_stiffness: f64,
 }
 
 impl Setting {
@@ -106,23 +108,29 @@ impl Setting {
 
 /// The case rows of the table, merged over repeats.
 fn settings(table: &Table) -> Result<Vec<Setting>> {
-    let (set, kt) = (table.str("set")?, table.f64("kappa_tilde")?);
+    let (set, kappa_tilde) = (table.str(col::SET)?, table.f64(col::KAPPA_TILDE)?);
     let (solver, tol, pd) = (
-        table.str("solver")?,
-        table.f64("tol")?,
-        table.f64("per_decade")?,
+        table.str(col::SOLVER)?,
+        table.f64(col::TOL)?,
+        table.f64(col::PER_DECADE)?,
     );
     let flag =
         |c: &str| -> Result<Vec<bool>> { Ok(table.f64(c)?.into_iter().map(|v| v > 0.5).collect()) };
-    let (refine, reference, default) =
-        (flag("refine")?, flag("is_reference")?, flag("is_default")?);
-    let note = table.str("note")?;
-    let (ratio, ek) = (table.f64("wall_time_ratio")?, table.f64("err_k_max")?);
+    let (refine, reference, default) = (
+        flag(col::REFINE)?,
+        flag(col::IS_REFERENCE)?,
+        flag(col::IS_DEFAULT)?,
+    );
+    let note = table.str(col::NOTE)?;
+    let (ratio, err) = (
+        table.f64(col::WALL_TIME_RATIO)?,
+        table.f64(col::ERR_STIFFNESS_MAX)?,
+    );
     let mut out: Vec<Setting> = Vec::new();
     for i in 0..table.len() {
         let s = Setting {
             set: set[i].clone(),
-            kappa_tilde: kt[i],
+            kappa_tilde: kappa_tilde[i],
             solver: solver[i].clone(),
             tol: tol[i],
             per_decade: pd[i],
@@ -131,7 +139,7 @@ fn settings(table: &Table) -> Result<Vec<Setting>> {
             default: default[i],
             note: note[i].clone(),
             ratios: vec![ratio[i]],
-            err_k: ek[i],
+            err_stiffness: err[i],
         };
         match out.iter_mut().find(|o| o.same(&s)) {
             Some(o) => {
@@ -170,12 +178,12 @@ fn error_panel(plotted: &[&Setting], solvers: &[String], y_label: &str) -> Panel
     // above every finite one, so that it stays in sight.
     let finite_max = plotted
         .iter()
-        .map(|s| s.err_k)
+        .map(|s| s.err_stiffness)
         .filter(|v| v.is_finite() && *v > 0.0)
         .fold(f64::MIN_POSITIVE, f64::max);
     let top = 5.0 * finite_max;
-    for (ki, &kt) in kappas.iter().enumerate() {
-        add_kappa(&mut p, plotted, solvers, kt, ki == 0, top);
+    for (ki, &kappa_tilde) in kappas.iter().enumerate() {
+        add_kappa(&mut p, plotted, solvers, kappa_tilde, ki == 0, top);
     }
     add_cost_guides(&mut p, plotted, top);
     add_legend(&mut p, plotted, solvers, &kappas, top);
@@ -187,27 +195,30 @@ fn shown(v: f64, top: f64) -> f64 {
     if v == f64::INFINITY { top } else { v }
 }
 
-/// The settings at κ̃ = `kt`, one series per solver and refinement, and their Pareto front.
+/// The settings at κ̃ = `kappa_tilde`, one series per solver and refinement, and their Pareto front.
 fn add_kappa(
     p: &mut Panel,
     plotted: &[&Setting],
     solvers: &[String],
-    kt: f64,
+    kappa_tilde: f64,
     first: bool,
     top: f64,
 ) {
-    let colour = kappa_color(kt);
+    let colour = kappa_color(kappa_tilde);
     let mut front = Vec::new();
     for (si, solver) in solvers.iter().enumerate() {
         for refine in [false, true] {
             let pts: Vec<(f64, (f64, f64), f64)> = plotted
                 .iter()
                 .filter(|s| {
-                    s.kappa_tilde == kt && &s.solver == solver && s.refine == refine && !s.reference
+                    s.kappa_tilde == kappa_tilde
+                        && &s.solver == solver
+                        && s.refine == refine
+                        && !s.reference
                 })
                 .filter_map(|s| {
                     s.cost()
-                        .map(|(m, lo, hi)| (m, (lo, hi), shown(s.err_k, top)))
+                        .map(|(m, lo, hi)| (m, (lo, hi), shown(s.err_stiffness, top)))
                 })
                 .collect();
             if pts.is_empty() {
@@ -264,7 +275,7 @@ fn add_cost_guides(p: &mut Panel, plotted: &[&Setting], top: f64) {
     }
     if plotted
         .iter()
-        .any(|s| s.err_k == f64::INFINITY && !s.reference)
+        .any(|s| s.err_stiffness == f64::INFINITY && !s.reference)
     {
         let xs = p.series.iter().flat_map(|s| s.x.iter().copied());
         if let Some((x0, x1)) = crate::plot::kit::families::extent(xs) {
@@ -284,7 +295,7 @@ fn add_legend(p: &mut Panel, plotted: &[&Setting], solvers: &[String], kappas: &
     let defaults: Vec<(f64, f64)> = plotted
         .iter()
         .filter(|s| s.default)
-        .filter_map(|s| s.cost().map(|c| (c.0, shown(s.err_k, top))))
+        .filter_map(|s| s.cost().map(|c| (c.0, shown(s.err_stiffness, top))))
         .collect();
     let (dx, dy) = defaults.into_iter().unzip();
     p.series
@@ -309,12 +320,12 @@ fn add_legend(p: &mut Panel, plotted: &[&Setting], solvers: &[String], kappas: &
             false,
         ));
     }
-    for &kt in kappas {
+    for &kappa_tilde in kappas {
         p.series.push(Series::line(
-            kappa_label(kt),
+            kappa_label(kappa_tilde),
             vec![],
             vec![],
-            kappa_color(kt),
+            kappa_color(kappa_tilde),
             Dash::Solid,
         ));
     }
@@ -393,7 +404,7 @@ pub fn speed_vs_error(t: &TableSet) -> Result<Stacked> {
         .table("speed_vs_error")?
         .nonempty()?
         .require(CASE_COLUMNS)?
-        .eq("series", "case")?
+        .eq(col::SERIES, "case")?
         .nonempty()?;
     let all = settings(&table)?;
     let (skipped, plotted): (Vec<&Setting>, Vec<&Setting>) =
@@ -437,7 +448,7 @@ pub fn speed_scaling(t: &TableSet) -> Result<Stacked> {
         .table("speed_vs_error")?
         .nonempty()?
         .require(SCALING_COLUMNS)?
-        .eq("series", "scaling")?
+        .eq(col::SERIES, "scaling")?
         .nonempty()?;
     let mut p = Panel::new(
         "number of nodes N",
@@ -446,18 +457,18 @@ pub fn speed_scaling(t: &TableSet) -> Result<Stacked> {
         true,
     );
     let mut skipped = 0;
-    for (i, set) in table.distinct_str("set")?.iter().enumerate() {
-        let rows = table.eq("set", set)?;
+    for (i, set) in table.distinct_str(col::SET)?.iter().enumerate() {
+        let rows = table.eq(col::SET, set)?;
         let all = rows.len();
-        let rows = rows.eq("note", "")?;
+        let rows = rows.eq(col::NOTE, "")?;
         skipped += all - rows.len();
         if rows.is_empty() {
             continue;
         }
-        let (n, c) = rows.xy("n_nodes", "cost_per_step_s")?;
+        let (n, c) = rows.xy(col::N_NODES, col::COST_PER_STEP_S)?;
         let (e, se) = (
-            rows.scalar("scaling_exponent")?,
-            rows.scalar("scaling_exponent_se")?,
+            rows.scalar(col::SCALING_EXPONENT)?,
+            rows.scalar(col::SCALING_EXPONENT_SE)?,
         );
         let colour = style::categorical(i + 1);
         p.series.push(Series::scatter(

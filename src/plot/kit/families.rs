@@ -11,29 +11,29 @@ use super::tables::{Table, TableSet};
 
 /// Colour of κ̃ = kappa_tilde: viridis position by log₁₀ κ̃ over [10⁻⁶, 1] (every κ̃ the
 /// profiles sweep or solve gets its own colour); κ̃ = 0 is black.
-pub fn kappa_color(kt: f64) -> RGBColor {
-    if kt <= 0.0 {
+pub fn kappa_color(kappa_tilde: f64) -> RGBColor {
+    if kappa_tilde <= 0.0 {
         style::BLACK
     } else {
-        style::viridis(0.85 * ((kt.log10() + 6.0) / 6.0).clamp(0.0, 1.0))
+        style::viridis(0.85 * ((kappa_tilde.log10() + 6.0) / 6.0).clamp(0.0, 1.0))
     }
 }
 
 /// Marker of κ̃: by decade, so one κ̃ has one marker everywhere.
-pub fn kappa_marker(kt: f64) -> Marker {
-    if kt <= 0.0 {
+pub fn kappa_marker(kappa_tilde: f64) -> Marker {
+    if kappa_tilde <= 0.0 {
         Marker::Plus
     } else {
-        style::marker((-kt.log10()).round().max(0.0) as usize)
+        style::marker((-kappa_tilde.log10()).round().max(0.0) as usize)
     }
 }
 
 /// Line style of κ̃, paired with its marker.
-pub fn kappa_dash(kt: f64) -> Dash {
-    if kt <= 0.0 {
+pub fn kappa_dash(kappa_tilde: f64) -> Dash {
+    if kappa_tilde <= 0.0 {
         Dash::Dashed
     } else {
-        style::dash((-kt.log10()).round().max(0.0) as usize)
+        style::dash((-kappa_tilde.log10()).round().max(0.0) as usize)
     }
 }
 
@@ -79,11 +79,11 @@ pub fn number(v: f64) -> String {
 }
 
 /// Legend text "κ̃ = value".
-pub fn kappa_label(kt: f64) -> String {
-    if kt <= 0.0 {
+pub fn kappa_label(kappa_tilde: f64) -> String {
+    if kappa_tilde <= 0.0 {
         "κ = 0".into()
     } else {
-        format!("~{{κ}} = {}", number(kt))
+        format!("~{{κ}} = {}", number(kappa_tilde))
     }
 }
 
@@ -112,21 +112,21 @@ pub fn per_kappa(
     f: impl Fn(&Table) -> Result<(Vec<f64>, Vec<f64>)>,
 ) -> Result<Vec<Series>> {
     let mut out = Vec::new();
-    for kt in table.distinct(col::KAPPA_TILDE)? {
-        if kt <= 0.0 && !with_zero {
+    for kappa_tilde in table.distinct(col::KAPPA_TILDE)? {
+        if kappa_tilde <= 0.0 && !with_zero {
             continue;
         }
-        let (x, y) = f(&table.near(col::KAPPA_TILDE, kt)?)?;
-        out.push(if kt <= 0.0 {
-            Series::line(kappa_label(kt), x, y, style::BLACK, Dash::Dashed)
+        let (x, y) = f(&table.near(col::KAPPA_TILDE, kappa_tilde)?)?;
+        out.push(if kappa_tilde <= 0.0 {
+            Series::line(kappa_label(kappa_tilde), x, y, style::BLACK, Dash::Dashed)
         } else {
             Series::points(
-                kappa_label(kt),
+                kappa_label(kappa_tilde),
                 x,
                 y,
-                kappa_color(kt),
-                kappa_marker(kt),
-                kappa_dash(kt),
+                kappa_color(kappa_tilde),
+                kappa_marker(kappa_tilde),
+                kappa_dash(kappa_tilde),
             )
         });
     }

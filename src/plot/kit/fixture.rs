@@ -53,14 +53,14 @@ fn g_aff(rho: f64) -> f64 {
 }
 
 /// Linear modulus: G/G_aff = x^{2/ζ}/(1 + x^{2/ζ}), x = ((L − L_r)/l_c) κ̃^{ζ/2}.
-fn g_linear(l: f64, rho: f64, kt: f64) -> f64 {
-    let x = (l - L_R).max(0.3) * kt.powf(ZETA / 2.0);
+fn g_linear(l: f64, rho: f64, kappa_tilde: f64) -> f64 {
+    let x = (l - L_R).max(0.3) * kappa_tilde.powf(ZETA / 2.0);
     let p = x.powf(2.0 / ZETA);
     g_aff(rho) * p / (1.0 + p)
 }
 
-fn gamma_0(l: f64, kt: f64) -> f64 {
-    (1.0 / (l * l) + B * kt).min(0.5)
+fn gamma_0(l: f64, kappa_tilde: f64) -> f64 {
+    (1.0 / (l * l) + B * kappa_tilde).min(0.5)
 }
 
 fn gamma_c(l: f64) -> f64 {
@@ -69,7 +69,7 @@ fn gamma_c(l: f64) -> f64 {
 
 struct Curve {
     gamma: Vec<f64>,
-    k: Vec<f64>,
+    stiffness: Vec<f64>,
     sigma: Vec<f64>,
     tau: Vec<f64>,
     energy: Vec<f64>,
@@ -78,15 +78,19 @@ struct Curve {
 }
 
 /// K(γ) = G (1 + (γ/γ₀)²) + K_s(γ) with the κ̃-independent stretching part K_s; σ = ∫K dγ.
-fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
+fn curve(l: f64, rho: f64, kappa_tilde: f64, mode: &str, dip: bool) -> Curve {
     let gamma: Vec<f64> = (0..41)
         .map(|i| 10f64.powf(-3.0 + 4.0 * i as f64 / 40.0))
         .collect();
-    let (g, g0, gc) = (g_linear(l, rho, kt), gamma_0(l, kt), gamma_c(l));
-    let k: Vec<f64> = gamma
+    let (g, g0, gc) = (
+        g_linear(l, rho, kappa_tilde),
+        gamma_0(l, kappa_tilde),
+        gamma_c(l),
+    );
+    let stiffness: Vec<f64> = gamma
         .iter()
         .map(|&x| {
-            let ks = 0.1 * rho * (x / gc).powi(3) / (1.0 + (x / gc).powi(2));
+            let stiffness_stretch = 0.1 * rho * (x / gc).powi(3) / (1.0 + (x / gc).powi(2));
             let bend = match mode {
                 "free" => g,
                 _ => g * (1.0 + (x / g0).powi(2)),
@@ -96,14 +100,14 @@ fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
             } else {
                 1.0
             };
-            bend * soft + ks
+            bend * soft + stiffness_stretch
         })
         .collect();
-    let mut sigma = vec![k[0] * gamma[0]];
-    let mut energy = vec![0.5 * k[0] * gamma[0] * gamma[0]];
+    let mut sigma = vec![stiffness[0] * gamma[0]];
+    let mut energy = vec![0.5 * stiffness[0] * gamma[0] * gamma[0]];
     for i in 1..gamma.len() {
         let dg = gamma[i] - gamma[i - 1];
-        sigma.push(sigma[i - 1] + 0.5 * (k[i] + k[i - 1]) * dg);
+        sigma.push(sigma[i - 1] + 0.5 * (stiffness[i] + stiffness[i - 1]) * dg);
         energy.push(energy[i - 1] + 0.5 * (sigma[i] + sigma[i - 1]) * dg);
     }
     let tau = gamma
@@ -121,7 +125,7 @@ fn curve(l: f64, rho: f64, kt: f64, mode: &str, dip: bool) -> Curve {
         .collect();
     Curve {
         gamma,
-        k,
+        stiffness,
         sigma,
         tau,
         energy,
@@ -166,12 +170,18 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
             _ => &["fixed"],
         };
         for &mode in modes {
-            for &kt in CURVE_KAPPAS.iter().filter(|&&k| k > 0.0 || mode == "fixed") {
-                let cv = curve(l, rho, kt, mode, set == sets::TRI_Z38 && mode == "fixed");
+            for &kappa_tilde in CURVE_KAPPAS.iter().filter(|&&x| x > 0.0 || mode == "fixed") {
+                let cv = curve(
+                    l,
+                    rho,
+                    kappa_tilde,
+                    mode,
+                    set == sets::TRI_Z38 && mode == "fixed",
+                );
                 for i in 0..cv.gamma.len() {
-                    c.push([set, arch, mode], curve_values(&cv, i, kt));
+                    c.push([set, arch, mode], curve_values(&cv, i, kappa_tilde));
                 }
-                if kt == 0.0 {
+                if kappa_tilde == 0.0 {
                     // κ = 0: γ_c only, the ensemble row and two realizations 5% either side
                     for (r, f) in [(-1.0, 1.0), (0.0, 0.95), (1.0, 1.05)] {
                         let mut vals = [f64::NAN; 20];
@@ -181,7 +191,10 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
                         rule.push("");
                     }
                 } else {
-                    o.push([set, arch, mode], observable_values(kt, z, l, lc, rho));
+                    o.push(
+                        [set, arch, mode],
+                        observable_values(kappa_tilde, z, l, lc, rho),
+                    );
                     rule.push("k_over_g_1.1");
                 }
             }
@@ -191,18 +204,18 @@ fn curves_and_observables() -> (DataFrame, DataFrame) {
 }
 
 /// Row `i` of a curve in the order of `CURVE_VALUE_COLUMNS` (without the excess-length error).
-fn curve_values(cv: &Curve, i: usize, kt: f64) -> [f64; 13] {
+fn curve_values(cv: &Curve, i: usize, kappa_tilde: f64) -> [f64; 13] {
     let u = cv.energy[i];
     [
-        kt,
+        kappa_tilde,
         cv.gamma[i],
         4.0,
         cv.sigma[i],
         0.05 * cv.sigma[i],
         cv.tau[i],
         0.05 * cv.tau[i].abs(),
-        cv.k[i],
-        0.05 * cv.k[i],
+        cv.stiffness[i],
+        0.05 * cv.stiffness[i],
         u * (1.0 - cv.bend[i]),
         u * cv.bend[i],
         cv.bend[i],
@@ -210,13 +223,13 @@ fn curve_values(cv: &Curve, i: usize, kt: f64) -> [f64; 13] {
     ]
 }
 
-/// The ensemble observables row of a family at κ̃ = `kt` > 0, in the order of `OBSERVABLES`.
-fn observable_values(kt: f64, z: f64, l: f64, lc: f64, rho: f64) -> [f64; 20] {
-    let (g, g0) = (g_linear(l, rho, kt), gamma_0(l, kt));
+/// The ensemble observables row of a family at κ̃ = `kappa_tilde` > 0, in the order of `OBSERVABLES`.
+fn observable_values(kappa_tilde: f64, z: f64, l: f64, lc: f64, rho: f64) -> [f64; 20] {
+    let (g, g0) = (g_linear(l, rho, kappa_tilde), gamma_0(l, kappa_tilde));
     let s0 = 4.0 / 3.0 * g * g0;
-    let alpha = 1.0 + 0.6 / (1.0 + kt / 1e-3);
+    let alpha = 1.0 + 0.6 / (1.0 + kappa_tilde / 1e-3);
     [
-        kt,
+        kappa_tilde,
         -1.0,
         z,
         l,
@@ -234,7 +247,7 @@ fn observable_values(kt: f64, z: f64, l: f64, lc: f64, rho: f64) -> [f64; 20] {
         alpha,
         alpha,
         0.5 * g,
-        40.0 * kt * kt * l.powi(4),
+        40.0 * kappa_tilde * kappa_tilde * l.powi(4),
         0.0,
     ]
 }
@@ -314,13 +327,17 @@ fn linear() -> DataFrame {
     let mut v: [Vec<f64>; 9] = Default::default();
     for &(s, a, l, z, rho, lc) in &SETS {
         for i in 0..11 {
-            let kt = 10f64.powf(-6.0 + 0.5 * i as f64);
-            let kappa = if a == "mikado" { kt * lc * lc } else { kt };
+            let kappa_tilde = 10f64.powf(-6.0 + 0.5 * i as f64);
+            let kappa = if a == "mikado" {
+                kappa_tilde * lc * lc
+            } else {
+                kappa_tilde
+            };
             let vals = [
                 0.0,
-                kt,
+                kappa_tilde,
                 kappa,
-                g_linear(l, rho, kt),
+                g_linear(l, rho, kappa_tilde),
                 g_aff(rho),
                 rho,
                 lc,
@@ -393,13 +410,13 @@ fn speed() -> DataFrame {
 
 /// The bench's cases: every solver setting against the reference, two repeats.
 fn speed_cases(c: &mut SpeedColumns, rng: &mut ChaCha8Rng) {
-    for (set, kt, n) in [("tri_z32", 1e-4, 256u64), ("tri_z32", 1e-6, 256)] {
+    for (set, kappa_tilde, n) in [("tri_z32", 1e-4, 256u64), ("tri_z32", 1e-6, 256)] {
         for repeat in 0..2i64 {
             c.row(
                 set,
                 "case",
                 n,
-                kt,
+                kappa_tilde,
                 ("newton", 1e-6, 4, false),
                 repeat,
                 (false, true),
@@ -408,7 +425,7 @@ fn speed_cases(c: &mut SpeedColumns, rng: &mut ChaCha8Rng) {
                 set,
                 "case",
                 n,
-                kt,
+                kappa_tilde,
                 ("newton", 1e-10, 8, true),
                 repeat,
                 (true, false),
@@ -424,7 +441,7 @@ fn speed_cases(c: &mut SpeedColumns, rng: &mut ChaCha8Rng) {
                                 set,
                                 "case",
                                 n,
-                                kt,
+                                kappa_tilde,
                                 (solver, tol, pd, refine),
                                 repeat,
                                 (false, false),
@@ -435,7 +452,7 @@ fn speed_cases(c: &mut SpeedColumns, rng: &mut ChaCha8Rng) {
                             }
                             let err = (0.5 * tol.sqrt() + 0.02 / pd as f64)
                                 * if refine { 0.4 } else { 1.0 }
-                                / (1.0 + kt * 1e4);
+                                / (1.0 + kappa_tilde * 1e4);
                             let ratio = (1.0 + si as f64 * 2.5)
                                 * (pd as f64 / 4.0)
                                 * (1.0 - 0.1 * tol.log10())
@@ -508,7 +525,7 @@ impl SpeedColumns {
         set: &'static str,
         series: &'static str,
         n: u64,
-        kt: f64,
+        kappa_tilde: f64,
         (solver, tol, pd, refine): (&'static str, f64, u64, bool),
         repeat: i64,
         (reference, default): (bool, bool),
@@ -516,7 +533,7 @@ impl SpeedColumns {
         self.series.push(series);
         self.set.push(set);
         self.n_nodes.push(n);
-        self.kappa_tilde.push(kt);
+        self.kappa_tilde.push(kappa_tilde);
         self.solver.push(solver);
         self.tol.push(tol);
         self.per_decade.push(pd);
@@ -563,18 +580,21 @@ impl SpeedColumns {
         let wall: Vec<f64> = self.cost.iter().map(|c| c * 14.0).collect();
         let err = |f: f64| -> Vec<f64> { self.err.iter().map(|e| e * f).collect() };
         df!(
-            "series" => self.series, "set" => self.set, "arch" => arch, "n_nodes" => self.n_nodes,
-            "kappa_tilde" => self.kappa_tilde, "solver" => self.solver, "tol" => self.tol,
-            "per_decade" => self.per_decade, "refine" => self.refine, "repeat" => self.repeat,
-            "is_reference" => self.is_reference, "is_default" => self.is_default, "note" => self.note,
-            "wall_time_ratio" => self.ratio, "wall_time_s" => wall, "iterations" => vec![100u64; n],
-            "grad_evals" => vec![120u64; n], "linear_solves" => vec![30u64; n], "steps" => steps,
-            "n_unconverged" => vec![0u64; n], "cost_per_step_s" => self.cost,
-            "err_sigma_max" => err(1.3), "err_sigma_median" => err(0.4), "err_tau_max" => err(2.0),
-            "err_tau_median" => err(0.6), "err_k_max" => err(1.0), "err_k_median" => err(0.3),
-            "err_g" => err(0.1), "err_gamma_0" => err(0.5), "err_gamma_c" => err(0.5),
-            "err_chi" => err(0.8), "scaling_exponent" => self.exponent,
-            "scaling_exponent_se" => self.exponent_se,
+            col::SERIES => self.series, col::SET => self.set, col::ARCH => arch,
+            col::N_NODES => self.n_nodes, col::KAPPA_TILDE => self.kappa_tilde,
+            col::SOLVER => self.solver, col::TOL => self.tol, col::PER_DECADE => self.per_decade,
+            col::REFINE => self.refine, col::REPEAT => self.repeat,
+            col::IS_REFERENCE => self.is_reference, col::IS_DEFAULT => self.is_default,
+            col::NOTE => self.note, col::WALL_TIME_RATIO => self.ratio, col::WALL_TIME_S => wall,
+            col::ITERATIONS => vec![100u64; n], col::GRAD_EVALS => vec![120u64; n],
+            col::LINEAR_SOLVES => vec![30u64; n], col::STEPS => steps,
+            col::N_UNCONVERGED => vec![0u64; n], col::COST_PER_STEP_S => self.cost,
+            col::ERR_SIGMA_MAX => err(1.3), col::ERR_SIGMA_MEDIAN => err(0.4),
+            col::ERR_TAU_MAX => err(2.0), col::ERR_TAU_MEDIAN => err(0.6),
+            col::ERR_STIFFNESS_MAX => err(1.0), col::ERR_STIFFNESS_MEDIAN => err(0.3),
+            col::ERR_G => err(0.1), col::ERR_GAMMA_0 => err(0.5), col::ERR_GAMMA_C => err(0.5),
+            col::ERR_CHI => err(0.8), col::SCALING_EXPONENT => self.exponent,
+            col::SCALING_EXPONENT_SE => self.exponent_se,
         )
         .expect("speed columns have equal length")
     }
