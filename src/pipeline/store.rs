@@ -43,6 +43,10 @@ pub struct Sidecar {
     /// The source revision of the binary that computed the entry (`-dirty`: with uncommitted
     /// changes); entries before session 12 hold the HEAD of the directory they ran in.
     pub git: Option<String>,
+    /// The CPU features that pick faer's dense kernels (`cpu_features`); absent before
+    /// session 14. Entries from machines that differ here can differ in their last bits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu: Option<String>,
     /// sha256 of every file in the task's file directory, by relative path.
     #[serde(default)]
     pub files: BTreeMap<String, String>,
@@ -63,6 +67,7 @@ pub struct NameRecord {
 pub struct Store {
     results: PathBuf,
     git: Option<String>,
+    cpu: Option<String>,
 }
 
 impl Store {
@@ -71,6 +76,7 @@ impl Store {
         Store {
             results: results.to_path_buf(),
             git: git_revision(),
+            cpu: cpu_features(),
         }
     }
 
@@ -188,6 +194,7 @@ impl Store {
             inputs: node.input_keys.clone(),
             crate_version: env!("CARGO_PKG_VERSION").into(),
             git: self.git.clone(),
+            cpu: self.cpu.clone(),
             files: hashes,
         };
         write_toml(&self.sidecar_path(stage, key), &side)?;
@@ -267,6 +274,26 @@ fn git_revision() -> Option<String> {
         .map(String::from)
 }
 
+/// The x86-64 features by which faer chooses its matrix-multiply micro-kernels (AVX-512, or
+/// AVX2 with FMA, else generic; `faer::linalg::matmul`): the supernodal Cholesky's sums, and so a
+/// sweep's last bits, follow them (README, "Reproducibility across machines").
+fn cpu_features() -> Option<String> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let on = |b: bool| u8::from(b);
+        Some(format!(
+            "x86_64 avx512f={} avx2={} fma={}",
+            on(std::arch::is_x86_feature_detected!("avx512f")),
+            on(std::arch::is_x86_feature_detected!("avx2")),
+            on(std::arch::is_x86_feature_detected!("fma")),
+        ))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        Some(std::env::consts::ARCH.to_string())
+    }
+}
+
 fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     let text = fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     toml::from_str(&text).with_context(|| format!("parsing {}", path.display()))
@@ -324,6 +351,8 @@ mod tests {
             .unwrap();
         assert_eq!(store.check("make", &n.key), Entry::Valid);
         assert_eq!(store.last_run("make/a").unwrap().key, n.key);
+        let side: Sidecar = read_toml(&store.sidecar_path("make", &n.key)).unwrap();
+        assert_eq!(side.cpu, cpu_features(), "the sidecar records the CPU features");
         let extra = store.files_dir("make", &n.key).join("extra.txt");
         fs::write(&extra, "netwark").unwrap();
         assert_eq!(
