@@ -10,8 +10,11 @@ stored is estimated by the mean of the stored sweeps of the same set, protocol a
 that, by the store's entries of an *older* code version (or size) of the same set, protocol and
 κ̃, times the set's ratio of current to older time measured on the task names stored in both
 (the median, κ = 0 and κ̃ > 0 tasks apart; sizes and solvers changed, so this is a scaled
-estimate, printed apart); then by
-the same set and protocol; with none, it is counted as unestimated.
+estimate, printed apart); for a κ̃ > 0 task of a set with no such ratio, by its older entries
+times (N / N_older)^e, N the nodes of its network and e the bench's measured exponent of cost per
+strain step in N for that architecture (results/speed_vs_error.parquet, scaling rows; Mikado
+takes the triangular one; printed apart); then by the same set and protocol; with none, it is
+counted as unestimated.
 """
 import glob
 import re
@@ -45,12 +48,29 @@ def sweep_seconds(key_prefix):
             return None
     return None
 
+def nodes(generate_key):
+    for t in glob.glob(f"results/store/generate/{generate_key}*.parquet"):
+        return pq.read_table(t).column("n_nodes").to_pylist()[0]
+    return None
+
+def bench_exponents():
+    """arch → exponent of cost per step in N from the committed speed report's scaling rows."""
+    try:
+        t = pq.read_table("results/speed_vs_error.parquet").to_pylist()
+    except FileNotFoundError:
+        return {}
+    out = {r["arch"]: r["scaling_exponent"] for r in t if r["series"] == "scaling"}
+    if "triangular" in out:
+        out.setdefault("mikado", out["triangular"])
+    return out
+
 def groups(name):  # sweep/<set>/r<r>/<protocol>/k<κ̃>/<dir>
     p = name.split("/")
     return (p[1], p[3], p[4]), (p[1], p[3])
 
 def older_seconds(current_keys):
-    """Per task name, the time of its newest stored entry whose key the plan no longer has."""
+    """Per task name, the time and network size of its newest stored entry whose key the plan
+    no longer has."""
     out = {}
     for t in sorted(glob.glob("results/store/sweep/*.toml")):
         with open(t, "rb") as f:
@@ -63,8 +83,8 @@ def older_seconds(current_keys):
             continue
         v = meta.get("version", 0)
         if meta["name"] not in out or out[meta["name"]][0] < v:
-            out[meta["name"]] = (v, s)
-    return {n: s for n, (_, s) in out.items()}
+            out[meta["name"]] = (v, s, nodes(meta["inputs"][0][:12]))
+    return {n: (s, size) for n, (_, s, size) in out.items()}
 
 seconds, stored = {}, set()
 for name, stage, key in tasks:
@@ -79,18 +99,23 @@ for name in stored:
         by_group[g].append(seconds[name])
 older = older_seconds({k for _, _, k in tasks})
 old_group = defaultdict(list)
-for name, s in older.items():
-    old_group[groups(name)[0]].append(s)
+for name, (s, size) in older.items():
+    old_group[groups(name)[0]].append((s, size))
+key_of = {name: key for name, _, key in tasks}
+exponent = bench_exponents()
+def arch(name):
+    return "fcc" if name.split("/")[1].startswith("fcc") else (
+        "mikado" if name.split("/")[1].startswith("mikado") else "triangular")
 def scale_group(name):  # κ = 0 tasks scale apart: their cost is the marginally rigid states
     p = name.split("/")
     return p[1], p[4] == "k0"
 
 ratios = defaultdict(list)
 for name in stored:
-    if name in older and older[name] > 0:
-        ratios[scale_group(name)].append(seconds[name] / older[name])
+    if name in older and older[name][0] > 0:
+        ratios[scale_group(name)].append(seconds[name] / older[name][0])
 ratio = {k: sorted(v)[len(v) // 2] for k, v in ratios.items()}
-unestimated, scaled = 0, defaultdict(float)
+unestimated, scaled, by_size = 0, defaultdict(float), defaultdict(float)
 for name, stage, _ in tasks:
     if name in seconds:
         continue
@@ -100,11 +125,16 @@ for name, stage, _ in tasks:
     same, near = (by_group[g] for g in groups(name))
     old = old_group.get(groups(name)[0])
     family = scale_group(name)
+    n_now = nodes(key_of[inputs[name][0]]) if inputs[name] else None
     if same:
         seconds[name] = sum(same) / len(same)
     elif old and family in ratio:
-        seconds[name] = sum(old) / len(old) * ratio[family]
+        seconds[name] = sum(t for t, _ in old) / len(old) * ratio[family]
         scaled[family] += seconds[name]
+    elif old and not family[1] and arch(name) in exponent and n_now and all(n for _, n in old):
+        e = exponent[arch(name)]
+        seconds[name] = sum(t * (n_now / n) ** e for t, n in old) / len(old)
+        by_size[family[0]] += seconds[name]
     elif near:
         seconds[name] = sum(near) / len(near)
     else:
@@ -135,6 +165,9 @@ for family in sorted(scaled):
     which = "κ = 0" if family[1] else "κ̃ > 0"
     print(f"  of which {family[0]} {which}: {scaled[family] / 3600:.2f} CPU-h scaled from older "
           f"entries by {ratio[family]:.2f} (median of {len(ratios[family])} task names)")
+for family in sorted(by_size):
+    print(f"  of which {family} κ̃ > 0: {by_size[family] / 3600:.2f} CPU-h from older entries "
+          f"scaled by (N/N_older)^{exponent[arch('sweep/' + family)]:.2f} (bench exponent)")
 per_set = defaultdict(float)
 for n in sweeps:
     per_set[n.split("/")[1]] += seconds[n]
