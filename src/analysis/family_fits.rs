@@ -435,6 +435,11 @@ mod tests {
         family_of(g, 2)
     }
 
+    /// The fits of a fixed-boundary family whose G(κ̃) is `g`.
+    fn fits_of(g: impl Fn(f64) -> f64) -> Vec<FitRow> {
+        family_fits(family(g), Vec::new(), "fixed", "a/f", &options())
+    }
+
     /// The same with `n` realizations, realization r's G scaled by 1 + r/100.
     fn family_of(g: impl Fn(f64) -> f64, n: i64) -> Vec<ObservableRow> {
         let kappa_tilde: Vec<f64> = (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect();
@@ -468,37 +473,17 @@ mod tests {
 
     #[test]
     fn modulus_branches_of_a_crossover_and_of_a_power_law() {
-        let s = options();
-        let cross = family_fits(
-            family(|kappa_tilde| kappa_tilde / (kappa_tilde + 1e-3)),
-            Vec::new(),
-            "fixed",
-            "a/f",
-            &s,
-        );
+        let cross = fits_of(|kappa_tilde| kappa_tilde / (kappa_tilde + 1e-3));
         assert!((value(&cross, "g_kappa_bend") - 1.0).abs() < 0.02);
         assert!(value(&cross, "g_kappa_stretch").abs() < 0.05);
         // G ∼ κ̃^0.5 everywhere: the bend-branch slope is 0.5, not a pass for G ∼ κ̃.
-        let half = family_fits(
-            family(|kappa_tilde| kappa_tilde.sqrt()),
-            Vec::new(),
-            "fixed",
-            "a/f",
-            &s,
-        );
+        let half = fits_of(|kappa_tilde| kappa_tilde.sqrt());
         assert!((value(&half, "g_kappa_bend") - 0.5).abs() < 1e-9);
     }
 
     #[test]
     fn energy_slopes_use_the_bend_branch_only() {
-        let s = options();
-        let rows = family_fits(
-            family(|kappa_tilde| kappa_tilde / (kappa_tilde + 1e-3)),
-            Vec::new(),
-            "fixed",
-            "a/f",
-            &s,
-        );
+        let rows = fits_of(|kappa_tilde| kappa_tilde / (kappa_tilde + 1e-3));
         // κ̃× = 1e-3: U_b = 3κ̃ and U_s = 50κ̃² hold on κ̃ ≤ 1e-4 only, so any κ̃ beyond the
         // bend branch would pull the slopes below 1 and 2.
         assert!((value(&rows, "u_b_kappa") - 1.0).abs() < 1e-9);

@@ -352,7 +352,11 @@ mod tests {
         assert_eq!(store.check("make", &n.key), Entry::Valid);
         assert_eq!(store.last_run("make/a").unwrap().key, n.key);
         let side: Sidecar = read_toml(&store.sidecar_path("make", &n.key)).unwrap();
-        assert_eq!(side.cpu, cpu_features(), "the sidecar records the CPU features");
+        assert_eq!(
+            side.cpu,
+            cpu_features(),
+            "the sidecar records the CPU features"
+        );
         let extra = store.files_dir("make", &n.key).join("extra.txt");
         fs::write(&extra, "netwark").unwrap();
         assert_eq!(
