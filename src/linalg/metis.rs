@@ -46,6 +46,9 @@ fn supervariable_graph(
     )
 }
 
+/// Serializes the calls into METIS (see `metis_nested_dissection`).
+static METIS_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// The forward and inverse permutation (fwd[new] = old) of METIS's nested dissection.
 pub fn metis_nested_dissection(
     pattern: SymbolicSparseColMatRef<'_, usize>,
@@ -68,6 +71,9 @@ pub fn metis_nested_dissection(
         }
         let mut nv = groups as idx_t;
         let (mut perm, mut iperm) = (vec![0 as idx_t; groups], vec![0 as idx_t; groups]);
+        // One METIS call at a time: its random generator (GKlib `random.c`) is process-global
+        // and reseeded by each call, so concurrent tasks' orderings would depend on timing.
+        let _one_at_a_time = METIS_LOCK.lock().unwrap_or_else(|e| e.into_inner());
         // SAFETY: xadj/adjncy are a valid CSR graph of `nv` vertices without self-loops;
         // perm and iperm hold `nv` entries; null vwgt/options select METIS's defaults.
         let status = unsafe {
@@ -143,5 +149,37 @@ mod tests {
             fwd.chunks_exact(2)
                 .all(|p| p[0] % 2 == 0 && p[1] == p[0] + 1)
         );
+    }
+
+    /// An ordering depends only on the pattern, not on the orderings computed before it.
+    #[test]
+    fn repeated_orderings_are_equal() {
+        let h = blocked_grid(60);
+        let first = metis_nested_dissection(h.symbolic()).0;
+        let differing = (0..8)
+            .filter(|_| metis_nested_dissection(h.symbolic()).0 != first)
+            .count();
+        assert_eq!(differing, 0, "{differing} of 8 repeated orderings differ");
+    }
+
+    /// METIS's random generator is process-global (GKlib `random.c`): orderings computed by
+    /// concurrent tasks (`run -j 2`) must still be the one a task computes alone.
+    #[test]
+    fn concurrent_orderings_equal_the_sequential_one() {
+        let h = blocked_grid(60);
+        let alone = metis_nested_dissection(h.symbolic()).0;
+        let differing: usize = std::thread::scope(|s| {
+            let workers: Vec<_> = (0..4)
+                .map(|_| {
+                    s.spawn(|| {
+                        (0..8)
+                            .filter(|_| metis_nested_dissection(h.symbolic()).0 != alone)
+                            .count()
+                    })
+                })
+                .collect();
+            workers.into_iter().map(|w| w.join().unwrap()).sum()
+        });
+        assert_eq!(differing, 0, "{differing} of 32 concurrent orderings differ");
     }
 }

@@ -44,7 +44,7 @@ pub struct Sidecar {
     /// changes); entries before session 12 hold the HEAD of the directory they ran in.
     pub git: Option<String>,
     /// The CPU features that pick faer's dense kernels (`cpu_features`); absent before
-    /// session 14. Entries from machines that differ here can differ in their last bits.
+    /// session 14. Entries from machines that differ here may differ in their last bits.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cpu: Option<String>,
     /// sha256 of every file in the task's file directory, by relative path.
@@ -276,7 +276,7 @@ fn git_revision() -> Option<String> {
 
 /// The x86-64 features by which faer chooses its matrix-multiply micro-kernels (AVX-512, or
 /// AVX2 with FMA, else generic; `faer::linalg::matmul`): the supernodal Cholesky's sums, and so a
-/// sweep's last bits, follow them (README, "Reproducibility across machines").
+/// sweep's last bits, may follow them (README, "A reproducibility defect found and fixed").
 fn cpu_features() -> Option<String> {
     #[cfg(target_arch = "x86_64")]
     {

@@ -63,7 +63,9 @@ impl Stage for Sweep {
         // 4: K stored as `stiffness` (was `k`).
         // 5: newton-pd goes on as primal Newton where it stagnates (minimize::newton).
         // 6: attempts from a floppy state are probes with an iteration cap (sweep::record).
-        6
+        // 7: METIS calls serialized (linalg::metis): under `-j 2` concurrent orderings raced on
+        //    METIS's global random generator, so a v6 entry's bits could depend on timing.
+        7
     }
 
     fn tidy_table(&self) -> Option<&str> {
