@@ -180,6 +180,9 @@ mod tests {
                 .collect();
             workers.into_iter().map(|w| w.join().unwrap()).sum()
         });
-        assert_eq!(differing, 0, "{differing} of 32 concurrent orderings differ");
+        assert_eq!(
+            differing, 0,
+            "{differing} of 32 concurrent orderings differ"
+        );
     }
 }
