@@ -22,6 +22,7 @@ import subprocess
 import sys
 import tomllib
 from collections import defaultdict
+from functools import lru_cache
 
 import pyarrow.parquet as pq
 
@@ -48,7 +49,8 @@ def sweep_seconds(key_prefix):
             return None
     return None
 
-def nodes(generate_key):
+@lru_cache(maxsize=None)
+def nodes(generate_key):  # one read per network, however many sweeps use it
     for t in glob.glob(f"results/store/generate/{generate_key}*.parquet"):
         return pq.read_table(t).column("n_nodes").to_pylist()[0]
     return None
