@@ -276,9 +276,9 @@ fn unknown_profile_lists_the_defined_ones() {
 }
 
 #[test]
-fn shipped_config_parses_in_both_profiles() {
+fn shipped_config_parses_in_every_profile() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/pipeline.toml");
-    for profile in ["paper", "ci"] {
+    for profile in ["paper", "paper_sizes", "ci", "ci_scatter", "ci_scatter2"] {
         fibernet::pipeline::validate::load(
             std::path::Path::new(path),
             profile,
