@@ -11,21 +11,22 @@ STAGES       := generate linear sweep extract fit claims plot
 
 .PHONY: figures check test bench speed-report ci-gates prove-gate clean deps build $(STAGES)
 
-figures: build                 ## all figures of the paper profile (default)
+figures: build                 ## all figures of the default profile `paper` (complete in the committed store: runs nothing)
 	$(RUN)
 
 check: build                   ## ci profile, then its fitted-exponent checks (non-zero exit on failure)
-	$(FIBERNET) --results ci/results run --profile ci -j $(JOBS) --quiet
+	$(FIBERNET) --results ci/results run --profile ci -j $(JOBS) --quiet --yes
 	$(FIBERNET) --results ci/results check
 
-test: build                    ## unit + integration tests, then the ci checks
+test: build                    ## unit + integration tests, the committed store and publication (verify), then the ci checks
 	$(CARGO) test --release
+	$(FIBERNET) verify --profile paper
 	$(MAKE) check
 
 ci-gates: build               ## the CI gates from three seed sets (docs/claims.md "CI gates"): prints the ranges
-	$(FIBERNET) --results ci/results run --profile ci -j $(JOBS) --quiet
-	$(FIBERNET) --results ci_scatter/results run --profile ci_scatter -j $(JOBS) --quiet
-	$(FIBERNET) --results ci_scatter2/results run --profile ci_scatter2 -j $(JOBS) --quiet
+	$(FIBERNET) --results ci/results run --profile ci -j $(JOBS) --quiet --yes
+	$(FIBERNET) --results ci_scatter/results run --profile ci_scatter -j $(JOBS) --quiet --yes
+	$(FIBERNET) --results ci_scatter2/results run --profile ci_scatter2 -j $(JOBS) --quiet --yes
 	python3 scripts/ci_gates.py ci/results/claims.parquet ci_scatter/results/claims.parquet ci_scatter2/results/claims.parquet
 
 prove-gate: build              ## each deliberate defect (mechanics::defect) must fail the CI gate

@@ -3,7 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
+use std::collections::BTreeSet;
+
+use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 
 use crate::mechanics::defect::Defect;
@@ -12,9 +14,10 @@ use crate::pipeline::executor::{self, RunOptions};
 use crate::pipeline::key::KEY_SALT_VAR;
 use crate::pipeline::slurm_executor::SlurmExecutor;
 use crate::pipeline::stage::Registry;
-use crate::pipeline::status::{State, state_of};
+use crate::pipeline::cost::{Estimate, Timings, wall_seconds};
+use crate::pipeline::status::{Reason, State, state_of};
 use crate::pipeline::store::Store;
-use crate::pipeline::{lock, planner, validate};
+use crate::pipeline::{lock, planner, publish, validate};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -50,6 +53,10 @@ enum Command {
     /// Check the claims scorecard (results/claims.parquet) against its CI tolerances; non-zero
     /// exit, listing each failed claim, when one fails.
     Check,
+    /// Check that the profile has no stale task and that every published file (tidy tables,
+    /// figures, CLAIMS.md, README blocks) is what the code publishes from the store; non-zero
+    /// exit listing every difference.
+    Verify(PlanArgs),
     /// Generate one network from flags and write its nodes/segments/hinges Parquet tables.
     Generate(crate::network::GenerateArgs),
     /// Run one quasi-static shear sweep of a network written by `generate`.
@@ -105,7 +112,13 @@ struct RunArgs {
     /// per wave, settings from `[slurm]` of the config; with --dry-run, print each sbatch command).
     #[arg(long, value_enum, default_value_t = ExecutorKind::Local)]
     executor: ExecutorKind,
+    /// Run a plan estimated above the budget (`BUDGET_CPU_HOURS`) without asking.
+    #[arg(long)]
+    yes: bool,
 }
+
+/// A local run estimated above this many CPU-hours asks for `--yes` (issue 28).
+pub const BUDGET_CPU_HOURS: f64 = 1.0;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 enum ExecutorKind {
@@ -179,6 +192,7 @@ where
             );
             Ok(())
         }
+        Command::Verify(p) => verify(registry, &store, &p),
         Command::Generate(a) => crate::network::run_generate(&a),
         Command::Sweep(a) => crate::sweep::run_sweep_cmd(&a),
         Command::Export(a) => crate::export::run_export(&a),
@@ -198,25 +212,50 @@ fn status(registry: &Registry, store: &Store, p: &PlanArgs) -> Result<()> {
     Ok(())
 }
 
-/// `fibernet gc`: remove the store entries the plan does not use.
+/// `fibernet gc`: remove the store entries that no profile of the configuration uses (profiles
+/// share one store: the default's and the enlarged plan's tasks live side by side).
 fn gc(registry: &Registry, store: &Store, results: &Path, a: &GcArgs) -> Result<()> {
-    let dag = load_dag(registry, &a.plan)?;
+    let (mut keys, mut names) = (BTreeSet::new(), BTreeSet::new());
+    let profiles = profile_names(&a.plan.config)?;
+    for profile in &profiles {
+        let plan = PlanArgs {
+            config: a.plan.config.clone(),
+            profile: profile.clone(),
+        };
+        for n in load_dag(registry, &plan)?.nodes {
+            keys.insert(n.key);
+            names.insert(n.task.name);
+        }
+    }
     let _lock = lock::acquire(results, true)?;
-    let keys = dag.nodes.iter().map(|n| n.key.clone()).collect();
-    let names = dag.nodes.iter().map(|n| n.task.name.clone()).collect();
     let c = crate::pipeline::gc::collect(store, &keys, &names, a.dry_run)?;
     let verb = if a.dry_run { "would remove" } else { "removed" };
     for p in &c.removed {
         println!("{verb} {}", p.display());
     }
     println!(
-        "{verb} {} entries ({:.1} MB) not in the plan of profile `{}`; {} kept",
+        "{verb} {} entries ({:.1} MB) that no profile of {} uses ({}); {} kept",
         c.removed.len(),
         c.bytes as f64 / 1e6,
-        a.plan.profile,
+        a.plan.config.display(),
+        profiles.join(", "),
         c.kept
     );
     Ok(())
+}
+
+/// The profile names `[profile.NAME]` of a configuration file.
+fn profile_names(config: &Path) -> Result<Vec<String>> {
+    let text = std::fs::read_to_string(config)
+        .with_context(|| format!("reading {}", config.display()))?;
+    let table: toml::Table = text
+        .parse()
+        .with_context(|| format!("parsing {}", config.display()))?;
+    Ok(table
+        .get("profile")
+        .and_then(|p| p.as_table())
+        .map(|p| p.keys().cloned().collect())
+        .unwrap_or_default())
 }
 
 /// `fibernet run-task --key K`: exactly one task of the plan, by a unique key prefix.
@@ -280,21 +319,87 @@ fn selection(dag: &Dag, a: &RunArgs) -> Result<Vec<bool>> {
             }
             dag.closure(|n| n.task.name == name)
         }
-        (None, None) => {
-            let mut on_bench = vec![false; dag.nodes.len()];
-            for (i, n) in dag.nodes.iter().enumerate() {
-                on_bench[i] = n.task.stage == "bench" || n.inputs.iter().any(|&j| on_bench[j]);
-            }
-            let skip: std::collections::HashSet<&str> = dag
-                .nodes
-                .iter()
-                .zip(&on_bench)
-                .filter(|(_, b)| **b)
-                .map(|(n, _)| n.task.name.as_str())
-                .collect();
-            dag.closure(|n| !skip.contains(n.task.name.as_str()))
-        }
+        (None, None) => default_selection(dag),
     })
+}
+
+/// What a plain `fibernet run` selects: every task but the speed report and the figures drawn
+/// from it. A published tree is this selection's, complete.
+fn default_selection(dag: &Dag) -> Vec<bool> {
+    let mut on_bench = vec![false; dag.nodes.len()];
+    for (i, n) in dag.nodes.iter().enumerate() {
+        on_bench[i] = n.task.stage == "bench" || n.inputs.iter().any(|&j| on_bench[j]);
+    }
+    let skip: std::collections::HashSet<&str> = dag
+        .nodes
+        .iter()
+        .zip(&on_bench)
+        .filter(|(_, b)| **b)
+        .map(|(n, _)| n.task.name.as_str())
+        .collect();
+    dag.closure(|n| !skip.contains(n.task.name.as_str()))
+}
+
+/// "estimated 2.31 CPU-h for 140 of 255 tasks (12 from older code versions; 115 without a
+/// stored timing of their kind), 1.20 h wall on 2 workers".
+fn cost_line(dag: &Dag, todo: &[(usize, Reason)], e: &Estimate, jobs: usize) -> String {
+    let known = e.seconds.len() - e.unestimated();
+    format!(
+        "estimated {:.2} CPU-h for {known} of {} tasks ({} from older code versions; {} without a \
+         stored timing of their kind), {:.2} h wall on {jobs} worker{}",
+        e.cpu_hours(),
+        todo.len(),
+        e.from_older,
+        e.unestimated(),
+        wall_seconds(dag, todo, e, jobs) / 3600.0,
+        if jobs == 1 { "" } else { "s" }
+    )
+}
+
+/// Ask on a terminal whether to run above the budget; without one (or under make), no.
+fn confirmed(cost: &str) -> Result<bool> {
+    use std::io::{BufRead, IsTerminal, Write};
+    if !std::io::stdin().is_terminal() || std::env::var_os("MAKELEVEL").is_some() {
+        return Ok(false);
+    }
+    eprint!("{cost}. Run it here? [y/N] ");
+    std::io::stderr().flush()?;
+    let mut answer = String::new();
+    std::io::stdin().lock().read_line(&mut answer)?;
+    Ok(matches!(answer.trim(), "y" | "Y" | "yes"))
+}
+
+/// `fibernet verify`: no stale task in the default selection, and no published file that
+/// differs from what the store implies.
+fn verify(registry: &Registry, store: &Store, p: &PlanArgs) -> Result<()> {
+    let dag = load_dag(registry, p)?;
+    let stale = executor::stale(&dag, store, &default_selection(&dag), false);
+    let drift = publish::verify(&dag, registry, store)?;
+    let mut problems: Vec<String> = stale
+        .iter()
+        .map(|&(i, r)| format!("stale task {} ({r})", dag.nodes[i].task.name))
+        .collect();
+    problems.extend(drift.differ.iter().map(|f| {
+        format!("{} differs from what the store publishes", f.display())
+    }));
+    problems.extend(drift.extra.iter().map(|f| {
+        format!("{} is published but no stored task makes it", f.display())
+    }));
+    if !problems.is_empty() {
+        bail!(
+            "profile `{}`: {} problem(s); `fibernet run --profile {}` recomputes and republishes:\n  {}",
+            p.profile,
+            problems.len(),
+            p.profile,
+            problems.join("\n  ")
+        );
+    }
+    println!(
+        "profile `{}`: {} tasks stored, every published file is what the store implies",
+        p.profile,
+        dag.nodes.len()
+    );
+    Ok(())
 }
 
 fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
@@ -312,7 +417,8 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
             return Ok(());
         }
         let _lock = lock::acquire(store.results(), !a.no_wait)?;
-        let summary = slurm.run(&dag, registry, store, &selected, a.force)?;
+        let summary = slurm.run(&dag, store, &selected, a.force)?;
+        executor::publish_if_complete(&dag, registry, store, Some(&default_selection(&dag)))?;
         println!(
             "ran {} tasks, {} cached",
             summary.executed.len(),
@@ -320,8 +426,10 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         );
         return Ok(());
     }
+    let todo = executor::stale(&dag, store, &selected, a.force);
+    let estimate = Timings::read(store).estimate(&dag, &todo);
+    let cost = cost_line(&dag, &todo, &estimate, usize::from(a.jobs));
     if a.dry_run {
-        let todo = executor::stale(&dag, store, &selected, a.force);
         for &(i, reason) in &todo {
             println!("would run  {}  ({reason})", dag.nodes[i].task.name);
         }
@@ -331,7 +439,14 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
             todo.len(),
             total - todo.len()
         );
+        println!("{cost}");
         return Ok(());
+    }
+    if estimate.cpu_hours() > BUDGET_CPU_HOURS && !a.yes && !confirmed(&cost)? {
+        bail!(
+            "not run: {cost}. Above {BUDGET_CPU_HOURS} CPU-hour a run needs --yes; on a cluster, \
+             `fibernet run --executor slurm` runs the same plan as array jobs (docs/cluster.md)"
+        );
     }
     let _lock = lock::acquire(store.results(), !a.no_wait)?;
     let opts = RunOptions {
@@ -339,6 +454,7 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         force: a.force,
         quiet: a.quiet,
         keep_going: a.keep_going,
+        publish_if_stored: Some(default_selection(&dag)),
     };
     let summary = executor::run(&dag, registry, store, &selected, &opts)?;
     println!(

@@ -397,3 +397,93 @@ fn failing_check_exits_non_zero_naming_the_task_and_stores_nothing_for_it() {
         "only claims is left to run"
     );
 }
+
+const VERIFY: &[&str] = &["verify", "--profile", "tiny"];
+
+/// `verify` fails, naming `what`, after `edit`; passes again once the file is restored.
+fn fails_after(dir: &Path, file: &str, what: &str, edit: impl Fn(&mut Vec<u8>)) {
+    let path = dir.join(file);
+    let good = fs::read(&path).unwrap();
+    let mut bad = good.clone();
+    edit(&mut bad);
+    assert_ne!(bad, good, "the edit of {file} changes it");
+    fs::write(&path, &bad).unwrap();
+    let out = fibernet(dir, VERIFY);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "verify passed after editing {file}");
+    assert!(err.contains(what), "{err}");
+    fs::write(&path, &good).unwrap();
+    assert!(fibernet(dir, VERIFY).status.success(), "restored {file}");
+}
+
+#[test]
+fn verify_passes_on_a_published_run_and_fails_after_any_edit() {
+    let dir = tempfile::tempdir().unwrap();
+    write_config(dir.path(), TINY);
+    let readme = "# tiny\n\n<!-- fibernet:status begin (written by `fibernet run` from the published tables; do not edit) -->\nold\n<!-- fibernet:status end -->\n";
+    fs::write(dir.path().join("README.md"), readme).unwrap();
+    let before = fibernet(dir.path(), VERIFY);
+    assert!(!before.status.success(), "nothing is stored yet");
+    assert!(String::from_utf8_lossy(&before.stderr).contains("stale task generate/tri/r0"));
+    assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS, 0));
+    let text = fs::read_to_string(dir.path().join("README.md")).unwrap();
+    assert!(text.contains("claims rows: 1\n"), "the block is generated: {text}");
+    assert!(text.starts_with("# tiny\n"), "text outside the markers is kept");
+    let ok = fibernet(dir.path(), VERIFY);
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    // A number of the status block, a byte of a figure, a row of CLAIMS.md, a tidy table.
+    fails_after(dir.path(), "README.md", "README.md differs", |b| {
+        let s = String::from_utf8(b.clone()).unwrap().replace("rows: 1", "rows: 2");
+        *b = s.into_bytes();
+    });
+    fails_after(dir.path(), "figures/sweepfig.txt", "figures/sweepfig.txt differs", |b| {
+        b[0] ^= 1
+    });
+    fails_after(dir.path(), "results/CLAIMS.md", "results/CLAIMS.md differs", |b| {
+        let s = String::from_utf8(b.clone()).unwrap().replace("1.00", "1.10");
+        *b = s.into_bytes();
+    });
+    fails_after(dir.path(), "results/sweeps.parquet", "results/sweeps.parquet differs", |b| {
+        let n = b.len() / 2;
+        b[n] ^= 0x40
+    });
+    // A published file no stored task makes.
+    fs::write(dir.path().join("figures/old.png"), b"x").unwrap();
+    let err = String::from_utf8_lossy(&fibernet(dir.path(), VERIFY).stderr).to_string();
+    assert!(err.contains("figures/old.png is published but no stored task makes it"), "{err}");
+    fs::remove_file(dir.path().join("figures/old.png")).unwrap();
+    // A stale task of the profile.
+    write_config(dir.path(), &TINY.replace("xscale = \"linear\"", "xscale = \"symlog\""));
+    let err = String::from_utf8_lossy(&fibernet(dir.path(), VERIFY).stderr).to_string();
+    assert!(err.contains("stale task plot/linfig (parameters changed)"), "{err}");
+}
+
+#[test]
+fn a_run_over_the_budget_without_a_terminal_refuses_and_computes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    write_config(dir.path(), TINY);
+    assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS, 0));
+    // Stored timings: every sweep took 2,000 s; a third realization adds 4 sweeps of that class.
+    for e in fs::read_dir(dir.path().join("results/store/sweep")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let t = fs::read_to_string(&p).unwrap();
+            let t = t.lines().filter(|l| !l.starts_with("seconds")).collect::<Vec<_>>().join("\n");
+            fs::write(&p, format!("seconds = 2000.0\n{t}\n")).unwrap();
+        }
+    }
+    write_config(dir.path(), &TINY.replace("realizations = 2", "realizations = 3"));
+    let dry = stdout(&fibernet(dir.path(), &["run", "--profile", "tiny", "--dry-run", "-j", "2"]));
+    assert!(dry.contains("estimated 2.22 CPU-h for 15 of 15 tasks"), "{dry}");
+    assert!(dry.contains("1.11 h wall on 2 workers"), "{dry}");
+    let out = fibernet(dir.path(), RUN);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("not run: estimated 2.22 CPU-h"), "{err}");
+    assert!(err.contains("--executor slurm"), "{err}");
+    assert!(!dir.path().join("results/store/generate").read_dir().unwrap().any(|e| {
+        fs::read_to_string(e.unwrap().path()).is_ok_and(|t| t.contains("generate/tri/r2"))
+    }), "nothing was computed");
+    let yes: Vec<&str> = RUN.iter().copied().chain(["--yes"]).collect();
+    assert!(fibernet(dir.path(), &yes).status.success());
+}

@@ -12,6 +12,26 @@ use fibernet::pipeline::store::Store;
 use fibernet::pipeline::{planner, validate};
 use pipeline_support::{TINY, TINY_TASKS, registry};
 
+/// A scratch results directory `<tmp>/results`: the published tree (`figures/` beside it)
+/// stays inside the temp dir.
+struct Scratch {
+    _dir: tempfile::TempDir,
+    results: std::path::PathBuf,
+}
+
+impl Scratch {
+    fn path(&self) -> &Path {
+        &self.results
+    }
+}
+
+fn scratch() -> Scratch {
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("results");
+    fs::create_dir_all(&results).unwrap();
+    Scratch { _dir: dir, results }
+}
+
 fn dag(text: &str, sweep_version: u32) -> Dag {
     let cfg = validate::parse("tiny.toml", text, "tiny", &Default::default()).unwrap();
     Dag::new(planner::plan(&cfg), &registry(sweep_version)).unwrap()
@@ -25,6 +45,7 @@ fn run_with(results: &Path, text: &str, sweep_version: u32, jobs: usize) -> RunS
         force: false,
         quiet: true,
         keep_going: false,
+        publish_if_stored: Some(all.clone()),
     };
     executor::run(
         &d,
@@ -56,7 +77,7 @@ fn sorted(mut v: Vec<String>) -> Vec<String> {
 
 #[test]
 fn first_run_does_everything_second_run_nothing() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch();
     let first = run(dir.path(), TINY);
     assert_eq!(first.executed.len(), TINY_TASKS);
     let second = run(dir.path(), TINY);
@@ -70,12 +91,12 @@ fn first_run_does_everything_second_run_nothing() {
     for t in ["sweeps", "observables", "fits", "linear", "claims"] {
         assert!(dir.path().join(format!("{t}.parquet")).exists(), "{t}");
     }
-    assert!(dir.path().join("figures/sweepfig.txt").exists());
+    assert!(dir.path().join("../figures/sweepfig.txt").exists());
 }
 
 #[test]
 fn changing_one_kappa_reruns_only_its_sweeps_and_dependants() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch();
     run(dir.path(), TINY);
     let changed = TINY.replace("kappa_tilde = [0.001, 0.01]", "kappa_tilde = [0.001, 0.02]");
     let why = reasons(dir.path(), &changed, 1);
@@ -107,7 +128,7 @@ fn changing_one_kappa_reruns_only_its_sweeps_and_dependants() {
 
 #[test]
 fn changing_a_plot_setting_reruns_only_that_figure() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch();
     run(dir.path(), TINY);
     let changed = TINY.replace(
         "plot = { xscale = \"linear\" }",
@@ -122,7 +143,7 @@ fn changing_a_plot_setting_reruns_only_that_figure() {
 
 #[test]
 fn code_version_bump_reruns_stage_and_dependants_with_reason() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch();
     run(dir.path(), TINY);
     let why = reasons(dir.path(), TINY, 2);
     assert_eq!(
@@ -145,7 +166,7 @@ fn code_version_bump_reruns_stage_and_dependants_with_reason() {
 
 #[test]
 fn deleted_result_recomputes_only_it() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch();
     run(dir.path(), TINY);
     let d = dag(TINY, 1);
     let node = d
@@ -167,7 +188,7 @@ fn deleted_result_recomputes_only_it() {
 
 #[test]
 fn truncated_and_bit_flipped_tables_are_detected_and_recomputed() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch();
     run(dir.path(), TINY);
     let before = fs::read(dir.path().join("sweeps.parquet")).unwrap();
     let d = dag(TINY, 1);
@@ -205,7 +226,7 @@ fn truncated_and_bit_flipped_tables_are_detected_and_recomputed() {
 
 #[test]
 fn one_and_two_threads_give_identical_tables_and_store() {
-    let (d1, d2) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (d1, d2) = (scratch(), scratch());
     run_with(d1.path(), TINY, 1, 1);
     run_with(d2.path(), TINY, 1, 2);
     for t in ["sweeps", "observables", "fits", "linear", "claims"] {
@@ -251,7 +272,7 @@ fn figures_decide_which_tasks_exist() {
 
 #[test]
 fn changed_extra_file_of_a_task_is_corrupt_and_recomputed() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch();
     run(dir.path(), TINY);
     let d = dag(TINY, 1);
     let g = &d.nodes[0];
@@ -282,6 +303,7 @@ fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
             force: false,
             quiet: true,
             keep_going,
+            publish_if_stored: Some(all.clone()),
         };
         executor::run(&d, &registry(1), &Store::new(results), &all, &opts)
     };
@@ -295,7 +317,7 @@ fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
             .map(|(_, n)| n.task.name.clone())
             .collect()
     };
-    let (stop, go) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (stop, go) = (scratch(), scratch());
     let err = exec(stop.path(), false).unwrap_err().to_string();
     assert!(
         err.contains("synthetic failure at kappa_tilde = 0.5"),
@@ -319,7 +341,7 @@ fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
         more.iter().filter(|n| n.starts_with("sweep/")).count() == 4,
         "{more:?}"
     );
-    // No tidy table of a stage with a failed task is published.
+    // A run with a failed task publishes nothing: a published tree is a complete plan's.
     assert!(!go.path().join("sweeps.parquet").exists());
-    assert!(go.path().join("linear.parquet").exists());
+    assert!(!go.path().join("linear.parquet").exists());
 }

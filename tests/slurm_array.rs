@@ -305,6 +305,7 @@ fn cli_registry() -> fibernet::pipeline::stage::Registry {
         name: "globalfit",
         version: 1,
         tidy: Some("global"),
+        publishes: None,
         f: globalfit,
     }));
     r

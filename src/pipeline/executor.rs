@@ -2,6 +2,7 @@
 //! threads, wave by wave (a wave holds tasks whose stale inputs all ran in earlier waves).
 //! Results do not depend on `jobs`: each task is a pure function of its key.
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -9,12 +10,13 @@ use anyhow::{Context, Result, anyhow, bail};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use super::cost::Timings;
 use super::dag::{Dag, Node};
 use super::progress::Progress;
 use super::stage::{Registry, TaskCtx};
 use super::status::{Reason, State, state_of};
-use super::store::Store;
-use super::tidy;
+use super::store::{Entry, Store};
+use super::publish;
 
 /// How to run.
 #[derive(Clone, Debug)]
@@ -28,6 +30,9 @@ pub struct RunOptions {
     /// After a failure, go on with every task that does not depend on a failed one (`make -k`);
     /// the run still fails, listing every failure.
     pub keep_going: bool,
+    /// Publish (tidy tables, figures, documents) only when every task marked here is stored
+    /// after the run: a published tree is always a complete plan's. `None`: publish nothing.
+    pub publish_if_stored: Option<Vec<bool>>,
 }
 
 /// What a run did.
@@ -69,7 +74,13 @@ pub fn run(
             None => per_stage.push((stage.clone(), 1)),
         }
     }
-    let progress = Progress::new(&per_stage, opts.quiet);
+    let estimate = Timings::read(store).estimate(dag, &todo);
+    let estimated: HashMap<usize, f64> = todo
+        .iter()
+        .zip(&estimate.seconds)
+        .map(|(&(i, _), s)| (i, s.unwrap_or(0.0)))
+        .collect();
+    let progress = Progress::new(&per_stage, estimate.cpu_hours() * 3600.0, opts.quiet);
     // Tasks without an output: failed, or skipped because an input has none.
     let mut missing = vec![false; dag.nodes.len()];
     let (mut failures, mut skipped) = (Vec::new(), 0usize);
@@ -85,7 +96,7 @@ pub fn run(
             let node = &dag.nodes[i];
             let t0 = Instant::now();
             run_one(dag, registry, store, node)?;
-            progress.done(&node.task.stage, &node.task.name, t0.elapsed());
+            progress.done(&node.task.stage, &node.task.name, t0.elapsed(), estimated[&i]);
             Ok(())
         });
         for (&i, r) in runnable.iter().zip(results) {
@@ -100,8 +111,7 @@ pub fn run(
         }
     }
     progress.finish();
-    // Publishes only the stages whose tasks are all stored: a failed task's table stays old.
-    tidy::publish(dag, registry, store)?;
+    publish_if_complete(dag, registry, store, opts.publish_if_stored.as_deref())?;
     if !failures.is_empty() {
         let list: Vec<String> = failures.iter().map(|e| format!("{e:#}")).collect();
         bail!(
@@ -116,6 +126,27 @@ pub fn run(
         .collect();
     let cached = selected.iter().filter(|&&s| s).count() - todo.len();
     Ok(RunSummary { executed, cached })
+}
+
+/// Publish when every task of `required` is stored (nothing when `required` is `None`).
+pub fn publish_if_complete(
+    dag: &Dag,
+    registry: &Registry,
+    store: &Store,
+    required: Option<&[bool]>,
+) -> Result<()> {
+    let Some(required) = required else {
+        return Ok(());
+    };
+    let complete = dag
+        .nodes
+        .iter()
+        .zip(required)
+        .all(|(n, &r)| !r || store.check(&n.task.stage, &n.key) == Entry::Valid);
+    if complete {
+        publish::publish(dag, registry, store)?;
+    }
+    Ok(())
 }
 
 /// The stale tasks `todo` (in plan order) grouped into waves: a task's wave is one after the
@@ -203,11 +234,13 @@ pub fn run_one(dag: &Dag, registry: &Registry, store: &Store, node: &Node) -> Re
         input_files: &input_files,
         input_stages: &input_stages,
     };
+    let t0 = Instant::now();
     let mut df = registry
         .get(&node.task.stage)?
         .run(&ctx, &inputs)
         .map_err(|e| anyhow!("task `{name}` failed: {e:#}"))?;
+    let seconds = t0.elapsed().as_secs_f64();
     store
-        .save(node, &mut df, &staging)
+        .save(node, &mut df, &staging, Some(seconds))
         .with_context(|| format!("storing `{name}`"))
 }

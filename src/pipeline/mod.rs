@@ -7,6 +7,7 @@
 //! [`stage::Registry`]; the engine never knows what they compute.
 
 pub mod config;
+pub mod cost;
 pub mod dag;
 pub mod executor;
 pub mod gc;
@@ -15,6 +16,7 @@ pub mod location;
 pub mod lock;
 pub mod planner;
 pub mod progress;
+pub mod publish;
 pub mod slurm;
 pub mod slurm_executor;
 pub mod stage;
@@ -22,4 +24,5 @@ pub mod status;
 pub mod store;
 pub mod task_params;
 pub mod tidy;
+pub mod tree;
 pub mod validate;

@@ -4,7 +4,7 @@
 //! tasks packed into them (see [`super::slurm`]). After a job has left the queue, a task counts
 //! as done only if its run exited 0 and its store entry is valid; any other task is reported
 //! with its key and log paths and the run stops with an error. A rerun plans only what is still
-//! stale. When every wave is done the tidy tables are published, as by the local executor.
+//! stale. When every wave is done the caller publishes, as the local executor does.
 
 use std::collections::HashMap;
 use std::fmt::Write;
@@ -18,9 +18,7 @@ use super::slurm::{
     DryRun, PlannedTask, SlurmClient, SlurmSettings, Submission, TaskCommand, plan_array,
     submit_and_wait,
 };
-use super::stage::Registry;
 use super::store::{Entry, Store};
-use super::tidy;
 
 /// Rough run time of one task of `stage`, in seconds, used only to pack short tasks several to
 /// an array element (`slurm.pack_seconds`): sweeps and benchmarks are long and, with the
@@ -124,12 +122,12 @@ impl SlurmExecutor {
         Ok(out)
     }
 
-    /// Runs the stale tasks among `selected` wave by wave on Slurm, then publishes the tidy
-    /// tables. Stops at the first wave with a failed task, naming every failed task of it.
+    /// Runs the stale tasks among `selected` wave by wave on Slurm (the caller publishes, as
+    /// for the local executor). Stops at the first wave with a failed task, naming every failed
+    /// task of it.
     pub fn run(
         &self,
         dag: &Dag,
-        registry: &Registry,
         store: &Store,
         selected: &[bool],
         force: bool,
@@ -169,7 +167,6 @@ impl SlurmExecutor {
                 );
             }
         }
-        tidy::publish(dag, registry, store)?;
         let executed = todo
             .iter()
             .map(|&(i, _)| dag.nodes[i].task.name.clone())
@@ -197,6 +194,7 @@ fn stage_counts(dag: &Dag, wave: &[usize]) -> String {
 mod tests {
     use super::*;
     use crate::pipeline::dag::Task;
+    use crate::pipeline::stage::Registry;
     use crate::pipeline::key::Params;
     use crate::pipeline::stage::{Stage, TaskCtx};
     use crate::pipeline::status::Reason;
@@ -303,7 +301,7 @@ mod tests {
         let n = &dag.nodes[0];
         let staging = store.staging_dir(n).unwrap();
         store
-            .save(n, &mut df!("name" => ["generate/r0"]).unwrap(), &staging)
+            .save(n, &mut df!("name" => ["generate/r0"]).unwrap(), &staging, None)
             .unwrap();
         let out = ex
             .dry_run(&dag, &store, &vec![true; dag.nodes.len()], false)

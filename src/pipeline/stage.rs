@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use polars::prelude::DataFrame;
 
 use super::key::Params;
+use super::tree::{PublishDir, Tree};
 use crate::sweep::Mode;
 
 /// What a running task knows about itself.
@@ -41,6 +42,11 @@ pub trait Stage: Send + Sync {
     fn tidy_table(&self) -> Option<&str> {
         None
     }
+    /// Where the task's files are published (a figure's PNG/SVG/data to `figures/`); `None`
+    /// for none. The published copy is rendered from the store, never by the task itself.
+    fn publishes(&self) -> Option<PublishDir> {
+        None
+    }
     /// Compute the task's table from its inputs' tables (in the order of the task's inputs).
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame>;
 }
@@ -67,11 +73,16 @@ impl Default for ClaimRules {
     }
 }
 
+/// Writes the documents made from a rendered publication (`out`: its tables and files), with
+/// templates read from the committed tree `real` (e.g. README.md around a generated block).
+pub type Documents = fn(out: &Tree, real: &Tree) -> Result<()>;
+
 /// The stages a build knows, by name, and the section checks they register.
 #[derive(Default)]
 pub struct Registry {
     stages: BTreeMap<String, Box<dyn Stage>>,
     claim_rules: ClaimRules,
+    documents: Option<Documents>,
 }
 
 impl Registry {
@@ -94,6 +105,17 @@ impl Registry {
 
     pub fn claim_rules(&self) -> &ClaimRules {
         &self.claim_rules
+    }
+
+    /// Set the writer of the documents made from the publication.
+    pub fn set_documents(&mut self, documents: Documents) -> &mut Self {
+        self.documents = Some(documents);
+        self
+    }
+
+    /// Write the documents of a rendered publication (none without a writer).
+    pub fn write_documents(&self, out: &Tree, real: &Tree) -> Result<()> {
+        self.documents.map_or(Ok(()), |d| d(out, real))
     }
 
     /// The stage called `name`, or an error saying this build lacks it.

@@ -50,6 +50,10 @@ pub struct Sidecar {
     /// sha256 of every file in the task's file directory, by relative path.
     #[serde(default)]
     pub files: BTreeMap<String, String>,
+    /// Wall seconds the task took (recorded since issue 28; `fibernet run --dry-run`
+    /// estimates from them). Not part of the entry's content.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seconds: Option<f64>,
 }
 
 /// What a task name last ran with.
@@ -150,6 +154,11 @@ impl Store {
         read_toml(&self.sidecar_path(stage, key))
     }
 
+    /// The source revision that computed a stored entry, if recorded.
+    pub fn revision(&self, stage: &str, key: &str) -> Option<String> {
+        self.sidecar(stage, key).ok()?.git
+    }
+
     /// Load a task's table, refusing one whose content does not match its recorded hash.
     pub fn load(&self, stage: &str, key: &str) -> Result<DataFrame> {
         let path = self.table_path(stage, key);
@@ -165,8 +174,14 @@ impl Store {
 
     /// Store a task's output: its extra files (moved from `staging`, removed if empty), the
     /// table (key, params and provenance as Parquet metadata), then the sidecar that makes the
-    /// entry valid, then the `names` record.
-    pub fn save(&self, node: &Node, df: &mut DataFrame, staging: &Path) -> Result<()> {
+    /// entry valid (with the task's wall `seconds`), then the `names` record.
+    pub fn save(
+        &self,
+        node: &Node,
+        df: &mut DataFrame,
+        staging: &Path,
+        seconds: Option<f64>,
+    ) -> Result<()> {
         let (stage, key) = (node.task.stage.as_str(), node.key.as_str());
         let path = self.table_path(stage, key);
         let files = self.files_dir(stage, key);
@@ -196,6 +211,7 @@ impl Store {
             git: self.git.clone(),
             cpu: self.cpu.clone(),
             files: hashes,
+            seconds,
         };
         write_toml(&self.sidecar_path(stage, key), &side)?;
         self.remember(node)
@@ -347,7 +363,7 @@ mod tests {
         let staging = store.staging_dir(&n).unwrap();
         fs::write(staging.join("extra.txt"), "network").unwrap();
         store
-            .save(&n, &mut df!("x" => [1.0f64, 2.0]).unwrap(), &staging)
+            .save(&n, &mut df!("x" => [1.0f64, 2.0]).unwrap(), &staging, None)
             .unwrap();
         assert_eq!(store.check("make", &n.key), Entry::Valid);
         assert_eq!(store.last_run("make/a").unwrap().key, n.key);

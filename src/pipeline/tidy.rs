@@ -1,7 +1,10 @@
-//! Human-facing tidy tables beside the store: `results/<table>.parquet`, the concatenation of
-//! the outputs of every task of one stage, in plan order (so identical for any `-j`).
+//! Human-facing tidy tables: `<dir>/<table>.parquet`, the concatenation of the outputs of every
+//! task of one stage, in plan order (so identical for any `-j`). A table is a function of the
+//! store alone: its metadata names its members' keys and the code revisions that computed them,
+//! never the binary that concatenated them (`publish` renders and compares these bytes).
 
-use std::path::PathBuf;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use polars::prelude::{Column, DataFrame, DataType, PlSmallStr};
@@ -12,14 +15,12 @@ use super::stage::Registry;
 use super::store::{Entry, Store};
 use crate::io::parquet;
 
-/// Write `results/<table>.parquet` for every stage that declares a tidy table and whose tasks
-/// are all stored. A table whose member keys are unchanged is not rewritten. Returns the
-/// paths written.
-pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<PathBuf>> {
+/// Write `dir/<table>.parquet` for every stage that declares a tidy table and whose tasks are
+/// all stored. Returns the paths written.
+pub fn write_tables(dag: &Dag, registry: &Registry, store: &Store, dir: &Path) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     for stage_name in registry.names() {
-        let stage = registry.get(stage_name)?;
-        let Some(table) = stage.tidy_table() else {
+        let Some(table) = registry.get(stage_name)?.tidy_table() else {
             continue;
         };
         let members: Vec<_> = dag
@@ -35,18 +36,25 @@ pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<Path
             continue;
         }
         let keys: Vec<&str> = members.iter().map(|n| n.key.as_str()).collect();
-        let key = sha256_hex(keys.join("\n").as_bytes());
-        let path = store.results().join(format!("{table}.parquet"));
-        if parquet::read_metadata(&path).is_ok_and(|m| m.get("fibernet.key") == Some(&key)) {
-            continue;
-        }
         let parts = members
             .iter()
             .map(|n| store.load(stage_name, &n.key))
             .collect::<Result<Vec<_>>>()?;
         let mut df = concat_diagonal(parts).with_context(|| format!("concatenating {table}"))?;
-        let params = format!("stage = \"{stage_name}\"\ntasks = {}\n", members.len());
-        parquet::write_atomic(&path, &mut df, &store.metadata(&key, &params))?;
+        let revisions: BTreeSet<String> = members
+            .iter()
+            .filter_map(|n| store.revision(stage_name, &n.key))
+            .collect();
+        let mut meta = parquet::Metadata::new();
+        meta.insert("fibernet.key".into(), sha256_hex(keys.join("\n").as_bytes()));
+        meta.insert(
+            "fibernet.params".into(),
+            format!("stage = \"{stage_name}\"\ntasks = {}\n", members.len()),
+        );
+        meta.insert("fibernet.version".into(), env!("CARGO_PKG_VERSION").into());
+        meta.insert("fibernet.git".into(), revisions.into_iter().collect::<Vec<_>>().join(","));
+        let path = dir.join(format!("{table}.parquet"));
+        parquet::write_atomic(&path, &mut df, &meta)?;
         written.push(path);
     }
     Ok(written)

@@ -1,6 +1,6 @@
 //! Stage `claims`: the claims scorecard (docs/tables.md "claims", `analysis::claims`) from the
 //! global and per-family fits and the linear, observables and curves tables, with the CI
-//! tolerances of `[profile.<p>.claims]`, and results/CLAIMS.md. The measurements are
+//! tolerances of `[profile.<p>.claims]`, and CLAIMS.md (a file of the task, published to results/). The measurements are
 //! `analysis::scorecard`'s; `check_claims` is the CI gate on results/claims.parquet.
 
 use crate::io::schema::col;
@@ -21,6 +21,7 @@ use crate::analysis::scorecard::why::why;
 use crate::pipeline::key::Params;
 use crate::pipeline::stage::{ClaimRules, Stage, TaskCtx};
 use crate::pipeline::task_params::{ClaimFamilyParams, ClaimsParams, from_params};
+use crate::pipeline::tree::PublishDir;
 
 /// The CI tolerances of the `ci` parameter: claim id = { min, max } (either may be left out).
 pub fn ci_tolerances(ci: &Params) -> Result<BTreeMap<String, Tolerance>> {
@@ -105,10 +106,14 @@ impl Stage for Claims {
         // 14: its explanation from the paper run
         // 15: size_step_gamma_c, size_step_g (issue 20)
         // 16: stiffness_sigma_half (was k_sigma_half)
-        16
+        // 17: CLAIMS.md is a file of the task (published by the engine, issue 28)
+        17
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
+    }
+    fn publishes(&self) -> Option<PublishDir> {
+        Some(PublishDir::Results)
     }
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let p: ClaimsParams = from_params("claims", ctx.params)?;
@@ -138,18 +143,11 @@ impl Stage for Claims {
             "why".into(),
             rows.iter().map(|r| r.why.as_str()).collect::<Vec<&str>>(),
         ))?;
-        write_atomic(&ctx.results.join("CLAIMS.md"), &render_markdown(&rows))?;
+        let path = ctx.files.join("CLAIMS.md");
+        std::fs::write(&path, render_markdown(&rows))
+            .with_context(|| format!("writing {}", path.display()))?;
         Ok(df)
     }
-}
-
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let dir = path.parent().context("CLAIMS.md has no parent directory")?;
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let tmp = dir.join(format!(".CLAIMS.md.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
 }
 
 /// The CI gate on `results/claims.parquet`: an error listing every claim with a CI tolerance

@@ -5,6 +5,7 @@
 mod bench;
 pub mod claims;
 mod curves;
+pub mod documents;
 mod extract;
 mod fit;
 mod generate;
@@ -32,5 +33,6 @@ pub fn registry() -> Registry {
     r.register(Box::new(view::View));
     r.register(Box::new(plot::Plot));
     r.set_claim_rules(claims::RULES);
+    r.set_documents(documents::write);
     r
 }

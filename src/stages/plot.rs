@@ -1,10 +1,7 @@
 //! Stage `plot`: one figure, drawn from the tables of the tasks it needs (never running
-//! physics). The PNG, SVG and data Parquet are stored with the task (hashed like any output)
-//! and published to the `figures/` directory beside the results directory, with
-//! `figures/README.md`.
-
-use std::fs;
-use std::path::Path;
+//! physics). The PNG, SVG and data Parquet are stored with the task (hashed like any output);
+//! the engine publishes them to `figures/` (`pipeline::publish`), with `figures/README.md`
+//! (`stages::documents`).
 
 use anyhow::{Context, Result, bail};
 use polars::prelude::DataFrame;
@@ -12,6 +9,7 @@ use polars::prelude::DataFrame;
 use crate::io::parquet;
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{PlotParams, from_params};
+use crate::pipeline::tree::PublishDir;
 use crate::plot::{self, TableSet};
 
 pub struct Plot;
@@ -58,14 +56,6 @@ fn table_set(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<TableSet> {
     Ok(set)
 }
 
-/// Copy `src` to `dst` atomically (temp file + rename).
-fn publish(src: &Path, dst: &Path) -> Result<()> {
-    let tmp = dst.with_extension(format!("{}.tmp", std::process::id()));
-    fs::copy(src, &tmp)
-        .with_context(|| format!("copying {} to {}", src.display(), tmp.display()))?;
-    fs::rename(&tmp, dst).with_context(|| format!("renaming into {}", dst.display()))
-}
-
 impl Stage for Plot {
     fn name(&self) -> &str {
         "plot"
@@ -86,24 +76,16 @@ impl Stage for Plot {
         16
     }
 
+    fn publishes(&self) -> Option<PublishDir> {
+        Some(PublishDir::Figures)
+    }
+
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         let p: PlotParams = from_params("plot", ctx.params)?;
         let stem = p.stem.as_str();
         let tables = table_set(ctx, inputs)?;
-        let written = plot::render(stem, &tables, ctx.files)?;
+        plot::render(stem, &tables, ctx.files)?;
         let (df, _) = parquet::read(&ctx.files.join("data").join(format!("{stem}.parquet")))?;
-        let figures = ctx
-            .results
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join("figures");
-        fs::create_dir_all(figures.join("data"))
-            .with_context(|| format!("creating {}", figures.display()))?;
-        for path in &written {
-            let rel = path.strip_prefix(ctx.files).unwrap_or(path);
-            publish(path, &figures.join(rel))?;
-        }
-        plot::figures::readme::write(&figures)?;
         Ok(df)
     }
 }

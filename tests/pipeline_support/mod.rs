@@ -9,6 +9,8 @@ use std::time::Duration;
 use anyhow::Result;
 use fibernet::pipeline::key::Params;
 use fibernet::pipeline::stage::{Registry, Stage, TaskCtx};
+use fibernet::pipeline::tree::{PublishDir, Tree};
+use fibernet::stages::documents::splice;
 use fibernet::sweep::StrainGrid;
 use polars::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -20,6 +22,7 @@ pub struct Synth {
     pub name: &'static str,
     pub version: u32,
     pub tidy: Option<&'static str>,
+    pub publishes: Option<PublishDir>,
     pub f: RunFn,
 }
 
@@ -32,6 +35,9 @@ impl Stage for Synth {
     }
     fn tidy_table(&self) -> Option<&str> {
         self.tidy
+    }
+    fn publishes(&self) -> Option<PublishDir> {
+        self.publishes
     }
     fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         (self.f)(ctx, inputs)
@@ -146,22 +152,34 @@ fn claims(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         std::env::var_os("FIBERNET_TEST_FAIL_CLAIMS").is_none(),
         "check `zeta` failed: measured 0.9, allowed 0.75 ± 0.05"
     );
-    Ok(
-        df!("profile" => [ctx.params["profile"].as_str().unwrap()], "n_inputs" => [inputs.len() as i64])?,
-    )
+    let df = df!("profile" => [ctx.params["profile"].as_str().unwrap()], "n_inputs" => [inputs.len() as i64])?;
+    std::fs::write(ctx.files.join("CLAIMS.md"), format!("| zeta | 1.00 | {} inputs |\n", inputs.len()))?;
+    Ok(df)
 }
 
-/// "Plots" as text: writes results/figures/<stem>.txt.
+/// "Plots" as text: the task's file <stem>.txt, published to figures/.
 fn plot(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let stem = ctx.params["stem"].as_str().unwrap();
-    let dir = ctx.results.join("figures");
-    std::fs::create_dir_all(&dir)?;
     let text: String = inputs.iter().map(|d| format!("{d}\n")).collect();
     std::fs::write(
-        dir.join(format!("{stem}.txt")),
+        ctx.files.join(format!("{stem}.txt")),
         format!("{}\n{text}", ctx.params),
     )?;
     Ok(df!("file" => [format!("figures/{stem}.txt")])?)
+}
+
+/// The synthetic documents: README.md's generated block holds the claims table's row count.
+fn documents(out: &Tree, real: &Tree) -> Result<()> {
+    let Ok(text) = std::fs::read_to_string(real.root.join("README.md")) else {
+        return Ok(());
+    };
+    let path = out.results().join("claims.parquet");
+    let Ok((claims, _)) = fibernet::io::parquet::read(&path) else {
+        return Ok(());
+    };
+    let block = format!("claims rows: {}\n", claims.height());
+    std::fs::write(out.root.join("README.md"), splice(&text, &block)?)?;
+    Ok(())
 }
 
 /// The κ̃ at which the synthetic sweep fails (for the keep-going tests).
@@ -175,59 +193,69 @@ pub fn registry(sweep_version: u32) -> Registry {
             name: "generate",
             version: 1,
             tidy: None,
+            publishes: None,
             f: generate,
         },
         Synth {
             name: "linear",
             version: 1,
             tidy: Some("linear"),
+            publishes: None,
             f: linear,
         },
         Synth {
             name: "sweep",
             version: sweep_version,
             tidy: Some("sweeps"),
+            publishes: None,
             f: sweep,
         },
         Synth {
             name: "curves",
             version: 1,
             tidy: Some("curves"),
+            publishes: None,
             f: curves,
         },
         Synth {
             name: "extract",
             version: 1,
             tidy: Some("observables"),
+            publishes: None,
             f: extract,
         },
         Synth {
             name: "globalfit",
             version: 1,
             tidy: Some("fits_global"),
+            publishes: None,
             f: global,
         },
         Synth {
             name: "fit",
             version: 1,
             tidy: Some("fits"),
+            publishes: None,
             f: fit,
         },
         Synth {
             name: "claims",
             version: 1,
             tidy: Some("claims"),
+            publishes: Some(PublishDir::Results),
             f: claims,
         },
         Synth {
             name: "plot",
             version: 1,
             tidy: None,
+            publishes: Some(PublishDir::Figures),
             f: plot,
         },
     ] {
         r.register(Box::new(s));
     }
+    r.set_documents(documents);
     r
 }
 
