@@ -57,6 +57,12 @@ pub enum RowKind {
     Consistency,
     /// An earlier definition kept beside its replacement (shown, not counted).
     Superseded,
+    /// A later reading of a claim (another unit, scope or rule), adopted after the first
+    /// registered reading was measured: shown beside it, never counted (issue 31).
+    Alternative,
+    /// A tolerance, reference or threshold chosen with its data already in the tables: shown as
+    /// "set after the data", not counted (issue 31).
+    AfterData,
 }
 
 impl RowKind {
@@ -65,6 +71,8 @@ impl RowKind {
             RowKind::Scored => "scored",
             RowKind::Consistency => "consistency",
             RowKind::Superseded => "superseded",
+            RowKind::Alternative => "alternative",
+            RowKind::AfterData => "set after the data",
         }
     }
 }
@@ -115,6 +123,8 @@ const fn kind(spec: ClaimSpec, kind: RowKind) -> ClaimSpec {
 
 const SUPERSEDED: RowKind = RowKind::Superseded;
 const CONSISTENCY: RowKind = RowKind::Consistency;
+const ALTERNATIVE: RowKind = RowKind::Alternative;
+const AFTER_DATA: RowKind = RowKind::AfterData;
 
 /// Every row of docs/claims.md, in its order, with its paper-profile tolerance.
 pub const CLAIMS: &[ClaimSpec] = &[
@@ -188,13 +198,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "L_r in units of l_c (the reading fixed first, docs/model.md)",
         around(2.94, 0.5),
     ),
-    c(
-        "l_r",
-        "L_r ≈ 2.94",
-        "Sec. III, Fig. 2",
-        "2.94",
-        "L_r in lattice spacings ℓ₀ (second reading)",
-        around(2.94, 0.5),
+    kind(
+        c(
+            "l_r",
+            "L_r ≈ 2.94",
+            "Sec. III, Fig. 2",
+            "2.94",
+            "L_r in lattice spacings ℓ₀ (second reading)",
+            around(2.94, 0.5),
+        ),
+        ALTERNATIVE,
     ),
     c(
         "a_gamma_g_all",
@@ -204,13 +217,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "A, γ_g = γ₀ (crossing) at the smallest κ̃, all architectures",
         between(0.5, 2.0),
     ),
-    c(
-        "a_gamma_g",
-        "γ_g = A (l_c/L)², A ≈ 1",
-        "Eq. 11, Fig. 6a",
-        "1",
-        "A, 2D lattices only (second scope)",
-        between(0.5, 2.0),
+    kind(
+        c(
+            "a_gamma_g",
+            "γ_g = A (l_c/L)², A ≈ 1",
+            "Eq. 11, Fig. 6a",
+            "1",
+            "A, 2D lattices only (second scope)",
+            between(0.5, 2.0),
+        ),
+        ALTERNATIVE,
     ),
     c(
         "gamma_g_exponent_all",
@@ -220,13 +236,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "free exponent of γ_g vs L/l_c, all architectures",
         around(-2.0, 0.3),
     ),
-    c(
-        "gamma_g_exponent",
-        "γ_g ∼ (L/l_c)^−2",
-        "Eq. 11, Fig. 6a",
-        "−2",
-        "free exponent of γ_g vs L/l_c, 2D lattices only",
-        around(-2.0, 0.3),
+    kind(
+        c(
+            "gamma_g_exponent",
+            "γ_g ∼ (L/l_c)^−2",
+            "Eq. 11, Fig. 6a",
+            "−2",
+            "free exponent of γ_g vs L/l_c, 2D lattices only",
+            around(-2.0, 0.3),
+        ),
+        ALTERNATIVE,
     ),
     c(
         "b_onset_all",
@@ -236,13 +255,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "B, γ₀ (crossing) ≤ 0.5, all architectures",
         around(28.0, 10.0),
     ),
-    c(
-        "b_onset",
-        "γ₀ = γ_g + B κ̃, B ≈ 28",
-        "Eq. 13, Fig. 6b",
-        "28",
-        "B, 2D lattices only",
-        around(28.0, 10.0),
+    kind(
+        c(
+            "b_onset",
+            "γ₀ = γ_g + B κ̃, B ≈ 28",
+            "Eq. 13, Fig. 6b",
+            "28",
+            "B, 2D lattices only",
+            around(28.0, 10.0),
+        ),
+        ALTERNATIVE,
     ),
     c(
         "gamma0_rigid",
@@ -252,13 +274,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "γ₀ (crossing) at κ̃ = 0.1",
         between(0.6, 1.5),
     ),
-    c(
-        "gamma0_rigid_v2",
-        "γ₀ → 1 for rigid fibers",
-        "Sec. IV A, Fig. 6b",
-        "1",
-        "γ₀ at κ̃ = 1, crossing else K = 2G (session-4 version)",
-        between(0.6, 1.5),
+    kind(
+        c(
+            "gamma0_rigid_v2",
+            "γ₀ → 1 for rigid fibers",
+            "Sec. IV A, Fig. 6b",
+            "1",
+            "γ₀ at κ̃ = 1, crossing else K = 2G (session-4 version)",
+            between(0.6, 1.5),
+        ),
+        ALTERNATIVE,
     ),
     c(
         "onset_stress_kappa",
@@ -311,13 +336,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "median |K − G − χ|τ||/K over the window, χ = (L/l_c)² (Eq. 18)",
         Tolerance::AtMost(0.25),
     ),
-    c(
-        "stiffening_relation_cv",
-        "K ≈ G + χ|τ| for γ₀ ≤ γ ≤ γ_c",
-        "Eq. 17, Fig. 9a",
-        "0",
-        "same, χ fitted on the odd-indexed window strains, scored on the even ones",
-        Tolerance::AtMost(0.25),
+    kind(
+        c(
+            "stiffening_relation_cv",
+            "K ≈ G + χ|τ| for γ₀ ≤ γ ≤ γ_c",
+            "Eq. 17, Fig. 9a",
+            "0",
+            "same, χ fitted on the odd-indexed window strains, scored on the even ones",
+            Tolerance::AtMost(0.25),
+        ),
+        ALTERNATIVE,
     ),
     kind(
         c(
@@ -354,21 +382,27 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "relative difference of the bracketed γ_c",
         Tolerance::AtMost(0.2),
     ),
-    c(
-        "size_step_gamma_c",
-        "the compared families' γ_c converged in box size",
-        "issue 20",
-        "0",
-        "max over families of the relative γ_c change one size step away",
-        Tolerance::AtMost(0.2),
+    kind(
+        c(
+            "size_step_gamma_c",
+            "the compared families' γ_c converged in box size",
+            "issue 20",
+            "0",
+            "max over families of the relative γ_c change one size step away",
+            Tolerance::AtMost(0.2),
+        ),
+        CONSISTENCY,
     ),
-    c(
-        "size_step_g",
-        "the compared families' linear G converged in box size",
-        "issue 20",
-        "0",
-        "max over families and κ̃ of the relative change of the mean G",
-        Tolerance::AtMost(0.2),
+    kind(
+        c(
+            "size_step_g",
+            "the compared families' linear G converged in box size",
+            "issue 20",
+            "0",
+            "max over families and κ̃ of the relative change of the mean G",
+            Tolerance::AtMost(0.2),
+        ),
+        CONSISTENCY,
     ),
     c(
         "gamma_c_mikado_2d",
@@ -394,13 +428,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "ratio of bend-branch prefactors G l_c²/(ρ̃κ), 2D/3D",
         between(0.7, 1.4),
     ),
-    c(
-        "free_normal",
-        "K stays at G below γ_c with free normal boundaries",
-        "Fig. 9b",
-        "K ≈ G",
-        "max |ln(K/G)| for γ < γ_c (K/G in [0.5, 2])",
-        Tolerance::AtMost(std::f64::consts::LN_2),
+    kind(
+        c(
+            "free_normal",
+            "K stays at G below γ_c with free normal boundaries",
+            "Fig. 9b",
+            "K ≈ G",
+            "max |ln(K/G)| for γ < γ_c (K/G in [0.5, 2])",
+            Tolerance::AtMost(std::f64::consts::LN_2),
+        ),
+        AFTER_DATA,
     ),
     kind(
         c(
@@ -413,13 +450,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         ),
         SUPERSEDED,
     ),
-    c(
-        "softening_dip",
-        "softening dip at z = 3.8",
-        "Fig. 10",
-        "K dips below G",
-        "1 − min K/K(γ_min) before K exceeds 2K(γ_min)",
-        Tolerance::AtLeast(0.01),
+    kind(
+        c(
+            "softening_dip",
+            "softening dip at z = 3.8",
+            "Fig. 10",
+            "K dips below G",
+            "1 − min K/K(γ_min) before K exceeds 2K(γ_min)",
+            Tolerance::AtLeast(0.01),
+        ),
+        AFTER_DATA,
     ),
     c(
         "softening_absent_z32",
@@ -429,13 +469,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "1 − min K/K(γ_min) before K exceeds 2K(γ_min)",
         Tolerance::AtMost(0.005),
     ),
-    c(
-        "softening_undulated",
-        "no softening with undulations (z = 3.8)",
-        "Fig. 10",
-        "no dip",
-        "1 − min K/K(γ_min) before K exceeds 2K(γ_min)",
-        Tolerance::AtMost(0.005),
+    kind(
+        c(
+            "softening_undulated",
+            "no softening with undulations (z = 3.8)",
+            "Fig. 10",
+            "no dip",
+            "1 − min K/K(γ_min) before K exceeds 2K(γ_min)",
+            Tolerance::AtMost(0.005),
+        ),
+        AFTER_DATA,
     ),
     kind(
         c(
@@ -659,10 +702,12 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
     let profile = rows.first().map_or("", |r| r.profile.as_str());
     let mut out = format!(
         "# Claims scorecard ({profile} profile)\n\nLicup, Sharma & MacKintosh, PRE 93, 012407 (2016). \
-         Scored rows: {} reproduced, {} not reproduced, {} not measured, of {}. \
-         Definitions: docs/claims.md (pre-registered); consistency and superseded rows are shown \
-         but not counted. Errors: one standard error over ≥ 5 realizations, else none.\n\n\
-         | id | row | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | note | why not reproduced |\n\
+         {} reproduced, {} not reproduced, {} not measured, of {} claims of the paper (one \
+         counted row each, its first registered reading). Definitions: docs/claims.md \
+         (pre-registered); alternative readings, rows set after the data, superseded and \
+         consistency rows are shown but not counted. Errors: one standard error over ≥ 5 \
+         realizations, else none.\n\n\
+         | id | row | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | note | why not reproduced (hand-written for the 2026-12-22 run: its numbers are that run's, not regenerated; issue 31) |\n\
          |---|---|---|---|---|---|---|---|---|---|---|\n",
         count(Status::Reproduced),
         count(Status::NotReproduced),
@@ -776,7 +821,7 @@ mod tests {
         let md = render_markdown(&rows);
         let scored = CLAIMS.iter().filter(|c| c.kind == RowKind::Scored).count();
         assert!(md.contains(&format!(
-            "1 reproduced, 0 not reproduced, {} not measured, of {scored}",
+            "1 reproduced, 0 not reproduced, {} not measured, of {scored} claims of the paper",
             scored - 1
         )));
         assert_eq!(
@@ -786,6 +831,46 @@ mod tests {
         assert!(md.contains(
             "| sigma_gamma | scored | σ ∼ γ at small strain | Fig. 3a | slope 1 | 1.00 ± 0.0100 | 1.00 ± 0.0300 |"
         ));
+    }
+
+    /// One counted row per claim of the paper (issue 31): the second readings adopted after the
+    /// first failed, and the rows whose tolerance was set with the data in view, are not counted.
+    #[test]
+    fn every_paper_claim_is_counted_once_on_its_first_reading() {
+        let mut counted: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
+        for c in CLAIMS.iter().filter(|c| c.kind == RowKind::Scored) {
+            counted.entry(c.claim).or_default().push(c.id);
+        }
+        for (claim, ids) in &counted {
+            assert_eq!(ids.len(), 1, "{claim} is counted by {ids:?}");
+        }
+        for id in [
+            "l_r",
+            "a_gamma_g",
+            "gamma_g_exponent",
+            "b_onset",
+            "gamma0_rigid_v2",
+            "stiffening_relation_cv",
+        ] {
+            assert_eq!(spec(id).unwrap().kind, RowKind::Alternative, "{id}");
+        }
+        for id in ["free_normal", "softening_dip", "softening_undulated"] {
+            assert_eq!(spec(id).unwrap().kind, RowKind::AfterData, "{id}");
+        }
+    }
+
+    /// The old headline counted a reproduced second reading beside its failed first one; the
+    /// new one counts the claim once, on the first.
+    #[test]
+    fn a_reproduced_alternative_does_not_raise_the_count() {
+        let measured = BTreeMap::from([("l_r_lc".to_string(), m(1.98)), ("l_r".to_string(), m(2.91))]);
+        let rows = scorecard(&measured, &BTreeMap::new(), "paper");
+        let md = render_markdown(&rows);
+        assert!(md.starts_with("# Claims scorecard (paper profile)"));
+        assert!(md.contains("0 reproduced, 1 not reproduced,"), "{}", &md[..400]);
+        let alt = rows.iter().find(|r| r.id == "l_r").unwrap();
+        assert_eq!(alt.status, Status::Reproduced);
+        assert_eq!(alt.kind, RowKind::Alternative);
     }
 
     #[test]
