@@ -59,8 +59,8 @@ impl Drop for Scratch {
 }
 
 /// Render the publication and write every file that differs into the real tree (temp file +
-/// rename); remove published files of `figures/` that the store no longer implies. Returns the
-/// paths written or removed.
+/// rename); remove the published files (figures, tidy tables) that the store no longer implies.
+/// Returns the paths written or removed.
 pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<PathBuf>> {
     let real = Tree::of(store.results());
     let scratch = Scratch::new(&real)?;
@@ -74,7 +74,7 @@ pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<Path
             changed.push(dst);
         }
     }
-    for rel in extra_figures(&real, &out)? {
+    for rel in extra(registry, &real, &out)? {
         let p = real.root.join(rel);
         fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
         changed.push(p);
@@ -87,7 +87,7 @@ pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<Path
 pub struct Drift {
     /// Files the store implies that differ from the committed ones, or are missing.
     pub differ: Vec<PathBuf>,
-    /// Published files in `figures/` that the store does not imply.
+    /// Published files (figures, tidy tables) that the store does not imply.
     pub extra: Vec<PathBuf>,
 }
 
@@ -109,18 +109,28 @@ pub fn verify(dag: &Dag, registry: &Registry, store: &Store) -> Result<Drift> {
             drift.differ.push(rel);
         }
     }
-    drift.extra = extra_figures(&real, &out)?;
+    drift.extra = extra(registry, &real, &out)?;
     Ok(drift)
 }
 
-/// Files in the real `figures/` (relative to the root) that the rendered one lacks.
-fn extra_figures(real: &Tree, out: &Tree) -> Result<Vec<PathBuf>> {
+/// Published files (relative to the root) that the store no longer implies: files of the real
+/// `figures/` the rendered one lacks, and tidy tables of stages that are not complete.
+fn extra(registry: &Registry, real: &Tree, out: &Tree) -> Result<Vec<PathBuf>> {
     let rendered: BTreeSet<PathBuf> = files_below(&out.figures())?.into_iter().collect();
-    Ok(files_below(&real.figures())?
+    let mut found: Vec<PathBuf> = files_below(&real.figures())?
         .into_iter()
         .filter(|rel| !rendered.contains(rel))
         .map(|rel| PathBuf::from("figures").join(rel))
-        .collect())
+        .collect();
+    for stage in registry.names() {
+        if let Some(table) = registry.get(stage)?.tidy_table() {
+            let rel = real.results_dir.join(format!("{table}.parquet"));
+            if real.root.join(&rel).exists() && !out.root.join(&rel).exists() {
+                found.push(rel);
+            }
+        }
+    }
+    Ok(found)
 }
 
 /// Every file below `dir`, relative to it, sorted; none if `dir` does not exist.

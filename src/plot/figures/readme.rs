@@ -204,13 +204,18 @@ pub const CLAIMS_OF: &[(&str, &[&str])] = &[
     ),
 ];
 
-/// The one-screen index: figure → paper panel → claims.
-fn index() -> String {
+/// Whether figure `stem` is drawn in `dir` (a figure whose tasks are not stored is left out).
+fn present(dir: &Path, stem: &str) -> bool {
+    dir.join(format!("{stem}.png")).exists()
+}
+
+/// The one-screen index of the figures in `dir`: figure → paper panel → claims.
+fn index(dir: &Path) -> String {
     let mut s = String::from(
         "| figure | paper panel | claims (status in [results/CLAIMS.md](../results/CLAIMS.md)) |\n\
          | --- | --- | --- |\n",
     );
-    for (stem, panel, _) in CAPTIONS {
+    for (stem, panel, _) in CAPTIONS.iter().filter(|c| present(dir, c.0)) {
         let claims = CLAIMS_OF
             .iter()
             .find(|c| c.0 == *stem)
@@ -245,8 +250,8 @@ pub fn text(dir: &Path) -> String {
          athermal fiber networks*, Phys. Rev. E 93, 012407 (2016), drawn from the tables in `results/`. Each figure is \
          a PNG and an SVG; its plotted data are in `data/<stem>.parquet`.\n\n",
     );
-    s.push_str(&index());
-    for stem in STEMS {
+    s.push_str(&index(dir));
+    for stem in STEMS.iter().filter(|s| present(dir, s)) {
         let (panel, caption) = CAPTIONS
             .iter()
             .find(|c| c.0 == *stem)
@@ -297,6 +302,14 @@ mod tests {
                 c.id
             );
         }
-        assert!(index().lines().count() < 40, "the index fits one screen");
+        let all = tempfile::tempdir().unwrap();
+        for stem in STEMS {
+            std::fs::write(all.path().join(format!("{stem}.png")), b"").unwrap();
+        }
+        let index_all = index(all.path());
+        assert!(index_all.lines().count() < 40, "the index fits one screen");
+        assert_eq!(index_all.lines().count(), STEMS.len() + 3);
+        std::fs::remove_file(all.path().join("fig1a.png")).unwrap();
+        assert!(!text(all.path()).contains("## fig1a —"), "a figure not drawn is left out");
     }
 }
