@@ -48,7 +48,8 @@ pub struct Estimate {
 impl Estimate {
     /// CPU-hours of the estimated tasks.
     pub fn cpu_hours(&self) -> f64 {
-        self.seconds.iter().flatten().sum::<f64>() / 3600.0
+        // + 0.0: an empty f64 sum is −0.0.
+        self.seconds.iter().flatten().sum::<f64>() / 3600.0 + 0.0
     }
 
     /// Tasks without an estimate.

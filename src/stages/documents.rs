@@ -84,8 +84,8 @@ pub fn status_block(results: &Path) -> Result<String> {
     writeln!(
         out,
         "**Status of the reproduction** (profile `{profile}`; results/CLAIMS.md has every row and \
-         its definition): of {} scored rows, **{} reproduced**, {} not reproduced, {} not \
-         measured.\n",
+         its definition): of {} claims of the paper (one counted row each, its first registered \
+         reading), **{} reproduced**, {} not reproduced, {} not measured.\n",
         scored.len(),
         count("reproduced"),
         count("not reproduced"),
