@@ -394,10 +394,10 @@ fn verify(registry: &Registry, store: &Store, p: &PlanArgs) -> Result<()> {
             problems.join("\n  ")
         );
     }
+    let selected = default_selection(&dag).iter().filter(|&&s| s).count();
     println!(
-        "profile `{}`: {} tasks stored, every published file is what the store implies",
-        p.profile,
-        dag.nodes.len()
+        "profile `{}`: all {selected} tasks of its default selection stored, every published file is what the store implies",
+        p.profile
     );
     Ok(())
 }
