@@ -27,11 +27,18 @@ fn committed_tables_have_the_schema_columns() {
     ] {
         assert_eq!(columns_of(t), cols, "results/{t}.parquet");
     }
-    assert_eq!(
-        columns_of("speed_vs_error"),
-        schema::speed_vs_error(),
-        "results/speed_vs_error.parquet"
-    );
+    // The speed report is withdrawn while its stored bench tasks are of an older bench version
+    // (README, "Speed against error"); once `make speed-report` republishes it, it is checked.
+    if Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("results/speed_vs_error.parquet")
+        .exists()
+    {
+        assert_eq!(
+            columns_of("speed_vs_error"),
+            schema::speed_vs_error(),
+            "results/speed_vs_error.parquet"
+        );
+    }
     let sweeps = columns_of("sweeps");
     assert_eq!(
         sweeps.last().map(String::as_str),
