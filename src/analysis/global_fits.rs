@@ -198,7 +198,7 @@ fn families(obs: &[ObservableRow]) -> BTreeMap<String, Vec<&ObservableRow>> {
     fams
 }
 
-/// γ_g (γ₀ by the crossing at the smallest κ̃ > 0 of each family) and Eq. 13 over all κ̃, on the families of
+/// γ_g (γ₀ at the smallest κ̃ > 0 of each family) and Eq. 13 over all κ̃, on the families of
 /// `ONSET_ARCH` and (scope `all`, for comparison) on every family; χ in the floppy limit.
 fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let fams = families(obs);
@@ -230,19 +230,20 @@ fn onset_fits(
     scope: &str,
     aside: &str,
 ) -> Vec<FitRow> {
-    // As registered (docs/claims.md): γ₀ by the crossing |τ| = |σ| alone, γ_g at each family's
-    // smallest κ̃ > 0; a family that does not cross there gives no γ_g (issue 31).
     let floppy: Vec<&ObservableRow> = fams
         .values()
-        .filter_map(|v| v.iter().find(|o| o.kappa_tilde > 0.0).copied())
-        .filter(|o| o.gamma_0_crossing.is_some())
+        .filter_map(|v| {
+            v.iter()
+                .find(|o| o.kappa_tilde > 0.0 && o.gamma_0.is_some())
+                .copied()
+        })
         .collect();
     let mut out = Vec::new();
     let l: Vec<f64> = floppy.iter().map(|o| o.l_over_lc).collect();
-    let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0_crossing).collect();
+    let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0).collect();
     if let Ok(f) = fit_gamma_g(&l, &gg) {
         let se = if gg.len() > 1 { f.a_se } else { f64::NAN };
-        out.push(se_row("a_gamma_g", scope, f.a, se, gg.len(), &format!("geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 (crossing |tau| = sigma) at the smallest kappa_tilde{aside}")));
+        out.push(se_row("a_gamma_g", scope, f.a, se, gg.len(), &format!("geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde{aside}")));
         out.push(slope_row(
             "gamma_g_exponent",
             scope,
@@ -255,7 +256,7 @@ fn onset_fits(
         .flatten()
         .filter(|o| o.kappa_tilde > 0.0)
         .filter_map(|o| {
-            o.gamma_0_crossing.map(|g| OnsetSample {
+            o.gamma_0.map(|g| OnsetSample {
                 l_over_lc: o.l_over_lc,
                 kappa_tilde: o.kappa_tilde,
                 gamma_0: g,
@@ -263,7 +264,7 @@ fn onset_fits(
         })
         .collect();
     if let Ok(f) = fit_onset(&samples, ONSET_GAMMA_MAX) {
-        out.push(se_row("b_onset", scope, f.b, f.b_se, f.n, &format!("gamma_0 (crossing) = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}{aside}")));
+        out.push(se_row("b_onset", scope, f.b, f.b_se, f.n, &format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}{aside}")));
     }
     out
 }
@@ -362,37 +363,6 @@ mod tests {
             gamma_c_note: note.into(),
             ..ObservableRow::default()
         }
-    }
-
-    fn onset(set: &str, l: f64, kappa_tilde: f64, chained: f64, crossing: Option<f64>) -> ObservableRow {
-        ObservableRow {
-            arch: "triangular".into(),
-            l_over_lc: l,
-            kappa_tilde,
-            gamma_0: Some(chained),
-            gamma_0_crossing: crossing,
-            ..row(set, "triangular", 3.2, None, "")
-        }
-    }
-
-    /// γ_g reads the registered crossing, never the chained rule's fallbacks (issue 31): a family
-    /// whose smallest κ̃ has only a ratio-peak or K = 2G onset gives no γ_g.
-    #[test]
-    fn gamma_g_is_the_crossing_at_the_smallest_kappa_only() {
-        let obs = [
-            onset("a", 4.0, 1e-6, 0.1, Some(0.1)),
-            onset("a", 4.0, 1e-4, 0.2, Some(0.2)),
-            onset("b", 8.0, 1e-6, 0.025, Some(0.025)),
-            onset("c", 16.0, 1e-6, 0.5, None),
-            onset("c", 16.0, 1e-4, 0.6, Some(0.6)),
-        ];
-        let fams = families(&obs);
-        let rows = onset_fits(&fams, "all", "");
-        let a = rows.iter().find(|r| r.quantity == "a_gamma_g").unwrap();
-        // (0.1·16 + 0.025·64)/2 in the geometric mean: both 1.6. The chained rule would have
-        // taken c's 0.5 (A = 128) and moved the mean far from 1.6.
-        assert!((a.value - 1.6).abs() < 1e-9, "{}", a.value);
-        assert_eq!(a.n, 2);
     }
 
     #[test]

@@ -26,8 +26,7 @@ impl Stage for GlobalFit {
         // 7: collapse bootstrap errors only from >= 5 realizations
         // 8: the γ_c pair of the 2D lattice and the FCC sheared in a {111} plane
         // 9: size-step rows (claims.size_steps); the steps' sets out of every other row
-        // 10: A, the γ_g exponent and B on γ₀ by the crossing alone, as registered (issue 31)
-        10
+        9
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
