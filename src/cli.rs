@@ -56,6 +56,8 @@ enum Command {
     Sweep(crate::sweep::SweepArgs),
     /// Export a network to another code (LAMMPS data file + input script over a strain list).
     Export(crate::export::ExportArgs),
+    /// γ_c at κ = 0 of a network written by `generate`, as a second-order cone program.
+    Rigidity(crate::conic::RigidityArgs),
 }
 
 #[derive(Args, Debug)]
@@ -182,6 +184,7 @@ where
         Command::Generate(a) => crate::network::run_generate(&a),
         Command::Sweep(a) => crate::sweep::run_sweep_cmd(&a),
         Command::Export(a) => crate::export::run_export(&a),
+        Command::Rigidity(a) => crate::conic::run_rigidity(&a),
         Command::RunTask(a) => run_task(registry, &store, &a),
     }
 }
