@@ -1,0 +1,91 @@
+//! Clarabel settings on the γ_c program of one stored network (issue 29): the project's
+//! settings (src/conic/solver.rs) against single changes of them. Prints one line per variant.
+//!
+//! cargo run --release --example conic_settings -- NETWORK_DIR [DIRECTION]
+
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver};
+use fibernet::conic::program::{cable_dofs, critical_strain_program};
+use fibernet::conic::reduce;
+use fibernet::conic::solver::settings;
+use fibernet::network::io::read_network;
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let net = read_network(std::path::Path::new(&args[1]))?;
+    let direction: f64 = args.get(2).map_or(Ok(1.0), |s| s.parse())?;
+    let reduced = reduce(&net)?;
+    let dofs = cable_dofs(&reduced.net);
+    let p = critical_strain_program(&reduced.net, &dofs, direction);
+    println!(
+        "{} cables, {} unknowns",
+        reduced.net.segments.len(),
+        dofs.len + 1
+    );
+    let base = settings(net.dim);
+    let variants: Vec<(&str, DefaultSettings<f64>)> = vec![
+        ("project", base.clone()),
+        (
+            "no equilibration",
+            DefaultSettings {
+                equilibrate_enable: false,
+                ..base.clone()
+            },
+        ),
+        (
+            "regularization 1e-8",
+            DefaultSettings {
+                static_regularization_constant: 1e-8,
+                ..base.clone()
+            },
+        ),
+        (
+            "tolerances 1e-8",
+            DefaultSettings {
+                tol_feas: 1e-8,
+                tol_gap_rel: 1e-8,
+                tol_gap_abs: 1e-8,
+                ..base.clone()
+            },
+        ),
+        (
+            "refinement 50 steps",
+            DefaultSettings {
+                iterative_refinement_max_iter: 50,
+                iterative_refinement_reltol: 1e-14,
+                iterative_refinement_abstol: 1e-14,
+                ..base.clone()
+            },
+        ),
+        (
+            "qdldl",
+            DefaultSettings {
+                direct_solve_method: "qdldl".into(),
+                ..base.clone()
+            },
+        ),
+        #[cfg(feature = "conic-faer")]
+        (
+            "faer",
+            DefaultSettings {
+                direct_solve_method: "faer".into(),
+                ..base.clone()
+            },
+        ),
+    ];
+    for (name, s) in variants {
+        let mut solver = DefaultSolver::new(&p.p, &p.q, &p.a, &p.b, &p.cones, s)?;
+        solver.solve();
+        let (x, i) = (&solver.solution, &solver.info);
+        println!(
+            "{name:22} {:>14} it {:3}  γ_c {:.12e}  gap {:.2e} rel  res_p {:.2e} res_d {:.2e}  {:.3} s",
+            x.status.to_string(),
+            x.iterations,
+            direction * x.x[dofs.len],
+            i.gap_rel,
+            i.res_primal,
+            i.res_dual,
+            x.solve_time
+        );
+    }
+    Ok(())
+}
