@@ -32,9 +32,18 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
     }
     let net = read_network(&a.network)?;
     let r = critical_strain(&net, a.direction)?;
-    println!("gamma_c          {:.12e}  (direction {:+})", r.gamma_c, r.direction);
-    println!("status           {} after {} iterations", r.status, r.iterations);
-    println!("duality gap      {:.3e} abs, {:.3e} rel", r.gap_abs, r.gap_rel);
+    println!(
+        "gamma_c          {:.12e}  (direction {:+})",
+        r.gamma_c, r.direction
+    );
+    println!(
+        "status           {} after {} iterations",
+        r.status, r.iterations
+    );
+    println!(
+        "duality gap      {:.3e} abs, {:.3e} rel",
+        r.gap_abs, r.gap_rel
+    );
     println!(
         "taut             {} cables of {}, {} segments of {} (tension > {TAUT_FRACTION:e} of max)",
         r.n_taut_cables,
@@ -43,13 +52,22 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
         net.segments.len()
     );
     println!("backbone fibers  {}", r.backbone_fibers);
-    println!("force residual   {:.3e} (dual self-stress, relative to its largest force)", r.force_residual);
-    println!("time             {:.3} s solver, {:.3} s in all", r.solve_time, r.wall_time);
+    println!(
+        "force residual   {:.3e} (dual self-stress, relative to its largest force)",
+        r.force_residual
+    );
+    println!(
+        "time             {:.3} s solver, {:.3} s in all",
+        r.solve_time, r.wall_time
+    );
     if let Some(g) = a.gamma {
         let reduced = reduce(&net)?;
         let e = min_energy(&reduced, g, 1.0)?;
         let k = stiffness(&reduced, &e)?;
-        println!("at gamma {g}: {} after {} iterations, {:.3} s", e.status, e.iterations, e.solve_time);
+        println!(
+            "at gamma {g}: {} after {} iterations, {:.3} s",
+            e.status, e.iterations, e.solve_time
+        );
         println!("  energy density {:.12e}", e.energy_density);
         println!("  sigma          {:.12e}", e.sigma);
         println!("  tau            {:.12e}", e.tau);

@@ -19,7 +19,11 @@ pub fn strand(n: usize, l_x: f64, l_y: f64, contour: f64, shift: [i32; 2]) -> Ne
             fiber: 0,
             a: j,
             b: (j + 1) % n as u32,
-            shift: if j + 1 == n as u32 { [shift[0], shift[1], 0] } else { [0; 3] },
+            shift: if j + 1 == n as u32 {
+                [shift[0], shift[1], 0]
+            } else {
+                [0; 3]
+            },
             rest_length: contour / n as f64,
         })
         .collect();

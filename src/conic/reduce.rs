@@ -236,7 +236,10 @@ mod tests {
                 (0..3).for_each(|k| sum[k] += sign * d[k]);
             }
             let d = r.net.reference_vector(cable);
-            assert!((0..3).all(|k| (d[k] - sum[k]).abs() < 1e-12), "{d:?} vs {sum:?}");
+            assert!(
+                (0..3).all(|k| (d[k] - sum[k]).abs() < 1e-12),
+                "{d:?} vs {sum:?}"
+            );
             let contour: f64 = chain
                 .iter()
                 .map(|l| net.segments[l.segment as usize].rest_length)
@@ -245,10 +248,16 @@ mod tests {
             degree[cable.a as usize] += 1;
             degree[cable.b as usize] += 1;
         }
-        assert!(degree.iter().all(|&d| d >= 3), "a reduced node of degree < 3");
+        assert!(
+            degree.iter().all(|&d| d >= 3),
+            "a reduced node of degree < 3"
+        );
         // Each original segment is in at most one cable.
         let mut seen = vec![0; net.segments.len()];
-        r.chains.iter().flatten().for_each(|l| seen[l.segment as usize] += 1);
+        r.chains
+            .iter()
+            .flatten()
+            .for_each(|l| seen[l.segment as usize] += 1);
         assert!(seen.iter().all(|&n| n <= 1));
     }
 }

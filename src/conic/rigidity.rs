@@ -106,7 +106,10 @@ fn certificate(
     let segment_tension = reduced.to_segments(&tension, net.segments.len());
     let taut = taut_indices(&tension).len();
     let taut_segments = taut_indices(&segment_tension);
-    let mut fibers: Vec<u32> = taut_segments.iter().map(|&j| net.segments[j].fiber).collect();
+    let mut fibers: Vec<u32> = taut_segments
+        .iter()
+        .map(|&j| net.segments[j].fiber)
+        .collect();
     fibers.sort_unstable();
     fibers.dedup();
     Rigidity {
@@ -189,7 +192,11 @@ mod tests {
             // Self-stress normalised to a shear virial ±1: T (γ/√(1+γ²)) L_y = 1. This
             // one-unknown problem ends AlmostSolved, its dual good to 1e-7.
             let t = 1.0 / (exact / (1.0 + exact * exact).sqrt() * l_y);
-            assert!((r.cable_tension[0] - t).abs() < 1e-6 * t, "{} vs {t}", r.cable_tension[0]);
+            assert!(
+                (r.cable_tension[0] - t).abs() < 1e-6 * t,
+                "{} vs {t}",
+                r.cable_tension[0]
+            );
             assert_eq!((r.n_taut_segments, r.backbone_fibers), (8, 1));
             assert_eq!(r.segment_tension[8..], [0.0, 0.0]);
         }
@@ -210,6 +217,9 @@ mod tests {
         let mut tree = with_dangling_chain(&strand(3, 3.0, 4.0, 3.5, [0, 1]), 0, 3);
         tree.segments.drain(0..3);
         let e = critical_strain(&tree, 1.0).unwrap_err();
-        assert!(e.to_string().contains("nothing is left after pruning"), "{e}");
+        assert!(
+            e.to_string().contains("nothing is left after pruning"),
+            "{e}"
+        );
     }
 }

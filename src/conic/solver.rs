@@ -99,8 +99,9 @@ pub fn settings(dim: usize) -> DefaultSettings<f64> {
         .expect("the fixed solver settings are valid")
 }
 
-/// The sparse LDLᵀ backend: Clarabel's QDLDL, or with fibernet's feature `conic-faer` (which
-/// builds Clarabel's `faer-sparse`) faer's in 3D (see docs/speed.md, issue 29).
+/// The sparse LDLᵀ backend: faer's in 3D when fibernet's feature `conic-faer` (default; it
+/// builds Clarabel's `faer-sparse`) is on, else Clarabel's QDLDL (measured: docs/speed.md,
+/// session 15).
 pub fn ldl_method(dim: usize) -> &'static str {
     if cfg!(feature = "conic-faer") && dim == 3 {
         "faer"

@@ -83,7 +83,12 @@ fn modulus(reduced: &Reduced, state: &EnergyState, taut: &[usize]) -> Result<f64
     let mut affine = 0.0;
     for &c in taut {
         let s = &net.segments[c];
-        let h = cable_hessian(state.mu, s.rest_length, &state.cable_vectors[c], state.cable_tension[c]);
+        let h = cable_hessian(
+            state.mu,
+            s.rest_length,
+            &state.cable_vectors[c],
+            state.cable_tension[c],
+        );
         let d0y = net.reference_vector(s)[1];
         // H_c v_c with v_c = D⁰_y e_x is D⁰_y times H_c's first column.
         affine += d0y * d0y * h[0][0];
@@ -92,10 +97,14 @@ fn modulus(reduced: &Reduced, state: &EnergyState, taut: &[usize]) -> Result<f64
         }
         let ends = [(s.b, 1.0), (s.a, -1.0)];
         for &(n, sign) in &ends {
-            let Some(i) = dofs.first[n as usize] else { continue };
+            let Some(i) = dofs.first[n as usize] else {
+                continue;
+            };
             (0..dim).for_each(|k| xi[i + k] += sign * d0y * h[k][0]);
             for &(m, sign_m) in &ends {
-                let Some(j) = dofs.first[m as usize] else { continue };
+                let Some(j) = dofs.first[m as usize] else {
+                    continue;
+                };
                 for (k, l) in (0..dim).flat_map(|k| (0..dim).map(move |l| (k, l))) {
                     if i + k <= j + l {
                         triplets.push(Triplet::new(i + k, j + l, sign * sign_m * h[k][l]));
@@ -109,14 +118,18 @@ fn modulus(reduced: &Reduced, state: &EnergyState, taut: &[usize]) -> Result<f64
 }
 
 /// Ξᵀ H⁻¹ Ξ for H given by its upper-triangle triplets (duplicates add up).
-fn relaxation(n: usize, triplets: &[Triplet<usize, usize, f64>], xi: &[f64]) -> Result<f64, ConicError> {
+fn relaxation(
+    n: usize,
+    triplets: &[Triplet<usize, usize, f64>],
+    xi: &[f64],
+) -> Result<f64, ConicError> {
     if n == 0 {
         return Ok(0.0);
     }
     let h = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, triplets)
         .map_err(|e| ConicError::Response(format!("Hessian assembly: {e:?}")))?;
-    let mut chol = SparseCholesky::new(h.symbolic())
-        .map_err(|e| ConicError::Response(e.to_string()))?;
+    let mut chol =
+        SparseCholesky::new(h.symbolic()).map_err(|e| ConicError::Response(e.to_string()))?;
     chol.factorize(h.as_ref(), 0.0)
         .map_err(|e| ConicError::Response(e.to_string()))?;
     let mut z = xi.to_vec();

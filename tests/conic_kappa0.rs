@@ -1,0 +1,156 @@
+//! The cone programs of κ = 0 (src/conic/) against the Newton κ = 0 sweep on small generated
+//! networks of each architecture: γ_c inside the sweep's floppy/rigid bracket, the conic QP's
+//! energy, σ and K at the rigid strains beyond it, and the γ_c certificate.
+
+use fibernet::analysis::rigidity::RIGID_FRACTION;
+use fibernet::conic::{critical_strain, min_energy, reduce, stiffness};
+use fibernet::mechanics::Material;
+use fibernet::minimize::Status;
+use fibernet::network::generate::generate;
+use fibernet::network::graph::Network;
+use fibernet::network::spec::{Architecture, NetworkSpec, Target};
+use fibernet::network::stats::g_aff;
+use fibernet::sweep::{StrainGrid, SweepProtocol, SweepRow, run_sweep};
+
+/// Newton's floppy states relax to E ≈ 1e-30; the first rigid ones here hold E > 1e-9.
+const FLOPPY_ENERGY: f64 = 1e-20;
+
+fn network(arch: Architecture, target: Target) -> Network {
+    generate(&NetworkSpec { arch, target }, 1).unwrap().network
+}
+
+/// A Newton κ = 0 sweep of the fixed protocol, γ = 0.02 … 2 at 6 per decade, tol 1e-10.
+fn newton_sweep(net: &Network) -> Vec<SweepRow> {
+    let grid = StrainGrid {
+        gamma_min: 0.02,
+        gamma_max: 2.0,
+        per_decade: 6,
+    };
+    let mut p = SweepProtocol::new(Material::new(1.0, 0.0).unwrap(), grid.steps());
+    p.tol = 1e-10;
+    run_sweep(net, &p, &mut |_, _| {}).unwrap()
+}
+
+/// The SOCP γ_c lies in the sweep's (last floppy, first rigid) bracket, read off the energy
+/// (floppy: E = 0 to rounding) and off K ≥ RIGID_FRACTION · G_aff, which cannot come first.
+fn assert_in_bracket(net: &Network, rows: &[SweepRow], gamma_c: f64) {
+    let ok: Vec<&SweepRow> = rows
+        .iter()
+        .filter(|r| r.status == Status::Converged)
+        .collect();
+    let last_floppy = ok
+        .iter()
+        .filter(|r| r.energy_density <= FLOPPY_ENERGY)
+        .map(|r| r.gamma)
+        .fold(0.0, f64::max);
+    let first_tense = ok
+        .iter()
+        .filter(|r| r.energy_density > FLOPPY_ENERGY)
+        .map(|r| r.gamma)
+        .fold(f64::INFINITY, f64::min);
+    let first_rigid = ok
+        .iter()
+        .filter(|r| r.stiffness >= RIGID_FRACTION * g_aff(net))
+        .map(|r| r.gamma)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        last_floppy < gamma_c && gamma_c < first_tense && first_tense <= first_rigid,
+        "γ_c = {gamma_c} outside ({last_floppy}, {first_tense}] (first K-rigid {first_rigid})"
+    );
+}
+
+/// At every converged strain beyond the first with energy: the conic QP's energy density,
+/// σ and (where the taut set is unambiguous) K against Newton's.
+fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
+    let reduced = reduce(net).unwrap();
+    let rigid: Vec<&SweepRow> = rows
+        .iter()
+        .filter(|r| r.status == Status::Converged && r.gamma > gamma_c)
+        .skip(1)
+        .collect();
+    assert!(
+        rigid.len() >= 3,
+        "only {} rigid strains beyond the first",
+        rigid.len()
+    );
+    let mut k_compared = 0;
+    for r in rigid {
+        let e = min_energy(&reduced, r.gamma, 1.0).unwrap();
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        assert!(
+            rel(e.energy_density, r.energy_density) <= 1e-9,
+            "γ = {}: E {} vs {}",
+            r.gamma,
+            e.energy_density,
+            r.energy_density
+        );
+        assert!(
+            rel(e.sigma, r.sigma) <= 1e-7,
+            "γ = {}: σ {} vs {}",
+            r.gamma,
+            e.sigma,
+            r.sigma
+        );
+        assert!(
+            e.force_residual <= 1e-8,
+            "γ = {}: force residual {}",
+            r.gamma,
+            e.force_residual
+        );
+        let k = stiffness(&reduced, &e).unwrap();
+        if !k.ambiguous {
+            assert!(
+                rel(k.k, r.stiffness) <= 1e-5,
+                "γ = {}: K {} vs {}",
+                r.gamma,
+                k.k,
+                r.stiffness
+            );
+            k_compared += 1;
+        }
+    }
+    assert!(k_compared > 0, "no unambiguous K to compare");
+}
+
+/// The γ_c certificate: primal feasibility, tensions ≥ 0, force balance, shear virial ±1.
+fn assert_certificate(net: &Network, direction: f64) -> f64 {
+    let r = critical_strain(net, direction).unwrap();
+    let max_t = r.cable_tension.iter().cloned().fold(0.0, f64::max);
+    assert!(
+        r.cable_tension.iter().all(|&t| t >= -1e-9 * max_t),
+        "a compressed cable"
+    );
+    assert!(
+        r.force_residual <= 1e-8,
+        "force residual {}",
+        r.force_residual
+    );
+    assert!(r.gap_rel <= 1e-10, "gap {}", r.gap_rel);
+    assert!(r.n_taut_cables > 0 && r.backbone_fibers > 0);
+    r.gamma_c
+}
+
+fn check(net: &Network) {
+    let gamma_c = assert_certificate(net, 1.0);
+    let rows = newton_sweep(net);
+    assert_in_bracket(net, &rows, gamma_c);
+    assert_qp_matches_newton(net, &rows, gamma_c);
+}
+
+#[test]
+fn triangular_w16_gamma_c_energy_and_stress_match_newton() {
+    check(&network(Architecture::Triangular { w: 16 }, Target::Z(3.4)));
+}
+
+#[test]
+fn fcc_n3_gamma_c_energy_and_stress_match_newton() {
+    check(&network(Architecture::Fcc { n: 3 }, Target::Z(3.2)));
+}
+
+#[test]
+fn mikado_w4_gamma_c_energy_and_stress_match_newton() {
+    check(&network(
+        Architecture::Mikado { w: 4.0 },
+        Target::LOverLc(8.0),
+    ));
+}
