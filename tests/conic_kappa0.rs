@@ -12,7 +12,8 @@ use fibernet::network::spec::{Architecture, NetworkSpec, Target};
 use fibernet::network::stats::g_aff;
 use fibernet::sweep::{StrainGrid, SweepProtocol, SweepRow, run_sweep};
 
-/// Newton's floppy states relax to E ≈ 1e-30; the first rigid ones here hold E > 1e-9.
+/// Energy density below which a Newton κ = 0 state is floppy: floppy states relax to
+/// rounding-level energies (docs/model.md: E ≈ 1e-33), a state above γ_c holds a finite one.
 const FLOPPY_ENERGY: f64 = 1e-20;
 
 fn network(arch: Architecture, target: Target) -> Network {
@@ -76,21 +77,8 @@ fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
     let mut k_compared = 0;
     for r in rigid {
         let e = min_energy(&reduced, r.gamma, 1.0).unwrap();
-        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
-        assert!(
-            rel(e.energy_density, r.energy_density) <= 1e-9,
-            "γ = {}: E {} vs {}",
-            r.gamma,
-            e.energy_density,
-            r.energy_density
-        );
-        assert!(
-            rel(e.sigma, r.sigma) <= 1e-7,
-            "γ = {}: σ {} vs {}",
-            r.gamma,
-            e.sigma,
-            r.sigma
-        );
+        assert_rel("E", r.gamma, e.energy_density, r.energy_density, 1e-9);
+        assert_rel("σ", r.gamma, e.sigma, r.sigma, 1e-7);
         assert!(
             e.force_residual <= 1e-8,
             "γ = {}: force residual {}",
@@ -99,17 +87,19 @@ fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
         );
         let k = stiffness(&reduced, &e).unwrap();
         if !k.ambiguous {
-            assert!(
-                rel(k.k, r.stiffness) <= 1e-5,
-                "γ = {}: K {} vs {}",
-                r.gamma,
-                k.k,
-                r.stiffness
-            );
+            assert_rel("K", r.gamma, k.k, r.stiffness, 1e-5);
             k_compared += 1;
         }
     }
     assert!(k_compared > 0, "no unambiguous K to compare");
+}
+
+fn assert_rel(what: &str, gamma: f64, got: f64, want: f64, tol: f64) {
+    let rel = (got - want).abs() / want.abs();
+    assert!(
+        rel <= tol,
+        "γ = {gamma}: {what} {got} vs {want}, relative {rel:.1e} > {tol:.0e}"
+    );
 }
 
 /// The γ_c certificate: primal feasibility, tensions ≥ 0, force balance, shear virial ±1.
