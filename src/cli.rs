@@ -9,12 +9,12 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 
 use crate::mechanics::defect::Defect;
+use crate::pipeline::cost::{Estimate, Timings, wall_seconds};
 use crate::pipeline::dag::{Dag, Node};
 use crate::pipeline::executor::{self, RunOptions};
 use crate::pipeline::key::KEY_SALT_VAR;
 use crate::pipeline::slurm_executor::SlurmExecutor;
 use crate::pipeline::stage::Registry;
-use crate::pipeline::cost::{Estimate, Timings, wall_seconds};
 use crate::pipeline::status::{Reason, State, state_of};
 use crate::pipeline::store::Store;
 use crate::pipeline::{lock, planner, publish, validate};
@@ -249,8 +249,8 @@ fn gc(registry: &Registry, store: &Store, results: &Path, a: &GcArgs) -> Result<
 
 /// The profile names `[profile.NAME]` of a configuration file.
 fn profile_names(config: &Path) -> Result<Vec<String>> {
-    let text = std::fs::read_to_string(config)
-        .with_context(|| format!("reading {}", config.display()))?;
+    let text =
+        std::fs::read_to_string(config).with_context(|| format!("reading {}", config.display()))?;
     let table: toml::Table = text
         .parse()
         .with_context(|| format!("parsing {}", config.display()))?;
@@ -382,12 +382,18 @@ fn verify(registry: &Registry, store: &Store, p: &PlanArgs) -> Result<()> {
         .iter()
         .map(|&(i, r)| format!("stale task {} ({r})", dag.nodes[i].task.name))
         .collect();
-    problems.extend(drift.differ.iter().map(|f| {
-        format!("{} differs from what the store publishes", f.display())
-    }));
-    problems.extend(drift.extra.iter().map(|f| {
-        format!("{} is published but no stored task makes it", f.display())
-    }));
+    problems.extend(
+        drift
+            .differ
+            .iter()
+            .map(|f| format!("{} differs from what the store publishes", f.display())),
+    );
+    problems.extend(
+        drift
+            .extra
+            .iter()
+            .map(|f| format!("{} is published but no stored task makes it", f.display())),
+    );
     if !problems.is_empty() {
         bail!(
             "profile `{}`: {} problem(s); `fibernet run --profile {}` recomputes and republishes:\n  {}",

@@ -427,35 +427,71 @@ fn verify_passes_on_a_published_run_and_fails_after_any_edit() {
     assert!(String::from_utf8_lossy(&before.stderr).contains("stale task generate/tri/r0"));
     assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS, 0));
     let text = fs::read_to_string(dir.path().join("README.md")).unwrap();
-    assert!(text.contains("claims rows: 1\n"), "the block is generated: {text}");
-    assert!(text.starts_with("# tiny\n"), "text outside the markers is kept");
+    assert!(
+        text.contains("claims rows: 1\n"),
+        "the block is generated: {text}"
+    );
+    assert!(
+        text.starts_with("# tiny\n"),
+        "text outside the markers is kept"
+    );
     let ok = fibernet(dir.path(), VERIFY);
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
     // A number of the status block, a byte of a figure, a row of CLAIMS.md, a tidy table.
     fails_after(dir.path(), "README.md", "README.md differs", |b| {
-        let s = String::from_utf8(b.clone()).unwrap().replace("rows: 1", "rows: 2");
+        let s = String::from_utf8(b.clone())
+            .unwrap()
+            .replace("rows: 1", "rows: 2");
         *b = s.into_bytes();
     });
-    fails_after(dir.path(), "figures/sweepfig.txt", "figures/sweepfig.txt differs", |b| {
-        b[0] ^= 1
-    });
-    fails_after(dir.path(), "results/CLAIMS.md", "results/CLAIMS.md differs", |b| {
-        let s = String::from_utf8(b.clone()).unwrap().replace("1.00", "1.10");
-        *b = s.into_bytes();
-    });
-    fails_after(dir.path(), "results/sweeps.parquet", "results/sweeps.parquet differs", |b| {
-        let n = b.len() / 2;
-        b[n] ^= 0x40
-    });
+    fails_after(
+        dir.path(),
+        "figures/sweepfig.txt",
+        "figures/sweepfig.txt differs",
+        |b| b[0] ^= 1,
+    );
+    fails_after(
+        dir.path(),
+        "results/CLAIMS.md",
+        "results/CLAIMS.md differs",
+        |b| {
+            let s = String::from_utf8(b.clone())
+                .unwrap()
+                .replace("1.00", "1.10");
+            *b = s.into_bytes();
+        },
+    );
+    fails_after(
+        dir.path(),
+        "results/sweeps.parquet",
+        "results/sweeps.parquet differs",
+        |b| {
+            let n = b.len() / 2;
+            b[n] ^= 0x40
+        },
+    );
     // A published file no stored task makes.
     fs::write(dir.path().join("figures/old.png"), b"x").unwrap();
     let err = String::from_utf8_lossy(&fibernet(dir.path(), VERIFY).stderr).to_string();
-    assert!(err.contains("figures/old.png is published but no stored task makes it"), "{err}");
+    assert!(
+        err.contains("figures/old.png is published but no stored task makes it"),
+        "{err}"
+    );
     fs::remove_file(dir.path().join("figures/old.png")).unwrap();
     // A stale task of the profile.
-    write_config(dir.path(), &TINY.replace("xscale = \"linear\"", "xscale = \"symlog\""));
+    write_config(
+        dir.path(),
+        &TINY.replace("xscale = \"linear\"", "xscale = \"symlog\""),
+    );
     let err = String::from_utf8_lossy(&fibernet(dir.path(), VERIFY).stderr).to_string();
-    assert!(err.contains("stale task plot/linfig (parameters changed)"), "{err}");
+    assert!(
+        err.contains("stale task plot/linfig (parameters changed)"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -468,22 +504,42 @@ fn a_run_over_the_budget_without_a_terminal_refuses_and_computes_nothing() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
             let t = fs::read_to_string(&p).unwrap();
-            let t = t.lines().filter(|l| !l.starts_with("seconds")).collect::<Vec<_>>().join("\n");
+            let t = t
+                .lines()
+                .filter(|l| !l.starts_with("seconds"))
+                .collect::<Vec<_>>()
+                .join("\n");
             fs::write(&p, format!("seconds = 2000.0\n{t}\n")).unwrap();
         }
     }
-    write_config(dir.path(), &TINY.replace("realizations = 2", "realizations = 3"));
-    let dry = stdout(&fibernet(dir.path(), &["run", "--profile", "tiny", "--dry-run", "-j", "2"]));
-    assert!(dry.contains("estimated 2.22 CPU-h for 15 of 15 tasks"), "{dry}");
+    write_config(
+        dir.path(),
+        &TINY.replace("realizations = 2", "realizations = 3"),
+    );
+    let dry = stdout(&fibernet(
+        dir.path(),
+        &["run", "--profile", "tiny", "--dry-run", "-j", "2"],
+    ));
+    assert!(
+        dry.contains("estimated 2.22 CPU-h for 15 of 15 tasks"),
+        "{dry}"
+    );
     assert!(dry.contains("1.11 h wall on 2 workers"), "{dry}");
     let out = fibernet(dir.path(), RUN);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(err.contains("not run: estimated 2.22 CPU-h"), "{err}");
     assert!(err.contains("--executor slurm"), "{err}");
-    assert!(!dir.path().join("results/store/generate").read_dir().unwrap().any(|e| {
-        fs::read_to_string(e.unwrap().path()).is_ok_and(|t| t.contains("generate/tri/r2"))
-    }), "nothing was computed");
+    assert!(
+        !dir.path()
+            .join("results/store/generate")
+            .read_dir()
+            .unwrap()
+            .any(|e| {
+                fs::read_to_string(e.unwrap().path()).is_ok_and(|t| t.contains("generate/tri/r2"))
+            }),
+        "nothing was computed"
+    );
     let yes: Vec<&str> = RUN.iter().copied().chain(["--yes"]).collect();
     assert!(fibernet(dir.path(), &yes).status.success());
 }

@@ -863,11 +863,18 @@ mod tests {
     /// new one counts the claim once, on the first.
     #[test]
     fn a_reproduced_alternative_does_not_raise_the_count() {
-        let measured = BTreeMap::from([("l_r_lc".to_string(), m(1.98)), ("l_r".to_string(), m(2.91))]);
+        let measured = BTreeMap::from([
+            ("l_r_lc".to_string(), m(1.98)),
+            ("l_r".to_string(), m(2.91)),
+        ]);
         let rows = scorecard(&measured, &BTreeMap::new(), "paper");
         let md = render_markdown(&rows);
         assert!(md.starts_with("# Claims scorecard (paper profile)"));
-        assert!(md.contains("0 reproduced, 1 not reproduced,"), "{}", &md[..400]);
+        assert!(
+            md.contains("0 reproduced, 1 not reproduced,"),
+            "{}",
+            &md[..400]
+        );
         let alt = rows.iter().find(|r| r.id == "l_r").unwrap();
         assert_eq!(alt.status, Status::Reproduced);
         assert_eq!(alt.kind, RowKind::Alternative);

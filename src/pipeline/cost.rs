@@ -60,7 +60,10 @@ impl Estimate {
 
 /// `sweep/tri_z32/r3/fixed/k0/+1` → `sweep/tri_z32/fixed/k0`: realization and direction dropped.
 pub fn name_class(name: &str) -> String {
-    let is_realization = |p: &str| p.strip_prefix('r').is_some_and(|d| d.parse::<u32>().is_ok());
+    let is_realization = |p: &str| {
+        p.strip_prefix('r')
+            .is_some_and(|d| d.parse::<u32>().is_ok())
+    };
     name.split('/')
         .filter(|p| !is_realization(p) && *p != "+1" && *p != "-1")
         .collect::<Vec<_>>()
@@ -159,7 +162,11 @@ impl Timings {
     fn ratio(&self, class: &str, version: u32, older: u32) -> f64 {
         let family = family_of(class);
         let mut by_name: BTreeMap<&str, [Option<f64>; 2]> = BTreeMap::new();
-        for e in self.entries.iter().filter(|e| family_of(&e.class) == family) {
+        for e in self
+            .entries
+            .iter()
+            .filter(|e| family_of(&e.class) == family)
+        {
             let slot = if e.version == version {
                 0
             } else if e.version == older {
@@ -186,7 +193,11 @@ fn family_of(class: &str) -> String {
     let kappa = |p: &&str| p.starts_with('k') && p[1..].parse::<f64>().is_ok();
     let kappa_zero = name.split('/').any(|p| p == "k0");
     let rest: Vec<&str> = name.split('/').filter(|p| !kappa(p)).collect();
-    format!("{}|{kappa_zero}|{}", rest.join("/"), parts.get(2).unwrap_or(&""))
+    format!(
+        "{}|{kappa_zero}|{}",
+        rest.join("/"),
+        parts.get(2).unwrap_or(&"")
+    )
 }
 
 /// The generate ancestor's parameters of a stored entry (through first inputs), as
@@ -239,11 +250,17 @@ fn read_sidecars(store: &Store) -> Vec<Sidecar> {
 
 /// The sum of a sweep entry's per-step wall times (its `timing.parquet`), if it has one.
 fn sweep_seconds(store: &Store, s: &Sidecar) -> Option<f64> {
-    let path = store
-        .files_dir(&s.stage, &s.key)
-        .join("timing.parquet");
+    let path = store.files_dir(&s.stage, &s.key).join("timing.parquet");
     let (df, _) = crate::io::parquet::read(&path).ok()?;
-    Some(df.column("wall_time_s").ok()?.f64().ok()?.iter().flatten().sum())
+    Some(
+        df.column("wall_time_s")
+            .ok()?
+            .f64()
+            .ok()?
+            .iter()
+            .flatten()
+            .sum(),
+    )
 }
 
 /// Wall seconds of the stale tasks on `jobs` workers: wave by wave (as both executors run them),
@@ -303,7 +320,11 @@ mod tests {
         let class = class_of("sweep", "sweep/a/r4/fixed/k0/+1", "size = 32.0");
         assert_eq!(t.current(&class, 7), Some(20.0));
         let other_size = class_of("sweep", "sweep/a/r4/fixed/k0/+1", "size = 64.0");
-        assert_eq!(t.current(&other_size, 7), None, "another size never stands in");
+        assert_eq!(
+            t.current(&other_size, 7),
+            None,
+            "another size never stands in"
+        );
     }
 
     #[test]
@@ -329,7 +350,10 @@ mod tests {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results");
         let all = Timings::read(&Store::new(&root));
         let sweeps = || all.entries.iter().filter(|e| e.class.starts_with("sweep|"));
-        let v = sweeps().map(|e| e.version).max().expect("timed sweeps are committed");
+        let v = sweeps()
+            .map(|e| e.version)
+            .max()
+            .expect("timed sweeps are committed");
         let held_out = |e: &Timed| e.name.contains("/r3/") || e.name.contains("/r4/");
         let train = Timings::new(sweeps().filter(|e| !held_out(e)).cloned().collect());
         let mut per_family: BTreeMap<String, (f64, f64)> = BTreeMap::new();

@@ -13,10 +13,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::cost::Timings;
 use super::dag::{Dag, Node};
 use super::progress::Progress;
+use super::publish;
 use super::stage::{Registry, TaskCtx};
 use super::status::{Reason, State, state_of};
 use super::store::{Entry, Store};
-use super::publish;
 
 /// How to run.
 #[derive(Clone, Debug)]
@@ -96,7 +96,12 @@ pub fn run(
             let node = &dag.nodes[i];
             let t0 = Instant::now();
             run_one(dag, registry, store, node)?;
-            progress.done(&node.task.stage, &node.task.name, t0.elapsed(), estimated[&i]);
+            progress.done(
+                &node.task.stage,
+                &node.task.name,
+                t0.elapsed(),
+                estimated[&i],
+            );
             Ok(())
         });
         for (&i, r) in runnable.iter().zip(results) {

@@ -173,8 +173,12 @@ fn copy_atomic(src: &Path, dst: &Path) -> Result<()> {
     if let Some(parent) = dst.parent() {
         fs::create_dir_all(parent).with_context(|| format!("creating {}", parent.display()))?;
     }
-    let name = dst.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let name = dst
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = dst.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    fs::copy(src, &tmp).with_context(|| format!("copying {} to {}", src.display(), tmp.display()))?;
+    fs::copy(src, &tmp)
+        .with_context(|| format!("copying {} to {}", src.display(), tmp.display()))?;
     fs::rename(&tmp, dst).with_context(|| format!("renaming into {}", dst.display()))
 }

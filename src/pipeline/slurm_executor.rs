@@ -194,8 +194,8 @@ fn stage_counts(dag: &Dag, wave: &[usize]) -> String {
 mod tests {
     use super::*;
     use crate::pipeline::dag::Task;
-    use crate::pipeline::stage::Registry;
     use crate::pipeline::key::Params;
+    use crate::pipeline::stage::Registry;
     use crate::pipeline::stage::{Stage, TaskCtx};
     use crate::pipeline::status::Reason;
     use polars::prelude::{DataFrame, df};
@@ -301,7 +301,12 @@ mod tests {
         let n = &dag.nodes[0];
         let staging = store.staging_dir(n).unwrap();
         store
-            .save(n, &mut df!("name" => ["generate/r0"]).unwrap(), &staging, None)
+            .save(
+                n,
+                &mut df!("name" => ["generate/r0"]).unwrap(),
+                &staging,
+                None,
+            )
             .unwrap();
         let out = ex
             .dry_run(&dag, &store, &vec![true; dag.nodes.len()], false)

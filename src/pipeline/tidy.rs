@@ -17,7 +17,12 @@ use crate::io::parquet;
 
 /// Write `dir/<table>.parquet` for every stage that declares a tidy table and whose tasks are
 /// all stored. Returns the paths written.
-pub fn write_tables(dag: &Dag, registry: &Registry, store: &Store, dir: &Path) -> Result<Vec<PathBuf>> {
+pub fn write_tables(
+    dag: &Dag,
+    registry: &Registry,
+    store: &Store,
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     for stage_name in registry.names() {
         let Some(table) = registry.get(stage_name)?.tidy_table() else {
@@ -46,13 +51,19 @@ pub fn write_tables(dag: &Dag, registry: &Registry, store: &Store, dir: &Path) -
             .filter_map(|n| store.revision(stage_name, &n.key))
             .collect();
         let mut meta = parquet::Metadata::new();
-        meta.insert("fibernet.key".into(), sha256_hex(keys.join("\n").as_bytes()));
+        meta.insert(
+            "fibernet.key".into(),
+            sha256_hex(keys.join("\n").as_bytes()),
+        );
         meta.insert(
             "fibernet.params".into(),
             format!("stage = \"{stage_name}\"\ntasks = {}\n", members.len()),
         );
         meta.insert("fibernet.version".into(), env!("CARGO_PKG_VERSION").into());
-        meta.insert("fibernet.git".into(), revisions.into_iter().collect::<Vec<_>>().join(","));
+        meta.insert(
+            "fibernet.git".into(),
+            revisions.into_iter().collect::<Vec<_>>().join(","),
+        );
         let path = dir.join(format!("{table}.parquet"));
         parquet::write_atomic(&path, &mut df, &meta)?;
         written.push(path);

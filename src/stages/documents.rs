@@ -14,8 +14,7 @@ use crate::analysis::claims::sig;
 use crate::io::parquet;
 use crate::pipeline::tree::Tree;
 
-pub const BEGIN: &str =
-    "<!-- fibernet:status begin (written by `fibernet run` from the published tables; do not edit) -->";
+pub const BEGIN: &str = "<!-- fibernet:status begin (written by `fibernet run` from the published tables; do not edit) -->";
 pub const END: &str = "<!-- fibernet:status end -->";
 
 /// The [`crate::pipeline::stage::Documents`] of the science stages.
@@ -29,12 +28,16 @@ pub fn write(out: &Tree, real: &Tree) -> Result<()> {
     let block = status_block(&out.results())?;
     for (from, to) in [
         (real.root.join("README.md"), out.root.join("README.md")),
-        (real.results().join("README.md"), out.results().join("README.md")),
+        (
+            real.results().join("README.md"),
+            out.results().join("README.md"),
+        ),
     ] {
         if let Ok(text) = std::fs::read_to_string(&from) {
             if text.contains(BEGIN) {
                 let spliced = splice(&text, &block).with_context(|| from.display().to_string())?;
-                std::fs::write(&to, spliced).with_context(|| format!("writing {}", to.display()))?;
+                std::fs::write(&to, spliced)
+                    .with_context(|| format!("writing {}", to.display()))?;
             }
         }
     }
@@ -77,7 +80,10 @@ pub fn status_block(results: &Path) -> Result<String> {
     );
     let (claim, paper) = (strings(&claims, "claim")?, strings(&claims, "paper_value")?);
     let measured: Vec<Option<f64>> = claims.column("measured")?.f64()?.iter().collect();
-    let profile = strings(&claims, "profile")?.first().cloned().unwrap_or_default();
+    let profile = strings(&claims, "profile")?
+        .first()
+        .cloned()
+        .unwrap_or_default();
     let scored: Vec<usize> = (0..ids.len()).filter(|&i| rows[i] == "scored").collect();
     let count = |s: &str| scored.iter().filter(|&&i| status[i] == s).count();
     let mut out = String::new();
@@ -110,7 +116,9 @@ fn families(results: &Path) -> Result<String> {
     let size: Vec<Option<f64>> = nets.column("size")?.f64()?.iter().collect();
     let mut fams: BTreeMap<&str, (&str, f64, usize)> = BTreeMap::new();
     for i in 0..set.len() {
-        let e = fams.entry(&set[i]).or_insert((&arch[i], size[i].unwrap_or(f64::NAN), 0));
+        let e = fams
+            .entry(&set[i])
+            .or_insert((&arch[i], size[i].unwrap_or(f64::NAN), 0));
         e.2 += 1;
     }
     let swept = swept_realizations(results)?;
@@ -118,7 +126,10 @@ fn families(results: &Path) -> Result<String> {
         "| family | arch | size (W, FCC n, Mikado W) | realizations | swept (±γ) |\n| --- | --- | --- | --- | --- |\n",
     );
     for (s, (a, w, n)) in &fams {
-        let k = swept.0.get(*s).map_or("—".to_string(), |r| r.len().to_string());
+        let k = swept
+            .0
+            .get(*s)
+            .map_or("—".to_string(), |r| r.len().to_string());
         writeln!(out, "| {s} | {a} | {w} | {n} | {k} |")?;
     }
     writeln!(
@@ -135,7 +146,9 @@ fn swept_realizations(results: &Path) -> Result<(BTreeMap<String, BTreeSet<i64>>
         return Ok((BTreeMap::new(), "— (no sweeps table)".into()));
     };
     let set = strings(&sweeps, "set")?;
-    let real = sweeps.column("realization")?.cast(&polars::prelude::DataType::Int64)?;
+    let real = sweeps
+        .column("realization")?
+        .cast(&polars::prelude::DataType::Int64)?;
     let mut out: BTreeMap<String, BTreeSet<i64>> = BTreeMap::new();
     for (s, r) in set.into_iter().zip(real.i64()?.iter()) {
         out.entry(s).or_default().insert(r.unwrap_or(-1));

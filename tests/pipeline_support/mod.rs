@@ -153,7 +153,10 @@ fn claims(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
         "check `zeta` failed: measured 0.9, allowed 0.75 ± 0.05"
     );
     let df = df!("profile" => [ctx.params["profile"].as_str().unwrap()], "n_inputs" => [inputs.len() as i64])?;
-    std::fs::write(ctx.files.join("CLAIMS.md"), format!("| zeta | 1.00 | {} inputs |\n", inputs.len()))?;
+    std::fs::write(
+        ctx.files.join("CLAIMS.md"),
+        format!("| zeta | 1.00 | {} inputs |\n", inputs.len()),
+    )?;
     Ok(df)
 }
 

@@ -310,6 +310,9 @@ mod tests {
         assert!(index_all.lines().count() < 40, "the index fits one screen");
         assert_eq!(index_all.lines().count(), STEMS.len() + 3);
         std::fs::remove_file(all.path().join("fig1a.png")).unwrap();
-        assert!(!text(all.path()).contains("## fig1a —"), "a figure not drawn is left out");
+        assert!(
+            !text(all.path()).contains("## fig1a —"),
+            "a figure not drawn is left out"
+        );
     }
 }
