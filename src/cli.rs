@@ -436,7 +436,8 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         return Ok(());
     }
     let todo = executor::stale(&dag, store, &selected, a.force);
-    let estimate = Timings::read(store).estimate(&dag, &todo);
+    let timings = Timings::read(store);
+    let estimate = timings.estimate(&dag, &todo);
     let cost = cost_line(&dag, &todo, &estimate, usize::from(a.jobs));
     if a.dry_run {
         for &(i, reason) in &todo {
@@ -448,7 +449,9 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
             todo.len(),
             total - todo.len()
         );
-        println!("{cost}");
+        if !todo.is_empty() {
+            println!("{cost}");
+        }
         return Ok(());
     }
     if estimate.cpu_hours() > BUDGET_CPU_HOURS && !a.yes && !confirmed(&cost)? {
@@ -463,6 +466,7 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         force: a.force,
         quiet: a.quiet,
         keep_going: a.keep_going,
+        timings,
         publish_if_stored: Some(default_selection(&dag)),
     };
     let summary = executor::run(&dag, registry, store, &selected, &opts)?;

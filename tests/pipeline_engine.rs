@@ -45,6 +45,7 @@ fn run_with(results: &Path, text: &str, sweep_version: u32, jobs: usize) -> RunS
         force: false,
         quiet: true,
         keep_going: false,
+        timings: Default::default(),
         publish_if_stored: Some(all.clone()),
     };
     executor::run(
@@ -303,6 +304,7 @@ fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
             force: false,
             quiet: true,
             keep_going,
+            timings: Default::default(),
             publish_if_stored: Some(all.clone()),
         };
         executor::run(&d, &registry(1), &Store::new(results), &all, &opts)

@@ -284,7 +284,8 @@ pub fn wall_seconds(dag: &Dag, todo: &[(usize, Reason)], est: &Estimate, jobs: u
             }
             free.into_iter().fold(0.0, f64::max)
         })
-        .sum()
+        .sum::<f64>()
+        + 0.0 // an empty f64 sum is −0.0
 }
 
 #[cfg(test)]

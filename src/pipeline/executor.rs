@@ -30,6 +30,8 @@ pub struct RunOptions {
     /// After a failure, go on with every task that does not depend on a failed one (`make -k`);
     /// the run still fails, listing every failure.
     pub keep_going: bool,
+    /// The store's timings (`cost::Timings::read`), for the progress bar's estimated time left.
+    pub timings: Timings,
     /// Publish (tidy tables, figures, documents) only when every task marked here is stored
     /// after the run: a published tree is always a complete plan's. `None`: publish nothing.
     pub publish_if_stored: Option<Vec<bool>>,
@@ -74,7 +76,7 @@ pub fn run(
             None => per_stage.push((stage.clone(), 1)),
         }
     }
-    let estimate = Timings::read(store).estimate(dag, &todo);
+    let estimate = opts.timings.estimate(dag, &todo);
     let estimated: HashMap<usize, f64> = todo
         .iter()
         .zip(&estimate.seconds)

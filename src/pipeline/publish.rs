@@ -62,20 +62,15 @@ impl Drop for Scratch {
 /// rename); remove the published files (figures, tidy tables) that the store no longer implies.
 /// Returns the paths written or removed.
 pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<PathBuf>> {
-    let real = Tree::of(store.results());
-    let scratch = Scratch::new(&real)?;
-    let out = real.at(&scratch.0);
-    render(dag, registry, store, &out, &real)?;
+    let (scratch, drift) = drift(dag, registry, store)?;
+    let root = &Tree::of(store.results()).root;
     let mut changed = Vec::new();
-    for rel in files_below(&scratch.0)? {
-        let (src, dst) = (scratch.0.join(&rel), real.root.join(&rel));
-        if fs::read(&dst).ok() != Some(fs::read(&src)?) {
-            copy_atomic(&src, &dst)?;
-            changed.push(dst);
-        }
+    for rel in &drift.differ {
+        copy_atomic(&scratch.0.join(rel), &root.join(rel))?;
+        changed.push(root.join(rel));
     }
-    for rel in extra(registry, &real, &out)? {
-        let p = real.root.join(rel);
+    for rel in &drift.extra {
+        let p = root.join(rel);
         fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
         changed.push(p);
     }
@@ -91,26 +86,26 @@ pub struct Drift {
     pub extra: Vec<PathBuf>,
 }
 
-impl Drift {
-    pub fn is_empty(&self) -> bool {
-        self.differ.is_empty() && self.extra.is_empty()
-    }
-}
-
 /// Compare the committed publication with the one the store implies; writes nothing real.
 pub fn verify(dag: &Dag, registry: &Registry, store: &Store) -> Result<Drift> {
+    Ok(drift(dag, registry, store)?.1)
+}
+
+/// Render the publication into a scratch tree and compare it with the real one; the scratch
+/// tree lives as long as the returned guard.
+fn drift(dag: &Dag, registry: &Registry, store: &Store) -> Result<(Scratch, Drift)> {
     let real = Tree::of(store.results());
     let scratch = Scratch::new(&real)?;
     let out = real.at(&scratch.0);
     render(dag, registry, store, &out, &real)?;
-    let mut drift = Drift::default();
+    let mut differ = Vec::new();
     for rel in files_below(&scratch.0)? {
         if fs::read(real.root.join(&rel)).ok() != Some(fs::read(scratch.0.join(&rel))?) {
-            drift.differ.push(rel);
+            differ.push(rel);
         }
     }
-    drift.extra = extra(registry, &real, &out)?;
-    Ok(drift)
+    let extra = extra(registry, &real, &out)?;
+    Ok((scratch, Drift { differ, extra }))
 }
 
 /// Published files (relative to the root) that the store no longer implies: files of the real
