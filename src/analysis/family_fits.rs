@@ -177,14 +177,15 @@ fn large_strain_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
     rows
 }
 
-/// γ_c, the median of the κ = 0 sweeps' brackets (its error only from ≥ 5 realizations), and
+/// γ_c, the registered reading of the extraction (its error only from ≥ 5 realizations), and
 /// the excess-length peak at the smallest κ̃.
 fn gamma_c_rows(fam: &Family, scope: &str, s: &FitOptions) -> Vec<FitRow> {
     let mut rows = Vec::new();
     if let Some(e) = fam.ensemble.iter().find(|r| r.gamma_c.is_some()) {
         let gc = e.gamma_c.expect("found with gamma_c");
         let method = format!(
-            "median over the kappa = 0 sweeps of their rigidity brackets (analysis::rigidity), {} resolved{}",
+            "median of the onsets of extensive rigidity over the rigidity tasks ({} resolved; the K bracket of the kappa = 0 sweeps where the protocol has no rigidity tasks, {} resolved){}",
+            e.gamma_c_tasks,
             e.gamma_c_sweeps,
             if e.gamma_c_note.is_empty() {
                 String::new()

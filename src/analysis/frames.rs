@@ -290,13 +290,22 @@ pub struct ObservableRow {
     pub sigma_0_k2g: Option<f64>,
     pub tau_0_k2g: Option<f64>,
     pub stiffness_0_k2g: Option<f64>,
-    /// Bracketed γ_c (median over the κ = 0 sweeps), its standard error (≥ 5 realizations).
+    /// The registered γ_c (docs/model.md, "Two readings of γ_c"): the median over the rigidity
+    /// tasks of the onset of extensive rigidity (fixed mode), else the bracket; its standard
+    /// error (≥ 5 realizations).
     pub gamma_c: Option<f64>,
     pub gamma_c_err: Option<f64>,
-    /// κ = 0 sweeps with a resolved bracket, and why the others are not.
+    /// κ = 0 sweeps with a resolved bracket, and why the others (and the rigidity tasks) are not.
     pub gamma_c_sweeps: u32,
     pub gamma_c_note: String,
     pub gamma_c_alt: Option<f64>,
+    /// The first-tension γ_c (the SOCP) and the K-threshold bracket, with their errors.
+    pub gamma_c_tension: Option<f64>,
+    pub gamma_c_tension_err: Option<f64>,
+    pub gamma_c_bracket: Option<f64>,
+    pub gamma_c_bracket_err: Option<f64>,
+    /// Rigidity tasks with a resolved onset of extensive rigidity.
+    pub gamma_c_tasks: u32,
     /// Resolved curve points strictly inside (γ₀ by K = 2G, γ_c).
     pub window_points: Option<u32>,
     /// The largest strain up to which the curve is resolved from its first strain.
@@ -310,7 +319,7 @@ pub struct ObservableRow {
 
 /// The optional numeric columns of `results/observables.parquet`, in table order after
 /// `gamma_0_rule` (read and written through `optional_field`).
-const OBSERVABLE_OPTIONAL: [&str; 20] = [
+const OBSERVABLE_OPTIONAL: [&str; 24] = [
     col::GAMMA_0,
     col::SIGMA_0,
     col::TAU_0,
@@ -325,6 +334,10 @@ const OBSERVABLE_OPTIONAL: [&str; 20] = [
     col::GAMMA_C,
     col::GAMMA_C_ERR,
     col::GAMMA_C_ALT,
+    col::GAMMA_C_TENSION,
+    col::GAMMA_C_TENSION_ERR,
+    col::GAMMA_C_BRACKET,
+    col::GAMMA_C_BRACKET_ERR,
     col::RESOLVED_TO,
     col::CHI,
     col::ALPHA,
@@ -349,6 +362,10 @@ fn optional_field<'a>(r: &'a mut ObservableRow, name: &str) -> &'a mut Option<f6
         col::GAMMA_C => &mut r.gamma_c,
         col::GAMMA_C_ERR => &mut r.gamma_c_err,
         col::GAMMA_C_ALT => &mut r.gamma_c_alt,
+        col::GAMMA_C_TENSION => &mut r.gamma_c_tension,
+        col::GAMMA_C_TENSION_ERR => &mut r.gamma_c_tension_err,
+        col::GAMMA_C_BRACKET => &mut r.gamma_c_bracket,
+        col::GAMMA_C_BRACKET_ERR => &mut r.gamma_c_bracket_err,
         col::RESOLVED_TO => &mut r.resolved_to,
         col::CHI => &mut r.chi,
         col::ALPHA => &mut r.alpha,
@@ -394,6 +411,10 @@ pub fn observables_frame(rows: &[ObservableRow]) -> Result<DataFrame> {
     cols.push(Column::new(
         col::GAMMA_C_SWEEPS.into(),
         rows.iter().map(|r| r.gamma_c_sweeps).collect::<Vec<u32>>(),
+    ));
+    cols.push(Column::new(
+        col::GAMMA_C_TASKS.into(),
+        rows.iter().map(|r| r.gamma_c_tasks).collect::<Vec<u32>>(),
     ));
     cols.push(Column::new(
         col::GAMMA_C_NOTE.into(),
@@ -502,7 +523,7 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
     ]
     .map(|c| strs(df, c));
     let (set, arch, mode, rule, note) = (set?, arch?, mode?, rule?, note?);
-    let [kappa_tilde, real, z, llc, lc, rho, gaff, sweeps] = [
+    let [kappa_tilde, real, z, llc, lc, rho, gaff, sweeps, tasks] = [
         col::KAPPA_TILDE,
         col::REALIZATION,
         col::Z,
@@ -511,10 +532,20 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
         col::RHO_TILDE,
         col::G_AFF,
         col::GAMMA_C_SWEEPS,
+        col::GAMMA_C_TASKS,
     ]
     .map(|c| f64s(df, c));
-    let (kappa_tilde, real, z, llc, lc, rho, gaff, sweeps) =
-        (kappa_tilde?, real?, z?, llc?, lc?, rho?, gaff?, sweeps?);
+    let (kappa_tilde, real, z, llc, lc, rho, gaff, sweeps, tasks) = (
+        kappa_tilde?,
+        real?,
+        z?,
+        llc?,
+        lc?,
+        rho?,
+        gaff?,
+        sweeps?,
+        tasks?,
+    );
     let g = opt_f64s(df, col::G)?;
     let window = opt_f64s(df, col::WINDOW_POINTS)?;
     let o: Vec<Vec<Option<f64>>> = OBSERVABLE_OPTIONAL
@@ -537,6 +568,7 @@ pub fn observables_from_frame(df: &DataFrame) -> Result<Vec<ObservableRow>> {
                 g_aff: gaff[i],
                 gamma_0_rule: rule[i].clone(),
                 gamma_c_sweeps: sweeps[i] as u32,
+                gamma_c_tasks: tasks[i] as u32,
                 gamma_c_note: note[i].clone(),
                 window_points: window[i].map(|w| w as u32),
                 ..ObservableRow::default()

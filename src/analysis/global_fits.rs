@@ -306,46 +306,71 @@ fn chi_rows(fams: &BTreeMap<String, Vec<&ObservableRow>>) -> Vec<FitRow> {
     out
 }
 
-/// The family of `arch` whose measured z is closest to `z` (within `Z_MATCH`), with its
-/// bracketed γ_c or, when that is unresolved, the extract stage's reason.
-fn gamma_c_at(obs: &[ObservableRow], arch: &str, z: f64) -> Option<(String, Result<f64, String>)> {
+/// A γ_c reading of an observables row (docs/model.md, "Two readings of γ_c").
+type Reading = fn(&ObservableRow) -> Option<f64>;
+
+/// The readings of the γ_c pairs: the counted one (`gamma_c`) and the alternatives shown
+/// beside it (docs/claims.md, "γ_c readings"), by quantity suffix.
+const READINGS: [(&str, Reading, &str); 3] = [
+    ("", |o| o.gamma_c, "onset of extensive rigidity"),
+    ("_tension", |o| o.gamma_c_tension, "first tension"),
+    (
+        "_bracket",
+        |o| o.gamma_c_bracket,
+        "K bracket of the kappa = 0 sweeps",
+    ),
+];
+
+/// The family of `arch` whose measured z is closest to `z` (within `Z_MATCH`), with its γ_c
+/// by `read` or, when that is unresolved, the extract stage's reason.
+fn gamma_c_at(
+    obs: &[ObservableRow],
+    arch: &str,
+    z: f64,
+    read: Reading,
+) -> Option<(String, Result<f64, String>)> {
     families(obs)
         .into_iter()
         .filter_map(|(set, rows)| {
             let first = rows.first()?;
             let dz = (first.z - z).abs();
-            let g = family_gamma_c(obs, &set);
+            let g = family_gamma_c(obs, &set, read);
             (first.arch == arch && dz <= Z_MATCH).then_some((dz, set, g))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, set, g)| (set, g))
 }
 
-/// Relative γ_c differences of the Fig. 1 pairs; NaN, with the reason as its method, where a
-/// family's γ_c is unresolved.
+/// Relative γ_c differences of the Fig. 1 pairs under each reading; NaN, with the reason as
+/// its method, where a family's γ_c is unresolved.
 fn gamma_c_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let pairs = [
         ("gamma_c_2d_3d", ("triangular", "fcc"), 3.2),
         ("gamma_c_2d_3d_111", ("triangular", "fcc111"), 3.2),
         ("gamma_c_mikado_2d", ("mikado", "triangular"), 3.6),
     ];
-    pairs
-        .iter()
-        .filter_map(|(q, (a, b), z)| {
-            let ((sa, ga), (sb, gb)) = (gamma_c_at(obs, a, *z)?, gamma_c_at(obs, b, *z)?);
-            let row = match (ga, gb) {
+    let mut rows = Vec::new();
+    for (q, (a, b), z) in pairs {
+        for (suffix, read, what) in READINGS {
+            let (Some((sa, ga)), Some((sb, gb))) =
+                (gamma_c_at(obs, a, z, read), gamma_c_at(obs, b, z, read))
+            else {
+                continue;
+            };
+            let q = format!("{q}{suffix}");
+            rows.push(match (ga, gb) {
                 (Ok(ga), Ok(gb)) => plain(
-                    q,
+                    &q,
                     "global",
                     relative_difference(ga, gb),
                     2,
-                    &format!("|gamma_c({sa}) - gamma_c({sb})| / mean, z = {z}"),
+                    &format!("|gamma_c({sa}) - gamma_c({sb})| / mean, z = {z}, gamma_c = {what}: {ga:.4}, {gb:.4}"),
                 ),
-                (Err(e), _) | (_, Err(e)) => plain(q, "global", f64::NAN, 0, &e),
-            };
-            Some(row)
-        })
-        .collect()
+                (Err(e), _) | (_, Err(e)) => plain(&q, "global", f64::NAN, 0, &e),
+            });
+        }
+    }
+    rows
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ pub mod bootstrap;
 pub mod branches;
 pub mod claims;
 pub mod collapse;
+pub mod conic_readings;
 pub mod critical;
 pub mod density_collapse;
 pub mod ensemble;

@@ -91,6 +91,8 @@ pub enum Unresolved {
     Reentrant { gamma: f64 },
     #[error("bracket {} .. {} wider than {}", .bracket.last_floppy, .bracket.first_rigid, BRACKET_WIDTH)]
     TooWide { bracket: Bracket },
+    #[error("the cone program or the onset search was not solved")]
+    NotSolved,
 }
 
 /// γ_c of one sweep, or why there is none.

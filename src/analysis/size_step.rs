@@ -1,5 +1,5 @@
 //! The size-step rows (issue 20, docs/claims.md `size_step_gamma_c`, `size_step_g`): each
-//! compared family against the same network at another size, by its bracketed γ_c and its
+//! compared family against the same network at another size, by its registered γ_c and its
 //! linear G (mean over realizations), per family and as the maximum over the families.
 
 use std::collections::BTreeMap;
@@ -8,20 +8,24 @@ use crate::analysis::critical::relative_difference;
 use crate::analysis::fit_rows::plain;
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
 
-/// The bracketed ensemble γ_c of `set` (the first row that has one), or why there is none.
-pub fn family_gamma_c(obs: &[ObservableRow], set: &str) -> Result<f64, String> {
+/// The ensemble γ_c of `set` by `read` (the first row that has one), or why there is none.
+pub fn family_gamma_c(
+    obs: &[ObservableRow],
+    set: &str,
+    read: fn(&ObservableRow) -> Option<f64>,
+) -> Result<f64, String> {
     let rows: Vec<&ObservableRow> = obs.iter().filter(|o| o.set == set).collect();
     if rows.is_empty() {
         return Err(format!("gamma_c({set}): no extraction"));
     }
-    rows.iter().find_map(|o| o.gamma_c).ok_or_else(|| {
+    rows.iter().find_map(|o| read(o)).ok_or_else(|| {
         let note = rows
             .iter()
             .map(|o| o.gamma_c_note.as_str())
             .find(|n| !n.is_empty());
         format!(
             "gamma_c({set}) unresolved: {}",
-            note.unwrap_or("no bracket")
+            note.unwrap_or("no gamma_c")
         )
     })
 }
@@ -119,8 +123,9 @@ pub fn size_step_rows(
     let gamma_c = steps
         .iter()
         .map(|(f, s)| {
-            let r = family_gamma_c(obs, f).and_then(|a| {
-                let b = family_gamma_c(obs, s)?;
+            let registered = |o: &ObservableRow| o.gamma_c;
+            let r = family_gamma_c(obs, f, registered).and_then(|a| {
+                let b = family_gamma_c(obs, s, registered)?;
                 let text = format!("|gamma_c({s}) - gamma_c({f})| / mean: {b:.4} vs {a:.4}");
                 Ok((relative_difference(a, b), text))
             });

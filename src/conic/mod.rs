@@ -11,6 +11,7 @@
 //! - `solver`: the one Clarabel call, its settings and status;
 //! - `rigidity`: γ_c and its certificate (the dual tensions of the critical backbone);
 //! - `energy`: E_min, σ, τ at one strain; `stiffness`: K by linear response on the taut cables;
+//! - `onset`: the onset of extensive rigidity, where K first reaches a fraction of G_aff;
 //! - `cli`: `fibernet rigidity`; `fixtures`: hand-built networks with known answers.
 
 pub mod cli;
@@ -18,6 +19,7 @@ pub mod cones;
 pub mod dofs;
 pub mod energy;
 pub mod fixtures;
+pub mod onset;
 pub mod program;
 pub mod reduce;
 pub mod rigidity;
@@ -26,6 +28,7 @@ pub mod stiffness;
 
 pub use cli::{RigidityArgs, run_rigidity};
 pub use energy::{EnergyState, min_energy};
+pub use onset::{COUNTED_FRACTION, ONSET_FRACTIONS, Onset, OnsetScan, rigidity_onset};
 pub use reduce::{Reduced, reduce};
 pub use rigidity::{Rigidity, critical_strain};
 pub use stiffness::{Stiffness, stiffness};

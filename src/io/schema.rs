@@ -91,7 +91,7 @@ pub mod col {
     pub const TAU_0_K2G: &str = "tau_0_k2g";
     /// K at γ₀ by the K = 2G rule.
     pub const STIFFNESS_0_K2G: &str = "stiffness_0_k2g";
-    /// γ_c, the critical strain (bracketed on the κ = 0 sweeps).
+    /// γ_c, the critical strain (the registered reading, docs/model.md "Two readings of γ_c").
     pub const GAMMA_C: &str = "gamma_c";
     pub const GAMMA_C_ERR: &str = "gamma_c_err";
     pub const GAMMA_C_ALT: &str = "gamma_c_alt";
@@ -104,6 +104,32 @@ pub mod col {
     pub const U_B_LINEAR: &str = "u_b_linear";
     pub const U_S_LINEAR: &str = "u_s_linear";
     pub const GAMMA_C_SWEEPS: &str = "gamma_c_sweeps";
+    /// γ_c readings (docs/model.md, "Two readings of γ_c"): first tension (the SOCP), the onset
+    /// of extensive rigidity at the counted fraction and at 1% and 3% of G_aff, the K bracket.
+    pub const GAMMA_C_TENSION: &str = "gamma_c_tension";
+    pub const GAMMA_C_RIGID: &str = "gamma_c_rigid";
+    pub const GAMMA_C_RIGID_LOWER: &str = "gamma_c_rigid_lower";
+    pub const GAMMA_C_RIGID_UPPER: &str = "gamma_c_rigid_upper";
+    pub const GAMMA_C_RIGID_F1PCT: &str = "gamma_c_rigid_f1pct";
+    pub const GAMMA_C_RIGID_F3PCT: &str = "gamma_c_rigid_f3pct";
+    pub const GAMMA_C_BRACKET: &str = "gamma_c_bracket";
+    pub const GAMMA_C_TENSION_ERR: &str = "gamma_c_tension_err";
+    pub const GAMMA_C_BRACKET_ERR: &str = "gamma_c_bracket_err";
+    /// Rigidity tasks whose registered γ_c resolved.
+    pub const GAMMA_C_TASKS: &str = "gamma_c_tasks";
+    pub const GAP_ABS: &str = "gap_abs";
+    pub const GAP_REL: &str = "gap_rel";
+    pub const N_CABLES: &str = "n_cables";
+    pub const N_TAUT_CABLES: &str = "n_taut_cables";
+    pub const N_TAUT_SEGMENTS: &str = "n_taut_segments";
+    pub const BACKBONE_FIBERS: &str = "backbone_fibers";
+    pub const FORCE_RESIDUAL: &str = "force_residual";
+    pub const ONSET_SOLVES: &str = "onset_solves";
+    pub const ONSET_AMBIGUOUS: &str = "onset_ambiguous";
+    pub const ONSET_GAP_REL: &str = "onset_gap_rel";
+    pub const SEGMENT: &str = "segment";
+    pub const FIBER: &str = "fiber";
+    pub const TENSION: &str = "tension";
     pub const GAMMA_C_NOTE: &str = "gamma_c_note";
     pub const WINDOW_POINTS: &str = "window_points";
     pub const QUANTITY: &str = "quantity";
@@ -205,6 +231,37 @@ pub const LINEAR: &[&str] = &[
     STATUS,
 ];
 
+/// results/rigidity.parquet: one row per network × direction (κ = 0 by the cone program).
+pub const RIGIDITY: &[&str] = &[
+    SET,
+    NETWORK,
+    ARCH,
+    REALIZATION,
+    DIRECTION,
+    Z,
+    G_AFF,
+    STATUS,
+    GAMMA_C_TENSION,
+    GAP_ABS,
+    GAP_REL,
+    ITERATIONS,
+    N_CABLES,
+    N_TAUT_CABLES,
+    N_TAUT_SEGMENTS,
+    BACKBONE_FIBERS,
+    N_FIBERS,
+    FORCE_RESIDUAL,
+    GAMMA_C_RIGID,
+    GAMMA_C_RIGID_LOWER,
+    GAMMA_C_RIGID_UPPER,
+    GAMMA_C_RIGID_F1PCT,
+    GAMMA_C_RIGID_F3PCT,
+    ONSET_SOLVES,
+    ONSET_AMBIGUOUS,
+    ONSET_GAP_REL,
+    NOTE,
+];
+
 /// results/sweeps.parquet: one row per strain step (`inserted` only where recorded refinement ran;
 /// the per-step `wall_time_s` goes to each sweep task's `timing.parquet`, not to the table).
 pub const SWEEPS: &[&str] = &[
@@ -291,6 +348,10 @@ pub const OBSERVABLES: &[&str] = &[
     GAMMA_C,
     GAMMA_C_ERR,
     GAMMA_C_ALT,
+    GAMMA_C_TENSION,
+    GAMMA_C_TENSION_ERR,
+    GAMMA_C_BRACKET,
+    GAMMA_C_BRACKET_ERR,
     RESOLVED_TO,
     CHI,
     ALPHA,
@@ -298,6 +359,7 @@ pub const OBSERVABLES: &[&str] = &[
     U_B_LINEAR,
     U_S_LINEAR,
     GAMMA_C_SWEEPS,
+    GAMMA_C_TASKS,
     GAMMA_C_NOTE,
     WINDOW_POINTS,
 ];
@@ -400,6 +462,7 @@ mod tests {
         for (name, cols) in [
             ("networks", NETWORKS),
             ("linear", LINEAR),
+            ("rigidity", RIGIDITY),
             ("sweeps", &sweeps[..]),
             ("curves", CURVES),
             ("observables", OBSERVABLES),

@@ -6,8 +6,9 @@
 //! generate/{net}/r{r}                      one network realization
 //! linear/{net}/r{r}/k{κ̃}                  G at γ = 0 (only for `linear` needs)   <- generate
 //! sweep/{net}/r{r}/{protocol}/k{κ̃}/{±1}   one quasi-static sweep                 <- generate
+//! rigidity/{net}/r{r}/{±1}                γ_c at κ = 0, cone program (fixed mode)  <- generate
 //! curves/{net}/{protocol}/k{κ̃}            ensemble-mean curves (±γ symmetrized)  <- sweeps
-//! extract/{net}/{protocol}/k{κ̃}           observables per realization + ensemble <- curves, κ=0 curves, sweeps
+//! extract/{net}/{protocol}/k{κ̃}           observables per realization + ensemble <- curves, κ=0 sweeps, sweeps, rigidity
 //! fit/{net}/{protocol}                     fits over κ̃ of one network family     <- extracts, curves
 //! fit/global                               fits across families (ζ, L_r, A, B, χ) <- fits, extracts, linears
 //! fit/collapse                             ζ, L_r only (figures 2a, 2b)            <- linears
@@ -25,7 +26,7 @@ use serde::Serialize;
 use super::config::{Bench, Config, Figure, Need};
 use super::dag::Task;
 use super::task_params::*;
-use crate::sweep::StrainGrid;
+use crate::sweep::{Mode, StrainGrid};
 
 /// κ̃ of the relaxed state a network figure shows.
 pub const VIEW_KAPPA_TILDE: f64 = 1e-3;
@@ -166,11 +167,39 @@ impl Planner<'_> {
         sweeps_by_kappa_tilde
     }
 
+    /// The rigidity tasks of the sweeps of a fixed-mode protocol (its realizations and
+    /// directions); none for the free-normal and prestrained protocols, which no cone program
+    /// models.
+    fn rigidity_family(&mut self, network: &str, protocol: &str) -> Vec<String> {
+        let pr = &self.cfg.protocols[protocol];
+        if pr.mode != Mode::Fixed {
+            return Vec::new();
+        }
+        let n = self.cfg.networks[network].realizations;
+        let directions = pr.directions.clone();
+        let mut tasks = Vec::new();
+        for r in 0..pr.realizations.map_or(n, |m| m.min(n)) {
+            let g = self.generate(network, r);
+            for &direction in &directions {
+                let p = RigidityParams {
+                    set: network.into(),
+                    realization: i64::from(r),
+                    direction,
+                };
+                let sign = if direction > 0 { "+1" } else { "-1" };
+                let name = format!("rigidity/{network}/r{r}/{sign}");
+                tasks.push(self.add(name, "rigidity", &p, vec![g.clone()]));
+            }
+        }
+        tasks
+    }
+
     /// The sweeps, curves, extractions and fit of `network` under `protocol`.
     fn sweep_family(&mut self, network: &str, protocol: &str) -> SweepFamily {
         let cfg = self.cfg;
         let pr = &cfg.protocols[protocol];
         let sweeps_by_kappa_tilde = self.family_sweeps(network, protocol);
+        let rigidity = self.rigidity_family(network, protocol);
         let curve_params = |kappa_tilde: f64| CurvesParams {
             set: network.into(),
             protocol: protocol.into(),
@@ -200,10 +229,12 @@ impl Planner<'_> {
             };
             inputs.extend(floppy_sweeps.iter().cloned());
             inputs.extend(sweeps.iter().cloned());
+            inputs.extend(rigidity.iter().cloned());
             let p = ExtractParams {
                 settings: cfg.extract.clone(),
                 curve: curve_params(*kappa_tilde),
                 floppy_sweeps: floppy_sweeps.len() as u64,
+                rigidity: rigidity.len() as u64,
             };
             let name = format!("extract/{network}/{protocol}/k{kappa_tilde}");
             extracts.push(self.add(name, "extract", &p, inputs));

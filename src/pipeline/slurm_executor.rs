@@ -26,7 +26,7 @@ use super::store::{Entry, Store};
 pub fn estimate_seconds(stage: &str) -> f64 {
     match stage {
         "sweep" | "bench" => 3600.0,
-        "linear" => 60.0,
+        "linear" | "rigidity" => 60.0,
         _ => 5.0,
     }
 }

@@ -80,6 +80,15 @@ pub struct LinearParams {
     pub kappa_tilde: f64,
 }
 
+/// `rigidity/{net}/r{r}/{±1}`: γ_c at κ = 0 by the cone program and the onset of extensive
+/// rigidity (`conic::onset`), one realization and direction.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RigidityParams {
+    pub set: String,
+    pub realization: i64,
+    pub direction: i64,
+}
+
 /// `curves/{net}/{protocol}/k{κ̃}`: the ensemble-mean curves of one family at one κ̃.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CurvesParams {
@@ -107,6 +116,8 @@ pub struct ExtractParams {
     /// The inputs after the own curve begin with this many κ = 0 sweeps of the family (γ_c
     /// from them); 0 for κ̃ = 0 itself (its own sweeps) and for protocols without κ = 0.
     pub floppy_sweeps: u64,
+    /// The inputs end with this many rigidity tasks of the family (the registered γ_c).
+    pub rigidity: u64,
 }
 
 /// `[profile.P.fit]`: the fit settings of every fit, global fit and claims task.
@@ -276,6 +287,7 @@ mod tests {
             "#,
         );
         same_table::<LinearParams>("kappa_tilde = 0.00001\nrealization = 2\nset = \"tri_p620\"");
+        same_table::<RigidityParams>("direction = -1\nrealization = 3\nset = \"fcc_z32\"");
         same_table::<ViewParams>("gamma = 1.0\nkappa_tilde = 0.001\nset = \"mikado_z36\"");
         same_table::<CurvesParams>(
             "kappa_tilde = 0.00001\nmode = \"fixed\"\nprotocol = \"fixed\"\nset = \"fcc_z32\"",
@@ -287,12 +299,13 @@ mod tests {
             kappa_tilde = 0.000001
             mode = "fixed"
             protocol = "fixed"
+            rigidity = 10
             set = "tri_z38"
             "#,
         );
         assert_eq!(e.settings.gamma_0_ratio, Some(2.0));
         let e: ExtractParams = same_table(
-            "floppy_sweeps = 0\nkappa_tilde = 0.0\nmode = \"free\"\nprotocol = \"free\"\nset = \"t\"",
+            "floppy_sweeps = 0\nkappa_tilde = 0.0\nmode = \"free\"\nprotocol = \"free\"\nrigidity = 0\nset = \"t\"",
         );
         assert_eq!(e.settings, ExtractSettings::default());
         same_table::<FitParams>(

@@ -107,7 +107,8 @@ impl Stage for Claims {
         // 15: size_step_gamma_c, size_step_g (issue 20)
         // 16: stiffness_sigma_half (was k_sigma_half)
         // 17: CLAIMS.md is a file of the task (published by the engine, issue 28)
-        17
+        // 18: γ_c rows on the onset of extensive rigidity, first-tension and bracket alternatives
+        18
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

@@ -1,12 +1,15 @@
 //! Stage `extract`: the observables of one network family at one κ̃ and protocol
 //! (docs/tables.md "observables"): one row per realization (its ±γ-symmetrized curve) and one
-//! for the ensemble curve (realization = −1). γ_c is bracketed on each κ = 0 sweep of the same
-//! family and protocol (`analysis::rigidity`; inputs: own curves, `floppy_sweeps` κ = 0
-//! sweeps, own sweeps).
+//! for the ensemble curve (realization = −1). Inputs: own curves, `floppy_sweeps` κ = 0 sweeps,
+//! own sweeps, `rigidity` rigidity tasks. γ_c is read from the rigidity tasks (the registered
+//! onset of extensive rigidity, and the first tension; `analysis::conic_readings`) and
+//! bracketed on each κ = 0 sweep (`analysis::rigidity`); without rigidity tasks (free-normal
+//! and prestrained protocols) the bracket is the registered γ_c.
 
 use anyhow::{Result, bail};
 use polars::prelude::DataFrame;
 
+use crate::analysis::conic_readings::{ConicReadings, conic_readings};
 use crate::analysis::critical::gamma_c_excess_peak;
 use crate::analysis::ensemble::{CurvePoint, Series, ensemble_curve, mean_sem};
 use crate::analysis::frames::{
@@ -26,8 +29,9 @@ impl Stage for Extract {
         "extract"
     }
     fn version(&self) -> u32 {
-        // 3: bracketed γ_c from the κ = 0 sweeps, γ₀ by each rule alone, the stiffening window.
-        3
+        // 3: bracketed γ_c from the κ = 0 sweeps, γ₀ by each rule alone, the stiffening window;
+        // 4: γ_c from the rigidity tasks (the bracket a column beside it).
+        4
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("observables")
@@ -38,21 +42,27 @@ impl Stage for Extract {
         if let Some(ratio) = p.settings.gamma_0_ratio {
             opts.stiffness_ratio = ratio;
         }
-        let n_floppy = p.floppy_sweeps as usize;
-        if inputs.len() <= 1 + n_floppy {
+        let (n_floppy, n_rigidity) = (p.floppy_sweeps as usize, p.rigidity as usize);
+        if inputs.len() <= 1 + n_floppy + n_rigidity {
             bail!(
-                "extract {}: {} inputs, expected the curves table, {n_floppy} κ = 0 sweeps and at least one sweep",
+                "extract {}: {} inputs, expected the curves table, {n_floppy} κ = 0 sweeps, at least one sweep and {n_rigidity} rigidity tasks",
                 ctx.name,
                 inputs.len(),
             );
         }
         let (key, curve) = single_curve(&inputs[0], ctx.name)?;
-        let sweeps = concat(&inputs[1 + n_floppy..])?;
+        let (own, rigidity) =
+            inputs[1 + n_floppy..].split_at(inputs.len() - 1 - n_floppy - n_rigidity);
+        let sweeps = concat(own)?;
         // γ_c from the κ = 0 sweeps; the κ̃ = 0 extraction uses its own.
         let brackets = match (n_floppy, p.curve.kappa_tilde == 0.0) {
             (0, false) => Vec::new(),
             (0, true) => brackets_from_sweeps(&sweeps)?,
             _ => brackets_from_sweeps(&concat(&inputs[1..1 + n_floppy])?)?,
+        };
+        let conic = match rigidity.is_empty() {
+            true => ConicReadings::default(),
+            false => conic_readings(&concat(rigidity)?)?,
         };
         let nets = network_columns(&sweeps)?;
         let series: Vec<Series> = series_from_sweeps(&sweeps)?
@@ -67,8 +77,17 @@ impl Stage for Extract {
                 .cloned()
                 .collect();
             let c = ensemble_curve(&mine).ok();
-            let own: Vec<(i64, GammaC)> = brackets.iter().filter(|b| b.0 == r).copied().collect();
-            rows.push(row(&key, r, net, c.as_deref(), &own, &opts));
+            let only = |all: &[(i64, GammaC)]| -> Vec<(i64, GammaC)> {
+                all.iter().filter(|b| b.0 == r).copied().collect()
+            };
+            let readings = Readings {
+                brackets: only(&brackets),
+                conic: ConicReadings {
+                    tension: only(&conic.tension),
+                    rigid: only(&conic.rigid),
+                },
+            };
+            rows.push(row(&key, r, net, c.as_deref(), &readings, &opts));
         }
         let mean =
             |f: fn(&NetworkColumns) -> f64| mean_sem(&nets.values().map(f).collect::<Vec<f64>>()).0;
@@ -79,7 +98,8 @@ impl Stage for Extract {
             rho_tilde: mean(|n| n.rho_tilde),
             g_aff: mean(|n| n.g_aff),
         };
-        rows.push(row(&key, -1, &ensemble, Some(&curve), &brackets, &opts));
+        let all = Readings { brackets, conic };
+        rows.push(row(&key, -1, &ensemble, Some(&curve), &all, &opts));
         observables_frame(&rows)
     }
 }
@@ -95,25 +115,45 @@ fn single_curve(df: &DataFrame, task: &str) -> Result<(CurveKey, Vec<CurvePoint>
     Ok(curves.remove(0))
 }
 
-/// The γ_c columns of one row from its κ = 0 sweeps' brackets: the median, its error, how
-/// many sweeps resolved, and why the others did not ("r1: …; r2: …").
-fn set_gamma_c(out: &mut ObservableRow, brackets: &[(i64, GammaC)]) {
-    if let Some(e) = ensemble_gamma_c(brackets) {
-        out.gamma_c = Some(e.gamma_c);
-        out.gamma_c_err = e.error;
-    }
-    out.gamma_c_sweeps = brackets
-        .iter()
-        .filter(|b| matches!(b.1, GammaC::Bracket(_)))
-        .count() as u32;
-    out.gamma_c_note = brackets
-        .iter()
-        .filter_map(|(r, g)| match g {
-            GammaC::Bracket(_) => None,
-            GammaC::Unresolved(u) => Some(format!("r{r}: {u}")),
-        })
-        .collect::<Vec<String>>()
-        .join("; ");
+/// The γ_c inputs of one row: the brackets of its κ = 0 sweeps and its rigidity tasks' readings.
+struct Readings {
+    brackets: Vec<(i64, GammaC)>,
+    conic: ConicReadings,
+}
+
+/// The γ_c columns of one row: each reading's median and error, the registered one as
+/// `gamma_c`, how many sweeps and tasks resolved, and why the others did not ("r1: …").
+fn set_gamma_c(out: &mut ObservableRow, g: &Readings) {
+    let ensemble = |all: &[(i64, GammaC)]| ensemble_gamma_c(all).map(|e| (e.gamma_c, e.error));
+    let bracket = ensemble(&g.brackets);
+    let tension = ensemble(&g.conic.tension);
+    let registered = match g.conic.rigid.is_empty() {
+        true => bracket,
+        false => ensemble(&g.conic.rigid),
+    };
+    (out.gamma_c, out.gamma_c_err) = (registered.map(|e| e.0), registered.and_then(|e| e.1));
+    (out.gamma_c_tension, out.gamma_c_tension_err) =
+        (tension.map(|e| e.0), tension.and_then(|e| e.1));
+    (out.gamma_c_bracket, out.gamma_c_bracket_err) =
+        (bracket.map(|e| e.0), bracket.and_then(|e| e.1));
+    let resolved = |all: &[(i64, GammaC)]| {
+        all.iter()
+            .filter(|b| matches!(b.1, GammaC::Bracket(_)))
+            .count() as u32
+    };
+    out.gamma_c_sweeps = resolved(&g.brackets);
+    out.gamma_c_tasks = resolved(&g.conic.rigid);
+    let why = |all: &[(i64, GammaC)], what: &str| -> Vec<String> {
+        all.iter()
+            .filter_map(|(r, g)| match g {
+                GammaC::Bracket(_) => None,
+                GammaC::Unresolved(u) => Some(format!("r{r}{what}: {u}")),
+            })
+            .collect()
+    };
+    let mut notes = why(&g.brackets, "");
+    notes.extend(why(&g.conic.rigid, " rigidity"));
+    out.gamma_c_note = notes.join("; ");
 }
 
 /// One observables row; a missing or degenerate curve gives a row of nulls (`none` rule).
@@ -122,7 +162,7 @@ fn row(
     realization: i64,
     net: &NetworkColumns,
     curve: Option<&[CurvePoint]>,
-    brackets: &[(i64, GammaC)],
+    readings: &Readings,
     opts: &OnsetOptions,
 ) -> ObservableRow {
     let mut out = ObservableRow {
@@ -139,7 +179,7 @@ fn row(
         gamma_0_rule: OnsetRule::None.as_str().to_string(),
         ..ObservableRow::default()
     };
-    set_gamma_c(&mut out, brackets);
+    set_gamma_c(&mut out, readings);
     let gamma_c = out.gamma_c;
     let Some(curve) = curve.filter(|c| !c.is_empty()) else {
         return out;

@@ -36,7 +36,8 @@ impl Stage for Fit {
         // 2: G(κ̃) branches, σ₀ and energy slopes on the crossover branches of docs/claims.md
         // 3: bootstrap errors only from >= 5 realizations
         // 4: the K vs σ exponent row is stiffness_sigma_half (was k_sigma_half)
-        4
+        // 5: the γ_c row's method names the registered reading
+        5
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits")

@@ -26,7 +26,8 @@ impl Stage for GlobalFit {
         // 7: collapse bootstrap errors only from >= 5 realizations
         // 8: the γ_c pair of the 2D lattice and the FCC sheared in a {111} plane
         // 9: size-step rows (claims.size_steps); the steps' sets out of every other row
-        9
+        // 10: γ_c pairs on the registered reading, with the first-tension and bracket readings
+        10
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")

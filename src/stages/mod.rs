@@ -13,6 +13,7 @@ mod globalfit;
 mod linear;
 mod network_task;
 mod plot;
+mod rigidity;
 mod sweep;
 mod view;
 
@@ -24,6 +25,7 @@ pub fn registry() -> Registry {
     r.register(Box::new(bench::Bench));
     r.register(Box::new(generate::Generate));
     r.register(Box::new(linear::Linear));
+    r.register(Box::new(rigidity::Rigidity));
     r.register(Box::new(sweep::Sweep));
     r.register(Box::new(curves::Curves));
     r.register(Box::new(extract::Extract));

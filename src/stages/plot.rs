@@ -73,7 +73,8 @@ impl Stage for Plot {
         // 14: … and infinite K errors drawn on a line at the top
         // 15: figs. 8, 9a on the stiffening window (γ₀ by K = 2G, bracketed γ_c); 9a with χ = (L/l_c)²
         // 16: fig9a's legend in two short entries
-        16
+        // 17: captions name the registered γ_c (onset of extensive rigidity)
+        17
     }
 
     fn publishes(&self) -> Option<PublishDir> {

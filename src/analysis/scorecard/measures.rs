@@ -222,7 +222,7 @@ pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
         value: value.unwrap_or(f64::NAN),
         error: if per.len() >= 2 { sem } else { f64::NAN },
         note: format!(
-            "{}: |gamma_c_alt - gamma_c|/mean at kappa_tilde = {kappa_tilde} (ensemble curve; gamma_c_alt = peak of <excess length>/gamma^2, gamma_c = K rigidity of the kappa = 0 curve); error: SE over {} realizations",
+            "{}: |gamma_c_alt - gamma_c|/mean at kappa_tilde = {kappa_tilde} (ensemble curve; gamma_c_alt = peak of <excess length>/gamma^2, gamma_c = onset of extensive rigidity of the rigidity tasks); error: SE over {} realizations",
             fam.scope(),
             per.len()
         ),

@@ -1,6 +1,6 @@
 //! The claims measured under the pre-registered definitions of docs/claims.md (2026-12-17):
 //! the κ̃× branches of G(κ̃), the small-strain slopes below min(1e-2, γ₀/3), γ₀ by one rule
-//! alone, the stiffening window W = (γ₀ by K = 2G, γ_c bracketed) with ≥ 8 recorded strains,
+//! alone, the stiffening window W = (γ₀ by K = 2G, γ_c registered) with ≥ 8 recorded strains,
 //! Eq. 17 with the paper's χ = (L/l_c)² and out of sample, the two-sided free-normal test and
 //! the softening dip against K at the smallest strain. The superseded definitions beside them
 //! stay in `measures`.
@@ -293,7 +293,7 @@ struct Window<'a> {
     g: f64,
 }
 
-/// The window W = (γ₀ by K = 2G, γ_c bracketed) of an ensemble curve, or why there is none.
+/// The window W = (γ₀ by K = 2G, the registered γ_c) of an ensemble curve, or why there is none.
 fn window_of<'a>(o: &'a ObservableRow, c: &[CurvePoint]) -> Result<Window<'a>, String> {
     let g = o.g.filter(|g| *g > 0.0).ok_or("no G")?;
     let g0 = o.gamma_0_k2g.ok_or("no gamma_0 (K = 2G)")?;
@@ -360,7 +360,7 @@ pub fn window_chi_claims(t: &Tables) -> (Measurement, Measurement) {
         .map(|(s, l, g0, c)| format!("{s} (L/l_c = {l:.3}, gamma_0 = {g0:.4}, chi = {c:.3})"))
         .collect();
     let mut note = format!(
-        "chi = |tau|-weighted median of (K - G)/|tau| over the resolved strains inside W = (gamma_0 by K = 2G, bracketed gamma_c), >= 8 of them, at the smallest kappa_tilde > 0 of each fixed-boundary 2D lattice: {}; error not estimated (ensemble curves)",
+        "chi = |tau|-weighted median of (K - G)/|tau| over the resolved strains inside W = (gamma_0 by K = 2G, gamma_c at the onset of extensive rigidity), >= 8 of them, at the smallest kappa_tilde > 0 of each fixed-boundary 2D lattice: {}; error not estimated (ensemble curves)",
         used.join(", ")
     );
     if !left_out.is_empty() {
@@ -423,7 +423,7 @@ pub fn stiffening_relation_on_window(t: &Tables, how: Relation) -> Measurement {
         }
     };
     let note = format!(
-        "median over (family, kappa_tilde) of median |K - G - chi|tau||/K over W = (gamma_0 by K = 2G, bracketed gamma_c), >= 8 strains; {chi}: {}; left out: {}; error not estimated (ensemble curves)",
+        "median over (family, kappa_tilde) of median |K - G - chi|tau||/K over W = (gamma_0 by K = 2G, gamma_c at the onset of extensive rigidity), >= 8 strains; {chi}: {}; left out: {}; error not estimated (ensemble curves)",
         used.join(", "),
         if left_out.is_empty() {
             "none".to_string()
@@ -450,11 +450,7 @@ fn fixed_gamma_c(t: &Tables, set: &str) -> Option<f64> {
 pub fn free_normal_two_sided(t: &Tables, fam: &Family) -> Measurement {
     let mode = fam.mode.as_deref().unwrap_or("free");
     let Some(gamma_c) = fixed_gamma_c(t, &fam.set) else {
-        return not_measured(format!(
-            "{}: no bracketed gamma_c of {}/fixed",
-            fam.scope(),
-            fam.set
-        ));
+        return not_measured(format!("{}: no gamma_c of {}/fixed", fam.scope(), fam.set));
     };
     let (mut worst, mut range) = (Vec::new(), Vec::new());
     for o in t
@@ -482,7 +478,7 @@ pub fn free_normal_two_sided(t: &Tables, fam: &Family) -> Measurement {
         }
     }
     let rule = format!(
-        "{}: max over kappa_tilde > 0 of max |ln(K/G)| for gamma < gamma_c = {gamma_c:.4} ({}/fixed, bracketed); {}; error not estimated (ensemble curves)",
+        "{}: max over kappa_tilde > 0 of max |ln(K/G)| for gamma < gamma_c = {gamma_c:.4} ({}/fixed, onset of extensive rigidity); {}; error not estimated (ensemble curves)",
         fam.scope(),
         fam.set,
         range.join(", ")

@@ -37,6 +37,28 @@ const ALIASES: &[(&str, &str, &str)] = &[
     ("gamma_c_2d_3d", "gamma_c_2d_3d", "global"),
     ("gamma_c_2d_3d_111", "gamma_c_2d_3d_111", "global"),
     ("gamma_c_mikado_2d", "gamma_c_mikado_2d", "global"),
+    ("gamma_c_2d_3d_tension", "gamma_c_2d_3d_tension", "global"),
+    ("gamma_c_2d_3d_bracket", "gamma_c_2d_3d_bracket", "global"),
+    (
+        "gamma_c_2d_3d_111_tension",
+        "gamma_c_2d_3d_111_tension",
+        "global",
+    ),
+    (
+        "gamma_c_2d_3d_111_bracket",
+        "gamma_c_2d_3d_111_bracket",
+        "global",
+    ),
+    (
+        "gamma_c_mikado_2d_tension",
+        "gamma_c_mikado_2d_tension",
+        "global",
+    ),
+    (
+        "gamma_c_mikado_2d_bracket",
+        "gamma_c_mikado_2d_bracket",
+        "global",
+    ),
     ("size_step_gamma_c", "size_step_gamma_c", "global"),
     ("size_step_g", "size_step_g", "global"),
 ];

@@ -40,13 +40,13 @@ pub fn why(id: &str) -> &'static str {
         "g_collapse_2d_3d" => {
             "not understood: on the bend branch the 2D lattice's G/rho_tilde is 6.4x the 3D lattice's at equal kappa/(mu l_c^2); at equal kappa_tilde it is 3.2x, so the l_c rescaling (1.47 vs 1.03 l_0) widens the gap instead of closing it as in the paper; the FCC box is small (n = 4), but G at kappa_tilde = 1e-4 rises only 25% from n = 4 to n = 6"
         }
-        "gamma_c_2d_3d" => {
+        "gamma_c_2d_3d_bracket" => {
             "bracketed gamma_c, median over sweeps: tri_z32 0.163 (3 of 4 sweeps resolved; realizations 0.178, 0.131), fcc_z32 0.314 (n = 4; realizations 0.239, 0.422): the FCC scatter is as large as the difference, so 2 realizations cannot settle it (issue 20: >= 5); not the FCC box size alone (kappa = 0 FCC sweeps at n = 4 and n = 6 both become rigid between 0.211 and 0.281); cube-face shear stretches only 2 of the 6 FCC fiber directions at first order, but the {111} shear (3 of 6) leaves gamma_c where it was (gamma_c_2d_3d_111)"
         }
-        "gamma_c_2d_3d_111" => {
+        "gamma_c_2d_3d_111_bracket" => {
             "bracketed gamma_c, median over sweeps: fcc111_z32 0.305 (n = 4; realizations 0.253, 0.338) against fcc_z32 0.314 (0.239, 0.422) and tri_z32 0.163: shearing in a {111} plane, where 3 of the 6 fiber directions stretch at first order instead of 2, does not move the FCC gamma_c towards the 2D lattice's at this box size (2 realizations each, no error bars); it does move the onset: gamma_0 (K = 2G) at kappa_tilde <= 1e-4 is 0.18 against 0.47 in the cube face (2D: 0.11)"
         }
-        "gamma_c_mikado_2d" => {
+        "gamma_c_mikado_2d_bracket" => {
             "Mikado gamma_c unresolved: on both mikado_z36 kappa = 0 sweeps (W = 5) the Newton steps next to rigidity (gamma = 0.106-0.158) end as 'stalled' (residuals 5e-12 to 3e-6 against tol 1e-8; K not computed), so no floppy/rigid bracket is certain; the raw sweeps put rigidity at 0.11-0.16 against tri_z36's 0.042"
         }
         _ => "",

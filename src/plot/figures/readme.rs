@@ -43,7 +43,7 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "size_step",
         "— (issue 20)",
-        "Box-size convergence of the compared families. Top: bracketed γ_c (κ = 0 sweeps) against the box size, W for 2D, n cells for FCC, W in rod lengths for Mikado; filled: the ensemble γ_c (median over sweeps) at the family's size and one size step away, open: each realization. Bottom: Ḡ at the size step over Ḡ at the family's size vs κ̃ (Ḡ the mean linear G over realizations); dashed: the claims' |ΔG|/mean = 0.2.",
+        "Box-size convergence of the compared families. Top: γ_c (onset of extensive rigidity, cone program) against the box size, W for 2D, n cells for FCC, W in rod lengths for Mikado; filled: the ensemble γ_c (median over sweeps) at the family's size and one size step away, open: each realization. Bottom: Ḡ at the size step over Ḡ at the family's size vs κ̃ (Ḡ the mean linear G over realizations); dashed: the claims' |ΔG|/mean = 0.2.",
     ),
     (
         "fig2a",
@@ -98,12 +98,12 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     (
         "fig8",
         "Fig. 8",
-        "Susceptibility χ vs L/l_c per κ̃ > 0: the |τ|-weighted median of (K − G)/|τ| over the stiffening window W = (γ₀ by K = 2G, bracketed γ_c), drawn only where W holds ≥ 8 recorded strains (as the claims score it); dashed: (L/l_c)²; dotted, same colour: 1/γ₀ (K = 2G).",
+        "Susceptibility χ vs L/l_c per κ̃ > 0: the |τ|-weighted median of (K − G)/|τ| over the stiffening window W = (γ₀ by K = 2G, γ_c at the onset of extensive rigidity), drawn only where W holds ≥ 8 recorded strains (as the claims score it); dashed: (L/l_c)²; dotted, same colour: 1/γ₀ (K = 2G).",
     ),
     (
         "fig9a",
         "Fig. 9(a)",
-        "K vs σ (filled) against G + χ|τ| vs σ with the paper's χ = (L/l_c)² (Eq. 18; open) at every recorded strain of the stiffening window W = (γ₀ by K = 2G, bracketed γ_c), for L/l_c = 3, 9 and Mikado at the smallest κ̃ all three have (the widest window). No open symbols where W is empty (γ₀ ≥ γ_c) or γ_c is unresolved.",
+        "K vs σ (filled) against G + χ|τ| vs σ with the paper's χ = (L/l_c)² (Eq. 18; open) at every recorded strain of the stiffening window W = (γ₀ by K = 2G, γ_c at the onset of extensive rigidity), for L/l_c = 3, 9 and Mikado at the smallest κ̃ all three have (the widest window). No open symbols where W is empty (γ₀ ≥ γ_c) or γ_c is unresolved.",
     ),
     (
         "fig9b",
@@ -149,9 +149,30 @@ pub const CLAIMS_OF: &[(&str, &[&str])] = &[
         "fig1a_inset",
         &["g_kappa_bend", "g_kappa_stretch", "g_kappa_stretch_v1"],
     ),
-    ("fig1b", &["gamma_c_mikado_2d"]),
-    ("fig1c", &["gamma_c_2d_3d"]),
-    ("fig1c_111", &["gamma_c_2d_3d_111"]),
+    (
+        "fig1b",
+        &[
+            "gamma_c_mikado_2d",
+            "gamma_c_mikado_2d_tension",
+            "gamma_c_mikado_2d_bracket",
+        ],
+    ),
+    (
+        "fig1c",
+        &[
+            "gamma_c_2d_3d",
+            "gamma_c_2d_3d_tension",
+            "gamma_c_2d_3d_bracket",
+        ],
+    ),
+    (
+        "fig1c_111",
+        &[
+            "gamma_c_2d_3d_111",
+            "gamma_c_2d_3d_111_tension",
+            "gamma_c_2d_3d_111_bracket",
+        ],
+    ),
     ("size_step", &["size_step_gamma_c", "size_step_g"]),
     ("fig1c_inset", &["g_collapse_2d_3d"]),
     ("fig2a", &["zeta_mikado"]),

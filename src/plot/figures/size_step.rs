@@ -1,5 +1,5 @@
 //! Issue 20's size step (claims size_step_gamma_c, size_step_g): each compared family at its
-//! paper size and one size away. Top: bracketed γ_c against the box size (W, or n cells), filled
+//! paper size and one size away. Top: the registered γ_c against the box size (W, or n cells), filled
 //! the ensemble value (median over sweeps), open each realization's. Bottom: Ḡ(step)/Ḡ(family)
 //! against κ̃, Ḡ the mean linear G over realizations, inside the claims' band (|ΔG|/mean ≤ 0.2).
 

@@ -1,0 +1,130 @@
+//! Stage `rigidity`: γ_c of one network realization in one direction at κ = 0 by the cone
+//! program (`conic::critical_strain`), and the onset of extensive rigidity (`conic::onset`).
+//! Its table is the row of `results/rigidity.parquet`; its file `backbone.parquet` holds the
+//! dual tension of every segment at γ_c (the critical backbone; 0 on slack and pruned ones).
+//! A network that never turns rigid, or a program the solver does not solve, is a row with
+//! its status and no numbers.
+
+use anyhow::Result;
+use polars::prelude::{Column, DataFrame};
+
+use super::network_task::{load, u64_of};
+use crate::conic::{
+    COUNTED_FRACTION, ConicError, ONSET_FRACTIONS, OnsetScan, Rigidity as Critical,
+    critical_strain, reduce, rigidity_onset,
+};
+use crate::io::parquet::{Metadata, write_atomic};
+use crate::io::schema::col;
+use crate::network::graph::Network;
+use crate::pipeline::stage::{Stage, TaskCtx};
+use crate::pipeline::task_params::{RigidityParams, from_params};
+
+pub struct Rigidity;
+
+impl Stage for Rigidity {
+    fn name(&self) -> &str {
+        "rigidity"
+    }
+
+    fn version(&self) -> u32 {
+        1
+    }
+
+    fn tidy_table(&self) -> Option<&str> {
+        Some("rigidity")
+    }
+
+    fn run(&self, ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+        let p: RigidityParams = from_params("rigidity", ctx.params)?;
+        let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
+        let direction = p.direction as f64;
+        let solved = critical_strain(&net, direction).and_then(|r| {
+            let reduced = reduce(&net)?;
+            let scan = rigidity_onset(&reduced, direction, r.gamma_c, info.g_aff, &ONSET_FRACTIONS);
+            Ok((r, scan))
+        });
+        let (r, scan, note) = match solved {
+            Ok((r, Ok(scan))) => (Some(r), Some(scan), String::new()),
+            Ok((r, Err(e))) => (Some(r), None, format!("onset search: {e}")),
+            Err(e @ (ConicError::NeverRigid { .. } | ConicError::NotSolved { .. })) => {
+                (None, None, e.to_string())
+            }
+            Err(e) => return Err(e.into()),
+        };
+        write_backbone(ctx, &net, r.as_ref())?;
+        let status = match &r {
+            Some(r) => r.status.clone(),
+            None if note.starts_with("never rigid") => "never_rigid".into(),
+            None => "not_solved".into(),
+        };
+        let s = |n: &str, v: &str| Column::new(n.into(), [v]);
+        let f = |n: &str, v: Option<f64>| Column::new(n.into(), [v]);
+        let u = |n: &str, v: Option<usize>| Column::new(n.into(), [v.map(|v| v as u64)]);
+        let of = |g: fn(&Critical) -> f64| r.as_ref().map(g);
+        let count = |g: fn(&Critical) -> usize| r.as_ref().map(g);
+        let onset = |fraction: f64| onset_at(scan.as_ref(), fraction);
+        let counted = onset(COUNTED_FRACTION);
+        let cols = vec![
+            s(col::SET, &info.set),
+            s(col::NETWORK, &info.network),
+            s(col::ARCH, info.arch.as_str()),
+            Column::new(col::REALIZATION.into(), [info.realization]),
+            Column::new(col::DIRECTION.into(), [p.direction as i32]),
+            f(col::Z, Some(info.z)),
+            f(col::G_AFF, Some(info.g_aff)),
+            s(col::STATUS, &status),
+            f(col::GAMMA_C_TENSION, of(|r| r.gamma_c)),
+            f(col::GAP_ABS, of(|r| r.gap_abs)),
+            f(col::GAP_REL, of(|r| r.gap_rel)),
+            Column::new(col::ITERATIONS.into(), [r.as_ref().map(|r| r.iterations)]),
+            u(col::N_CABLES, count(|r| r.n_cables)),
+            u(col::N_TAUT_CABLES, count(|r| r.n_taut_cables)),
+            u(col::N_TAUT_SEGMENTS, count(|r| r.n_taut_segments)),
+            u(col::BACKBONE_FIBERS, count(|r| r.backbone_fibers)),
+            Column::new(col::N_FIBERS.into(), [u64_of(&inputs[0], col::N_FIBERS)?]),
+            f(col::FORCE_RESIDUAL, of(|r| r.force_residual)),
+            f(col::GAMMA_C_RIGID, counted.map(|o| o.0)),
+            f(col::GAMMA_C_RIGID_LOWER, counted.map(|o| o.1)),
+            f(col::GAMMA_C_RIGID_UPPER, counted.map(|o| o.2)),
+            f(col::GAMMA_C_RIGID_F1PCT, onset(1e-2).map(|o| o.0)),
+            f(col::GAMMA_C_RIGID_F3PCT, onset(3e-2).map(|o| o.0)),
+            Column::new(col::ONSET_SOLVES.into(), [scan.as_ref().map(|s| s.solves)]),
+            Column::new(
+                col::ONSET_AMBIGUOUS.into(),
+                [scan.as_ref().map(|s| s.ambiguous)],
+            ),
+            f(col::ONSET_GAP_REL, scan.as_ref().map(|s| s.max_gap_rel)),
+            s(col::NOTE, &note),
+        ];
+        Ok(DataFrame::new(1, cols)?)
+    }
+}
+
+/// (centre, lower, upper) of the onset at `fraction`, if the search reached it.
+fn onset_at(scan: Option<&OnsetScan>, fraction: f64) -> Option<(f64, f64, f64)> {
+    let i = ONSET_FRACTIONS.iter().position(|&f| f == fraction)?;
+    let o = scan?.onsets[i]?;
+    Some((o.gamma(), o.lower, o.upper))
+}
+
+/// `backbone.parquet`: segment, fiber and dual tension at γ_c (all zero without a γ_c).
+fn write_backbone(ctx: &TaskCtx, net: &Network, r: Option<&Critical>) -> Result<()> {
+    let n = net.segments.len();
+    let tension = r.map_or(vec![0.0; n], |r| r.segment_tension.clone());
+    let mut df = DataFrame::new(
+        n,
+        vec![
+            Column::new(col::SEGMENT.into(), (0..n as u32).collect::<Vec<u32>>()),
+            Column::new(
+                col::FIBER.into(),
+                net.segments.iter().map(|s| s.fiber).collect::<Vec<u32>>(),
+            ),
+            Column::new(col::TENSION.into(), tension),
+        ],
+    )?;
+    write_atomic(
+        &ctx.files.join("backbone.parquet"),
+        &mut df,
+        &Metadata::new(),
+    )
+}
