@@ -499,7 +499,8 @@ fn a_run_over_the_budget_without_a_terminal_refuses_and_computes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     write_config(dir.path(), TINY);
     assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS, 0));
-    // Stored timings: every sweep took 2,000 s; a third realization adds 4 sweeps of that class.
+    // Stored timings: every sweep took 2,000 s; a third realization adds 4 sweeps of that class
+    // (and 2 rigidity tasks of a few ms).
     for e in fs::read_dir(dir.path().join("results/store/sweep")).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
@@ -521,7 +522,7 @@ fn a_run_over_the_budget_without_a_terminal_refuses_and_computes_nothing() {
         &["run", "--profile", "tiny", "--dry-run", "-j", "2"],
     ));
     assert!(
-        dry.contains("estimated 2.22 CPU-h for 15 of 15 tasks"),
+        dry.contains("estimated 2.22 CPU-h for 17 of 17 tasks"),
         "{dry}"
     );
     assert!(dry.contains("1.11 h wall on 2 workers"), "{dry}");

@@ -1,6 +1,7 @@
 //! The conic γ_c readings of a family's rigidity tasks (rows of `results/rigidity.parquet`),
 //! as `GammaC` per task for `rigidity::ensemble_gamma_c`: the first-tension γ_c (exact, a
-//! bracket of zero width) and the onset of extensive rigidity (its search bracket). A network
+//! bracket of zero width), the onset of extensive rigidity (its search bracket) and the onset
+//! at the K bracket's threshold 1e-4 G_aff (its centre). A network
 //! that never turns rigid, or whose onset lies beyond the search, is censored at ∞
 //! (`Unresolved::NeverRigid`); an unsolved program is left out (`Unresolved::NotSolved`).
 
@@ -21,10 +22,11 @@ const ONSET_FAILED: &str = "onset search";
 pub struct ConicReadings {
     pub tension: Vec<(i64, GammaC)>,
     pub rigid: Vec<(i64, GammaC)>,
+    pub threshold: Vec<(i64, GammaC)>,
 }
 
 /// The readings of the rows of `df` (columns realization, status, gamma_c_tension,
-/// gamma_c_rigid_lower, gamma_c_rigid_upper, note).
+/// gamma_c_rigid_lower, gamma_c_rigid_upper, gamma_c_k_threshold, note).
 pub fn conic_readings(df: &DataFrame) -> Result<ConicReadings> {
     let floats = |name: &str| -> Result<Vec<Option<f64>>> {
         let c = df
@@ -41,14 +43,15 @@ pub fn conic_readings(df: &DataFrame) -> Result<ConicReadings> {
             .map(|v| v.unwrap_or_default().to_string())
             .collect())
     };
-    let [real, tension, lower, upper] = [
+    let [real, tension, lower, upper, threshold] = [
         col::REALIZATION,
         col::GAMMA_C_TENSION,
         col::GAMMA_C_RIGID_LOWER,
         col::GAMMA_C_RIGID_UPPER,
+        col::GAMMA_C_K_THRESHOLD,
     ]
     .map(floats);
-    let (real, tension, lower, upper) = (real?, tension?, lower?, upper?);
+    let (real, tension, lower, upper, threshold) = (real?, tension?, lower?, upper?, threshold?);
     let (status, note) = (strs(col::STATUS)?, strs(col::NOTE)?);
     let mut out = ConicReadings::default();
     for i in 0..df.height() {
@@ -60,20 +63,21 @@ pub fn conic_readings(df: &DataFrame) -> Result<ConicReadings> {
             _ => Unresolved::NeverRigid,
         };
         let reading = |b: Option<Bracket>| b.map_or(GammaC::Unresolved(missing), GammaC::Bracket);
-        let exact = tension[i].map(|g| Bracket {
+        let point = |g: f64| Bracket {
             last_floppy: g,
             first_rigid: g,
-        });
+        };
         let onset = lower[i].zip(upper[i]).map(|(l, u)| Bracket {
             last_floppy: l,
             first_rigid: u,
         });
         let first = match status[i].as_str() {
             NEVER_RIGID | NOT_SOLVED => GammaC::Unresolved(missing),
-            _ => reading(exact),
+            _ => reading(tension[i].map(point)),
         };
         out.tension.push((r, first));
         out.rigid.push((r, reading(onset)));
+        out.threshold.push((r, reading(threshold[i].map(point))));
     }
     Ok(out)
 }
@@ -83,6 +87,8 @@ mod tests {
     use super::*;
     use polars::prelude::Column;
 
+    /// Rows (realization, status, first tension, onset bracket, note); the threshold onset is
+    /// the first tension's value when the onset is there.
     fn table(rows: &[(i64, &str, Option<f64>, Option<(f64, f64)>, &str)]) -> DataFrame {
         let c = |n: &str, v: Vec<Option<f64>>| Column::new(n.into(), v);
         let s = |n: &str, v: Vec<&str>| Column::new(n.into(), v);
@@ -102,6 +108,10 @@ mod tests {
                 c(
                     col::GAMMA_C_RIGID_UPPER,
                     rows.iter().map(|r| r.3.map(|b| b.1)).collect(),
+                ),
+                c(
+                    col::GAMMA_C_K_THRESHOLD,
+                    rows.iter().map(|r| r.3.and(r.2)).collect(),
                 ),
                 s(col::NOTE, rows.iter().map(|r| r.4).collect()),
             ],
@@ -152,6 +162,8 @@ mod tests {
                 u(Unresolved::NotSolved)
             ]
         );
+        assert_eq!(r.threshold[0].1, b(0.16, 0.16));
+        assert_eq!(r.threshold[1].1, u(Unresolved::NeverRigid));
     }
 
     #[test]

@@ -112,6 +112,8 @@ pub mod col {
     pub const GAMMA_C_RIGID_UPPER: &str = "gamma_c_rigid_upper";
     pub const GAMMA_C_RIGID_F1PCT: &str = "gamma_c_rigid_f1pct";
     pub const GAMMA_C_RIGID_F3PCT: &str = "gamma_c_rigid_f3pct";
+    /// The onset at the K bracket's threshold, K ≥ 1e-4 G_aff, found by the cone program.
+    pub const GAMMA_C_K_THRESHOLD: &str = "gamma_c_k_threshold";
     pub const GAMMA_C_BRACKET: &str = "gamma_c_bracket";
     pub const GAMMA_C_TENSION_ERR: &str = "gamma_c_tension_err";
     pub const GAMMA_C_BRACKET_ERR: &str = "gamma_c_bracket_err";
@@ -256,6 +258,7 @@ pub const RIGIDITY: &[&str] = &[
     GAMMA_C_RIGID_UPPER,
     GAMMA_C_RIGID_F1PCT,
     GAMMA_C_RIGID_F3PCT,
+    GAMMA_C_K_THRESHOLD,
     ONSET_SOLVES,
     ONSET_AMBIGUOUS,
     ONSET_GAP_REL,

@@ -11,6 +11,9 @@ pub enum Status {
     Stalled,
     /// A NaN or infinity appeared in the energy or gradient.
     NonFinite,
+    /// κ = 0 by the cone program: the state is solved, but K depends on which near-slack
+    /// cables count as taut (`conic::stiffness`), so K is not resolved.
+    Ambiguous,
 }
 
 impl Status {
@@ -20,6 +23,7 @@ impl Status {
             Status::MaxIterations => "max_iterations",
             Status::Stalled => "stalled",
             Status::NonFinite => "non_finite",
+            Status::Ambiguous => "ambiguous",
         }
     }
 
@@ -29,6 +33,7 @@ impl Status {
             Status::MaxIterations,
             Status::Stalled,
             Status::NonFinite,
+            Status::Ambiguous,
         ]
         .into_iter()
         .find(|st| st.as_str() == s)

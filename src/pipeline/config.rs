@@ -22,10 +22,12 @@
 //! refine = false                     # adaptive substeps (sweep::driver); default true
 //! record_refine = true               # recorded strains where K changes fast (sweep::record); default false
 //! realizations = 2                   # sweep only the first n realizations (default all)
+//! kappa0_solver = "newton"           # κ = 0 sweeps by `solver` (default "conic": the cone program)
 //!
 //! [profile.ci.figures.fig2a]         # what a figure needs decides which tasks exist
 //! needs = [{ network = "tri", protocol = "fixed" },          # sweeps → extract → fit
-//!          { network = "tri", linear = [1e-3, 1e-2] }]       # G at γ = 0 only
+//!          { network = "tri", linear = [1e-3, 1e-2] },       # G at γ = 0 only
+//!          { network = "tri", rigidity = true }]             # γ_c by the cone program, backbone
 //! plot = { xscale = "log" }          # free-form plot settings: change one, rerun one figure
 //!
 //! [profile.ci.figures.speed_vs_error] # a figure of the speed report: depends on every bench task
@@ -64,7 +66,7 @@ use super::key::Params;
 use super::slurm::SlurmSettings;
 pub use super::task_params::{BenchSetting, ExtractSettings, FitSettings};
 pub use crate::network::Arch;
-pub use crate::sweep::{Mode, Ordering, Solver};
+pub use crate::sweep::{Kappa0Solver, Mode, Ordering, Solver};
 
 /// The whole file, as written.
 #[derive(Debug, Deserialize)]
@@ -124,6 +126,7 @@ pub struct RawProtocol {
     pub refine: Option<Spanned<bool>>,
     pub record_refine: Option<Spanned<bool>>,
     pub realizations: Option<Spanned<i64>>,
+    pub kappa0_solver: Option<Spanned<Kappa0Solver>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -162,6 +165,8 @@ pub struct RawNeed {
     pub view: Option<Spanned<f64>>,
     /// The figure reads the speed report: it depends on every bench task (needs `[bench]`).
     pub bench: Option<Spanned<bool>>,
+    /// The κ = 0 rigidity tasks of every realization × direction, and realization 0's backbone.
+    pub rigidity: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -245,6 +250,8 @@ pub struct Protocol {
     pub record_refine: bool,
     /// Sweep at most this many realizations of each network (None: all of them).
     pub realizations: Option<u32>,
+    /// The κ = 0 sweeps of a fixed-mode protocol by the cone program (default) or by `solver`.
+    pub kappa0_solver: Kappa0Solver,
 }
 
 /// The family a single-family claim is measured on: a network set, and for sweep-based claims
@@ -267,6 +274,9 @@ pub enum Need {
     },
     /// Realization 0 of `network` drawn undeformed and relaxed at shear `gamma` (κ̃ = 1e-3).
     View { network: String, gamma: f64 },
+    /// γ_c of every realization × direction of `network` by the cone program, and the
+    /// critical backbone of realization 0 at +γ_c.
+    Rigidity { network: String },
     /// Every task of the speed report (`[bench]`): its cases and scaling series.
     Bench,
 }

@@ -14,6 +14,7 @@
 //! fit/collapse                             ζ, L_r only (figures 2a, 2b)            <- linears
 //! claims                                   the claims scorecard                    <- fit/global, fits, linears, extracts, curves
 //! view/{net}                               r0 undeformed + relaxed at large γ     <- generate r0
+//! backbone/{net}                           r0's critical backbone at +γ_c          <- generate r0, rigidity r0 +1
 //! plot/{figure}                            one figure                              <- its needs (+ fit/global; every bench task for a bench need)
 //! bench/{net}/k{κ̃}                        one speed-against-error case (only with --stage bench) <- generate r0
 //! bench/scaling/{net}                      cost per strain step vs size (networks made in the task)
@@ -26,7 +27,7 @@ use serde::Serialize;
 use super::config::{Bench, Config, Figure, Need};
 use super::dag::Task;
 use super::task_params::*;
-use crate::sweep::{Mode, StrainGrid};
+use crate::sweep::{Kappa0Solver, Mode, StrainGrid};
 
 /// κ̃ of the relaxed state a network figure shows.
 pub const VIEW_KAPPA_TILDE: f64 = 1e-3;
@@ -95,11 +96,16 @@ impl Planner<'_> {
         self.add(format!("generate/{net}/r{r}"), "generate", &p, vec![])
     }
 
-    /// The sweep task of one realization, κ̃ and direction; `floppy` (the κ = 0 sweeps of the
-    /// protocol) are inputs that set its stiffening window when recorded refinement is on.
+    /// The sweep task of one realization, κ̃ and direction; `floppy` (the protocol's rigidity
+    /// tasks, or its κ = 0 sweeps without them) are inputs that set its stiffening window when
+    /// recorded refinement is on. κ = 0 of a fixed-mode protocol is a cone-program path unless
+    /// the protocol asks for its minimizer (`kappa0_solver`).
     fn sweep(&mut self, network: &str, protocol: &str, at: SweepAt, floppy: &[String]) -> String {
         let pr = &self.cfg.protocols[protocol];
         let window = pr.record_refine && at.kappa_tilde > 0.0 && !floppy.is_empty();
+        let conic = at.kappa_tilde == 0.0
+            && pr.mode == Mode::Fixed
+            && pr.kappa0_solver == Kappa0Solver::Conic;
         let p = SweepParams {
             set: network.into(),
             realization: i64::from(at.realization),
@@ -117,8 +123,9 @@ impl Planner<'_> {
             tol: pr.tol,
             max_iter: pr.max_iter,
             refine: pr.refine,
-            record_refine: pr.record_refine,
+            record_refine: pr.record_refine && !conic,
             window,
+            conic,
             ordering: pr.ordering,
         };
         let (r, kappa_tilde) = (at.realization, at.kappa_tilde);
@@ -132,14 +139,21 @@ impl Planner<'_> {
     }
 
     /// The sweeps of one family per κ̃ (κ = 0 planned first), in the configuration's κ̃ order.
-    fn family_sweeps(&mut self, network: &str, protocol: &str) -> Vec<(f64, Vec<String>)> {
+    /// `rigidity`: the family's rigidity tasks, which set the window of the others; without
+    /// them (free-normal and prestrained protocols) its κ = 0 sweeps do.
+    fn family_sweeps(
+        &mut self,
+        network: &str,
+        protocol: &str,
+        rigidity: &[String],
+    ) -> Vec<(f64, Vec<String>)> {
         let pr = &self.cfg.protocols[protocol];
         let n = self.cfg.networks[network].realizations;
         let mut sweeps_by_kappa_tilde = Vec::new();
-        // κ = 0 first: with recorded refinement its sweeps set the window of the others.
+        // κ = 0 first: with recorded refinement its sweeps may set the window of the others.
         let mut order: Vec<f64> = pr.kappa_tilde.clone();
         order.sort_by_key(|kappa_tilde| *kappa_tilde != 0.0);
-        let mut floppy: Vec<String> = Vec::new();
+        let mut floppy: Vec<String> = rigidity.to_vec();
         for kappa_tilde in order {
             let mut sweeps = Vec::new();
             for realization in 0..pr.realizations.map_or(n, |m| m.min(n)) {
@@ -152,7 +166,7 @@ impl Planner<'_> {
                     sweeps.push(self.sweep(network, protocol, at, &floppy));
                 }
             }
-            if kappa_tilde == 0.0 {
+            if kappa_tilde == 0.0 && rigidity.is_empty() {
                 floppy = sweeps.clone();
             }
             sweeps_by_kappa_tilde.push((kappa_tilde, sweeps));
@@ -167,6 +181,23 @@ impl Planner<'_> {
         sweeps_by_kappa_tilde
     }
 
+    /// The rigidity task of one realization and direction.
+    fn rigidity(&mut self, network: &str, r: u32, direction: i64) -> String {
+        let g = self.generate(network, r);
+        let p = RigidityParams {
+            set: network.into(),
+            realization: i64::from(r),
+            direction,
+        };
+        let sign = if direction > 0 { "+1" } else { "-1" };
+        self.add(
+            format!("rigidity/{network}/r{r}/{sign}"),
+            "rigidity",
+            &p,
+            vec![g],
+        )
+    }
+
     /// The rigidity tasks of the sweeps of a fixed-mode protocol (its realizations and
     /// directions); none for the free-normal and prestrained protocols, which no cone program
     /// models.
@@ -175,31 +206,24 @@ impl Planner<'_> {
         if pr.mode != Mode::Fixed {
             return Vec::new();
         }
-        let n = self.cfg.networks[network].realizations;
+        let n = pr
+            .realizations
+            .map_or(self.cfg.networks[network].realizations, |m| {
+                m.min(self.cfg.networks[network].realizations)
+            });
         let directions = pr.directions.clone();
-        let mut tasks = Vec::new();
-        for r in 0..pr.realizations.map_or(n, |m| m.min(n)) {
-            let g = self.generate(network, r);
-            for &direction in &directions {
-                let p = RigidityParams {
-                    set: network.into(),
-                    realization: i64::from(r),
-                    direction,
-                };
-                let sign = if direction > 0 { "+1" } else { "-1" };
-                let name = format!("rigidity/{network}/r{r}/{sign}");
-                tasks.push(self.add(name, "rigidity", &p, vec![g.clone()]));
-            }
-        }
-        tasks
+        (0..n)
+            .flat_map(|r| directions.iter().map(move |&d| (r, d)))
+            .map(|(r, d)| self.rigidity(network, r, d))
+            .collect()
     }
 
     /// The sweeps, curves, extractions and fit of `network` under `protocol`.
     fn sweep_family(&mut self, network: &str, protocol: &str) -> SweepFamily {
         let cfg = self.cfg;
         let pr = &cfg.protocols[protocol];
-        let sweeps_by_kappa_tilde = self.family_sweeps(network, protocol);
         let rigidity = self.rigidity_family(network, protocol);
+        let sweeps_by_kappa_tilde = self.family_sweeps(network, protocol, &rigidity);
         let curve_params = |kappa_tilde: f64| CurvesParams {
             set: network.into(),
             protocol: protocol.into(),
@@ -213,10 +237,11 @@ impl Planner<'_> {
                 self.add(name, "curves", &curve_params(*kappa_tilde), sweeps.clone())
             })
             .collect();
-        // The κ = 0 sweeps, when the protocol has them, give γ_c to every finite-κ̃ extraction.
+        // Without rigidity tasks, the κ = 0 sweeps, when the protocol has them, give γ_c to
+        // every finite-κ̃ extraction.
         let floppy: Vec<String> = sweeps_by_kappa_tilde
             .iter()
-            .find(|(kappa_tilde, _)| *kappa_tilde == 0.0)
+            .find(|(kappa_tilde, _)| *kappa_tilde == 0.0 && rigidity.is_empty())
             .map(|(_, s)| s.clone())
             .unwrap_or_default();
         let mut extracts = Vec::new();
@@ -299,6 +324,23 @@ impl Planner<'_> {
                         kappa_tilde: VIEW_KAPPA_TILDE,
                     };
                     inputs.push(self.add(format!("view/{network}"), "view", &p, vec![g]));
+                }
+                Need::Rigidity { network } => {
+                    for r in 0..self.cfg.networks[network].realizations {
+                        inputs.push(self.generate(network, r));
+                        inputs.extend([1, -1].map(|d| self.rigidity(network, r, d)));
+                    }
+                    let g = self.generate(network, 0);
+                    let r0 = self.rigidity(network, 0, 1);
+                    let p = BackboneParams {
+                        set: network.clone(),
+                    };
+                    inputs.push(self.add(
+                        format!("backbone/{network}"),
+                        "backbone",
+                        &p,
+                        vec![g, r0],
+                    ));
                 }
                 // added in `plots`, once the bench tasks exist
                 Need::Bench => {}

@@ -59,9 +59,14 @@ pub struct SweepParams {
     #[serde(default, skip_serializing_if = "is_default")]
     pub record_refine: bool,
     /// Dense recording across the stiffening window up to the family's κ = 0 rigidity: the
-    /// inputs after the network are the family's κ = 0 sweeps (`sweep::record::WindowRule`).
+    /// inputs after the network are the family's rigidity tasks (fixed mode) or κ = 0 sweeps
+    /// (`sweep::record::WindowRule`).
     #[serde(default, skip_serializing_if = "is_default")]
     pub window: bool,
+    /// κ = 0 by the cone program (`sweep::conic_path`; solver, tol, max_iter, refine and
+    /// ordering unused); absent from the key when off.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub conic: bool,
     /// Fill-reducing ordering of the factorizations; absent from the key at the default (AMD),
     /// so that the keys of sweeps without it are those from before it existed.
     #[serde(default, skip_serializing_if = "is_default")]
@@ -87,6 +92,12 @@ pub struct RigidityParams {
     pub set: String,
     pub realization: i64,
     pub direction: i64,
+}
+
+/// `backbone/{net}`: realization 0's critical backbone at +γ_c, drawn.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BackboneParams {
+    pub set: String,
 }
 
 /// `curves/{net}/{protocol}/k{κ̃}`: the ensemble-mean curves of one family at one κ̃.

@@ -16,7 +16,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use figures::{
-    fig1, fig2, fig3, fig5, fig6, fig8, fig9, fig10, network_view, readme, size_step, speed,
+    fig1, fig2, fig3, fig5, fig6, fig8, fig9, fig10, network_view, readme, rigidity, size_step,
+    speed,
 };
 pub use kit::tables::{Table, TableSet};
 use kit::{chart, data, style};
@@ -47,6 +48,8 @@ pub const STEMS: &[&str] = &[
     "network_triangular",
     "network_fcc",
     "network_mikado",
+    "gamma_c_readings",
+    "backbone",
     "speed_vs_error",
     "speed_scaling",
 ];
@@ -121,6 +124,7 @@ fn chart_of(stem: &str, t: &TableSet) -> Result<chart::Figure> {
         "fig9a" => fig9::fig9a(t),
         "fig9b" => fig9::fig9b(t),
         "fig10" => fig10::fig10(t),
+        "gamma_c_readings" => rigidity::gamma_c_readings(t),
         _ => Err(anyhow!(
             "unknown figure `{stem}`; known: {}",
             STEMS.join(", ")
@@ -137,6 +141,7 @@ pub fn render(stem: &str, tables: &TableSet, out_dir: &Path) -> Result<Vec<PathB
             network_view::view(tables, arch).and_then(|v| write_all(stem, &v, out_dir))
         }
         ("size_step", _) => size_step::size_step(tables).and_then(|f| write_all(stem, &f, out_dir)),
+        ("backbone", _) => rigidity::backbone(tables).and_then(|f| write_all(stem, &f, out_dir)),
         ("speed_vs_error", _) => {
             speed::speed_vs_error(tables).and_then(|f| write_all(stem, &f, out_dir))
         }

@@ -1,10 +1,11 @@
 //! Stage `extract`: the observables of one network family at one κ̃ and protocol
 //! (docs/tables.md "observables"): one row per realization (its ±γ-symmetrized curve) and one
 //! for the ensemble curve (realization = −1). Inputs: own curves, `floppy_sweeps` κ = 0 sweeps,
-//! own sweeps, `rigidity` rigidity tasks. γ_c is read from the rigidity tasks (the registered
-//! onset of extensive rigidity, and the first tension; `analysis::conic_readings`) and
-//! bracketed on each κ = 0 sweep (`analysis::rigidity`); without rigidity tasks (free-normal
-//! and prestrained protocols) the bracket is the registered γ_c.
+//! own sweeps, `rigidity` rigidity tasks. With rigidity tasks (fixed-mode protocols) every γ_c
+//! reading is theirs (`analysis::conic_readings`): the registered onset of extensive rigidity,
+//! the first tension, and the K ≥ 1e-4 G_aff threshold as the bracket; without them
+//! (free-normal and prestrained protocols) γ_c is bracketed on each κ = 0 sweep
+//! (`analysis::rigidity`) and that bracket is the registered γ_c.
 
 use anyhow::{Result, bail};
 use polars::prelude::DataFrame;
@@ -54,15 +55,17 @@ impl Stage for Extract {
         let (own, rigidity) =
             inputs[1 + n_floppy..].split_at(inputs.len() - 1 - n_floppy - n_rigidity);
         let sweeps = concat(own)?;
-        // γ_c from the κ = 0 sweeps; the κ̃ = 0 extraction uses its own.
-        let brackets = match (n_floppy, p.curve.kappa_tilde == 0.0) {
-            (0, false) => Vec::new(),
-            (0, true) => brackets_from_sweeps(&sweeps)?,
-            _ => brackets_from_sweeps(&concat(&inputs[1..1 + n_floppy])?)?,
-        };
         let conic = match rigidity.is_empty() {
             true => ConicReadings::default(),
             false => conic_readings(&concat(rigidity)?)?,
+        };
+        // The bracket: the rigidity tasks' threshold onset, else the κ = 0 sweeps' (the κ̃ = 0
+        // extraction's own).
+        let brackets = match (n_floppy, p.curve.kappa_tilde == 0.0) {
+            _ if !rigidity.is_empty() => conic.threshold.clone(),
+            (0, false) => Vec::new(),
+            (0, true) => brackets_from_sweeps(&sweeps)?,
+            _ => brackets_from_sweeps(&concat(&inputs[1..1 + n_floppy])?)?,
         };
         let nets = network_columns(&sweeps)?;
         let series: Vec<Series> = series_from_sweeps(&sweeps)?
@@ -85,6 +88,7 @@ impl Stage for Extract {
                 conic: ConicReadings {
                     tension: only(&conic.tension),
                     rigid: only(&conic.rigid),
+                    threshold: Vec::new(),
                 },
             };
             rows.push(row(&key, r, net, c.as_deref(), &readings, &opts));

@@ -2,6 +2,7 @@
 //! sweep, analysis, plot) to the engine's `Stage` trait. The task shapes and their inputs are
 //! laid out in `pipeline::planner`.
 
+mod backbone;
 mod bench;
 pub mod claims;
 mod curves;
@@ -23,6 +24,7 @@ use crate::pipeline::stage::Registry;
 pub fn registry() -> Registry {
     let mut r = Registry::new();
     r.register(Box::new(bench::Bench));
+    r.register(Box::new(backbone::Backbone));
     r.register(Box::new(generate::Generate));
     r.register(Box::new(linear::Linear));
     r.register(Box::new(rigidity::Rigidity));

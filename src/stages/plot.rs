@@ -19,6 +19,8 @@ fn table_name(stage: &str, df: &DataFrame) -> Result<String> {
     Ok(match stage {
         "generate" => "networks".into(),
         "linear" => "linear".into(),
+        "rigidity" => "rigidity".into(),
+        "backbone" => "backbone".into(),
         "curves" => "curves".into(),
         "extract" => "observables".into(),
         "fit" | "globalfit" => "fits".into(),
@@ -74,7 +76,8 @@ impl Stage for Plot {
         // 15: figs. 8, 9a on the stiffening window (γ₀ by K = 2G, bracketed γ_c); 9a with χ = (L/l_c)²
         // 16: fig9a's legend in two short entries
         // 17: captions name the registered γ_c (onset of extensive rigidity)
-        17
+        // 18: the κ = 0 rigidity figures (gamma_c_readings, backbone)
+        18
     }
 
     fn publishes(&self) -> Option<PublishDir> {

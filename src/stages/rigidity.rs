@@ -9,6 +9,7 @@ use anyhow::Result;
 use polars::prelude::{Column, DataFrame};
 
 use super::network_task::{load, u64_of};
+use crate::analysis::rigidity::RIGID_FRACTION;
 use crate::conic::{
     COUNTED_FRACTION, ConicError, ONSET_FRACTIONS, OnsetScan, Rigidity as Critical,
     critical_strain, reduce, rigidity_onset,
@@ -27,7 +28,8 @@ impl Stage for Rigidity {
     }
 
     fn version(&self) -> u32 {
-        1
+        // 2: the onset at the bracket's threshold 1e-4 G_aff (gamma_c_k_threshold)
+        2
     }
 
     fn tidy_table(&self) -> Option<&str> {
@@ -88,6 +90,7 @@ impl Stage for Rigidity {
             f(col::GAMMA_C_RIGID_UPPER, counted.map(|o| o.2)),
             f(col::GAMMA_C_RIGID_F1PCT, onset(1e-2).map(|o| o.0)),
             f(col::GAMMA_C_RIGID_F3PCT, onset(3e-2).map(|o| o.0)),
+            f(col::GAMMA_C_K_THRESHOLD, onset(RIGID_FRACTION).map(|o| o.0)),
             Column::new(col::ONSET_SOLVES.into(), [scan.as_ref().map(|s| s.solves)]),
             Column::new(
                 col::ONSET_AMBIGUOUS.into(),

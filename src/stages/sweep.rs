@@ -8,13 +8,16 @@ use anyhow::{Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::network_task::{NetworkInfo, load, u64_of};
+use crate::analysis::conic_readings::conic_readings;
 use crate::analysis::frames::concat;
 use crate::analysis::rigidity::{GammaC, brackets_from_sweeps};
 use crate::io::parquet::{Metadata, write_atomic};
 use crate::mechanics::Material;
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{SweepParams, from_params};
-use crate::sweep::{RecordRule, SweepProtocol, WindowRule, rows_to_dataframe, run_sweep};
+use crate::sweep::{
+    RecordRule, SweepProtocol, WindowRule, conic_path, rows_to_dataframe, run_sweep,
+};
 
 pub struct Sweep;
 
@@ -35,14 +38,19 @@ fn protocol_of(p: &SweepParams, info: &NetworkInfo, seed: u64) -> Result<SweepPr
     Ok(pr)
 }
 
-/// The window rule from the family's κ = 0 sweeps: up to the largest first-rigid strain of
-/// their resolved brackets (`analysis::rigidity`); None when no bracket resolves (γ_c is then
-/// unresolved and no window claim can use the curve).
-fn window_of(floppy: &[DataFrame]) -> Result<Option<WindowRule>> {
+/// The window rule from the family's rigidity tasks (`stage` "rigidity": up to the largest
+/// upper end of their onsets of extensive rigidity, the registered γ_c) or κ = 0 sweeps (up to
+/// the largest first-rigid strain of their resolved brackets, `analysis::rigidity`); None when
+/// none resolves (γ_c is then unresolved and no window claim can use the curve).
+fn window_of(floppy: &[DataFrame], stage: &str) -> Result<Option<WindowRule>> {
     if floppy.is_empty() {
-        bail!("a sweep with `window` needs the family's κ = 0 sweeps as inputs");
+        bail!("a sweep with `window` needs the family's rigidity tasks or κ = 0 sweeps as inputs");
     }
-    let brackets = brackets_from_sweeps(&concat(floppy)?)?;
+    let all = concat(floppy)?;
+    let brackets = match stage {
+        "rigidity" => conic_readings(&all)?.rigid,
+        _ => brackets_from_sweeps(&all)?,
+    };
     let end = brackets
         .iter()
         .filter_map(|(_, g)| match g {
@@ -51,6 +59,27 @@ fn window_of(floppy: &[DataFrame]) -> Result<Option<WindowRule>> {
         })
         .reduce(f64::max);
     Ok(end.map(WindowRule::up_to))
+}
+
+/// The κ = 0 path by the cone program, on the protocol's grid (`sweep::conic_path`).
+fn conic_kappa0(
+    net: &crate::network::graph::Network,
+    p: &SweepParams,
+    pr: &SweepProtocol,
+) -> Result<Vec<crate::sweep::SweepRow>> {
+    if p.kappa_tilde != 0.0 || pr.mode != crate::sweep::Mode::Fixed {
+        bail!(
+            "`conic` sweeps are κ = 0 with fixed normal strain; got κ̃ = {} and mode {}",
+            p.kappa_tilde,
+            pr.mode.as_str()
+        );
+    }
+    Ok(conic_path(
+        net,
+        &p.grid.steps(),
+        pr.direction,
+        pr.material.mu,
+    )?)
 }
 
 impl Stage for Sweep {
@@ -65,6 +94,7 @@ impl Stage for Sweep {
         // 6: attempts from a floppy state are probes with an iteration cap (sweep::record).
         // 7: METIS calls serialized (linalg::metis): under `-j 2` concurrent orderings raced on
         //    METIS's global random generator, so a v6 entry's bits could depend on timing.
+        // (`conic`, `window` from rigidity tasks: new parameters and inputs, no version step.)
         7
     }
 
@@ -78,9 +108,13 @@ impl Stage for Sweep {
         let p: SweepParams = from_params("sweep", ctx.params)?;
         let mut pr = protocol_of(&p, &info, seed)?;
         if p.window {
-            pr.window = window_of(&inputs[1..])?;
+            let stage = ctx.input_stages.get(1).copied().unwrap_or("sweep");
+            pr.window = window_of(&inputs[1..], stage)?;
         }
-        let rows = run_sweep(&net, &pr, &mut |_, _| {})?;
+        let rows = match p.conic {
+            true => conic_kappa0(&net, &p, &pr)?,
+            false => run_sweep(&net, &pr, &mut |_, _| {})?,
+        };
         let mut df = rows_to_dataframe(&rows, &pr)?;
         let mut timing = DataFrame::new(
             rows.len(),

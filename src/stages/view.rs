@@ -26,8 +26,14 @@ fn drawn(net: &Network, i: usize) -> bool {
     z < 0.25 * net.box_lengths[2]
 }
 
-/// One row per drawn segment: unwrapped end points r_a = F X_a + u_a and r_a + d, and μλ.
-fn segment_rows(net: &Network, def: &Deformation, u: &[f64], state: &str, rows: &mut Rows) {
+/// Segment `i` unwrapped: its start r_a = F X_a + u_a and its vector F D⁰ + u_b − u_a
+/// (`u` the displacements of nodes 1.., node 0 pinned; empty: the affine state).
+pub(super) fn start_and_vector(
+    net: &Network,
+    def: &Deformation,
+    u: &[f64],
+    i: usize,
+) -> [[f64; 3]; 2] {
     let d = net.dim;
     let disp = |node: usize| -> [f64; 3] {
         let mut v = [0.0; 3];
@@ -36,23 +42,29 @@ fn segment_rows(net: &Network, def: &Deformation, u: &[f64], state: &str, rows: 
         }
         v
     };
+    let s = &net.segments[i];
+    let (xa, d0) = (
+        def.apply(net.positions[s.a as usize]),
+        def.apply(net.reference_vector(s)),
+    );
+    let (ua, ub) = (disp(s.a as usize), disp(s.b as usize));
+    let a: [f64; 3] = std::array::from_fn(|k| xa[k] + ua[k]);
+    [a, std::array::from_fn(|k| d0[k] + ub[k] - ua[k])]
+}
+
+/// One row per drawn segment: its end points and its strain λ (μλ, μ = 1).
+fn segment_rows(net: &Network, def: &Deformation, u: &[f64], state: &str, rows: &mut Rows) {
     for i in (0..net.segments.len()).filter(|&i| drawn(net, i)) {
-        let s = &net.segments[i];
-        let (xa, d0) = (
-            def.apply(net.positions[s.a as usize]),
-            def.apply(net.reference_vector(s)),
-        );
-        let (ua, ub) = (disp(s.a as usize), disp(s.b as usize));
-        let a: Vec<f64> = (0..3).map(|k| xa[k] + ua[k]).collect();
-        let seg: Vec<f64> = (0..3).map(|k| d0[k] + ub[k] - ua[k]).collect();
+        let [a, seg] = start_and_vector(net, def, u, i);
         let len = seg.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let rest = net.segments[i].rest_length;
         rows.state.push(state.to_string());
         rows.gamma.push(def.gamma);
         rows.x0.push(a[0]);
         rows.y0.push(a[1]);
         rows.x1.push(a[0] + seg[0]);
         rows.y1.push(a[1] + seg[1]);
-        rows.tension.push((len - s.rest_length) / s.rest_length);
+        rows.tension.push((len - rest) / rest);
     }
 }
 

@@ -5,6 +5,7 @@
 
 pub mod affine;
 pub mod cli;
+pub mod conic_path;
 pub mod driver;
 pub mod linear;
 pub mod protocol;
@@ -13,8 +14,11 @@ pub mod relax;
 pub mod row;
 
 pub use cli::{SweepArgs, run_sweep_cmd};
+pub use conic_path::conic_path;
 pub use driver::{FinalState, run_sweep, run_sweep_to_state};
 pub use linear::linear_modulus;
-pub use protocol::{Mode, Ordering, ProtocolError, Solver, StrainGrid, SweepProtocol};
+pub use protocol::{
+    Kappa0Solver, Mode, Ordering, ProtocolError, Solver, StrainGrid, SweepProtocol,
+};
 pub use record::{RecordRule, WindowRule};
 pub use row::{LinearRow, SweepRow, finite_difference_stiffness, rows_to_dataframe};

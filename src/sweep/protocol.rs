@@ -42,6 +42,16 @@ pub enum Solver {
     Fire,
 }
 
+/// What solves the κ = 0 sweeps of a fixed-mode protocol (pipeline.toml `kappa0_solver`): the
+/// cone program (`sweep::conic_path`, the default) or the protocol's own minimizer.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kappa0Solver {
+    #[default]
+    Conic,
+    Newton,
+}
+
 impl Mode {
     /// The name: fixed | free | prestrain.
     pub fn as_str(self) -> &'static str {

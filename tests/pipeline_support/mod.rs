@@ -122,6 +122,12 @@ fn sweep(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     )?)
 }
 
+/// γ_c of one realization and direction: the network's x sum over the direction.
+fn rigidity(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
+    let d = f64_param(ctx.params, "direction");
+    Ok(df!("gamma_c" => [col_sum(&inputs[0], "x") * d])?)
+}
+
 /// Ensemble curve: the summed σ of its sweeps (and no `mean_abs_sigma` weight for fits).
 fn curves(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     let total: f64 = inputs.iter().map(|d| col_sum(d, "sigma")).sum();
@@ -134,10 +140,17 @@ fn global(_: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     Ok(df!("quantity" => ["n_inputs"], "value" => [inputs.len() as f64])?)
 }
 
+/// Mean |σ| of the curves and sweeps (the rigidity inputs carry no σ).
 fn extract(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
-    let total: f64 = inputs.iter().map(|d| col_sum(d, "sigma").abs()).sum();
+    let with_sigma: Vec<&DataFrame> = inputs
+        .iter()
+        .zip(ctx.input_stages)
+        .filter(|(_, s)| **s != "rigidity")
+        .map(|(d, _)| d)
+        .collect();
+    let total: f64 = with_sigma.iter().map(|d| col_sum(d, "sigma").abs()).sum();
     Ok(
-        df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "mean_abs_sigma" => [total / inputs.len() as f64])?,
+        df!("kappa_tilde" => [f64_param(ctx.params, "kappa_tilde")], "mean_abs_sigma" => [total / with_sigma.len() as f64])?,
     )
 }
 
@@ -212,6 +225,13 @@ pub fn registry(sweep_version: u32) -> Registry {
             tidy: Some("sweeps"),
             publishes: None,
             f: sweep,
+        },
+        Synth {
+            name: "rigidity",
+            version: 1,
+            tidy: Some("rigidity"),
+            publishes: None,
+            f: rigidity,
         },
         Synth {
             name: "curves",
@@ -291,7 +311,7 @@ needs = [{ network = "tri", linear = [0.01] }]
 plot = { xscale = "linear" }
 "#;
 
-pub const TINY_TASKS: usize = 21;
+pub const TINY_TASKS: usize = 25;
 
 pub fn write_config(dir: &Path, text: &str) -> std::path::PathBuf {
     let p = dir.join("pipeline.toml");

@@ -4,7 +4,8 @@ use super::*;
 use std::collections::BTreeMap;
 use toml::Spanned;
 
-const ONE_OF: &str = "each need has exactly one of protocol = \"…\" | linear = [κ̃, …] | view = γ";
+const ONE_OF: &str =
+    "each need has exactly one of protocol = \"…\" | linear = [κ̃, …] | view = γ | rigidity = true";
 
 impl At<'_> {
     pub(super) fn figure(
@@ -102,7 +103,7 @@ impl At<'_> {
         Ok(Need::Bench)
     }
 
-    /// `{ network, protocol | linear | view }`.
+    /// `{ network, protocol | linear | view | rigidity }`.
     fn need(
         &self,
         key: &str,
@@ -119,6 +120,19 @@ impl At<'_> {
             ));
         };
         let net = self.defined(network, format!("{key}.network"), "network", nets)?;
+        if let Some(b) = &r.rigidity {
+            if r.protocol.is_some() || r.linear.is_some() || r.view.is_some() {
+                return Err(self.err(n.span(), key.to_string(), ONE_OF.into()));
+            }
+            if !*b.get_ref() {
+                return Err(self.err(
+                    b.span(),
+                    format!("{key}.rigidity"),
+                    "allowed: true (leave the need out otherwise)".into(),
+                ));
+            }
+            return Ok(Need::Rigidity { network: net });
+        }
         match (&r.protocol, &r.linear, &r.view) {
             (None, None, Some(v)) => {
                 let gamma = self.check(

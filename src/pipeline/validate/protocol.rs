@@ -71,6 +71,11 @@ impl At<'_> {
             refine: p.refine.as_ref().is_none_or(|r| *r.get_ref()),
             record_refine: p.record_refine.as_ref().is_some_and(|r| *r.get_ref()),
             realizations,
+            kappa0_solver: p
+                .kappa0_solver
+                .as_ref()
+                .map(|k| *k.get_ref())
+                .unwrap_or_default(),
         })
     }
 

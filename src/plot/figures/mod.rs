@@ -12,6 +12,7 @@ pub mod fig8;
 pub mod fig9;
 pub mod network_view;
 pub mod readme;
+pub mod rigidity;
 pub mod sets;
 pub mod size_step;
 pub mod speed;

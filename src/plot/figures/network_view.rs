@@ -110,7 +110,7 @@ pub fn view(t: &TableSet, arch: &str) -> Result<NetworkView> {
 }
 
 /// (x min, x max, y min, y max) of the finite segment end points.
-fn bounds(segments: &[[f64; 4]]) -> [f64; 4] {
+pub(super) fn bounds(segments: &[[f64; 4]]) -> [f64; 4] {
     let mut b = [
         f64::INFINITY,
         f64::NEG_INFINITY,

@@ -131,6 +131,16 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
         "2D Mikado network undeformed and at large shear, segments coloured by tension.",
     ),
     (
+        "gamma_c_readings",
+        "beyond the paper (issue 29)",
+        "The two κ = 0 readings of γ_c from the cone program, one point per realization × shear direction of every family: the onset of extensive rigidity (the first |γ| ≥ γ_c with K ≥ 0.1 G_aff, y) against the first-tension γ_c (the SOCP, x). On the dotted diagonal the first tension-bearing path is already an extensive backbone; far above it (FCC) the first path is a single taut string (docs/model.md, \"Two readings of γ_c\").",
+    ),
+    (
+        "backbone",
+        "beyond the paper (issue 29)",
+        "The critical backbone at +γ_c (first tension) of realization 0 of each architecture: taut segments (dual tension > 1e-6 of the largest) coloured by their tension over the largest, every other segment faint.",
+    ),
+    (
         "speed_vs_error",
         "beyond the paper",
         "Speed report (docs/speed.md): one panel per network, max relative error of K against the reference vs wall time relative to the default setting (same task and repeat); colour per κ̃ (the κ̃ colours of every figure), one marker per solver, filled without and open with adaptive refinement; bars: min–max over repeats; ringed: the default setting; dotted grey: the reference's cost; dashed: the Pareto front of each κ̃; on the grey dashed line at the top: settings that left a step unconverged (its linear response failed, K error ∞). The errors of σ and τ are in results/speed_vs_error.parquet (docs/speed.md tabulates them).",

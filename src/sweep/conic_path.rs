@@ -1,0 +1,124 @@
+//! The κ = 0 strain path by conic QPs (issue 29; docs/model.md, "κ = 0 as a cone program"):
+//! E_min(γ) is convex in γ, so there is no hysteresis and each recorded strain is solved on its
+//! own, from cold (Clarabel has no warm start). K by linear response on the taut cables
+//! (`conic::stiffness`). The rows are those of the Newton path (docs/tables.md, sweeps) with
+//! u_bend = 0; excess_length NaN (slack chains fold freely: the κ = 0 minimizer is not
+//! unique); residual = the relative duality gap; iterations = interior-point iterations,
+//! grad_evals = 0, linear_solves = iterations + 1 (one KKT factorization each, one Cholesky for
+//! K). Status: `converged`; `ambiguous` where K depends on the taut threshold; `stalled`, with
+//! NaN values, where the solver ends with any status but solved or almost solved.
+
+use super::row::{SweepRow, finite_difference_stiffness};
+use crate::conic::{ConicError, reduce};
+use crate::conic::{min_energy, stiffness};
+use crate::minimize::Status;
+use crate::network::graph::Network;
+
+/// The κ = 0 rows of `net` at the applied strains `direction · gammas` (magnitudes,
+/// increasing), fibers of stretch modulus `mu`.
+pub fn conic_path(
+    net: &Network,
+    gammas: &[f64],
+    direction: f64,
+    mu: f64,
+) -> Result<Vec<SweepRow>, ConicError> {
+    let reduced = reduce(net)?;
+    let mut rows = Vec::with_capacity(gammas.len());
+    for &g in gammas {
+        let gamma = direction * g;
+        let row = match min_energy(&reduced, gamma, mu) {
+            Ok(state) => {
+                let k = stiffness(&reduced, &state)?;
+                SweepRow {
+                    gamma,
+                    eps: 0.0,
+                    energy_density: state.energy_density,
+                    u_stretch: state.energy_density,
+                    u_bend: 0.0,
+                    sigma: state.sigma,
+                    tau: state.tau,
+                    stiffness: k.k,
+                    stiffness_fd: f64::NAN,
+                    excess_length: f64::NAN,
+                    status: if k.ambiguous {
+                        Status::Ambiguous
+                    } else {
+                        Status::Converged
+                    },
+                    residual: state.gap_rel,
+                    iterations: state.iterations as usize,
+                    grad_evals: 0,
+                    linear_solves: state.iterations as usize + 1,
+                    wall_time_s: state.solve_time,
+                    inserted: false,
+                }
+            }
+            Err(ConicError::NotSolved { iterations, .. }) => SweepRow {
+                gamma,
+                eps: 0.0,
+                energy_density: f64::NAN,
+                u_stretch: f64::NAN,
+                u_bend: f64::NAN,
+                sigma: f64::NAN,
+                tau: f64::NAN,
+                stiffness: f64::NAN,
+                stiffness_fd: f64::NAN,
+                excess_length: f64::NAN,
+                status: Status::Stalled,
+                residual: f64::NAN,
+                iterations: iterations as usize,
+                grad_evals: 0,
+                linear_solves: iterations as usize,
+                wall_time_s: 0.0,
+                inserted: false,
+            },
+            Err(e) => return Err(e),
+        };
+        rows.push(row);
+    }
+    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
+    for (r, k) in rows
+        .iter_mut()
+        .zip(finite_difference_stiffness((0.0, 0.0), &points))
+    {
+        r.stiffness_fd = k;
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::conic::fixtures::strand;
+
+    #[test]
+    fn a_strand_is_floppy_below_its_analytic_gamma_c_and_stretched_above() {
+        let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
+        let net = strand(6, l_x, l_y, contour, [0, 1]);
+        let gamma_c = ((contour / l_y).powi(2) - 1.0).sqrt();
+        let gammas = [0.5 * gamma_c, 1.5 * gamma_c, 2.0 * gamma_c];
+        for direction in [1.0, -1.0] {
+            let rows = conic_path(&net, &gammas, direction, 1.0).unwrap();
+            assert_eq!(rows[0].energy_density.abs() < 1e-12, true, "{:?}", rows[0]);
+            for r in &rows[1..] {
+                let d = l_y * (1.0 + r.gamma * r.gamma).sqrt();
+                let e = 0.5 * (d - contour).powi(2) / contour / (l_x * l_y);
+                assert!(
+                    (r.energy_density - e).abs() < 1e-8 * e,
+                    "{} vs {e}",
+                    r.energy_density
+                );
+                // σ = dE/dγ = (T/V) dd/dγ with T = (d − ℓ)/ℓ, dd/dγ = L_y² γ / d.
+                let sigma = (d - contour) / contour * l_y * l_y * r.gamma / d / (l_x * l_y);
+                assert!(
+                    (r.sigma - sigma).abs() < 1e-7 * sigma.abs(),
+                    "{} vs {sigma}",
+                    r.sigma
+                );
+                assert_eq!((r.status, r.u_bend, r.eps), (Status::Converged, 0.0, 0.0));
+                assert!(r.excess_length.is_nan());
+            }
+            assert!(rows[2].gamma * direction > 0.0);
+        }
+    }
+}
