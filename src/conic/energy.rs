@@ -38,6 +38,23 @@ pub struct EnergyState {
     pub force_residual: f64,
 }
 
+/// A stretched state is resolved when Clarabel's absolute duality gap is at most this fraction
+/// of its total energy. Clarabel's relative gap is |p − d| / max(1, min(|p|, |d|)), an absolute
+/// gap wherever the optimum (the total energy) is below 1: just above γ_c, where the energy is
+/// ~1e-8, its 1e-12 is a 1e-4 relative error and K, which depends on which cables are taut, is
+/// then not resolved (measured: tri_z36 W = 32 at 1.0007 γ_c, K 65% off the Newton value;
+/// rescaling the objective made the energy worse, not better).
+pub const MAX_GAP_TO_ENERGY: f64 = 1e-9;
+
+impl EnergyState {
+    /// Whether the energy is resolved: zero (a floppy state: no cable stretched) or known to
+    /// `MAX_GAP_TO_ENERGY` of itself.
+    pub fn resolved(&self, volume: f64) -> bool {
+        let total = self.energy_density * volume;
+        total == 0.0 || self.gap_abs <= MAX_GAP_TO_ENERGY * total
+    }
+}
+
 /// The κ = 0 minimum of `reduced` at applied shear `gamma`, fibers of stretch modulus `mu`.
 pub fn min_energy(reduced: &Reduced, gamma: f64, mu: f64) -> Result<EnergyState, ConicError> {
     if !gamma.is_finite() {

@@ -46,7 +46,8 @@ pub struct OnsetScan {
     pub onsets: Vec<Option<Onset>>,
     /// Conic QP solves (each with its linear response).
     pub solves: u32,
-    /// Solves whose K depended on the taut threshold (`Stiffness::ambiguous`).
+    /// Solves whose K is not resolved: it depended on the taut threshold
+    /// (`Stiffness::ambiguous`) or the gap exceeded `energy::MAX_GAP_TO_ENERGY` of the energy.
     pub ambiguous: u32,
     /// The largest relative duality gap over the solves.
     pub max_gap_rel: f64,
@@ -70,7 +71,8 @@ impl Samples<'_> {
         let state = min_energy(self.reduced, self.direction * gamma, 1.0)?;
         let s = stiffness(self.reduced, &state)?;
         self.scan.solves += 1;
-        self.scan.ambiguous += u32::from(s.ambiguous);
+        let resolved = !s.ambiguous && state.resolved(self.reduced.net.volume());
+        self.scan.ambiguous += u32::from(!resolved);
         self.scan.max_gap_rel = self.scan.max_gap_rel.max(state.gap_rel);
         let k = s.k / self.g_aff;
         let at = self.points.partition_point(|p| p.0 < gamma);

@@ -11,8 +11,9 @@ pub enum Status {
     Stalled,
     /// A NaN or infinity appeared in the energy or gradient.
     NonFinite,
-    /// κ = 0 by the cone program: the state is solved, but K depends on which near-slack
-    /// cables count as taut (`conic::stiffness`), so K is not resolved.
+    /// κ = 0 by the cone program: the state is solved, but K is not resolved: it depends on
+    /// which near-slack cables count as taut (`conic::stiffness`), or the duality gap exceeds
+    /// `conic::energy::MAX_GAP_TO_ENERGY` of the energy.
     Ambiguous,
 }
 

@@ -29,7 +29,8 @@ impl Stage for Rigidity {
 
     fn version(&self) -> u32 {
         // 2: the onset at the bracket's threshold 1e-4 G_aff (gamma_c_k_threshold)
-        2
+        // 3: onset_ambiguous also counts solves whose gap exceeds 1e-9 of the energy
+        3
     }
 
     fn tidy_table(&self) -> Option<&str> {

@@ -5,8 +5,9 @@
 //! u_bend = 0; excess_length NaN (slack chains fold freely: the κ = 0 minimizer is not
 //! unique); residual = the relative duality gap; iterations = interior-point iterations,
 //! grad_evals = 0, linear_solves = iterations + 1 (one KKT factorization each, one Cholesky for
-//! K). Status: `converged`; `ambiguous` where K depends on the taut threshold; `stalled`, with
-//! NaN values, where the solver ends with any status but solved or almost solved.
+//! K). Status: `converged`; `ambiguous` where K depends on the taut threshold or the duality gap
+//! exceeds `conic::energy::MAX_GAP_TO_ENERGY` of the energy; `stalled`, with NaN values, where
+//! the solver ends with any status but solved or almost solved.
 
 use super::row::{SweepRow, finite_difference_stiffness};
 use crate::conic::{ConicError, reduce};
@@ -29,6 +30,7 @@ pub fn conic_path(
         let row = match min_energy(&reduced, gamma, mu) {
             Ok(state) => {
                 let k = stiffness(&reduced, &state)?;
+                let resolved = !k.ambiguous && state.resolved(net.volume());
                 SweepRow {
                     gamma,
                     eps: 0.0,
@@ -40,10 +42,10 @@ pub fn conic_path(
                     stiffness: k.k,
                     stiffness_fd: f64::NAN,
                     excess_length: f64::NAN,
-                    status: if k.ambiguous {
-                        Status::Ambiguous
-                    } else {
+                    status: if resolved {
                         Status::Converged
+                    } else {
+                        Status::Ambiguous
                     },
                     residual: state.gap_rel,
                     iterations: state.iterations as usize,

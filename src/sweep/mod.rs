@@ -7,6 +7,7 @@ pub mod affine;
 pub mod cli;
 pub mod conic_path;
 pub mod driver;
+pub mod error;
 pub mod linear;
 pub mod protocol;
 pub mod record;

@@ -3,8 +3,8 @@
 
 use std::fmt;
 
-use thiserror::Error;
 
+pub use super::error::ProtocolError;
 use super::record::{RecordRule, WindowRule};
 pub use crate::linalg::Ordering;
 use crate::mechanics::Material;
@@ -211,15 +211,6 @@ impl SweepProtocol {
             .as_ref()
             .map_or(Ok(()), RecordRule::validate)
     }
-}
-
-/// A protocol parameter outside its allowed range.
-#[derive(Clone, Debug, PartialEq, Error)]
-#[error("invalid sweep parameter {parameter} = {value}: allowed is {allowed}")]
-pub struct ProtocolError {
-    pub parameter: &'static str,
-    pub value: String,
-    pub allowed: &'static str,
 }
 
 /// The recorded strains of a sweep: γ_k = gamma_min · 10^(k / per_decade), k = 0, 1, …, while

@@ -18,7 +18,7 @@ use std::ops::AddAssign;
 
 use anyhow::Result;
 
-use super::protocol::ProtocolError;
+use super::error::ProtocolError;
 
 /// When to insert recorded strains. Default bounds (`RecordRule::default`), justified on the
 /// paper profile's curves at 6 strains per decade (grid ratio 10^{1/6} = 1.468, Δln γ = 0.384):
