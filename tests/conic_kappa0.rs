@@ -3,14 +3,14 @@
 //! energy, σ and K at the rigid strains beyond it, and the γ_c certificate.
 
 use fibernet::analysis::rigidity::RIGID_FRACTION;
-use fibernet::conic::{critical_strain, min_energy, reduce, stiffness};
+use fibernet::conic::{critical_strain, min_energy, reduce};
 use fibernet::mechanics::Material;
 use fibernet::minimize::Status;
 use fibernet::network::generate::generate;
 use fibernet::network::graph::Network;
 use fibernet::network::spec::{Architecture, NetworkSpec, Target};
 use fibernet::network::stats::g_aff;
-use fibernet::sweep::{StrainGrid, SweepProtocol, SweepRow, run_sweep};
+use fibernet::sweep::{StrainGrid, SweepProtocol, SweepRow, conic_path, run_sweep};
 
 /// Energy density below which a Newton κ = 0 state is floppy: floppy states relax to
 /// rounding-level energies (docs/model.md: E ≈ 1e-33), a state above γ_c holds a finite one.
@@ -60,38 +60,40 @@ fn assert_in_bracket(net: &Network, rows: &[SweepRow], gamma_c: f64) {
     );
 }
 
-/// At every converged strain beyond the first with energy: the conic QP's energy density,
-/// σ and (where the taut set is unambiguous) K against Newton's.
+/// `sweep::conic_path` (the pipeline's κ = 0 path) on the Newton sweep's strains, wherever
+/// both converge above γ_c: at the first rigid strain, where Newton's state is only as good as
+/// its tolerance, energy density ≤ 1e-7 relative and σ ≤ 1e-6; beyond it energy ≤ 1e-9,
+/// σ ≤ 1e-7 and K ≤ 1e-5 (issue 29).
 fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
-    let reduced = reduce(net).unwrap();
-    let rigid: Vec<&SweepRow> = rows
+    let gammas: Vec<f64> = rows.iter().map(|r| r.gamma).collect();
+    let conic = conic_path(net, &gammas, 1.0, 1.0).unwrap();
+    let both: Vec<(&SweepRow, &SweepRow)> = rows
         .iter()
-        .filter(|r| r.status == Status::Converged && r.gamma > gamma_c)
-        .skip(1)
+        .zip(&conic)
+        .filter(|(n, c)| {
+            n.status == Status::Converged && c.status == Status::Converged && n.gamma > gamma_c
+        })
         .collect();
     assert!(
-        rigid.len() >= 3,
-        "only {} rigid strains beyond the first",
-        rigid.len()
+        both.len() >= 4,
+        "only {} rigid strains where both converge",
+        both.len()
     );
-    let mut k_compared = 0;
-    for r in rigid {
-        let e = min_energy(&reduced, r.gamma, 1.0).unwrap();
-        assert_rel("E", r.gamma, e.energy_density, r.energy_density, 1e-9);
-        assert_rel("σ", r.gamma, e.sigma, r.sigma, 1e-7);
-        assert!(
-            e.force_residual <= 1e-8,
-            "γ = {}: force residual {}",
-            r.gamma,
-            e.force_residual
-        );
-        let k = stiffness(&reduced, &e).unwrap();
-        if !k.ambiguous {
-            assert_rel("K", r.gamma, k.k, r.stiffness, 1e-5);
-            k_compared += 1;
+    for (i, (n, c)) in both.iter().enumerate() {
+        let (e_tol, s_tol) = if i == 0 { (1e-7, 1e-6) } else { (1e-9, 1e-7) };
+        assert_rel("E", n.gamma, c.energy_density, n.energy_density, e_tol);
+        assert_rel("σ", n.gamma, c.sigma, n.sigma, s_tol);
+        if i > 0 {
+            assert_rel("K", n.gamma, c.stiffness, n.stiffness, 1e-5);
         }
     }
-    assert!(k_compared > 0, "no unambiguous K to compare");
+    let reduced = reduce(net).unwrap();
+    let e = min_energy(&reduced, both[1].0.gamma, 1.0).unwrap();
+    assert!(
+        e.force_residual <= 1e-8,
+        "force residual {}",
+        e.force_residual
+    );
 }
 
 fn assert_rel(what: &str, gamma: f64, got: f64, want: f64, tol: f64) {

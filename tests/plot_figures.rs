@@ -52,9 +52,9 @@ fn every_stem_is_drawn_as_png_svg_and_data() {
     for stem in STEMS {
         let png = image::open(dir.join(format!("{stem}.png"))).unwrap();
         // every figure is one column wide; the stacked ones (speed report, size step) are
-        // taller, a network view only as tall as its two states need
+        // taller, a network view (and the backbones) only as tall as its panels need
         assert_eq!(png.width(), style::SIZE.0, "{stem}.png width");
-        if stem.starts_with("network_") {
+        if stem.starts_with("network_") || *stem == "backbone" {
             assert!(
                 (420..=style::SIZE.1).contains(&png.height()),
                 "{stem}.png height {}",

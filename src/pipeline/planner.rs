@@ -200,7 +200,7 @@ impl Planner<'_> {
 
     /// The rigidity tasks of the sweeps of a fixed-mode protocol (its realizations and
     /// directions); none for the free-normal and prestrained protocols, which no cone program
-    /// models.
+    /// models. They set the κ̃ > 0 windows only where κ = 0 is a cone-program path (`window`).
     fn rigidity_family(&mut self, network: &str, protocol: &str) -> Vec<String> {
         let pr = &self.cfg.protocols[protocol];
         if pr.mode != Mode::Fixed {
@@ -223,7 +223,11 @@ impl Planner<'_> {
         let cfg = self.cfg;
         let pr = &cfg.protocols[protocol];
         let rigidity = self.rigidity_family(network, protocol);
-        let sweeps_by_kappa_tilde = self.family_sweeps(network, protocol, &rigidity);
+        let window = match pr.kappa0_solver {
+            Kappa0Solver::Conic => &rigidity[..],
+            Kappa0Solver::Newton => &[],
+        };
+        let sweeps_by_kappa_tilde = self.family_sweeps(network, protocol, window);
         let curve_params = |kappa_tilde: f64| CurvesParams {
             set: network.into(),
             protocol: protocol.into(),

@@ -77,7 +77,8 @@ impl Stage for Plot {
         // 16: fig9a's legend in two short entries
         // 17: captions name the registered γ_c (onset of extensive rigidity)
         // 18: the κ = 0 rigidity figures (gamma_c_readings, backbone)
-        18
+        // 19: the backbone figure one column wide
+        19
     }
 
     fn publishes(&self) -> Option<PublishDir> {

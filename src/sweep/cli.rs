@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use indicatif::ProgressBar;
 
+use super::conic_path::conic_path;
 use super::driver::run_sweep;
 use super::protocol::{Mode, Ordering, Solver, StrainGrid, SweepProtocol};
 use super::row::rows_to_dataframe;
@@ -63,6 +64,10 @@ pub struct SweepArgs {
     /// Seed of the buckling perturbation (mode prestrain).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// κ = 0 by the cone program (`sweep::conic_path`: each strain solved on its own; needs
+    /// κ = 0 and --mode fixed; --solver, --tol, --refine unused).
+    #[arg(long)]
+    pub conic: bool,
 }
 
 impl SweepArgs {
@@ -119,11 +124,28 @@ pub fn run_sweep_cmd(a: &SweepArgs) -> Result<()> {
         .with_context(|| format!("reading network {}", a.network.display()))?;
     let protocol = a.protocol(a.kappa()?)?;
     eprintln!("{}", a.summary(&net, &protocol));
-    let bar = ProgressBar::new(protocol.gammas.len() as u64);
-    let rows = run_sweep(&net, &protocol, &mut |done, _| {
-        bar.set_position(done as u64)
-    })?;
-    bar.finish_and_clear();
+    let rows = if a.conic {
+        if protocol.material.kappa != 0.0 || protocol.mode != Mode::Fixed {
+            bail!(
+                "--conic solves κ = 0 with --mode fixed only (got κ = {}, mode {})",
+                protocol.material.kappa,
+                protocol.mode.as_str()
+            );
+        }
+        conic_path(
+            &net,
+            &protocol.gammas,
+            protocol.direction,
+            protocol.material.mu,
+        )?
+    } else {
+        let bar = ProgressBar::new(protocol.gammas.len() as u64);
+        let rows = run_sweep(&net, &protocol, &mut |done, _| {
+            bar.set_position(done as u64)
+        })?;
+        bar.finish_and_clear();
+        rows
+    };
     let mut df = rows_to_dataframe(&rows, &protocol)?;
     let meta = Metadata::from([
         (

@@ -3,7 +3,6 @@
 
 use std::fmt;
 
-
 pub use super::error::ProtocolError;
 use super::record::{RecordRule, WindowRule};
 pub use crate::linalg::Ordering;

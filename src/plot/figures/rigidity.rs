@@ -106,15 +106,14 @@ fn is_taut(share: &[f64], i: usize) -> bool {
     share[i] > crate::conic::rigidity::TAUT_FRACTION
 }
 
-/// Title rows, margins and the side of one panel (px).
-const TOP: f64 = 75.0;
-const MARGIN: f64 = 20.0;
-const PANEL: f64 = 510.0;
+/// Title rows and margins (px); the panels share one column's width.
+const TOP: f64 = 105.0;
+const MARGIN: f64 = 12.0;
 
 impl Drawable for Backbones {
     fn size(&self) -> (u32, u32) {
-        let n = self.panels.len().max(1) as f64;
-        ((n * PANEL) as u32, (PANEL + TOP) as u32)
+        let side = style::SIZE.0 as f64 / self.panels.len().max(1) as f64;
+        (style::SIZE.0, (side + TOP).max(420.0) as u32)
     }
 
     fn draw_on<DB: DrawingBackend>(
@@ -126,11 +125,14 @@ impl Drawable for Backbones {
         let width = w as f64 / self.panels.len().max(1) as f64;
         for (k, d) in self.panels.iter().enumerate() {
             let left = k as f64 * width;
-            let title = format!("{}, γ_{{c}} = {:.4}", d.set, d.gamma);
-            let sub = format!("{} taut segments on {} fibers", d.taut, d.fibers);
-            for (text, y) in [(title, 22.0), (sub, 52.0)] {
-                let at = (left + 0.5 * width, y);
-                draw_rich(area, &text, at, style::LEGEND_PX, 0.5, false, &BLACK)?;
+            let lines = [
+                d.set.clone(),
+                format!("γ_{{c}} = {:.4}", d.gamma),
+                format!("{} taut, {} fibers", d.taut, d.fibers),
+            ];
+            for (i, text) in lines.iter().enumerate() {
+                let at = (left + 0.5 * width, 18.0 + 30.0 * i as f64);
+                draw_rich(area, text, at, 0.85 * style::LEGEND_PX, 0.5, false, &BLACK)?;
             }
             let b = bounds(&d.segments);
             let side = (b[1] - b[0]).max(b[3] - b[2]);

@@ -648,6 +648,74 @@ fn view(arch: &str) -> DataFrame {
     df!("state" => state, "gamma" => gamma, "x0" => x0, "y0" => y0, "x1" => x1, "y1" => y1, "tension" => tension).expect("view columns have equal length")
 }
 
+/// Two rigidity rows (±γ) per set of the first seven: the first tension at the fixture's γ_c,
+/// the onset above it (FCC: a string first, the onset 1.6× higher).
+fn rigidity() -> DataFrame {
+    let (mut set, mut arch, mut tension, mut onset) = (vec![], vec![], vec![], vec![]);
+    for (i, s) in SETS[..7].iter().enumerate() {
+        for d in [0.97, 1.03] {
+            let g = gamma_c(s.2) * d;
+            set.push(s.0);
+            arch.push(s.1);
+            tension.push(g);
+            onset.push(
+                g * if s.1.starts_with("fcc") {
+                    1.6
+                } else {
+                    1.0 + 0.01 * i as f64
+                },
+            );
+        }
+    }
+    df!(col::SET => set, col::ARCH => arch, col::GAMMA_C_TENSION => tension, col::GAMMA_C_RIGID => onset)
+        .expect("rigidity columns have equal length")
+}
+
+/// The backbone of one network per architecture: the undeformed view's segments, every third
+/// one taut with a tension share in (0, 1].
+fn backbone() -> DataFrame {
+    let mut out: Option<DataFrame> = None;
+    for (set, arch) in [
+        (sets::TRI_Z32, "triangular"),
+        (sets::FCC, "fcc"),
+        (sets::MIKADO, "mikado"),
+    ] {
+        let v = view(arch);
+        let n = v.height() / 2;
+        let v = v.slice(0, n);
+        let share: Vec<f64> = (0..n)
+            .map(|i| {
+                if i % 3 == 0 {
+                    1.0 / (1 + i % 7) as f64
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mut df = df!(
+            col::SET => vec![set; n],
+            col::ARCH => vec![arch; n],
+            col::GAMMA => vec![0.2; n],
+            col::FIBER => (0..n as u32).map(|i| i / 4).collect::<Vec<u32>>(),
+            "x0" => v.column("x0").expect("view x0").clone().take_materialized_series(),
+            "y0" => v.column("y0").expect("view y0").clone().take_materialized_series(),
+            "x1" => v.column("x1").expect("view x1").clone().take_materialized_series(),
+            "y1" => v.column("y1").expect("view y1").clone().take_materialized_series(),
+            col::TENSION => share.clone(),
+            "taut" => share.iter().map(|s| *s > 0.0).collect::<Vec<bool>>(),
+        )
+        .expect("backbone columns have equal length");
+        out = Some(match out {
+            Some(mut all) => {
+                all.vstack_mut(&mut df).expect("same backbone columns");
+                all
+            }
+            None => df,
+        });
+    }
+    out.expect("three architectures")
+}
+
 /// Every table the figures read, synthetic.
 /// One networks row per set: set, arch, size, L/l_c.
 fn networks() -> DataFrame {
@@ -671,6 +739,8 @@ pub fn synthetic() -> TableSet {
     t.insert("linear", linear());
     t.insert("fits", fits());
     t.insert("speed_vs_error", speed());
+    t.insert("rigidity", rigidity());
+    t.insert("backbone", backbone());
     for arch in ["triangular", "fcc", "mikado"] {
         t.insert(&format!("view_{arch}"), view(arch));
     }
