@@ -273,6 +273,26 @@ fn sweep_table(t: &Task) -> DataFrame {
     DataFrame::new(n, cols).unwrap()
 }
 
+/// The rigidity row of one realization and direction: γ_c = GAMMA_C by both readings, to the
+/// onset search's resolution; the flat network "one" never turns rigid.
+fn rigidity_table(t: &Task) -> DataFrame {
+    let set = t.params["set"].as_str().unwrap();
+    let rigid = set != "one";
+    let at = |f: f64| rigid.then_some(GAMMA_C * f);
+    df!(
+        "set" => [set],
+        "realization" => [num(t, "realization") as i64],
+        "direction" => [num(t, "direction") as i32],
+        "status" => [if rigid { "Solved" } else { "never_rigid" }],
+        "gamma_c_tension" => [at(1.0)],
+        "gamma_c_rigid_lower" => [at(1.0 - 5e-4)],
+        "gamma_c_rigid_upper" => [at(1.0 + 5e-4)],
+        "gamma_c_k_threshold" => [at(1.0)],
+        "note" => [if rigid { "" } else { "never rigid in direction +1" }],
+    )
+    .unwrap()
+}
+
 fn linear_table(t: &Task) -> DataFrame {
     let set = t.params["set"].as_str().unwrap();
     let (r, kappa_tilde) = (num(t, "realization") as i64, num(t, "kappa_tilde"));
@@ -304,6 +324,7 @@ fn run_all(dir: &Path) -> (Vec<Task>, HashMap<String, DataFrame>) {
         let df = match t.stage.as_str() {
             "sweep" => sweep_table(t),
             "linear" => linear_table(t),
+            "rigidity" => rigidity_table(t),
             "curves" | "extract" | "fit" | "globalfit" | "claims" => {
                 let inputs: Vec<DataFrame> = t.inputs.iter().map(|i| out[i].clone()).collect();
                 let ctx = TaskCtx {

@@ -427,6 +427,42 @@ mod tests {
         assert!(of("gamma_c_2d_3d_111") > 0.2, "{}", of("gamma_c_2d_3d_111"));
     }
 
+    /// Each reading is its own row: equal onsets pass, the first tension of a 3D string
+    /// (0.24 against 0.16) and a bracket unresolved in 3D are read from their own columns; and
+    /// a family's realization-0 row does not stand for its ensemble.
+    #[test]
+    fn the_tension_and_bracket_readings_are_rows_of_their_own() {
+        let with = |set: &str, arch: &str, onset: f64, tension: f64, bracket: Option<f64>| {
+            let mut ensemble = ObservableRow {
+                gamma_c_tension: Some(tension),
+                gamma_c_bracket: bracket,
+                ..row(set, arch, 3.2, Some(onset), "r0: too wide")
+            };
+            let r0 = ObservableRow {
+                realization: 0,
+                gamma_c: Some(10.0 * onset),
+                ..ensemble.clone()
+            };
+            ensemble.gamma_c_note = String::new();
+            [r0, ensemble]
+        };
+        let mut obs = with("tri_z32", "triangular", 0.16, 0.16, Some(0.16)).to_vec();
+        obs.extend(with("fcc_z32", "fcc", 0.17, 0.24, None));
+        let rows = gamma_c_rows(&obs);
+        let of = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap();
+        assert!((of("gamma_c_2d_3d").value - relative_difference(0.16, 0.17)).abs() < 1e-15);
+        let tension = of("gamma_c_2d_3d_tension").value;
+        assert!((tension - relative_difference(0.16, 0.24)).abs() < 1e-15);
+        assert!(tension > 0.2, "{tension}");
+        let bracket = of("gamma_c_2d_3d_bracket");
+        assert!(bracket.value.is_nan());
+        assert!(
+            bracket.method.contains("gamma_c(fcc_z32) unresolved"),
+            "{}",
+            bracket.method
+        );
+    }
+
     /// A size step of the same arch and z (here closer in z) pairs with nobody: only the
     /// size-step rows see it.
     #[test]

@@ -8,13 +8,17 @@ use crate::analysis::critical::relative_difference;
 use crate::analysis::fit_rows::plain;
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
 
-/// The ensemble γ_c of `set` by `read` (the first row that has one), or why there is none.
+/// The ensemble γ_c of `set` by `read` (the first ensemble row, realization −1, that has one),
+/// or why there is none.
 pub fn family_gamma_c(
     obs: &[ObservableRow],
     set: &str,
     read: fn(&ObservableRow) -> Option<f64>,
 ) -> Result<f64, String> {
-    let rows: Vec<&ObservableRow> = obs.iter().filter(|o| o.set == set).collect();
+    let rows: Vec<&ObservableRow> = obs
+        .iter()
+        .filter(|o| o.set == set && o.realization < 0)
+        .collect();
     if rows.is_empty() {
         return Err(format!("gamma_c({set}): no extraction"));
     }
@@ -148,6 +152,7 @@ mod tests {
     fn obs(set: &str, gamma_c: Option<f64>) -> ObservableRow {
         ObservableRow {
             set: set.into(),
+            realization: -1,
             gamma_c,
             gamma_c_note: if gamma_c.is_none() {
                 "stalled".into()
@@ -156,6 +161,18 @@ mod tests {
             },
             ..ObservableRow::default()
         }
+    }
+
+    #[test]
+    fn the_family_gamma_c_is_the_ensemble_rows_not_a_realizations() {
+        let r0 = ObservableRow {
+            realization: 0,
+            ..obs("a", Some(0.2))
+        };
+        let all = [r0, obs("a", Some(0.3))];
+        assert_eq!(family_gamma_c(&all, "a", |o| o.gamma_c), Ok(0.3));
+        let e = family_gamma_c(&all[..1], "a", |o| o.gamma_c).unwrap_err();
+        assert!(e.contains("no extraction"), "{e}");
     }
 
     fn lin(set: &str, kappa: f64, g: f64) -> LinearPoint {

@@ -108,7 +108,8 @@ impl Stage for Claims {
         // 16: stiffness_sigma_half (was k_sigma_half)
         // 17: CLAIMS.md is a file of the task (published by the engine, issue 28)
         // 18: γ_c rows on the onset of extensive rigidity, first-tension and bracket alternatives
-        18
+        // 19: free_normal_v1 reads the fixed family's ensemble γ_c (was realization 0's)
+        19
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

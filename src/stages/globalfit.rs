@@ -27,7 +27,8 @@ impl Stage for GlobalFit {
         // 8: the γ_c pair of the 2D lattice and the FCC sheared in a {111} plane
         // 9: size-step rows (claims.size_steps); the steps' sets out of every other row
         // 10: γ_c pairs on the registered reading, with the first-tension and bracket readings
-        10
+        // 11: a family's γ_c is its ensemble row's (was the first row's: realization 0's)
+        11
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")

@@ -138,7 +138,7 @@ pub fn free_normal(t: &Tables, fam: &Family) -> Measurement {
     let Some(gamma_c) = t
         .observables
         .iter()
-        .filter(|o| o.set == fam.set && o.mode == "fixed")
+        .filter(|o| o.set == fam.set && o.mode == "fixed" && o.realization < 0)
         .find_map(|o| o.gamma_c)
     else {
         return not_measured(format!(
