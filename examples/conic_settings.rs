@@ -1,10 +1,11 @@
-//! Clarabel settings on the γ_c program of one stored network (issue 29): the project's
-//! settings (src/conic/solver.rs) against single changes of them. Prints one line per variant.
+//! Clarabel settings on the γ_c program of one stored network (issue 29), or on its κ = 0
+//! energy QP at strain GAMMA: the project's settings (src/conic/solver.rs) against single
+//! changes of them. Prints one line per variant (γ_c, or the optimum E·V at GAMMA).
 //!
-//! cargo run --release --example conic_settings -- NETWORK_DIR [DIRECTION]
+//! cargo run --release --example conic_settings -- NETWORK_DIR [DIRECTION [GAMMA]]
 
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver};
-use fibernet::conic::program::{cable_dofs, critical_strain_program};
+use fibernet::conic::program::{cable_dofs, critical_strain_program, energy_program};
 use fibernet::conic::reduce;
 use fibernet::conic::solver::settings;
 use fibernet::network::io::read_network;
@@ -15,7 +16,11 @@ fn main() -> anyhow::Result<()> {
     let direction: f64 = args.get(2).map_or(Ok(1.0), |s| s.parse())?;
     let reduced = reduce(&net)?;
     let dofs = cable_dofs(&reduced.net);
-    let p = critical_strain_program(&reduced.net, &dofs, direction);
+    let gamma: Option<f64> = args.get(3).map(|s| s.parse()).transpose()?;
+    let p = match gamma {
+        Some(g) => energy_program(&reduced.net, &dofs, direction * g, 1.0),
+        None => critical_strain_program(&reduced.net, &dofs, direction),
+    };
     println!(
         "{} cables, {} unknowns",
         reduced.net.segments.len(),
@@ -76,11 +81,15 @@ fn main() -> anyhow::Result<()> {
         let mut solver = DefaultSolver::new(&p.p, &p.q, &p.a, &p.b, &p.cones, s)?;
         solver.solve();
         let (x, i) = (&solver.solution, &solver.info);
+        let value = match gamma {
+            Some(_) => x.obj_val,
+            None => direction * x.x[dofs.len],
+        };
         println!(
-            "{name:22} {:>14} it {:3}  γ_c {:.12e}  gap {:.2e} rel  res_p {:.2e} res_d {:.2e}  {:.3} s",
+            "{name:22} {:>14} it {:3}  {} {value:.12e}  gap {:.2e} rel  res_p {:.2e} res_d {:.2e}  {:.3} s",
             x.status.to_string(),
             x.iterations,
-            direction * x.x[dofs.len],
+            if gamma.is_some() { "E·V" } else { "γ_c" },
             i.gap_rel,
             i.res_primal,
             i.res_dual,
