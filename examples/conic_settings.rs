@@ -26,7 +26,7 @@ fn main() -> anyhow::Result<()> {
         reduced.net.segments.len(),
         dofs.len + 1
     );
-    let base = settings(net.dim);
+    let base = settings();
     let variants: Vec<(&str, DefaultSettings<f64>)> = vec![
         ("project", base.clone()),
         (

@@ -73,7 +73,7 @@ pub fn min_energy(reduced: &Reduced, gamma: f64, mu: f64) -> Result<EnergyState,
     }
     let net = &reduced.net;
     let dofs: Dofs = cable_dofs(net);
-    let s = solve_feasible(&energy_program(net, &dofs, gamma, mu), net.dim)?;
+    let s = solve_feasible(&energy_program(net, &dofs, gamma, mu))?;
     let d = cable_vectors(net, &dofs, &s.x, gamma);
     let (mut energy, mut sigma, mut tau) = (0.0, 0.0, 0.0);
     let mut tension = Vec::with_capacity(d.len());

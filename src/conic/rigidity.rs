@@ -65,7 +65,7 @@ pub fn critical_strain(net: &Network, direction: f64) -> Result<Rigidity, ConicE
     let reduced = reduce(net)?;
     let dofs = cable_dofs(&reduced.net);
     let program = critical_strain_program(&reduced.net, &dofs, direction);
-    let solution = match solve(&program, net.dim)? {
+    let solution = match solve(&program)? {
         Outcome::Solved(s) => s,
         Outcome::Infeasible { status, .. }
             if matches!(

@@ -44,8 +44,8 @@ pub enum Outcome {
 
 /// Solves `p`; a status other than solved, almost solved or an infeasibility certificate is
 /// an error naming it (never a number).
-pub fn solve(p: &ConeProgram, dim: usize) -> Result<Outcome, ConicError> {
-    let mut solver = DefaultSolver::new(&p.p, &p.q, &p.a, &p.b, &p.cones, settings(dim))
+pub fn solve(p: &ConeProgram) -> Result<Outcome, ConicError> {
+    let mut solver = DefaultSolver::new(&p.p, &p.q, &p.a, &p.b, &p.cones, settings())
         .map_err(|e| ConicError::Network(format!("cone program rejected by Clarabel: {e}")))?;
     solver.solve();
     let s = &solver.solution;
@@ -75,8 +75,8 @@ pub fn solve(p: &ConeProgram, dim: usize) -> Result<Outcome, ConicError> {
 }
 
 /// Solves `p`, which has a solution: an infeasibility certificate is an error too.
-pub fn solve_feasible(p: &ConeProgram, dim: usize) -> Result<ConeSolution, ConicError> {
-    match solve(p, dim)? {
+pub fn solve_feasible(p: &ConeProgram) -> Result<ConeSolution, ConicError> {
+    match solve(p)? {
         Outcome::Solved(s) => Ok(s),
         Outcome::Infeasible { status, iterations } => Err(ConicError::NotSolved {
             status: status.to_string(),
@@ -86,7 +86,7 @@ pub fn solve_feasible(p: &ConeProgram, dim: usize) -> Result<ConeSolution, Conic
 }
 
 /// The settings of the module doc (public for the settings comparison of `examples/conic_settings.rs`).
-pub fn settings(dim: usize) -> DefaultSettings<f64> {
+pub fn settings() -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .tol_feas(1e-12)
         .tol_gap_rel(1e-12)
@@ -94,16 +94,16 @@ pub fn settings(dim: usize) -> DefaultSettings<f64> {
         .static_regularization_constant(1e-10)
         .max_threads(1)
         .verbose(false)
-        .direct_solve_method(ldl_method(dim).to_owned())
+        .direct_solve_method(ldl_method().to_owned())
         .build()
         .expect("the fixed solver settings are valid")
 }
 
-/// The sparse LDLᵀ backend: faer's in 3D when fibernet's feature `conic-faer` (default; it
-/// builds Clarabel's `faer-sparse`) is on, else Clarabel's QDLDL (measured: docs/speed.md,
-/// session 15).
-pub fn ldl_method(dim: usize) -> &'static str {
-    if cfg!(feature = "conic-faer") && dim == 3 {
+/// The sparse LDLᵀ backend: faer's when fibernet's feature `conic-faer` (default; it builds
+/// Clarabel's `faer-sparse`) is on, else Clarabel's QDLDL (measured: docs/speed.md, sessions 15
+/// and 16: faer 3–10× faster in 3D, 2.5–2.8× on the 2D W = 64 QPs, as fast at W = 32).
+pub fn ldl_method() -> &'static str {
+    if cfg!(feature = "conic-faer") {
         "faer"
     } else {
         "qdldl"

@@ -27,7 +27,7 @@ use serde::Serialize;
 use super::config::{Bench, Config, Figure, Need};
 use super::dag::Task;
 use super::task_params::*;
-use crate::sweep::{Kappa0Solver, Mode, StrainGrid};
+use crate::sweep::{Kappa0Solver, Mode, StrainGrid, conic_path};
 
 /// κ̃ of the relaxed state a network figure shows.
 pub const VIEW_KAPPA_TILDE: f64 = 1e-3;
@@ -125,7 +125,7 @@ impl Planner<'_> {
             refine: pr.refine,
             record_refine: pr.record_refine && !conic,
             window,
-            conic,
+            conic: if conic { conic_path::VERSION } else { 0 },
             ordering: pr.ordering,
         };
         let (r, kappa_tilde) = (at.realization, at.kappa_tilde);

@@ -63,10 +63,12 @@ pub struct SweepParams {
     /// (`sweep::record::WindowRule`).
     #[serde(default, skip_serializing_if = "is_default")]
     pub window: bool,
-    /// κ = 0 by the cone program (`sweep::conic_path`; solver, tol, max_iter, refine and
-    /// ordering unused); absent from the key when off.
+    /// κ = 0 by the cone program at this version of its path (`sweep::conic_path::VERSION`;
+    /// solver, tol, max_iter, refine and ordering unused); 0, absent from the key: the
+    /// protocol's minimizer. The cone path has its own version so that changing it does not
+    /// move the key of every Newton sweep.
     #[serde(default, skip_serializing_if = "is_default")]
-    pub conic: bool,
+    pub conic: u32,
     /// Fill-reducing ordering of the factorizations; absent from the key at the default (AMD),
     /// so that the keys of sweeps without it are those from before it existed.
     #[serde(default, skip_serializing_if = "is_default")]

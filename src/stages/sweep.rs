@@ -94,7 +94,8 @@ impl Stage for Sweep {
         // 6: attempts from a floppy state are probes with an iteration cap (sweep::record).
         // 7: METIS calls serialized (linalg::metis): under `-j 2` concurrent orderings raced on
         //    METIS's global random generator, so a v6 entry's bits could depend on timing.
-        // (`conic`, `window` from rigidity tasks: new parameters and inputs, no version step.)
+        // (`conic`, `window` from rigidity tasks: new parameters and inputs, no version step;
+        //  the cone path is versioned in `conic`, sweep::conic_path::VERSION.)
         7
     }
 
@@ -112,8 +113,8 @@ impl Stage for Sweep {
             pr.window = window_of(&inputs[1..], stage)?;
         }
         let rows = match p.conic {
-            true => conic_kappa0(&net, &p, &pr)?,
-            false => run_sweep(&net, &pr, &mut |_, _| {})?,
+            0 => run_sweep(&net, &pr, &mut |_, _| {})?,
+            _ => conic_kappa0(&net, &p, &pr)?,
         };
         let mut df = rows_to_dataframe(&rows, &pr)?;
         let mut timing = DataFrame::new(

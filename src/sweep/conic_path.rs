@@ -10,6 +10,11 @@
 //! the solver ends with any status but solved or almost solved.
 
 use super::row::{SweepRow, finite_difference_stiffness};
+
+/// The version of this path, part of a conic sweep task's key (`SweepParams::conic`): bump it
+/// whenever its rows for the same network and strains would change.
+/// 1: QDLDL in 2D; 2: faer's LDLᵀ in 2D too (`conic::solver::ldl_method`).
+pub const VERSION: u32 = 2;
 use crate::conic::{ConicError, reduce};
 use crate::conic::{min_energy, stiffness};
 use crate::minimize::Status;
