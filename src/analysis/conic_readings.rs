@@ -71,11 +71,7 @@ pub fn conic_readings(df: &DataFrame) -> Result<ConicReadings> {
             last_floppy: l,
             first_rigid: u,
         });
-        let first = match status[i].as_str() {
-            NEVER_RIGID | NOT_SOLVED => GammaC::Unresolved(missing),
-            _ => reading(tension[i].map(point)),
-        };
-        out.tension.push((r, first));
+        out.tension.push((r, reading(tension[i].map(point))));
         out.rigid.push((r, reading(onset)));
         out.threshold.push((r, reading(threshold[i].map(point))));
     }

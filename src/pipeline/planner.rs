@@ -148,7 +148,6 @@ impl Planner<'_> {
         rigidity: &[String],
     ) -> Vec<(f64, Vec<String>)> {
         let pr = &self.cfg.protocols[protocol];
-        let n = self.cfg.networks[network].realizations;
         let mut sweeps_by_kappa_tilde = Vec::new();
         // κ = 0 first: with recorded refinement its sweeps may set the window of the others.
         let mut order: Vec<f64> = pr.kappa_tilde.clone();
@@ -156,7 +155,7 @@ impl Planner<'_> {
         let mut floppy: Vec<String> = rigidity.to_vec();
         for kappa_tilde in order {
             let mut sweeps = Vec::new();
-            for realization in 0..pr.realizations.map_or(n, |m| m.min(n)) {
+            for realization in 0..self.swept_realizations(network, protocol) {
                 for &direction in &pr.directions {
                     let at = SweepAt {
                         realization,
@@ -179,6 +178,14 @@ impl Planner<'_> {
                 .expect("a configured κ̃")
         });
         sweeps_by_kappa_tilde
+    }
+
+    /// How many realizations of `network` the protocol sweeps (at most its `realizations`).
+    fn swept_realizations(&self, network: &str, protocol: &str) -> u32 {
+        let n = self.cfg.networks[network].realizations;
+        self.cfg.protocols[protocol]
+            .realizations
+            .map_or(n, |m| m.min(n))
     }
 
     /// The rigidity task of one realization and direction.
@@ -206,11 +213,7 @@ impl Planner<'_> {
         if pr.mode != Mode::Fixed {
             return Vec::new();
         }
-        let n = pr
-            .realizations
-            .map_or(self.cfg.networks[network].realizations, |m| {
-                m.min(self.cfg.networks[network].realizations)
-            });
+        let n = self.swept_realizations(network, protocol);
         let directions = pr.directions.clone();
         (0..n)
             .flat_map(|r| directions.iter().map(move |&d| (r, d)))

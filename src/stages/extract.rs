@@ -85,11 +85,8 @@ impl Stage for Extract {
             };
             let readings = Readings {
                 brackets: only(&brackets),
-                conic: ConicReadings {
-                    tension: only(&conic.tension),
-                    rigid: only(&conic.rigid),
-                    threshold: Vec::new(),
-                },
+                tension: only(&conic.tension),
+                rigid: only(&conic.rigid),
             };
             rows.push(row(&key, r, net, c.as_deref(), &readings, &opts));
         }
@@ -102,7 +99,11 @@ impl Stage for Extract {
             rho_tilde: mean(|n| n.rho_tilde),
             g_aff: mean(|n| n.g_aff),
         };
-        let all = Readings { brackets, conic };
+        let all = Readings {
+            brackets,
+            tension: conic.tension,
+            rigid: conic.rigid,
+        };
         rows.push(row(&key, -1, &ensemble, Some(&curve), &all, &opts));
         observables_frame(&rows)
     }
@@ -119,10 +120,12 @@ fn single_curve(df: &DataFrame, task: &str) -> Result<(CurveKey, Vec<CurvePoint>
     Ok(curves.remove(0))
 }
 
-/// The γ_c inputs of one row: the brackets of its κ = 0 sweeps and its rigidity tasks' readings.
+/// The γ_c inputs of one row: its brackets (the rigidity tasks' 1e-4 G_aff onsets, else its
+/// κ = 0 sweeps'), and its rigidity tasks' first tensions and onsets of extensive rigidity.
 struct Readings {
     brackets: Vec<(i64, GammaC)>,
-    conic: ConicReadings,
+    tension: Vec<(i64, GammaC)>,
+    rigid: Vec<(i64, GammaC)>,
 }
 
 /// The γ_c columns of one row: each reading's median and error, the registered one as
@@ -130,10 +133,10 @@ struct Readings {
 fn set_gamma_c(out: &mut ObservableRow, g: &Readings) {
     let ensemble = |all: &[(i64, GammaC)]| ensemble_gamma_c(all).map(|e| (e.gamma_c, e.error));
     let bracket = ensemble(&g.brackets);
-    let tension = ensemble(&g.conic.tension);
-    let registered = match g.conic.rigid.is_empty() {
+    let tension = ensemble(&g.tension);
+    let registered = match g.rigid.is_empty() {
         true => bracket,
-        false => ensemble(&g.conic.rigid),
+        false => ensemble(&g.rigid),
     };
     (out.gamma_c, out.gamma_c_err) = (registered.map(|e| e.0), registered.and_then(|e| e.1));
     (out.gamma_c_tension, out.gamma_c_tension_err) =
@@ -146,7 +149,7 @@ fn set_gamma_c(out: &mut ObservableRow, g: &Readings) {
             .count() as u32
     };
     out.gamma_c_sweeps = resolved(&g.brackets);
-    out.gamma_c_tasks = resolved(&g.conic.rigid);
+    out.gamma_c_tasks = resolved(&g.rigid);
     let why = |all: &[(i64, GammaC)], what: &str| -> Vec<String> {
         all.iter()
             .filter_map(|(r, g)| match g {
@@ -156,7 +159,7 @@ fn set_gamma_c(out: &mut ObservableRow, g: &Readings) {
             .collect()
     };
     let mut notes = why(&g.brackets, "");
-    notes.extend(why(&g.conic.rigid, " rigidity"));
+    notes.extend(why(&g.rigid, " rigidity"));
     out.gamma_c_note = notes.join("; ");
 }
 
