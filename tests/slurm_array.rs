@@ -349,8 +349,8 @@ needs = [{ network = "tri", linear = [0.01] }]
 const TABLES: [&str; 3] = ["linear", "global", "claims"];
 
 /// A miniature of the ci profile on the real science stages: two W = 8 lattice realizations,
-/// ±γ sweeps at one κ̃, the whole chain sweep → curves → extract → fit → global fit → claims →
-/// figure 5b (12 tasks).
+/// ±γ sweeps at one κ̃, the conic γ_c of each realization and direction, the whole chain
+/// sweep → curves → extract → fit → global fit → claims → figure 5b (16 tasks: 4 of them rigidity).
 const SCIENCE: &str = r#"
 [profile.tiny.networks.tri_z32]
 arch = "triangular"
@@ -589,7 +589,7 @@ fn slurm_run_of_the_science_stages_equals_a_local_run() {
     );
     assert!(l.status.success(), "{}", text(&l.stderr));
     assert!(
-        text(&l.stdout).contains("ran 12 tasks, 0 cached"),
+        text(&l.stdout).contains("ran 16 tasks, 0 cached"),
         "{}",
         text(&l.stdout)
     );
@@ -600,12 +600,13 @@ fn slurm_run_of_the_science_stages_equals_a_local_run() {
     );
     assert!(s.status.success(), "{}{}", text(&s.stdout), text(&s.stderr));
     assert!(
-        text(&s.stdout).contains("ran 12 tasks, 0 cached"),
+        text(&s.stdout).contains("ran 16 tasks, 0 cached"),
         "{}",
         text(&s.stdout)
     );
     for t in [
         "networks",
+        "rigidity",
         "sweeps",
         "curves",
         "observables",
