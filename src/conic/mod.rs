@@ -30,7 +30,7 @@ pub use cli::{RigidityArgs, run_rigidity};
 pub use energy::{EnergyState, min_energy};
 pub use onset::{COUNTED_FRACTION, ONSET_FRACTIONS, Onset, OnsetScan, rigidity_onset};
 pub use reduce::{Reduced, reduce};
-pub use rigidity::{Rigidity, critical_strain};
+pub use rigidity::{Rigidity, critical_strain, critical_strain_of};
 pub use stiffness::{Stiffness, stiffness};
 
 /// What went wrong in the conic κ = 0 mechanics; every variant names the cause.

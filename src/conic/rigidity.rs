@@ -54,6 +54,15 @@ pub struct Rigidity {
 
 /// γ_c of `net` in `direction` (±1), or `ConicError::NeverRigid`.
 pub fn critical_strain(net: &Network, direction: f64) -> Result<Rigidity, ConicError> {
+    critical_strain_of(net, &reduce(net)?, direction)
+}
+
+/// γ_c of `net`, given its reduced network `reduced`, in `direction` (±1).
+pub fn critical_strain_of(
+    net: &Network,
+    reduced: &Reduced,
+    direction: f64,
+) -> Result<Rigidity, ConicError> {
     if direction.abs() != 1.0 {
         return Err(ConicError::Param {
             name: "direction",
@@ -62,7 +71,6 @@ pub fn critical_strain(net: &Network, direction: f64) -> Result<Rigidity, ConicE
         });
     }
     let clock = Instant::now();
-    let reduced = reduce(net)?;
     let dofs = cable_dofs(&reduced.net);
     let program = critical_strain_program(&reduced.net, &dofs, direction);
     let solution = match solve(&program)? {
@@ -85,7 +93,7 @@ pub fn critical_strain(net: &Network, direction: f64) -> Result<Rigidity, ConicE
             });
         }
     };
-    let mut r = certificate(net, &reduced, &dofs, &solution, direction);
+    let mut r = certificate(net, reduced, &dofs, &solution, direction);
     r.wall_time = clock.elapsed().as_secs_f64();
     Ok(r)
 }

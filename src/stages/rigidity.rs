@@ -12,7 +12,7 @@ use super::network_task::{load, u64_of};
 use crate::analysis::rigidity::RIGID_FRACTION;
 use crate::conic::{
     COUNTED_FRACTION, ConicError, ONSET_FRACTIONS, OnsetScan, Rigidity as Critical,
-    critical_strain, reduce, rigidity_onset,
+    critical_strain_of, reduce, rigidity_onset,
 };
 use crate::io::parquet::{Metadata, write_atomic};
 use crate::io::schema::col;
@@ -42,8 +42,8 @@ impl Stage for Rigidity {
         let p: RigidityParams = from_params("rigidity", ctx.params)?;
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
         let direction = p.direction as f64;
-        let solved = critical_strain(&net, direction).and_then(|r| {
-            let reduced = reduce(&net)?;
+        let solved = reduce(&net).and_then(|reduced| {
+            let r = critical_strain_of(&net, &reduced, direction)?;
             let scan = rigidity_onset(&reduced, direction, r.gamma_c, info.g_aff, &ONSET_FRACTIONS);
             Ok((r, scan))
         });

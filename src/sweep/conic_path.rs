@@ -1,7 +1,10 @@
 //! The κ = 0 strain path by conic QPs (issue 29; docs/model.md, "κ = 0 as a cone program"):
 //! E_min(γ) is convex in γ, so there is no hysteresis and each recorded strain is solved on its
 //! own, from cold (Clarabel has no warm start). K by linear response on the taut cables
-//! (`conic::stiffness`). The rows are those of the Newton path (docs/tables.md, sweeps) with
+//! (`conic::stiffness`). The γ_c program is solved first: the set of (u, γ) with every cable
+//! slack is convex and holds (0, 0) and (u_c, γ_c), so every |γ| below γ_c has E = σ = τ =
+//! K = 0 exactly and needs no QP (those rows: `converged`, 0 iterations; the margin
+//! `FLOPPY_MARGIN` covers γ_c's own accuracy). The rows are those of the Newton path (docs/tables.md, sweeps) with
 //! u_bend = 0; excess_length NaN (slack chains fold freely: the κ = 0 minimizer is not
 //! unique); residual = the relative duality gap; iterations = interior-point iterations,
 //! grad_evals = 0, linear_solves = iterations + 1 (one KKT factorization each, one Cholesky for
@@ -13,9 +16,13 @@ use super::row::{SweepRow, finite_difference_stiffness};
 
 /// The version of this path, part of a conic sweep task's key (`SweepParams::conic`): bump it
 /// whenever its rows for the same network and strains would change.
-/// 1: QDLDL in 2D; 2: faer's LDLᵀ in 2D too (`conic::solver::ldl_method`).
-pub const VERSION: u32 = 2;
-use crate::conic::{ConicError, reduce};
+/// 1: QDLDL in 2D; 2: faer's LDLᵀ in 2D too (`conic::solver::ldl_method`); 3: the strains
+/// below γ_c as exact floppy rows.
+pub const VERSION: u32 = 3;
+/// A strain is floppy without a QP when |γ| < |γ_c| − FLOPPY_MARGIN·max(|γ_c|·1e-9, gap):
+/// the γ_c program's objective is γ, so its absolute gap bounds its error.
+pub const FLOPPY_MARGIN: f64 = 10.0;
+use crate::conic::{ConicError, Reduced, critical_strain_of, reduce};
 use crate::conic::{min_energy, stiffness};
 use crate::minimize::Status;
 use crate::network::graph::Network;
@@ -29,9 +36,14 @@ pub fn conic_path(
     mu: f64,
 ) -> Result<Vec<SweepRow>, ConicError> {
     let reduced = reduce(net)?;
+    let floppy_below = floppy_bound(net, &reduced, direction)?;
     let mut rows = Vec::with_capacity(gammas.len());
     for &g in gammas {
         let gamma = direction * g;
+        if g < floppy_below {
+            rows.push(floppy_row(gamma));
+            continue;
+        }
         let row = match min_energy(&reduced, gamma, mu) {
             Ok(state) => {
                 let k = stiffness(&reduced, &state)?;
@@ -93,6 +105,43 @@ pub fn conic_path(
     Ok(rows)
 }
 
+/// The exact row of a strain below γ_c: no cable taut.
+fn floppy_row(gamma: f64) -> SweepRow {
+    SweepRow {
+        gamma,
+        eps: 0.0,
+        energy_density: 0.0,
+        u_stretch: 0.0,
+        u_bend: 0.0,
+        sigma: 0.0,
+        tau: 0.0,
+        stiffness: 0.0,
+        stiffness_fd: f64::NAN,
+        excess_length: f64::NAN,
+        status: Status::Converged,
+        residual: 0.0,
+        iterations: 0,
+        grad_evals: 0,
+        linear_solves: 0,
+        wall_time_s: 0.0,
+        inserted: false,
+    }
+}
+
+/// The magnitude of strain below which `net` is floppy in `direction`: γ_c less its margin,
+/// infinite if it is never rigid, 0 (no strain skipped) if the γ_c program is not solved.
+fn floppy_bound(net: &Network, reduced: &Reduced, direction: f64) -> Result<f64, ConicError> {
+    match critical_strain_of(net, reduced, direction) {
+        Ok(r) => {
+            let gamma_c = r.gamma_c.abs();
+            Ok(gamma_c - FLOPPY_MARGIN * (1e-9 * gamma_c).max(r.gap_abs))
+        }
+        Err(ConicError::NeverRigid { .. }) => Ok(f64::INFINITY),
+        Err(ConicError::NotSolved { .. }) => Ok(0.0),
+        Err(e) => Err(e),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,7 +155,13 @@ mod tests {
         let gammas = [0.5 * gamma_c, 1.5 * gamma_c, 2.0 * gamma_c];
         for direction in [1.0, -1.0] {
             let rows = conic_path(&net, &gammas, direction, 1.0).unwrap();
-            assert_eq!(rows[0].energy_density.abs() < 1e-12, true, "{:?}", rows[0]);
+            // Below γ_c: the exact floppy row, no QP solved.
+            assert_eq!(
+                (rows[0].energy_density, rows[0].sigma, rows[0].iterations),
+                (0.0, 0.0, 0),
+                "{:?}",
+                rows[0]
+            );
             for r in &rows[1..] {
                 let d = l_y * (1.0 + r.gamma * r.gamma).sqrt();
                 let e = 0.5 * (d - contour).powi(2) / contour / (l_x * l_y);
