@@ -9,7 +9,7 @@ use clap::Args;
 use super::energy::min_energy;
 use super::reduce::reduce;
 use super::rigidity::{TAUT_FRACTION, critical_strain};
-use super::stiffness::stiffness;
+use super::stiffness::{AMBIGUOUS_STRETCH, stiffness};
 use crate::network::io::read_network;
 
 /// γ_c at κ = 0 of a network written by `fibernet generate` (a second-order cone program).
@@ -71,11 +71,17 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
         println!("  energy density {:.12e}", e.energy_density);
         println!("  sigma          {:.12e}", e.sigma);
         println!("  tau            {:.12e}", e.tau);
+        println!(
+            "  polish         {} Newton steps, force residual {:.1e}{}",
+            e.polish_iterations,
+            e.polish_residual,
+            if e.polished { "" } else { ": not converged, the interior-point state kept" }
+        );
         println!("  K              {:.12e} ({} taut cables)", k.k, k.n_taut);
         if k.ambiguous {
             println!(
-                "  K is ambiguous: {:.12e} with the {} near-slack cables counted taut",
-                k.k_with_ambiguous, k.n_ambiguous
+                "  K is ambiguous: {:.12e} without the {} cables stretched by ≤ {AMBIGUOUS_STRETCH:e} ℓ",
+                k.k_without_ambiguous, k.n_ambiguous
             );
         }
     }

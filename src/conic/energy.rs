@@ -1,7 +1,12 @@
 //! E_min(γ) at κ = 0 as a conic QP, and the stresses of its minimizer.
 //!
 //! E_min(γ) = min over (u, t) of Σ_c (μ/2ℓ_c) t_c² s.t. |d_c(u, γ)| ≤ ℓ_c + t_c
-//! (`program::energy_program`). The energy and tensions are read off the minimizer's cable
+//! (`program::energy_program`). The interior-point minimizer is then polished by Newton on the
+//! tension-only energy Σ_c (μ/2ℓ_c) max(|d_c| − ℓ_c, 0)², convex and C¹ in u (`polish`):
+//! where the polish reaches force balance (`POLISH`), its state replaces the interior-point one
+//! (measured on tri_z38 W = 64 at γ = 0.32: K 4.6e-7 off Newton's before, 1e-8 after); where it
+//! does not (just above γ_c, where barely taut cables make the energy far from its quadratic
+//! model), the interior-point state is kept. The energy and tensions are read off the cable
 //! vectors, T_c = μ max(|d_c| − ℓ_c, 0)/ℓ_c. By the envelope theorem dE_min/dγ = ∂E/∂γ at
 //! fixed u, so σ = (1/V) Σ_c T_c t̂_{c,x} D⁰_{c,y} and τ = −(1/V) Σ_c T_c t̂_{c,y} D⁰_{c,y}
 //! (docs/model.md, "Stresses and moduli"; V the reference volume, ε = 0), the same virial
@@ -11,10 +16,12 @@
 use super::ConicError;
 use super::cones::{cable_vectors, norm};
 use super::dofs::Dofs;
+use super::polish::{CableTerms, NewtonLimits, minimize_terms};
 use super::program::{cable_dofs, energy_program};
 use super::reduce::Reduced;
 use super::rigidity::{dual_forces, force_residual};
 use super::solver::solve_feasible;
+use crate::network::graph::Network;
 
 /// The relaxed κ = 0 state at one strain.
 #[derive(Clone, Debug)]
@@ -36,7 +43,19 @@ pub struct EnergyState {
     pub cable_tension: Vec<f64>,
     /// Force balance of the dual tensions (`rigidity::force_residual`; 0 if no cable is taut).
     pub force_residual: f64,
+    /// The polish: Newton steps, its residual (max node force / largest tension), and whether
+    /// its state replaced the interior-point one.
+    pub polish_iterations: u32,
+    pub polish_residual: f64,
+    pub polished: bool,
 }
+
+/// The polish's limits: force balance to `tol` of the largest tension within `max_iter` steps
+/// (measured: 1–2 steps where it converges at all).
+pub const POLISH: NewtonLimits = NewtonLimits {
+    tol: 1e-12,
+    max_iter: 8,
+};
 
 /// A stretched state is resolved when Clarabel's absolute duality gap is at most this fraction
 /// of its total energy. Clarabel's relative gap is |p − d| / max(1, min(|p|, |d|)), an absolute
@@ -47,12 +66,61 @@ pub struct EnergyState {
 pub const MAX_GAP_TO_ENERGY: f64 = 1e-9;
 
 impl EnergyState {
-    /// Whether the energy is resolved: zero (a floppy state: no cable stretched) or known to
-    /// `MAX_GAP_TO_ENERGY` of itself.
+    /// Whether the energy is resolved: zero (a floppy state: no cable stretched), polished to
+    /// force balance, or known to `MAX_GAP_TO_ENERGY` of itself by the duality gap.
     pub fn resolved(&self, volume: f64) -> bool {
         let total = self.energy_density * volume;
-        total == 0.0 || self.gap_abs <= MAX_GAP_TO_ENERGY * total
+        total == 0.0 || self.polished || self.gap_abs <= MAX_GAP_TO_ENERGY * total
     }
+}
+
+/// Slack cables within this stretch (relative to ℓ_c) of taut keep their axial stiffness in
+/// the polish's Hessian, so that a step does not stretch them unopposed (measured on tri_z38
+/// W = 64 at γ = 0.32: 1 step to force balance with it, 3 steps stuck at 1e-11 without).
+const NEAR_TAUT: f64 = 1e-6;
+
+/// The tension-only energy (μ/2ℓ_c) max(|y| − ℓ_c, 0)² of each cable.
+struct TensionOnly<'a> {
+    mu: f64,
+    rest: &'a [f64],
+}
+
+impl CableTerms for TensionOnly<'_> {
+    fn value(&self, c: usize, y: &[f64; 3]) -> f64 {
+        let stretch = (norm(y) - self.rest[c]).max(0.0);
+        0.5 * self.mu * stretch * stretch / self.rest[c]
+    }
+    fn gradient(&self, c: usize, y: &[f64; 3]) -> [f64; 3] {
+        let len = norm(y);
+        let t = self.mu * (len - self.rest[c]).max(0.0) / self.rest[c];
+        y.map(|v| if t > 0.0 { t * v / len } else { 0.0 })
+    }
+    fn hessian(&self, c: usize, y: &[f64; 3]) -> Option<[[f64; 3]; 3]> {
+        let (len, l) = (norm(y), self.rest[c]);
+        let (axial, transverse) = (self.mu / l, self.mu * (len - l).max(0.0) / l / len);
+        (len > l * (1.0 - NEAR_TAUT)).then(|| {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let tt = y[i] * y[j] / (len * len);
+                    axial * tt + transverse * (f64::from(i == j) - tt)
+                })
+            })
+        })
+    }
+}
+
+/// The cable vectors of the interior-point minimizer `x` (indexed by `dofs`) at shear
+/// `gamma`, polished where the polish converges; its steps and residual.
+fn polish(net: &Network, dofs: &Dofs, x: &[f64], gamma: f64, mu: f64) -> (Vec<[f64; 3]>, u32, f64, bool) {
+    let at = |f: &Option<usize>, k: usize| f.filter(|_| k < net.dim).map_or(0.0, |i| x[i + k]);
+    let u = dofs.first.iter().map(|f| std::array::from_fn(|k| at(f, k))).collect();
+    // No unknowns: the affine cable vectors F·D⁰.
+    let affine = Dofs::new(net.n_nodes(), net.dim, std::iter::empty());
+    let base = cable_vectors(net, &affine, &[], gamma);
+    let rest: Vec<f64> = net.segments.iter().map(|s| s.rest_length).collect();
+    let m = minimize_terms(net, &base, &TensionOnly { mu, rest: &rest }, u, POLISH);
+    let y = if m.converged { m.y } else { cable_vectors(net, dofs, x, gamma) };
+    (y, m.iterations, m.residual, m.converged)
 }
 
 /// The κ = 0 minimum of `reduced` at applied shear `gamma`, fibers of stretch modulus `mu`.
@@ -74,7 +142,7 @@ pub fn min_energy(reduced: &Reduced, gamma: f64, mu: f64) -> Result<EnergyState,
     let net = &reduced.net;
     let dofs: Dofs = cable_dofs(net);
     let s = solve_feasible(&energy_program(net, &dofs, gamma, mu))?;
-    let d = cable_vectors(net, &dofs, &s.x, gamma);
+    let (d, polish_iterations, polish_residual, polished) = polish(net, &dofs, &s.x, gamma, mu);
     let (mut energy, mut sigma, mut tau) = (0.0, 0.0, 0.0);
     let mut tension = Vec::with_capacity(d.len());
     for (c, dc) in net.segments.iter().zip(&d) {
@@ -108,5 +176,53 @@ pub fn min_energy(reduced: &Reduced, gamma: f64, mu: f64) -> Result<EnergyState,
         cable_vectors: d,
         cable_tension: tension,
         force_residual: residual,
+        polish_iterations,
+        polish_residual,
+        polished,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::conic::fixtures::strand;
+    use crate::conic::reduce::reduce;
+
+    #[test]
+    fn tension_only_gradient_and_hessian_match_finite_differences() {
+        let rest = [1.0, 2.0];
+        let t = TensionOnly { mu: 1.7, rest: &rest };
+        let h = 1e-6;
+        // A stretched vector of cable 0, a slack one of cable 1 (zero everything).
+        for (c, y) in [(0, [0.9, 0.7, -0.3]), (1, [0.9, 0.7, -0.3])] {
+            let g = t.gradient(c, &y);
+            for k in 0..3 {
+                let (mut yp, mut ym) = (y, y);
+                yp[k] += h;
+                ym[k] -= h;
+                let fd = (t.value(c, &yp) - t.value(c, &ym)) / (2.0 * h);
+                assert!((g[k] - fd).abs() < 1e-8, "c {c}: ∂{k} {} vs {fd}", g[k]);
+                let (gp, gm) = (t.gradient(c, &yp), t.gradient(c, &ym));
+                for i in 0..3 {
+                    let fd = (gp[i] - gm[i]) / (2.0 * h);
+                    let hess = t.hessian(c, &y).map_or(0.0, |m| m[i][k]);
+                    assert!((hess - fd).abs() < 1e-7, "c {c}: H[{i}][{k}] {hess} vs {fd}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_polished_strand_has_its_analytic_energy_and_force_balance() {
+        let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
+        let net = strand(6, l_x, l_y, contour, [0, 1]);
+        let reduced = reduce(&net).unwrap();
+        let gamma = 1.2;
+        let e = min_energy(&reduced, gamma, 1.0).unwrap();
+        let d = l_y * (1.0 + gamma * gamma).sqrt();
+        let want = 0.5 * (d - contour).powi(2) / contour / (l_x * l_y);
+        assert!(e.polished && e.polish_residual <= POLISH.tol, "{e:?}");
+        assert!((e.energy_density - want).abs() < 1e-13 * want, "{} vs {want}", e.energy_density);
+        assert!(e.resolved(net.volume()));
+    }
 }

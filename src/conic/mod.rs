@@ -10,7 +10,8 @@
 //! - `program`: the two problems (constraints, objective) as data;
 //! - `solver`: the one Clarabel call, its settings and status;
 //! - `rigidity`: γ_c and its certificate (the dual tensions of the critical backbone);
-//! - `energy`: E_min, σ, τ at one strain; `stiffness`: K by linear response on the taut cables;
+//! - `energy`: E_min, σ, τ at one strain, the minimizer polished by Newton (`polish`) where it
+//!   converges; `stiffness`: K by linear response on the taut cables;
 //! - `onset`: the onset of extensive rigidity, where K first reaches a fraction of G_aff;
 //! - `cli`: `fibernet rigidity`; `fixtures`: hand-built networks with known answers.
 
@@ -20,6 +21,7 @@ pub mod dofs;
 pub mod energy;
 pub mod fixtures;
 pub mod onset;
+pub mod polish;
 pub mod program;
 pub mod reduce;
 pub mod rigidity;

@@ -46,8 +46,9 @@ pub struct OnsetScan {
     pub onsets: Vec<Option<Onset>>,
     /// Conic QP solves (each with its linear response).
     pub solves: u32,
-    /// Solves whose K is not resolved: it depended on the taut threshold
-    /// (`Stiffness::ambiguous`) or the gap exceeded `energy::MAX_GAP_TO_ENERGY` of the energy.
+    /// Solves whose K is not resolved: it depended on the barely stretched cables
+    /// (`Stiffness::ambiguous`), or the polish did not converge and the gap exceeded
+    /// `energy::MAX_GAP_TO_ENERGY` of the energy (`EnergyState::resolved`).
     pub ambiguous: u32,
     /// The largest relative duality gap over the solves.
     pub max_gap_rel: f64,

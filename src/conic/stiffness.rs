@@ -5,10 +5,13 @@
 //! H_c = (μ/ℓ_c) t̂t̂ᵀ + (T_c/|d_c|)(I − t̂t̂ᵀ), positive definite (slack cables contribute 0).
 //! One node per connected piece of the taut cables is pinned, so H is positive definite.
 //!
-//! *Certificate caveat.* Just above γ_c some cables sit at |d_c| ≈ ℓ_c with tensions ~1e-9 of
-//! the largest: whether they count as taut changes K. K is computed with the cables above
-//! `TAUT_FRACTION` of the largest tension and again with those above `AMBIGUOUS_FRACTION`;
-//! `ambiguous` says the two differ by more than `K_AGREEMENT` relative.
+//! Taut means stretched, |d_c| > ℓ_c, whatever the tension: a cable's axial stiffness μ/ℓ_c
+//! does not scale with its tension (a cutoff at 1e-6 of the largest tension put K 4.6e-7 off
+//! Newton's on tri_z38 W = 64 at γ = 0.32; all stretched cables: 3e-9).
+//!
+//! *Certificate caveat.* Just above γ_c some cables sit at |d_c| ≈ ℓ_c: whether they count as
+//! taut changes K. K is computed again without the cables stretched by at most
+//! `AMBIGUOUS_STRETCH` ℓ_c; `ambiguous` says the two differ by more than `K_AGREEMENT` relative.
 
 use faer::sparse::{SparseColMat, Triplet};
 
@@ -17,44 +20,46 @@ use super::cones::norm;
 use super::dofs::Dofs;
 use super::energy::EnergyState;
 use super::reduce::Reduced;
-use super::rigidity::TAUT_FRACTION;
 use crate::linalg::SparseCholesky;
 
-/// Cables with tension in (AMBIGUOUS_FRACTION, TAUT_FRACTION] of the largest are ambiguous.
-pub const AMBIGUOUS_FRACTION: f64 = 1e-12;
+/// Cables stretched by at most this (relative to ℓ_c) are ambiguous.
+pub const AMBIGUOUS_STRETCH: f64 = 1e-9;
 /// K of the two taut sets agreeing to this (relative) is unambiguous.
 pub const K_AGREEMENT: f64 = 1e-6;
 
 /// K of one state and how far the taut set decides it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stiffness {
-    /// K with the cables above `TAUT_FRACTION` of the largest tension.
+    /// K with every stretched cable.
     pub k: f64,
-    /// K with the cables above `AMBIGUOUS_FRACTION`.
-    pub k_with_ambiguous: f64,
+    /// K without the cables stretched by at most `AMBIGUOUS_STRETCH` ℓ_c.
+    pub k_without_ambiguous: f64,
     pub n_taut: usize,
-    /// Cables between the two thresholds.
+    /// Stretched cables within the band.
     pub n_ambiguous: usize,
     pub ambiguous: bool,
 }
 
 /// K of the minimizer `state` of `reduced` (0 if no cable is taut).
 pub fn stiffness(reduced: &Reduced, state: &EnergyState) -> Result<Stiffness, ConicError> {
-    let max = state.cable_tension.iter().cloned().fold(0.0, f64::max);
-    let above = |f: f64| -> Vec<usize> {
-        (0..state.cable_tension.len())
-            .filter(|&c| max > 0.0 && state.cable_tension[c] > f * max)
+    let net = &reduced.net;
+    let stretched = |band: f64| -> Vec<usize> {
+        (0..net.segments.len())
+            .filter(|&c| {
+                let rest = net.segments[c].rest_length;
+                norm(&state.cable_vectors[c]) - rest > band * rest
+            })
             .collect()
     };
-    let (taut, wide) = (above(TAUT_FRACTION), above(AMBIGUOUS_FRACTION));
+    let (taut, sure) = (stretched(0.0), stretched(AMBIGUOUS_STRETCH));
     let k = modulus(reduced, state, &taut)?;
-    let k_with_ambiguous = modulus(reduced, state, &wide)?;
+    let k_without_ambiguous = modulus(reduced, state, &sure)?;
     Ok(Stiffness {
         k,
-        k_with_ambiguous,
+        k_without_ambiguous,
         n_taut: taut.len(),
-        n_ambiguous: wide.len() - taut.len(),
-        ambiguous: (k - k_with_ambiguous).abs() > K_AGREEMENT * k.abs().max(f64::MIN_POSITIVE),
+        n_ambiguous: taut.len() - sure.len(),
+        ambiguous: (k - k_without_ambiguous).abs() > K_AGREEMENT * k.abs().max(f64::MIN_POSITIVE),
     })
 }
 

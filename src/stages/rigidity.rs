@@ -31,7 +31,8 @@ impl Stage for Rigidity {
         // 2: the onset at the bracket's threshold 1e-4 G_aff (gamma_c_k_threshold)
         // 3: onset_ambiguous also counts solves whose gap exceeds 1e-9 of the energy
         // 4: faer's LDLᵀ in 2D too (conic::solver::ldl_method)
-        4
+        // 5: the onset search's K on polished minimizers, over every stretched cable
+        5
     }
 
     fn tidy_table(&self) -> Option<&str> {

@@ -8,8 +8,9 @@
 //! u_bend = 0; excess_length NaN (slack chains fold freely: the κ = 0 minimizer is not
 //! unique); residual = the relative duality gap; iterations = interior-point iterations,
 //! grad_evals = 0, linear_solves = iterations + 1 (one KKT factorization each, one Cholesky for
-//! K). Status: `converged`; `ambiguous` where K depends on the taut threshold or the duality gap
-//! exceeds `conic::energy::MAX_GAP_TO_ENERGY` of the energy; `stalled`, with NaN values, where
+//! K). Status: `converged`; `ambiguous` where K depends on the cables stretched by at most
+//! `conic::stiffness::AMBIGUOUS_STRETCH`, or where the polish did not converge and the duality
+//! gap exceeds `conic::energy::MAX_GAP_TO_ENERGY` of the energy; `stalled`, with NaN values, where
 //! the solver ends with any status but solved or almost solved.
 
 use super::row::{SweepRow, finite_difference_stiffness};
@@ -17,8 +18,9 @@ use super::row::{SweepRow, finite_difference_stiffness};
 /// The version of this path, part of a conic sweep task's key (`SweepParams::conic`): bump it
 /// whenever its rows for the same network and strains would change.
 /// 1: QDLDL in 2D; 2: faer's LDLᵀ in 2D too (`conic::solver::ldl_method`); 3: the strains
-/// below γ_c as exact floppy rows.
-pub const VERSION: u32 = 3;
+/// below γ_c as exact floppy rows; 4: the polished minimizer (`conic::polish`), K over every
+/// stretched cable (`conic::stiffness`).
+pub const VERSION: u32 = 4;
 /// A strain is floppy without a QP when |γ| < |γ_c| − FLOPPY_MARGIN·max(|γ_c|·1e-9, gap):
 /// the γ_c program's objective is γ, so its absolute gap bounds its error.
 pub const FLOPPY_MARGIN: f64 = 10.0;
