@@ -773,7 +773,7 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
          (pre-registered); alternative readings, rows set after the data, superseded and \
          consistency rows are shown but not counted. Errors: one standard error over ≥ 5 \
          realizations, else none.\n\n\
-         | id | row | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | note | why not reproduced (hand-written for the 2026-12-22 run: its numbers are that run's, not regenerated; issue 31) |\n\
+         | id | row | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | note | why not reproduced (its numbers computed from this run's tables) |\n\
          |---|---|---|---|---|---|---|---|---|---|---|\n",
         count(Status::Reproduced),
         count(Status::NotReproduced),

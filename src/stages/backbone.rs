@@ -3,7 +3,7 @@
 //! `backbone.parquet` holds the dual tension per segment). One row per segment: its end points
 //! at the affine state F(γ_c) (the cone program's positions are not kept; at γ_c the backbone
 //! is straight and taut, the rest is drawn where the affine map puts it), its tension over the
-//! largest, and whether it is taut (> `conic::rigidity::TAUT_FRACTION`). 3D networks are
+//! largest, and whether it is taut (`conic::rigidity::taut_indices`, the rigidity stage's rule). 3D networks are
 //! projected on the shear plane, every segment kept.
 
 use anyhow::{Context, Result};
@@ -11,7 +11,7 @@ use polars::prelude::{Column, DataFrame};
 
 use super::network_task::load;
 use super::view::start_and_vector;
-use crate::conic::rigidity::TAUT_FRACTION;
+use crate::conic::rigidity::taut_indices;
 use crate::io::parquet::read;
 use crate::io::schema::col;
 use crate::mechanics::Deformation;
@@ -70,7 +70,8 @@ impl Stage for Backbone {
             .iter()
             .map(|t| if max > 0.0 { t / max } else { 0.0 })
             .collect();
-        let taut: Vec<bool> = share.iter().map(|&s| s > TAUT_FRACTION).collect();
+        let mut taut = vec![false; n];
+        taut_indices(&tension).into_iter().for_each(|i| taut[i] = true);
         let fiber: Vec<u32> = net.segments.iter().map(|s| s.fiber).collect();
         let cols = vec![
             Column::new(col::SET.into(), vec![info.set.as_str(); n]),

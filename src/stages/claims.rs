@@ -109,7 +109,8 @@ impl Stage for Claims {
         // 17: CLAIMS.md is a file of the task (published by the engine, issue 28)
         // 18: γ_c rows on the onset of extensive rigidity, first-tension and bracket alternatives
         // 19: free_normal_v1 reads the fixed family's ensemble γ_c (was realization 0's)
-        19
+        // 20: why texts generated from the run's tables (scorecard::why)
+        20
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
@@ -130,7 +131,7 @@ impl Stage for Claims {
             .iter_mut()
             .filter(|r| r.status == Status::NotReproduced)
         {
-            r.why = why(r.id).to_string();
+            r.why = why(r.id, &tables, &measured);
         }
         let ci_pass: Vec<Option<bool>> = rows
             .iter()

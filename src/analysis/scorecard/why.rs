@@ -1,54 +1,241 @@
 //! What is known to keep a claim from being reproduced in fibernet: shown beside every
-//! "not reproduced" row of the scorecard (results/CLAIMS.md), with the numbers behind it.
+//! "not reproduced" row of the scorecard (results/CLAIMS.md). Every number in these texts is
+//! computed here from the claims task's own tables and measurements, so it is the run's
+//! (issue 31); what the tables cannot show is said without numbers.
 
-/// What is known to keep a claim from being reproduced in fibernet (shown when it is not).
-pub fn why(id: &str) -> &'static str {
+use std::collections::BTreeMap;
+
+use crate::analysis::claims::Measurement;
+use crate::analysis::frames::ObservableRow;
+use crate::analysis::scorecard::tables::Tables;
+
+/// The explanation of row `id` (empty where none is known), from the run's tables `t` and
+/// measurements `m` (keyed by claim id).
+pub fn why(id: &str, t: &Tables, m: &BTreeMap<String, Measurement>) -> String {
+    let value = |id: &str| m.get(id).map(|x| x.value).filter(|v| v.is_finite());
     match id {
         "zeta_lattice" | "l_r" | "zeta_mikado" => {
-            "finite size: the collapse needs several L/l_c decades on the bend branch"
+            "finite size: the collapse needs several L/l_c decades on the bend branch".into()
         }
-        "l_r_lc" => {
-            "unit of L_r: the lattice collapse gives L_r = 1.98 l_c = 2.91 l_0 (mean l_c = 1.47 l_0); the paper's 2.94 matches lattice spacings (row l_r), not l_c, the reading fixed first"
-        }
-        "a_gamma_g_all" | "gamma_g_exponent_all" | "b_onset_all" => {
-            "the 3D and Mikado families: the 2D lattices give A = gamma_g (L/l_c)^2 = 1.4-2.2 (tri_z36, tri_lc15, tri_z32, tri_z38), but fcc_z32 crosses |tau| = sigma only at gamma_0 = 0.47 (A = 7.5; K = 2G at 0.18) and mikado_z36 at 0.047 (A = 4.7); both are at the smallest sizes of the profile (FCC n = 4, Mikado W = 5)"
-        }
-        "gamma0_rigid" => {
-            "no crossing: on tri_z32 at kappa_tilde = 0.1 |tau| stays below sigma up to gamma = 3.09, where the ensemble curve stops being resolved; the session-4 rule with the K = 2G fallback gives 0.90 (row gamma0_rigid_v2)"
-        }
+        "l_r_lc" => match (value("l_r_lc"), value("l_r")) {
+            (Some(lc), Some(l0)) => format!(
+                "unit of L_r: the lattice collapse gives L_r = {} l_c = {} l_0 (mean l_c = {} \
+                 l_0); compare the paper's 2.94 with {} l_0 (row l_r), the second reading",
+                sig(lc),
+                sig(l0),
+                sig(l0 / lc),
+                sig(l0)
+            ),
+            _ => String::new(),
+        },
+        "a_gamma_g_all" | "gamma_g_exponent_all" | "b_onset_all" => onset_amplitudes(t),
+        "gamma0_rigid" => match value("gamma0_rigid_v2") {
+            Some(v) => format!(
+                "no |tau| = |sigma| crossing on the curve the rule reads (note); the session-4 \
+                 rule with the K = 2G fallback gives {} (row gamma0_rigid_v2)",
+                sig(v)
+            ),
+            None => String::new(),
+        },
         "tau_gamma2" => {
-            "finite networks: the odd part of tau is removed only to leading order by the ±gamma average"
+            "finite networks: the odd part of tau is removed only to leading order by the ±gamma \
+             average"
+                .into()
         }
         "stiffness_sigma_half" => {
-            "K saturates at the largest strains (aligned fibers, linear springs): on tri_z32 the K vs sigma exponent is 0.44-0.47 over 3-10 gamma_c for kappa_tilde <= 0.01 and 0.08-0.11 beyond 10 gamma_c (to gamma = 10); the claim's window gamma >= 3 gamma_c spans both"
+            "K saturates at the largest strains (aligned fibers, linear springs), and the window \
+             gamma >= 3 gamma_c reaches gamma = 10: a hypothesis, not measured by this row"
+                .into()
         }
-        "chi_l_exponent" | "chi_gamma0" => {
-            "the short-fiber family: with >= 20 window strains at kappa_tilde = 1e-6, chi over W is close to (L/l_c)^2 on tri_lc15 (201 vs 226) and tri_z38 (408 vs 361), below it on tri_z36 (56 vs 82), but 3.5x above it on tri_z32 (56 vs 16); chi gamma_0 is 5.1 on tri_z32 against 0.9-3.1 for the others; not understood"
-        }
-        "stiffening_relation" => {
-            "with the paper's chi = (L/l_c)^2 the median deviation over W is 0.46 (0.23-1.2 per curve, largest on tri_z32 and fcc_z32 whose chi is 3.5x (L/l_c)^2 or above); with chi fitted out of sample (odd/even window strains) it is 0.13: K - G is proportional to |tau| in W, with a family-dependent chi"
-        }
-        "softening_absent_z32" => {
-            "tri_z32 dips 4.8% below K(gamma_min) at kappa_tilde <= 1e-4 (3.4% at 1e-3, < 0.4% at >= 1e-2) before stiffening; the paper reports no dip at z = 3.2; not understood"
-        }
+        "chi_l_exponent" | "chi_gamma0" => chi_by_family(t),
+        "stiffening_relation" => match (value("stiffening_relation"), value("stiffening_relation_cv")) {
+            (Some(a), Some(b)) => format!(
+                "with the paper's chi = (L/l_c)^2 the median deviation over W is {} (per curve \
+                 in the note); with chi fitted on the odd-indexed window strains and scored on the \
+                 even ones (row stiffening_relation_cv, interleaved strains, so nearly in sample) \
+                 it is {}",
+                sig(a),
+                sig(b)
+            ),
+            _ => String::new(),
+        },
+        "softening_absent_z32" => match value(id) {
+            Some(v) => format!(
+                "the largest dip over kappa_tilde is {}% below K(gamma_min) (per kappa_tilde in \
+                 the note); the paper reports no dip at z = 3.2; not understood",
+                sig(100.0 * v)
+            ),
+            None => String::new(),
+        },
         "softening_undulated_v1" => {
-            "superseded: its G is the median of the first three K, so a curve rising monotonically (1, 1.014, 1.048 K(0.001)) reads as a dip; the scored rule (softening_undulated) compares with K(gamma_min)"
+            "superseded: its G is the median of the first three K, so a curve rising from its \
+             first strain reads as a dip; the scored rule (softening_undulated) compares with \
+             K(gamma_min)"
+                .into()
         }
         "excess_peak_gamma_c" => {
-            "the excess-length peak is found only on the smallest kappa_tilde swept; at larger kappa_tilde the maximum is at an end of the sweep"
+            "the excess-length peak is read on the smallest kappa_tilde swept only".into()
         }
-        "g_collapse_2d_3d" => {
-            "not understood: on the bend branch the 2D lattice's G/rho_tilde is 6.4x the 3D lattice's at equal kappa/(mu l_c^2); at equal kappa_tilde it is 3.2x, so the l_c rescaling (1.47 vs 1.03 l_0) widens the gap instead of closing it as in the paper; the FCC box is small (n = 4), but G at kappa_tilde = 1e-4 rises only 25% from n = 4 to n = 6"
+        "g_collapse_2d_3d" => collapse_lengths(t, value(id)),
+        "gamma_c_2d_3d" | "gamma_c_2d_3d_tension" | "gamma_c_2d_3d_bracket" => {
+            gamma_c_readings(t, &["triangular", "fcc"], 3.2)
         }
-        "gamma_c_2d_3d_bracket" => {
-            "bracketed gamma_c, median over sweeps: tri_z32 0.163 (3 of 4 sweeps resolved; realizations 0.178, 0.131), fcc_z32 0.314 (n = 4; realizations 0.239, 0.422): the FCC scatter is as large as the difference, so 2 realizations cannot settle it (issue 20: >= 5); not the FCC box size alone (kappa = 0 FCC sweeps at n = 4 and n = 6 both become rigid between 0.211 and 0.281); cube-face shear stretches only 2 of the 6 FCC fiber directions at first order, but the {111} shear (3 of 6) leaves gamma_c where it was (gamma_c_2d_3d_111)"
+        "gamma_c_mikado_2d" | "gamma_c_mikado_2d_tension" | "gamma_c_mikado_2d_bracket" => {
+            gamma_c_readings(t, &["mikado", "triangular"], 3.6)
         }
-        "gamma_c_2d_3d_111_bracket" => {
-            "bracketed gamma_c, median over sweeps: fcc111_z32 0.305 (n = 4; realizations 0.253, 0.338) against fcc_z32 0.314 (0.239, 0.422) and tri_z32 0.163: shearing in a {111} plane, where 3 of the 6 fiber directions stretch at first order instead of 2, does not move the FCC gamma_c towards the 2D lattice's at this box size (2 realizations each, no error bars); it does move the onset: gamma_0 (K = 2G) at kappa_tilde <= 1e-4 is 0.18 against 0.47 in the cube face (2D: 0.11)"
+        _ => String::new(),
+    }
+}
+
+/// Three significant digits.
+fn sig(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.digits$}")
+}
+
+/// The ensemble rows of fixed-boundary sets, one per set: the row at the smallest κ̃ > 0.
+fn smallest_kappa_rows(t: &Tables) -> Vec<&ObservableRow> {
+    let mut by_set: BTreeMap<&str, &ObservableRow> = BTreeMap::new();
+    for o in t.observables.iter().filter(|o| {
+        o.realization < 0 && o.mode == "fixed" && o.kappa_tilde > 0.0
+    }) {
+        let e = by_set.entry(o.set.as_str()).or_insert(o);
+        if o.kappa_tilde < e.kappa_tilde {
+            *e = o;
         }
-        "gamma_c_mikado_2d_bracket" => {
-            "Mikado gamma_c unresolved: on both mikado_z36 kappa = 0 sweeps (W = 5) the Newton steps next to rigidity (gamma = 0.106-0.158) end as 'stalled' (residuals 5e-12 to 3e-6 against tol 1e-8; K not computed), so no floppy/rigid bracket is certain; the raw sweeps put rigidity at 0.11-0.16 against tri_z36's 0.042"
-        }
-        _ => "",
+    }
+    by_set.into_values().collect()
+}
+
+/// A = γ₀ (L/l_c)² per family at its smallest κ̃, by the crossing and by the chained rule.
+fn onset_amplitudes(t: &Tables) -> String {
+    let per: Vec<String> = smallest_kappa_rows(t)
+        .iter()
+        .map(|o| {
+            let a = |g: Option<f64>| g.map_or("-".into(), |g| sig(g * o.l_over_lc.powi(2)));
+            match o.gamma_0_rule.as_str() {
+                "crossing" => format!("{} {}", o.set, a(o.gamma_0_crossing)),
+                rule => format!(
+                    "{} {} (by the chained rule's {rule}: {})",
+                    o.set,
+                    a(o.gamma_0_crossing),
+                    a(o.gamma_0)
+                ),
+            }
+        })
+        .collect();
+    format!(
+        "A = gamma_0 (L/l_c)^2 per family at its smallest kappa_tilde, gamma_0 by the |tau| = \
+         |sigma| crossing ('-': none): {}",
+        per.join(", ")
+    )
+}
+
+/// χ against (L/l_c)² and χ γ₀ (K = 2G) per family at its smallest κ̃.
+fn chi_by_family(t: &Tables) -> String {
+    let per: Vec<String> = smallest_kappa_rows(t)
+        .iter()
+        .filter_map(|o| {
+            let chi = o.chi?;
+            let g0 = o.gamma_0_k2g.map_or("-".into(), |g| sig(chi * g));
+            Some(format!(
+                "{} {} vs {} (chi gamma_0 {g0})",
+                o.set,
+                sig(chi),
+                sig(o.l_over_lc.powi(2))
+            ))
+        })
+        .collect();
+    format!(
+        "chi against (L/l_c)^2 per family at its smallest kappa_tilde: {}",
+        per.join(", ")
+    )
+}
+
+/// The G l_c²/(ρ̃κ) ratio and the two lattices' mean l_c.
+fn collapse_lengths(t: &Tables, ratio: Option<f64>) -> String {
+    let l_c = |arch: &str| {
+        t.observables
+            .iter()
+            .find(|o| o.arch == arch && (o.z - 3.2).abs() < 0.05)
+            .map(|o| (o.set.clone(), o.l_c))
+    };
+    match (ratio, l_c("triangular"), l_c("fcc")) {
+        (Some(r), Some((s2, l2)), Some((s3, l3))) => format!(
+            "not understood: on the bend branch G l_c^2/(rho_tilde kappa) of {s2} is {}x that \
+             of {s3}; mean l_c {} and {} l_0",
+            sig(r),
+            sig(l2),
+            sig(l3)
+        ),
+        _ => String::new(),
+    }
+}
+
+/// The three γ_c readings of the families of `archs` at coordination `z` (κ = 0 rows).
+fn gamma_c_readings(t: &Tables, archs: &[&str], z: f64) -> String {
+    let reading = |v: Option<f64>, e: Option<f64>| match (v, e) {
+        (Some(v), Some(e)) if e.is_finite() => format!("{} ± {}", sig(v), sig(e)),
+        (Some(v), _) => sig(v),
+        (None, _) => "-".into(),
+    };
+    let per: Vec<String> = archs
+        .iter()
+        .filter_map(|arch| {
+            let o = t.observables.iter().find(|o| {
+                o.arch == *arch
+                    && (o.z - z).abs() < 0.05
+                    && o.mode == "fixed"
+                    && o.realization < 0
+                    && o.kappa_tilde == 0.0
+            })?;
+            Some(format!(
+                "{}: onset {}, first tension {}, bracket {} ({} rigidity tasks)",
+                o.set,
+                reading(o.gamma_c, o.gamma_c_err),
+                reading(o.gamma_c_tension, o.gamma_c_tension_err),
+                reading(o.gamma_c_bracket, o.gamma_c_bracket_err),
+                o.gamma_c_tasks
+            ))
+        })
+        .collect();
+    format!(
+        "gamma_c per family (median over realizations and ±gamma; errors from >= 5 \
+         realizations): {}",
+        per.join("; ")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn three_significant_digits() {
+        assert_eq!(sig(0.15640), "0.156");
+        assert_eq!(sig(2.9142), "2.91");
+        assert_eq!(sig(486.03), "486");
+        assert_eq!(sig(-2.241), "-2.24");
+    }
+
+    #[test]
+    fn the_l_r_text_carries_the_run_numbers_not_fixed_ones() {
+        let m: BTreeMap<String, Measurement> = [("l_r_lc", 2.0), ("l_r", 3.0)]
+            .into_iter()
+            .map(|(k, v)| {
+                let x = Measurement {
+                    value: v,
+                    error: f64::NAN,
+                    note: String::new(),
+                };
+                (k.to_string(), x)
+            })
+            .collect();
+        let w = why("l_r_lc", &Tables::default(), &m);
+        assert!(w.contains("L_r = 2.00 l_c = 3.00 l_0 (mean l_c = 1.50 l_0)"), "{w}");
+        assert!(why("l_r_lc", &Tables::default(), &BTreeMap::new()).is_empty());
     }
 }
