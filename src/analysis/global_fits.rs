@@ -223,32 +223,39 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     out
 }
 
-/// A, the free exponent of γ_g vs L/l_c (Eq. 11) and B (Eq. 13) over `fams`; `aside` is
-/// appended to each method.
+/// A, the free exponent of γ_g vs L/l_c (Eq. 11) and B (Eq. 13) over `fams`, with γ₀ by the
+/// |τ| = |σ| crossing alone, as docs/claims.md registers them (no fallback): γ_g is the crossing
+/// at each family's smallest κ̃ > 0, and a family without one there is left out and named;
+/// `aside` is appended to each method.
 fn onset_fits(
     fams: &BTreeMap<String, Vec<&ObservableRow>>,
     scope: &str,
     aside: &str,
 ) -> Vec<FitRow> {
-    let floppy: Vec<&ObservableRow> = fams
+    let smallest: Vec<&ObservableRow> = fams
         .values()
-        .filter_map(|v| {
-            v.iter()
-                .find(|o| o.kappa_tilde > 0.0 && o.gamma_0.is_some())
-                .copied()
-        })
+        .filter_map(|v| v.iter().find(|o| o.kappa_tilde > 0.0).copied())
         .collect();
+    let (floppy, none): (Vec<&ObservableRow>, Vec<&ObservableRow>) =
+        smallest.iter().partition(|o| o.gamma_0_crossing.is_some());
+    let left_out = match none.is_empty() {
+        true => String::new(),
+        false => {
+            let names: Vec<&str> = none.iter().map(|o| o.set.as_str()).collect();
+            format!("; no crossing at the smallest kappa_tilde: {} left out", names.join(", "))
+        }
+    };
     let mut out = Vec::new();
     let l: Vec<f64> = floppy.iter().map(|o| o.l_over_lc).collect();
-    let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0).collect();
+    let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0_crossing).collect();
     if let Ok(f) = fit_gamma_g(&l, &gg) {
         let se = if gg.len() > 1 { f.a_se } else { f64::NAN };
-        out.push(se_row("a_gamma_g", scope, f.a, se, gg.len(), &format!("geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 at the smallest kappa_tilde{aside}")));
+        out.push(se_row("a_gamma_g", scope, f.a, se, gg.len(), &format!("geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 (crossing) at the smallest kappa_tilde{left_out}{aside}")));
         out.push(slope_row(
             "gamma_g_exponent",
             scope,
             &f.free,
-            &format!("log-log OLS of gamma_g vs L/l_c over families{aside}"),
+            &format!("log-log OLS of gamma_g (crossing) vs L/l_c over families{left_out}{aside}"),
         ));
     }
     let samples: Vec<OnsetSample> = fams
@@ -256,7 +263,7 @@ fn onset_fits(
         .flatten()
         .filter(|o| o.kappa_tilde > 0.0)
         .filter_map(|o| {
-            o.gamma_0.map(|g| OnsetSample {
+            o.gamma_0_crossing.map(|g| OnsetSample {
                 l_over_lc: o.l_over_lc,
                 kappa_tilde: o.kappa_tilde,
                 gamma_0: g,
@@ -264,7 +271,7 @@ fn onset_fits(
         })
         .collect();
     if let Ok(f) = fit_onset(&samples, ONSET_GAMMA_MAX) {
-        out.push(se_row("b_onset", scope, f.b, f.b_se, f.n, &format!("gamma_0 = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}{aside}")));
+        out.push(se_row("b_onset", scope, f.b, f.b_se, f.n, &format!("gamma_0 (crossing) = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}{aside}")));
     }
     out
 }
@@ -496,5 +503,37 @@ mod tests {
             row("fcc_z34", "fcc", 3.4, Some(0.16), ""),
         ];
         assert!(gamma_c_rows(&obs).is_empty());
+    }
+
+    #[test]
+    fn gamma_g_reads_the_crossing_alone_and_names_a_family_without_one() {
+        let onset = |set: &str, l: f64, kt: f64, chained: f64, crossing: Option<f64>| ObservableRow {
+            set: set.into(),
+            arch: "triangular".into(),
+            mode: "fixed".into(),
+            realization: -1,
+            l_over_lc: l,
+            kappa_tilde: kt,
+            gamma_0: Some(chained),
+            gamma_0_rule: if crossing.is_some() { "crossing" } else { "ratio_peak" }.into(),
+            gamma_0_crossing: crossing,
+            ..ObservableRow::default()
+        };
+        // γ_g = (l_c/L)² exactly on a and b; c has a ratio-peak γ₀ 9× the law and no
+        // crossing at its smallest κ̃ (a crossing at a larger κ̃ must not stand in for it).
+        let obs = [
+            onset("a", 4.0, 1e-6, 1.0 / 16.0, Some(1.0 / 16.0)),
+            onset("b", 10.0, 1e-6, 0.01, Some(0.01)),
+            onset("c", 5.0, 1e-6, 9.0 / 25.0, None),
+            onset("c", 5.0, 1e-2, 0.5, Some(0.45)),
+        ];
+        let fams = families(&obs);
+        let rows = onset_fits(&fams, "all", "");
+        let get = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap();
+        let a = get("a_gamma_g");
+        assert!((a.value - 1.0).abs() < 1e-12, "{a:?}");
+        assert!(a.method.contains("c left out"), "{}", a.method);
+        let slope = get("gamma_g_exponent");
+        assert!((slope.value + 2.0).abs() < 1e-12, "{slope:?}");
     }
 }

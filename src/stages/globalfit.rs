@@ -28,7 +28,9 @@ impl Stage for GlobalFit {
         // 9: size-step rows (claims.size_steps); the steps' sets out of every other row
         // 10: γ_c pairs on the registered reading, with the first-tension and bracket readings
         // 11: a family's γ_c is its ensemble row's (was the first row's: realization 0's)
-        11
+        // 12: A, the γ_g exponent and B on the |τ| = |σ| crossing alone, as registered (were
+        //     the chained γ₀)
+        12
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
