@@ -556,7 +556,10 @@ fn the_five_stages_recover_the_built_in_physics() {
         n_of("triangular") + 1,
         "the FCC family only in `all`"
     );
-    assert!((gq("chi_l_exponent", "global") - 2.0).abs() < 0.1 && gq("chi_gamma0", "global") < 1.1);
+    assert!(
+        fit(&t, global, "chi_l_exponent", "global").is_none(),
+        "χ has one estimator, the scorecard's"
+    );
     assert!(gq("gamma_c_2d_3d", "global") < 0.02);
     assert!(
         fit(&t, global, "gamma_c_mikado_2d", "global").is_none(),

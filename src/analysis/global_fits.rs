@@ -16,7 +16,6 @@ use crate::analysis::fit_rows::{plain, se_row, slope_row};
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
 use crate::analysis::onset_fit::{ONSET_ARCH, OnsetSample, fit_gamma_g, fit_onset};
 use crate::analysis::size_step::{family_gamma_c, size_step_rows};
-use crate::analysis::susceptibility::{chi_exponent, chi_gamma0_spread};
 use crate::network::Arch;
 
 /// Eq. 13 is fitted over γ₀ ≤ this (rigid fibers saturate at γ₀ → 1).
@@ -199,7 +198,8 @@ fn families(obs: &[ObservableRow]) -> BTreeMap<String, Vec<&ObservableRow>> {
 }
 
 /// γ_g (γ₀ at the smallest κ̃ > 0 of each family) and Eq. 13 over all κ̃, on the families of
-/// `ONSET_ARCH` and (scope `all`, for comparison) on every family; χ in the floppy limit.
+/// `ONSET_ARCH` and (scope `all`, for comparison) on every family. (χ's exponent and the χ γ₀
+/// spread are the scorecard's alone: `scorecard::rules::window_chi_claims`.)
 fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
     let fams = families(obs);
     let lattice: BTreeMap<String, Vec<&ObservableRow>> = fams
@@ -219,7 +219,6 @@ fn onset_rows(obs: &[ObservableRow]) -> Vec<FitRow> {
         &format!("; every architecture (scope all): {comparison}"),
     );
     out.extend(all);
-    out.extend(chi_rows(&fams));
     out
 }
 
@@ -272,43 +271,6 @@ fn onset_fits(
         .collect();
     if let Ok(f) = fit_onset(&samples, ONSET_GAMMA_MAX) {
         out.push(se_row("b_onset", scope, f.b, f.b_se, f.n, &format!("gamma_0 (crossing) = A (l_c/L)^2 + B kappa_tilde, relative least squares, gamma_0 <= {ONSET_GAMMA_MAX}{aside}")));
-    }
-    out
-}
-
-/// χ in the floppy limit: its exponent against L/l_c and the χ·γ₀ spread over `fams`.
-fn chi_rows(fams: &BTreeMap<String, Vec<&ObservableRow>>) -> Vec<FitRow> {
-    let mut out = Vec::new();
-    let with_chi: Vec<&ObservableRow> = fams
-        .values()
-        .filter_map(|v| {
-            v.iter()
-                .find(|o| o.kappa_tilde > 0.0 && o.chi.is_some())
-                .copied()
-        })
-        .collect();
-    let l: Vec<f64> = with_chi.iter().map(|o| o.l_over_lc).collect();
-    let chi: Vec<f64> = with_chi.iter().filter_map(|o| o.chi).collect();
-    if let Ok(f) = chi_exponent(&l, &chi) {
-        out.push(slope_row(
-            "chi_l_exponent",
-            "global",
-            &f,
-            "log-log OLS of chi vs L/l_c over families at the smallest kappa_tilde",
-        ));
-    }
-    let g0: Vec<f64> = with_chi
-        .iter()
-        .map(|o| o.gamma_0.unwrap_or(f64::NAN))
-        .collect();
-    if let Ok(v) = chi_gamma0_spread(&chi, &g0) {
-        out.push(plain(
-            "chi_gamma0",
-            "global",
-            v,
-            chi.len(),
-            "max/min of chi gamma_0 over families at the smallest kappa_tilde",
-        ));
     }
     out
 }

@@ -30,7 +30,8 @@ impl Stage for GlobalFit {
         // 11: a family's γ_c is its ensemble row's (was the first row's: realization 0's)
         // 12: A, the γ_g exponent and B on the |τ| = |σ| crossing alone, as registered (were
         //     the chained γ₀)
-        12
+        // 13: no χ rows (the scorecard's window χ is their one estimator)
+        13
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("fits_global")
