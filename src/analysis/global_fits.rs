@@ -241,7 +241,10 @@ fn onset_fits(
         true => String::new(),
         false => {
             let names: Vec<&str> = none.iter().map(|o| o.set.as_str()).collect();
-            format!("; no crossing at the smallest kappa_tilde: {} left out", names.join(", "))
+            format!(
+                "; no crossing at the smallest kappa_tilde: {} left out",
+                names.join(", ")
+            )
         }
     };
     let mut out = Vec::new();
@@ -469,18 +472,24 @@ mod tests {
 
     #[test]
     fn gamma_g_reads_the_crossing_alone_and_names_a_family_without_one() {
-        let onset = |set: &str, l: f64, kt: f64, chained: f64, crossing: Option<f64>| ObservableRow {
-            set: set.into(),
-            arch: "triangular".into(),
-            mode: "fixed".into(),
-            realization: -1,
-            l_over_lc: l,
-            kappa_tilde: kt,
-            gamma_0: Some(chained),
-            gamma_0_rule: if crossing.is_some() { "crossing" } else { "ratio_peak" }.into(),
-            gamma_0_crossing: crossing,
-            ..ObservableRow::default()
-        };
+        let onset =
+            |set: &str, l: f64, kt: f64, chained: f64, crossing: Option<f64>| ObservableRow {
+                set: set.into(),
+                arch: "triangular".into(),
+                mode: "fixed".into(),
+                realization: -1,
+                l_over_lc: l,
+                kappa_tilde: kt,
+                gamma_0: Some(chained),
+                gamma_0_rule: if crossing.is_some() {
+                    "crossing"
+                } else {
+                    "ratio_peak"
+                }
+                .into(),
+                gamma_0_crossing: crossing,
+                ..ObservableRow::default()
+            };
         // γ_g = (l_c/L)² exactly on a and b; c has a ratio-peak γ₀ 9× the law and no
         // crossing at its smallest κ̃ (a crossing at a larger κ̃ must not stand in for it).
         let obs = [

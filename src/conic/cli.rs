@@ -75,7 +75,11 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
             "  polish         {} Newton steps, force residual {:.1e}{}",
             e.polish_iterations,
             e.polish_residual,
-            if e.polished { "" } else { ": not converged, the interior-point state kept" }
+            if e.polished {
+                ""
+            } else {
+                ": not converged, the interior-point state kept"
+            }
         );
         println!("  K              {:.12e} ({} taut cables)", k.k, k.n_taut);
         if k.ambiguous {

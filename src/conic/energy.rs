@@ -16,11 +16,12 @@
 use super::ConicError;
 use super::cones::{cable_vectors, norm};
 use super::dofs::Dofs;
-use super::polish::{CableTerms, NewtonLimits, minimize_terms};
+use super::polish::{NewtonLimits, minimize_terms};
 use super::program::{cable_dofs, energy_program};
 use super::reduce::Reduced;
 use super::rigidity::{dual_forces, force_residual};
 use super::solver::solve_feasible;
+use super::tension::TensionOnly;
 use crate::network::graph::Network;
 
 /// The relaxed κ = 0 state at one strain.
@@ -74,52 +75,31 @@ impl EnergyState {
     }
 }
 
-/// Slack cables within this stretch (relative to ℓ_c) of taut keep their axial stiffness in
-/// the polish's Hessian, so that a step does not stretch them unopposed (measured on tri_z38
-/// W = 64 at γ = 0.32: 1 step to force balance with it, 3 steps stuck at 1e-11 without).
-const NEAR_TAUT: f64 = 1e-6;
-
-/// The tension-only energy (μ/2ℓ_c) max(|y| − ℓ_c, 0)² of each cable.
-struct TensionOnly<'a> {
-    mu: f64,
-    rest: &'a [f64],
-}
-
-impl CableTerms for TensionOnly<'_> {
-    fn value(&self, c: usize, y: &[f64; 3]) -> f64 {
-        let stretch = (norm(y) - self.rest[c]).max(0.0);
-        0.5 * self.mu * stretch * stretch / self.rest[c]
-    }
-    fn gradient(&self, c: usize, y: &[f64; 3]) -> [f64; 3] {
-        let len = norm(y);
-        let t = self.mu * (len - self.rest[c]).max(0.0) / self.rest[c];
-        y.map(|v| if t > 0.0 { t * v / len } else { 0.0 })
-    }
-    fn hessian(&self, c: usize, y: &[f64; 3]) -> Option<[[f64; 3]; 3]> {
-        let (len, l) = (norm(y), self.rest[c]);
-        let (axial, transverse) = (self.mu / l, self.mu * (len - l).max(0.0) / l / len);
-        (len > l * (1.0 - NEAR_TAUT)).then(|| {
-            std::array::from_fn(|i| {
-                std::array::from_fn(|j| {
-                    let tt = y[i] * y[j] / (len * len);
-                    axial * tt + transverse * (f64::from(i == j) - tt)
-                })
-            })
-        })
-    }
-}
-
 /// The cable vectors of the interior-point minimizer `x` (indexed by `dofs`) at shear
 /// `gamma`, polished where the polish converges; its steps and residual.
-fn polish(net: &Network, dofs: &Dofs, x: &[f64], gamma: f64, mu: f64) -> (Vec<[f64; 3]>, u32, f64, bool) {
+fn polish(
+    net: &Network,
+    dofs: &Dofs,
+    x: &[f64],
+    gamma: f64,
+    mu: f64,
+) -> (Vec<[f64; 3]>, u32, f64, bool) {
     let at = |f: &Option<usize>, k: usize| f.filter(|_| k < net.dim).map_or(0.0, |i| x[i + k]);
-    let u = dofs.first.iter().map(|f| std::array::from_fn(|k| at(f, k))).collect();
+    let u = dofs
+        .first
+        .iter()
+        .map(|f| std::array::from_fn(|k| at(f, k)))
+        .collect();
     // No unknowns: the affine cable vectors F·D⁰.
     let affine = Dofs::new(net.n_nodes(), net.dim, std::iter::empty());
     let base = cable_vectors(net, &affine, &[], gamma);
     let rest: Vec<f64> = net.segments.iter().map(|s| s.rest_length).collect();
     let m = minimize_terms(net, &base, &TensionOnly { mu, rest: &rest }, u, POLISH);
-    let y = if m.converged { m.y } else { cable_vectors(net, dofs, x, gamma) };
+    let y = if m.converged {
+        m.y
+    } else {
+        cable_vectors(net, dofs, x, gamma)
+    };
     (y, m.iterations, m.residual, m.converged)
 }
 
@@ -189,30 +169,6 @@ mod tests {
     use crate::conic::reduce::reduce;
 
     #[test]
-    fn tension_only_gradient_and_hessian_match_finite_differences() {
-        let rest = [1.0, 2.0];
-        let t = TensionOnly { mu: 1.7, rest: &rest };
-        let h = 1e-6;
-        // A stretched vector of cable 0, a slack one of cable 1 (zero everything).
-        for (c, y) in [(0, [0.9, 0.7, -0.3]), (1, [0.9, 0.7, -0.3])] {
-            let g = t.gradient(c, &y);
-            for k in 0..3 {
-                let (mut yp, mut ym) = (y, y);
-                yp[k] += h;
-                ym[k] -= h;
-                let fd = (t.value(c, &yp) - t.value(c, &ym)) / (2.0 * h);
-                assert!((g[k] - fd).abs() < 1e-8, "c {c}: ∂{k} {} vs {fd}", g[k]);
-                let (gp, gm) = (t.gradient(c, &yp), t.gradient(c, &ym));
-                for i in 0..3 {
-                    let fd = (gp[i] - gm[i]) / (2.0 * h);
-                    let hess = t.hessian(c, &y).map_or(0.0, |m| m[i][k]);
-                    assert!((hess - fd).abs() < 1e-7, "c {c}: H[{i}][{k}] {hess} vs {fd}");
-                }
-            }
-        }
-    }
-
-    #[test]
     fn the_polished_strand_has_its_analytic_energy_and_force_balance() {
         let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
         let net = strand(6, l_x, l_y, contour, [0, 1]);
@@ -222,7 +178,11 @@ mod tests {
         let d = l_y * (1.0 + gamma * gamma).sqrt();
         let want = 0.5 * (d - contour).powi(2) / contour / (l_x * l_y);
         assert!(e.polished && e.polish_residual <= POLISH.tol, "{e:?}");
-        assert!((e.energy_density - want).abs() < 1e-13 * want, "{} vs {want}", e.energy_density);
+        assert!(
+            (e.energy_density - want).abs() < 1e-13 * want,
+            "{} vs {want}",
+            e.energy_density
+        );
         assert!(e.resolved(net.volume()));
     }
 }

@@ -12,6 +12,7 @@
 //! - `rigidity`: γ_c and its certificate (the dual tensions of the critical backbone);
 //! - `energy`: E_min, σ, τ at one strain, the minimizer polished by Newton (`polish`) where it
 //!   converges; `stiffness`: K by linear response on the taut cables;
+//! - `tension`: the tension-only energy of one cable (value, gradient, Hessian);
 //! - `onset`: the onset of extensive rigidity, where K first reaches a fraction of G_aff;
 //! - `cli`: `fibernet rigidity`; `fixtures`: hand-built networks with known answers.
 
@@ -27,6 +28,7 @@ pub mod reduce;
 pub mod rigidity;
 pub mod solver;
 pub mod stiffness;
+pub mod tension;
 
 pub use cli::{RigidityArgs, run_rigidity};
 pub use energy::{EnergyState, min_energy};

@@ -115,7 +115,11 @@ fn damped_step(
         if chol.factorize(h.as_ref(), lambda * mean).is_ok() {
             let mut delta: Vec<f64> = gather(&dofs, g, net.dim).iter().map(|v| -v).collect();
             chol.solve_in_place(&mut delta);
-            let slope: f64 = gather(&dofs, g, net.dim).iter().zip(&delta).map(|(a, b)| a * b).sum();
+            let slope: f64 = gather(&dofs, g, net.dim)
+                .iter()
+                .zip(&delta)
+                .map(|(a, b)| a * b)
+                .sum();
             let trial = scatter_add(&dofs, u, &delta, net.dim);
             // Armijo's decrease, up to the rounding of f (a sum over the cables).
             let noise = ROUNDING * f0.abs();
@@ -167,7 +171,11 @@ fn hessian(
     let dim = net.dim;
     let hessians: Vec<Option<[[f64; 3]; 3]>> =
         (0..y.len()).map(|c| terms.hessian(c, &y[c])).collect();
-    let active = net.segments.iter().zip(&hessians).filter(|(s, h)| h.is_some() && s.a != s.b);
+    let active = net
+        .segments
+        .iter()
+        .zip(&hessians)
+        .filter(|(s, h)| h.is_some() && s.a != s.b);
     let dofs = Dofs::new(net.n_nodes(), dim, active.map(|(s, _)| (s.a, s.b)));
     if dofs.len == 0 {
         return None;
@@ -179,7 +187,10 @@ fn hessian(
             continue;
         };
         let ends = [(s.b, 1.0), (s.a, -1.0)];
-        let unknowns = || ends.iter().filter_map(|&(n, sg)| Some((dofs.first[n as usize]?, sg)));
+        let unknowns = || {
+            ends.iter()
+                .filter_map(|&(n, sg)| Some((dofs.first[n as usize]?, sg)))
+        };
         for (i, si) in unknowns() {
             for (j, sj) in unknowns() {
                 for (k, l) in (0..dim).flat_map(|k| (0..dim).map(move |l| (k, l))) {
@@ -232,7 +243,9 @@ mod tests {
             std::array::from_fn(|k| y[k] - self.0[c][k])
         }
         fn hessian(&self, _: usize, _: &[f64; 3]) -> Option<[[f64; 3]; 3]> {
-            Some(std::array::from_fn(|i| std::array::from_fn(|j| f64::from(i == j))))
+            Some(std::array::from_fn(|i| {
+                std::array::from_fn(|j| f64::from(i == j))
+            }))
         }
     }
 
@@ -243,26 +256,47 @@ mod tests {
         // pulling with force λ.
         let net = strand(3, 3.0, 4.0, 5.0, [0, 1]);
         let rest = vec![[0.3, -0.2, 0.0], [1.1, 0.4, 0.0], [-0.5, 1.0, 0.0]];
-        let base: Vec<[f64; 3]> = net.segments.iter().map(|s| net.reference_vector(s)).collect();
+        let base: Vec<[f64; 3]> = net
+            .segments
+            .iter()
+            .map(|s| net.reference_vector(s))
+            .collect();
         let lambda = [(0.0 - 0.9) / 3.0, (4.0 - 1.2) / 3.0];
         let limits = NewtonLimits {
             tol: 1e-13,
             max_iter: 5,
         };
-        let m = minimize_terms(&net, &base, &Springs(rest.clone()), vec![[0.0; 3]; 3], limits);
+        let m = minimize_terms(
+            &net,
+            &base,
+            &Springs(rest.clone()),
+            vec![[0.0; 3]; 3],
+            limits,
+        );
         assert!(m.converged && m.iterations == 1, "{m:?}");
         for (y, r) in m.y.iter().zip(&rest) {
-            assert!((0..2).all(|k| (y[k] - r[k] - lambda[k]).abs() < 1e-13), "{y:?}");
+            assert!(
+                (0..2).all(|k| (y[k] - r[k] - lambda[k]).abs() < 1e-13),
+                "{y:?}"
+            );
         }
         let want = 1.5 * (lambda[0].powi(2) + lambda[1].powi(2));
-        assert!((m.value - want).abs() < 1e-13 * want, "{} vs {want}", m.value);
+        assert!(
+            (m.value - want).abs() < 1e-13 * want,
+            "{} vs {want}",
+            m.value
+        );
     }
 
     #[test]
     fn an_unconverged_iteration_says_so_and_keeps_its_starting_point() {
         let net = strand(3, 3.0, 4.0, 5.0, [0, 1]);
         let rest = vec![[0.3, -0.2, 0.0], [1.1, 0.4, 0.0], [-0.5, 1.0, 0.0]];
-        let base: Vec<[f64; 3]> = net.segments.iter().map(|s| net.reference_vector(s)).collect();
+        let base: Vec<[f64; 3]> = net
+            .segments
+            .iter()
+            .map(|s| net.reference_vector(s))
+            .collect();
         let none = NewtonLimits {
             tol: 1e-13,
             max_iter: 0,

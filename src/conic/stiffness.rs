@@ -20,6 +20,7 @@ use super::cones::norm;
 use super::dofs::Dofs;
 use super::energy::EnergyState;
 use super::reduce::Reduced;
+use super::tension::cable_hessian;
 use crate::linalg::SparseCholesky;
 
 /// Cables stretched by at most this (relative to ℓ_c) are ambiguous.
@@ -61,20 +62,6 @@ pub fn stiffness(reduced: &Reduced, state: &EnergyState) -> Result<Stiffness, Co
         n_ambiguous: taut.len() - sure.len(),
         ambiguous: (k - k_without_ambiguous).abs() > K_AGREEMENT * k.abs().max(f64::MIN_POSITIVE),
     })
-}
-
-/// The tension-only Hessian of cable c at its vector `d` and tension `t`, 3×3.
-fn cable_hessian(mu: f64, rest: f64, d: &[f64; 3], t: f64) -> [[f64; 3]; 3] {
-    let len = norm(d);
-    let (axial, transverse) = (mu / rest, t / len);
-    let mut h = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let tt = d[i] * d[j] / (len * len);
-            h[i][j] = axial * tt + transverse * (f64::from(i == j) - tt);
-        }
-    }
-    h
 }
 
 /// K over the cables `taut`: the affine term minus the relaxation Ξᵀ H⁻¹ Ξ.

@@ -71,7 +71,9 @@ impl Stage for Backbone {
             .map(|t| if max > 0.0 { t / max } else { 0.0 })
             .collect();
         let mut taut = vec![false; n];
-        taut_indices(&tension).into_iter().for_each(|i| taut[i] = true);
+        taut_indices(&tension)
+            .into_iter()
+            .for_each(|i| taut[i] = true);
         let fiber: Vec<u32> = net.segments.iter().map(|s| s.fiber).collect();
         let cols = vec![
             Column::new(col::SET.into(), vec![info.set.as_str(); n]),

@@ -48,7 +48,10 @@ pub fn why(id: &str, t: &Tables, m: &BTreeMap<String, Measurement>) -> String {
                 .into()
         }
         "chi_l_exponent" | "chi_gamma0" => chi_by_family(t),
-        "stiffening_relation" => match (value("stiffening_relation"), value("stiffening_relation_cv")) {
+        "stiffening_relation" => match (
+            value("stiffening_relation"),
+            value("stiffening_relation_cv"),
+        ) {
             (Some(a), Some(b)) => format!(
                 "with the paper's chi = (L/l_c)^2 the median deviation over W is {} (per curve \
                  in the note); with chi fitted on the odd-indexed window strains and scored on the \
@@ -99,9 +102,11 @@ fn sig(x: f64) -> String {
 /// The ensemble rows of fixed-boundary sets, one per set: the row at the smallest κ̃ > 0.
 fn smallest_kappa_rows(t: &Tables) -> Vec<&ObservableRow> {
     let mut by_set: BTreeMap<&str, &ObservableRow> = BTreeMap::new();
-    for o in t.observables.iter().filter(|o| {
-        o.realization < 0 && o.mode == "fixed" && o.kappa_tilde > 0.0
-    }) {
+    for o in t
+        .observables
+        .iter()
+        .filter(|o| o.realization < 0 && o.mode == "fixed" && o.kappa_tilde > 0.0)
+    {
         let e = by_set.entry(o.set.as_str()).or_insert(o);
         if o.kappa_tilde < e.kappa_tilde {
             *e = o;
@@ -235,7 +240,10 @@ mod tests {
             })
             .collect();
         let w = why("l_r_lc", &Tables::default(), &m);
-        assert!(w.contains("L_r = 2.00 l_c = 3.00 l_0 (mean l_c = 1.50 l_0)"), "{w}");
+        assert!(
+            w.contains("L_r = 2.00 l_c = 3.00 l_0 (mean l_c = 1.50 l_0)"),
+            "{w}"
+        );
         assert!(why("l_r_lc", &Tables::default(), &BTreeMap::new()).is_empty());
     }
 }
