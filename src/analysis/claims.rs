@@ -338,14 +338,25 @@ pub const CLAIMS: &[ClaimSpec] = &[
     ),
     kind(
         c(
+            "stiffening_relation_split",
+            "K ≈ G + χ|τ| for γ₀ ≤ γ ≤ γ_c",
+            "Eq. 17, Fig. 9a",
+            "0",
+            "same, χ fitted on the lower half of the window strains, scored on the upper half (out of sample)",
+            Tolerance::AtMost(0.25),
+        ),
+        ALTERNATIVE,
+    ),
+    kind(
+        c(
             "stiffening_relation_cv",
             "K ≈ G + χ|τ| for γ₀ ≤ γ ≤ γ_c",
             "Eq. 17, Fig. 9a",
             "0",
-            "same, χ fitted on the odd-indexed window strains, scored on the even ones",
+            "same, χ fitted on the odd-indexed window strains, scored on the even ones (interleaved: in effect in sample)",
             Tolerance::AtMost(0.25),
         ),
-        ALTERNATIVE,
+        SUPERSEDED,
     ),
     kind(
         c(
@@ -916,10 +927,14 @@ mod tests {
             "gamma_g_exponent",
             "b_onset",
             "gamma0_rigid_v2",
-            "stiffening_relation_cv",
+            "stiffening_relation_split",
         ] {
             assert_eq!(spec(id).unwrap().kind, RowKind::Alternative, "{id}");
         }
+        assert_eq!(
+            spec("stiffening_relation_cv").unwrap().kind,
+            RowKind::Superseded
+        );
         for id in ["free_normal", "softening_dip", "softening_undulated"] {
             assert_eq!(spec(id).unwrap().kind, RowKind::AfterData, "{id}");
         }

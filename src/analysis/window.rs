@@ -1,6 +1,7 @@
 //! The stiffening window W = (γ₀, γ_c) of docs/claims.md ("Stiffening window") and the
 //! Eq. 17 measures on it: χ over W, and the deviation |K − G − χ|τ||/K with the paper's
-//! χ = (L/l_c)² (Eq. 18) or with a χ fitted on one half of W's strains and scored on the other.
+//! χ = (L/l_c)² (Eq. 18) or with a χ fitted on one half of W's strains and scored on the other
+//! (interleaved, or the lower half against the upper).
 
 use super::ensemble::CurvePoint;
 use super::error::AnalysisError;
@@ -59,6 +60,14 @@ pub fn deviation_cross_validated(w: &[(f64, f64)], g: f64) -> Result<f64, Analys
     Ok(relation_deviation(&score, g, chi))
 }
 
+/// Eq. 17 out of sample on a contiguous split: χ fitted on the lower half of W (its first
+/// ⌊n/2⌋ points in strain order), the deviation scored on the upper half.
+pub fn deviation_split(w: &[(f64, f64)], g: f64) -> Result<f64, AnalysisError> {
+    let (fit, score) = w.split_at(w.len() / 2);
+    let chi = chi_weighted_median(fit, g)?;
+    Ok(relation_deviation(score, g, chi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,5 +116,29 @@ mod tests {
         c2.iter_mut().step_by(2).for_each(|p| p.resolved = false);
         assert!(window(&c2, 0.06, 0.4).unwrap().len() < window(&c, 0.06, 0.4).unwrap().len());
         assert!(window(&c, 0.4, 0.06).is_err());
+    }
+
+    #[test]
+    fn a_chi_that_steps_inside_w_passes_the_interleaved_split_and_fails_the_contiguous_one() {
+        // K = G + χ|τ| with χ = 16 on the lowest 40% of W's strains and 32 above: each odd
+        // strain has an even neighbour with its χ, but the lower half is mostly χ = 16 and
+        // the upper half all χ = 32.
+        let pts: Vec<CurvePoint> = (0..41)
+            .map(|i| {
+                let gamma = 0.05 * 10f64.powf(i as f64 / 40.0);
+                let tau = -0.1 * gamma * gamma;
+                let chi = if i <= 16 { 16.0 } else { 32.0 };
+                CurvePoint::resolved(gamma, 0.0, tau, 0.01 + chi * tau.abs())
+            })
+            .collect();
+        let w = window(&pts, 0.05, 0.6).unwrap();
+        assert_eq!(w.len(), 40);
+        let interleaved = deviation_cross_validated(&w, 0.01).unwrap();
+        let contiguous = deviation_split(&w, 0.01).unwrap();
+        assert!(interleaved < 1e-12, "{interleaved}");
+        assert!(contiguous > 0.25, "{contiguous}");
+        // On the constant χ of Eq. 17 both hold.
+        let w = window(&curve(16.0, 0.0), 0.06, 0.4).unwrap();
+        assert!(deviation_split(&w, 0.01).unwrap() < 1e-12);
     }
 }

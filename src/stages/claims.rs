@@ -110,7 +110,8 @@ impl Stage for Claims {
         // 18: γ_c rows on the onset of extensive rigidity, first-tension and bracket alternatives
         // 19: free_normal_v1 reads the fixed family's ensemble γ_c (was realization 0's)
         // 20: why texts generated from the run's tables (scorecard::why)
-        20
+        // 21: stiffening_relation_split (Eq. 17 on a contiguous split); _cv superseded
+        21
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")

@@ -15,7 +15,9 @@ use crate::analysis::frames::ObservableRow;
 use crate::analysis::linear::softening_dip;
 use crate::analysis::regression::{median, power_law};
 use crate::analysis::susceptibility::{chi_exponent, chi_gamma0_spread};
-use crate::analysis::window::{deviation_cross_validated, deviation_with, window, window_chi};
+use crate::analysis::window::{
+    deviation_cross_validated, deviation_split, deviation_with, window, window_chi,
+};
 use crate::network::Arch;
 
 /// Slopes over κ̃ need at least this many κ̃ on their branch (g_kappa_stretch: 4).
@@ -392,6 +394,8 @@ pub enum Relation {
     PaperChi,
     /// χ fitted on the odd-indexed strains of W, scored on the even-indexed ones.
     CrossValidated,
+    /// χ fitted on the lower half of W's strains, scored on the upper half.
+    Split,
 }
 
 /// K ≈ G + χ|τ| (Eq. 17): the median over every fixed-boundary family and κ̃ > 0 with a
@@ -407,6 +411,7 @@ pub fn stiffening_relation_on_window(t: &Tables, how: Relation) -> Measurement {
                 Relation::CrossValidated => {
                     deviation_cross_validated(&w.points, w.g).map_err(|e| e.to_string())
                 }
+                Relation::Split => deviation_split(&w.points, w.g).map_err(|e| e.to_string()),
             });
         match r {
             Ok(d) => {
@@ -421,6 +426,7 @@ pub fn stiffening_relation_on_window(t: &Tables, how: Relation) -> Measurement {
         Relation::CrossValidated => {
             "chi fitted on the odd-indexed strains of W, scored on the even-indexed"
         }
+        Relation::Split => "chi fitted on the lower half of W's strains, scored on the upper half",
     };
     let note = format!(
         "median over (family, kappa_tilde) of median |K - G - chi|tau||/K over W = (gamma_0 by K = 2G, gamma_c at the onset of extensive rigidity), >= 8 strains; {chi}: {}; left out: {}; error not estimated (ensemble curves)",
@@ -747,6 +753,8 @@ mod tests {
         assert!(paper.value < 1e-9, "{paper:?}");
         let cv = stiffening_relation_on_window(&t, Relation::CrossValidated);
         assert!(cv.value < 1e-9, "{cv:?}");
+        let split = stiffening_relation_on_window(&t, Relation::Split);
+        assert!(split.value < 1e-9, "{split:?}");
         // χ = 3.5 (L/l_c)² on every family (tri_z32's case): Eq. 17 with the paper's χ fails,
         // while χ ∼ (L/l_c)² and the fitted out-of-sample relation still hold.
         let mut t2 = Tables::default();
@@ -756,6 +764,7 @@ mod tests {
         let off = stiffening_relation_on_window(&t2, Relation::PaperChi);
         assert!(off.value > 0.25, "{off:?}");
         assert!(stiffening_relation_on_window(&t2, Relation::CrossValidated).value < 1e-9);
+        assert!(stiffening_relation_on_window(&t2, Relation::Split).value < 1e-9);
         // χ independent of L/l_c: the exponent claim fails.
         let mut t3 = Tables::default();
         for (set, l) in [("a", 3.0), ("b", 6.0), ("c", 9.0)] {

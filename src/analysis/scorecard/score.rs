@@ -151,6 +151,10 @@ pub fn measure_all(
         "stiffening_relation_cv".into(),
         stiffening_relation_on_window(t, Relation::CrossValidated),
     );
+    out.insert(
+        "stiffening_relation_split".into(),
+        stiffening_relation_on_window(t, Relation::Split),
+    );
     out.insert("stiffening_relation_v1".into(), stiffening_relation(t));
     out.insert("zeta_mikado".into(), mikado_zeta(t, s));
     out.insert("g_collapse_2d_3d".into(), density_collapse_2d_3d(t));

@@ -48,15 +48,14 @@ pub fn why(id: &str, t: &Tables, m: &BTreeMap<String, Measurement>) -> String {
                 .into()
         }
         "chi_l_exponent" | "chi_gamma0" => chi_by_family(t),
-        "stiffening_relation" => match (
+        "stiffening_relation" | "stiffening_relation_split" => match (
             value("stiffening_relation"),
-            value("stiffening_relation_cv"),
+            value("stiffening_relation_split"),
         ) {
             (Some(a), Some(b)) => format!(
                 "with the paper's chi = (L/l_c)^2 the median deviation over W is {} (per curve \
-                 in the note); with chi fitted on the odd-indexed window strains and scored on the \
-                 even ones (row stiffening_relation_cv, interleaved strains, so nearly in sample) \
-                 it is {}",
+                 in the note); with chi fitted on the lower half of W and scored on the upper \
+                 half (row stiffening_relation_split) it is {}",
                 sig(a),
                 sig(b)
             ),

@@ -219,6 +219,7 @@ pub const CLAIMS_OF: &[(&str, &[&str])] = &[
         "fig9a",
         &[
             "stiffening_relation",
+            "stiffening_relation_split",
             "stiffening_relation_cv",
             "stiffening_relation_v1",
         ],
