@@ -249,18 +249,25 @@ mod tests {
         }
     }
 
+    /// A closed strand of 3 segments, springs wanting the vectors `rest`, and its reference
+    /// cable vectors (the base of y).
+    fn closed_strand_springs() -> (Network, Vec<[f64; 3]>, Vec<[f64; 3]>) {
+        let net = strand(3, 3.0, 4.0, 5.0, [0, 1]);
+        let rest = vec![[0.3, -0.2, 0.0], [1.1, 0.4, 0.0], [-0.5, 1.0, 0.0]];
+        let base = net
+            .segments
+            .iter()
+            .map(|s| net.reference_vector(s))
+            .collect();
+        (net, rest, base)
+    }
+
     #[test]
     fn a_quadratic_is_minimized_by_one_newton_step_to_force_balance() {
         // A closed strand of 3 segments: Σ_c y_c is the box's y period (0, 4) whatever u, so
         // springs that want y_c = r_c settle at y_c = r_c + λ, λ = ((0, 4) − Σ r_c)/3, each
         // pulling with force λ.
-        let net = strand(3, 3.0, 4.0, 5.0, [0, 1]);
-        let rest = vec![[0.3, -0.2, 0.0], [1.1, 0.4, 0.0], [-0.5, 1.0, 0.0]];
-        let base: Vec<[f64; 3]> = net
-            .segments
-            .iter()
-            .map(|s| net.reference_vector(s))
-            .collect();
+        let (net, rest, base) = closed_strand_springs();
         let lambda = [(0.0 - 0.9) / 3.0, (4.0 - 1.2) / 3.0];
         let limits = NewtonLimits {
             tol: 1e-13,
@@ -290,13 +297,7 @@ mod tests {
 
     #[test]
     fn an_unconverged_iteration_says_so_and_keeps_its_starting_point() {
-        let net = strand(3, 3.0, 4.0, 5.0, [0, 1]);
-        let rest = vec![[0.3, -0.2, 0.0], [1.1, 0.4, 0.0], [-0.5, 1.0, 0.0]];
-        let base: Vec<[f64; 3]> = net
-            .segments
-            .iter()
-            .map(|s| net.reference_vector(s))
-            .collect();
+        let (net, rest, base) = closed_strand_springs();
         let none = NewtonLimits {
             tol: 1e-13,
             max_iter: 0,
