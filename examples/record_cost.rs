@@ -14,7 +14,7 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use fibernet::analysis::rigidity::{GammaC, RigidityStep, gamma_c_bracket};
+use fibernet::analysis::curve::rigidity::{GammaC, RigidityStep, gamma_c_bracket};
 use fibernet::mechanics::Material;
 use fibernet::minimize::Status;
 use fibernet::network::generate::generate;

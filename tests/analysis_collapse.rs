@@ -2,7 +2,9 @@
 //! with realization-to-realization and point noise, through `bend_branch`, `fit_collapse` and
 //! the bootstrap over realizations.
 
-use fibernet::analysis::collapse::{CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse};
+use fibernet::analysis::fit::collapse::{
+    CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -3,12 +3,14 @@
 //! ±γ symmetrization, the ensemble mean, G, γ₀, γ_c (both estimators) and χ, and give back
 //! the values the synthetic curves were built with; the bootstrap gives γ₀ an error bar.
 
-use fibernet::analysis::bootstrap::bootstrap;
-use fibernet::analysis::critical::{gamma_c_excess_peak, gamma_c_rigidity, relative_difference};
+use fibernet::analysis::curve::critical::{
+    gamma_c_excess_peak, gamma_c_rigidity, relative_difference,
+};
+use fibernet::analysis::curve::linear::linear_modulus;
+use fibernet::analysis::curve::onset::{OnsetOptions, OnsetRule, extract_onset};
+use fibernet::analysis::curve::susceptibility::fit_chi;
+use fibernet::analysis::ensemble::bootstrap::bootstrap;
 use fibernet::analysis::ensemble::{CurvePoint, Series, ensemble_curve};
-use fibernet::analysis::linear::linear_modulus;
-use fibernet::analysis::onset::{OnsetOptions, OnsetRule, extract_onset};
-use fibernet::analysis::susceptibility::fit_chi;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -3,12 +3,12 @@
 
 use std::collections::BTreeMap;
 
-use fibernet::analysis::claims::scorecard;
 use fibernet::analysis::ensemble::ensemble_curve;
 use fibernet::analysis::frames::{
     FitRow, ObservableRow, claims_frame, curves_frame, curves_from_frame, fits_frame,
     observables_frame, observables_from_frame, series_from_sweeps,
 };
+use fibernet::analysis::scorecard::claims::scorecard;
 use fibernet::io::schema;
 use polars::prelude::{Column, DataFrame};
 

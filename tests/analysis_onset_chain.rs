@@ -3,10 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use fibernet::analysis::claims::{Measurement, Status, Tolerance, check, scorecard};
-use fibernet::analysis::linear::linear_modulus;
-use fibernet::analysis::onset::{OnsetOptions, OnsetRule, extract_onset};
-use fibernet::analysis::onset_fit::{OnsetSample, fit_gamma_g, fit_onset};
+use fibernet::analysis::curve::linear::linear_modulus;
+use fibernet::analysis::curve::onset::{OnsetOptions, OnsetRule, extract_onset};
+use fibernet::analysis::fit::onset_fit::{OnsetSample, fit_gamma_g, fit_onset};
+use fibernet::analysis::scorecard::claims::{Measurement, Status, Tolerance, check, scorecard};
 
 /// σ = G γ (1 + (γ/γ₀)²), τ = −(G/γ₀) γ² (1 + (γ/γ₀)²): |τ|/σ = γ/γ₀ crosses 1 at γ₀.
 fn curve(g: f64, gamma_0: f64) -> [Vec<f64>; 4] {

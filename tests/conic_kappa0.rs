@@ -2,7 +2,7 @@
 //! networks of each architecture: γ_c inside the sweep's floppy/rigid bracket, the conic QP's
 //! energy, σ and K at the rigid strains beyond it, and the γ_c certificate.
 
-use fibernet::analysis::rigidity::RIGID_FRACTION;
+use fibernet::analysis::curve::rigidity::RIGID_FRACTION;
 use fibernet::conic::{critical_strain, min_energy, reduce};
 use fibernet::mechanics::Material;
 use fibernet::minimize::Status;

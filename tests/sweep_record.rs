@@ -3,7 +3,7 @@
 
 mod sweep_support;
 
-use fibernet::analysis::rigidity::{BRACKET_WIDTH, GammaC, RigidityStep, gamma_c_bracket};
+use fibernet::analysis::curve::rigidity::{BRACKET_WIDTH, GammaC, RigidityStep, gamma_c_bracket};
 use fibernet::minimize::Status;
 use fibernet::network::stats::g_aff;
 use fibernet::sweep::{RecordRule, SweepRow, WindowRule, rows_to_dataframe, run_sweep};

@@ -8,8 +8,8 @@ use std::collections::BTreeMap;
 use anyhow::{Context, Result};
 use polars::prelude::{Column, DataFrame, DataType};
 
-use super::claims::ClaimRow;
-use super::ensemble::{CurvePoint, Series};
+use crate::analysis::ensemble::{CurvePoint, Series};
+use crate::analysis::scorecard::claims::ClaimRow;
 
 /// The keys of one ensemble curve.
 #[derive(Clone, Debug, PartialEq)]

@@ -2,32 +2,19 @@
 //! (issue 5). Pure functions on slices and small structs: no I/O and no physics solves; the
 //! pipeline stages feed them tables (`docs/tables.md`) through the adapters in `frames`.
 //! Conventions are written down in `docs/model.md`, section "Sweeps, ensembles and extraction".
+//!
+//! - `curve`: estimators of one curve (where γ₀, γ_c, G, χ are estimated);
+//! - `ensemble`: means over realizations and ±γ, and the bootstrap;
+//! - `fit`: fits within a family over κ̃ and across families;
+//! - `scorecard`: the paper's claims, their registry and how each is scored;
+//! - `frames` (tables ↔ structs), `regression` (least-squares kernels), `error`.
 
-pub mod bootstrap;
-pub mod branches;
-pub mod claims;
-pub mod collapse;
-pub mod conic_readings;
-pub mod critical;
-pub mod density_collapse;
+pub mod curve;
 pub mod ensemble;
 pub mod error;
-pub mod exponents;
-pub mod family_fits;
-pub mod fit_options;
-pub mod fit_rows;
+pub mod fit;
 pub mod frames;
-pub mod global_fits;
-pub mod linear;
-pub mod observe;
-pub mod onset;
-pub mod onset_fit;
-pub mod regime_ii;
 pub mod regression;
-pub mod rigidity;
 pub mod scorecard;
-pub mod size_step;
-pub mod susceptibility;
-pub mod window;
 
 pub use error::AnalysisError;

@@ -14,11 +14,11 @@ use super::ConicError;
 use super::energy::min_energy;
 use super::reduce::Reduced;
 use super::stiffness::stiffness;
-use crate::analysis::rigidity::RIGID_FRACTION;
+use crate::analysis::curve::rigidity::RIGID_FRACTION;
 
 /// The onset fractions of G_aff (each a column of the rigidity table) and the search's
 /// resolution (registered in docs/claims.md, "γ_c readings"); 1e-4 is the threshold of the
-/// K bracket of the Newton κ = 0 sweeps (`analysis::rigidity::RIGID_FRACTION`).
+/// K bracket of the Newton κ = 0 sweeps (`analysis::curve::rigidity::RIGID_FRACTION`).
 pub const ONSET_FRACTIONS: [f64; 4] = [RIGID_FRACTION, 1e-2, 3e-2, 1e-1];
 /// The fraction whose onset is the counted extensive-rigidity γ_c.
 pub const COUNTED_FRACTION: f64 = 1e-1;

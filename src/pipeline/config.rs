@@ -90,7 +90,7 @@ pub struct RawProfile {
     #[serde(default)]
     pub figures: BTreeMap<String, Spanned<RawFigure>>,
     pub bench: Option<Spanned<RawBench>>,
-    /// CI tolerances of the claims scorecard: claim id = { min = …, max = … } (see analysis::claims),
+    /// CI tolerances of the claims scorecard: claim id = { min = …, max = … } (see analysis::scorecard::claims),
     /// the sub-table `families`: claim id = "set" | "set/protocol", `size_steps`: family =
     /// "its size step", and `needs`: linear needs.
     pub claims: Option<Params>,
@@ -255,7 +255,7 @@ pub struct Protocol {
 }
 
 /// The family a single-family claim is measured on: a network set, and for sweep-based claims
-/// one of its protocols (see `analysis::claims::FamilyKind`).
+/// one of its protocols (see `analysis::scorecard::claims::FamilyKind`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClaimFamily {
     pub network: String,

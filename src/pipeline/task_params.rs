@@ -114,7 +114,7 @@ pub struct CurvesParams {
 /// `[profile.P.extract]`: the extraction settings of every extract task.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ExtractSettings {
-    /// γ₀ is where K/G first exceeds this ratio (default in `analysis::onset`).
+    /// γ₀ is where K/G first exceeds this ratio (default in `analysis::curve::onset`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gamma_0_ratio: Option<f64>,
 }

@@ -5,11 +5,11 @@ use anyhow::{Context, Result};
 
 use super::params::BenchSetting as Setting;
 use super::row::BenchRow;
-use crate::analysis::critical::{gamma_c_excess_peak, gamma_c_rigidity};
-use crate::analysis::linear::linear_modulus;
-use crate::analysis::onset::{OnsetOptions, extract_onset};
+use crate::analysis::curve::critical::{gamma_c_excess_peak, gamma_c_rigidity};
+use crate::analysis::curve::linear::linear_modulus;
+use crate::analysis::curve::onset::{OnsetOptions, extract_onset};
+use crate::analysis::curve::susceptibility::fit_chi;
 use crate::analysis::regression::median;
-use crate::analysis::susceptibility::fit_chi;
 use crate::sweep::SweepRow;
 
 /// G is the plateau of K within this relative band (docs/model.md, "G").

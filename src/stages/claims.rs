@@ -1,4 +1,4 @@
-//! Stage `claims`: the claims scorecard (docs/tables.md "claims", `analysis::claims`) from the
+//! Stage `claims`: the claims scorecard (docs/tables.md "claims", `analysis::scorecard::claims`) from the
 //! global and per-family fits and the linear, observables and curves tables, with the CI
 //! tolerances of `[profile.<p>.claims]`, and CLAIMS.md (a file of the task, published to results/). The measurements are
 //! `analysis::scorecard`'s; `check_claims` is the CI gate on results/claims.parquet.
@@ -11,10 +11,10 @@ use anyhow::{Context, Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::fit::fit_options;
-use crate::analysis::claims::{
+use crate::analysis::frames::claims_frame;
+use crate::analysis::scorecard::claims::{
     CLAIMS, FamilyKind, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
 };
-use crate::analysis::frames::claims_frame;
 use crate::analysis::scorecard::score::measure_all;
 use crate::analysis::scorecard::tables::{Family, Tables};
 use crate::analysis::scorecard::why::why;
@@ -75,7 +75,7 @@ pub fn families(v: &BTreeMap<String, ClaimFamilyParams>) -> Result<BTreeMap<Stri
 
 pub struct Claims;
 
-/// The `[claims.families]` checks of pipeline.toml: the claim list of `analysis::claims`.
+/// The `[claims.families]` checks of pipeline.toml: the claim list of `analysis::scorecard::claims`.
 pub const RULES: ClaimRules = ClaimRules {
     ids: || CLAIMS.iter().map(|c| c.id).collect(),
     family: |id| {

@@ -10,7 +10,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use polars::prelude::DataFrame;
 
-use crate::analysis::claims::sig;
+use crate::analysis::scorecard::claims::sig;
 use crate::io::parquet;
 use crate::pipeline::tree::Tree;
 

@@ -2,24 +2,24 @@
 //! (docs/tables.md "observables"): one row per realization (its ±γ-symmetrized curve) and one
 //! for the ensemble curve (realization = −1). Inputs: own curves, `floppy_sweeps` κ = 0 sweeps,
 //! own sweeps, `rigidity` rigidity tasks. With rigidity tasks (fixed-mode protocols) every γ_c
-//! reading is theirs (`analysis::conic_readings`): the registered onset of extensive rigidity,
+//! reading is theirs (`analysis::curve::conic_readings`): the registered onset of extensive rigidity,
 //! the first tension, and the K ≥ 1e-4 G_aff threshold as the bracket; without them
 //! (free-normal and prestrained protocols) γ_c is bracketed on each κ = 0 sweep
-//! (`analysis::rigidity`) and that bracket is the registered γ_c.
+//! (`analysis::curve::rigidity`) and that bracket is the registered γ_c.
 
 use anyhow::{Result, bail};
 use polars::prelude::DataFrame;
 
-use crate::analysis::conic_readings::{ConicReadings, conic_readings};
-use crate::analysis::critical::gamma_c_excess_peak;
+use crate::analysis::curve::conic_readings::{ConicReadings, conic_readings};
+use crate::analysis::curve::critical::gamma_c_excess_peak;
+use crate::analysis::curve::observe::observe;
+use crate::analysis::curve::onset::{OnsetOptions, OnsetRule};
+use crate::analysis::curve::rigidity::{GammaC, brackets_from_sweeps, ensemble_gamma_c};
 use crate::analysis::ensemble::{CurvePoint, Series, ensemble_curve, mean_sem};
 use crate::analysis::frames::{
     CurveKey, NetworkColumns, ObservableRow, concat, curves_from_frame, network_columns,
     observables_frame, series_from_sweeps,
 };
-use crate::analysis::observe::observe;
-use crate::analysis::onset::{OnsetOptions, OnsetRule};
-use crate::analysis::rigidity::{GammaC, brackets_from_sweeps, ensemble_gamma_c};
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{ExtractParams, from_params};
 

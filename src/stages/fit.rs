@@ -1,12 +1,12 @@
-//! Stage `fit`: the fits within one network family (`analysis::family_fits`), from the
+//! Stage `fit`: the fits within one network family (`analysis::fit::family_fits`), from the
 //! family's extract (observables) and curves tables, into the `fits` table.
 
 use anyhow::Result;
 use polars::prelude::DataFrame;
 
 use crate::analysis::ensemble::CurvePoint;
-use crate::analysis::family_fits::family_fits;
-use crate::analysis::fit_options::FitOptions;
+use crate::analysis::fit::family_fits::family_fits;
+use crate::analysis::fit::fit_options::FitOptions;
 use crate::analysis::frames::{
     concat, curves_from_frame, fits_frame, has_column, observables_from_frame,
 };

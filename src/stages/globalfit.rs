@@ -1,14 +1,14 @@
-//! Stage `globalfit` (task fit/global): the cross-family fits of `analysis::global_fits` from
+//! Stage `globalfit` (task fit/global): the cross-family fits of `analysis::fit::global_fits` from
 //! the fit, extract and linear tables (told apart by their columns), into `fits_global`.
 
 use anyhow::Result;
 use polars::prelude::DataFrame;
 
 use super::fit::fit_options;
+use crate::analysis::fit::global_fits::global_fits;
 use crate::analysis::frames::{
     concat, fits_frame, has_column, linear_from_frame, observables_from_frame,
 };
-use crate::analysis::global_fits::global_fits;
 use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{GlobalFitParams, from_params};
 

@@ -9,7 +9,7 @@ use anyhow::Result;
 use polars::prelude::{Column, DataFrame};
 
 use super::network_task::{load, u64_of};
-use crate::analysis::rigidity::RIGID_FRACTION;
+use crate::analysis::curve::rigidity::RIGID_FRACTION;
 use crate::conic::{
     COUNTED_FRACTION, ConicError, ONSET_FRACTIONS, OnsetScan, Rigidity as Critical,
     critical_strain_of, reduce, rigidity_onset,

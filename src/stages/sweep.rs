@@ -8,9 +8,9 @@ use anyhow::{Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::network_task::{NetworkInfo, load, u64_of};
-use crate::analysis::conic_readings::conic_readings;
+use crate::analysis::curve::conic_readings::conic_readings;
+use crate::analysis::curve::rigidity::{GammaC, brackets_from_sweeps};
 use crate::analysis::frames::concat;
-use crate::analysis::rigidity::{GammaC, brackets_from_sweeps};
 use crate::io::parquet::{Metadata, write_atomic};
 use crate::mechanics::Material;
 use crate::pipeline::stage::{Stage, TaskCtx};
@@ -40,7 +40,7 @@ fn protocol_of(p: &SweepParams, info: &NetworkInfo, seed: u64) -> Result<SweepPr
 
 /// The window rule from the family's rigidity tasks (`stage` "rigidity": up to the largest
 /// upper end of their onsets of extensive rigidity, the registered γ_c) or κ = 0 sweeps (up to
-/// the largest first-rigid strain of their resolved brackets, `analysis::rigidity`); None when
+/// the largest first-rigid strain of their resolved brackets, `analysis::curve::rigidity`); None when
 /// none resolves (γ_c is then unresolved and no window claim can use the curve).
 fn window_of(floppy: &[DataFrame], stage: &str) -> Result<Option<WindowRule>> {
     if floppy.is_empty() {

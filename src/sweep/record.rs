@@ -33,7 +33,7 @@ use super::error::ProtocolError;
 ///   per step); a jump of σ between minima at unchanged K does.
 /// - `max_depth = 5`: 2⁵ = 32 subintervals per grid interval, so a κ = 0 rigidity jump is
 ///   bracketed within 10^{1/(6·32)} − 1 = 1.2% at 6 per decade (1.8% at 4 per decade), below
-///   the 2% γ_c bracket of `analysis::rigidity`; and depth ≥ 4 for the window above.
+///   the 2% γ_c bracket of `analysis::curve::rigidity`; and depth ≥ 4 for the window above.
 /// - `stiffness_floor = 1e-8`: K and σ/γ below 1e-8 G_aff count as 1e-8 G_aff, so ln K is
 ///   defined for K ≤ 0, NaN and rounding-level K. Measured on the paper store: floppy κ = 0
 ///   steps have |K| ≤ 6.6e-9 G_aff (Mikado; ≤ 1e-10 G_aff on lattices, ≤ 3e-14 FCC), while every

@@ -9,19 +9,19 @@ use std::collections::{BTreeMap, BTreeSet};
 use anyhow::Result;
 
 use super::tables::{Family, Scan, Tables, ensemble_at, not_measured};
-use crate::analysis::branches::{ModulusBranch, modulus_branch_slope};
-use crate::analysis::claims::Measurement;
-use crate::analysis::collapse::{
+use crate::analysis::curve::branches::{ModulusBranch, modulus_branch_slope};
+use crate::analysis::curve::critical::relative_difference;
+use crate::analysis::curve::linear::max_stiffening_below;
+use crate::analysis::curve::susceptibility::{OnsetState, Susceptibility, fit_chi_with_ends};
+use crate::analysis::ensemble::{CurvePoint, mean_sem};
+use crate::analysis::fit::collapse::{
     BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
 };
-use crate::analysis::critical::relative_difference;
-use crate::analysis::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
-use crate::analysis::ensemble::{CurvePoint, mean_sem};
-use crate::analysis::fit_options::FitOptions;
+use crate::analysis::fit::density_collapse::{DensityPoint, bend_prefactors, prefactor_ratio};
+use crate::analysis::fit::fit_options::FitOptions;
 use crate::analysis::frames::ObservableRow;
-use crate::analysis::linear::max_stiffening_below;
 use crate::analysis::regression::median;
-use crate::analysis::susceptibility::{OnsetState, Susceptibility, fit_chi_with_ends};
+use crate::analysis::scorecard::claims::Measurement;
 
 /// The superseded branch thresholds of G(κ̃) (g_kappa_stretch_v1): the bend branch G ≤ 0.05
 /// max G, the stretch branch G ≥ 0.8 max G (a selection by G itself; docs/claims.md).
@@ -185,7 +185,7 @@ pub fn free_normal(t: &Tables, fam: &Family) -> Measurement {
 }
 
 /// Fig. 5a: ⟨excess length⟩/γ² peaks at γ_c. The relative difference |γ_c,alt − γ_c|/mean of
-/// the two γ_c estimators (`analysis::critical`) on the family's ensemble curve at its smallest
+/// the two γ_c estimators (`analysis::curve::critical`) on the family's ensemble curve at its smallest
 /// κ̃ > 0 with a peak; the error is the standard error of the same difference per realization
 /// (each realization's peak against the ensemble γ_c).
 pub fn excess_peak_at_gamma_c(t: &Tables, fam: &Family) -> Measurement {
@@ -234,7 +234,7 @@ const COLLAPSE_Z: f64 = 3.2;
 const COLLAPSE_Z_TOL: f64 = 0.02;
 
 /// Fig. 1(c) inset: ratio of the 2D to the 3D lattice's bend-branch prefactor of G/ρ̃ against
-/// κ/(μ l_c²) (`analysis::density_collapse`), over the linear sets at z = 3.2; 1 = collapse.
+/// κ/(μ l_c²) (`analysis::fit::density_collapse`), over the linear sets at z = 3.2; 1 = collapse.
 pub fn density_collapse_2d_3d(t: &Tables) -> Measurement {
     let side = |arch: &str| {
         let sets: BTreeSet<&str> = t

@@ -6,18 +6,18 @@
 //! stay in `measures`.
 
 use super::tables::{Family, Scan, Tables, ensemble_at, not_measured};
-use crate::analysis::branches::{Side, branch_slope, crossover_branch, slope_on};
-use crate::analysis::claims::Measurement;
-use crate::analysis::ensemble::CurvePoint;
-use crate::analysis::error::AnalysisError;
-use crate::analysis::fit_options::FitOptions;
-use crate::analysis::frames::ObservableRow;
-use crate::analysis::linear::softening_dip;
-use crate::analysis::regression::{median, power_law};
-use crate::analysis::susceptibility::{chi_exponent, chi_gamma0_spread};
-use crate::analysis::window::{
+use crate::analysis::curve::branches::{Side, branch_slope, crossover_branch, slope_on};
+use crate::analysis::curve::linear::softening_dip;
+use crate::analysis::curve::susceptibility::{chi_exponent, chi_gamma0_spread};
+use crate::analysis::curve::window::{
     deviation_cross_validated, deviation_split, deviation_with, window, window_chi,
 };
+use crate::analysis::ensemble::CurvePoint;
+use crate::analysis::error::AnalysisError;
+use crate::analysis::fit::fit_options::FitOptions;
+use crate::analysis::frames::ObservableRow;
+use crate::analysis::regression::{median, power_law};
+use crate::analysis::scorecard::claims::Measurement;
 use crate::network::Arch;
 
 /// Slopes over κ̃ need at least this many κ̃ on their branch (g_kappa_stretch: 4).

@@ -16,12 +16,12 @@ use super::rules::{
     stiffening_relation_on_window, window_chi_claims,
 };
 use super::tables::{Family, Tables, from_fit, not_measured};
-use crate::analysis::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
-use crate::analysis::branches::Side;
-use crate::analysis::claims::{CLAIMS, Measurement, family_kind, family_of};
-use crate::analysis::fit_options::FitOptions;
+use crate::analysis::curve::branches::Side;
+use crate::analysis::ensemble::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
+use crate::analysis::fit::fit_options::FitOptions;
+use crate::analysis::fit::onset_fit::ONSET_ARCH;
 use crate::analysis::frames::FitRow;
-use crate::analysis::onset_fit::ONSET_ARCH;
+use crate::analysis::scorecard::claims::{CLAIMS, Measurement, family_kind, family_of};
 
 /// The claims read off a fit row of fit/global: (claim id, quantity, scope).
 const ALIASES: &[(&str, &str, &str)] = &[

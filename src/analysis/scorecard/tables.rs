@@ -7,15 +7,15 @@ use std::collections::{BTreeMap, BTreeSet};
 use anyhow::Result;
 use polars::prelude::DataFrame;
 
-use crate::analysis::bootstrap::bootstrap;
-use crate::analysis::claims::Measurement;
 use crate::analysis::ensemble::CurvePoint;
+use crate::analysis::ensemble::bootstrap::bootstrap;
 use crate::analysis::error::AnalysisError;
-use crate::analysis::fit_options::FitOptions;
+use crate::analysis::fit::fit_options::FitOptions;
 use crate::analysis::frames::{
     CurveKey, FitRow, LinearPoint, ObservableRow, curves_from_frame, fits_from_frame, has_column,
     linear_from_frame, observables_from_frame,
 };
+use crate::analysis::scorecard::claims::Measurement;
 
 /// The network family a single-family claim is measured on (`[profile.<p>.claims.families]`):
 /// a set, and for sweep-based claims its protocol and that protocol's boundary mode.

@@ -5,8 +5,8 @@
 
 use std::collections::BTreeMap;
 
-use crate::analysis::claims::Measurement;
 use crate::analysis::frames::ObservableRow;
+use crate::analysis::scorecard::claims::Measurement;
 use crate::analysis::scorecard::tables::Tables;
 
 /// The explanation of row `id` (empty where none is known), from the run's tables `t` and

@@ -6,7 +6,7 @@
 use crate::io::schema::col;
 use anyhow::Result;
 
-use crate::analysis::collapse::RIGID_FLOOR;
+use crate::analysis::fit::collapse::RIGID_FLOOR;
 use crate::plot::kit::chart::{Figure, Panel, Series};
 use crate::plot::kit::families::{l_color, power_guide, set_marker};
 use crate::plot::kit::style::{self, Dash};

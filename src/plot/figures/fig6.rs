@@ -8,7 +8,7 @@ use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
-use crate::analysis::onset_fit::ONSET_ARCH;
+use crate::analysis::fit::onset_fit::ONSET_ARCH;
 use crate::plot::kit::chart::{Figure, Panel, Series};
 use crate::plot::kit::families::{l_color, log_space, observables, power_guide, set_marker};
 use crate::plot::kit::style::{self, Dash, Marker};

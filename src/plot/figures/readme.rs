@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use crate::analysis::claims::spec;
+use crate::analysis::scorecard::claims::spec;
 use crate::plot::STEMS;
 
 /// (stem, paper panel, caption)
@@ -152,7 +152,7 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
     ),
 ];
 
-/// The claims (ids of `analysis::claims::CLAIMS`, scored in results/CLAIMS.md) each figure
+/// The claims (ids of `analysis::scorecard::claims::CLAIMS`, scored in results/CLAIMS.md) each figure
 /// shows, by what the figure draws; figures without a claim have none.
 pub const CLAIMS_OF: &[(&str, &[&str])] = &[
     (
@@ -304,7 +304,7 @@ pub fn write(out_dir: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::claims::CLAIMS;
+    use crate::analysis::scorecard::claims::CLAIMS;
 
     #[test]
     fn every_stem_has_a_caption() {

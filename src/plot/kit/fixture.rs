@@ -3,8 +3,8 @@
 //! so that every figure can be drawn and tested without running physics. Not physics: the
 //! numbers only have to look like the paper's.
 
+use crate::analysis::fit::onset_fit::ONSET_ARCH;
 use crate::analysis::frames::CURVE_VALUE_COLUMNS;
-use crate::analysis::onset_fit::ONSET_ARCH;
 use crate::io::schema::col;
 use polars::prelude::*;
 use rand::{RngExt, SeedableRng};

@@ -4,8 +4,8 @@
 //! - γ₀ = γ_g + B κ̃ (Eq. 13): A and B jointly, with γ_g = A (l_c/L)²;
 //! - σ₀ ∝ κ̃ and σ₀ ≈ −τ₀.
 
-use super::error::{AnalysisError, same_len};
-use super::regression::{LineFit, median, power_law};
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::{LineFit, median, power_law};
 
 /// The architecture Eqs. 11 and 13 are fitted on: Fig. 6 is a 2D-lattice figure whose 3D and
 /// Mikado data are "shown for comparison" (its caption), and Mikado's κ̃ is in other units

@@ -3,9 +3,9 @@
 //! the small-strain σ ∼ γ and −τ ∼ γ² (Fig. 2a), G ∼ κ̃ → κ̃⁰ (Fig. 1a inset), and the
 //! energy split U_b ∼ κ̃, U_s ∼ κ̃² in the linear regime (Fig. 5c inset, Eqs. 14–15).
 
-use super::error::{AnalysisError, same_len};
-use super::regime_ii::window_with_ends;
-use super::regression::{LineFit, power_law};
+use crate::analysis::curve::regime_ii::window_with_ends;
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::{LineFit, power_law};
 
 /// Fit y ∼ x^slope over the steps whose strain lies in [lo, hi].
 fn windowed(

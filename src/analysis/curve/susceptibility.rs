@@ -1,9 +1,9 @@
 //! The susceptibility χ to the normal stress (paper Eqs. 17–18, Figs. 8–9): in the stiffening
 //! regime γ₀ ≤ γ ≤ γ_c, K ≃ G + χ|τ| (Eq. 17), and χ = (L/l_c)² ∼ 1/γ₀ (Eq. 18).
 
-use super::error::{AnalysisError, same_len};
-use super::regime_ii::window_with_ends;
-use super::regression::{LineFit, median, power_law, weighted_median};
+use crate::analysis::curve::regime_ii::window_with_ends;
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::{LineFit, median, power_law, weighted_median};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Susceptibility {

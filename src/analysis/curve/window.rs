@@ -3,9 +3,9 @@
 //! χ = (L/l_c)² (Eq. 18) or with a χ fitted on one half of W's strains and scored on the other
 //! (interleaved, or the lower half against the upper).
 
-use super::ensemble::CurvePoint;
-use super::error::AnalysisError;
-use super::susceptibility::{chi_weighted_median, relation_deviation};
+use crate::analysis::curve::susceptibility::{chi_weighted_median, relation_deviation};
+use crate::analysis::ensemble::CurvePoint;
+use crate::analysis::error::AnalysisError;
 
 /// A claim that uses W needs at least this many recorded strains strictly inside it.
 pub const MIN_WINDOW_POINTS: usize = 8;

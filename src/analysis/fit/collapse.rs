@@ -10,9 +10,9 @@
 
 use std::collections::BTreeMap;
 
-use super::bootstrap::{Estimate, bootstrap_many};
-use super::error::AnalysisError;
-use super::regression::ols;
+use crate::analysis::ensemble::bootstrap::{Estimate, bootstrap_many};
+use crate::analysis::error::AnalysisError;
+use crate::analysis::regression::ols;
 
 /// The bend branch of a network: G/κ within 10% of its value at the smallest κ (docs/model.md).
 pub const BEND_BRANCH_TOL: f64 = 0.1;

@@ -4,8 +4,8 @@
 
 use std::collections::BTreeMap;
 
-use crate::analysis::critical::relative_difference;
-use crate::analysis::fit_rows::plain;
+use crate::analysis::curve::critical::relative_difference;
+use crate::analysis::fit::fit_rows::plain;
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
 
 /// The ensemble γ_c of `set` by `read` (the first ensemble row, realization −1, that has one),

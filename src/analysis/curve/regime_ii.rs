@@ -3,8 +3,8 @@
 //! lies at γ_c). A coarse strain grid with no step, or one, inside the window (the paper
 //! profile's 6 per decade often has one) still gives at least two points.
 
-use super::error::{AnalysisError, same_len};
-use super::regression::interp_loglog;
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::interp_loglog;
 
 /// Points (x, y) of the window: `start` = (x, y) at γ₀, the steps with γ₀ < γ ≤ γ_c, and
 /// (x, y) interpolated at γ_c; non-finite points are left out.

@@ -11,19 +11,19 @@
 
 use std::collections::BTreeMap;
 
-use crate::analysis::bootstrap::{MIN_REALIZATIONS_FOR_ERROR, bootstrap};
-use crate::analysis::branches::{Side, branch_slope, crossover_branch};
+use crate::analysis::curve::branches::{Side, branch_slope, crossover_branch};
+use crate::analysis::curve::exponents::energy_kappa_slopes;
+use crate::analysis::curve::linear::{max_stiffening_below, softening_dip};
+use crate::analysis::curve::observe::observe;
+use crate::analysis::curve::onset::OnsetOptions;
+use crate::analysis::curve::susceptibility::fit_chi;
 use crate::analysis::ensemble::CurvePoint;
-use crate::analysis::exponents::energy_kappa_slopes;
-use crate::analysis::fit_options::FitOptions;
-use crate::analysis::fit_rows::{plain, slope_row};
+use crate::analysis::ensemble::bootstrap::{MIN_REALIZATIONS_FOR_ERROR, bootstrap};
+use crate::analysis::fit::fit_options::FitOptions;
+use crate::analysis::fit::fit_rows::{plain, slope_row};
+use crate::analysis::fit::onset_fit::onset_stress_scaling;
 use crate::analysis::frames::{FitRow, ObservableRow};
-use crate::analysis::linear::{max_stiffening_below, softening_dip};
-use crate::analysis::observe::observe;
-use crate::analysis::onset::OnsetOptions;
-use crate::analysis::onset_fit::onset_stress_scaling;
 use crate::analysis::regression::median;
-use crate::analysis::susceptibility::fit_chi;
 
 /// Every fit of one family: its observables rows (ensemble and per realization) and its
 /// ensemble curves by κ̃, under `scope` (`set/protocol`) and boundary `mode`.

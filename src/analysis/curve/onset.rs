@@ -3,8 +3,8 @@
 //! above 1 near the strain where K jumps, so the crossing may be missing or ill-conditioned;
 //! the rules tried, in order, and the one that gave the value are recorded (`OnsetRule`).
 
-use super::error::{AnalysisError, same_len};
-use super::regression::{interp_loglog, log_parabola_peak};
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::{interp_loglog, log_parabola_peak};
 
 /// Which rule gave γ₀ (column `gamma_0_rule`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

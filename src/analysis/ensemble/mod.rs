@@ -1,16 +1,18 @@
 //! Ensemble curves: ±γ symmetrization of each realization and means with standard errors over
-//! realizations (issue 5 item 2).
+//! realizations (issue 5 item 2); `bootstrap`, the resampling of whole realizations.
 //!
 //! A single finite network has a part of τ that is odd in γ (sample anisotropy) and hides
 //! −τ ∼ γ² at small strain. Shearing the same network by +γ and −γ and keeping the even part
 //! of τ (and of K and the energies) and the odd part of σ removes that anisotropy exactly to
 //! leading order; the remaining realization-to-realization scatter is in the standard error.
 
+pub mod bootstrap;
+
 use std::collections::BTreeMap;
 
-use super::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
-use super::error::{AnalysisError, same_len};
-use super::exponents::bend_fraction;
+use crate::analysis::curve::exponents::bend_fraction;
+use crate::analysis::ensemble::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
+use crate::analysis::error::{AnalysisError, same_len};
 
 /// One sweep of one realization in one direction. Rows of direction −1 carry the state at
 /// strain −|γ| (σ then has the opposite sign); `gamma` may hold γ or |γ|, only |γ| is used.

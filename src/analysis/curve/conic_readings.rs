@@ -8,7 +8,7 @@
 use anyhow::{Context, Result};
 use polars::prelude::{DataFrame, DataType};
 
-use super::rigidity::{Bracket, GammaC, Unresolved};
+use crate::analysis::curve::rigidity::{Bracket, GammaC, Unresolved};
 use crate::io::schema::col;
 
 /// The status of a rigidity row without a γ_c (`stages::rigidity`).

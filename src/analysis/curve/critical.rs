@@ -5,8 +5,8 @@
 //! 2. `gamma_c_excess_peak`: the strain of the maximum of ⟨excess length⟩/γ² (Fig. 5a: it
 //!    "peaks at γ_c"), on a curve chosen by the caller (the smallest κ̃).
 
-use super::error::{AnalysisError, same_len};
-use super::regression::log_parabola_peak;
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::log_parabola_peak;
 
 /// Estimator 1. Strains increasing and positive; K ≤ 0 or non-finite steps count as floppy.
 /// Between the last floppy and the first rigid step γ_c is interpolated in (ln γ, ln K), or

@@ -4,7 +4,7 @@
 //! network's measured mean cross-link distance). The two curves collapse when the
 //! architectures' prefactors agree: the claim's number is their ratio.
 
-use super::ensemble::mean_sem;
+use crate::analysis::ensemble::mean_sem;
 
 /// One converged linear response of one realization.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -22,8 +22,8 @@ use anyhow::{Context, Result};
 use polars::prelude::{DataFrame, DataType};
 use thiserror::Error;
 
-use super::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
-use super::error::AnalysisError;
+use crate::analysis::ensemble::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
+use crate::analysis::error::AnalysisError;
 use crate::io::schema::col;
 
 /// K ≥ RIGID_FRACTION · G_aff is rigid (see the module doc).

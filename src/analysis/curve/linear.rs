@@ -2,8 +2,8 @@
 //! diagnostics built on it: the softening dip of K below G (Fig. 10) and the largest K/G below
 //! a strain (the free-normal-boundary test of Fig. 9/Sec. IV).
 
-use super::error::{AnalysisError, same_len};
-use super::regression::median;
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::median;
 
 /// The plateau of K at small strain.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,7 +5,7 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::error::AnalysisError;
+use crate::analysis::error::AnalysisError;
 
 /// An error over realizations (a standard error, a bootstrap, a percentile interval) is
 /// reported only from at least this many independent realizations; below, none.

@@ -6,16 +6,16 @@
 
 use std::collections::BTreeMap;
 
-use crate::analysis::bootstrap::{Estimate, MIN_REALIZATIONS_FOR_ERROR};
-use crate::analysis::collapse::{
+use crate::analysis::curve::critical::relative_difference;
+use crate::analysis::ensemble::bootstrap::{Estimate, MIN_REALIZATIONS_FOR_ERROR};
+use crate::analysis::fit::collapse::{
     BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
 };
-use crate::analysis::critical::relative_difference;
-use crate::analysis::fit_options::FitOptions;
-use crate::analysis::fit_rows::{plain, se_row, slope_row};
+use crate::analysis::fit::fit_options::FitOptions;
+use crate::analysis::fit::fit_rows::{plain, se_row, slope_row};
+use crate::analysis::fit::onset_fit::{ONSET_ARCH, OnsetSample, fit_gamma_g, fit_onset};
+use crate::analysis::fit::size_step::{family_gamma_c, size_step_rows};
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
-use crate::analysis::onset_fit::{ONSET_ARCH, OnsetSample, fit_gamma_g, fit_onset};
-use crate::analysis::size_step::{family_gamma_c, size_step_rows};
 use crate::network::Arch;
 
 /// Eq. 13 is fitted over γ₀ ≤ this (rigid fibers saturate at γ₀ → 1).

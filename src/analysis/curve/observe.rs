@@ -4,13 +4,17 @@
 //! (γ₀ by K = 2G, γ_c) and the K ∼ σ^e exponent over γ ≥ 3γ_c. A quantity whose data are
 //! missing is `None`, never NaN.
 
-use super::ensemble::CurvePoint;
-use super::error::AnalysisError;
-use super::exponents::{large_strain_exponent, small_strain_slopes, stiffening_exponent};
-use super::linear::{Plateau, linear_modulus};
-use super::onset::{Onset, OnsetOptions, OnsetPoint, OnsetRule, extract_onset, onset_by};
-use super::regression::LineFit;
-use super::susceptibility::{Susceptibility, fit_chi};
+use crate::analysis::curve::exponents::{
+    large_strain_exponent, small_strain_slopes, stiffening_exponent,
+};
+use crate::analysis::curve::linear::{Plateau, linear_modulus};
+use crate::analysis::curve::onset::{
+    Onset, OnsetOptions, OnsetPoint, OnsetRule, extract_onset, onset_by,
+};
+use crate::analysis::curve::susceptibility::{Susceptibility, fit_chi};
+use crate::analysis::ensemble::CurvePoint;
+use crate::analysis::error::AnalysisError;
+use crate::analysis::regression::LineFit;
 
 /// Relative tolerance of the G plateau.
 pub const PLATEAU_REL_TOL: f64 = 0.05;

@@ -2,8 +2,8 @@
 //! of one network's κ̃ scan: the bend-dominated branch, where G ∼ κ̃, and the stretch-dominated
 //! branch, where G ∼ κ̃⁰; and slopes of a quantity over κ̃ on a selection.
 
-use super::error::{AnalysisError, same_len};
-use super::regression::{LineFit, power_law};
+use crate::analysis::error::{AnalysisError, same_len};
+use crate::analysis::regression::{LineFit, power_law};
 
 /// Which κ̃ of a scan to keep, by G relative to the largest G of the scan.
 #[derive(Clone, Copy, Debug, PartialEq)]
