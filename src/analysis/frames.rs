@@ -663,6 +663,8 @@ pub struct LinearPoint {
     pub arch: String,
     pub realization: i64,
     pub kappa: f64,
+    /// κ̃ of the scan (on Mikado κ differs between realizations at one κ̃: κ = κ̃ μ L²).
+    pub kappa_tilde: f64,
     pub g: f64,
     pub g_aff: f64,
     pub l_c: f64,
@@ -680,9 +682,10 @@ pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
         strs(df, col::ARCH)?,
         strs(df, col::STATUS)?,
     );
-    let [real, kappa, g, gaff, lc, llc, rho, z] = [
+    let [real, kappa, kappa_tilde, g, gaff, lc, llc, rho, z] = [
         col::REALIZATION,
         col::KAPPA,
+        col::KAPPA_TILDE,
         col::G,
         col::G_AFF,
         col::L_C,
@@ -691,13 +694,15 @@ pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
         col::Z,
     ]
     .map(|c| f64s(df, c));
-    let (real, kappa, g, gaff, lc, llc, rho, z) = (real?, kappa?, g?, gaff?, lc?, llc?, rho?, z?);
+    let (real, kappa, kappa_tilde) = (real?, kappa?, kappa_tilde?);
+    let (g, gaff, lc, llc, rho, z) = (g?, gaff?, lc?, llc?, rho?, z?);
     Ok((0..df.height())
         .map(|i| LinearPoint {
             set: set[i].clone(),
             arch: arch[i].clone(),
             realization: real[i] as i64,
             kappa: kappa[i],
+            kappa_tilde: kappa_tilde[i],
             g: g[i],
             g_aff: gaff[i],
             l_c: lc[i],

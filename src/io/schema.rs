@@ -154,6 +154,8 @@ pub mod col {
     pub const NOTE: &str = "note";
     pub const CI_PASS: &str = "ci_pass";
     pub const WHY: &str = "why";
+    /// claims: the family a row is scored on, and its rule on every family of its kind.
+    pub const ACROSS_FAMILIES: &str = "across_families";
     /// speed_vs_error: `case` (a network set × κ̃) or `scaling` (a size series).
     pub const SERIES: &str = "series";
     pub const SOLVER: &str = "solver";
@@ -386,6 +388,8 @@ pub const CLAIMS: &[&str] = &[
     NOTE,
     CI_PASS,
     WHY,
+    SCOPE,
+    ACROSS_FAMILIES,
 ];
 
 /// The error columns of speed_vs_error, in written order.

@@ -13,8 +13,9 @@ use polars::prelude::{Column, DataFrame};
 use super::fit::fit_options;
 use crate::analysis::frames::claims_frame;
 use crate::analysis::scorecard::claims::{
-    CLAIMS, FamilyKind, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
+    CLAIMS, ClaimRow, FamilyKind, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
 };
+use crate::analysis::scorecard::scope::{across_families, scope};
 use crate::analysis::scorecard::score::measure_all;
 use crate::analysis::scorecard::tables::{Family, Tables};
 use crate::analysis::scorecard::why::why;
@@ -111,7 +112,8 @@ impl Stage for Claims {
         // 19: free_normal_v1 reads the fixed family's ensemble γ_c (was realization 0's)
         // 20: why texts generated from the run's tables (scorecard::why)
         // 21: stiffening_relation_split (Eq. 17 on a contiguous split); _cv superseded
-        21
+        // 22: scope and across_families (single-family rows on every family of their kind)
+        22
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
@@ -134,6 +136,10 @@ impl Stage for Claims {
         {
             r.why = why(r.id, &tables, &measured);
         }
+        for r in rows.iter_mut() {
+            r.scope = scope(r.id, &fams);
+            r.across_families = across_families(&tables, r.id, &fams, &settings);
+        }
         let ci_pass: Vec<Option<bool>> = rows
             .iter()
             .map(|r| {
@@ -143,10 +149,17 @@ impl Stage for Claims {
             .collect();
         let mut df = claims_frame(&rows)?;
         df.with_column(Column::new(col::CI_PASS.into(), ci_pass))?;
-        df.with_column(Column::new(
-            "why".into(),
-            rows.iter().map(|r| r.why.as_str()).collect::<Vec<&str>>(),
-        ))?;
+        for (name, cell) in [
+            (
+                col::WHY,
+                (|r: &ClaimRow| r.why.as_str()) as fn(&ClaimRow) -> &str,
+            ),
+            (col::SCOPE, |r| r.scope.as_str()),
+            (col::ACROSS_FAMILIES, |r| r.across_families.as_str()),
+        ] {
+            let cells: Vec<&str> = rows.iter().map(cell).collect();
+            df.with_column(Column::new(name.into(), cells))?;
+        }
         let path = ctx.files.join("CLAIMS.md");
         std::fs::write(&path, render_markdown(&rows))
             .with_context(|| format!("writing {}", path.display()))?;

@@ -12,6 +12,7 @@ use polars::prelude::DataFrame;
 
 use crate::analysis::scorecard::claims::sig;
 use crate::io::parquet;
+use crate::io::schema::col;
 use crate::pipeline::tree::Tree;
 
 pub const BEGIN: &str = "<!-- fibernet:status begin (written by `fibernet run` from the published tables; do not edit) -->";
@@ -97,10 +98,25 @@ pub fn status_block(results: &Path) -> Result<String> {
         count("not reproduced"),
         count("not measured")
     )?;
-    out.push_str("| claim | id | paper | measured | status |\n| --- | --- | --- | --- | --- |\n");
+    let (scope, across) = (
+        strings(&claims, col::SCOPE)?,
+        strings(&claims, col::ACROSS_FAMILIES)?,
+    );
+    out.push_str(
+        "| claim | id | paper | measured | status | scope (the same rule on its other families: results/CLAIMS.md) |\n\
+         | --- | --- | --- | --- | --- | --- |\n",
+    );
     for &i in &scored {
         let m = measured[i].map_or("—".into(), sig);
-        let cells = [claim[i].as_str(), &ids[i], &paper[i], &m, &status[i]];
+        let sc = match across[i]
+            .rsplit("; ")
+            .next()
+            .filter(|s| s.ends_with("tolerance"))
+        {
+            Some(inside) => format!("{}; on every family of its kind, {inside}", scope[i]),
+            None => scope[i].clone(),
+        };
+        let cells = [claim[i].as_str(), &ids[i], &paper[i], &m, &status[i], &sc];
         let cells: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
         writeln!(out, "| {} |", cells.join(" | "))?;
     }

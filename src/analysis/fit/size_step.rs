@@ -179,6 +179,7 @@ mod tests {
         LinearPoint {
             set: set.into(),
             kappa,
+            kappa_tilde: kappa,
             g,
             converged: true,
             ..LinearPoint::default()

@@ -35,6 +35,21 @@ impl Tolerance {
     }
 }
 
+impl Tolerance {
+    /// How far `x` is outside the range (> 0) or inside it (≤ 0), in units of its width
+    /// (docs/claims.md, "Scope of single-family rows": the worst family maximizes it).
+    pub fn shortfall(&self, x: f64) -> f64 {
+        match *self {
+            Tolerance::Around { center, half_width } => {
+                ((x - center).abs() - half_width) / (2.0 * half_width)
+            }
+            Tolerance::Between { lo, hi } => (lo - x).max(x - hi) / (hi - lo),
+            Tolerance::AtMost(m) => (x - m) / m.abs(),
+            Tolerance::AtLeast(m) => (m - x) / m.abs(),
+        }
+    }
+}
+
 impl fmt::Display for Tolerance {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
@@ -693,6 +708,10 @@ pub struct ClaimRow {
     pub note: String,
     /// For a claim not reproduced: what is known to cause it (finite size, conventions…), or empty.
     pub why: String,
+    /// The family a row is scored on, or "across families" (`scorecard::scope`).
+    pub scope: String,
+    /// The row's rule on every other family of its kind, never counted (`scorecard::scope`).
+    pub across_families: String,
 }
 
 /// The scorecard: every claim of `CLAIMS`, in order. `measured` and `ci` are keyed by claim id;
@@ -730,6 +749,8 @@ pub fn scorecard(
                 profile: profile.to_string(),
                 note,
                 why: String::new(),
+                scope: String::new(),
+                across_families: String::new(),
             }
         })
         .collect()
@@ -784,8 +805,8 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
          (pre-registered); alternative readings, rows set after the data, superseded and \
          consistency rows are shown but not counted. Errors: one standard error over ≥ 5 \
          realizations, else none.\n\n\
-         | id | row | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | note | why not reproduced (its numbers computed from this run's tables) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|\n",
+         | id | row | claim | reference | paper | measured | tolerance (paper) | CI tolerance | status | scope | note | why not reproduced (its numbers computed from this run's tables) | the same rule on every family of its kind (not counted) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         count(Status::Reproduced),
         count(Status::NotReproduced),
         count(Status::NotMeasured),
@@ -807,8 +828,10 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
             &r.tolerance,
             &r.ci_tolerance,
             r.status.as_str(),
+            &r.scope,
             &r.note,
             &r.why,
+            &r.across_families,
         ];
         let escaped: Vec<String> = cells
             .iter()
@@ -843,6 +866,19 @@ mod tests {
             error: 0.01,
             note: String::new(),
         }
+    }
+
+    #[test]
+    fn shortfall_is_positive_outside_and_scaled_by_the_width() {
+        let a = around(1.0, 0.1);
+        assert!((a.shortfall(1.3) - 1.0).abs() < 1e-12);
+        assert!(a.shortfall(1.05) < 0.0 && a.shortfall(1.05) > a.shortfall(1.0));
+        let b = between(0.5, 2.0);
+        assert!((b.shortfall(0.2) - 0.2).abs() < 1e-12);
+        assert!((b.shortfall(2.3) - 0.2).abs() < 1e-12);
+        assert!(b.shortfall(1.0) < 0.0);
+        assert!((Tolerance::AtMost(0.2).shortfall(0.3) - 0.5).abs() < 1e-12);
+        assert!((Tolerance::AtLeast(0.01).shortfall(0.0) - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -1,12 +1,13 @@
 //! The claims scorecard: the registry of claims and the rendering of CLAIMS.md (`claims`), the
 //! input tables and families (`tables`), the pre-registered rules (`rules`), the superseded and unchanged
-//! measures (`measures`), every claim measured (`score`) and the known reasons a claim is not
+//! measures (`measures`), every claim measured (`score`), the scope of single-family rows (`scope`) and the known reasons a claim is not
 //! reproduced (`why`). The `claims` stage only reads its parameters and tables, calls
 //! `measure_all` and writes the scorecard.
 
 pub mod claims;
 pub mod measures;
 pub mod rules;
+pub mod scope;
 pub mod score;
 pub mod tables;
 pub mod why;

@@ -18,7 +18,6 @@ use crate::analysis::fit::fit_options::FitOptions;
 use crate::analysis::frames::ObservableRow;
 use crate::analysis::regression::{median, power_law};
 use crate::analysis::scorecard::claims::Measurement;
-use crate::network::Arch;
 
 /// Slopes over κ̃ need at least this many κ̃ on their branch (g_kappa_stretch: 4).
 pub const MIN_BRANCH_KAPPA: usize = 3;
@@ -44,14 +43,14 @@ fn linear_scan(t: &Tables, set: &str) -> Scan {
     Scan::new(
         t.linear
             .iter()
-            .filter(|p| p.set == set && p.converged && p.kappa > 0.0)
-            .map(|p| (p.realization, p.kappa, vec![p.g]))
+            .filter(|p| p.set == set && p.converged && p.kappa_tilde > 0.0)
+            .map(|p| (p.realization, p.kappa_tilde, vec![p.g]))
             .collect(),
     )
 }
 
-/// The κ̃ (as κ, proportional within a set) of `set`'s linear responses on `side` of κ̃×, from
-/// the realization means of G.
+/// The κ̃ of `set`'s linear responses on `side` of κ̃×, from the realization means of G at
+/// each κ̃ (on Mikado, realizations at one κ̃ have different κ).
 fn branch_kappas(t: &Tables, set: &str, side: Side) -> (Option<f64>, Vec<f64>) {
     let scan = linear_scan(t, set);
     let (kappa, g) = scan.mean_by_kappa(&(0..scan.realizations()).collect::<Vec<_>>());
@@ -243,7 +242,7 @@ pub fn bend_branch_claim(
         }
     };
     let rule = format!(
-        "{}: {what}, bend branch kappa_tilde <= kappa_x/10 of the linear responses ({} kappa_tilde: {kappa_tilde:?}; kappa_x in kappa units {x:.3e})",
+        "{}: {what}, bend branch kappa_tilde <= kappa_x/10 of the linear responses ({} kappa_tilde: {kappa_tilde:?}; kappa_x {x:.3e})",
         fam.scope(),
         kappa_tilde.len()
     );
@@ -268,18 +267,16 @@ pub fn bend_branch_claim(
     })
 }
 
-/// The observables' κ̃ of `set`/`mode` whose κ (`Arch::kappa`, the one κ̃ → κ) is one of the
-/// linear table's `kappas`.
+/// The observables' κ̃ of `set`/`mode` that are among the linear responses' `kappas` (κ̃).
 fn branch_kappa_tildes(t: &Tables, set: &str, mode: &str, kappas: &[f64]) -> Vec<f64> {
     let mut out: Vec<f64> = t
         .observables
         .iter()
         .filter(|o| o.set == set && o.mode == mode && o.kappa_tilde > 0.0)
         .filter(|o| {
-            Arch::from_name(&o.arch).is_some_and(|a| {
-                let kappa = a.kappa(o.kappa_tilde, o.l_c);
-                kappas.iter().any(|k| (k / kappa - 1.0).abs() < 1e-6)
-            })
+            kappas
+                .iter()
+                .any(|k| (k / o.kappa_tilde - 1.0).abs() < 1e-6)
         })
         .map(|o| o.kappa_tilde)
         .collect();

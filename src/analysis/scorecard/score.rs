@@ -93,7 +93,7 @@ pub fn measurements(fits: &[FitRow]) -> BTreeMap<String, Measurement> {
 }
 
 /// Claim `id` (or a superseded row beside it, `family_of`) measured on the declared family.
-fn measure_family(t: &Tables, id: &str, fam: &Family, s: &FitOptions) -> Measurement {
+pub fn measure_family(t: &Tables, id: &str, fam: &Family, s: &FitOptions) -> Measurement {
     let branch = |q| bend_branch_claim(t, fam, q, s);
     match id {
         "g_kappa_bend" => g_kappa_branch(t, &fam.set, Side::Bend, MIN_BRANCH_KAPPA, s),
