@@ -125,9 +125,9 @@ fn result_tables_have_the_documented_columns() {
     .unwrap();
     assert_eq!(names(&fits), schema::FITS);
     let claims = claims_frame(&scorecard(&BTreeMap::new(), &BTreeMap::new(), "ci")).unwrap();
-    // the claims stage adds ci_pass and why to the scorecard frame
+    // the claims stage adds ci_pass to the scorecard frame
     let mut claim_columns = names(&claims);
-    claim_columns.extend(["ci_pass".to_string(), "why".to_string()]);
+    claim_columns.push("ci_pass".to_string());
     assert_eq!(claim_columns, schema::CLAIMS);
     assert_eq!(
         claims.column("measured").unwrap().null_count(),

@@ -494,6 +494,9 @@ pub fn claims_frame(rows: &[ClaimRow]) -> Result<DataFrame> {
         Column::new(col::STATUS.into(), s(|r| r.status.as_str())),
         Column::new(col::PROFILE.into(), s(|r| &r.profile)),
         Column::new(col::NOTE.into(), s(|r| &r.note)),
+        Column::new(col::WHY.into(), s(|r| &r.why)),
+        Column::new(col::SCOPE.into(), s(|r| &r.scope)),
+        Column::new(col::ACROSS_FAMILIES.into(), s(|r| &r.across_families)),
     ];
     Ok(DataFrame::new(rows.len(), cols)?)
 }

@@ -386,10 +386,10 @@ pub const CLAIMS: &[&str] = &[
     STATUS,
     PROFILE,
     NOTE,
-    CI_PASS,
     WHY,
     SCOPE,
     ACROSS_FAMILIES,
+    CI_PASS,
 ];
 
 /// The error columns of speed_vs_error, in written order.

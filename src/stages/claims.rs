@@ -13,7 +13,7 @@ use polars::prelude::{Column, DataFrame};
 use super::fit::fit_options;
 use crate::analysis::frames::claims_frame;
 use crate::analysis::scorecard::claims::{
-    CLAIMS, ClaimRow, FamilyKind, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
+    CLAIMS, FamilyKind, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
 };
 use crate::analysis::scorecard::scope::{across_families, scope};
 use crate::analysis::scorecard::score::measure_all;
@@ -113,7 +113,9 @@ impl Stage for Claims {
         // 20: why texts generated from the run's tables (scorecard::why)
         // 21: stiffening_relation_split (Eq. 17 on a contiguous split); _cv superseded
         // 22: scope and across_families (single-family rows on every family of their kind)
-        22
+        // 23: column order: note, why, scope, across_families, ci_pass
+        // 24: g_collapse_2d_3d set after the data (tolerance in the commit of its first result)
+        24
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
@@ -149,17 +151,6 @@ impl Stage for Claims {
             .collect();
         let mut df = claims_frame(&rows)?;
         df.with_column(Column::new(col::CI_PASS.into(), ci_pass))?;
-        for (name, cell) in [
-            (
-                col::WHY,
-                (|r: &ClaimRow| r.why.as_str()) as fn(&ClaimRow) -> &str,
-            ),
-            (col::SCOPE, |r| r.scope.as_str()),
-            (col::ACROSS_FAMILIES, |r| r.across_families.as_str()),
-        ] {
-            let cells: Vec<&str> = rows.iter().map(cell).collect();
-            df.with_column(Column::new(name.into(), cells))?;
-        }
         let path = ctx.files.join("CLAIMS.md");
         std::fs::write(&path, render_markdown(&rows))
             .with_context(|| format!("writing {}", path.display()))?;

@@ -512,13 +512,16 @@ pub const CLAIMS: &[ClaimSpec] = &[
         "|γ_peak − γ_c|/mean",
         Tolerance::AtMost(0.1),
     ),
-    c(
-        "g_collapse_2d_3d",
-        "G/ρ̃ vs κ/(μl_c²) collapses for 2D and 3D lattices at z = 3.2",
-        "Fig. 1c inset",
-        "1",
-        "ratio of bend-branch prefactors G l_c²/(ρ̃κ), 2D/3D",
-        between(0.7, 1.4),
+    kind(
+        c(
+            "g_collapse_2d_3d",
+            "G/ρ̃ vs κ/(μl_c²) collapses for 2D and 3D lattices at z = 3.2",
+            "Fig. 1c inset",
+            "1",
+            "ratio of bend-branch prefactors G l_c²/(ρ̃κ), 2D/3D",
+            between(0.7, 1.4),
+        ),
+        AFTER_DATA,
     ),
     kind(
         c(
@@ -971,7 +974,12 @@ mod tests {
             spec("stiffening_relation_cv").unwrap().kind,
             RowKind::Superseded
         );
-        for id in ["free_normal", "softening_dip", "softening_undulated"] {
+        for id in [
+            "free_normal",
+            "softening_dip",
+            "softening_undulated",
+            "g_collapse_2d_3d",
+        ] {
             assert_eq!(spec(id).unwrap().kind, RowKind::AfterData, "{id}");
         }
     }
