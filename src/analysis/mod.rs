@@ -6,10 +6,12 @@
 //! - `curve`: estimators of one curve (where γ₀, γ_c, G, χ are estimated);
 //! - `ensemble`: means over realizations and ±γ, and the bootstrap;
 //! - `fit`: fits within a family over κ̃ and across families;
+//! - `definitions`: the registered γ₀ rule, κ̃ set and window of each counted claim;
 //! - `scorecard`: the paper's claims, their registry and how each is scored;
 //! - `frames` (tables ↔ structs), `regression` (least-squares kernels), `error`.
 
 pub mod curve;
+pub mod definitions;
 pub mod ensemble;
 pub mod error;
 pub mod fit;

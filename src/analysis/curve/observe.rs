@@ -12,14 +12,13 @@ use crate::analysis::curve::onset::{
     Onset, OnsetOptions, OnsetPoint, OnsetRule, extract_onset, onset_by,
 };
 use crate::analysis::curve::susceptibility::{Susceptibility, fit_chi};
+use crate::analysis::definitions::LARGE_STRAIN_FACTOR;
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::error::AnalysisError;
 use crate::analysis::regression::LineFit;
 
 /// Relative tolerance of the G plateau.
 pub const PLATEAU_REL_TOL: f64 = 0.05;
-/// The large-strain window starts at this multiple of γ_c.
-pub const LARGE_STRAIN_FACTOR: f64 = 3.0;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveObservables {

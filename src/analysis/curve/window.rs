@@ -4,11 +4,9 @@
 //! (interleaved, or the lower half against the upper).
 
 use crate::analysis::curve::susceptibility::{chi_weighted_median, relation_deviation};
+use crate::analysis::definitions::MIN_WINDOW_POINTS;
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::error::AnalysisError;
-
-/// A claim that uses W needs at least this many recorded strains strictly inside it.
-pub const MIN_WINDOW_POINTS: usize = 8;
 
 /// The points (|τ|, K) of the resolved curve points strictly inside (gamma_0, gamma_c), in
 /// increasing strain; an error when W is empty or holds fewer than `MIN_WINDOW_POINTS`.

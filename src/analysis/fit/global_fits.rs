@@ -7,6 +7,7 @@
 use std::collections::BTreeMap;
 
 use crate::analysis::curve::critical::relative_difference;
+use crate::analysis::definitions::{ONSET_FIT_GAMMA_0, ONSET_GAMMA_MAX};
 use crate::analysis::ensemble::bootstrap::{Estimate, MIN_REALIZATIONS_FOR_ERROR};
 use crate::analysis::fit::collapse::{
     BEND_BRANCH_TOL, CollapsePoint, bend_branch, bootstrap_collapse, fit_collapse,
@@ -18,8 +19,6 @@ use crate::analysis::fit::size_step::{family_gamma_c, size_step_rows};
 use crate::analysis::frames::{FitRow, LinearPoint, ObservableRow};
 use crate::network::Arch;
 
-/// Eq. 13 is fitted over γ₀ ≤ this (rigid fibers saturate at γ₀ → 1).
-pub const ONSET_GAMMA_MAX: f64 = 0.5;
 /// A family is "at z = z*" when its mean measured z is within this of z*.
 pub const Z_MATCH: f64 = 0.05;
 
@@ -235,8 +234,9 @@ fn onset_fits(
         .values()
         .filter_map(|v| v.iter().find(|o| o.kappa_tilde > 0.0).copied())
         .collect();
-    let (floppy, none): (Vec<&ObservableRow>, Vec<&ObservableRow>) =
-        smallest.iter().partition(|o| o.gamma_0_crossing.is_some());
+    let (floppy, none): (Vec<&ObservableRow>, Vec<&ObservableRow>) = smallest
+        .iter()
+        .partition(|o| ONSET_FIT_GAMMA_0.gamma_0(o).is_some());
     let left_out = match none.is_empty() {
         true => String::new(),
         false => {
@@ -249,7 +249,10 @@ fn onset_fits(
     };
     let mut out = Vec::new();
     let l: Vec<f64> = floppy.iter().map(|o| o.l_over_lc).collect();
-    let gg: Vec<f64> = floppy.iter().filter_map(|o| o.gamma_0_crossing).collect();
+    let gg: Vec<f64> = floppy
+        .iter()
+        .filter_map(|o| ONSET_FIT_GAMMA_0.gamma_0(o))
+        .collect();
     if let Ok(f) = fit_gamma_g(&l, &gg) {
         let se = if gg.len() > 1 { f.a_se } else { f64::NAN };
         out.push(se_row("a_gamma_g", scope, f.a, se, gg.len(), &format!("geometric mean of gamma_g (L/l_c)^2 over families; gamma_g = gamma_0 (crossing) at the smallest kappa_tilde{left_out}{aside}")));
@@ -265,7 +268,7 @@ fn onset_fits(
         .flatten()
         .filter(|o| o.kappa_tilde > 0.0)
         .filter_map(|o| {
-            o.gamma_0_crossing.map(|g| OnsetSample {
+            ONSET_FIT_GAMMA_0.gamma_0(o).map(|g| OnsetSample {
                 l_over_lc: o.l_over_lc,
                 kappa_tilde: o.kappa_tilde,
                 gamma_0: g,

@@ -12,22 +12,16 @@ use crate::analysis::curve::susceptibility::{chi_exponent, chi_gamma0_spread};
 use crate::analysis::curve::window::{
     deviation_cross_validated, deviation_split, deviation_with, window, window_chi,
 };
+use crate::analysis::definitions::{
+    Gamma0Rule, MIN_BRANCH_KAPPA, ONSET_STRESS_GAMMA_0, RIGID_KAPPA_TILDE, SMALL_STRAIN,
+    WINDOW_GAMMA_0, definition,
+};
 use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::error::AnalysisError;
 use crate::analysis::fit::fit_options::FitOptions;
 use crate::analysis::frames::ObservableRow;
 use crate::analysis::regression::{median, power_law};
 use crate::analysis::scorecard::claims::Measurement;
-
-/// Slopes over κ̃ need at least this many κ̃ on their branch (g_kappa_stretch: 4).
-pub const MIN_BRANCH_KAPPA: usize = 3;
-/// The small-strain window ends at min(`SMALL_STRAIN_MAX`, γ₀/`SMALL_STRAIN_ONSET_FACTOR`).
-pub const SMALL_STRAIN_MAX: f64 = 1e-2;
-pub const SMALL_STRAIN_ONSET_FACTOR: f64 = 3.0;
-/// The small-strain slopes need at least this many recorded strains.
-pub const MIN_SMALL_STRAIN_POINTS: usize = 4;
-/// gamma0_rigid reads γ₀ at this κ̃ (the largest of the original scan).
-pub const RIGID_KAPPA_TILDE: f64 = 0.1;
 
 /// A value without an error, with its rule.
 fn plain(value: f64, note: String) -> Measurement {
@@ -114,9 +108,10 @@ pub fn small_strain_slope(t: &Tables, fam: &Family, tau: bool) -> Measurement {
             fam.scope()
         ));
     };
-    let end = o.gamma_0_k2g.map_or(SMALL_STRAIN_MAX, |g0| {
-        SMALL_STRAIN_MAX.min(g0 / SMALL_STRAIN_ONSET_FACTOR)
-    });
+    let w = SMALL_STRAIN;
+    let end = WINDOW_GAMMA_0
+        .gamma_0(o)
+        .map_or(w.max, |g0| w.max.min(g0 / w.onset_factor));
     let pts: Vec<&CurvePoint> = c
         .iter()
         .take_while(|p| p.resolved)
@@ -129,10 +124,8 @@ pub fn small_strain_slope(t: &Tables, fam: &Family, tau: bool) -> Measurement {
         o.kappa_tilde,
         pts.len()
     );
-    if pts.len() < MIN_SMALL_STRAIN_POINTS {
-        return not_measured(format!(
-            "{rule}: fewer than {MIN_SMALL_STRAIN_POINTS} strains"
-        ));
+    if pts.len() < w.min_points {
+        return not_measured(format!("{rule}: fewer than {} strains", w.min_points));
     }
     let x: Vec<f64> = pts.iter().map(|p| p.gamma).collect();
     let y: Vec<f64> = pts
@@ -151,6 +144,13 @@ pub fn small_strain_slope(t: &Tables, fam: &Family, tau: bool) -> Measurement {
     }
 }
 
+/// The γ₀ rule registered for gamma0_rigid.
+fn rigid_rule() -> Gamma0Rule {
+    definition("gamma0_rigid")
+        .and_then(|d| d.gamma_0)
+        .expect("gamma0_rigid has a registered gamma_0 rule")
+}
+
 /// γ₀ → 1: γ₀ by the crossing alone on the ensemble curve at κ̃ = 0.1.
 pub fn gamma0_rigid(t: &Tables, fam: &Family) -> Measurement {
     let mode = fam.mode.as_deref().unwrap_or("fixed");
@@ -160,7 +160,7 @@ pub fn gamma0_rigid(t: &Tables, fam: &Family) -> Measurement {
     );
     match ensemble_at(t, &fam.set, mode, RIGID_KAPPA_TILDE) {
         None => not_measured(format!("{rule}: no such curve")),
-        Some((o, _)) => match o.gamma_0_crossing {
+        Some((o, _)) => match rigid_rule().gamma_0(o) {
             Some(g0) => plain(g0, rule),
             None => not_measured(format!(
                 "{rule}: no crossing (resolved to gamma = {:?})",
@@ -214,10 +214,14 @@ pub fn bend_branch_claim(
                 (Some(s), Some(t)) if t < 0.0 => s / -t,
                 _ => f64::NAN,
             };
+            let (onset, crossing) = (
+                ONSET_STRESS_GAMMA_0.stresses(o),
+                Gamma0Rule::Crossing.stresses(o),
+            );
             let value = match q {
-                BranchQuantity::OnsetStressSlope => v(o.sigma_0_k2g),
-                BranchQuantity::OnsetStressRatio => ratio(o.sigma_0_k2g, o.tau_0_k2g),
-                BranchQuantity::CrossingStressRatio => ratio(o.sigma_0_crossing, o.tau_0_crossing),
+                BranchQuantity::OnsetStressSlope => v(onset.0),
+                BranchQuantity::OnsetStressRatio => ratio(onset.0, onset.1),
+                BranchQuantity::CrossingStressRatio => ratio(crossing.0, crossing.1),
                 BranchQuantity::StretchEnergySlope => v(o.u_s_linear),
                 BranchQuantity::BendEnergySlope => v(o.u_b_linear),
             };
@@ -295,7 +299,7 @@ struct Window<'a> {
 /// The window W = (γ₀ by K = 2G, the registered γ_c) of an ensemble curve, or why there is none.
 fn window_of<'a>(o: &'a ObservableRow, c: &[CurvePoint]) -> Result<Window<'a>, String> {
     let g = o.g.filter(|g| *g > 0.0).ok_or("no G")?;
-    let g0 = o.gamma_0_k2g.ok_or("no gamma_0 (K = 2G)")?;
+    let g0 = WINDOW_GAMMA_0.gamma_0(o).ok_or("no gamma_0 (K = 2G)")?;
     let gc = o
         .gamma_c
         .ok_or_else(|| format!("gamma_c unresolved ({})", o.gamma_c_note))?;
@@ -338,7 +342,9 @@ fn window_chis(t: &Tables) -> (Vec<(String, f64, f64, f64)>, Vec<String>) {
             .ok_or("no ensemble curve".to_string())
             .and_then(|(o, c)| window_of(o, c))
             .and_then(|w| {
-                let g0 = w.o.gamma_0_k2g.expect("a window has its gamma_0");
+                let g0 = WINDOW_GAMMA_0
+                    .gamma_0(w.o)
+                    .expect("a window has its gamma_0");
                 window_chi(&w.points, w.g)
                     .map(|chi| (w.o.l_over_lc, g0, chi))
                     .map_err(|e| e.to_string())

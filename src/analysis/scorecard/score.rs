@@ -11,12 +11,13 @@ use super::measures::{
     stiffening_relation,
 };
 use super::rules::{
-    BranchQuantity, MIN_BRANCH_KAPPA, Relation, bend_branch_claim, free_normal_two_sided,
-    g_kappa_branch, gamma0_rigid, small_strain_slope, softening_vs_initial,
-    stiffening_relation_on_window, window_chi_claims,
+    BranchQuantity, Relation, bend_branch_claim, free_normal_two_sided, g_kappa_branch,
+    gamma0_rigid, small_strain_slope, softening_vs_initial, stiffening_relation_on_window,
+    window_chi_claims,
 };
 use super::tables::{Family, Tables, from_fit, not_measured};
 use crate::analysis::curve::branches::Side;
+use crate::analysis::definitions::{MIN_BRANCH_KAPPA, STRETCH_MIN_KAPPA};
 use crate::analysis::ensemble::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
 use crate::analysis::fit::fit_options::FitOptions;
 use crate::analysis::fit::onset_fit::ONSET_ARCH;
@@ -97,7 +98,7 @@ pub fn measure_family(t: &Tables, id: &str, fam: &Family, s: &FitOptions) -> Mea
     let branch = |q| bend_branch_claim(t, fam, q, s);
     match id {
         "g_kappa_bend" => g_kappa_branch(t, &fam.set, Side::Bend, MIN_BRANCH_KAPPA, s),
-        "g_kappa_stretch" => g_kappa_branch(t, &fam.set, Side::Stretch, 4, s),
+        "g_kappa_stretch" => g_kappa_branch(t, &fam.set, Side::Stretch, STRETCH_MIN_KAPPA, s),
         "g_kappa_stretch_v1" => modulus_slope(t, &fam.set, false, s),
         "sigma_gamma" => small_strain_slope(t, fam, false),
         "tau_gamma2" => small_strain_slope(t, fam, true),

@@ -7,7 +7,7 @@ use crate::io::schema::col;
 use anyhow::Result;
 
 use super::sets;
-use crate::analysis::curve::window::MIN_WINDOW_POINTS;
+use crate::analysis::definitions::MIN_WINDOW_POINTS;
 use crate::plot::kit::chart::{Figure, Panel, Series};
 use crate::plot::kit::families::{
     kappa_color, kappa_dash, kappa_label, kappa_marker, observables, power_guide,
