@@ -16,8 +16,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use figures::{
-    fig1, fig2, fig3, fig5, fig6, fig8, fig9, fig10, network_view, readme, rigidity, size_step,
-    speed,
+    fig1, fig2, fig3, fig5, fig6, fig8, fig9, fig10, gamma_c_size, network_view, readme, rigidity,
+    size_step, speed,
 };
 pub use kit::tables::{Table, TableSet};
 use kit::{chart, data, style};
@@ -31,6 +31,7 @@ pub const STEMS: &[&str] = &[
     "fig1c_inset",
     "fig1c_111",
     "size_step",
+    "gamma_c_size",
     "fig2a",
     "fig2b",
     "fig3a",
@@ -141,6 +142,9 @@ pub fn render(stem: &str, tables: &TableSet, out_dir: &Path) -> Result<Vec<PathB
             network_view::view(tables, arch).and_then(|v| write_all(stem, &v, out_dir))
         }
         ("size_step", _) => size_step::size_step(tables).and_then(|f| write_all(stem, &f, out_dir)),
+        ("gamma_c_size", _) => {
+            gamma_c_size::gamma_c_size(tables).and_then(|f| write_all(stem, &f, out_dir))
+        }
         ("backbone", _) => rigidity::backbone(tables).and_then(|f| write_all(stem, &f, out_dir)),
         ("speed_vs_error", _) => {
             speed::speed_vs_error(tables).and_then(|f| write_all(stem, &f, out_dir))

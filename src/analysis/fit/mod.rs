@@ -9,4 +9,5 @@ pub mod fit_options;
 pub mod fit_rows;
 pub mod global_fits;
 pub mod onset_fit;
+pub mod size_extrapolation;
 pub mod size_step;

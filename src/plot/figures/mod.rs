@@ -10,6 +10,7 @@ pub mod fig5;
 pub mod fig6;
 pub mod fig8;
 pub mod fig9;
+pub mod gamma_c_size;
 pub mod network_view;
 pub mod readme;
 pub mod rigidity;

@@ -46,6 +46,11 @@ pub const CAPTIONS: &[(&str, &str, &str)] = &[
         "Box-size convergence of the compared families. Top: γ_c (onset of extensive rigidity, cone program) against the box size, W for 2D, n cells for FCC, W in rod lengths for Mikado; filled: the ensemble γ_c (median over sweeps) at the family's size and one size step away, open: each realization. Bottom: Ḡ at the size step over Ḡ at the family's size vs κ̃ (Ḡ the mean linear G over realizations); dashed: the claims' |ΔG|/mean = 0.2.",
     ),
     (
+        "gamma_c_size",
+        "— (issue 32)",
+        "γ_c over box size by the cone program (docs/claims.md, \"γ_c over box size\"). Top: per family, the onset of extensive rigidity (filled, joined) and the first-tension γ_c (open) against the box size (W for 2D, n cells for FCC, W in rod lengths for Mikado), mean over realizations (each the mean of ±γ) ± one standard error (≥ 5 realizations); dashed: the fit γ_c = γ_∞ + a/s of the onset, γ_∞ ± its standard error in the legend. Bottom: the fraction of realizations × directions whose first-tension backbone is a string (its taut cables on fewer than 10% of the fibers).",
+    ),
+    (
         "fig2a",
         "Fig. 2(a)",
         "G/G_aff vs L/λ_NA, λ_NA = l_c (l_c/l_b)^ζ, all sets; dashed: slope 2/ζ. Floppy networks (G/G_aff below 10⁻¹², i.e. zero to rounding, at some κ̃) are left out.",
@@ -184,6 +189,7 @@ pub const CLAIMS_OF: &[(&str, &[&str])] = &[
         ],
     ),
     ("size_step", &["size_step_gamma_c", "size_step_g"]),
+    ("gamma_c_size", &[]),
     ("fig1c_inset", &["g_collapse_2d_3d"]),
     ("fig2a", &["zeta_mikado"]),
     ("fig2b", &["zeta_lattice", "l_r_lc", "l_r"]),

@@ -20,6 +20,8 @@ pub struct Series {
     pub line: Option<Dash>,
     /// Horizontal error bars (low, high) per point; empty: none.
     pub x_err: Vec<(f64, f64)>,
+    /// Vertical error bars (low, high) per point; empty: none.
+    pub y_err: Vec<(f64, f64)>,
     /// Marker size relative to `style::MARKER_PX`.
     pub size: f64,
 }
@@ -43,6 +45,7 @@ impl Series {
             filled: true,
             line: Some(dash),
             x_err: vec![],
+            y_err: vec![],
             size: 1.0,
         }
     }
@@ -65,6 +68,7 @@ impl Series {
             filled,
             line: None,
             x_err: vec![],
+            y_err: vec![],
             size: 1.0,
         }
     }
@@ -86,6 +90,7 @@ impl Series {
             filled: false,
             line: Some(dash),
             x_err: vec![],
+            y_err: vec![],
             size: 1.0,
         }
     }
@@ -97,6 +102,11 @@ impl Series {
 
     pub fn with_x_err(mut self, x_err: Vec<(f64, f64)>) -> Self {
         self.x_err = x_err;
+        self
+    }
+
+    pub fn with_y_err(mut self, y_err: Vec<(f64, f64)>) -> Self {
+        self.y_err = y_err;
         self
     }
 
@@ -458,17 +468,23 @@ fn draw_series<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The horizontal error bars of a series in pixels, clipped to the frame.
+/// The error bars of a series in pixels (horizontal, then vertical), clipped to the frame.
 fn error_bars(frame: &Frame, s: &Series) -> Vec<((f64, f64), (f64, f64))> {
-    let usable = |x: f64| x.is_finite() && (!frame.x.log || x > 0.0);
-    s.x_err
+    let usable = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
+    let (xl, yl) = (frame.x.log, frame.y.log);
+    let horizontal = s
+        .x_err
         .iter()
         .zip(&s.y)
-        .filter(|((lo, hi), y)| {
-            usable(*lo) && usable(*hi) && y.is_finite() && (!frame.y.log || **y > 0.0)
-        })
-        .filter_map(|(&(lo, hi), &y)| clip(frame, frame.px(lo, y), frame.px(hi, y)))
-        .collect()
+        .filter(|((lo, hi), y)| usable(*lo, xl) && usable(*hi, xl) && usable(**y, yl))
+        .filter_map(|(&(lo, hi), &y)| clip(frame, frame.px(lo, y), frame.px(hi, y)));
+    let vertical = s
+        .y_err
+        .iter()
+        .zip(&s.x)
+        .filter(|((lo, hi), x)| usable(*lo, yl) && usable(*hi, yl) && usable(**x, xl))
+        .filter_map(|(&(lo, hi), &x)| clip(frame, frame.px(x, lo), frame.px(x, hi)));
+    horizontal.chain(vertical).collect()
 }
 
 /// Pixel samples of everything drawn in a panel: markers, points every few px along lines

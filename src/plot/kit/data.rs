@@ -1,6 +1,7 @@
 //! `figures/data/<stem>.parquet`: every plotted point of a figure in long format, so anyone can
 //! replot it: panel (main | inset1 | …), series (legend text, or `guide`), x, y, and the panel's
-//! axis labels as plain text.
+//! axis labels as plain text; `y_low`, `y_high` (the vertical error bar, NaN without one) only in
+//! figures that draw vertical error bars.
 
 use std::path::Path;
 
@@ -42,6 +43,7 @@ pub struct Rows {
     y: Vec<f64>,
     x_label: Vec<String>,
     y_label: Vec<String>,
+    y_err: Vec<(f64, f64)>,
 }
 
 impl Rows {
@@ -57,8 +59,11 @@ impl Rows {
             } else {
                 plain(&s.label)
             };
-            for (&x, &y) in s.x.iter().zip(&s.y) {
+            for (i, (&x, &y)) in s.x.iter().zip(&s.y).enumerate() {
                 self.push(name, &label, x, y, &plain(&p.x_label), &plain(&p.y_label));
+                if let (Some(e), Some(last)) = (s.y_err.get(i), self.y_err.last_mut()) {
+                    *last = *e;
+                }
             }
         }
     }
@@ -78,17 +83,28 @@ impl Rows {
         self.y.push(y);
         self.x_label.push(x_label.into());
         self.y_label.push(y_label.into());
+        self.y_err.push((f64::NAN, f64::NAN));
     }
 
     pub fn frame(self) -> Result<DataFrame> {
-        Ok(df!(
+        let bars = self
+            .y_err
+            .iter()
+            .any(|e| e.0.is_finite() || e.1.is_finite());
+        let (low, high): (Vec<f64>, Vec<f64>) = self.y_err.into_iter().unzip();
+        let mut df = df!(
             "panel" => self.panel,
             "series" => self.series,
             "x" => self.x,
             "y" => self.y,
             "x_label" => self.x_label,
             "y_label" => self.y_label,
-        )?)
+        )?;
+        if bars {
+            df.with_column(Column::new("y_low".into(), low))?;
+            df.with_column(Column::new("y_high".into(), high))?;
+        }
+        Ok(df)
     }
 }
 
