@@ -599,6 +599,31 @@ mod tests {
         (0..13).map(|i| 1e-6 * 10f64.powf(i as f64 / 2.0)).collect()
     }
 
+    /// On Mikado κ = κ̃ μ l_c² differs between realizations at one κ̃: G ∝ κ̃ read per κ̃ has
+    /// slope 1; grouped per κ (the rule before claims v22) each κ holds one realization and the
+    /// slope is not 1.
+    #[test]
+    fn g_kappa_groups_realizations_by_kappa_tilde_not_kappa() {
+        let mut by_tilde = Tables::default();
+        for r in 0..3 {
+            for kappa_tilde in kappas() {
+                let mut p = lin("m", r, kappa_tilde * 3f64.powi(r as i32), 0.0);
+                p.kappa_tilde = kappa_tilde;
+                p.g = 0.4 * kappa_tilde / (kappa_tilde + 2e-3);
+                by_tilde.linear.push(p);
+            }
+        }
+        let mut by_kappa = Tables::default();
+        by_kappa.linear = by_tilde.linear.clone();
+        for p in &mut by_kappa.linear {
+            p.kappa_tilde = p.kappa;
+        }
+        let good = g_kappa_branch(&by_tilde, "m", Side::Bend, 3, &settings());
+        assert!((good.value - 1.0).abs() < 0.05, "{good:?}");
+        let old = g_kappa_branch(&by_kappa, "m", Side::Bend, 3, &settings());
+        assert!(!((old.value - 1.0).abs() < 0.05), "{old:?}");
+    }
+
     #[test]
     fn g_kappa_branches_pass_on_a_crossover_and_fail_on_a_power_law() {
         let mut t = Tables::default();
