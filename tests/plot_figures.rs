@@ -51,8 +51,8 @@ fn every_stem_is_drawn_as_png_svg_and_data() {
     let dir = dir_path;
     for stem in STEMS {
         let png = image::open(dir.join(format!("{stem}.png"))).unwrap();
-        // every figure is one column wide; the stacked ones (speed report, size step) are
-        // taller, a network view (and the backbones) only as tall as its panels need
+        // every figure is one column wide; the stacked ones (speed report, size step, γ_c over
+        // box size) are taller, a network view (and the backbones) only as tall as its panels need
         assert_eq!(png.width(), style::SIZE.0, "{stem}.png width");
         if stem.starts_with("network_") || *stem == "backbone" {
             assert!(
@@ -60,7 +60,7 @@ fn every_stem_is_drawn_as_png_svg_and_data() {
                 "{stem}.png height {}",
                 png.height()
             );
-        } else if !stem.starts_with("speed_") && *stem != "size_step" {
+        } else if !stem.starts_with("speed_") && !["size_step", "gamma_c_size"].contains(stem) {
             assert_eq!(png.height(), style::SIZE.1, "{stem}.png height");
         }
         let texts = svg_texts(&dir.join(format!("{stem}.svg")));

@@ -648,27 +648,31 @@ fn view(arch: &str) -> DataFrame {
     df!("state" => state, "gamma" => gamma, "x0" => x0, "y0" => y0, "x1" => x1, "y1" => y1, "tension" => tension).expect("view columns have equal length")
 }
 
-/// Two rigidity rows (±γ) per set of the first seven: the first tension at the fixture's γ_c,
-/// the onset above it (FCC: a string first, the onset 1.6× higher).
+/// Rigidity rows (5 realizations × ±γ) per set of the first seven: the first tension at the
+/// fixture's γ_c, the onset above it (FCC: a string first, on 5 of 200 fibers, the onset 1.6×
+/// higher).
 fn rigidity() -> DataFrame {
-    let (mut set, mut arch, mut tension, mut onset) = (vec![], vec![], vec![], vec![]);
+    let (mut set, mut arch, mut real) = (vec![], vec![], vec![]);
+    let (mut tension, mut onset, mut fibers) = (vec![], vec![], vec![]);
     for (i, s) in SETS[..7].iter().enumerate() {
-        for d in [0.97, 1.03] {
-            let g = gamma_c(s.2) * d;
-            set.push(s.0);
-            arch.push(s.1);
-            tension.push(g);
-            onset.push(
-                g * if s.1.starts_with("fcc") {
-                    1.6
-                } else {
-                    1.0 + 0.01 * i as f64
-                },
-            );
+        let fcc = s.1.starts_with("fcc");
+        for r in 0..5 {
+            for d in [0.97, 1.03] {
+                let g = gamma_c(s.2) * d * (1.0 + 0.01 * r as f64);
+                set.push(s.0);
+                arch.push(s.1);
+                real.push(r as f64);
+                tension.push(g);
+                onset.push(g * if fcc { 1.6 } else { 1.0 + 0.01 * i as f64 });
+                fibers.push(if fcc { 5.0 } else { 150.0 });
+            }
         }
     }
-    df!(col::SET => set, col::ARCH => arch, col::GAMMA_C_TENSION => tension, col::GAMMA_C_RIGID => onset)
-        .expect("rigidity columns have equal length")
+    let n_fibers = vec![200.0; set.len()];
+    df!(col::SET => set, col::ARCH => arch, col::REALIZATION => real,
+        col::GAMMA_C_TENSION => tension, col::GAMMA_C_RIGID => onset,
+        col::BACKBONE_FIBERS => fibers, col::N_FIBERS => n_fibers)
+    .expect("rigidity columns have equal length")
 }
 
 /// The backbone of one network per architecture: the undeformed view's segments, every third
