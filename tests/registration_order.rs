@@ -494,12 +494,13 @@ fn synthetic_repo(commits: &[(&str, &str, &str)]) -> tempfile::TempDir {
 const SCORECARD: &str = "| id | row | measured | tolerance (paper) | status | note |\n|---|---|---|---|---|---|\n\
                          | slope | scored | 1.02 | 1.00 ± 0.0500 | reproduced | slope of ln G; tri |\n";
 
-fn docs(tolerance: &str, ledger_commit: &str, newest: &str) -> String {
+/// A docs/claims.md with the row `slope` at `tolerance` and its ledger line.
+fn docs(tolerance: &str, registered: &str, commit: &str, newest: &str) -> String {
     format!(
         "# Claims\n\n| id | claim | estimator | window | units | tolerance | row |\n|---|---|---|---|---|---|---|\n\
          | slope | G ∼ κ̃ | OLS | bend | — | {tolerance} | scored |\n\n\
          ## Registration ledger\n\n| id | former ids | registered | registration commit | newest result then |\n\
-         |---|---|---|---|---|\n| slope | — | 2026-12-02 | {ledger_commit} | {newest} |\n"
+         |---|---|---|---|---|\n| slope | — | {registered} | {commit} | {newest} |\n"
     )
 }
 
@@ -511,85 +512,81 @@ fn slope() -> Vec<Counted> {
     }]
 }
 
-fn rev(repo: &Path, n: usize) -> String {
-    let all = git(repo, &["log", "--reverse", "--format=%H"]).unwrap();
-    all.lines().nth(n).unwrap().to_string()
+/// An unrelated result, the registration of `slope` at `tolerance`, the scored row, at `day`.
+fn old(day: u32) -> (&'static str, String, String) {
+    (
+        "results/old.txt",
+        "x".into(),
+        format!("2026-12-{day:02}T10:00:00Z"),
+    )
+}
+fn registration(tolerance: &str, day: u32) -> (&'static str, String, String) {
+    let text = docs(tolerance, "?", "?", "?");
+    (
+        "docs/claims.md",
+        text,
+        format!("2026-12-{day:02}T10:00:00Z"),
+    )
+}
+fn scored(day: u32) -> (&'static str, String, String) {
+    (
+        "results/CLAIMS.md",
+        SCORECARD.into(),
+        format!("2026-12-{day:02}T11:00:00Z"),
+    )
+}
+
+/// The problems of a repository of `commits` whose docs/claims.md (written last, not committed)
+/// has the row at `tolerance` and a ledger naming commit number `registered` on `date` and
+/// commit number `newest` ("—" for none) as the newest result then.
+fn problems(
+    commits: &[(&str, String, String)],
+    tolerance: &str,
+    date: &str,
+    registered: usize,
+    newest: Option<usize>,
+) -> Vec<String> {
+    let commits: Vec<(&str, &str, &str)> = commits
+        .iter()
+        .map(|(p, t, d)| (*p, t.as_str(), d.as_str()))
+        .collect();
+    let repo = synthetic_repo(&commits);
+    let hash = |n: usize| {
+        let all = git(repo.path(), &["log", "--reverse", "--format=%H"]).unwrap();
+        all.lines().nth(n).unwrap()[..8].to_string()
+    };
+    let newest = newest.map_or("—".to_string(), hash);
+    let ledger = docs(tolerance, date, &hash(registered), &newest);
+    std::fs::write(repo.path().join("docs/claims.md"), ledger).unwrap();
+    check_order(repo.path(), &slope()).unwrap()
+}
+
+fn has(p: &[String], what: &str) -> bool {
+    p.iter().any(|m| m.contains(what))
 }
 
 #[test]
 fn a_registration_before_its_result_passes_and_after_it_fails() {
-    // Registered (commit 1, after an unrelated result in commit 0), then scored (commit 2);
-    // the ledger is written last (commit 3).
-    let good = synthetic_repo(&[
-        ("results/old.txt", "x", "2026-12-01T10:00:00Z"),
-        (
-            "docs/claims.md",
-            &docs("1 ± 0.05", "?", "?"),
-            "2026-12-02T10:00:00Z",
-        ),
-        ("results/CLAIMS.md", SCORECARD, "2026-12-03T10:00:00Z"),
-    ]);
-    let (r, n) = (rev(good.path(), 1), rev(good.path(), 0));
-    std::fs::write(
-        good.path().join("docs/claims.md"),
-        docs("1 ± 0.05", &r[..8], &n[..8]),
-    )
-    .unwrap();
+    let tol = "1 ± 0.05";
+    let before = [old(1), registration(tol, 2), scored(3)];
     assert_eq!(
-        check_order(good.path(), &slope()).unwrap(),
+        problems(&before, tol, "2026-12-02", 1, Some(0)),
         Vec::<String>::new()
     );
-
-    // Scored first (commit 1), registered after (commit 2): fails.
-    let bad = synthetic_repo(&[
-        ("results/old.txt", "x", "2026-12-01T10:00:00Z"),
-        ("results/CLAIMS.md", SCORECARD, "2026-12-01T11:00:00Z"),
-        (
-            "docs/claims.md",
-            &docs("1 ± 0.05", "?", "?"),
-            "2026-12-02T10:00:00Z",
-        ),
-    ]);
-    let (r, n) = (rev(bad.path(), 2), rev(bad.path(), 1));
-    std::fs::write(
-        bad.path().join("docs/claims.md"),
-        docs("1 ± 0.05", &r[..8], &n[..8]),
-    )
-    .unwrap();
-    let p = check_order(bad.path(), &slope()).unwrap();
-    assert!(
-        p.iter()
-            .any(|m| m.contains("does not follow its registration")),
-        "{p:?}"
-    );
+    let after = [old(1), scored(1), registration(tol, 2)];
+    let p = problems(&after, tol, "2026-12-02", 2, Some(1));
+    assert!(has(&p, "does not follow its registration"), "{p:?}");
 }
 
 #[test]
 fn a_tolerance_changed_after_the_registration_and_a_wrong_ledger_fail() {
-    let repo = synthetic_repo(&[
-        ("results/old.txt", "x", "2026-12-01T10:00:00Z"),
-        (
-            "docs/claims.md",
-            &docs("1 ± 0.1", "?", "?"),
-            "2026-12-02T10:00:00Z",
-        ),
-        ("results/CLAIMS.md", SCORECARD, "2026-12-03T10:00:00Z"),
-    ]);
-    let (r, n) = (rev(repo.path(), 1), rev(repo.path(), 0));
-    // Today's docs say 1 ± 0.05: the registered row said 1 ± 0.1.
-    std::fs::write(
-        repo.path().join("docs/claims.md"),
-        docs("1 ± 0.05", &r[..8], &n[..8]),
-    )
-    .unwrap();
-    let p = check_order(repo.path(), &slope()).unwrap();
-    assert!(p.iter().any(|m| m.contains("has tolerance")), "{p:?}");
-    // A ledger that names the wrong newest result, and a wrong date.
-    let wrong = docs("1 ± 0.1", &r[..8], &r[..8]).replace("2026-12-02", "2026-12-05");
-    std::fs::write(repo.path().join("docs/claims.md"), wrong).unwrap();
-    let p = check_order(repo.path(), &slope()).unwrap();
-    assert!(p.iter().any(|m| m.contains("newest result")), "{p:?}");
-    assert!(p.iter().any(|m| m.contains("dated")), "{p:?}");
+    // Registered at 1 ± 0.1, today 1 ± 0.05.
+    let commits = [old(1), registration("1 ± 0.1", 2), scored(3)];
+    let p = problems(&commits, "1 ± 0.05", "2026-12-02", 1, Some(0));
+    assert!(has(&p, "has tolerance"), "{p:?}");
+    // A ledger that names the wrong newest result and the wrong date.
+    let p = problems(&commits, "1 ± 0.1", "2026-12-05", 1, Some(1));
+    assert!(has(&p, "newest result") && has(&p, "dated"), "{p:?}");
 }
 
 #[test]
@@ -600,23 +597,13 @@ fn a_registration_in_the_code_registry_counts_with_its_tolerance() {
         )
     };
     for (tol, passes) in [("around(1.0, 0.05)", true), ("around(1.0, 0.1)", false)] {
-        let repo = synthetic_repo(&[
-            (
-                "src/analysis/claims.rs",
-                &registry(tol),
-                "2026-12-02T10:00:00Z",
-            ),
-            ("results/CLAIMS.md", SCORECARD, "2026-12-03T10:00:00Z"),
-            (
-                "docs/claims.md",
-                &docs("1 ± 0.05", "?", "?"),
-                "2026-12-04T10:00:00Z",
-            ),
-        ]);
-        let r = rev(repo.path(), 0);
-        let ledger = docs("1 ± 0.05", &r[..8], "—");
-        std::fs::write(repo.path().join("docs/claims.md"), ledger).unwrap();
-        let p = check_order(repo.path(), &slope()).unwrap();
+        let code = (
+            "src/analysis/claims.rs",
+            registry(tol),
+            "2026-12-02T10:00:00Z".into(),
+        );
+        let commits = [code, scored(3), registration("1 ± 0.05", 4)];
+        let p = problems(&commits, "1 ± 0.05", "2026-12-02", 0, None);
         assert_eq!(p.is_empty(), passes, "{tol}: {p:?}");
     }
 }
