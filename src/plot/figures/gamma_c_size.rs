@@ -9,9 +9,10 @@ use std::collections::BTreeMap;
 
 use anyhow::Result;
 
+use super::sets::GAMMA_C_SIZE_PAIRS;
 use crate::analysis::ensemble::bootstrap::MIN_REALIZATIONS_FOR_ERROR;
 use crate::analysis::ensemble::mean_sem;
-use crate::analysis::fit::size_extrapolation::extrapolate;
+use crate::analysis::fit::size_extrapolation::{Extrapolation, extrapolate};
 use crate::io::schema::col;
 use crate::plot::kit::chart::{Figure, Panel, Series, Stacked};
 use crate::plot::kit::families::set_marker;
@@ -80,6 +81,40 @@ fn size_point(t: &TableSet, rig: &Table, set: &str) -> Result<SizePoint> {
     })
 }
 
+/// γ_∞(a)/γ_∞(b) with its propagated error, and whether the difference survives the
+/// extrapolation in box size (the ratio more than two standard errors from 1).
+fn ratio(a: &Extrapolation, b: &Extrapolation) -> (f64, f64, bool) {
+    let r = a.gamma_inf / b.gamma_inf;
+    let e = r.abs()
+        * ((a.gamma_inf_se / a.gamma_inf).powi(2) + (b.gamma_inf_se / b.gamma_inf).powi(2)).sqrt();
+    (r, e, (r - 1.0).abs() > 2.0 * e)
+}
+
+/// The caption's sentence on the registered pairs.
+fn pairs_note(fits: &BTreeMap<String, Extrapolation>) -> String {
+    let parts: Vec<String> = GAMMA_C_SIZE_PAIRS
+        .iter()
+        .map(|(a, b)| match (fits.get(*a), fits.get(*b)) {
+            (Some(fa), Some(fb)) => {
+                let (r, e, survives) = ratio(fa, fb);
+                let verdict = if survives {
+                    "differs from 1 by more than 2 SE"
+                } else {
+                    "within 2 SE of 1"
+                };
+                format!("γ_∞({a})/γ_∞({b}) = {r:.3} ± {e:.3}, {verdict}")
+            }
+            _ => {
+                format!("γ_∞({a})/γ_∞({b}): not measured (a family without two sizes with errors)")
+            }
+        })
+        .collect();
+    format!(
+        "Extrapolated ratios of the counted pairs: {}.",
+        parts.join("; ")
+    )
+}
+
 fn bars(v: &[(f64, f64)]) -> Vec<(f64, f64)> {
     v.iter().map(|(m, se)| (m - se, m + se)).collect()
 }
@@ -100,6 +135,7 @@ pub fn gamma_c_size(t: &TableSet) -> Result<Stacked> {
         true,
     );
     let mut bottom = Panel::new("box size", "string fraction (first tension)", true, false);
+    let mut fits = BTreeMap::new();
     for (i, (family, sets)) in families.iter().enumerate() {
         let mut pts: Vec<SizePoint> = sets
             .iter()
@@ -113,21 +149,20 @@ pub fn gamma_c_size(t: &TableSet) -> Result<Stacked> {
         let onset: Vec<(f64, f64)> = pts.iter().map(|p| p.onset).collect();
         let tension: Vec<(f64, f64)> = pts.iter().map(|p| p.tension).collect();
         let (m, se): (Vec<f64>, Vec<f64>) = onset.iter().copied().unzip();
+        let name = family.trim_start_matches("gc_");
         let label = match extrapolate(&size, &m, &se) {
             Ok(e) => {
+                fits.insert(family.clone(), e);
                 let s_max = size.iter().copied().fold(0.0, f64::max);
                 let xs: Vec<f64> = (0..=20)
-                    .map(|k| size[0] * (4.0 * s_max / size[0]).powf(k as f64 / 20.0))
+                    .map(|k| size[0] * (2.0 * s_max / size[0]).powf(k as f64 / 20.0))
                     .collect();
                 let ys = xs.iter().map(|s| e.gamma_inf + e.a / s).collect();
                 top.guides
                     .push(Series::line("", xs, ys, color, Dash::Dashed));
-                format!(
-                    "{family} (γ_{{∞}} = {:.4} ± {:.4})",
-                    e.gamma_inf, e.gamma_inf_se
-                )
+                format!("{name}, γ_{{∞}} {:.3} ± {:.3}", e.gamma_inf, e.gamma_inf_se)
             }
-            Err(_) => family.clone(),
+            Err(_) => name.to_string(),
         };
         top.series.push(
             Series::points(label, size.clone(), m, color, marker, Dash::Solid)
@@ -139,7 +174,7 @@ pub fn gamma_c_size(t: &TableSet) -> Result<Stacked> {
         );
         let strings = pts.iter().map(|p| p.strings).collect();
         bottom.series.push(Series::points(
-            family.as_str(),
+            name,
             size,
             strings,
             color,
@@ -154,13 +189,38 @@ pub fn gamma_c_size(t: &TableSet) -> Result<Stacked> {
     Ok(Stacked {
         panels: vec![panel(top), panel(bottom)],
         footnote: vec![],
-        caption_note: String::new(),
+        caption_note: pairs_note(&fits),
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn fit(gamma_inf: f64, gamma_inf_se: f64) -> Extrapolation {
+        Extrapolation {
+            gamma_inf,
+            gamma_inf_se,
+            a: 0.0,
+            sizes: 3,
+        }
+    }
+
+    #[test]
+    fn a_ratio_two_errors_from_one_survives_and_one_within_does_not() {
+        let (r, e, survives) = ratio(&fit(0.15, 0.003), &fit(0.30, 0.006));
+        assert!((r - 0.5).abs() < 1e-12 && (e - 0.5 * 2f64.sqrt() * 0.02).abs() < 1e-12);
+        assert!(survives);
+        assert!(!ratio(&fit(0.15, 0.01), &fit(0.16, 0.01)).2);
+        let note = pairs_note(&BTreeMap::from([(
+            "gc_tri_z32".to_string(),
+            fit(0.15, 0.003),
+        )]));
+        assert!(
+            note.contains("gc_tri_z32)/γ_∞(gc_fcc_z32): not measured"),
+            "{note}"
+        );
+    }
 
     #[test]
     fn a_set_belongs_to_the_family_before_its_size_suffix() {

@@ -25,5 +25,13 @@ pub const SIZE_STEPS: [(&str, &str); 5] = [
     (MIKADO, "mikado_z36_w7"),
 ];
 
+/// The γ_c pairs of the counted claims as size series (docs/claims.md, "γ_c over box size"):
+/// γ_∞ of the first over γ_∞ of the second.
+pub const GAMMA_C_SIZE_PAIRS: [(&str, &str); 3] = [
+    ("gc_tri_z32", "gc_fcc_z32"),
+    ("gc_tri_z32", "gc_fcc111_z32"),
+    ("gc_mikado_z36", "gc_tri_z36"),
+];
+
 /// The 2D lattice sets in order of L/l_c (z = 3.2, 3.6, 3.8 give L/l_c ≈ 4, 9, 19).
 pub const LATTICES: [&str; 4] = [TRI_Z32, TRI_Z36, TRI_Z38, TRI_LC15];
