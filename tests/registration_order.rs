@@ -40,7 +40,7 @@ struct Stored {
     note: String,
 }
 
-fn git(repo: &Path, args: &[&str]) -> Result<String, String> {
+fn git_bytes(repo: &Path, args: &[&str]) -> Result<Vec<u8>, String> {
     let out = Command::new("git")
         .arg("-C")
         .arg(repo)
@@ -53,20 +53,11 @@ fn git(repo: &Path, args: &[&str]) -> Result<String, String> {
             String::from_utf8_lossy(&out.stderr).trim()
         ));
     }
-    Ok(String::from_utf8_lossy(&out.stdout).to_string())
+    Ok(out.stdout)
 }
 
-fn git_bytes(repo: &Path, args: &[&str]) -> Result<Vec<u8>, String> {
-    let out = Command::new("git")
-        .arg("-C")
-        .arg(repo)
-        .args(args)
-        .output()
-        .map_err(|e| format!("git {args:?}: {e}"))?;
-    out.status
-        .success()
-        .then_some(out.stdout)
-        .ok_or_else(|| format!("git {args:?} failed"))
+fn git(repo: &Path, args: &[&str]) -> Result<String, String> {
+    git_bytes(repo, args).map(|b| String::from_utf8_lossy(&b).to_string())
 }
 
 fn is_ancestor(repo: &Path, a: &str, b: &str) -> bool {
