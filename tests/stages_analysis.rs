@@ -293,6 +293,25 @@ fn rigidity_table(t: &Task) -> DataFrame {
     .unwrap()
 }
 
+/// A network's row: fibers a fifth of the box (no claim reads a box too small).
+fn generate_table(t: &Task) -> DataFrame {
+    let set = t.params["set"].as_str().unwrap();
+    let arch = t.params["arch"].as_str().unwrap();
+    let size = num(t, "size");
+    let side = fibernet::network::Arch::from_name(arch)
+        .unwrap()
+        .at_size(size)
+        .box_side();
+    df!(
+        "set" => [set],
+        "arch" => [arch],
+        "size" => [size],
+        "fiber_length" => [0.2 * side],
+        "n_hinges" => [1u64],
+    )
+    .unwrap()
+}
+
 fn linear_table(t: &Task) -> DataFrame {
     let set = t.params["set"].as_str().unwrap();
     let (r, kappa_tilde) = (num(t, "realization") as i64, num(t, "kappa_tilde"));
@@ -325,6 +344,7 @@ fn run_all(dir: &Path) -> (Vec<Task>, HashMap<String, DataFrame>) {
             "sweep" => sweep_table(t),
             "linear" => linear_table(t),
             "rigidity" => rigidity_table(t),
+            "generate" => generate_table(t),
             "curves" | "extract" | "fit" | "globalfit" | "claims" => {
                 let inputs: Vec<DataFrame> = t.inputs.iter().map(|i| out[i].clone()).collect();
                 let ctx = TaskCtx {
@@ -680,4 +700,57 @@ fn check_claims_fails_outside_the_ci_range_and_unknown_ids_are_errors() {
     );
     let unknown = format!("{:#}", run("no_such_claim = { max = 1.0 }").unwrap_err());
     assert!(unknown.contains("no_such_claim"), "{unknown}");
+}
+
+/// Issue 32: a family whose fibers exceed half its box cannot feed a counted claim; its rows
+/// say "box too small", and the rows on other families keep their status.
+#[test]
+fn a_family_with_fibers_over_half_its_box_makes_its_rows_box_too_small() {
+    let dir = tempfile::tempdir().unwrap();
+    let (tasks, t) = run_all(dir.path());
+    let task = tasks.iter().find(|t| t.stage == "claims").unwrap();
+    let status = |inputs: &[DataFrame]| {
+        let ctx = TaskCtx {
+            name: &task.name,
+            key: "k",
+            params: &task.params,
+            results: dir.path(),
+            files: dir.path(),
+            input_files: &[],
+            input_stages: &[],
+        };
+        let df = registry().get("claims").unwrap().run(&ctx, inputs).unwrap();
+        let ids = df.column("id").unwrap().str().unwrap().clone();
+        let st = df.column("status").unwrap().str().unwrap().clone();
+        move |id: &str| {
+            let i = ids.iter().position(|x| x == Some(id)).unwrap();
+            st.get(i).unwrap().to_string()
+        }
+    };
+    let inputs: Vec<DataFrame> = task.inputs.iter().map(|i| t[i].clone()).collect();
+    let fine = status(&inputs);
+    assert_ne!(fine("sigma_gamma"), "box too small");
+    let long_tri32: Vec<DataFrame> = task
+        .inputs
+        .iter()
+        .map(|i| {
+            let mut df = t[i].clone();
+            if i.starts_with("generate/tri32/") {
+                let side = df
+                    .column("fiber_length")
+                    .unwrap()
+                    .f64()
+                    .unwrap()
+                    .get(0)
+                    .unwrap()
+                    / 0.2;
+                df.with_column(Column::new("fiber_length".into(), [0.8 * side]))
+                    .unwrap();
+            }
+            df
+        })
+        .collect();
+    let small = status(&long_tri32);
+    assert_eq!(small("sigma_gamma"), "box too small");
+    assert_eq!(small("g_kappa_bend"), fine("g_kappa_bend"));
 }

@@ -10,6 +10,7 @@ use polars::prelude::{Column, DataFrame, DataType};
 
 use crate::analysis::ensemble::{CurvePoint, Series};
 use crate::analysis::scorecard::claims::ClaimRow;
+use crate::network::Arch;
 
 /// The keys of one ensemble curve.
 #[derive(Clone, Debug, PartialEq)]
@@ -659,6 +660,20 @@ pub fn network_columns(df: &DataFrame) -> Result<BTreeMap<i64, NetworkColumns>> 
     Ok(out)
 }
 
+/// Per row of `results/networks.parquet`: its set and the fiber length over the box side
+/// (`Architecture::box_side`; docs/claims.md, "Boxes too small").
+pub fn fiber_box_from_frame(df: &DataFrame) -> Result<Vec<(String, f64)>> {
+    let (set, arch) = (strs(df, col::SET)?, strs(df, col::ARCH)?);
+    let (size, length) = (f64s(df, col::SIZE)?, f64s(df, col::FIBER_LENGTH)?);
+    (0..df.height())
+        .map(|i| {
+            let a = Arch::from_name(&arch[i])
+                .with_context(|| format!("networks table: unknown arch `{}`", arch[i]))?;
+            Ok((set[i].clone(), length[i] / a.at_size(size[i]).box_side()))
+        })
+        .collect()
+}
+
 /// One row of `results/linear.parquet` (the columns the collapse needs).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct LinearPoint {
@@ -715,4 +730,31 @@ pub fn linear_from_frame(df: &DataFrame) -> Result<Vec<LinearPoint>> {
             converged: status[i] == "converged",
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// docs/networks.md's paper_sizes table: fcc_z32 n = 6 4.18 / 8.49 = 0.49, fcc111_z32
+    /// n = 7 4.19 over its shortest side 9.80 = 0.43, tri_z38 W = 32 28.0 / 32 = 0.88.
+    #[test]
+    fn fiber_box_is_the_fiber_length_over_the_box_side() {
+        let df = DataFrame::new(
+            3,
+            vec![
+                Column::new(col::SET.into(), ["fcc_z32", "fcc111_z32", "tri_z38"]),
+                Column::new(col::ARCH.into(), ["fcc", "fcc111", "triangular"]),
+                Column::new(col::SIZE.into(), [6.0, 7.0, 32.0]),
+                Column::new(col::FIBER_LENGTH.into(), [4.18, 4.19, 28.0]),
+            ],
+        )
+        .unwrap();
+        let r: Vec<f64> = fiber_box_from_frame(&df)
+            .unwrap()
+            .into_iter()
+            .map(|(_, r)| (r * 100.0).round() / 100.0)
+            .collect();
+        assert_eq!(r, [0.49, 0.43, 0.88]);
+    }
 }

@@ -56,13 +56,7 @@ pub(crate) fn lattice(n: usize) -> Lattice {
 /// closest to the cubic box n√2: N₁ = round(n√(2/3)), N₂ = round(n/√3), N₃ = round(n√2).
 /// Under this shear 3 of the 6 ⟨110⟩ directions stretch at first order (cube-face shear: 2).
 pub(crate) fn lattice_111(n: usize) -> Lattice {
-    let r = |x: f64| (x.round() as i64).max(1);
-    let nf = n as f64;
-    let cells = [
-        r(nf * (2.0f64 / 3.0).sqrt()),
-        r(nf / 3f64.sqrt()),
-        r(nf * 2f64.sqrt()),
-    ];
+    let cells = cells_111(n);
     // Integer coordinates of vertex (i, j, k) (i + j + k even): s = i + j − 2k, q = i + j + k,
     // p = i − j; position (s/(2√3), q/√6, p/2); periods 6N₁, 6N₂, 2N₃.
     let per = [6 * cells[0], 6 * cells[1], 2 * cells[2]];
@@ -91,6 +85,27 @@ pub(crate) fn lattice_111(n: usize) -> Lattice {
     };
     let sides = std::array::from_fn(|x| per[x] as f64 * scale[x]);
     Lattice::new(3, sides, vertices, 6, 3, step)
+}
+
+/// The {111} box's cells N₁ × N₂ × N₃ (each ≥ 1) for the cubic n (`lattice_111`).
+fn cells_111(n: usize) -> [i64; 3] {
+    let r = |x: f64| (x.round() as i64).max(1);
+    let nf = n as f64;
+    [
+        r(nf * (2.0f64 / 3.0).sqrt()),
+        r(nf / 3f64.sqrt()),
+        r(nf * 2f64.sqrt()),
+    ]
+}
+
+/// The {111} box's sides √3 N₁, √6 N₂, N₃ (ℓ₀) for the cubic n.
+pub(crate) fn sides_111(n: usize) -> [f64; 3] {
+    let c = cells_111(n);
+    [
+        3f64.sqrt() * c[0] as f64,
+        6f64.sqrt() * c[1] as f64,
+        c[2] as f64,
+    ]
 }
 
 /// A uniformly random pairing of the six fibers at a vertex into three cross-links.
@@ -137,6 +152,12 @@ mod tests {
             assert_eq!(lat.vertices.len() as f64, 6.0 * cells.round());
             // Every vertex on six lines, every bond a nearest-neighbour vector of length ℓ₀ = 1.
             assert_eq!(lat.n_bonds(), 6 * lat.vertices.len());
+            for (side, want) in sides_111(n).iter().zip(lat.box_lengths) {
+                assert!(
+                    (side - want).abs() < 1e-12,
+                    "{side} vs the lattice's {want}"
+                );
+            }
             for line in &lat.lines {
                 for k in 0..line.vertices.len() {
                     let d = bond(&lat, line, k);

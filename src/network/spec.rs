@@ -92,6 +92,19 @@ impl Architecture {
     pub fn is_lattice(&self) -> bool {
         !matches!(self, Architecture::Mikado { .. })
     }
+
+    /// The box side a fiber length is compared with (docs/claims.md, "Boxes too small"): W for
+    /// the 2D lattice and Mikado (rod length 1), n√2 for FCC, the shortest {111} box side.
+    pub fn box_side(&self) -> f64 {
+        match *self {
+            Architecture::Triangular { w } => w as f64,
+            Architecture::Fcc { n } => n as f64 * std::f64::consts::SQRT_2,
+            Architecture::Fcc111 { n } => super::fcc::sides_111(n)
+                .into_iter()
+                .fold(f64::INFINITY, f64::min),
+            Architecture::Mikado { w } => w,
+        }
+    }
 }
 
 /// The quantity that fixes the bond probability p (lattices) or the rod density nL² (Mikado);
@@ -254,5 +267,16 @@ mod tests {
             .validate()
             .is_ok()
         );
+    }
+
+    #[test]
+    fn box_sides_are_those_of_the_networks_tables() {
+        // docs/networks.md: fcc n = 6 8.49, fcc111 n = 7 9.80 and n = 6 7.35 (shortest sides).
+        let side = |a: Arch, n: f64| a.at_size(n).box_side();
+        assert_eq!(side(Arch::Triangular, 64.0), 64.0);
+        assert_eq!(side(Arch::Mikado, 5.0), 5.0);
+        assert!((side(Arch::Fcc, 6.0) - 6.0 * 2f64.sqrt()).abs() < 1e-12);
+        assert!((side(Arch::Fcc111, 7.0) - 4.0 * 6f64.sqrt()).abs() < 1e-12);
+        assert!((side(Arch::Fcc111, 6.0) - 3.0 * 6f64.sqrt()).abs() < 1e-12);
     }
 }

@@ -397,6 +397,13 @@ impl Planner<'_> {
                 .cloned(),
         );
         claim_inputs.retain(|t| !of_step(t));
+        // Every network's generate table: its fiber/box (docs/claims.md, "Boxes too small").
+        claim_inputs.extend(
+            self.tasks
+                .iter()
+                .filter(|t| t.stage == "generate")
+                .map(|t| t.name.clone()),
+        );
         for need in &cfg.claim_needs {
             if let Need::Linear {
                 network,
@@ -424,6 +431,7 @@ impl Planner<'_> {
             profile: cfg.profile.clone(),
             ci: cfg.claims.clone(),
             families,
+            size_steps: cfg.size_steps.clone(),
         };
         self.add("claims".into(), "claims", &p, claim_inputs);
         true

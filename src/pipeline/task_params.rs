@@ -187,6 +187,9 @@ pub struct ClaimsParams {
     /// CI tolerances per claim id, `{ min = …, max = … }` (checked by the claims stage).
     pub ci: Params,
     pub families: BTreeMap<String, ClaimFamilyParams>,
+    /// family → its size step (`claims.size_steps`); absent from the key when empty.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub size_steps: BTreeMap<String, String>,
 }
 
 /// `view/{net}`: realization 0 undeformed and relaxed at shear `gamma`.

@@ -1,5 +1,5 @@
 //! Stage `claims`: the claims scorecard (docs/tables.md "claims", `analysis::scorecard::claims`) from the
-//! global and per-family fits and the linear, observables and curves tables, with the CI
+//! global and per-family fits, the linear, observables and curves tables and the networks' rows, with the CI
 //! tolerances of `[profile.<p>.claims]`, and CLAIMS.md (a file of the task, published to results/). The measurements are
 //! `analysis::scorecard`'s; `check_claims` is the CI gate on results/claims.parquet.
 
@@ -12,6 +12,7 @@ use polars::prelude::{Column, DataFrame};
 
 use super::fit::fit_options;
 use crate::analysis::frames::claims_frame;
+use crate::analysis::scorecard::box_size::box_too_small;
 use crate::analysis::scorecard::claims::{
     CLAIMS, FamilyKind, Status, Tolerance, family_kind, render_markdown, scorecard, spec,
 };
@@ -115,7 +116,8 @@ impl Stage for Claims {
         // 22: scope and across_families (single-family rows on every family of their kind)
         // 23: column order: note, why, scope, across_families, ci_pass
         // 24: g_collapse_2d_3d set after the data (tolerance in the commit of its first result)
-        24
+        // 25: "box too small" rows (fibers over half the box; the generate tables as inputs)
+        25
     }
     fn tidy_table(&self) -> Option<&str> {
         Some("claims")
@@ -132,6 +134,13 @@ impl Stage for Claims {
         let tables = Tables::read(inputs)?;
         let measured = measure_all(&tables, &fams, &settings);
         let mut rows = scorecard(&measured, &ci, profile);
+        let small = box_too_small(&tables, &fams, &settings, &p.size_steps);
+        for r in rows.iter_mut() {
+            if let Some(note) = small.get(r.id) {
+                r.status = Status::BoxTooSmall;
+                r.note = format!("{note}; {}", r.note);
+            }
+        }
         for r in rows
             .iter_mut()
             .filter(|r| r.status == Status::NotReproduced)

@@ -92,11 +92,13 @@ pub fn status_block(results: &Path) -> Result<String> {
         out,
         "**Status of the reproduction** (profile `{profile}`; results/CLAIMS.md has every row and \
          its definition): of {} claims of the paper (one counted row each, its first registered \
-         reading), **{} reproduced**, {} not reproduced, {} not measured.\n",
+         reading), **{} reproduced**, {} not reproduced, {} not measured, {} box too small \
+         (fibers longer than half the box: docs/claims.md, \"Boxes too small\").\n",
         scored.len(),
         count("reproduced"),
         count("not reproduced"),
-        count("not measured")
+        count("not measured"),
+        count("box too small")
     )?;
     let (scope, across) = (
         strings(&claims, col::SCOPE)?,

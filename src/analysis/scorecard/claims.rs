@@ -682,6 +682,8 @@ pub enum Status {
     Reproduced,
     NotReproduced,
     NotMeasured,
+    /// Reads a set whose fibers exceed half its box (docs/claims.md, "Boxes too small").
+    BoxTooSmall,
 }
 
 impl Status {
@@ -690,6 +692,7 @@ impl Status {
             Status::Reproduced => "reproduced",
             Status::NotReproduced => "not reproduced",
             Status::NotMeasured => "not measured",
+            Status::BoxTooSmall => "box too small",
         }
     }
 }
@@ -803,7 +806,8 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
     let profile = rows.first().map_or("", |r| r.profile.as_str());
     let mut out = format!(
         "# Claims scorecard ({profile} profile)\n\nLicup, Sharma & MacKintosh, PRE 93, 012407 (2016). \
-         {} reproduced, {} not reproduced, {} not measured, of {} claims of the paper (one \
+         {} reproduced, {} not reproduced, {} not measured, {} box too small, of {} claims of \
+         the paper (one \
          counted row each, its first registered reading). Definitions: docs/claims.md \
          (pre-registered); alternative readings, rows set after the data, superseded and \
          consistency rows are shown but not counted. Errors: one standard error over ≥ 5 \
@@ -813,6 +817,7 @@ pub fn render_markdown(rows: &[ClaimRow]) -> String {
         count(Status::Reproduced),
         count(Status::NotReproduced),
         count(Status::NotMeasured),
+        count(Status::BoxTooSmall),
         scored.len()
     );
     for r in rows {
@@ -937,7 +942,8 @@ mod tests {
         let md = render_markdown(&rows);
         let scored = CLAIMS.iter().filter(|c| c.kind == RowKind::Scored).count();
         assert!(md.contains(&format!(
-            "1 reproduced, 0 not reproduced, {} not measured, of {scored} claims of the paper",
+            "1 reproduced, 0 not reproduced, {} not measured, 0 box too small, of {scored} claims \
+             of the paper",
             scored - 1
         )));
         assert_eq!(

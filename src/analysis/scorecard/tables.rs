@@ -11,9 +11,10 @@ use crate::analysis::ensemble::CurvePoint;
 use crate::analysis::ensemble::bootstrap::bootstrap;
 use crate::analysis::error::AnalysisError;
 use crate::analysis::fit::fit_options::FitOptions;
+use crate::analysis::fit::global_fits::global_fits;
 use crate::analysis::frames::{
-    CurveKey, FitRow, LinearPoint, ObservableRow, curves_from_frame, fits_from_frame, has_column,
-    linear_from_frame, observables_from_frame,
+    CurveKey, FitRow, LinearPoint, ObservableRow, curves_from_frame, fiber_box_from_frame,
+    fits_from_frame, has_column, linear_from_frame, observables_from_frame,
 };
 use crate::analysis::scorecard::claims::Measurement;
 
@@ -37,12 +38,14 @@ impl Family {
 }
 
 /// The claims task's input tables, told apart by their columns.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub struct Tables {
     pub fits: Vec<FitRow>,
     pub observables: Vec<ObservableRow>,
     pub linear: Vec<LinearPoint>,
     pub curves: Vec<(CurveKey, Vec<CurvePoint>)>,
+    /// Per set: mean fiber length over the box side (the generate tables).
+    pub fiber_box: BTreeMap<String, f64>,
 }
 
 impl Tables {
@@ -60,6 +63,7 @@ impl Tables {
 
     pub fn read(inputs: &[DataFrame]) -> Result<Self> {
         let mut t = Tables::default();
+        let mut per_network = Vec::new();
         for df in inputs {
             if has_column(df, col::QUANTITY) {
                 t.fits.extend(fits_from_frame(df)?);
@@ -69,9 +73,51 @@ impl Tables {
                 t.curves.extend(curves_from_frame(df)?);
             } else if has_column(df, col::KAPPA) && !has_column(df, col::STEP) {
                 t.linear.extend(linear_from_frame(df)?);
+            } else if has_column(df, col::FIBER_LENGTH) && has_column(df, col::N_HINGES) {
+                per_network.extend(fiber_box_from_frame(df)?);
             }
         }
+        let mut sums: BTreeMap<String, (f64, usize)> = BTreeMap::new();
+        for (set, r) in per_network {
+            let e = sums.entry(set).or_default();
+            *e = (e.0 + r, e.1 + 1);
+        }
+        t.fiber_box = sums
+            .into_iter()
+            .map(|(set, (sum, n))| (set, sum / n as f64))
+            .collect();
         Ok(t)
+    }
+
+    /// Whether `f` is a per-family fit (scope `set` or `set/protocol`), not a cross-family one.
+    fn is_family_fit(&self, f: &FitRow) -> bool {
+        let set = f.scope.split('/').next().unwrap_or("");
+        self.fiber_box.contains_key(set)
+            || self.observables.iter().any(|o| o.set == set)
+            || self.linear.iter().any(|p| p.set == set)
+    }
+
+    /// The same tables with the cross-family fit rows recomputed from these observables and
+    /// linear responses (`global_fits`, without size steps).
+    pub fn with_global_fits(&self, s: &FitOptions) -> Tables {
+        let mut t = self.clone();
+        t.fits.retain(|f| self.is_family_fit(f));
+        t.fits
+            .extend(global_fits(&t.linear, &t.observables, s, &BTreeMap::new()));
+        t
+    }
+
+    /// The same tables without any row of `sets` (per-family fits by their scope's set).
+    pub fn without(&self, sets: &BTreeSet<String>) -> Tables {
+        let out = |set: &str| !sets.contains(set);
+        let mut t = self.clone();
+        t.fits
+            .retain(|f| !self.is_family_fit(f) || out(f.scope.split('/').next().unwrap_or("")));
+        t.observables.retain(|o| out(&o.set));
+        t.linear.retain(|p| out(&p.set));
+        t.curves.retain(|(k, _)| out(&k.set));
+        t.fiber_box.retain(|set, _| out(set));
+        t
     }
 }
 
