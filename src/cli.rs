@@ -9,10 +9,13 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 
 use crate::mechanics::defect::Defect;
-use crate::pipeline::cost::{Estimate, Timings, wall_seconds};
+use crate::pipeline::config::Config;
+use crate::pipeline::cost::{self, Estimate, Timings, wall_seconds};
 use crate::pipeline::dag::{Dag, Node};
 use crate::pipeline::executor::{self, RunOptions};
 use crate::pipeline::key::KEY_SALT_VAR;
+use crate::pipeline::plan_progress::{ProfileProgress, profile_progress};
+use crate::pipeline::publish::Publication;
 use crate::pipeline::slurm_executor::SlurmExecutor;
 use crate::pipeline::stage::Registry;
 use crate::pipeline::status::{Reason, State, state_of};
@@ -279,6 +282,33 @@ fn run_task(registry: &Registry, store: &Store, a: &RunTaskArgs) -> Result<()> {
     Ok(())
 }
 
+/// The progress in `store` of the `[progress]` profiles of the file `config` (`cfg` is one of
+/// its profiles; a listed profile is not reported in its own documents).
+fn progress_of(
+    registry: &Registry,
+    store: &Store,
+    config: &Path,
+    cfg: &Config,
+) -> Result<Vec<ProfileProgress>> {
+    let others: Vec<&String> = cfg.progress.iter().filter(|p| **p != cfg.profile).collect();
+    if others.is_empty() {
+        return Ok(Vec::new());
+    }
+    let seconds = cost::seconds_by_key(store);
+    others
+        .into_iter()
+        .map(|name| {
+            let other = validate::load(config, name, registry.claim_rules())?;
+            let dag = Dag::new(planner::plan(&other), registry)?;
+            let networks = other.networks.keys().cloned().collect();
+            let selected = default_selection(&dag);
+            Ok(profile_progress(
+                name, &dag, &selected, &networks, store, &seconds,
+            ))
+        })
+        .collect()
+}
+
 fn load_dag(registry: &Registry, p: &PlanArgs) -> Result<Dag> {
     let cfg = validate::load(&p.config, &p.profile, registry.claim_rules())?;
     Dag::new(planner::plan(&cfg), registry)
@@ -375,9 +405,16 @@ fn confirmed(cost: &str) -> Result<bool> {
 /// `fibernet verify`: no stale task in the default selection, and no published file that
 /// differs from what the store implies.
 fn verify(registry: &Registry, store: &Store, p: &PlanArgs) -> Result<()> {
-    let dag = load_dag(registry, p)?;
+    let cfg = validate::load(&p.config, &p.profile, registry.claim_rules())?;
+    let dag = Dag::new(planner::plan(&cfg), registry)?;
     let stale = executor::stale(&dag, store, &default_selection(&dag), false);
-    let drift = publish::verify(&dag, registry, store)?;
+    let progress = progress_of(registry, store, &p.config, &cfg)?;
+    let drift = publish::verify(&Publication {
+        dag: &dag,
+        registry,
+        store,
+        progress: &progress,
+    })?;
     let mut problems: Vec<String> = stale
         .iter()
         .map(|&(i, r)| format!("stale task {} ({r})", dag.nodes[i].task.name))
@@ -427,7 +464,14 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         }
         let _lock = lock::acquire(store.results(), !a.no_wait)?;
         let summary = slurm.run(&dag, store, &selected, a.force)?;
-        executor::publish_if_complete(&dag, registry, store, Some(&default_selection(&dag)))?;
+        let progress = progress_of(registry, store, &a.plan.config, &cfg)?;
+        let pb = Publication {
+            dag: &dag,
+            registry,
+            store,
+            progress: &progress,
+        };
+        executor::publish_if_complete(&pb, Some(&default_selection(&dag)))?;
         println!(
             "ran {} tasks, {} cached",
             summary.executed.len(),
@@ -468,6 +512,7 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         keep_going: a.keep_going,
         timings,
         publish_if_stored: Some(default_selection(&dag)),
+        progress: progress_of(registry, store, &a.plan.config, &cfg)?,
     };
     let summary = executor::run(&dag, registry, store, &selected, &opts)?;
     println!(

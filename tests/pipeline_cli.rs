@@ -544,3 +544,55 @@ fn a_run_over_the_budget_without_a_terminal_refuses_and_computes_nothing() {
     let yes: Vec<&str> = RUN.iter().copied().chain(["--yes"]).collect();
     assert!(fibernet(dir.path(), &yes).status.success());
 }
+
+/// Issue 32: the README reports how far the store has got with a `[progress]` profile, and
+/// `verify` notices when that profile's tasks land after the last publication.
+#[test]
+fn the_status_block_reports_a_progress_profile_and_verify_sees_it_move() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = TINY
+        .replace("[profile.tiny.", "[profile.big.")
+        .replace("seed = 11", "seed = 12");
+    write_config(
+        dir.path(),
+        &format!("[progress]\nprofiles = [\"big\"]\n{TINY}{big}"),
+    );
+    let readme = "<!-- fibernet:status begin (written by `fibernet run` from the published tables; do not edit) -->\n<!-- fibernet:status end -->\n";
+    fs::write(dir.path().join("README.md"), readme).unwrap();
+    assert_eq!(counts(&fibernet(dir.path(), RUN)), (TINY_TASKS, 0));
+    let text = || fs::read_to_string(dir.path().join("README.md")).unwrap();
+    assert!(
+        text().contains(&format!("progress big: 0 of {TINY_TASKS}\n")),
+        "{}",
+        text()
+    );
+    let generate = ["run", "--profile", "big", "--stage", "generate", "--quiet"];
+    assert!(fibernet(dir.path(), &generate).status.success());
+    assert!(
+        !fibernet(dir.path(), VERIFY).status.success(),
+        "the block is stale"
+    );
+    assert_eq!(counts(&fibernet(dir.path(), RUN)), (0, TINY_TASKS));
+    assert!(
+        text().contains(&format!("progress big: 2 of {TINY_TASKS}\n")),
+        "{}",
+        text()
+    );
+    assert!(fibernet(dir.path(), VERIFY).status.success());
+}
+
+#[test]
+fn a_progress_profile_the_file_does_not_define_is_an_error_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    write_config(
+        dir.path(),
+        &format!("[progress]\nprofiles = [\"nope\"]\n{TINY}"),
+    );
+    let out = fibernet(dir.path(), RUN);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("progress.profiles") && err.contains("nope"),
+        "{err}"
+    );
+}

@@ -47,6 +47,7 @@ fn run_with(results: &Path, text: &str, sweep_version: u32, jobs: usize) -> RunS
         keep_going: false,
         timings: Default::default(),
         publish_if_stored: Some(all.clone()),
+        progress: Vec::new(),
     };
     executor::run(
         &d,
@@ -306,6 +307,7 @@ fn keep_going_runs_what_does_not_need_a_failed_task_and_still_fails() {
             keep_going,
             timings: Default::default(),
             publish_if_stored: Some(all.clone()),
+            progress: Vec::new(),
         };
         executor::run(&d, &registry(1), &Store::new(results), &all, &opts)
     };

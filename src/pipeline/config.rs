@@ -33,6 +33,9 @@
 //! [profile.ci.figures.speed_vs_error] # a figure of the speed report: depends on every bench task
 //! needs = [{ bench = true }]         # (requires [profile.ci.bench])
 //!
+//! [progress]                         # top level, optional: profiles whose progress in the
+//! profiles = ["paper_sizes"]         #   store the README reports (pipeline::plan_progress)
+//!
 //! [slurm]                            # top level, optional: the Slurm executor (docs/cluster.md)
 //! partition = "short"                # every field optional; see pipeline::slurm::SlurmSettings
 //!
@@ -75,6 +78,15 @@ pub struct RawFile {
     pub profile: BTreeMap<String, Spanned<RawProfile>>,
     /// `[slurm]`: how `fibernet run --executor slurm` submits, shared by every profile.
     pub slurm: Option<Spanned<SlurmSettings>>,
+    /// `[progress]`: the profiles whose progress the README reports.
+    pub progress: Option<Spanned<RawProgress>>,
+}
+
+/// `[progress] profiles = [...]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawProgress {
+    pub profiles: Vec<Spanned<String>>,
 }
 
 /// One `[profile.NAME]`.
@@ -370,4 +382,7 @@ pub struct Config {
     pub size_steps: BTreeMap<String, String>,
     /// The file's `[slurm]` table (defaults when absent); never part of a task key.
     pub slurm: SlurmSettings,
+    /// The file's `[progress] profiles`: profiles (each defined in the file) whose progress in
+    /// the store the README's status block reports; never part of a task key.
+    pub progress: Vec<String>,
 }

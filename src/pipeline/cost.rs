@@ -99,7 +99,7 @@ impl Timings {
         let entries = sidecars
             .iter()
             .filter_map(|s| {
-                let seconds = s.seconds.or_else(|| sweep_seconds(store, s))?;
+                let seconds = seconds_of(store, s)?;
                 Some(Timed {
                     name: s.name.clone(),
                     class: class_of(&s.stage, &s.name, &network(s)?),
@@ -249,6 +249,19 @@ fn read_sidecars(store: &Store) -> Vec<Sidecar> {
 }
 
 /// The sum of a sweep entry's per-step wall times (its `timing.parquet`), if it has one.
+/// Recorded seconds of every stored entry, by key.
+pub fn seconds_by_key(store: &Store) -> HashMap<String, f64> {
+    read_sidecars(store)
+        .iter()
+        .filter_map(|s| Some((s.key.clone(), seconds_of(store, s)?)))
+        .collect()
+}
+
+/// An entry's recorded seconds: its sidecar's, else (sweeps) the sum of its steps' wall times.
+fn seconds_of(store: &Store, s: &Sidecar) -> Option<f64> {
+    s.seconds.or_else(|| sweep_seconds(store, s))
+}
+
 fn sweep_seconds(store: &Store, s: &Sidecar) -> Option<f64> {
     let path = store.files_dir(&s.stage, &s.key).join("timing.parquet");
     let (df, _) = crate::io::parquet::read(&path).ok()?;

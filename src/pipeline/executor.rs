@@ -12,8 +12,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::cost::Timings;
 use super::dag::{Dag, Node};
+use super::plan_progress::ProfileProgress;
 use super::progress::Progress;
-use super::publish;
+use super::publish::{self, Publication};
 use super::stage::{Registry, TaskCtx};
 use super::status::{Reason, State, state_of};
 use super::store::{Entry, Store};
@@ -35,6 +36,8 @@ pub struct RunOptions {
     /// Publish (tidy tables, figures, documents) only when every task marked here is stored
     /// after the run: a published tree is always a complete plan's. `None`: publish nothing.
     pub publish_if_stored: Option<Vec<bool>>,
+    /// The `[progress]` profiles' progress, for the published documents.
+    pub progress: Vec<ProfileProgress>,
 }
 
 /// What a run did.
@@ -118,7 +121,13 @@ pub fn run(
         }
     }
     progress.finish();
-    publish_if_complete(dag, registry, store, opts.publish_if_stored.as_deref())?;
+    let pb = Publication {
+        dag,
+        registry,
+        store,
+        progress: &opts.progress,
+    };
+    publish_if_complete(&pb, opts.publish_if_stored.as_deref())?;
     if !failures.is_empty() {
         let list: Vec<String> = failures.iter().map(|e| format!("{e:#}")).collect();
         bail!(
@@ -136,22 +145,18 @@ pub fn run(
 }
 
 /// Publish when every task of `required` is stored (nothing when `required` is `None`).
-pub fn publish_if_complete(
-    dag: &Dag,
-    registry: &Registry,
-    store: &Store,
-    required: Option<&[bool]>,
-) -> Result<()> {
+pub fn publish_if_complete(pb: &Publication, required: Option<&[bool]>) -> Result<()> {
     let Some(required) = required else {
         return Ok(());
     };
-    let complete = dag
+    let complete = pb
+        .dag
         .nodes
         .iter()
         .zip(required)
-        .all(|(n, &r)| !r || store.check(&n.task.stage, &n.key) == Entry::Valid);
+        .all(|(n, &r)| !r || pb.store.check(&n.task.stage, &n.key) == Entry::Valid);
     if complete {
-        publish::publish(dag, registry, store)?;
+        publish::publish(pb)?;
     }
     Ok(())
 }

@@ -14,6 +14,7 @@ pub mod gc;
 pub mod key;
 pub mod location;
 pub mod lock;
+pub mod plan_progress;
 pub mod planner;
 pub mod progress;
 pub mod publish;

@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use super::dag::Dag;
+use super::plan_progress::ProfileProgress;
 use super::stage::Registry;
 use super::store::{Entry, Store};
 use super::tidy;
@@ -21,8 +22,14 @@ use super::tree::Tree;
 
 /// Write the publication into `out`: tidy tables of complete stages, the published files of
 /// every stored task, then the documents the registry makes from them (reading templates from
-/// `real`).
-fn render(dag: &Dag, registry: &Registry, store: &Store, out: &Tree, real: &Tree) -> Result<()> {
+/// `real`) and `progress`.
+fn render(pb: &Publication, out: &Tree, real: &Tree) -> Result<()> {
+    let Publication {
+        dag,
+        registry,
+        store,
+        progress,
+    } = *pb;
     fs::create_dir_all(out.results())?;
     tidy::write_tables(dag, registry, store, &out.results())?;
     for n in &dag.nodes {
@@ -33,7 +40,17 @@ fn render(dag: &Dag, registry: &Registry, store: &Store, out: &Tree, real: &Tree
             copy_tree(&store.files_dir(&n.task.stage, &n.key), &out.dir(dir))?;
         }
     }
-    registry.write_documents(out, real)
+    registry.write_documents(out, real, progress)
+}
+
+/// What a publication is made of: the plan, the stages, the store, and the progress of the
+/// `[progress]` profiles that the documents report.
+#[derive(Clone, Copy)]
+pub struct Publication<'a> {
+    pub dag: &'a Dag,
+    pub registry: &'a Registry,
+    pub store: &'a Store,
+    pub progress: &'a [ProfileProgress],
 }
 
 /// A scratch tree beside the real one, removed on drop.
@@ -61,9 +78,9 @@ impl Drop for Scratch {
 /// Render the publication and write every file that differs into the real tree (temp file +
 /// rename); remove the published files (figures, tidy tables) that the store no longer implies.
 /// Returns the paths written or removed.
-pub fn publish(dag: &Dag, registry: &Registry, store: &Store) -> Result<Vec<PathBuf>> {
-    let (scratch, drift) = drift(dag, registry, store)?;
-    let root = &Tree::of(store.results()).root;
+pub fn publish(pb: &Publication) -> Result<Vec<PathBuf>> {
+    let (scratch, drift) = drift(pb)?;
+    let root = &Tree::of(pb.store.results()).root;
     let mut changed = Vec::new();
     for rel in &drift.differ {
         copy_atomic(&scratch.0.join(rel), &root.join(rel))?;
@@ -87,24 +104,24 @@ pub struct Drift {
 }
 
 /// Compare the committed publication with the one the store implies; writes nothing real.
-pub fn verify(dag: &Dag, registry: &Registry, store: &Store) -> Result<Drift> {
-    Ok(drift(dag, registry, store)?.1)
+pub fn verify(pb: &Publication) -> Result<Drift> {
+    Ok(drift(pb)?.1)
 }
 
 /// Render the publication into a scratch tree and compare it with the real one; the scratch
 /// tree lives as long as the returned guard.
-fn drift(dag: &Dag, registry: &Registry, store: &Store) -> Result<(Scratch, Drift)> {
-    let real = Tree::of(store.results());
+fn drift(pb: &Publication) -> Result<(Scratch, Drift)> {
+    let real = Tree::of(pb.store.results());
     let scratch = Scratch::new(&real)?;
     let out = real.at(&scratch.0);
-    render(dag, registry, store, &out, &real)?;
+    render(pb, &out, &real)?;
     let mut differ = Vec::new();
     for rel in files_below(&scratch.0)? {
         if fs::read(real.root.join(&rel)).ok() != Some(fs::read(scratch.0.join(&rel))?) {
             differ.push(rel);
         }
     }
-    let extra = extra(registry, &real, &out)?;
+    let extra = extra(pb.registry, &real, &out)?;
     Ok((scratch, Drift { differ, extra }))
 }
 

@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use polars::prelude::DataFrame;
 
 use super::key::Params;
+use super::plan_progress::ProfileProgress;
 use super::tree::{PublishDir, Tree};
 use crate::sweep::Mode;
 
@@ -74,8 +75,9 @@ impl Default for ClaimRules {
 }
 
 /// Writes the documents made from a rendered publication (`out`: its tables and files), with
-/// templates read from the committed tree `real` (e.g. README.md around a generated block).
-pub type Documents = fn(out: &Tree, real: &Tree) -> Result<()>;
+/// templates read from the committed tree `real` (e.g. README.md around a generated block) and
+/// the progress of the profiles of `[progress]`.
+pub type Documents = fn(out: &Tree, real: &Tree, progress: &[ProfileProgress]) -> Result<()>;
 
 /// The stages a build knows, by name, and the section checks they register.
 #[derive(Default)]
@@ -114,8 +116,13 @@ impl Registry {
     }
 
     /// Write the documents of a rendered publication (none without a writer).
-    pub fn write_documents(&self, out: &Tree, real: &Tree) -> Result<()> {
-        self.documents.map_or(Ok(()), |d| d(out, real))
+    pub fn write_documents(
+        &self,
+        out: &Tree,
+        real: &Tree,
+        progress: &[ProfileProgress],
+    ) -> Result<()> {
+        self.documents.map_or(Ok(()), |d| d(out, real, progress))
     }
 
     /// The stage called `name`, or an error saying this build lacks it.

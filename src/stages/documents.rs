@@ -13,20 +13,24 @@ use polars::prelude::DataFrame;
 use crate::analysis::scorecard::claims::sig;
 use crate::io::parquet;
 use crate::io::schema::col;
+use crate::pipeline::plan_progress::{ProfileProgress, SetProgress};
 use crate::pipeline::tree::Tree;
 
 pub const BEGIN: &str = "<!-- fibernet:status begin (written by `fibernet run` from the published tables; do not edit) -->";
 pub const END: &str = "<!-- fibernet:status end -->";
 
 /// The [`crate::pipeline::stage::Documents`] of the science stages.
-pub fn write(out: &Tree, real: &Tree) -> Result<()> {
+pub fn write(out: &Tree, real: &Tree, progress: &[ProfileProgress]) -> Result<()> {
     if out.figures().is_dir() {
         crate::plot::figures::readme::write(&out.figures())?;
     }
     if !out.results().join("claims.parquet").exists() {
         return Ok(());
     }
-    let block = status_block(&out.results())?;
+    let mut block = status_block(&out.results())?;
+    for p in progress {
+        block.push_str(&progress_block(p));
+    }
     for (from, to) in [
         (real.root.join("README.md"), out.root.join("README.md")),
         (
@@ -125,6 +129,36 @@ pub fn status_block(results: &Path) -> Result<String> {
     out.push('\n');
     out.push_str(&families(results)?);
     Ok(out)
+}
+
+/// A profile's progress in the store, by family, with the recorded task time of what is stored.
+pub fn progress_block(p: &ProfileProgress) -> String {
+    let mut out = format!(
+        "\n**Progress of profile `{}`** in the committed store (the tasks of its default \
+         selection; task time as recorded, each task on one core; it becomes the default when \
+         complete):\n\n| family | tasks stored | task-hours stored | stored without a recorded time |\n\
+         | --- | --- | --- | --- |\n",
+        p.profile
+    );
+    let row = |name: &str, s: &SetProgress| {
+        format!(
+            "| {name} | {} of {} | {:.2} | {} |\n",
+            s.stored,
+            s.total,
+            s.seconds / 3600.0,
+            s.untimed
+        )
+    };
+    let mut total = SetProgress::default();
+    for (set, s) in &p.sets {
+        out.push_str(&row(set, s));
+        total.stored += s.stored;
+        total.total += s.total;
+        total.seconds += s.seconds;
+        total.untimed += s.untimed;
+    }
+    out.push_str(&row("**total**", &total));
+    out
 }
 
 /// Families: arch, size, realizations generated and swept; the revisions of the sweeps.

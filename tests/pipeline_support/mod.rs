@@ -8,6 +8,7 @@ use std::time::Duration;
 
 use anyhow::Result;
 use fibernet::pipeline::key::Params;
+use fibernet::pipeline::plan_progress::ProfileProgress;
 use fibernet::pipeline::stage::{Registry, Stage, TaskCtx};
 use fibernet::pipeline::tree::{PublishDir, Tree};
 use fibernet::stages::documents::splice;
@@ -184,8 +185,9 @@ fn plot(ctx: &TaskCtx, inputs: &[DataFrame]) -> Result<DataFrame> {
     Ok(df!("file" => [format!("figures/{stem}.txt")])?)
 }
 
-/// The synthetic documents: README.md's generated block holds the claims table's row count.
-fn documents(out: &Tree, real: &Tree) -> Result<()> {
+/// The synthetic documents: README.md's generated block holds the claims table's row count and
+/// the stored and total tasks of each `[progress]` profile.
+fn documents(out: &Tree, real: &Tree, progress: &[ProfileProgress]) -> Result<()> {
     let Ok(text) = std::fs::read_to_string(real.root.join("README.md")) else {
         return Ok(());
     };
@@ -193,7 +195,14 @@ fn documents(out: &Tree, real: &Tree) -> Result<()> {
     let Ok((claims, _)) = fibernet::io::parquet::read(&path) else {
         return Ok(());
     };
-    let block = format!("claims rows: {}\n", claims.height());
+    let mut block = format!("claims rows: {}\n", claims.height());
+    for p in progress {
+        let (stored, total) = p
+            .sets
+            .values()
+            .fold((0, 0), |(s, t), e| (s + e.stored, t + e.total));
+        block.push_str(&format!("progress {}: {stored} of {total}\n", p.profile));
+    }
     std::fs::write(out.root.join("README.md"), splice(&text, &block)?)?;
     Ok(())
 }

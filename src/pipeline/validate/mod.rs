@@ -91,8 +91,20 @@ pub fn parse(
         ));
     };
     let slurm = at.slurm(raw.slurm.as_ref())?;
+    let mut progress = Vec::new();
+    for name in raw.progress.iter().flat_map(|p| &p.get_ref().profiles) {
+        if !raw.profile.contains_key(name.get_ref()) {
+            return Err(at.err(
+                name.span(),
+                "progress.profiles".into(),
+                format!("no profile `{}` in this file", name.get_ref()),
+            ));
+        }
+        progress.push(name.get_ref().clone());
+    }
     Ok(Config {
         slurm,
+        progress,
         ..at.profile(profile, p)?
     })
 }
@@ -191,6 +203,7 @@ impl At<'_> {
             claim_needs: sections.needs,
             size_steps: sections.size_steps,
             slurm: SlurmSettings::default(),
+            progress: Vec::new(),
         })
     }
 
