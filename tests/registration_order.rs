@@ -9,6 +9,10 @@
 //! - every claims store entry at HEAD with that row was computed by code that descends from the
 //!   registration (the sidecar's `git`).
 //!
+//! And each plan registration of issue 32 (`PLANS`: the γ_c size series, the cut κ̃ > 0 plan)
+//! precedes every stored task it plans: each such entry's code descends from the first commit
+//! of docs/claims.md that holds the plan's heading.
+//!
 //! Needs the full history: a shallow clone fails with a message saying so.
 
 use std::path::{Path, PathBuf};
@@ -597,4 +601,109 @@ fn a_registration_in_the_code_registry_counts_with_its_tolerance() {
         let p = problems(&commits, "1 ± 0.05", "2026-12-02", 0, None);
         assert_eq!(p.is_empty(), passes, "{tol}: {p:?}");
     }
+}
+
+/// The plan registrations of docs/claims.md (issue 32) and the stored task names under them.
+const PLANS: &[(&str, &str)] = &[
+    ("## γ_c over box size", "rigidity/gc_"),
+    ("## The κ̃ > 0 plan at the paper sizes", "/window_3d/"),
+];
+
+/// The first commit whose docs/claims.md holds `heading`.
+fn first_commit_with(repo: &Path, heading: &str) -> Result<String, String> {
+    let s = format!("-S{heading}");
+    let log = git(
+        repo,
+        &[
+            "log",
+            "--reverse",
+            "--format=%H",
+            &s,
+            "--",
+            "docs/claims.md",
+        ],
+    )?;
+    log.lines()
+        .next()
+        .map(str::to_string)
+        .ok_or_else(|| format!("no commit of docs/claims.md holds `{heading}`"))
+}
+
+/// Stored entries (any stage; not the `names` index) whose task name contains `pattern` and whose code (the
+/// sidecar's `git`) does not descend from `registration`.
+fn plan_entries_before(repo: &Path, pattern: &str, registration: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let Ok(stages) = std::fs::read_dir(repo.join("results/store")) else {
+        return out;
+    };
+    for toml in stages
+        .flatten()
+        .filter(|d| d.file_name() != "names")
+        .filter_map(|d| std::fs::read_dir(d.path()).ok())
+        .flat_map(|files| files.flatten().map(|f| f.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+    {
+        let side = std::fs::read_to_string(&toml).unwrap_or_default();
+        let field = |k: &str| {
+            side.lines()
+                .find_map(|l| l.strip_prefix(k))
+                .map(|v| v.trim_matches('"').trim_end_matches("-dirty").to_string())
+        };
+        if !field("name = ").is_some_and(|n| n.contains(pattern)) {
+            continue;
+        }
+        let rev = field("git = ");
+        if !rev
+            .as_deref()
+            .is_some_and(|v| is_ancestor(repo, registration, v))
+        {
+            out.push(format!("{} computed at {rev:?}", toml.display()));
+        }
+    }
+    out
+}
+
+fn plan_problems(repo: &Path) -> Result<Vec<String>, String> {
+    let mut out = Vec::new();
+    for (heading, pattern) in PLANS {
+        let reg = first_commit_with(repo, heading)?;
+        out.extend(
+            plan_entries_before(repo, pattern, &reg)
+                .into_iter()
+                .map(|p| format!("{heading}: {p}, before its registration {reg}")),
+        );
+    }
+    Ok(out)
+}
+
+#[test]
+fn every_plan_registration_precedes_the_tasks_it_plans() {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let problems = plan_problems(&repo).unwrap_or_else(|e| panic!("{e}"));
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn a_task_computed_before_its_plan_was_registered_fails() {
+    let plans = format!("{}\n{}\n", PLANS[0].0, PLANS[1].0);
+    let repo = synthetic_repo(&[
+        ("src/lib.rs", "// code", "2026-12-02T10:00:00Z"),
+        ("docs/claims.md", &plans, "2026-12-03T10:00:00Z"),
+    ]);
+    let all = git(repo.path(), &["log", "--reverse", "--format=%H"]).unwrap();
+    let (before, after) = (all.lines().next().unwrap(), all.lines().nth(1).unwrap());
+    let side = |rev: &str| {
+        let p = repo.path().join("results/store/rigidity/k.toml");
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        let text = format!("name = \"rigidity/gc_tri_w32/r0/+1\"\ngit = \"{rev}-dirty\"\n");
+        std::fs::write(p, text).unwrap();
+    };
+    side(before);
+    let p = plan_problems(repo.path()).unwrap();
+    assert!(
+        has(&p, "rigidity/k.toml") && has(&p, "γ_c over box size"),
+        "{p:?}"
+    );
+    side(after);
+    assert!(plan_problems(repo.path()).unwrap().is_empty());
 }
