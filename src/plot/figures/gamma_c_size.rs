@@ -29,6 +29,9 @@ struct SizePoint {
     onset: (f64, f64),
     tension: (f64, f64),
     strings: f64,
+    /// Realizations, and tasks (realizations × directions) behind the point.
+    realizations: usize,
+    tasks: usize,
 }
 
 /// The family of a size-series set: its name without the size suffix (`gc_tri_z32_w64` →
@@ -73,11 +76,18 @@ fn size_point(t: &TableSet, rig: &Table, set: &str) -> Result<SizePoint> {
         .zip(&all)
         .filter(|(b, n)| **b < STRING_FIBER_FRACTION * **n)
         .count();
+    let realizations = r
+        .f64(col::REALIZATION)?
+        .iter()
+        .map(|x| x.to_bits())
+        .collect::<std::collections::BTreeSet<_>>();
     Ok(SizePoint {
         size,
         onset: over_realizations(&r, col::GAMMA_C_RIGID)?,
         tension: over_realizations(&r, col::GAMMA_C_TENSION)?,
         strings: strings as f64 / fibers.len().max(1) as f64,
+        realizations: realizations.len(),
+        tasks: fibers.len(),
     })
 }
 
@@ -115,6 +125,33 @@ fn pairs_note(fits: &BTreeMap<String, Extrapolation>) -> String {
     )
 }
 
+/// The caption's table line of one family: per size, both readings (mean ± SE, no SE below
+/// `MIN_REALIZATIONS_FOR_ERROR`) with the realization count, and the string fraction's count.
+fn table_line(family: &str, pts: &[SizePoint]) -> String {
+    let m = |(v, se): (f64, f64)| {
+        if se.is_finite() {
+            format!("{v:.4} ± {se:.4}")
+        } else {
+            format!("{v:.4}")
+        }
+    };
+    let sizes: Vec<String> = pts
+        .iter()
+        .map(|p| {
+            format!(
+                "{} ({} realizations): onset {}, first tension {}, strings {:.0} of {}",
+                p.size,
+                p.realizations,
+                m(p.onset),
+                m(p.tension),
+                p.strings * p.tasks as f64,
+                p.tasks
+            )
+        })
+        .collect();
+    format!("{family}: {}.", sizes.join("; "))
+}
+
 fn bars(v: &[(f64, f64)]) -> Vec<(f64, f64)> {
     v.iter().map(|(m, se)| (m - se, m + se)).collect()
 }
@@ -136,6 +173,7 @@ pub fn gamma_c_size(t: &TableSet) -> Result<Stacked> {
     );
     let mut bottom = Panel::new("box size", "string fraction (first tension)", true, false);
     let mut fits = BTreeMap::new();
+    let mut table = Vec::new();
     for (i, (family, sets)) in families.iter().enumerate() {
         let mut pts: Vec<SizePoint> = sets
             .iter()
@@ -150,6 +188,7 @@ pub fn gamma_c_size(t: &TableSet) -> Result<Stacked> {
         let tension: Vec<(f64, f64)> = pts.iter().map(|p| p.tension).collect();
         let (m, se): (Vec<f64>, Vec<f64>) = onset.iter().copied().unzip();
         let name = family.trim_start_matches("gc_");
+        table.push(table_line(name, &pts));
         let label = match extrapolate(&size, &m, &se) {
             Ok(e) => {
                 fits.insert(family.clone(), e);
@@ -189,7 +228,7 @@ pub fn gamma_c_size(t: &TableSet) -> Result<Stacked> {
     Ok(Stacked {
         panels: vec![panel(top), panel(bottom)],
         footnote: vec![],
-        caption_note: pairs_note(&fits),
+        caption_note: format!("{} Per size: {}", pairs_note(&fits), table.join(" ")),
     })
 }
 
@@ -226,5 +265,24 @@ mod tests {
     fn a_set_belongs_to_the_family_before_its_size_suffix() {
         assert_eq!(family_of("gc_tri_z32_w64"), "gc_tri_z32");
         assert_eq!(family_of("gc_fcc111_z32_n7"), "gc_fcc111_z32");
+    }
+
+    #[test]
+    fn each_number_of_the_table_carries_its_realization_count() {
+        let pt = |size, realizations, se| SizePoint {
+            size,
+            onset: (0.158, se),
+            tension: (0.153, se),
+            strings: 0.25,
+            realizations,
+            tasks: 2 * realizations,
+        };
+        let line = table_line("tri_z32", &[pt(32.0, 10, 0.004), pt(128.0, 2, f64::NAN)]);
+        assert_eq!(
+            line,
+            "tri_z32: 32 (10 realizations): onset 0.1580 ± 0.0040, first tension 0.1530 ± 0.0040, \
+             strings 5 of 20; 128 (2 realizations): onset 0.1580, first tension 0.1530, strings 1 \
+             of 4."
+        );
     }
 }
