@@ -10,11 +10,11 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::mechanics::defect::Defect;
 use crate::pipeline::config::Config;
-use crate::pipeline::cost::{self, Estimate, Timings, wall_seconds};
+use crate::pipeline::cost::{Estimate, Timings, wall_seconds};
 use crate::pipeline::dag::{Dag, Node};
 use crate::pipeline::executor::{self, RunOptions};
 use crate::pipeline::key::KEY_SALT_VAR;
-use crate::pipeline::plan_progress::{ProfileProgress, profile_progress};
+use crate::pipeline::plan_progress::ProgressPlan;
 use crate::pipeline::publish::Publication;
 use crate::pipeline::slurm_executor::SlurmExecutor;
 use crate::pipeline::stage::Registry;
@@ -282,29 +282,21 @@ fn run_task(registry: &Registry, store: &Store, a: &RunTaskArgs) -> Result<()> {
     Ok(())
 }
 
-/// The progress in `store` of the `[progress]` profiles of the file `config` (`cfg` is one of
-/// its profiles; a listed profile is not reported in its own documents).
-fn progress_of(
-    registry: &Registry,
-    store: &Store,
-    config: &Path,
-    cfg: &Config,
-) -> Result<Vec<ProfileProgress>> {
-    let others: Vec<&String> = cfg.progress.iter().filter(|p| **p != cfg.profile).collect();
-    if others.is_empty() {
-        return Ok(Vec::new());
-    }
-    let seconds = cost::seconds_by_key(store);
-    others
-        .into_iter()
+/// The plans of the `[progress]` profiles of the file `config` (`cfg` is one of its profiles;
+/// a listed profile is not reported in its own documents).
+fn progress_plans(registry: &Registry, config: &Path, cfg: &Config) -> Result<Vec<ProgressPlan>> {
+    cfg.progress
+        .iter()
+        .filter(|p| **p != cfg.profile)
         .map(|name| {
             let other = validate::load(config, name, registry.claim_rules())?;
             let dag = Dag::new(planner::plan(&other), registry)?;
-            let networks = other.networks.keys().cloned().collect();
-            let selected = default_selection(&dag);
-            Ok(profile_progress(
-                name, &dag, &selected, &networks, store, &seconds,
-            ))
+            Ok(ProgressPlan {
+                profile: name.clone(),
+                selected: default_selection(&dag),
+                networks: other.networks.keys().cloned().collect(),
+                dag,
+            })
         })
         .collect()
 }
@@ -408,7 +400,7 @@ fn verify(registry: &Registry, store: &Store, p: &PlanArgs) -> Result<()> {
     let cfg = validate::load(&p.config, &p.profile, registry.claim_rules())?;
     let dag = Dag::new(planner::plan(&cfg), registry)?;
     let stale = executor::stale(&dag, store, &default_selection(&dag), false);
-    let progress = progress_of(registry, store, &p.config, &cfg)?;
+    let progress = progress_plans(registry, &p.config, &cfg)?;
     let drift = publish::verify(&Publication {
         dag: &dag,
         registry,
@@ -464,7 +456,7 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         }
         let _lock = lock::acquire(store.results(), !a.no_wait)?;
         let summary = slurm.run(&dag, store, &selected, a.force)?;
-        let progress = progress_of(registry, store, &a.plan.config, &cfg)?;
+        let progress = progress_plans(registry, &a.plan.config, &cfg)?;
         let pb = Publication {
             dag: &dag,
             registry,
@@ -512,7 +504,7 @@ fn run(registry: &Registry, store: &Store, a: &RunArgs) -> Result<()> {
         keep_going: a.keep_going,
         timings,
         publish_if_stored: Some(default_selection(&dag)),
-        progress: progress_of(registry, store, &a.plan.config, &cfg)?,
+        progress: progress_plans(registry, &a.plan.config, &cfg)?,
     };
     let summary = executor::run(&dag, registry, store, &selected, &opts)?;
     println!(

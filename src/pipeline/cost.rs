@@ -248,7 +248,6 @@ fn read_sidecars(store: &Store) -> Vec<Sidecar> {
     out
 }
 
-/// The sum of a sweep entry's per-step wall times (its `timing.parquet`), if it has one.
 /// Recorded seconds of every stored entry, by key.
 pub fn seconds_by_key(store: &Store) -> HashMap<String, f64> {
     read_sidecars(store)
@@ -262,6 +261,7 @@ fn seconds_of(store: &Store, s: &Sidecar) -> Option<f64> {
     s.seconds.or_else(|| sweep_seconds(store, s))
 }
 
+/// The sum of a sweep entry's per-step wall times (its `timing.parquet`), if it has one.
 fn sweep_seconds(store: &Store, s: &Sidecar) -> Option<f64> {
     let path = store.files_dir(&s.stage, &s.key).join("timing.parquet");
     let (df, _) = crate::io::parquet::read(&path).ok()?;

@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::cost::Timings;
 use super::dag::{Dag, Node};
-use super::plan_progress::ProfileProgress;
+use super::plan_progress::ProgressPlan;
 use super::progress::Progress;
 use super::publish::{self, Publication};
 use super::stage::{Registry, TaskCtx};
@@ -36,8 +36,8 @@ pub struct RunOptions {
     /// Publish (tidy tables, figures, documents) only when every task marked here is stored
     /// after the run: a published tree is always a complete plan's. `None`: publish nothing.
     pub publish_if_stored: Option<Vec<bool>>,
-    /// The `[progress]` profiles' progress, for the published documents.
-    pub progress: Vec<ProfileProgress>,
+    /// The `[progress]` profiles' plans, whose progress the published documents report.
+    pub progress: Vec<ProgressPlan>,
 }
 
 /// What a run did.

@@ -4,6 +4,7 @@
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
+use super::cost::seconds_by_key;
 use super::dag::Dag;
 use super::store::{Entry, Store};
 
@@ -29,37 +30,56 @@ pub struct ProfileProgress {
     pub sets: BTreeMap<String, SetProgress>,
 }
 
-/// The progress of `profile`'s selected tasks (`selected`, by node) in `store`; `networks` are
-/// the profile's family names, `seconds` the recorded seconds by store key.
-pub fn profile_progress(
-    profile: &str,
-    dag: &Dag,
-    selected: &[bool],
-    networks: &BTreeSet<String>,
-    store: &Store,
-    seconds: &HashMap<String, f64>,
-) -> ProfileProgress {
-    let mut sets: BTreeMap<String, SetProgress> = BTreeMap::new();
-    for (n, _) in dag.nodes.iter().zip(selected).filter(|(_, s)| **s) {
-        let set = n
-            .task
-            .name
-            .split('/')
-            .nth(1)
-            .filter(|s| networks.contains(*s))
-            .unwrap_or(ACROSS_FAMILIES);
-        let e = sets.entry(set.to_string()).or_default();
-        e.total += 1;
-        if store.check(&n.task.stage, &n.key) == Entry::Valid {
-            e.stored += 1;
-            match seconds.get(&n.key) {
-                Some(s) => e.seconds += s,
-                None => e.untimed += 1,
+/// A `[progress]` profile's plan: its tasks (`selected`, by node, of `dag`) and its family
+/// names.
+#[derive(Clone, Debug)]
+pub struct ProgressPlan {
+    pub profile: String,
+    pub dag: Dag,
+    pub selected: Vec<bool>,
+    pub networks: BTreeSet<String>,
+}
+
+/// The progress of every plan in `store`, read when called (at publication, after a run).
+pub fn progress_of(plans: &[ProgressPlan], store: &Store) -> Vec<ProfileProgress> {
+    if plans.is_empty() {
+        return Vec::new();
+    }
+    let seconds = seconds_by_key(store);
+    plans.iter().map(|p| p.progress(store, &seconds)).collect()
+}
+
+impl ProgressPlan {
+    /// The progress of the selected tasks in `store`; `seconds`: recorded seconds by key.
+    fn progress(&self, store: &Store, seconds: &HashMap<String, f64>) -> ProfileProgress {
+        let mut sets: BTreeMap<String, SetProgress> = BTreeMap::new();
+        for (n, _) in self
+            .dag
+            .nodes
+            .iter()
+            .zip(&self.selected)
+            .filter(|(_, s)| **s)
+        {
+            let set = n
+                .task
+                .name
+                .split('/')
+                .nth(1)
+                .filter(|s| self.networks.contains(*s))
+                .unwrap_or(ACROSS_FAMILIES);
+            let e = sets.entry(set.to_string()).or_default();
+            e.total += 1;
+            if store.check(&n.task.stage, &n.key) == Entry::Valid {
+                e.stored += 1;
+                match seconds.get(&n.key) {
+                    Some(s) => e.seconds += s,
+                    None => e.untimed += 1,
+                }
             }
         }
-    }
-    ProfileProgress {
-        profile: profile.to_string(),
-        sets,
+        ProfileProgress {
+            profile: self.profile.clone(),
+            sets,
+        }
     }
 }

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use super::dag::Dag;
-use super::plan_progress::ProfileProgress;
+use super::plan_progress::{ProgressPlan, progress_of};
 use super::stage::Registry;
 use super::store::{Entry, Store};
 use super::tidy;
@@ -30,6 +30,7 @@ fn render(pb: &Publication, out: &Tree, real: &Tree) -> Result<()> {
         store,
         progress,
     } = *pb;
+    let progress = progress_of(progress, store);
     fs::create_dir_all(out.results())?;
     tidy::write_tables(dag, registry, store, &out.results())?;
     for n in &dag.nodes {
@@ -40,17 +41,17 @@ fn render(pb: &Publication, out: &Tree, real: &Tree) -> Result<()> {
             copy_tree(&store.files_dir(&n.task.stage, &n.key), &out.dir(dir))?;
         }
     }
-    registry.write_documents(out, real, progress)
+    registry.write_documents(out, real, &progress)
 }
 
-/// What a publication is made of: the plan, the stages, the store, and the progress of the
-/// `[progress]` profiles that the documents report.
+/// What a publication is made of: the plan, the stages, the store, and the plans of the
+/// `[progress]` profiles whose progress (read at publication) the documents report.
 #[derive(Clone, Copy)]
 pub struct Publication<'a> {
     pub dag: &'a Dag,
     pub registry: &'a Registry,
     pub store: &'a Store,
-    pub progress: &'a [ProfileProgress],
+    pub progress: &'a [ProgressPlan],
 }
 
 /// A scratch tree beside the real one, removed on drop.

@@ -81,7 +81,8 @@ fn value(m: &BTreeMap<String, Measurement>, id: &str) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::frames::{FitRow, ObservableRow};
+    use crate::analysis::fit::fit_rows::plain;
+    use crate::analysis::frames::ObservableRow;
 
     fn gamma_c(set: &str, arch: &str, z: f64, g: f64) -> ObservableRow {
         ObservableRow {
@@ -95,19 +96,6 @@ mod tests {
         }
     }
 
-    fn family_fit(quantity: &str, scope: &str, value: f64) -> FitRow {
-        FitRow {
-            quantity: quantity.into(),
-            scope: scope.into(),
-            value,
-            stderr: f64::NAN,
-            ci_low: f64::NAN,
-            ci_high: f64::NAN,
-            n: 5,
-            method: String::new(),
-        }
-    }
-
     /// tri_z32, fcc_z32 (the 2D/3D pair), tri_z36 and mikado_z36 (the Mikado pair), and a
     /// per-family σ ∼ γ fit on tri_z32; fcc_z32 and tri_z32 at the given fiber/box.
     fn tables(fcc_box: f64, tri_box: f64) -> (Tables, BTreeMap<String, Family>) {
@@ -118,7 +106,7 @@ mod tests {
                 gamma_c("tri_z36", "triangular", 3.6, 0.035),
                 gamma_c("mikado_z36", "mikado", 3.6, 0.11),
             ],
-            fits: vec![family_fit("sigma_gamma", "tri_z32/fixed", 1.0)],
+            fits: vec![plain("sigma_gamma", "tri_z32/fixed", 1.0, 5, "")],
             fiber_box: BTreeMap::from([
                 ("tri_z32".into(), tri_box),
                 ("fcc_z32".into(), fcc_box),
@@ -135,6 +123,14 @@ mod tests {
         (t, BTreeMap::from([("sigma_gamma".to_string(), fam)]))
     }
 
+    fn options() -> FitOptions {
+        FitOptions {
+            resamples: 20,
+            seed: 1,
+            kappa_tilde_max: f64::INFINITY,
+        }
+    }
+
     fn flagged(
         fcc_box: f64,
         tri_box: f64,
@@ -145,12 +141,7 @@ mod tests {
             .iter()
             .map(|(a, b)| (a.to_string(), b.to_string()))
             .collect();
-        let s = FitOptions {
-            resamples: 20,
-            seed: 1,
-            kappa_tilde_max: f64::INFINITY,
-        };
-        box_too_small(&t, &fams, &s, &steps)
+        box_too_small(&t, &fams, &options(), &steps)
     }
 
     #[test]
@@ -192,12 +183,7 @@ mod tests {
         let (mut t, fams) = tables(0.3, 0.18);
         t.fiber_box.insert("tri_z38".into(), 0.88);
         t.fits[0].method = "median over tri_z32 and tri_z38".into();
-        let s = FitOptions {
-            resamples: 20,
-            seed: 1,
-            kappa_tilde_max: f64::INFINITY,
-        };
-        let f = box_too_small(&t, &fams, &s, &BTreeMap::new());
+        let f = box_too_small(&t, &fams, &options(), &BTreeMap::new());
         assert!(f.contains_key("sigma_gamma_v1"), "{f:?}");
         assert!(!f.contains_key("gamma_c_2d_3d"), "{f:?}");
     }
