@@ -6,7 +6,8 @@
 //! and wall time; then totals, wall ratios and the largest differences from the first
 //! variant. A variant is `base` or `+`-joined parts: `certTOL@SHIFT` (certified stop),
 //! `softF` (LM restart at F × the curvature along the step), `simplicial`, `supernodal`,
-//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions).
+//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions), `floorF` (LM
+//! shifts below F relative drop to zero).
 //!
 //! `cost NET KAPPA GAMMA`: the cost of each piece of a Newton iteration at the relaxed state
 //! at GAMMA (median of repeats) for each factorization structure.
@@ -37,6 +38,8 @@ fn parse_variant(v: &str) -> Result<NewtonOptions> {
                 tol: tol.parse()?,
                 max_shift: shift.parse()?,
             });
+        } else if let Some(f) = part.strip_prefix("floor") {
+            o.shift_floor = Some(f.parse()?);
         } else if let Some(f) = part.strip_prefix("soft") {
             o.soft_restart = Some(f.parse()?);
         } else if part == "simplicial" {

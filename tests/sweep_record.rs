@@ -68,10 +68,10 @@ fn assert_grid_recorded(rows: &[SweepRow], grid: &[f64]) {
     assert!(rows.windows(2).all(|w| w[1].gamma > w[0].gamma));
 }
 
-/// Everything but the wall time and the inserted flag.
+/// Everything but the timings and the inserted flag.
 fn physics(r: &SweepRow) -> SweepRow {
     SweepRow {
-        wall_time_s: 0.0,
+        timing: Default::default(),
         inserted: false,
         ..*r
     }

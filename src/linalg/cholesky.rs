@@ -101,6 +101,8 @@ pub struct SparseCholesky {
     /// Workspace of the numeric factorization, allocated once per pattern.
     scratch: MemBuffer,
     factored: bool,
+    /// Seconds the analysis waited for the METIS lock.
+    lock_wait: f64,
 }
 
 impl SparseCholesky {
@@ -127,8 +129,9 @@ impl SparseCholesky {
             supernodal_flop_ratio_threshold: threshold,
             ..Default::default()
         };
+        let mut lock_wait = 0.0;
         let (fwd, inv) = match options.ordering {
-            Ordering::Metis => metis_nested_dissection(pattern),
+            Ordering::Metis => metis_nested_dissection(pattern, &mut lock_wait),
             _ => (Vec::new(), Vec::new()),
         };
         let ordering = match options.ordering {
@@ -157,11 +160,17 @@ impl SparseCholesky {
             shifted,
             scratch,
             factored: false,
+            lock_wait,
         })
     }
 
     pub fn dim(&self) -> usize {
         self.n
+    }
+
+    /// Seconds the symbolic analysis waited for the METIS lock (0 for the other orderings).
+    pub fn lock_wait(&self) -> f64 {
+        self.lock_wait
     }
 
     /// Stored entries of the factor L (its fill).

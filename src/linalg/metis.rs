@@ -49,9 +49,11 @@ fn supervariable_graph(
 /// Serializes the calls into METIS (see `metis_nested_dissection`).
 static METIS_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// The forward and inverse permutation (fwd[new] = old) of METIS's nested dissection.
+/// The forward and inverse permutation (fwd[new] = old) of METIS's nested dissection; the
+/// seconds spent waiting for `METIS_LOCK` are added to `lock_wait`.
 pub fn metis_nested_dissection(
     pattern: SymbolicSparseColMatRef<'_, usize>,
+    lock_wait: &mut f64,
 ) -> (Vec<usize>, Vec<usize>) {
     let n = pattern.nrows();
     let (b, adj) = [3, 2, 1]
@@ -73,7 +75,9 @@ pub fn metis_nested_dissection(
         let (mut perm, mut iperm) = (vec![0 as idx_t; groups], vec![0 as idx_t; groups]);
         // One METIS call at a time: its random generator (GKlib `random.c`) is process-global
         // and reseeded by each call, so concurrent tasks' orderings would depend on timing.
+        let waiting = std::time::Instant::now();
         let _one_at_a_time = METIS_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+        *lock_wait += waiting.elapsed().as_secs_f64();
         // SAFETY: xadj/adjncy are a valid CSR graph of `nv` vertices without self-loops;
         // perm and iperm hold `nv` entries; null vwgt/options select METIS's defaults.
         let status = unsafe {
@@ -138,7 +142,7 @@ mod tests {
         let h = blocked_grid(30);
         let s = h.symbolic();
         assert!(supervariable_graph(s, 2).is_some() && supervariable_graph(s, 3).is_none());
-        let (fwd, inv) = metis_nested_dissection(h.symbolic());
+        let (fwd, inv) = metis_nested_dissection(h.symbolic(), &mut 0.0);
         let n = h.nrows();
         let mut seen = vec![false; n];
         for (new, &old) in fwd.iter().enumerate() {
@@ -155,9 +159,9 @@ mod tests {
     #[test]
     fn repeated_orderings_are_equal() {
         let h = blocked_grid(60);
-        let first = metis_nested_dissection(h.symbolic()).0;
+        let first = metis_nested_dissection(h.symbolic(), &mut 0.0).0;
         let differing = (0..8)
-            .filter(|_| metis_nested_dissection(h.symbolic()).0 != first)
+            .filter(|_| metis_nested_dissection(h.symbolic(), &mut 0.0).0 != first)
             .count();
         assert_eq!(differing, 0, "{differing} of 8 repeated orderings differ");
     }
@@ -167,13 +171,13 @@ mod tests {
     #[test]
     fn concurrent_orderings_equal_the_sequential_one() {
         let h = blocked_grid(60);
-        let alone = metis_nested_dissection(h.symbolic()).0;
+        let alone = metis_nested_dissection(h.symbolic(), &mut 0.0).0;
         let differing: usize = std::thread::scope(|s| {
             let workers: Vec<_> = (0..4)
                 .map(|_| {
                     s.spawn(|| {
                         (0..8)
-                            .filter(|_| metis_nested_dissection(h.symbolic()).0 != alone)
+                            .filter(|_| metis_nested_dissection(h.symbolic(), &mut 0.0).0 != alone)
                             .count()
                     })
                 })

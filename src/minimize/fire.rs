@@ -6,7 +6,7 @@
 //! `n_delay` such steps. On P ≤ 0 the state is moved back by half a step, the velocity is
 //! zeroed and the time step shrinks (never below `dt_min`). Only gradients are used.
 
-use super::{Criterion, Minimizer, Problem, Report, Status};
+use super::{Criterion, Minimizer, Phases, Problem, Report, Status, StepKinds};
 
 /// FIRE 2.0 parameters; the defaults of `Fire::new` are those of Guénolé et al., Table 1.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,6 +76,8 @@ pub(crate) fn gradient_report(
         linear_solves: 0,
         residual,
         energy,
+        phases: Phases::default(),
+        kinds: StepKinds::default(),
     }
 }
 

@@ -11,7 +11,7 @@ pub mod status;
 
 pub use criterion::Criterion;
 pub use problem::Problem;
-pub use status::{Report, Status};
+pub use status::{Phases, Report, Status, StepKinds, timed};
 
 /// A minimizer: drives `x` towards a local minimum of `p` until `c` is met.
 pub trait Minimizer {

@@ -18,7 +18,7 @@
 //! stopped improving (a rounding floor above the tolerance), never reporting an unconverged
 //! state as converged.
 
-use super::{Criterion, Minimizer, Problem, Report, Status, saddle};
+use super::{Criterion, Minimizer, Phases, Problem, Report, Status, StepKinds, saddle, timed};
 use crate::linalg::{
     CholeskyError, FactorOptions, SparseCholesky, mean_abs_diag, sym_upper_mul_sub,
 };
@@ -49,6 +49,9 @@ pub struct NewtonOptions {
     /// state it converges to is tested with the exact Hessian (the saddle test). A run that
     /// stagnates goes on once as the primal iteration.
     pub primal_dual: bool,
+    /// Relative shifts below this drop to zero (default `LAMBDA_MIN_REL`): a higher floor
+    /// returns to undamped Newton steps sooner after the shift was raised.
+    pub shift_floor: Option<f64>,
 }
 
 /// Stop at the looser residual `tol` (above the criterion's) when, at the same state, the
@@ -104,20 +107,23 @@ impl Progress {
     }
 }
 
-/// The relative LM shift, its growth factor ν and its restart value.
+/// The relative LM shift, its growth factor ν, its restart value and the floor below which it
+/// drops to zero.
 struct Damping {
     lambda: f64,
     nu: f64,
     start: f64,
+    floor: f64,
 }
 
 impl Damping {
     /// No shift, the default restart value: the start of every `minimize`.
-    fn fresh() -> Self {
+    fn fresh(floor: f64) -> Self {
         Damping {
             lambda: 0.0,
             nu: 2.0,
             start: LAMBDA_START_REL,
+            floor,
         }
     }
 
@@ -138,7 +144,7 @@ impl Damping {
             self.lambda = self.start;
         }
         self.lambda *= factor;
-        if self.lambda < LAMBDA_MIN_REL {
+        if self.lambda < self.floor {
             self.lambda = 0.0;
         }
         self.nu = 2.0;
@@ -175,20 +181,26 @@ impl Newton {
         }
     }
 
-    /// Factorizes h + λI, rebuilding the symbolic analysis if the pattern changed.
+    /// Factorizes h + λI, rebuilding the symbolic analysis if the pattern changed; the time
+    /// goes to `phases`.
     fn factorize(
         &mut self,
         h: SparseColMatRef<'_, usize, f64>,
         lambda: f64,
+        phases: &mut Phases,
     ) -> Result<(), CholeskyError> {
         if let Some(c) = &mut self.chol {
-            match c.factorize(h, lambda) {
+            match timed(&mut phases.factorize, || c.factorize(h, lambda)) {
                 Err(CholeskyError::PatternMismatch(_)) => {}
                 r => return r,
             }
         }
-        let mut c = SparseCholesky::with_options(h.symbolic(), self.options.factor)?;
-        let r = c.factorize(h, lambda);
+        let options = self.options.factor;
+        let mut c = timed(&mut phases.analyze, || {
+            SparseCholesky::with_options(h.symbolic(), options)
+        })?;
+        phases.lock_wait += c.lock_wait();
+        let r = timed(&mut phases.factorize, || c.factorize(h, lambda));
         self.chol = Some(c);
         r
     }
@@ -203,13 +215,15 @@ impl Newton {
         x: &[f64],
         g: &[f64],
     ) -> Option<(Vec<f64>, f64)> {
+        let phases = &mut Phases::default();
         let h = p.hessian(x);
-        if self.factorize(h.as_ref(), 0.0).is_ok() {
+        if self.factorize(h.as_ref(), 0.0, phases).is_ok() {
             return None;
         }
         let hc = p.convex_hessian(x)?;
         let scale = mean_abs_diag(hc.as_ref()).max(f64::MIN_POSITIVE);
-        self.factorize(hc.as_ref(), CONVEX_SHIFT_REL * scale).ok()?;
+        self.factorize(hc.as_ref(), CONVEX_SHIFT_REL * scale, phases)
+            .ok()?;
         let chol = self.chol.as_ref().expect("factorized above");
         let h_scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
         saddle::negative_curvature(h.as_ref(), hc.as_ref(), chol, g, h_scale)
@@ -261,8 +275,11 @@ impl Minimizer for Newton {
             linear_solves: 0,
             residual: f64::NAN,
             energy: e,
+            phases: Phases::default(),
+            kinds: StepKinds::default(),
         };
-        let mut damp = Damping::fresh();
+        let floor = self.options.shift_floor.unwrap_or(LAMBDA_MIN_REL);
+        let mut damp = Damping::fresh(floor);
         let mut progress = Progress::new();
         let mut work = Work {
             trial: vec![0.0; n],
@@ -285,7 +302,11 @@ impl Minimizer for Newton {
             }
             if rep.residual <= c.tol {
                 // A state reached by convex steps may be a saddle: escape it (saddle.rs).
-                match self.escape_saddle(p, x, &mut g, e, last_convex, &mut escapes, &mut rep) {
+                let clock = std::time::Instant::now();
+                let escaped =
+                    self.escape_saddle(p, x, &mut g, e, last_convex, &mut escapes, &mut rep);
+                rep.phases.saddle += clock.elapsed().as_secs_f64();
+                match escaped {
                     Some(et) => {
                         e = et;
                         last_convex = false;
@@ -298,7 +319,7 @@ impl Minimizer for Newton {
                 // A stagnating primal–dual run goes on once as the primal iteration, from a
                 // fresh shift (its matrix the exact Hessian).
                 if duals.take().is_some() {
-                    (progress.since, damp) = (0, Damping::fresh());
+                    (progress.since, damp) = (0, Damping::fresh(floor));
                     continue;
                 }
                 rep.status = Status::Stalled;
@@ -390,10 +411,10 @@ impl Newton {
         duals: &mut Option<Vec<f64>>,
         rep: &mut Report,
     ) -> Result<(f64, bool), Status> {
-        let h = match duals {
+        let h = timed(&mut rep.phases.assemble, || match duals {
             Some(y) => p.hessian_at_multipliers(x, y),
             None => p.hessian(x),
-        };
+        });
         rep.hessian_evals += 1;
         let scale = mean_abs_diag(h.as_ref()).max(f64::MIN_POSITIVE);
         // The problem's convex stand-in, once the Hessian proves indefinite.
@@ -404,7 +425,10 @@ impl Newton {
                 return Err(Status::Converged);
             }
             let m = convex.as_ref().unwrap_or(&h);
-            self.solve_refined(m.as_ref(), damp.lambda * scale, g, &mut w.step);
+            let shift = damp.lambda * scale;
+            timed(&mut rep.phases.solve, || {
+                self.solve_refined(m.as_ref(), shift, g, &mut w.step)
+            });
             rep.linear_solves += 1;
             let slope: f64 = w.step.iter().zip(g.iter()).map(|(s, gi)| s * gi).sum();
             let p_sq: f64 = w.step.iter().map(|s| s * s).sum();
@@ -412,7 +436,13 @@ impl Newton {
             // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
             let predicted = 0.5 * (damp.lambda * scale * p_sq - slope);
             let target = duals.as_ref().map(|_| p.linearized_multipliers(x, &w.step));
-            if let Some((et, alpha)) = line_search(p, x, g, e, gn, slope, predicted, damp, w, rep) {
+            let (clock, shift) = (std::time::Instant::now(), damp.lambda);
+            let searched = line_search(p, x, g, e, gn, slope, predicted, damp, w, rep);
+            rep.phases.line_search += clock.elapsed().as_secs_f64();
+            if let Some((et, alpha)) = searched {
+                rep.kinds.convex += convex.is_some() as usize;
+                rep.kinds.shifted += (shift > 0.0) as usize;
+                rep.kinds.shortened += (alpha < 1.0) as usize;
                 if let (Some(y), Some(t)) = (duals.as_mut(), target) {
                     y.iter_mut()
                         .zip(&t)
@@ -443,7 +473,7 @@ impl Newton {
                 return Err(Status::Stalled);
             }
             let m = convex.as_ref().unwrap_or(h);
-            match self.factorize(m.as_ref(), damp.lambda * scale) {
+            match self.factorize(m.as_ref(), damp.lambda * scale, &mut rep.phases) {
                 Ok(()) => return Ok(()),
                 Err(CholeskyError::NotPositiveDefinite { .. }) => {
                     let stand_in = || match duals {
@@ -451,7 +481,7 @@ impl Newton {
                         None => p.convex_hessian(x),
                     };
                     if convex.is_none()
-                        && let Some(c) = stand_in()
+                        && let Some(c) = timed(&mut rep.phases.assemble, stand_in)
                     {
                         *convex = Some(c);
                         rep.hessian_evals += 1;
@@ -608,6 +638,50 @@ mod tests {
             Newton::new().restart_value(-2e-8, 1.0, 1e-8, 1.0),
             LAMBDA_START_REL
         );
+    }
+
+    #[test]
+    fn the_report_counts_step_kinds_and_times_the_parts() {
+        // A quadratic: one full unshifted Newton step, no convex stand-in.
+        let q = BadMultiplier;
+        let r = Newton::new().minimize(&q, &mut vec![1.0, -2.0], &crit(1e-10));
+        assert_eq!((r.iterations, r.kinds), (1, StepKinds::default()), "{r:?}");
+        // Next to the saddle of the double well the Hessian is indefinite and the problem has
+        // no convex stand-in: shifted steps.
+        let p = DoubleWell { c: 1e-3 };
+        let r = Newton::new().minimize(&p, &mut vec![0.0, 1e-3], &crit(1e-10));
+        assert_eq!(r.status, Status::Converged, "{r:?}");
+        let k = r.kinds;
+        assert!(k.convex == 0 && k.shifted > 0, "{r:?}");
+        assert!(k.shifted.max(k.shortened) <= r.iterations, "{r:?}");
+        let t = r.phases;
+        let parts = [
+            t.assemble,
+            t.analyze,
+            t.lock_wait,
+            t.factorize,
+            t.solve,
+            t.line_search,
+        ];
+        assert!(
+            parts.iter().all(|x| *x >= 0.0) && t.factorize > 0.0,
+            "{t:?}"
+        );
+        assert!(t.lock_wait <= t.analyze, "{t:?}");
+    }
+
+    #[test]
+    fn a_higher_shift_floor_returns_to_undamped_steps_sooner() {
+        let mut d = Damping::fresh(1e-9);
+        d.raise();
+        assert_eq!(d.lambda, LAMBDA_START_REL);
+        let mut steps = 0;
+        while d.lambda > 0.0 {
+            d.full_step(1.0);
+            steps += 1;
+        }
+        // ×1/3 per good step: 1e-6 → below 1e-9 in 7 steps (below 1e-12: 13).
+        assert_eq!(steps, 7);
     }
 
     #[test]

@@ -17,6 +17,7 @@ use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{SweepParams, from_params};
 use crate::sweep::{
     RecordRule, SweepProtocol, WindowRule, conic_path, rows_to_dataframe, run_sweep,
+    timing::timing_to_dataframe,
 };
 
 pub struct Sweep;
@@ -117,13 +118,7 @@ impl Stage for Sweep {
             _ => conic_kappa0(&net, &p, &pr)?,
         };
         let mut df = rows_to_dataframe(&rows, &pr)?;
-        let mut timing = DataFrame::new(
-            rows.len(),
-            vec![
-                df.column(col::STEP)?.clone(),
-                df.column(col::WALL_TIME_S)?.clone(),
-            ],
-        )?;
+        let mut timing = timing_to_dataframe(&rows)?;
         write_atomic(
             &ctx.files.join("timing.parquet"),
             &mut timing,

@@ -14,6 +14,8 @@
 //! the solver ends with any status but solved or almost solved.
 
 use super::row::{SweepRow, finite_difference_stiffness};
+use super::timing::{StepTiming, thread_cpu_seconds};
+use std::time::Instant;
 
 /// The version of this path, part of a conic sweep task's key (`SweepParams::conic`): bump it
 /// whenever its rows for the same network and strains would change.
@@ -46,7 +48,8 @@ pub fn conic_path(
             rows.push(floppy_row(gamma));
             continue;
         }
-        let row = match min_energy(&reduced, gamma, mu) {
+        let (clock, cpu) = (Instant::now(), thread_cpu_seconds());
+        let mut row = match min_energy(&reduced, gamma, mu) {
             Ok(state) => {
                 let k = stiffness(&reduced, &state)?;
                 let resolved = !k.ambiguous && state.resolved(net.volume());
@@ -70,7 +73,7 @@ pub fn conic_path(
                     iterations: state.iterations as usize,
                     grad_evals: 0,
                     linear_solves: state.iterations as usize + 1,
-                    wall_time_s: state.solve_time,
+                    timing: StepTiming::default(),
                     inserted: false,
                 }
             }
@@ -90,10 +93,15 @@ pub fn conic_path(
                 iterations: iterations as usize,
                 grad_evals: 0,
                 linear_solves: iterations as usize,
-                wall_time_s: 0.0,
+                timing: StepTiming::default(),
                 inserted: false,
             },
             Err(e) => return Err(e),
+        };
+        row.timing = StepTiming {
+            wall_time_s: clock.elapsed().as_secs_f64(),
+            cpu_time_s: thread_cpu_seconds() - cpu,
+            ..StepTiming::default()
         };
         rows.push(row);
     }
@@ -108,7 +116,7 @@ pub fn conic_path(
 }
 
 /// The exact row of a strain below γ_c: no cable taut.
-fn floppy_row(gamma: f64) -> SweepRow {
+pub(crate) fn floppy_row(gamma: f64) -> SweepRow {
     SweepRow {
         gamma,
         eps: 0.0,
@@ -125,7 +133,7 @@ fn floppy_row(gamma: f64) -> SweepRow {
         iterations: 0,
         grad_evals: 0,
         linear_solves: 0,
-        wall_time_s: 0.0,
+        timing: StepTiming::default(),
         inserted: false,
     }
 }

@@ -19,6 +19,7 @@ use super::protocol::{Mode, SweepProtocol};
 use super::record::{Path, Point, WindowState, log_midpoint, reach, reach_inserted};
 use super::relax::{Cost, Relaxer, State, worse};
 use super::row::{SweepRow, finite_difference_stiffness};
+use super::timing::{StepTiming, thread_cpu_seconds};
 use crate::mechanics::{Deformation, FiberProblem};
 use crate::minimize::{Problem, Status};
 use crate::network::graph::Network;
@@ -144,17 +145,19 @@ pub fn run_sweep_to_state(
     ))
 }
 
-/// The work of one attempt at a strain: solver costs and wall time.
+/// The work of one attempt at a strain: solver costs, wall and CPU time.
 #[derive(Clone, Copy, Debug, Default)]
 struct Work {
     cost: Cost,
     wall_time_s: f64,
+    cpu_time_s: f64,
 }
 
 impl AddAssign for Work {
     fn add_assign(&mut self, w: Work) {
         self.cost.add(w.cost);
         self.wall_time_s += w.wall_time_s;
+        self.cpu_time_s += w.cpu_time_s;
     }
 }
 
@@ -176,7 +179,13 @@ fn row(s: &State, stiffness: f64, w: Work, inserted: bool) -> SweepRow {
         iterations: c.iterations,
         grad_evals: c.grad_evals,
         linear_solves: c.linear_solves,
-        wall_time_s: w.wall_time_s,
+        timing: StepTiming {
+            wall_time_s: w.wall_time_s,
+            cpu_time_s: w.cpu_time_s,
+            phases: c.phases,
+            response_s: c.response_s,
+            kinds: c.kinds,
+        },
         inserted,
     }
 }
@@ -195,13 +204,17 @@ impl Path for Sweep<'_> {
     type Work = Work;
 
     fn step(&mut self, from: &State, target: f64, cap: Option<usize>) -> Result<(State, Work)> {
-        let clock = Instant::now();
+        let (clock, cpu) = (Instant::now(), thread_cpu_seconds());
         let mut cost = Cost::default();
         self.rx.cap = cap;
         let s = self.advance(from, target, 0, &mut cost);
         self.rx.cap = None;
-        let wall_time_s = clock.elapsed().as_secs_f64();
-        Ok((s?, Work { cost, wall_time_s }))
+        let work = Work {
+            cost,
+            wall_time_s: clock.elapsed().as_secs_f64(),
+            cpu_time_s: thread_cpu_seconds() - cpu,
+        };
+        Ok((s?, work))
     }
 
     fn capped(&self, s: &State) -> bool {

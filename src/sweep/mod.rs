@@ -13,6 +13,7 @@ pub mod protocol;
 pub mod record;
 pub mod relax;
 pub mod row;
+pub mod timing;
 
 pub use cli::{SweepArgs, run_sweep_cmd};
 pub use conic_path::conic_path;

@@ -10,7 +10,7 @@ use crate::mechanics::{Deformation, FiberProblem, Observables};
 use crate::minimize::fire::Fire;
 use crate::minimize::lbfgs::Lbfgs;
 use crate::minimize::newton::{Newton, NewtonOptions};
-use crate::minimize::{Criterion, Minimizer, Problem, Report, Status};
+use crate::minimize::{Criterion, Minimizer, Phases, Problem, Report, Status, StepKinds, timed};
 
 /// A relaxed state on the sweep path.
 #[derive(Clone, Debug)]
@@ -33,6 +33,12 @@ pub struct Cost {
     pub iterations: usize,
     pub grad_evals: usize,
     pub linear_solves: usize,
+    /// The minimizer's wall time by part.
+    pub phases: Phases,
+    /// Wall seconds of the linear responses and observables.
+    pub response_s: f64,
+    /// The accepted Newton steps by kind.
+    pub kinds: StepKinds,
 }
 
 impl Cost {
@@ -40,12 +46,17 @@ impl Cost {
         self.iterations += r.iterations;
         self.grad_evals += r.grad_evals;
         self.linear_solves += r.linear_solves;
+        self.phases.add(r.phases);
+        self.kinds.add(r.kinds);
     }
 
     pub fn add(&mut self, c: Cost) {
         self.iterations += c.iterations;
         self.grad_evals += c.grad_evals;
         self.linear_solves += c.linear_solves;
+        self.phases.add(c.phases);
+        self.response_s += c.response_s;
+        self.kinds.add(c.kinds);
     }
 }
 
@@ -182,9 +193,11 @@ impl<'a> Relaxer<'a> {
         cost: &mut Cost,
     ) -> Result<State> {
         self.problem.set_deformation(Deformation { gamma, eps })?;
-        let response = self.response.solve(&self.problem, &u);
+        let (response, obs) = timed(&mut cost.response_s, || {
+            let response = self.response.solve(&self.problem, &u);
+            (response, self.problem.observables(&u))
+        });
         cost.linear_solves += 1;
-        let obs = self.problem.observables(&u);
         let status = worse(status, response_status(response.status));
         Ok(State {
             gamma,

@@ -5,6 +5,7 @@ use crate::io::schema::col;
 use polars::prelude::{Column, DataFrame, PolarsResult};
 
 use super::protocol::SweepProtocol;
+use super::timing::StepTiming;
 use crate::minimize::Status;
 
 /// The relaxed state at one recorded strain (units of docs/model.md).
@@ -33,7 +34,8 @@ pub struct SweepRow {
     pub iterations: usize,
     pub grad_evals: usize,
     pub linear_solves: usize,
-    pub wall_time_s: f64,
+    /// Seconds (not reproducible: `timing.parquet`, never the tables).
+    pub timing: StepTiming,
     /// Inserted by the protocol's `record_refine` rule (not a strain of the requested grid).
     pub inserted: bool,
 }
@@ -115,7 +117,7 @@ fn grid_dataframe(rows: &[SweepRow], p: &SweepProtocol) -> PolarsResult<DataFram
             u(col::ITERATIONS, |r| r.iterations),
             u(col::GRAD_EVALS, |r| r.grad_evals),
             u(col::LINEAR_SOLVES, |r| r.linear_solves),
-            f(col::WALL_TIME_S, |r| r.wall_time_s),
+            f(col::WALL_TIME_S, |r| r.timing.wall_time_s),
         ],
     )
 }
