@@ -6,8 +6,7 @@
 //! and wall time; then totals, wall ratios and the largest differences from the first
 //! variant. A variant is `base` or `+`-joined parts: `certTOL@SHIFT` (certified stop),
 //! `softF` (LM restart at F × the curvature along the step), `simplicial`, `supernodal`,
-//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions), `floorF` (LM
-//! shifts below F relative drop to zero).
+//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions).
 //!
 //! `cost NET KAPPA GAMMA`: the cost of each piece of a Newton iteration at the relaxed state
 //! at GAMMA (median of repeats) for each factorization structure.
@@ -38,8 +37,6 @@ fn parse_variant(v: &str) -> Result<NewtonOptions> {
                 tol: tol.parse()?,
                 max_shift: shift.parse()?,
             });
-        } else if let Some(f) = part.strip_prefix("floor") {
-            o.shift_floor = Some(f.parse()?);
         } else if let Some(f) = part.strip_prefix("soft") {
             o.soft_restart = Some(f.parse()?);
         } else if part == "simplicial" {
@@ -64,22 +61,32 @@ struct Step {
     energy: f64,
     state: State,
     wall: f64,
-    saddle: &'static str,
+    saddle: String,
 }
 
-/// "pd" if H factorizes unshifted, else "saddle" if the saddle test finds a direction of
-/// negative curvature, else "no-descent".
-fn saddle_test(p: &FiberProblem, u: &[f64]) -> &'static str {
+/// "pd(θ)" if H factorizes unshifted, θ its smallest eigenvalue relative to mean|diag H| (the
+/// Rayleigh quotient after 30 inverse iterations: an upper bound), else "saddle" if the saddle
+/// test finds a direction of negative curvature, else "no-descent".
+fn saddle_test(p: &FiberProblem, u: &[f64]) -> String {
     let h = p.hessian(u);
     let mut c = SparseCholesky::new(h.symbolic()).expect("analysis");
     if c.factorize(h.as_ref(), 0.0).is_ok() {
-        return "pd";
+        let mut v: Vec<f64> = (0..u.len()).map(|i| ((i * 7919) % 97) as f64 - 48.0).collect();
+        for _ in 0..30 {
+            c.solve_in_place(&mut v);
+            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            v.iter_mut().for_each(|x| *x /= n);
+        }
+        let mut hv = vec![0.0; v.len()];
+        fibernet::linalg::sym_upper_mul_sub(h.as_ref(), &v, &mut hv);
+        let rayleigh = -v.iter().zip(&hv).map(|(a, b)| a * b).sum::<f64>();
+        return format!("pd({:.1e})", rayleigh / mean_abs_diag(h.as_ref()));
     }
     let mut g = vec![0.0; u.len()];
     p.energy_gradient(u, &mut g);
     match Newton::new().saddle_direction(p, u, &g) {
-        Some(_) => "SADDLE",
-        None => "no-descent",
+        Some(_) => "SADDLE".into(),
+        None => "no-descent".into(),
     }
 }
 

@@ -49,9 +49,6 @@ pub struct NewtonOptions {
     /// state it converges to is tested with the exact Hessian (the saddle test). A run that
     /// stagnates goes on once as the primal iteration.
     pub primal_dual: bool,
-    /// Relative shifts below this drop to zero (default `LAMBDA_MIN_REL`): a higher floor
-    /// returns to undamped Newton steps sooner after the shift was raised.
-    pub shift_floor: Option<f64>,
 }
 
 /// Stop at the looser residual `tol` (above the criterion's) when, at the same state, the
@@ -107,23 +104,20 @@ impl Progress {
     }
 }
 
-/// The relative LM shift, its growth factor ν, its restart value and the floor below which it
-/// drops to zero.
+/// The relative LM shift, its growth factor ν and its restart value.
 struct Damping {
     lambda: f64,
     nu: f64,
     start: f64,
-    floor: f64,
 }
 
 impl Damping {
     /// No shift, the default restart value: the start of every `minimize`.
-    fn fresh(floor: f64) -> Self {
+    fn fresh() -> Self {
         Damping {
             lambda: 0.0,
             nu: 2.0,
             start: LAMBDA_START_REL,
-            floor,
         }
     }
 
@@ -144,7 +138,7 @@ impl Damping {
             self.lambda = self.start;
         }
         self.lambda *= factor;
-        if self.lambda < self.floor {
+        if self.lambda < LAMBDA_MIN_REL {
             self.lambda = 0.0;
         }
         self.nu = 2.0;
@@ -278,8 +272,7 @@ impl Minimizer for Newton {
             phases: Phases::default(),
             kinds: StepKinds::default(),
         };
-        let floor = self.options.shift_floor.unwrap_or(LAMBDA_MIN_REL);
-        let mut damp = Damping::fresh(floor);
+        let mut damp = Damping::fresh();
         let mut progress = Progress::new();
         let mut work = Work {
             trial: vec![0.0; n],
@@ -319,7 +312,7 @@ impl Minimizer for Newton {
                 // A stagnating primal–dual run goes on once as the primal iteration, from a
                 // fresh shift (its matrix the exact Hessian).
                 if duals.take().is_some() {
-                    (progress.since, damp) = (0, Damping::fresh(floor));
+                    (progress.since, damp) = (0, Damping::fresh());
                     continue;
                 }
                 rep.status = Status::Stalled;
@@ -668,20 +661,6 @@ mod tests {
             "{t:?}"
         );
         assert!(t.lock_wait <= t.analyze, "{t:?}");
-    }
-
-    #[test]
-    fn a_higher_shift_floor_returns_to_undamped_steps_sooner() {
-        let mut d = Damping::fresh(1e-9);
-        d.raise();
-        assert_eq!(d.lambda, LAMBDA_START_REL);
-        let mut steps = 0;
-        while d.lambda > 0.0 {
-            d.full_step(1.0);
-            steps += 1;
-        }
-        // ×1/3 per good step: 1e-6 → below 1e-9 in 7 steps (below 1e-12: 13).
-        assert_eq!(steps, 7);
     }
 
     #[test]
