@@ -71,7 +71,9 @@ fn saddle_test(p: &FiberProblem, u: &[f64]) -> String {
     let h = p.hessian(u);
     let mut c = SparseCholesky::new(h.symbolic()).expect("analysis");
     if c.factorize(h.as_ref(), 0.0).is_ok() {
-        let mut v: Vec<f64> = (0..u.len()).map(|i| ((i * 7919) % 97) as f64 - 48.0).collect();
+        let mut v: Vec<f64> = (0..u.len())
+            .map(|i| ((i * 7919) % 97) as f64 - 48.0)
+            .collect();
         for _ in 0..30 {
             c.solve_in_place(&mut v);
             let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
