@@ -5,6 +5,7 @@
 use polars::prelude::{Column, DataFrame, PolarsResult};
 
 use super::row::SweepRow;
+use crate::io::schema::col;
 use crate::minimize::{Phases, StepKinds};
 
 /// The cost in seconds of one recorded step, summed over its attempts and relaxations.
@@ -55,8 +56,8 @@ pub fn timing_to_dataframe(rows: &[SweepRow]) -> PolarsResult<DataFrame> {
     DataFrame::new(
         rows.len(),
         vec![
-            Column::new("step".into(), (0..rows.len() as u32).collect::<Vec<_>>()),
-            f("wall_time_s", |t| t.wall_time_s),
+            Column::new(col::STEP.into(), (0..rows.len() as u32).collect::<Vec<_>>()),
+            f(col::WALL_TIME_S, |t| t.wall_time_s),
             f("cpu_time_s", |t| t.cpu_time_s),
             f("assemble_s", |t| t.phases.assemble),
             f("analyze_s", |t| t.phases.analyze),
