@@ -205,6 +205,20 @@ fn cases() -> Vec<(
             24,
         ),
         (
+            "onsets without a rigidity need",
+            "linear = [0.01] }]",
+            "linear = [0.01], onsets = \"counted\" }]",
+            "profile.tiny.figures.linfig.needs.onsets",
+            24,
+        ),
+        (
+            "onsets not all or counted",
+            "linear = [0.01] }]",
+            "rigidity = true, onsets = \"first\" }]",
+            "profile.tiny.figures.linfig.needs.onsets",
+            24,
+        ),
+        (
             "zero sweep realizations",
             "tol = 1e-8",
             "tol = 1e-8\nrealizations = 0",

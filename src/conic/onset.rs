@@ -198,6 +198,24 @@ mod tests {
     }
 
     #[test]
+    fn searching_one_fraction_alone_costs_fewer_solves_and_finds_the_same_bracket() {
+        let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
+        let reduced = reduce(&strand(6, l_x, l_y, contour, [0, 1])).unwrap();
+        let gamma_c = ((contour / l_y).powi(2) - 1.0).sqrt();
+        let k_max = strand_k(ONSET_GAMMA_MAX, l_y, contour) / (l_x * l_y);
+        let both = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.2, 0.6]).unwrap();
+        let alone = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.6]).unwrap();
+        let (b, a) = (both.onsets[1].unwrap(), alone.onsets[0].unwrap());
+        assert!(a.lower < b.upper && b.lower < a.upper, "{a:?} {b:?}");
+        assert!(
+            alone.solves < both.solves,
+            "{} {}",
+            alone.solves,
+            both.solves
+        );
+    }
+
+    #[test]
     fn a_nonpositive_affine_modulus_is_refused() {
         let reduced = reduce(&strand(6, 3.0, 4.0, 5.5, [0, 1])).unwrap();
         let e = rigidity_onset(&reduced, 1.0, 0.9, 0.0, &[0.1]).unwrap_err();

@@ -28,6 +28,7 @@
 //! needs = [{ network = "tri", protocol = "fixed" },          # sweeps → extract → fit
 //!          { network = "tri", linear = [1e-3, 1e-2] },       # G at γ = 0 only
 //!          { network = "tri", rigidity = true }]             # γ_c by the cone program, backbone
+//!                                    # (onsets = "counted": only the counted onset reading)
 //! plot = { xscale = "log" }          # free-form plot settings: change one, rerun one figure
 //!
 //! [profile.ci.figures.speed_vs_error] # a figure of the speed report: depends on every bench task
@@ -179,6 +180,8 @@ pub struct RawNeed {
     pub bench: Option<Spanned<bool>>,
     /// The κ = 0 rigidity tasks of every realization × direction, and realization 0's backbone.
     pub rigidity: Option<Spanned<bool>>,
+    /// With `rigidity`: the onset readings the scene reads, "all" (default) or "counted".
+    pub onsets: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -288,9 +291,18 @@ pub enum Need {
     View { network: String, gamma: f64 },
     /// γ_c of every realization × direction of `network` by the cone program, and the
     /// critical backbone of realization 0 at +γ_c.
-    Rigidity { network: String },
+    Rigidity { network: String, onsets: Onsets },
     /// Every task of the speed report (`[bench]`): its cases and scaling series.
     Bench,
+}
+
+/// The onsets of extensive rigidity a rigidity need reads (`conic::onset`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Onsets {
+    /// Every fraction of `conic::ONSET_FRACTIONS` (the readings the claims compare).
+    All,
+    /// Only `conic::COUNTED_FRACTION`'s, the counted reading: the search skips the others.
+    Counted,
 }
 
 /// A checked figure.

@@ -24,9 +24,10 @@ use std::collections::{BTreeMap, HashSet};
 
 use serde::Serialize;
 
-use super::config::{Bench, Config, Figure, Need};
+use super::config::{Bench, Config, Figure, Need, Onsets};
 use super::dag::Task;
 use super::task_params::*;
+use crate::conic::COUNTED_FRACTION;
 use crate::sweep::{Kappa0Solver, Mode, StrainGrid, conic_path};
 
 /// κ̃ of the relaxed state a network figure shows.
@@ -37,6 +38,8 @@ struct Planner<'a> {
     cfg: &'a Config,
     tasks: Vec<Task>,
     seen: HashSet<String>,
+    /// Networks whose rigidity tasks search only the counted onset (`counted_only`).
+    counted_only: HashSet<String>,
 }
 
 /// Names of the tasks one `Need::Sweep` brings in (in protocol order of κ̃).
@@ -195,6 +198,10 @@ impl Planner<'_> {
             set: network.into(),
             realization: i64::from(r),
             direction,
+            fractions: self
+                .counted_only
+                .contains(network)
+                .then(|| vec![COUNTED_FRACTION]),
         };
         let sign = if direction > 0 { "+1" } else { "-1" };
         self.add(
@@ -332,7 +339,7 @@ impl Planner<'_> {
                     };
                     inputs.push(self.add(format!("view/{network}"), "view", &p, vec![g]));
                 }
-                Need::Rigidity { network } => {
+                Need::Rigidity { network, .. } => {
                     for r in 0..self.cfg.networks[network].realizations {
                         inputs.push(self.generate(network, r));
                         inputs.extend([1, -1].map(|d| self.rigidity(network, r, d)));
@@ -531,11 +538,40 @@ impl Planner<'_> {
 }
 
 /// The tasks of a profile, in a deterministic order.
+/// The networks every rigidity need of which reads only the counted onset and that no sweep
+/// need names (a fixed-mode family's rigidity tasks feed its extraction every reading).
+fn counted_only(cfg: &Config) -> HashSet<String> {
+    let needs = || cfg.figures.values().flat_map(|f| &f.needs);
+    let mut counted: HashSet<String> = needs()
+        .filter_map(|n| match n {
+            Need::Rigidity {
+                network,
+                onsets: Onsets::Counted,
+            } => Some(network.clone()),
+            _ => None,
+        })
+        .collect();
+    for n in needs() {
+        match n {
+            Need::Rigidity {
+                network,
+                onsets: Onsets::All,
+            }
+            | Need::Sweep { network, .. } => {
+                counted.remove(network);
+            }
+            _ => {}
+        }
+    }
+    counted
+}
+
 pub fn plan(cfg: &Config) -> Vec<Task> {
     let mut pl = Planner {
         cfg,
         tasks: Vec::new(),
         seen: HashSet::new(),
+        counted_only: counted_only(cfg),
     };
     let mut got = Gathered::default();
     let plots: Vec<_> = cfg
@@ -555,6 +591,67 @@ pub fn plan(cfg: &Config) -> Vec<Task> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Two sets, `a` needed for its counted onset only, `b` for it and by a sweep too.
+    const COUNTED: &str = r#"
+[profile.t.networks.a]
+arch = "triangular"
+size = 8
+z = 3.2
+realizations = 1
+seed = 1
+[profile.t.networks.b]
+arch = "triangular"
+size = 8
+z = 3.2
+realizations = 1
+seed = 2
+[profile.t.protocols.fixed]
+gamma_min = 0.01
+gamma_max = 1.0
+per_decade = 2
+kappa_tilde = [0.001]
+mode = "fixed"
+directions = [1, -1]
+solver = "newton"
+tol = 1e-8
+[profile.t.figures.sizes]
+needs = [{ network = "a", rigidity = true, onsets = "counted" }, { network = "b", rigidity = true, onsets = "counted" }]
+[profile.t.figures.curves]
+needs = [{ network = "b", protocol = "fixed" }]
+"#;
+
+    #[test]
+    fn a_counted_onset_need_cuts_the_search_unless_another_need_reads_every_onset() {
+        let rules = crate::stages::registry();
+        let cfg = super::super::validate::parse("t.toml", COUNTED, "t", rules.claim_rules());
+        let tasks = plan(&cfg.unwrap());
+        let fractions = |name: &str| {
+            let t = tasks.iter().find(|t| t.name == name).expect(name);
+            from_params::<RigidityParams>("rigidity", &t.params)
+                .unwrap()
+                .fractions
+        };
+        for d in ["+1", "-1"] {
+            assert_eq!(
+                fractions(&format!("rigidity/a/r0/{d}")),
+                Some(vec![COUNTED_FRACTION])
+            );
+            assert_eq!(fractions(&format!("rigidity/b/r0/{d}")), None);
+        }
+        let all = super::super::validate::parse(
+            "t.toml",
+            &COUNTED.replace(
+                ", onsets = \"counted\" }, { network = \"b\"",
+                " }, { network = \"b\"",
+            ),
+            "t",
+            rules.claim_rules(),
+        );
+        let tasks = plan(&all.unwrap());
+        let a = tasks.iter().find(|t| t.name == "rigidity/a/r0/+1").unwrap();
+        assert!(!a.params.contains_key("fractions"), "{:?}", a.params);
+    }
 
     #[test]
     fn a_bench_need_makes_the_figure_depend_on_every_bench_task() {

@@ -94,6 +94,10 @@ pub struct RigidityParams {
     pub set: String,
     pub realization: i64,
     pub direction: i64,
+    /// The onset fractions searched when not all of `conic::ONSET_FRACTIONS` (a scene reading
+    /// only the counted onset, `config::Onsets::Counted`); absent from the key otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fractions: Option<Vec<f64>>,
 }
 
 /// `backbone/{net}`: realization 0's critical backbone at +γ_c, drawn.
@@ -303,7 +307,11 @@ mod tests {
             "#,
         );
         same_table::<LinearParams>("kappa_tilde = 0.00001\nrealization = 2\nset = \"tri_p620\"");
-        same_table::<RigidityParams>("direction = -1\nrealization = 3\nset = \"fcc_z32\"");
+        let r: RigidityParams = same_table("direction = -1\nrealization = 3\nset = \"fcc_z32\"");
+        assert_eq!(r.fractions, None);
+        let counted: RigidityParams =
+            same_table("direction = 1\nfractions = [0.1]\nrealization = 0\nset = \"gc\"");
+        assert_eq!(counted.fractions, Some(vec![0.1]));
         same_table::<ViewParams>("gamma = 1.0\nkappa_tilde = 0.001\nset = \"mikado_z36\"");
         same_table::<CurvesParams>(
             "kappa_tilde = 0.00001\nmode = \"fixed\"\nprotocol = \"fixed\"\nset = \"fcc_z32\"",

@@ -3,9 +3,10 @@
 //! Its table is the row of `results/rigidity.parquet`; its file `backbone.parquet` holds the
 //! dual tension of every segment at γ_c (the critical backbone; 0 on slack and pruned ones).
 //! A network that never turns rigid, or a program the solver does not solve, is a row with
-//! its status and no numbers.
+//! its status and no numbers; an onset fraction the task does not search (its `fractions`)
+//! is a null.
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use polars::prelude::{Column, DataFrame};
 
 use super::network_task::{load, u64_of};
@@ -43,9 +44,13 @@ impl Stage for Rigidity {
         let p: RigidityParams = from_params("rigidity", ctx.params)?;
         let (net, info) = load(&inputs[0], &ctx.input_files[0])?;
         let direction = p.direction as f64;
+        let fractions = p.fractions.as_deref().unwrap_or(&ONSET_FRACTIONS);
+        if let Some(f) = fractions.iter().find(|f| !ONSET_FRACTIONS.contains(f)) {
+            bail!("rigidity task: fraction {f} is not one of {ONSET_FRACTIONS:?}");
+        }
         let solved = reduce(&net).and_then(|reduced| {
             let r = critical_strain_of(&net, &reduced, direction)?;
-            let scan = rigidity_onset(&reduced, direction, r.gamma_c, info.g_aff, &ONSET_FRACTIONS);
+            let scan = rigidity_onset(&reduced, direction, r.gamma_c, info.g_aff, fractions);
             Ok((r, scan))
         });
         let (r, scan, note) = match solved {
@@ -67,7 +72,7 @@ impl Stage for Rigidity {
         let u = |n: &str, v: Option<usize>| Column::new(n.into(), [v.map(|v| v as u64)]);
         let of = |g: fn(&Critical) -> f64| r.as_ref().map(g);
         let count = |g: fn(&Critical) -> usize| r.as_ref().map(g);
-        let onset = |fraction: f64| onset_at(scan.as_ref(), fraction);
+        let onset = |fraction: f64| onset_at(scan.as_ref(), fractions, fraction);
         let counted = onset(COUNTED_FRACTION);
         let cols = vec![
             s(col::SET, &info.set),
@@ -106,9 +111,10 @@ impl Stage for Rigidity {
     }
 }
 
-/// (centre, lower, upper) of the onset at `fraction`, if the search reached it.
-fn onset_at(scan: Option<&OnsetScan>, fraction: f64) -> Option<(f64, f64, f64)> {
-    let i = ONSET_FRACTIONS.iter().position(|&f| f == fraction)?;
+/// (centre, lower, upper) of the onset at `fraction`, if it was searched (the scan's
+/// `fractions`) and reached.
+fn onset_at(scan: Option<&OnsetScan>, fractions: &[f64], fraction: f64) -> Option<(f64, f64, f64)> {
+    let i = fractions.iter().position(|&f| f == fraction)?;
     let o = scan?.onsets[i]?;
     Some((o.gamma(), o.lower, o.upper))
 }
@@ -133,4 +139,104 @@ fn write_backbone(ctx: &TaskCtx, net: &Network, r: Option<&Critical>) -> Result<
         &mut df,
         &Metadata::new(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::conic::onset::ONSET_REL_WIDTH;
+    use crate::network::{Arch, Target};
+    use crate::pipeline::task_params::{GenerateParams, to_params};
+    use crate::stages::generate::Generate;
+    use polars::prelude::DataType;
+    use std::path::Path;
+
+    /// A W = 16 triangular network at z = 3.2 stored in `dir`: its generate row.
+    fn network(dir: &Path) -> DataFrame {
+        let p = to_params(&GenerateParams {
+            set: "t".into(),
+            arch: Arch::Triangular,
+            size: 16.0,
+            target: Target::Z(3.2),
+            realization: 0,
+            seed: 7,
+        });
+        let ctx = TaskCtx {
+            name: "generate/t/r0",
+            key: "g",
+            params: &p,
+            results: dir,
+            files: dir,
+            input_files: &[],
+            input_stages: &[],
+        };
+        Generate.run(&ctx, &[]).unwrap()
+    }
+
+    fn rigidity(dir: &Path, row: &DataFrame, fractions: Option<Vec<f64>>) -> Result<DataFrame> {
+        let p = to_params(&RigidityParams {
+            set: "t".into(),
+            realization: 0,
+            direction: 1,
+            fractions,
+        });
+        let files = dir.join("out");
+        std::fs::create_dir_all(&files)?;
+        let ctx = TaskCtx {
+            name: "rigidity/t/r0/+1",
+            key: "r",
+            params: &p,
+            results: dir,
+            files: &files,
+            input_files: &[dir.to_path_buf()],
+            input_stages: &["generate"],
+        };
+        Rigidity.run(&ctx, std::slice::from_ref(row))
+    }
+
+    fn value(df: &DataFrame, c: &str) -> Option<f64> {
+        df.column(c)
+            .unwrap()
+            .cast(&DataType::Float64)
+            .unwrap()
+            .f64()
+            .unwrap()
+            .get(0)
+    }
+
+    #[test]
+    fn a_counted_only_task_searches_that_onset_alone_and_finds_it_as_the_full_search() {
+        let dir = tempfile::tempdir().unwrap();
+        let row = network(dir.path());
+        let all = rigidity(dir.path(), &row, None).unwrap();
+        let counted = rigidity(dir.path(), &row, Some(vec![COUNTED_FRACTION])).unwrap();
+        let (a, c) = (
+            value(&all, col::GAMMA_C_RIGID).expect("the full search reaches 0.1 G_aff"),
+            value(&counted, col::GAMMA_C_RIGID).expect("the counted search too"),
+        );
+        assert!((a / c - 1.0).abs() <= 2.0 * ONSET_REL_WIDTH, "{a} {c}");
+        assert_eq!(
+            value(&all, col::GAMMA_C_TENSION),
+            value(&counted, col::GAMMA_C_TENSION)
+        );
+        for other in [
+            col::GAMMA_C_RIGID_F1PCT,
+            col::GAMMA_C_RIGID_F3PCT,
+            col::GAMMA_C_K_THRESHOLD,
+        ] {
+            assert!(value(&all, other).is_some(), "{other}");
+            assert_eq!(value(&counted, other), None, "{other} was not searched");
+        }
+        // Never more solves (fewer where the fractions' onsets differ: `conic::onset`'s tests).
+        let solves = |df: &DataFrame| value(df, col::ONSET_SOLVES).unwrap();
+        assert!(solves(&counted) <= solves(&all));
+    }
+
+    #[test]
+    fn a_fraction_that_is_not_registered_is_an_error_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let row = network(dir.path());
+        let e = rigidity(dir.path(), &row, Some(vec![0.2])).unwrap_err();
+        assert!(e.to_string().contains("fraction 0.2"), "{e}");
+    }
 }

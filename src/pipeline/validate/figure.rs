@@ -76,7 +76,13 @@ impl At<'_> {
         has_bench: bool,
     ) -> R<Need> {
         let r = n.get_ref();
-        if r.network.is_some() || r.protocol.is_some() || r.linear.is_some() || r.view.is_some() {
+        if r.network.is_some()
+            || r.protocol.is_some()
+            || r.linear.is_some()
+            || r.view.is_some()
+            || r.rigidity.is_some()
+            || r.onsets.is_some()
+        {
             return Err(self.err(
                 n.span(),
                 key.to_string(),
@@ -131,7 +137,18 @@ impl At<'_> {
                     "allowed: true (leave the need out otherwise)".into(),
                 ));
             }
-            return Ok(Need::Rigidity { network: net });
+            let onsets = self.onsets(key, r.onsets.as_ref())?;
+            return Ok(Need::Rigidity {
+                network: net,
+                onsets,
+            });
+        }
+        if let Some(o) = &r.onsets {
+            return Err(self.err(
+                o.span(),
+                format!("{key}.onsets"),
+                "onsets qualifies a rigidity need: give it with rigidity = true".into(),
+            ));
         }
         match (&r.protocol, &r.linear, &r.view) {
             (None, None, Some(v)) => {
@@ -155,6 +172,19 @@ impl At<'_> {
             }
             (None, Some(l), None) => self.linear_need(key, net, l),
             _ => Err(self.err(n.span(), key.to_string(), ONE_OF.into())),
+        }
+    }
+
+    /// `onsets = "all" | "counted"` of a rigidity need (default "all").
+    fn onsets(&self, key: &str, o: Option<&Spanned<String>>) -> R<Onsets> {
+        match o.map(|o| (o, o.get_ref().as_str())) {
+            None | Some((_, "all")) => Ok(Onsets::All),
+            Some((_, "counted")) => Ok(Onsets::Counted),
+            Some((o, _)) => Err(self.err(
+                o.span(),
+                format!("{key}.onsets"),
+                "allowed: \"all\" (every onset fraction) or \"counted\" (the counted one)".into(),
+            )),
         }
     }
 
