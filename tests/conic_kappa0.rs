@@ -3,6 +3,7 @@
 //! energy, σ and K at the rigid strains beyond it, and the γ_c certificate.
 
 use fibernet::analysis::curve::rigidity::RIGID_FRACTION;
+use fibernet::conic::energy::SWEEP_POLISH;
 use fibernet::conic::{critical_strain, min_energy, reduce};
 use fibernet::mechanics::Material;
 use fibernet::minimize::Status;
@@ -63,7 +64,8 @@ fn assert_in_bracket(net: &Network, rows: &[SweepRow], gamma_c: f64) {
 /// `sweep::conic_path` (the pipeline's κ = 0 path) on the Newton sweep's strains, wherever
 /// both converge above γ_c: at the first rigid strain, where Newton's state is only as good as
 /// its tolerance, energy density ≤ 1e-7 relative and σ ≤ 1e-6; beyond it energy ≤ 1e-9,
-/// σ ≤ 1e-7 and K ≤ 1e-5 (issue 29); from 3 γ_c on, where the polish converges, K ≤ 1e-7.
+/// σ ≤ 1e-7 and K ≤ 1e-5 (issue 29's test), here K ≤ 1e-7 (its benchmark target, which the
+/// sweep path's longer polish meets next to γ_c too: `conic::energy::SWEEP_POLISH`).
 fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
     let gammas: Vec<f64> = rows.iter().map(|r| r.gamma).collect();
     let conic = conic_path(net, &gammas, 1.0, 1.0).unwrap();
@@ -84,19 +86,18 @@ fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
         assert_rel("E", n.gamma, c.energy_density, n.energy_density, e_tol);
         assert_rel("σ", n.gamma, c.sigma, n.sigma, s_tol);
         if i > 0 {
-            let k_tol = if n.gamma >= 3.0 * gamma_c { 1e-7 } else { 1e-5 };
-            assert_rel("K", n.gamma, c.stiffness, n.stiffness, k_tol);
+            assert_rel("K", n.gamma, c.stiffness, n.stiffness, 1e-7);
         }
     }
     let reduced = reduce(net).unwrap();
-    let e = min_energy(&reduced, both[1].0.gamma, 1.0).unwrap();
+    let e = min_energy(&reduced, both[1].0.gamma, 1.0, SWEEP_POLISH).unwrap();
     assert!(
         e.force_residual <= 1e-8,
         "force residual {}",
         e.force_residual
     );
     let stretched = both.iter().find(|(n, _)| n.gamma >= 3.0 * gamma_c).unwrap();
-    let e = min_energy(&reduced, stretched.0.gamma, 1.0).unwrap();
+    let e = min_energy(&reduced, stretched.0.gamma, 1.0, SWEEP_POLISH).unwrap();
     assert!(
         e.polished && e.polish_residual <= 1e-12,
         "γ = {}: polish residual {:.1e} after {} steps",

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use clap::Args;
 
-use super::energy::min_energy;
+use super::energy::{SWEEP_POLISH, min_energy};
 use super::reduce::reduce;
 use super::rigidity::{TAUT_FRACTION, critical_strain};
 use super::stiffness::{AMBIGUOUS_STRETCH, stiffness};
@@ -62,7 +62,7 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
     );
     if let Some(g) = a.gamma {
         let reduced = reduce(&net)?;
-        let e = min_energy(&reduced, g, 1.0)?;
+        let e = min_energy(&reduced, g, 1.0, SWEEP_POLISH)?;
         let k = stiffness(&reduced, &e)?;
         println!(
             "at gamma {g}: {} after {} iterations, {:.3} s",
@@ -78,7 +78,7 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
             if e.polished {
                 ""
             } else {
-                ": not converged, the interior-point state kept"
+                ": not converged, its last state kept"
             }
         );
         println!("  K              {:.12e} ({} taut cables)", k.k, k.n_taut);

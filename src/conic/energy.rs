@@ -3,10 +3,11 @@
 //! E_min(γ) = min over (u, t) of Σ_c (μ/2ℓ_c) t_c² s.t. |d_c(u, γ)| ≤ ℓ_c + t_c
 //! (`program::energy_program`). The interior-point minimizer is then polished by Newton on the
 //! tension-only energy Σ_c (μ/2ℓ_c) max(|d_c| − ℓ_c, 0)², convex and C¹ in u (`polish`):
-//! where the polish reaches force balance (`POLISH`), its state replaces the interior-point one
-//! (measured on tri_z38 W = 64 at γ = 0.32: K 4.6e-7 off Newton's before, 1e-8 after); where it
-//! does not (just above γ_c, where barely taut cables make the energy far from its quadratic
-//! model), the interior-point state is kept. The energy and tensions are read off the cable
+//! where the polish reaches force balance, its state replaces the interior-point one
+//! (measured on tri_z38 W = 64 at γ = 0.32: K 4.6e-7 off Newton's before, 1e-8 after). Just
+//! above γ_c, where barely taut cables make the energy far from its quadratic model, it
+//! converges slowly: the sweep path runs it longer and keeps its last state (`SWEEP_POLISH`),
+//! the onset search keeps the interior-point state (`SHORT_POLISH`). The energy and tensions are read off the cable
 //! vectors, T_c = μ max(|d_c| − ℓ_c, 0)/ℓ_c. By the envelope theorem dE_min/dγ = ∂E/∂γ at
 //! fixed u, so σ = (1/V) Σ_c T_c t̂_{c,x} D⁰_{c,y} and τ = −(1/V) Σ_c T_c t̂_{c,y} D⁰_{c,y}
 //! (docs/model.md, "Stresses and moduli"; V the reference volume, ε = 0), the same virial
@@ -45,17 +46,44 @@ pub struct EnergyState {
     /// Force balance of the dual tensions (`rigidity::force_residual`; 0 if no cable is taut).
     pub force_residual: f64,
     /// The polish: Newton steps, its residual (max node force / largest tension), and whether
-    /// its state replaced the interior-point one.
+    /// it converged (its state then replaced the interior-point one; also unconverged with
+    /// `Polish::keep_partial`).
     pub polish_iterations: u32,
     pub polish_residual: f64,
     pub polished: bool,
 }
 
-/// The polish's limits: force balance to `tol` of the largest tension within `max_iter` steps
-/// (measured: 1–2 steps where it converges at all).
-pub const POLISH: NewtonLimits = NewtonLimits {
-    tol: 1e-12,
-    max_iter: 8,
+/// How far the interior-point minimizer is polished: force balance to `limits.tol` of the
+/// largest tension within `limits.max_iter` Newton steps; an unconverged polish replaces the
+/// interior-point state only if `keep_partial` (each accepted step lowered the energy).
+#[derive(Clone, Copy, Debug)]
+pub struct Polish {
+    pub limits: NewtonLimits,
+    pub keep_partial: bool,
+}
+
+/// The onset search's polish (`onset`, rigidity stage v5): 8 steps (1–2 where it converges
+/// far above γ_c), kept only at force balance. Its K is compared with fractions of G_aff to
+/// the search's 1e-3 bracket; the 1e-5 relative K error left near γ_c is far below that.
+pub const SHORT_POLISH: Polish = Polish {
+    limits: NewtonLimits {
+        tol: 1e-12,
+        max_iter: 8,
+    },
+    keep_partial: false,
+};
+
+/// The sweep path's polish (`sweep::conic_path` v5): up to 100 steps, the last state kept.
+/// Measured on tri_z38 W = 64 at γ = 0.0147 (1.47 γ_c): the interior-point state's K is 1.0e-5
+/// off Newton's (tol 1e-10, converged), after 8 steps too, after 30 steps 1.3e-7, after 100
+/// 2.4e-10 (200: 2e-11), the residual still 1.1e-6 (it is not monotone; the energy is).
+/// docs/speed.md, session 21.
+pub const SWEEP_POLISH: Polish = Polish {
+    limits: NewtonLimits {
+        tol: 1e-12,
+        max_iter: 100,
+    },
+    keep_partial: true,
 };
 
 /// A stretched state is resolved when Clarabel's absolute duality gap is at most this fraction
@@ -76,13 +104,13 @@ impl EnergyState {
 }
 
 /// The cable vectors of the interior-point minimizer `x` (indexed by `dofs`) at shear
-/// `gamma`, polished where the polish converges; its steps and residual.
+/// `gamma`, polished as `how` says; its steps, residual and whether it converged.
 fn polish(
     net: &Network,
     dofs: &Dofs,
     x: &[f64],
-    gamma: f64,
-    mu: f64,
+    (gamma, mu): (f64, f64),
+    how: Polish,
 ) -> (Vec<[f64; 3]>, u32, f64, bool) {
     let at = |f: &Option<usize>, k: usize| f.filter(|_| k < net.dim).map_or(0.0, |i| x[i + k]);
     let u = dofs
@@ -94,8 +122,8 @@ fn polish(
     let affine = Dofs::new(net.n_nodes(), net.dim, std::iter::empty());
     let base = cable_vectors(net, &affine, &[], gamma);
     let rest: Vec<f64> = net.segments.iter().map(|s| s.rest_length).collect();
-    let m = minimize_terms(net, &base, &TensionOnly { mu, rest: &rest }, u, POLISH);
-    let y = if m.converged {
+    let m = minimize_terms(net, &base, &TensionOnly { mu, rest: &rest }, u, how.limits);
+    let y = if m.converged || how.keep_partial && m.iterations > 0 {
         m.y
     } else {
         cable_vectors(net, dofs, x, gamma)
@@ -103,8 +131,14 @@ fn polish(
     (y, m.iterations, m.residual, m.converged)
 }
 
-/// The κ = 0 minimum of `reduced` at applied shear `gamma`, fibers of stretch modulus `mu`.
-pub fn min_energy(reduced: &Reduced, gamma: f64, mu: f64) -> Result<EnergyState, ConicError> {
+/// The κ = 0 minimum of `reduced` at applied shear `gamma`, fibers of stretch modulus `mu`,
+/// the interior-point minimizer polished as `how` says.
+pub fn min_energy(
+    reduced: &Reduced,
+    gamma: f64,
+    mu: f64,
+    how: Polish,
+) -> Result<EnergyState, ConicError> {
     if !gamma.is_finite() {
         return Err(ConicError::Param {
             name: "gamma",
@@ -122,7 +156,8 @@ pub fn min_energy(reduced: &Reduced, gamma: f64, mu: f64) -> Result<EnergyState,
     let net = &reduced.net;
     let dofs: Dofs = cable_dofs(net);
     let s = solve_feasible(&energy_program(net, &dofs, gamma, mu))?;
-    let (d, polish_iterations, polish_residual, polished) = polish(net, &dofs, &s.x, gamma, mu);
+    let (d, polish_iterations, polish_residual, polished) =
+        polish(net, &dofs, &s.x, (gamma, mu), how);
     let (mut energy, mut sigma, mut tau) = (0.0, 0.0, 0.0);
     let mut tension = Vec::with_capacity(d.len());
     for (c, dc) in net.segments.iter().zip(&d) {
@@ -174,10 +209,13 @@ mod tests {
         let net = strand(6, l_x, l_y, contour, [0, 1]);
         let reduced = reduce(&net).unwrap();
         let gamma = 1.2;
-        let e = min_energy(&reduced, gamma, 1.0).unwrap();
+        let e = min_energy(&reduced, gamma, 1.0, SHORT_POLISH).unwrap();
         let d = l_y * (1.0 + gamma * gamma).sqrt();
         let want = 0.5 * (d - contour).powi(2) / contour / (l_x * l_y);
-        assert!(e.polished && e.polish_residual <= POLISH.tol, "{e:?}");
+        assert!(
+            e.polished && e.polish_residual <= SHORT_POLISH.limits.tol,
+            "{e:?}"
+        );
         assert!(
             (e.energy_density - want).abs() < 1e-13 * want,
             "{} vs {want}",

@@ -11,7 +11,7 @@
 //! evaluated strains that are both below f·G_aff is not seen.
 
 use super::ConicError;
-use super::energy::min_energy;
+use super::energy::{SHORT_POLISH, min_energy};
 use super::reduce::Reduced;
 use super::stiffness::stiffness;
 use crate::analysis::curve::rigidity::RIGID_FRACTION;
@@ -69,7 +69,7 @@ impl Samples<'_> {
         if let Some(&(_, k)) = self.points.iter().find(|p| p.0 == gamma) {
             return Ok(k);
         }
-        let state = min_energy(self.reduced, self.direction * gamma, 1.0)?;
+        let state = min_energy(self.reduced, self.direction * gamma, 1.0, SHORT_POLISH)?;
         let s = stiffness(self.reduced, &state)?;
         self.scan.solves += 1;
         let resolved = !s.ambiguous && state.resolved(self.reduced.net.volume());

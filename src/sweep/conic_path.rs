@@ -21,11 +21,13 @@ use std::time::Instant;
 /// whenever its rows for the same network and strains would change.
 /// 1: QDLDL in 2D; 2: faer's LDLᵀ in 2D too (`conic::solver::ldl_method`); 3: the strains
 /// below γ_c as exact floppy rows; 4: the polished minimizer (`conic::polish`), K over every
-/// stretched cable (`conic::stiffness`).
-pub const VERSION: u32 = 4;
+/// stretched cable (`conic::stiffness`); 5: the longer polish, its last state kept
+/// (`conic::energy::SWEEP_POLISH`).
+pub const VERSION: u32 = 5;
 /// A strain is floppy without a QP when |γ| < |γ_c| − FLOPPY_MARGIN·max(|γ_c|·1e-9, gap):
 /// the γ_c program's objective is γ, so its absolute gap bounds its error.
 pub const FLOPPY_MARGIN: f64 = 10.0;
+use crate::conic::energy::SWEEP_POLISH;
 use crate::conic::{ConicError, Reduced, critical_strain_of, reduce};
 use crate::conic::{min_energy, stiffness};
 use crate::minimize::Status;
@@ -49,7 +51,7 @@ pub fn conic_path(
             continue;
         }
         let (clock, cpu) = (Instant::now(), thread_cpu_seconds());
-        let mut row = match min_energy(&reduced, gamma, mu) {
+        let mut row = match min_energy(&reduced, gamma, mu, SWEEP_POLISH) {
             Ok(state) => {
                 let k = stiffness(&reduced, &state)?;
                 let resolved = !k.ambiguous && state.resolved(net.volume());
