@@ -7,8 +7,8 @@
 //! (measured on tri_z38 W = 64 at γ = 0.32: K 4.6e-7 off Newton's before, 1e-8 after). Just
 //! above γ_c, where barely taut cables make the energy far from its quadratic model, it
 //! converges slowly: the sweep path runs it longer and keeps its last state (`SWEEP_POLISH`),
-//! the onset search keeps the interior-point state (`SHORT_POLISH`). The energy and tensions are read off the cable
-//! vectors, T_c = μ max(|d_c| − ℓ_c, 0)/ℓ_c. By the envelope theorem dE_min/dγ = ∂E/∂γ at
+//! the onset search stops it early and keeps only a converged state (`SHORT_POLISH`). The
+//! energy and tensions are read off the cable vectors, T_c = μ max(|d_c| − ℓ_c, 0)/ℓ_c. By the envelope theorem dE_min/dγ = ∂E/∂γ at
 //! fixed u, so σ = (1/V) Σ_c T_c t̂_{c,x} D⁰_{c,y} and τ = −(1/V) Σ_c T_c t̂_{c,y} D⁰_{c,y}
 //! (docs/model.md, "Stresses and moduli"; V the reference volume, ε = 0), the same virial
 //! sums as `mechanics::stress` over the original segments: a taut cable's segments carry

@@ -163,6 +163,16 @@ mod tests {
         (l_y * gamma / q.sqrt()).powi(2) / contour + (d - contour) / contour * l_y / q.powf(1.5)
     }
 
+    /// The strand of `strand_k`, its γ_c and its K/V at `ONSET_GAMMA_MAX` (as G_aff, so that
+    /// every fraction below 1 is reached within the search).
+    fn strand_to_gamma_max() -> (Reduced, f64, f64) {
+        let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
+        let reduced = reduce(&strand(6, l_x, l_y, contour, [0, 1])).unwrap();
+        let gamma_c = ((contour / l_y).powi(2) - 1.0).sqrt();
+        let k_max = strand_k(ONSET_GAMMA_MAX, l_y, contour) / (l_x * l_y);
+        (reduced, gamma_c, k_max)
+    }
+
     #[test]
     fn the_onset_brackets_the_analytic_strain_where_k_reaches_the_fraction() {
         let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
@@ -184,10 +194,7 @@ mod tests {
 
     #[test]
     fn a_fraction_never_reached_gives_no_onset_and_the_others_are_ordered() {
-        let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
-        let reduced = reduce(&strand(6, l_x, l_y, contour, [0, 1])).unwrap();
-        let gamma_c = ((contour / l_y).powi(2) - 1.0).sqrt();
-        let k_max = strand_k(ONSET_GAMMA_MAX, l_y, contour) / (l_x * l_y);
+        let (reduced, gamma_c, k_max) = strand_to_gamma_max();
         let scan = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.2, 0.6, 2.0]).unwrap();
         let (a, b) = (scan.onsets[0].unwrap(), scan.onsets[1].unwrap());
         assert!(
@@ -199,10 +206,7 @@ mod tests {
 
     #[test]
     fn searching_one_fraction_alone_costs_fewer_solves_and_finds_the_same_bracket() {
-        let (l_x, l_y, contour) = (3.0, 4.0, 5.5);
-        let reduced = reduce(&strand(6, l_x, l_y, contour, [0, 1])).unwrap();
-        let gamma_c = ((contour / l_y).powi(2) - 1.0).sqrt();
-        let k_max = strand_k(ONSET_GAMMA_MAX, l_y, contour) / (l_x * l_y);
+        let (reduced, gamma_c, k_max) = strand_to_gamma_max();
         let both = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.2, 0.6]).unwrap();
         let alone = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.6]).unwrap();
         let (b, a) = (both.onsets[1].unwrap(), alone.onsets[0].unwrap());

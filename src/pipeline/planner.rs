@@ -537,7 +537,6 @@ impl Planner<'_> {
     }
 }
 
-/// The tasks of a profile, in a deterministic order.
 /// The networks every rigidity need of which reads only the counted onset and that no sweep
 /// need names (a fixed-mode family's rigidity tasks feed its extraction every reading).
 fn counted_only(cfg: &Config) -> HashSet<String> {
@@ -566,6 +565,7 @@ fn counted_only(cfg: &Config) -> HashSet<String> {
     counted
 }
 
+/// The tasks of a profile, in a deterministic order.
 pub fn plan(cfg: &Config) -> Vec<Task> {
     let mut pl = Planner {
         cfg,
