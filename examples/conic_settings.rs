@@ -2,12 +2,14 @@
 //! energy QP at strain GAMMA: the project's settings (src/conic/solver.rs) against single
 //! changes of them. Prints one line per variant (γ_c, or the optimum E·V at GAMMA).
 //!
-//! cargo run --release --example conic_settings -- NETWORK_DIR [DIRECTION [GAMMA]]
+//! cargo run --release --example conic_settings -- NETWORK_DIR [DIRECTION [GAMMA [VARIANT…]]]
+//! (GAMMA `-`: the γ_c program; VARIANTs: name prefixes of the variants to run, all if none)
 
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver};
 use fibernet::conic::program::{cable_dofs, critical_strain_program, energy_program};
 use fibernet::conic::reduce;
-use fibernet::conic::solver::settings;
+use fibernet::conic::solver::{ordering_for, settings};
+use fibernet::linalg::Ordering;
 use fibernet::network::io::read_network;
 
 fn main() -> anyhow::Result<()> {
@@ -16,7 +18,11 @@ fn main() -> anyhow::Result<()> {
     let direction: f64 = args.get(2).map_or(Ok(1.0), |s| s.parse())?;
     let reduced = reduce(&net)?;
     let dofs = cable_dofs(&reduced.net);
-    let gamma: Option<f64> = args.get(3).map(|s| s.parse()).transpose()?;
+    let gamma: Option<f64> = args
+        .get(3)
+        .filter(|s| *s != "-")
+        .map(|s| s.parse())
+        .transpose()?;
     let p = match gamma {
         Some(g) => energy_program(&reduced.net, &dofs, direction * g, 1.0),
         None => critical_strain_program(&reduced.net, &dofs, direction),
@@ -26,9 +32,11 @@ fn main() -> anyhow::Result<()> {
         reduced.net.segments.len(),
         dofs.len + 1
     );
-    let base = settings();
+    let base = settings(ordering_for(net.dim));
     let variants: Vec<(&str, DefaultSettings<f64>)> = vec![
         ("project", base.clone()),
+        ("KKT by AMD", settings(Ordering::Amd)),
+        ("KKT by METIS", settings(Ordering::Metis)),
         (
             "no equilibration",
             DefaultSettings {
@@ -77,7 +85,9 @@ fn main() -> anyhow::Result<()> {
             },
         ),
     ];
-    for (name, s) in variants {
+    let chosen = &args[args.len().min(4)..];
+    let wanted = |name: &str| chosen.is_empty() || chosen.iter().any(|c| name.starts_with(c));
+    for (name, s) in variants.into_iter().filter(|(name, _)| wanted(name)) {
         let mut solver = DefaultSolver::new(&p.p, &p.q, &p.a, &p.b, &p.cones, s)?;
         solver.solve();
         let (x, i) = (&solver.solution, &solver.info);

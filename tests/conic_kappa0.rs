@@ -4,6 +4,7 @@
 
 use fibernet::analysis::curve::rigidity::RIGID_FRACTION;
 use fibernet::conic::energy::SWEEP_POLISH;
+use fibernet::conic::solver::ordering_for;
 use fibernet::conic::{critical_strain, min_energy, reduce};
 use fibernet::mechanics::Material;
 use fibernet::minimize::Status;
@@ -68,7 +69,8 @@ fn assert_in_bracket(net: &Network, rows: &[SweepRow], gamma_c: f64) {
 /// sweep path's longer polish meets next to γ_c too: `conic::energy::SWEEP_POLISH`).
 fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
     let gammas: Vec<f64> = rows.iter().map(|r| r.gamma).collect();
-    let conic = conic_path(net, &gammas, 1.0, 1.0).unwrap();
+    let ordering = ordering_for(net.dim);
+    let conic = conic_path(net, &gammas, (1.0, 1.0), ordering).unwrap();
     let both: Vec<(&SweepRow, &SweepRow)> = rows
         .iter()
         .zip(&conic)
@@ -90,14 +92,14 @@ fn assert_qp_matches_newton(net: &Network, rows: &[SweepRow], gamma_c: f64) {
         }
     }
     let reduced = reduce(net).unwrap();
-    let e = min_energy(&reduced, both[1].0.gamma, 1.0, SWEEP_POLISH).unwrap();
+    let e = min_energy(&reduced, both[1].0.gamma, 1.0, SWEEP_POLISH, ordering).unwrap();
     assert!(
         e.force_residual <= 1e-8,
         "force residual {}",
         e.force_residual
     );
     let stretched = both.iter().find(|(n, _)| n.gamma >= 3.0 * gamma_c).unwrap();
-    let e = min_energy(&reduced, stretched.0.gamma, 1.0, SWEEP_POLISH).unwrap();
+    let e = min_energy(&reduced, stretched.0.gamma, 1.0, SWEEP_POLISH, ordering).unwrap();
     assert!(
         e.polished && e.polish_residual <= 1e-12,
         "γ = {}: polish residual {:.1e} after {} steps",

@@ -8,8 +8,10 @@ use clap::Args;
 
 use super::energy::{SWEEP_POLISH, min_energy};
 use super::reduce::reduce;
-use super::rigidity::{TAUT_FRACTION, critical_strain};
+use super::rigidity::{TAUT_FRACTION, critical_strain_of};
+use super::solver::ordering_for;
 use super::stiffness::{AMBIGUOUS_STRETCH, stiffness};
+use crate::linalg::Ordering;
 use crate::network::io::read_network;
 
 /// γ_c at κ = 0 of a network written by `fibernet generate` (a second-order cone program).
@@ -24,6 +26,10 @@ pub struct RigidityArgs {
     /// Also solve the κ = 0 energy minimum (conic QP) at this applied shear (signed).
     #[arg(long, allow_negative_numbers = true)]
     pub gamma: Option<f64>,
+    /// Ordering of the KKT matrix and the Hessians (default: the pipeline's, metis in 3D and
+    /// amd in 2D).
+    #[arg(long, value_enum)]
+    pub ordering: Option<Ordering>,
 }
 
 pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
@@ -31,7 +37,9 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
         bail!("--direction {}: must be +1 or -1", a.direction);
     }
     let net = read_network(&a.network)?;
-    let r = critical_strain(&net, a.direction)?;
+    let ordering = a.ordering.unwrap_or(ordering_for(net.dim));
+    let reduced = reduce(&net)?;
+    let r = critical_strain_of(&net, &reduced, a.direction, ordering)?;
     println!(
         "gamma_c          {:.12e}  (direction {:+})",
         r.gamma_c, r.direction
@@ -57,13 +65,14 @@ pub fn run_rigidity(a: &RigidityArgs) -> Result<()> {
         r.force_residual
     );
     println!(
-        "time             {:.3} s solver, {:.3} s in all",
-        r.solve_time, r.wall_time
+        "time             {:.3} s solver, {:.3} s in all (ordering {})",
+        r.solve_time,
+        r.wall_time,
+        ordering.as_str()
     );
     if let Some(g) = a.gamma {
-        let reduced = reduce(&net)?;
-        let e = min_energy(&reduced, g, 1.0, SWEEP_POLISH)?;
-        let k = stiffness(&reduced, &e)?;
+        let e = min_energy(&reduced, g, 1.0, SWEEP_POLISH, ordering)?;
+        let k = stiffness(&reduced, &e, ordering)?;
         println!(
             "at gamma {g}: {} after {} iterations, {:.3} s",
             e.status, e.iterations, e.solve_time

@@ -23,6 +23,7 @@ use super::reduce::Reduced;
 use super::rigidity::{dual_forces, force_residual};
 use super::solver::solve_feasible;
 use super::tension::TensionOnly;
+use crate::linalg::Ordering;
 use crate::network::graph::Network;
 
 /// The relaxed κ = 0 state at one strain.
@@ -111,6 +112,7 @@ fn polish(
     x: &[f64],
     (gamma, mu): (f64, f64),
     how: Polish,
+    ordering: Ordering,
 ) -> (Vec<[f64; 3]>, u32, f64, bool) {
     let at = |f: &Option<usize>, k: usize| f.filter(|_| k < net.dim).map_or(0.0, |i| x[i + k]);
     let u = dofs
@@ -122,7 +124,8 @@ fn polish(
     let affine = Dofs::new(net.n_nodes(), net.dim, std::iter::empty());
     let base = cable_vectors(net, &affine, &[], gamma);
     let rest: Vec<f64> = net.segments.iter().map(|s| s.rest_length).collect();
-    let m = minimize_terms(net, &base, &TensionOnly { mu, rest: &rest }, u, how.limits);
+    let terms = TensionOnly { mu, rest: &rest };
+    let m = minimize_terms(net, &base, &terms, u, how.limits, ordering);
     let y = if m.converged || how.keep_partial && m.iterations > 0 {
         m.y
     } else {
@@ -132,12 +135,13 @@ fn polish(
 }
 
 /// The κ = 0 minimum of `reduced` at applied shear `gamma`, fibers of stretch modulus `mu`,
-/// the interior-point minimizer polished as `how` says.
+/// the interior-point minimizer polished as `how` says, every factorization in `ordering`.
 pub fn min_energy(
     reduced: &Reduced,
     gamma: f64,
     mu: f64,
     how: Polish,
+    ordering: Ordering,
 ) -> Result<EnergyState, ConicError> {
     if !gamma.is_finite() {
         return Err(ConicError::Param {
@@ -155,9 +159,9 @@ pub fn min_energy(
     }
     let net = &reduced.net;
     let dofs: Dofs = cable_dofs(net);
-    let s = solve_feasible(&energy_program(net, &dofs, gamma, mu))?;
+    let s = solve_feasible(&energy_program(net, &dofs, gamma, mu), ordering)?;
     let (d, polish_iterations, polish_residual, polished) =
-        polish(net, &dofs, &s.x, (gamma, mu), how);
+        polish(net, &dofs, &s.x, (gamma, mu), how, ordering);
     let (mut energy, mut sigma, mut tau) = (0.0, 0.0, 0.0);
     let mut tension = Vec::with_capacity(d.len());
     for (c, dc) in net.segments.iter().zip(&d) {
@@ -209,7 +213,7 @@ mod tests {
         let net = strand(6, l_x, l_y, contour, [0, 1]);
         let reduced = reduce(&net).unwrap();
         let gamma = 1.2;
-        let e = min_energy(&reduced, gamma, 1.0, SHORT_POLISH).unwrap();
+        let e = min_energy(&reduced, gamma, 1.0, SHORT_POLISH, Ordering::Amd).unwrap();
         let d = l_y * (1.0 + gamma * gamma).sqrt();
         let want = 0.5 * (d - contour).powi(2) / contour / (l_x * l_y);
         assert!(

@@ -15,6 +15,7 @@ use super::energy::{SHORT_POLISH, min_energy};
 use super::reduce::Reduced;
 use super::stiffness::stiffness;
 use crate::analysis::curve::rigidity::RIGID_FRACTION;
+use crate::linalg::Ordering;
 
 /// The onset fractions of G_aff (each a column of the rigidity table) and the search's
 /// resolution (registered in docs/claims.md, "γ_c readings"); 1e-4 is the threshold of the
@@ -58,6 +59,7 @@ pub struct OnsetScan {
 struct Samples<'a> {
     reduced: &'a Reduced,
     direction: f64,
+    ordering: Ordering,
     g_aff: f64,
     points: Vec<(f64, f64)>,
     scan: OnsetScan,
@@ -69,8 +71,9 @@ impl Samples<'_> {
         if let Some(&(_, k)) = self.points.iter().find(|p| p.0 == gamma) {
             return Ok(k);
         }
-        let state = min_energy(self.reduced, self.direction * gamma, 1.0, SHORT_POLISH)?;
-        let s = stiffness(self.reduced, &state)?;
+        let signed = self.direction * gamma;
+        let state = min_energy(self.reduced, signed, 1.0, SHORT_POLISH, self.ordering)?;
+        let s = stiffness(self.reduced, &state, self.ordering)?;
         self.scan.solves += 1;
         let resolved = !s.ambiguous && state.resolved(self.reduced.net.volume());
         self.scan.ambiguous += u32::from(!resolved);
@@ -94,13 +97,15 @@ impl Samples<'_> {
 }
 
 /// The onsets of `ONSET_FRACTIONS` above `gamma_c` (a magnitude, from `critical_strain`) in
-/// `direction`, for a network of affine modulus `g_aff` at μ = 1.
+/// `direction`, for a network of affine modulus `g_aff` at μ = 1, every factorization in
+/// `ordering`.
 pub fn rigidity_onset(
     reduced: &Reduced,
     direction: f64,
     gamma_c: f64,
     g_aff: f64,
     fractions: &[f64],
+    ordering: Ordering,
 ) -> Result<OnsetScan, ConicError> {
     if !(g_aff.is_finite() && g_aff > 0.0) {
         return Err(ConicError::Param {
@@ -112,6 +117,7 @@ pub fn rigidity_onset(
     let mut s = Samples {
         reduced,
         direction,
+        ordering,
         g_aff,
         points: Vec::new(),
         scan: OnsetScan {
@@ -155,6 +161,8 @@ mod tests {
     use crate::conic::fixtures::strand;
     use crate::conic::reduce::reduce;
 
+    const AMD: Ordering = Ordering::Amd;
+
     /// K(γ)·V of the strand of `fixtures::strand` (shift (0, 1)), μ = 1: the second derivative
     /// of (1/2ℓ)(|d| − ℓ)² with |d| = L_y √(1 + γ²).
     fn strand_k(gamma: f64, l_y: f64, contour: f64) -> f64 {
@@ -184,7 +192,7 @@ mod tests {
         let g_aff = strand_k(target_gamma, l_y, contour) / v / 0.5;
         assert!(strand_k(gamma_c * 1.0001, l_y, contour) / v < 0.5 * g_aff);
         for direction in [1.0, -1.0] {
-            let scan = rigidity_onset(&reduced, direction, gamma_c, g_aff, &[0.5]).unwrap();
+            let scan = rigidity_onset(&reduced, direction, gamma_c, g_aff, &[0.5], AMD).unwrap();
             let o = scan.onsets[0].unwrap();
             assert!(o.lower < target_gamma && target_gamma <= o.upper, "{o:?}");
             assert!(o.upper / o.lower - 1.0 <= ONSET_REL_WIDTH);
@@ -195,7 +203,7 @@ mod tests {
     #[test]
     fn a_fraction_never_reached_gives_no_onset_and_the_others_are_ordered() {
         let (reduced, gamma_c, k_max) = strand_to_gamma_max();
-        let scan = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.2, 0.6, 2.0]).unwrap();
+        let scan = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.2, 0.6, 2.0], AMD).unwrap();
         let (a, b) = (scan.onsets[0].unwrap(), scan.onsets[1].unwrap());
         assert!(
             gamma_c <= a.lower && a.upper <= b.upper && a.gamma() < b.gamma(),
@@ -207,8 +215,8 @@ mod tests {
     #[test]
     fn searching_one_fraction_alone_costs_fewer_solves_and_finds_the_same_bracket() {
         let (reduced, gamma_c, k_max) = strand_to_gamma_max();
-        let both = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.2, 0.6]).unwrap();
-        let alone = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.6]).unwrap();
+        let both = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.2, 0.6], AMD).unwrap();
+        let alone = rigidity_onset(&reduced, 1.0, gamma_c, k_max, &[0.6], AMD).unwrap();
         let (b, a) = (both.onsets[1].unwrap(), alone.onsets[0].unwrap());
         assert!(a.lower < b.upper && b.lower < a.upper, "{a:?} {b:?}");
         assert!(
@@ -222,7 +230,7 @@ mod tests {
     #[test]
     fn a_nonpositive_affine_modulus_is_refused() {
         let reduced = reduce(&strand(6, 3.0, 4.0, 5.5, [0, 1])).unwrap();
-        let e = rigidity_onset(&reduced, 1.0, 0.9, 0.0, &[0.1]).unwrap_err();
+        let e = rigidity_onset(&reduced, 1.0, 0.9, 0.0, &[0.1], AMD).unwrap_err();
         assert!(e.to_string().contains("g_aff"), "{e}");
     }
 }

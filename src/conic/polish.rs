@@ -13,7 +13,7 @@
 use faer::sparse::{SparseColMat, Triplet};
 
 use super::dofs::Dofs;
-use crate::linalg::{SparseCholesky, mean_abs_diag};
+use crate::linalg::{FactorOptions, Ordering, SparseCholesky, mean_abs_diag};
 use crate::network::graph::Network;
 
 /// One convex C¹ term per cable.
@@ -47,14 +47,15 @@ pub struct NewtonLimits {
     pub max_iter: u32,
 }
 
-/// Minimizes Σ_c φ_c(y⁰_c + u_b − u_a) over u from `u` (per node of `net`); it ends
-/// unconverged where no damped step decreases f.
+/// Minimizes Σ_c φ_c(y⁰_c + u_b − u_a) over u from `u` (per node of `net`), the Hessians
+/// factorized in `ordering`; it ends unconverged where no damped step decreases f.
 pub fn minimize_terms(
     net: &Network,
     base: &[[f64; 3]],
     terms: &impl CableTerms,
     mut u: Vec<[f64; 3]>,
     limits: NewtonLimits,
+    ordering: Ordering,
 ) -> Minimum {
     let mut iterations = 0;
     let mut damping = MIN_DAMPING;
@@ -68,7 +69,7 @@ pub fn minimize_terms(
         let converged = residual <= limits.tol;
         let next = match converged || iterations == limits.max_iter {
             true => None,
-            false => damped_step(net, base, terms, &u, &y, &g, damping),
+            false => damped_step(net, base, terms, (&u, &y, &g), damping, ordering),
         };
         let Some((next, used)) = next else {
             let value = total(terms, &y);
@@ -98,17 +99,21 @@ const ROUNDING: f64 = 1e-14;
 /// Armijo's decrease; the new u and its λ, None if no λ up to `MAX_DAMPING` does. Small λ
 /// is Newton's step; larger λ shortens it along the soft directions where f is far from its
 /// quadratic model (the transverse stiffness T/|d| of a taut cable is tiny just above γ_c).
+/// The point is (u, y, g): its displacements, cable vectors and node forces.
 fn damped_step(
     net: &Network,
     base: &[[f64; 3]],
     terms: &impl CableTerms,
-    u: &[[f64; 3]],
-    y: &[[f64; 3]],
-    g: &[[f64; 3]],
+    (u, y, g): (&[[f64; 3]], &[[f64; 3]], &[[f64; 3]]),
     damping: f64,
+    ordering: Ordering,
 ) -> Option<(Vec<[f64; 3]>, f64)> {
     let (dofs, h) = hessian(net, terms, y)?;
-    let mut chol = SparseCholesky::new(h.symbolic()).ok()?;
+    let options = FactorOptions {
+        ordering,
+        ..FactorOptions::default()
+    };
+    let mut chol = SparseCholesky::with_options(h.symbolic(), options).ok()?;
     let (mean, f0) = (mean_abs_diag(h.as_ref()), total(terms, y));
     let mut lambda = damping;
     while lambda <= MAX_DAMPING {
@@ -279,6 +284,7 @@ mod tests {
             &Springs(rest.clone()),
             vec![[0.0; 3]; 3],
             limits,
+            Ordering::Amd,
         );
         assert!(m.converged && m.iterations == 1, "{m:?}");
         for (y, r) in m.y.iter().zip(&rest) {
@@ -302,7 +308,8 @@ mod tests {
             tol: 1e-13,
             max_iter: 0,
         };
-        let m = minimize_terms(&net, &base, &Springs(rest), vec![[0.0; 3]; 3], none);
+        let start = vec![[0.0; 3]; 3];
+        let m = minimize_terms(&net, &base, &Springs(rest), start, none, Ordering::Amd);
         assert!(!m.converged && m.iterations == 0);
         assert!(m.residual > 0.1, "{}", m.residual);
         assert_eq!(m.u, vec![[0.0; 3]; 3]);

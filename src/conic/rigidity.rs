@@ -17,7 +17,8 @@ use super::cones::{cable_vectors, norm};
 use super::dofs::Dofs;
 use super::program::{cable_dofs, critical_strain_program};
 use super::reduce::{Reduced, reduce};
-use super::solver::{ConeSolution, Outcome, solve};
+use super::solver::{ConeSolution, Outcome, ordering_for, solve};
+use crate::linalg::Ordering;
 use crate::network::graph::Network;
 
 /// A cable (segment) is taut when its tension exceeds this fraction of the largest.
@@ -52,16 +53,19 @@ pub struct Rigidity {
     pub force_residual: f64,
 }
 
-/// γ_c of `net` in `direction` (±1), or `ConicError::NeverRigid`.
+/// γ_c of `net` in `direction` (±1), or `ConicError::NeverRigid`; the ordering of its
+/// dimension (`solver::ordering_for`).
 pub fn critical_strain(net: &Network, direction: f64) -> Result<Rigidity, ConicError> {
-    critical_strain_of(net, &reduce(net)?, direction)
+    critical_strain_of(net, &reduce(net)?, direction, ordering_for(net.dim))
 }
 
-/// γ_c of `net`, given its reduced network `reduced`, in `direction` (±1).
+/// γ_c of `net`, given its reduced network `reduced`, in `direction` (±1), the KKT matrix
+/// factorized in `ordering`.
 pub fn critical_strain_of(
     net: &Network,
     reduced: &Reduced,
     direction: f64,
+    ordering: Ordering,
 ) -> Result<Rigidity, ConicError> {
     if direction.abs() != 1.0 {
         return Err(ConicError::Param {
@@ -73,7 +77,7 @@ pub fn critical_strain_of(
     let clock = Instant::now();
     let dofs = cable_dofs(&reduced.net);
     let program = critical_strain_program(&reduced.net, &dofs, direction);
-    let solution = match solve(&program)? {
+    let solution = match solve(&program, ordering)? {
         Outcome::Solved(s) => s,
         Outcome::Infeasible { status, .. }
             if matches!(

@@ -4,7 +4,7 @@
 //! tol_gap_rel = 1e-12, tol_gap_abs = 1e-14 (the default 1e-8 put K 5–30% off at the first
 //! rigid strain), static regularization 1e-10 (the default with tight tolerances ended in
 //! "insufficient progress" on FCC n = 6), one thread, silent. The LDL backend: see
-//! `ldl_method`.
+//! `ldl_method`; the ordering of its KKT matrix: see `ordering_for`.
 
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
@@ -12,6 +12,7 @@ use clarabel::solver::{
 
 use super::ConicError;
 use super::program::ConeProgram;
+use crate::linalg::{Ordering, metis_kkt_ordering};
 
 /// What the solver returned; only built for Solved and AlmostSolved (`solve`) or for an
 /// infeasibility certificate (`Outcome::Infeasible`).
@@ -29,6 +30,8 @@ pub struct ConeSolution {
     pub gap_abs: f64,
     pub gap_rel: f64,
     pub objective: f64,
+    /// The KKT ordering of the solve that returned it (`solve`: the other one after a stall).
+    pub ordering: Ordering,
 }
 
 /// A solution, or a certificate that the primal (`PrimalInfeasible`) or the dual
@@ -42,24 +45,53 @@ pub enum Outcome {
     },
 }
 
-/// Solves `p`; a status other than solved, almost solved or an infeasibility certificate is
-/// an error naming it (never a number).
-pub fn solve(p: &ConeProgram) -> Result<Outcome, ConicError> {
-    let mut solver = DefaultSolver::new(&p.p, &p.q, &p.a, &p.b, &p.cones, settings())
+/// Solves `p`, its KKT matrix factorized in `ordering`; a status other than solved, almost
+/// solved or an infeasibility certificate is an error naming it (never a number).
+///
+/// Where Clarabel stops for insufficient progress, `p` is solved once more with the KKT matrix
+/// in the other of AMD and METIS (`ordering.other()`): the stall is a matter of rounding. On an
+/// FCC n = 3 network the energy QP stalls at 2 γ_c with AMD, at 1.5 γ_c with METIS, and each
+/// is solved by the other ordering to the optimum of the natural order (test below); its
+/// best iterate there was 0.7% above the optimum, too far for the polish. The iterations and
+/// seconds of both solves are counted.
+pub fn solve(p: &ConeProgram, ordering: Ordering) -> Result<Outcome, ConicError> {
+    let clock = std::time::Instant::now();
+    match solve_once(p, ordering) {
+        Err(ConicError::NotSolved { status, iterations }) if status == STALLED => {
+            let first = clock.elapsed().as_secs_f64();
+            let mut again = solve_once(p, ordering.other())?;
+            if let Outcome::Solved(s) = &mut again {
+                s.iterations += iterations;
+                s.solve_time += first;
+            }
+            Ok(again)
+        }
+        outcome => outcome,
+    }
+}
+
+/// Clarabel's name of a stop for insufficient progress.
+const STALLED: &str = "InsufficientProgress";
+
+/// One Clarabel solve of `p` (`solve`).
+fn solve_once(p: &ConeProgram, ordering: Ordering) -> Result<Outcome, ConicError> {
+    let mut solver = DefaultSolver::new(&p.p, &p.q, &p.a, &p.b, &p.cones, settings(ordering))
         .map_err(|e| ConicError::Network(format!("cone program rejected by Clarabel: {e}")))?;
     solver.solve();
     let s = &solver.solution;
+    let solution = || ConeSolution {
+        x: s.x.clone(),
+        z: s.z.clone(),
+        status: s.status,
+        iterations: s.iterations,
+        solve_time: s.solve_time,
+        gap_abs: solver.info.gap_abs,
+        gap_rel: solver.info.gap_rel,
+        objective: s.obj_val,
+        ordering,
+    };
     match s.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(Outcome::Solved(ConeSolution {
-            x: s.x.clone(),
-            z: s.z.clone(),
-            status: s.status,
-            iterations: s.iterations,
-            solve_time: s.solve_time,
-            gap_abs: solver.info.gap_abs,
-            gap_rel: solver.info.gap_rel,
-            objective: s.obj_val,
-        })),
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(Outcome::Solved(solution())),
         SolverStatus::PrimalInfeasible
         | SolverStatus::DualInfeasible
         | SolverStatus::AlmostPrimalInfeasible
@@ -75,8 +107,8 @@ pub fn solve(p: &ConeProgram) -> Result<Outcome, ConicError> {
 }
 
 /// Solves `p`, which has a solution: an infeasibility certificate is an error too.
-pub fn solve_feasible(p: &ConeProgram) -> Result<ConeSolution, ConicError> {
-    match solve(p)? {
+pub fn solve_feasible(p: &ConeProgram, ordering: Ordering) -> Result<ConeSolution, ConicError> {
+    match solve(p, ordering)? {
         Outcome::Solved(s) => Ok(s),
         Outcome::Infeasible { status, iterations } => Err(ConicError::NotSolved {
             status: status.to_string(),
@@ -85,8 +117,9 @@ pub fn solve_feasible(p: &ConeProgram) -> Result<ConeSolution, ConicError> {
     }
 }
 
-/// The settings of the module doc (public for the settings comparison of `examples/conic_settings.rs`).
-pub fn settings() -> DefaultSettings<f64> {
+/// The settings of the module doc, the KKT matrix in `ordering` (public for the settings
+/// comparison of `examples/conic_settings.rs`).
+pub fn settings(ordering: Ordering) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .tol_feas(1e-12)
         .tol_gap_rel(1e-12)
@@ -95,8 +128,31 @@ pub fn settings() -> DefaultSettings<f64> {
         .max_threads(1)
         .verbose(false)
         .direct_solve_method(ldl_method().to_owned())
+        .kkt_ordering(kkt_ordering(ordering))
         .build()
         .expect("the fixed solver settings are valid")
+}
+
+/// The fill-reducing ordering of every factorization of a cone program of a `dim`-dimensional
+/// network: Clarabel's KKT matrix, the polish's and the linear response's Hessians. METIS in
+/// 3D, AMD in 2D. Measured in one command (examples/conic_settings; docs/speed.md, session 22):
+/// FCC n = 8 γ_c program 9.0 s against AMD's 74.1 s; tri_z38 W = 64 2.2 s against 1.2 s.
+pub fn ordering_for(dim: usize) -> Ordering {
+    if dim == 3 {
+        Ordering::Metis
+    } else {
+        Ordering::Amd
+    }
+}
+
+/// Clarabel's `kkt_ordering` setting (vendor/clarabel/FIBERNET_PATCH.md) for `ordering`; None
+/// is Clarabel's own AMD.
+fn kkt_ordering(ordering: Ordering) -> Option<clarabel::solver::KktOrdering> {
+    match ordering {
+        Ordering::Amd => None,
+        Ordering::Metis => Some(metis_kkt_ordering),
+        Ordering::Natural => Some(|n, _, _| (0..n).collect()),
+    }
 }
 
 /// The sparse LDLᵀ backend: faer's when fibernet's feature `conic-faer` (default; it builds
@@ -107,5 +163,54 @@ pub fn ldl_method() -> &'static str {
         "faer"
     } else {
         "qdldl"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::conic::program::{cable_dofs, critical_strain_program, energy_program};
+    use crate::conic::reduce::reduce;
+    use crate::network::generate::generate;
+    use crate::network::spec::{Architecture, NetworkSpec, Target};
+
+    /// The KKT ordering changes the rounding, not the optimum: γ_c and E_min at 3 γ_c of an
+    /// FCC network agree under METIS, AMD and the natural order; at 1.5 and 2 γ_c, where one
+    /// ordering stalls, `solve` reaches the natural order's optimum by the other.
+    #[test]
+    fn every_kkt_ordering_reaches_the_same_optimum() {
+        let spec = NetworkSpec {
+            arch: Architecture::Fcc { n: 3 },
+            target: Target::Z(3.2),
+        };
+        let net = reduce(&generate(&spec, 1).unwrap().network).unwrap().net;
+        let dofs = cable_dofs(&net);
+        let rigid = critical_strain_program(&net, &dofs, 1.0);
+        let gamma_c = |o| solve_feasible(&rigid, o).unwrap().x[dofs.len];
+        let want = gamma_c(Ordering::Amd);
+        assert!(want > 0.0, "{want}");
+        let stretched = energy_program(&net, &dofs, 3.0 * want, 1.0);
+        let energy = |o| solve_feasible(&stretched, o).unwrap().objective;
+        let e_want = energy(Ordering::Amd);
+        for o in [Ordering::Metis, Ordering::Natural] {
+            let (g, e) = (gamma_c(o), energy(o));
+            assert!((g - want).abs() <= 1e-9 * want, "{o:?}: γ_c {g} vs {want}");
+            assert!(
+                (e - e_want).abs() <= 1e-9 * e_want,
+                "{o:?}: E {e} vs {e_want}"
+            );
+        }
+        for m in [1.5, 2.0] {
+            let qp = energy_program(&net, &dofs, m * want, 1.0);
+            let natural = solve_feasible(&qp, Ordering::Natural).unwrap().objective;
+            let by = |o| solve_feasible(&qp, o).unwrap();
+            let (amd, metis) = (by(Ordering::Amd), by(Ordering::Metis));
+            for s in [&amd, &metis] {
+                let d = (s.objective - natural).abs();
+                assert!(d <= 1e-9 * natural, "{m} γ_c: {} vs {natural}", s.objective);
+            }
+            // Here one of the two stalls and is solved by the other ordering.
+            assert!(amd.ordering == Ordering::Metis || metis.ordering == Ordering::Amd);
+        }
     }
 }

@@ -21,7 +21,7 @@ use super::dofs::Dofs;
 use super::energy::EnergyState;
 use super::reduce::Reduced;
 use super::tension::cable_hessian;
-use crate::linalg::SparseCholesky;
+use crate::linalg::{FactorOptions, Ordering, SparseCholesky};
 
 /// Cables stretched by at most this (relative to ℓ_c) are ambiguous.
 pub const AMBIGUOUS_STRETCH: f64 = 1e-9;
@@ -41,8 +41,12 @@ pub struct Stiffness {
     pub ambiguous: bool,
 }
 
-/// K of the minimizer `state` of `reduced` (0 if no cable is taut).
-pub fn stiffness(reduced: &Reduced, state: &EnergyState) -> Result<Stiffness, ConicError> {
+/// K of the minimizer `state` of `reduced` (0 if no cable is taut), H factorized in `ordering`.
+pub fn stiffness(
+    reduced: &Reduced,
+    state: &EnergyState,
+    ordering: Ordering,
+) -> Result<Stiffness, ConicError> {
     let net = &reduced.net;
     let stretched = |band: f64| -> Vec<usize> {
         (0..net.segments.len())
@@ -53,8 +57,8 @@ pub fn stiffness(reduced: &Reduced, state: &EnergyState) -> Result<Stiffness, Co
             .collect()
     };
     let (taut, sure) = (stretched(0.0), stretched(AMBIGUOUS_STRETCH));
-    let k = modulus(reduced, state, &taut)?;
-    let k_without_ambiguous = modulus(reduced, state, &sure)?;
+    let k = modulus(reduced, state, &taut, ordering)?;
+    let k_without_ambiguous = modulus(reduced, state, &sure, ordering)?;
     Ok(Stiffness {
         k,
         k_without_ambiguous,
@@ -65,7 +69,12 @@ pub fn stiffness(reduced: &Reduced, state: &EnergyState) -> Result<Stiffness, Co
 }
 
 /// K over the cables `taut`: the affine term minus the relaxation Ξᵀ H⁻¹ Ξ.
-fn modulus(reduced: &Reduced, state: &EnergyState, taut: &[usize]) -> Result<f64, ConicError> {
+fn modulus(
+    reduced: &Reduced,
+    state: &EnergyState,
+    taut: &[usize],
+    ordering: Ordering,
+) -> Result<f64, ConicError> {
     let net = &reduced.net;
     let dim = net.dim;
     let edges = taut.iter().map(|&c| (net.segments[c].a, net.segments[c].b));
@@ -105,7 +114,7 @@ fn modulus(reduced: &Reduced, state: &EnergyState, taut: &[usize]) -> Result<f64
             }
         }
     }
-    let relaxation = relaxation(dofs.len, &triplets, &xi)?;
+    let relaxation = relaxation(dofs.len, &triplets, &xi, ordering)?;
     Ok((affine - relaxation) / net.volume())
 }
 
@@ -114,14 +123,19 @@ fn relaxation(
     n: usize,
     triplets: &[Triplet<usize, usize, f64>],
     xi: &[f64],
+    ordering: Ordering,
 ) -> Result<f64, ConicError> {
     if n == 0 {
         return Ok(0.0);
     }
     let h = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, triplets)
         .map_err(|e| ConicError::Response(format!("Hessian assembly: {e:?}")))?;
-    let mut chol =
-        SparseCholesky::new(h.symbolic()).map_err(|e| ConicError::Response(e.to_string()))?;
+    let options = FactorOptions {
+        ordering,
+        ..FactorOptions::default()
+    };
+    let mut chol = SparseCholesky::with_options(h.symbolic(), options)
+        .map_err(|e| ConicError::Response(e.to_string()))?;
     chol.factorize(h.as_ref(), 0.0)
         .map_err(|e| ConicError::Response(e.to_string()))?;
     let mut z = xi.to_vec();

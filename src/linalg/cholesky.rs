@@ -57,6 +57,14 @@ impl Ordering {
             Ordering::Natural => "natural",
         }
     }
+
+    /// The other of AMD and METIS (AMD for the natural order): a second try's ordering.
+    pub fn other(self) -> Ordering {
+        match self {
+            Ordering::Amd => Ordering::Metis,
+            Ordering::Metis | Ordering::Natural => Ordering::Amd,
+        }
+    }
 }
 
 /// Simplicial (column by column) or supernodal (dense blocks) numeric factorization.

@@ -106,6 +106,14 @@ pub fn metis_nested_dissection(
     (fwd, inv)
 }
 
+/// METIS's ordering (`perm[new] = old`) of the symmetric matrix whose upper-triangle CSC
+/// pattern is `colptr`, `rowval` (n columns): the KKT ordering handed to Clarabel's faer
+/// backend (`clarabel::solver::KktOrdering`, vendor/clarabel/FIBERNET_PATCH.md).
+pub fn metis_kkt_ordering(n: usize, colptr: &[usize], rowval: &[usize]) -> Vec<usize> {
+    let pattern = SymbolicSparseColMatRef::new_unsorted_checked(n, n, colptr, None, rowval);
+    metis_nested_dissection(pattern, &mut 0.0).0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -188,5 +196,15 @@ mod tests {
             differing, 0,
             "{differing} of 32 concurrent orderings differ"
         );
+    }
+
+    #[test]
+    fn the_kkt_ordering_is_a_permutation_of_every_column() {
+        let h = blocked_grid(6);
+        let p = h.symbolic();
+        let perm = metis_kkt_ordering(p.nrows(), p.col_ptr(), p.row_idx());
+        let mut seen = perm.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..p.nrows()).collect::<Vec<_>>());
     }
 }

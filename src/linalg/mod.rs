@@ -5,6 +5,7 @@ pub mod cholesky;
 mod metis;
 
 pub use cholesky::{CholeskyError, FactorOptions, Ordering, SparseCholesky, Structure};
+pub use metis::metis_kkt_ordering;
 
 use faer::sparse::SparseColMatRef;
 

@@ -34,6 +34,11 @@ impl Arch {
         matches!(self, Arch::Fcc | Arch::Fcc111)
     }
 
+    /// The dimension of space: 3 for the FCC lattices, 2 otherwise.
+    pub fn dim(self) -> usize {
+        if self.is_fcc() { 3 } else { 2 }
+    }
+
     /// The architecture called `name` (as in a table's `arch` column).
     pub fn from_name(name: &str) -> Option<Arch> {
         [Arch::Triangular, Arch::Fcc, Arch::Fcc111, Arch::Mikado]

@@ -28,6 +28,7 @@ use super::config::{Bench, Config, Figure, Need, Onsets};
 use super::dag::Task;
 use super::task_params::*;
 use crate::conic::COUNTED_FRACTION;
+use crate::conic::solver::ordering_for;
 use crate::sweep::{Kappa0Solver, Mode, StrainGrid, conic_path};
 
 /// κ̃ of the relaxed state a network figure shows.
@@ -129,7 +130,10 @@ impl Planner<'_> {
             record_refine: pr.record_refine && !conic,
             window,
             conic: if conic { conic_path::VERSION } else { 0 },
-            ordering: pr.ordering,
+            ordering: match conic {
+                true => ordering_for(self.cfg.networks[network].arch.dim()),
+                false => pr.ordering,
+            },
         };
         let (r, kappa_tilde) = (at.realization, at.kappa_tilde);
         let sign = if at.direction > 0 { "+1" } else { "-1" };
@@ -202,6 +206,7 @@ impl Planner<'_> {
                 .counted_only
                 .contains(network)
                 .then(|| vec![COUNTED_FRACTION]),
+            ordering: ordering_for(self.cfg.networks[network].arch.dim()),
         };
         let sign = if direction > 0 { "+1" } else { "-1" };
         self.add(
@@ -651,6 +656,31 @@ needs = [{ network = "b", protocol = "fixed" }]
         let tasks = plan(&all.unwrap());
         let a = tasks.iter().find(|t| t.name == "rigidity/a/r0/+1").unwrap();
         assert!(!a.params.contains_key("fractions"), "{:?}", a.params);
+    }
+
+    #[test]
+    fn a_3d_networks_cone_programs_are_ordered_by_metis_and_2d_keys_keep_their_params() {
+        let b_2d = "size = 8\nz = 3.2\nrealizations = 1\nseed = 2";
+        let text = COUNTED
+            .replace(
+                &format!("arch = \"triangular\"\n{b_2d}"),
+                "arch = \"fcc\"\nsize = 4\nz = 3.2\nrealizations = 1\nseed = 2",
+            )
+            .replace("kappa_tilde = [0.001]", "kappa_tilde = [0.0, 0.001]");
+        assert!(text.contains("arch = \"fcc\""));
+        let rules = crate::stages::registry();
+        let cfg = super::super::validate::parse("t.toml", &text, "t", rules.claim_rules());
+        let tasks = plan(&cfg.unwrap());
+        let ordering = |name: &str| {
+            let t = tasks.iter().find(|t| t.name == name).expect(name);
+            t.params
+                .get("ordering")
+                .map(|v| v.as_str().unwrap().to_owned())
+        };
+        assert_eq!(ordering("rigidity/a/r0/+1"), None);
+        assert_eq!(ordering("rigidity/b/r0/+1").as_deref(), Some("metis"));
+        assert_eq!(ordering("sweep/b/r0/fixed/k0/+1").as_deref(), Some("metis"));
+        assert_eq!(ordering("sweep/b/r0/fixed/k0.001/+1"), None);
     }
 
     #[test]

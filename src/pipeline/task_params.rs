@@ -64,9 +64,10 @@ pub struct SweepParams {
     #[serde(default, skip_serializing_if = "is_default")]
     pub window: bool,
     /// κ = 0 by the cone program at this version of its path (`sweep::conic_path::VERSION`;
-    /// solver, tol, max_iter, refine and ordering unused); 0, absent from the key: the
-    /// protocol's minimizer. The cone path has its own version so that changing it does not
-    /// move the key of every Newton sweep.
+    /// solver, tol, max_iter and refine unused, `ordering` that of its dimension,
+    /// `conic::solver::ordering_for`); 0, absent from the key: the protocol's minimizer. The
+    /// cone path has its own version so that changing it does not move the key of every
+    /// Newton sweep.
     #[serde(default, skip_serializing_if = "is_default")]
     pub conic: u32,
     /// Fill-reducing ordering of the factorizations; absent from the key at the default (AMD),
@@ -98,6 +99,11 @@ pub struct RigidityParams {
     /// only the counted onset, `config::Onsets::Counted`); absent from the key otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fractions: Option<Vec<f64>>,
+    /// The ordering of every factorization of its cone programs (`conic::solver::ordering_for`
+    /// the network's dimension); absent from the key at the default (AMD, the 2D choice), so
+    /// that the 2D keys are those from before it existed.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub ordering: Ordering,
 }
 
 /// `backbone/{net}`: realization 0's critical backbone at +γ_c, drawn.

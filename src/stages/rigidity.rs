@@ -49,8 +49,9 @@ impl Stage for Rigidity {
             bail!("rigidity task: fraction {f} is not one of {ONSET_FRACTIONS:?}");
         }
         let solved = reduce(&net).and_then(|reduced| {
-            let r = critical_strain_of(&net, &reduced, direction)?;
-            let scan = rigidity_onset(&reduced, direction, r.gamma_c, info.g_aff, fractions);
+            let r = critical_strain_of(&net, &reduced, direction, p.ordering)?;
+            let (gamma_c, g_aff) = (r.gamma_c, info.g_aff);
+            let scan = rigidity_onset(&reduced, direction, gamma_c, g_aff, fractions, p.ordering);
             Ok((r, scan))
         });
         let (r, scan, note) = match solved {
@@ -179,6 +180,7 @@ mod tests {
             realization: 0,
             direction: 1,
             fractions,
+            ordering: Default::default(),
         });
         let files = dir.join("out");
         std::fs::create_dir_all(&files)?;

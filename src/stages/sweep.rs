@@ -75,12 +75,8 @@ fn conic_kappa0(
             pr.mode.as_str()
         );
     }
-    Ok(conic_path(
-        net,
-        &p.grid.steps(),
-        pr.direction,
-        pr.material.mu,
-    )?)
+    let how = (pr.direction, pr.material.mu);
+    Ok(conic_path(net, &p.grid.steps(), how, p.ordering)?)
 }
 
 impl Stage for Sweep {

@@ -65,7 +65,8 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// κ = 0 by the cone program (`sweep::conic_path`: each strain solved on its own; needs
-    /// κ = 0 and --mode fixed; --solver, --tol, --refine unused).
+    /// κ = 0 and --mode fixed; --solver, --tol, --refine unused; --ordering orders the KKT
+    /// matrix and the Hessians: the pipeline uses metis in 3D, amd in 2D).
     #[arg(long)]
     pub conic: bool,
 }
@@ -132,12 +133,8 @@ pub fn run_sweep_cmd(a: &SweepArgs) -> Result<()> {
                 protocol.mode.as_str()
             );
         }
-        conic_path(
-            &net,
-            &protocol.gammas,
-            protocol.direction,
-            protocol.material.mu,
-        )?
+        let how = (protocol.direction, protocol.material.mu);
+        conic_path(&net, &protocol.gammas, how, protocol.ordering)?
     } else {
         let bar = ProgressBar::new(protocol.gammas.len() as u64);
         let rows = run_sweep(&net, &protocol, &mut |done, _| {

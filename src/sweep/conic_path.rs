@@ -22,27 +22,29 @@ use std::time::Instant;
 /// 1: QDLDL in 2D; 2: faer's LDLᵀ in 2D too (`conic::solver::ldl_method`); 3: the strains
 /// below γ_c as exact floppy rows; 4: the polished minimizer (`conic::polish`), K over every
 /// stretched cable (`conic::stiffness`); 5: the longer polish, its last state kept
-/// (`conic::energy::SWEEP_POLISH`).
-pub const VERSION: u32 = 5;
+/// (`conic::energy::SWEEP_POLISH`); 6: the factorizations in the task's `ordering`, set by the
+/// planner to `conic::solver::ordering_for` the network's dimension (METIS in 3D).
+pub const VERSION: u32 = 6;
 /// A strain is floppy without a QP when |γ| < |γ_c| − FLOPPY_MARGIN·max(|γ_c|·1e-9, gap):
 /// the γ_c program's objective is γ, so its absolute gap bounds its error.
 pub const FLOPPY_MARGIN: f64 = 10.0;
 use crate::conic::energy::SWEEP_POLISH;
 use crate::conic::{ConicError, Reduced, critical_strain_of, reduce};
 use crate::conic::{min_energy, stiffness};
+use crate::linalg::Ordering;
 use crate::minimize::Status;
 use crate::network::graph::Network;
 
 /// The κ = 0 rows of `net` at the applied strains `direction · gammas` (magnitudes,
-/// increasing), fibers of stretch modulus `mu`.
+/// increasing), fibers of stretch modulus `mu`, every factorization in `ordering`.
 pub fn conic_path(
     net: &Network,
     gammas: &[f64],
-    direction: f64,
-    mu: f64,
+    (direction, mu): (f64, f64),
+    ordering: Ordering,
 ) -> Result<Vec<SweepRow>, ConicError> {
     let reduced = reduce(net)?;
-    let floppy_below = floppy_bound(net, &reduced, direction)?;
+    let floppy_below = floppy_bound(net, &reduced, direction, ordering)?;
     let mut rows = Vec::with_capacity(gammas.len());
     for &g in gammas {
         let gamma = direction * g;
@@ -51,9 +53,9 @@ pub fn conic_path(
             continue;
         }
         let (clock, cpu) = (Instant::now(), thread_cpu_seconds());
-        let mut row = match min_energy(&reduced, gamma, mu, SWEEP_POLISH) {
+        let mut row = match min_energy(&reduced, gamma, mu, SWEEP_POLISH, ordering) {
             Ok(state) => {
-                let k = stiffness(&reduced, &state)?;
+                let k = stiffness(&reduced, &state, ordering)?;
                 let resolved = !k.ambiguous && state.resolved(net.volume());
                 SweepRow {
                     gamma,
@@ -142,8 +144,13 @@ pub(crate) fn floppy_row(gamma: f64) -> SweepRow {
 
 /// The magnitude of strain below which `net` is floppy in `direction`: γ_c less its margin,
 /// infinite if it is never rigid, 0 (no strain skipped) if the γ_c program is not solved.
-fn floppy_bound(net: &Network, reduced: &Reduced, direction: f64) -> Result<f64, ConicError> {
-    match critical_strain_of(net, reduced, direction) {
+fn floppy_bound(
+    net: &Network,
+    reduced: &Reduced,
+    direction: f64,
+    ordering: Ordering,
+) -> Result<f64, ConicError> {
+    match critical_strain_of(net, reduced, direction, ordering) {
         Ok(r) => {
             let gamma_c = r.gamma_c.abs();
             Ok(gamma_c - FLOPPY_MARGIN * (1e-9 * gamma_c).max(r.gap_abs))
@@ -166,7 +173,7 @@ mod tests {
         let gamma_c = ((contour / l_y).powi(2) - 1.0).sqrt();
         let gammas = [0.5 * gamma_c, 1.5 * gamma_c, 2.0 * gamma_c];
         for direction in [1.0, -1.0] {
-            let rows = conic_path(&net, &gammas, direction, 1.0).unwrap();
+            let rows = conic_path(&net, &gammas, (direction, 1.0), Ordering::Amd).unwrap();
             // Below γ_c: the exact floppy row, no QP solved.
             assert_eq!(
                 (rows[0].energy_density, rows[0].sigma, rows[0].iterations),
