@@ -48,25 +48,60 @@ pub enum Outcome {
 /// Solves `p`, its KKT matrix factorized in `ordering`; a status other than solved, almost
 /// solved or an infeasibility certificate is an error naming it (never a number).
 ///
-/// Where Clarabel stops for insufficient progress, `p` is solved once more with the KKT matrix
-/// in the other of AMD and METIS (`ordering.other()`): the stall is a matter of rounding. On an
-/// FCC n = 3 network the energy QP stalls at 2 γ_c with AMD, at 1.5 γ_c with METIS, and each
-/// is solved by the other ordering to the optimum of the natural order (test below); its
-/// best iterate there was 0.7% above the optimum, too far for the polish. The iterations and
-/// seconds of both solves are counted.
+/// Two cases are solved once more with the KKT matrix in another ordering (`second_try`),
+/// the iterations and seconds of both solves counted:
+/// - a stop for insufficient progress, with the other of AMD and METIS: the stall is a matter
+///   of rounding. On an FCC n = 3 network the energy QP stalls at 2 γ_c with AMD, at 1.5 γ_c
+///   with METIS, and each is solved by the other ordering to the optimum of the natural order
+///   (test below); its best iterate there was 0.7% above the optimum, too far for the polish.
+/// - a METIS solve that ends AlmostSolved with a relative gap above `RETRY_GAP`, with AMD, the
+///   solution of smaller gap kept. METIS's elimination order is the less accurate one here:
+///   on fcc111 n = 5 r0 the γ_c program stopped at iteration 20, AlmostSolved at 6.0e-6, where
+///   AMD reached Solved at 2.9e-13 in 29 (docs/speed.md, session 22).
 pub fn solve(p: &ConeProgram, ordering: Ordering) -> Result<Outcome, ConicError> {
     let clock = std::time::Instant::now();
-    match solve_once(p, ordering) {
-        Err(ConicError::NotSolved { status, iterations }) if status == STALLED => {
-            let first = clock.elapsed().as_secs_f64();
-            let mut again = solve_once(p, ordering.other())?;
-            if let Outcome::Solved(s) = &mut again {
-                s.iterations += iterations;
-                s.solve_time += first;
-            }
-            Ok(again)
+    let first = solve_once(p, ordering);
+    let Some(other) = second_try(&first, ordering) else {
+        return first;
+    };
+    let iterations = |o: &Outcome| match o {
+        Outcome::Solved(s) => s.iterations,
+        Outcome::Infeasible { iterations, .. } => *iterations,
+    };
+    let spent = match &first {
+        Ok(o) => iterations(o),
+        Err(ConicError::NotSolved { iterations, .. }) => *iterations,
+        Err(_) => 0,
+    };
+    let second = solve_once(p, other)?;
+    let spent = spent + iterations(&second);
+    let mut best = match (first, second) {
+        (Ok(Outcome::Solved(a)), Outcome::Solved(b)) if a.gap_rel <= b.gap_rel => {
+            Outcome::Solved(a)
         }
-        outcome => outcome,
+        (_, again) => again,
+    };
+    if let Outcome::Solved(s) = &mut best {
+        (s.iterations, s.solve_time) = (spent, clock.elapsed().as_secs_f64());
+    }
+    Ok(best)
+}
+
+/// A METIS solve ending AlmostSolved above this relative gap is solved again with AMD.
+pub const RETRY_GAP: f64 = 1e-9;
+
+/// The ordering of a second solve after `first` in `ordering` (`solve`), if any.
+fn second_try(first: &Result<Outcome, ConicError>, ordering: Ordering) -> Option<Ordering> {
+    match first {
+        Err(ConicError::NotSolved { status, .. }) if status == STALLED => Some(ordering.other()),
+        Ok(Outcome::Solved(s))
+            if ordering == Ordering::Metis
+                && s.status == SolverStatus::AlmostSolved
+                && s.gap_rel > RETRY_GAP =>
+        {
+            Some(Ordering::Amd)
+        }
+        _ => None,
     }
 }
 
@@ -212,5 +247,27 @@ mod tests {
             // Here one of the two stalls and is solved by the other ordering.
             assert!(amd.ordering == Ordering::Metis || metis.ordering == Ordering::Amd);
         }
+    }
+
+    /// fcc111 n = 5, seed 5500 (gc_fcc111_z32_n5 r0): METIS alone ends the γ_c program
+    /// AlmostSolved at a 6e-6 gap; `solve` then keeps AMD's Solved optimum.
+    #[test]
+    fn a_loose_metis_solve_is_replaced_by_a_tighter_amd_one() {
+        let spec = NetworkSpec {
+            arch: Architecture::Fcc111 { n: 5 },
+            target: Target::Z(3.2),
+        };
+        let net = reduce(&generate(&spec, 5500).unwrap().network).unwrap().net;
+        let dofs = cable_dofs(&net);
+        let rigid = critical_strain_program(&net, &dofs, 1.0);
+        let amd = solve_feasible(&rigid, Ordering::Amd).unwrap();
+        let metis = solve_feasible(&rigid, Ordering::Metis).unwrap();
+        assert!(
+            metis.gap_rel <= RETRY_GAP.max(amd.gap_rel),
+            "{}",
+            metis.gap_rel
+        );
+        let (a, m) = (amd.x[dofs.len], metis.x[dofs.len]);
+        assert!((a - m).abs() <= 1e-9 * a, "γ_c {m} vs {a}");
     }
 }
