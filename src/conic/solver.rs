@@ -207,20 +207,30 @@ mod tests {
     use crate::conic::program::{cable_dofs, critical_strain_program, energy_program};
     use crate::conic::reduce::reduce;
     use crate::network::generate::generate;
+    use crate::network::graph::Network;
     use crate::network::spec::{Architecture, NetworkSpec, Target};
+
+    /// The reduced z = 3.2 network of `arch` and `seed`, its unknowns and its γ_c program.
+    fn reduced_with_gamma_c_program(
+        arch: Architecture,
+        seed: u64,
+    ) -> (Network, super::super::dofs::Dofs, ConeProgram) {
+        let spec = NetworkSpec {
+            arch,
+            target: Target::Z(3.2),
+        };
+        let net = reduce(&generate(&spec, seed).unwrap().network).unwrap().net;
+        let dofs = cable_dofs(&net);
+        let rigid = critical_strain_program(&net, &dofs, 1.0);
+        (net, dofs, rigid)
+    }
 
     /// The KKT ordering changes the rounding, not the optimum: γ_c and E_min at 3 γ_c of an
     /// FCC network agree under METIS, AMD and the natural order; at 1.5 and 2 γ_c, where one
     /// ordering stalls, `solve` reaches the natural order's optimum by the other.
     #[test]
     fn every_kkt_ordering_reaches_the_same_optimum() {
-        let spec = NetworkSpec {
-            arch: Architecture::Fcc { n: 3 },
-            target: Target::Z(3.2),
-        };
-        let net = reduce(&generate(&spec, 1).unwrap().network).unwrap().net;
-        let dofs = cable_dofs(&net);
-        let rigid = critical_strain_program(&net, &dofs, 1.0);
+        let (net, dofs, rigid) = reduced_with_gamma_c_program(Architecture::Fcc { n: 3 }, 1);
         let gamma_c = |o| solve_feasible(&rigid, o).unwrap().x[dofs.len];
         let want = gamma_c(Ordering::Amd);
         assert!(want > 0.0, "{want}");
@@ -244,7 +254,8 @@ mod tests {
                 let d = (s.objective - natural).abs();
                 assert!(d <= 1e-9 * natural, "{m} γ_c: {} vs {natural}", s.objective);
             }
-            // Here one of the two stalls and is solved by the other ordering.
+            // Here one of the two stalls and is solved by the other ordering (or METIS's gap
+            // is loose and AMD's kept).
             assert!(amd.ordering == Ordering::Metis || metis.ordering == Ordering::Amd);
         }
     }
@@ -253,13 +264,7 @@ mod tests {
     /// AlmostSolved at a 6e-6 gap; `solve` then keeps AMD's Solved optimum.
     #[test]
     fn a_loose_metis_solve_is_replaced_by_a_tighter_amd_one() {
-        let spec = NetworkSpec {
-            arch: Architecture::Fcc111 { n: 5 },
-            target: Target::Z(3.2),
-        };
-        let net = reduce(&generate(&spec, 5500).unwrap().network).unwrap().net;
-        let dofs = cable_dofs(&net);
-        let rigid = critical_strain_program(&net, &dofs, 1.0);
+        let (_, dofs, rigid) = reduced_with_gamma_c_program(Architecture::Fcc111 { n: 5 }, 5500);
         let amd = solve_feasible(&rigid, Ordering::Amd).unwrap();
         let metis = solve_feasible(&rigid, Ordering::Metis).unwrap();
         assert!(
