@@ -204,6 +204,7 @@ pub fn ldl_method() -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::conic::dofs::Dofs;
     use crate::conic::program::{cable_dofs, critical_strain_program, energy_program};
     use crate::conic::reduce::reduce;
     use crate::network::generate::generate;
@@ -211,10 +212,7 @@ mod tests {
     use crate::network::spec::{Architecture, NetworkSpec, Target};
 
     /// The reduced z = 3.2 network of `arch` and `seed`, its unknowns and its γ_c program.
-    fn reduced_with_gamma_c_program(
-        arch: Architecture,
-        seed: u64,
-    ) -> (Network, super::super::dofs::Dofs, ConeProgram) {
+    fn reduced_with_gamma_c_program(arch: Architecture, seed: u64) -> (Network, Dofs, ConeProgram) {
         let spec = NetworkSpec {
             arch,
             target: Target::Z(3.2),
