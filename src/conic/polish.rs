@@ -109,10 +109,7 @@ fn damped_step(
     ordering: Ordering,
 ) -> Option<(Vec<[f64; 3]>, f64)> {
     let (dofs, h) = hessian(net, terms, y)?;
-    let options = FactorOptions {
-        ordering,
-        ..FactorOptions::default()
-    };
+    let options = FactorOptions::ordered(ordering);
     let mut chol = SparseCholesky::with_options(h.symbolic(), options).ok()?;
     let (mean, f0) = (mean_abs_diag(h.as_ref()), total(terms, y));
     let mut lambda = damping;

@@ -130,10 +130,7 @@ fn relaxation(
     }
     let h = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, triplets)
         .map_err(|e| ConicError::Response(format!("Hessian assembly: {e:?}")))?;
-    let options = FactorOptions {
-        ordering,
-        ..FactorOptions::default()
-    };
+    let options = FactorOptions::ordered(ordering);
     let mut chol = SparseCholesky::with_options(h.symbolic(), options)
         .map_err(|e| ConicError::Response(e.to_string()))?;
     chol.factorize(h.as_ref(), 0.0)

@@ -84,6 +84,16 @@ pub struct FactorOptions {
     pub structure: Structure,
 }
 
+impl FactorOptions {
+    /// faer's defaults but the fill-reducing `ordering`.
+    pub fn ordered(ordering: Ordering) -> Self {
+        FactorOptions {
+            ordering,
+            ..FactorOptions::default()
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CholeskyError {
     #[error(

@@ -87,10 +87,7 @@ impl ResponseSolver {
 
     /// A response solver whose factorization uses the fill-reducing `ordering`.
     pub fn with_ordering(p: &FiberProblem, ordering: Ordering) -> Self {
-        let options = FactorOptions {
-            ordering,
-            ..FactorOptions::default()
-        };
+        let options = FactorOptions::ordered(ordering);
         let chol = SparseCholesky::with_options(p.pattern.symbolic.as_ref(), options)
             .expect("the Hessian pattern is square");
         ResponseSolver { chol }

@@ -125,10 +125,7 @@ impl<'a> Relaxer<'a> {
             cap: None,
             newton: Newton::with_options(NewtonOptions {
                 primal_dual: p.solver == Solver::NewtonPd,
-                factor: FactorOptions {
-                    ordering: p.ordering,
-                    ..FactorOptions::default()
-                },
+                factor: FactorOptions::ordered(p.ordering),
                 ..NewtonOptions::default()
             }),
             response,
