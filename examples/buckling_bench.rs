@@ -6,7 +6,8 @@
 //! and wall time; then totals, wall ratios and the largest differences from the first
 //! variant. A variant is `base` or `+`-joined parts: `certTOL@SHIFT` (certified stop),
 //! `softF` (LM restart at F × the curvature along the step), `simplicial`, `supernodal`,
-//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions).
+//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions), `geoB` (geodesic
+//! acceleration kept where 2|a|/|v| ≤ B).
 //!
 //! `cost NET KAPPA GAMMA`: the cost of each piece of a Newton iteration at the relaxed state
 //! at GAMMA (median of repeats) for each factorization structure.
@@ -45,6 +46,8 @@ fn parse_variant(v: &str) -> Result<NewtonOptions> {
             o.factor.structure = Structure::Supernodal;
         } else if part == "pd" {
             o.primal_dual = true;
+        } else if let Some(b) = part.strip_prefix("geo") {
+            o.acceleration = Some(b.parse()?);
         } else if part == "metis" {
             o.factor.ordering = Ordering::Metis;
         } else {

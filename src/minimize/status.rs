@@ -67,6 +67,8 @@ pub struct StepKinds {
     pub shifted: usize,
     /// Shortened by the line search (α < 1).
     pub shortened: usize,
+    /// Along a geodesic-accelerated path (`NewtonOptions::acceleration`).
+    pub accelerated: usize,
 }
 
 impl StepKinds {
@@ -74,6 +76,7 @@ impl StepKinds {
         self.convex += o.convex;
         self.shifted += o.shifted;
         self.shortened += o.shortened;
+        self.accelerated += o.accelerated;
     }
 }
 
