@@ -6,8 +6,8 @@
 //! and wall time; then totals, wall ratios and the largest differences from the first
 //! variant. A variant is `base` or `+`-joined parts: `certTOL@SHIFT` (certified stop),
 //! `softF` (LM restart at F × the curvature along the step), `simplicial`, `supernodal`,
-//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions), `geoB` (geodesic
-//! acceleration kept where 2|a|/|v| ≤ B).
+//! `metis` (METIS nested-dissection ordering), `pd` (primal–dual tensions). Each step also gets
+//! its accepted Newton steps by kind (convex stand-in / LM-shifted / shortened).
 //!
 //! `cost NET KAPPA GAMMA`: the cost of each piece of a Newton iteration at the relaxed state
 //! at GAMMA (median of repeats) for each factorization structure.
@@ -46,8 +46,6 @@ fn parse_variant(v: &str) -> Result<NewtonOptions> {
             o.factor.structure = Structure::Supernodal;
         } else if part == "pd" {
             o.primal_dual = true;
-        } else if let Some(b) = part.strip_prefix("geo") {
-            o.acceleration = Some(b.parse()?);
         } else if part == "metis" {
             o.factor.ordering = Ordering::Metis;
         } else {
@@ -65,6 +63,7 @@ struct Step {
     state: State,
     wall: f64,
     saddle: String,
+    kinds: fibernet::minimize::StepKinds,
 }
 
 /// "pd(θ)" if H factorizes unshifted, θ its smallest eigenvalue relative to mean|diag H| (the
@@ -131,6 +130,7 @@ fn run(net: &Network, proto: &SweepProtocol, o: NewtonOptions) -> Result<Vec<Ste
             state: s.clone(),
             wall,
             saddle,
+            kinds: c.kinds,
         });
         cur = s;
     }
@@ -169,10 +169,12 @@ fn sweep_cmd(a: &[String]) -> Result<()> {
         let o = parse_variant(v)?;
         let steps = run(&net, &proto, o)?;
         println!("## {v}");
-        println!("gamma iters E sigma K residual status response saddle wall_s");
+        println!(
+            "gamma iters E sigma K residual status response saddle wall_s convex/shifted/shortened"
+        );
         for s in &steps {
             println!(
-                "{:.4} {} {:.12e} {:.8e} {:.8e} {:.2e} {} {} {} {:.3}",
+                "{:.4} {} {:.12e} {:.8e} {:.8e} {:.2e} {} {} {} {:.3} {}/{}/{}",
                 s.gamma,
                 s.iterations,
                 s.energy,
@@ -182,7 +184,10 @@ fn sweep_cmd(a: &[String]) -> Result<()> {
                 s.state.status.as_str(),
                 response_str(s.state.response.status),
                 s.saddle,
-                s.wall
+                s.wall,
+                s.kinds.convex,
+                s.kinds.shifted,
+                s.kinds.shortened
             );
         }
         all.push((v, steps));

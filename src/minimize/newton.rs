@@ -49,9 +49,6 @@ pub struct NewtonOptions {
     /// state it converges to is tested with the exact Hessian (the saddle test). A run that
     /// stagnates goes on once as the primal iteration.
     pub primal_dual: bool,
-    /// Geodesic acceleration (`accelerate`): a second-order correction of each step along
-    /// the curved valley, kept where 2|a|/|v| stays below this bound.
-    pub acceleration: Option<f64>,
 }
 
 /// Stop at the looser residual `tol` (above the criterion's) when, at the same state, the
@@ -281,7 +278,6 @@ impl Minimizer for Newton {
             trial: vec![0.0; n],
             g_trial: vec![0.0; n],
             step: vec![0.0; n],
-            accel: Vec::new(),
         };
         let (mut last_convex, mut escapes) = (false, 0usize);
         let mut duals = if self.options.primal_dual {
@@ -345,33 +341,11 @@ impl Minimizer for Newton {
     }
 }
 
-/// The trial state, its gradient, the Newton step and its acceleration (empty when none is
-/// taken): buffers reused across iterations.
+/// The trial state, its gradient and the Newton step: buffers reused across iterations.
 struct Work {
     trial: Vec<f64>,
     g_trial: Vec<f64>,
     step: Vec<f64>,
-    accel: Vec<f64>,
-}
-
-impl Work {
-    /// The point of the step's path at α: x + αv + ½α²a.
-    fn set_trial(&mut self, x: &[f64], alpha: f64) {
-        let half = 0.5 * alpha * alpha;
-        for (i, (t, xi)) in self.trial.iter_mut().zip(x).enumerate() {
-            let a = self.accel.get(i).map_or(0.0, |a| half * a);
-            *t = xi + alpha * self.step[i] + a;
-        }
-    }
-
-    /// The full step of the path, v + ½a.
-    fn full_step(&self) -> Vec<f64> {
-        let mut s = self.step.clone();
-        s.iter_mut()
-            .zip(&self.accel)
-            .for_each(|(si, a)| *si += 0.5 * a);
-        s
-    }
 }
 
 impl Newton {
@@ -454,13 +428,7 @@ impl Newton {
             damp.start = self.restart_value(slope, p_sq, damp.lambda, scale);
             // Decrease the quadratic model predicts for the full step: ½ pᵀ(λp − g).
             let predicted = 0.5 * (damp.lambda * scale * p_sq - slope);
-            w.accel.clear();
-            if let Some(bound) = self.options.acceleration {
-                self.accelerate(p, x, g, m.as_ref(), shift, bound, w, rep);
-            }
-            let target = duals
-                .as_ref()
-                .map(|_| p.linearized_multipliers(x, &w.full_step()));
+            let target = duals.as_ref().map(|_| p.linearized_multipliers(x, &w.step));
             let (clock, shift) = (std::time::Instant::now(), damp.lambda);
             let searched = line_search(p, x, g, e, gn, slope, predicted, damp, w, rep);
             rep.phases.line_search += clock.elapsed().as_secs_f64();
@@ -468,7 +436,6 @@ impl Newton {
                 rep.kinds.convex += convex.is_some() as usize;
                 rep.kinds.shifted += (shift > 0.0) as usize;
                 rep.kinds.shortened += (alpha < 1.0) as usize;
-                rep.kinds.accelerated += !w.accel.is_empty() as usize;
                 if let (Some(y), Some(t)) = (duals.as_mut(), target) {
                     y.iter_mut()
                         .zip(&t)
@@ -477,50 +444,6 @@ impl Newton {
                 return Ok((et, convex.is_some()));
             }
             damp.raise();
-        }
-    }
-
-    /// Geodesic acceleration (Transtrum & Sethna, arXiv:1201.5885): a = −(M + shift)⁻¹ g″ᵥ,
-    /// g″ᵥ the second derivative of the gradient along the step v (central differences at
-    /// x ± hv), solved with the step's factorization, so that the path x + αv + ½α²a follows
-    /// the valley to second order. Kept in `w.accel` when 2|a| ≤ bound·|v| (the expansion
-    /// holds), else left empty.
-    #[allow(clippy::too_many_arguments)]
-    fn accelerate(
-        &self,
-        p: &dyn Problem,
-        x: &[f64],
-        g: &[f64],
-        m: SparseColMatRef<'_, usize, f64>,
-        shift: f64,
-        bound: f64,
-        w: &mut Work,
-        rep: &mut Report,
-    ) {
-        const H: f64 = 0.1;
-        let clock = std::time::Instant::now();
-        let mut g2 = vec![0.0; x.len()];
-        for side in [H, -H] {
-            w.trial
-                .iter_mut()
-                .zip(x)
-                .zip(&w.step)
-                .for_each(|((t, xi), s)| *t = xi + side * s);
-            p.energy_gradient(&w.trial, &mut w.g_trial);
-            g2.iter_mut().zip(&w.g_trial).for_each(|(d, gi)| *d += gi);
-        }
-        g2.iter_mut()
-            .zip(g)
-            .for_each(|(d, gi)| *d = (*d - 2.0 * gi) / (H * H));
-        rep.grad_evals += 2;
-        rep.phases.line_search += clock.elapsed().as_secs_f64();
-        w.accel.resize(x.len(), 0.0);
-        timed(&mut rep.phases.solve, || {
-            self.solve_refined(m, shift, &g2, &mut w.accel)
-        });
-        rep.linear_solves += 1;
-        if !(2.0 * norm(&w.accel) <= bound * norm(&w.step)) {
-            w.accel.clear();
         }
     }
 
@@ -583,7 +506,11 @@ fn line_search(
 ) -> Option<(f64, f64)> {
     let mut alpha = 1.0;
     for _ in 0..MAX_HALVINGS {
-        w.set_trial(x, alpha);
+        w.trial
+            .iter_mut()
+            .zip(x.iter())
+            .zip(&w.step)
+            .for_each(|((t, xi), s)| *t = xi + alpha * s);
         let et = p.energy_gradient(&w.trial, &mut w.g_trial);
         rep.grad_evals += 1;
         let armijo = et <= e + ARMIJO * alpha * slope;
@@ -743,24 +670,6 @@ mod tests {
             r.iterations < 100 && r.linear_solves >= r.iterations,
             "{r:?}"
         );
-    }
-
-    /// Rosenbrock's curved valley is the case geodesic acceleration is for: the same minimum
-    /// in fewer iterations than the plain iteration (19 against 22), along accelerated steps.
-    #[test]
-    fn geodesic_acceleration_follows_the_rosenbrock_valley() {
-        let plain = check_rosenbrock(&mut Newton::new(), 200);
-        let options = NewtonOptions {
-            acceleration: Some(0.75),
-            ..NewtonOptions::default()
-        };
-        let geo = check_rosenbrock(&mut Newton::with_options(options), 200);
-        assert!(
-            geo.iterations < plain.iterations,
-            "{geo:?} against {plain:?}"
-        );
-        assert!(geo.kinds.accelerated > 0, "{geo:?}");
-        assert!(geo.linear_solves >= 2 * geo.iterations, "{geo:?}");
     }
 
     #[test]

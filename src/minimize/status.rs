@@ -67,8 +67,6 @@ pub struct StepKinds {
     pub shifted: usize,
     /// Shortened by the line search (α < 1).
     pub shortened: usize,
-    /// Along a geodesic-accelerated path (`NewtonOptions::acceleration`).
-    pub accelerated: usize,
 }
 
 impl StepKinds {
@@ -76,7 +74,6 @@ impl StepKinds {
         self.convex += o.convex;
         self.shifted += o.shifted;
         self.shortened += o.shortened;
-        self.accelerated += o.accelerated;
     }
 }
 

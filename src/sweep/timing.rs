@@ -88,7 +88,6 @@ mod tests {
                 convex: 1,
                 shifted: 2,
                 shortened: 3,
-                accelerated: 0,
             },
             ..StepTiming::default()
         };
