@@ -58,33 +58,47 @@ pub enum Outcome {
 ///   solution of smaller gap kept. METIS's elimination order is the less accurate one here:
 ///   on fcc111 n = 5 r0 the γ_c program stopped at iteration 20, AlmostSolved at 6.0e-6, where
 ///   AMD reached Solved at 2.9e-13 in 29 (docs/speed.md, session 22).
+///
+/// A retry that returns no solution never replaces one (`keep_better`).
 pub fn solve(p: &ConeProgram, ordering: Ordering) -> Result<Outcome, ConicError> {
     let clock = std::time::Instant::now();
     let first = solve_once(p, ordering);
     let Some(other) = second_try(&first, ordering) else {
         return first;
     };
-    let iterations = |o: &Outcome| match o {
-        Outcome::Solved(s) => s.iterations,
-        Outcome::Infeasible { iterations, .. } => *iterations,
-    };
-    let spent = match &first {
-        Ok(o) => iterations(o),
-        Err(ConicError::NotSolved { iterations, .. }) => *iterations,
-        Err(_) => 0,
-    };
-    let second = solve_once(p, other)?;
-    let spent = spent + iterations(&second);
-    let mut best = match (first, second) {
-        (Ok(Outcome::Solved(a)), Outcome::Solved(b)) if a.gap_rel <= b.gap_rel => {
-            Outcome::Solved(a)
-        }
-        (_, again) => again,
-    };
+    let second = solve_once(p, other);
+    let spent = iterations_of(&first) + iterations_of(&second);
+    let mut best = keep_better(first, second)?;
     if let Outcome::Solved(s) = &mut best {
         (s.iterations, s.solve_time) = (spent, clock.elapsed().as_secs_f64());
     }
     Ok(best)
+}
+
+/// The interior-point iterations a solve spent, whatever it returned.
+fn iterations_of(r: &Result<Outcome, ConicError>) -> u32 {
+    match r {
+        Ok(Outcome::Solved(s)) => s.iterations,
+        Ok(Outcome::Infeasible { iterations, .. }) => *iterations,
+        Err(ConicError::NotSolved { iterations, .. }) => *iterations,
+        Err(_) => 0,
+    }
+}
+
+/// What `solve` keeps of a first solve and its retry: of two solutions the one of smaller
+/// gap; a first solution over a retry that returned none (a certificate or an error);
+/// otherwise the retry.
+fn keep_better(
+    first: Result<Outcome, ConicError>,
+    second: Result<Outcome, ConicError>,
+) -> Result<Outcome, ConicError> {
+    match (first, second) {
+        (Ok(Outcome::Solved(a)), Ok(Outcome::Solved(b))) if b.gap_rel < a.gap_rel => {
+            Ok(Outcome::Solved(b))
+        }
+        (Ok(Outcome::Solved(a)), _) => Ok(Outcome::Solved(a)),
+        (_, again) => again,
+    }
 }
 
 /// A METIS solve ending AlmostSolved above this relative gap is solved again with AMD.
@@ -221,6 +235,60 @@ mod tests {
         let dofs = cable_dofs(&net);
         let rigid = critical_strain_program(&net, &dofs, 1.0);
         (net, dofs, rigid)
+    }
+
+    fn solved(gap_rel: f64, ordering: Ordering) -> Result<Outcome, ConicError> {
+        Ok(Outcome::Solved(ConeSolution {
+            x: vec![gap_rel],
+            z: Vec::new(),
+            status: SolverStatus::AlmostSolved,
+            iterations: 20,
+            solve_time: 0.0,
+            gap_abs: gap_rel,
+            gap_rel,
+            objective: 1.0,
+            ordering,
+        }))
+    }
+
+    fn ordering_kept(r: Result<Outcome, ConicError>) -> Option<Ordering> {
+        match r {
+            Ok(Outcome::Solved(s)) => Some(s.ordering),
+            _ => None,
+        }
+    }
+
+    /// A retry replaces a solution only by one of smaller gap: never by a certificate or an
+    /// error, which replace only a first solve that did not solve.
+    #[test]
+    fn a_retry_keeps_the_better_solution() {
+        let (metis, amd) = (Ordering::Metis, Ordering::Amd);
+        let kept = |a, b| ordering_kept(keep_better(a, b));
+        assert_eq!(kept(solved(6e-6, metis), solved(3e-13, amd)), Some(amd));
+        assert_eq!(kept(solved(3e-13, metis), solved(6e-6, amd)), Some(metis));
+        let certificate = || {
+            Ok(Outcome::Infeasible {
+                status: SolverStatus::PrimalInfeasible,
+                iterations: 9,
+            })
+        };
+        let stalled = || {
+            Err(ConicError::NotSolved {
+                status: STALLED.into(),
+                iterations: 30,
+            })
+        };
+        assert_eq!(kept(solved(6e-6, metis), certificate()), Some(metis));
+        assert_eq!(kept(solved(6e-6, metis), stalled()), Some(metis));
+        assert_eq!(kept(stalled(), solved(6e-6, amd)), Some(amd));
+        assert!(matches!(
+            keep_better(stalled(), certificate()),
+            Ok(Outcome::Infeasible { .. })
+        ));
+        assert_eq!(
+            iterations_of(&stalled()) + iterations_of(&certificate()),
+            39
+        );
     }
 
     /// The KKT ordering changes the rounding, not the optimum: γ_c and E_min at 3 γ_c of an
