@@ -15,6 +15,9 @@ pub enum Status {
     /// which near-slack cables count as taut (`conic::stiffness`), or the duality gap exceeds
     /// `conic::energy::MAX_GAP_TO_ENERGY` of the energy.
     Ambiguous,
+    /// A sweep row from the κ̃ → 0 limit (`sweep::limit`): the κ = 0 state's σ, τ, K and U
+    /// standing for the κ̃ > 0 state's, u_bend unknown.
+    Kappa0Limit,
 }
 
 impl Status {
@@ -25,6 +28,7 @@ impl Status {
             Status::Stalled => "stalled",
             Status::NonFinite => "non_finite",
             Status::Ambiguous => "ambiguous",
+            Status::Kappa0Limit => "kappa0_limit",
         }
     }
 
@@ -35,6 +39,7 @@ impl Status {
             Status::Stalled,
             Status::NonFinite,
             Status::Ambiguous,
+            Status::Kappa0Limit,
         ]
         .into_iter()
         .find(|st| st.as_str() == s)

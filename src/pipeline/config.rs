@@ -23,6 +23,7 @@
 //! record_refine = true               # recorded strains where K changes fast (sweep::record); default false
 //! realizations = 2                   # sweep only the first n realizations (default all)
 //! kappa0_solver = "newton"           # κ = 0 sweeps by `solver` (default "conic": the cone program)
+//! kappa0_limit = 3.0                 # κ̃ ≤ 1e-6: the κ̃ → 0 limit from 3 γ_c on (sweep::limit; default off)
 //!
 //! [profile.ci.figures.fig2a]         # what a figure needs decides which tasks exist
 //! needs = [{ network = "tri", protocol = "fixed" },          # sweeps → extract → fit
@@ -140,6 +141,7 @@ pub struct RawProtocol {
     pub record_refine: Option<Spanned<bool>>,
     pub realizations: Option<Spanned<i64>>,
     pub kappa0_solver: Option<Spanned<Kappa0Solver>>,
+    pub kappa0_limit: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -267,6 +269,9 @@ pub struct Protocol {
     pub realizations: Option<u32>,
     /// The κ = 0 sweeps of a fixed-mode protocol by the cone program (default) or by `solver`.
     pub kappa0_solver: Kappa0Solver,
+    /// The κ̃ → 0 limit from this multiple of γ_c on, for κ̃ ≤ `sweep::limit::MAX_KAPPA_TILDE`
+    /// (`sweep::limit`); 0: off.
+    pub kappa0_limit: f64,
 }
 
 /// The family a single-family claim is measured on: a network set, and for sweep-based claims

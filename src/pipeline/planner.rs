@@ -29,7 +29,7 @@ use super::dag::Task;
 use super::task_params::*;
 use crate::conic::COUNTED_FRACTION;
 use crate::conic::solver::ordering_for;
-use crate::sweep::{Kappa0Solver, Mode, StrainGrid, conic_path};
+use crate::sweep::{Kappa0Solver, Mode, StrainGrid, conic_path, limit};
 
 /// κ̃ of the relaxed state a network figure shows.
 pub const VIEW_KAPPA_TILDE: f64 = 1e-3;
@@ -133,6 +133,10 @@ impl Planner<'_> {
             ordering: match conic {
                 true => ordering_for(self.cfg.networks[network].arch.dim()),
                 false => pr.ordering,
+            },
+            kappa0_limit: match at.kappa_tilde > 0.0 && at.kappa_tilde <= limit::MAX_KAPPA_TILDE {
+                true => pr.kappa0_limit,
+                false => 0.0,
             },
         };
         let (r, kappa_tilde) = (at.realization, at.kappa_tilde);

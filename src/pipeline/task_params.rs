@@ -74,6 +74,10 @@ pub struct SweepParams {
     /// so that the keys of sweeps without it are those from before it existed.
     #[serde(default, skip_serializing_if = "is_default")]
     pub ordering: Ordering,
+    /// The κ̃ → 0 limit from this multiple of γ_c on (`sweep::limit`); 0, absent from the
+    /// key: the full model at every strain.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub kappa0_limit: f64,
 }
 
 fn is_default<T: Default + PartialEq>(v: &T) -> bool {

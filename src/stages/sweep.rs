@@ -17,7 +17,7 @@ use crate::pipeline::stage::{Stage, TaskCtx};
 use crate::pipeline::task_params::{SweepParams, from_params};
 use crate::sweep::{
     RecordRule, SweepProtocol, WindowRule, conic_path, rows_to_dataframe, run_sweep,
-    timing::timing_to_dataframe,
+    run_sweep_with_limit, timing::timing_to_dataframe,
 };
 
 pub struct Sweep;
@@ -79,6 +79,24 @@ fn conic_kappa0(
     Ok(conic_path(net, &p.grid.steps(), how, p.ordering)?)
 }
 
+/// A κ̃ > 0 sweep with the κ̃ → 0 limit from `from` γ_c on (`sweep::limit`), for the κ̃ it is
+/// registered for only.
+fn limited(
+    net: &crate::network::graph::Network,
+    p: &SweepParams,
+    pr: &SweepProtocol,
+    from: f64,
+) -> Result<Vec<crate::sweep::SweepRow>> {
+    let max = crate::sweep::limit::MAX_KAPPA_TILDE;
+    if !(p.kappa_tilde > 0.0 && p.kappa_tilde <= max) {
+        bail!(
+            "`kappa0_limit` is registered for 0 < κ̃ ≤ {max}; got κ̃ = {}",
+            p.kappa_tilde
+        );
+    }
+    run_sweep_with_limit(net, pr, from)
+}
+
 impl Stage for Sweep {
     fn name(&self) -> &str {
         "sweep"
@@ -109,8 +127,9 @@ impl Stage for Sweep {
             let stage = ctx.input_stages.get(1).copied().unwrap_or("sweep");
             pr.window = window_of(&inputs[1..], stage)?;
         }
-        let rows = match p.conic {
-            0 => run_sweep(&net, &pr, &mut |_, _| {})?,
+        let rows = match (p.conic, p.kappa0_limit) {
+            (0, 0.0) => run_sweep(&net, &pr, &mut |_, _| {})?,
+            (0, from) => limited(&net, &p, &pr, from)?,
             _ => conic_kappa0(&net, &p, &pr)?,
         };
         let mut df = rows_to_dataframe(&rows, &pr)?;

@@ -8,6 +8,7 @@ pub mod cli;
 pub mod conic_path;
 pub mod driver;
 pub mod error;
+pub mod limit;
 pub mod linear;
 pub mod protocol;
 pub mod record;
@@ -18,6 +19,7 @@ pub mod timing;
 pub use cli::{SweepArgs, run_sweep_cmd};
 pub use conic_path::conic_path;
 pub use driver::{FinalState, run_sweep, run_sweep_to_state};
+pub use limit::run_sweep_with_limit;
 pub use linear::linear_modulus;
 pub use protocol::{
     Kappa0Solver, Mode, Ordering, ProtocolError, Solver, StrainGrid, SweepProtocol,

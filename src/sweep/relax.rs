@@ -64,7 +64,7 @@ impl Cost {
 pub fn worse(a: Status, b: Status) -> Status {
     let rank = |s| match s {
         Status::Converged => 0,
-        Status::Ambiguous => 1,
+        Status::Ambiguous | Status::Kappa0Limit => 1,
         Status::MaxIterations => 1,
         Status::Stalled => 2,
         Status::NonFinite => 3,

@@ -430,6 +430,29 @@ mod tests {
 
     const TRI: &str = "[profile.x.networks.t]\narch = \"triangular\"\nsize = 8\nz = 3.2\nrealizations = 1\nseed = 0\n[profile.x.protocols.fixed]\ngamma_min = 0.001\ngamma_max = 1.0\nper_decade = 2\nkappa_tilde = [0.001]\nmode = \"fixed\"\ndirections = [1]\nsolver = \"newton\"\ntol = 1e-8\n";
 
+    /// `kappa0_limit`: a multiple of γ_c ≥ 3 on a fixed-mode protocol, absent means off; a bad
+    /// value names its key and the allowed range.
+    #[test]
+    fn kappa0_limit_is_checked_and_named() {
+        let off = parse("f.toml", TRI, "x").unwrap();
+        assert_eq!(off.protocols["fixed"].kappa0_limit, 0.0);
+        let ok = format!("{TRI}kappa0_limit = 3.0\n");
+        assert_eq!(
+            parse("f.toml", &ok, "x").unwrap().protocols["fixed"].kappa0_limit,
+            3.0
+        );
+        let free = TRI.replace("mode = \"fixed\"", "mode = \"free\"");
+        for (src, msg) in [
+            (format!("{TRI}kappa0_limit = 2.0\n"), "≥ 3"),
+            (format!("{TRI}kappa0_limit = inf\n"), "≥ 3"),
+            (format!("{free}kappa0_limit = 3.0\n"), "mode = \"fixed\""),
+        ] {
+            let err = parse("f.toml", &src, "x").unwrap_err();
+            assert_eq!(err.key, "profile.x.protocols.fixed.kappa0_limit", "{err}");
+            assert!(err.to_string().contains(msg), "{err}");
+        }
+    }
+
     #[test]
     fn size_steps_pair_a_network_with_itself_at_another_size() {
         let nets = "[profile.x.networks.t16]\narch = \"triangular\"\nsize = 16\nz = 3.2\nrealizations = 1\nseed = 0\n[profile.x.networks.t36]\narch = \"triangular\"\nsize = 16\nz = 3.6\nrealizations = 1\nseed = 0\n";

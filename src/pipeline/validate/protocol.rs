@@ -52,6 +52,7 @@ impl At<'_> {
             )? as u32),
             None => None,
         };
+        let kappa0_limit = self.protocol_kappa0_limit(pre, p, mode)?;
         Ok(Protocol {
             gamma_min,
             gamma_max,
@@ -76,7 +77,27 @@ impl At<'_> {
                 .as_ref()
                 .map(|k| *k.get_ref())
                 .unwrap_or_default(),
+            kappa0_limit,
         })
+    }
+
+    /// The multiple of γ_c the κ̃ → 0 limit starts at: ≥ `sweep::limit::MIN_FROM`, fixed mode
+    /// only; 0 when absent.
+    fn protocol_kappa0_limit(&self, pre: &str, p: &RawProtocol, mode: Mode) -> R<f64> {
+        let Some(l) = &p.kappa0_limit else {
+            return Ok(0.0);
+        };
+        let key = format!("{pre}.kappa0_limit");
+        if mode != Mode::Fixed {
+            return Err(self.err(l.span(), key, "only allowed with mode = \"fixed\"".into()));
+        }
+        let min = crate::sweep::limit::MIN_FROM;
+        self.check(
+            l,
+            &key,
+            |c| c >= min && c.is_finite(),
+            &format!("a finite multiple of γ_c ≥ {min}"),
+        )
     }
 
     /// The prestrain ε₀: required with mode = "prestrain", refused with any other mode.
