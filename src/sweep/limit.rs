@@ -3,7 +3,8 @@
 //! `from` × the realization's own γ_c (the cone program's, `conic::critical_strain_of`) are
 //! not relaxed with bending; their rows are the κ = 0 minimum's (`conic_path`) with status
 //! `kappa0_limit`. Such a row has σ, τ, K and U of the κ = 0 state and u_bend = NaN (the
-//! limit does not give it). Every reader that keeps `converged` rows only leaves them out,
+//! limit does not give it). Where γ_c is not found (never rigid, or its program not solved)
+//! every strain is the full model's. Every reader that keeps `converged` rows only leaves them out,
 //! so no scene reads them unless it says so.
 
 use anyhow::{Result, bail};
@@ -36,9 +37,10 @@ pub fn run_sweep_with_limit(net: &Network, p: &SweepProtocol, from: f64) -> Resu
     }
     let ordering = ordering_for(net.dim);
     let reduced = reduce(net)?;
+    // Never rigid, or γ_c not solved: the full model at every strain.
     let split = match critical_strain_of(net, &reduced, p.direction, ordering) {
         Ok(r) => from * r.gamma_c.abs(),
-        Err(ConicError::NeverRigid { .. }) => f64::INFINITY,
+        Err(ConicError::NeverRigid { .. } | ConicError::NotSolved { .. }) => f64::INFINITY,
         Err(e) => return Err(e.into()),
     };
     let n_full = p.gammas.partition_point(|&g| g < split);
