@@ -13,7 +13,7 @@
 //! gap exceeds `conic::energy::MAX_GAP_TO_ENERGY` of the energy; `stalled`, with NaN values, where
 //! the solver ends with any status but solved or almost solved.
 
-use super::row::{SweepRow, finite_difference_stiffness};
+use super::row::{SweepRow, set_stiffness_fd};
 use super::timing::{StepTiming, thread_cpu_seconds};
 use std::time::Instant;
 
@@ -45,6 +45,28 @@ pub fn conic_path(
 ) -> Result<Vec<SweepRow>, ConicError> {
     let reduced = reduce(net)?;
     let floppy_below = floppy_bound(net, &reduced, direction, ordering)?;
+    let mut rows = conic_rows(
+        net,
+        &reduced,
+        gammas,
+        floppy_below,
+        (direction, mu),
+        ordering,
+    )?;
+    set_stiffness_fd(&mut rows, (0.0, 0.0));
+    Ok(rows)
+}
+
+/// The κ = 0 rows of the reduced `net` at `direction · gammas`, those with |γ| below
+/// `floppy_below` exact floppy rows without a QP; `stiffness_fd` left NaN.
+pub fn conic_rows(
+    net: &Network,
+    reduced: &Reduced,
+    gammas: &[f64],
+    floppy_below: f64,
+    (direction, mu): (f64, f64),
+    ordering: Ordering,
+) -> Result<Vec<SweepRow>, ConicError> {
     let mut rows = Vec::with_capacity(gammas.len());
     for &g in gammas {
         let gamma = direction * g;
@@ -53,9 +75,9 @@ pub fn conic_path(
             continue;
         }
         let (clock, cpu) = (Instant::now(), thread_cpu_seconds());
-        let mut row = match min_energy(&reduced, gamma, mu, SWEEP_POLISH, ordering) {
+        let mut row = match min_energy(reduced, gamma, mu, SWEEP_POLISH, ordering) {
             Ok(state) => {
-                let k = stiffness(&reduced, &state, ordering)?;
+                let k = stiffness(reduced, &state, ordering)?;
                 let resolved = !k.ambiguous && state.resolved(net.volume());
                 SweepRow {
                     gamma,
@@ -108,13 +130,6 @@ pub fn conic_path(
             ..StepTiming::default()
         };
         rows.push(row);
-    }
-    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
-    for (r, k) in rows
-        .iter_mut()
-        .zip(finite_difference_stiffness((0.0, 0.0), &points))
-    {
-        r.stiffness_fd = k;
     }
     Ok(rows)
 }

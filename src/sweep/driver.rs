@@ -18,7 +18,7 @@ use super::affine::affine_normal_modulus;
 use super::protocol::{Mode, SweepProtocol};
 use super::record::{Path, Point, WindowState, log_midpoint, reach, reach_inserted};
 use super::relax::{Cost, Relaxer, State, worse};
-use super::row::{SweepRow, finite_difference_stiffness};
+use super::row::{SweepRow, set_stiffness_fd};
 use super::timing::{StepTiming, thread_cpu_seconds};
 use crate::mechanics::{Deformation, FiberProblem};
 use crate::minimize::{Problem, Status};
@@ -128,13 +128,7 @@ pub fn run_sweep_to_state(
         on_step(i + 1, p.gammas.len());
     }
     let mut rows = sweep.rows;
-    let points: Vec<_> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
-    for (r, stiffness_fd) in rows.iter_mut().zip(finite_difference_stiffness(
-        (start.gamma, start.obs.sigma),
-        &points,
-    )) {
-        r.stiffness_fd = stiffness_fd;
-    }
+    set_stiffness_fd(&mut rows, (start.gamma, start.obs.sigma));
     Ok((
         rows,
         FinalState {

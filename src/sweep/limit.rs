@@ -1,7 +1,7 @@
 //! The κ̃ → 0 limit of a sweep's stretched regime (issue 30; docs/model.md, "The κ̃ → 0 limit
 //! above 3 γ_c", registered in docs/claims.md before any result): strains at or above
 //! `from` × the realization's own γ_c (the cone program's, `conic::critical_strain_of`) are
-//! not relaxed with bending; their rows are the κ = 0 minimum's (`conic_path`) with status
+//! not relaxed with bending; their rows are the κ = 0 minimum's (`conic_rows`) with status
 //! `kappa0_limit`. Such a row has σ, τ, K and U of the κ = 0 state and u_bend = NaN (the
 //! limit does not give it). Where γ_c is not found (never rigid, or its program not solved)
 //! every strain is the full model's. Every reader that keeps `converged` rows only leaves them out,
@@ -9,10 +9,10 @@
 
 use anyhow::{Result, bail};
 
-use super::conic_path::conic_path;
+use super::conic_path::conic_rows;
 use super::driver::run_sweep;
 use super::protocol::{Mode, SweepProtocol};
-use super::row::{SweepRow, finite_difference_stiffness};
+use super::row::{SweepRow, set_stiffness_fd};
 use crate::conic::solver::ordering_for;
 use crate::conic::{ConicError, critical_strain_of, reduce};
 use crate::minimize::Status;
@@ -52,20 +52,11 @@ pub fn run_sweep_with_limit(net: &Network, p: &SweepProtocol, from: f64) -> Resu
         };
         rows = run_sweep(net, &full, &mut |_, _| {})?;
     }
-    let limit = conic_path(
-        net,
-        &p.gammas[n_full..],
-        (p.direction, p.material.mu),
-        ordering,
-    )?;
+    // Every strain from `split` on is above γ_c: no floppy row, and no second γ_c program.
+    let how = (p.direction, p.material.mu);
+    let limit = conic_rows(net, &reduced, &p.gammas[n_full..], 0.0, how, ordering)?;
     rows.extend(limit.into_iter().map(limit_row));
-    let points: Vec<_> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
-    for (r, k) in rows
-        .iter_mut()
-        .zip(finite_difference_stiffness((0.0, 0.0), &points))
-    {
-        r.stiffness_fd = k;
-    }
+    set_stiffness_fd(&mut rows, (0.0, 0.0));
     Ok(rows)
 }
 
@@ -110,15 +101,20 @@ mod tests {
         (a - b).abs() / b.abs()
     }
 
+    /// The test network's rows at κ̃ without and with the limit from 3 γ_c.
+    fn full_and_limited(kappa_tilde: f64) -> (Vec<SweepRow>, Vec<SweepRow>) {
+        let net = network();
+        let p = protocol(kappa_tilde);
+        let full = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
+        (full, run_sweep_with_limit(&net, &p, MIN_FROM).unwrap())
+    }
+
     /// Below 3 γ_c the rows are the full model's, bit for bit; from there on they are marked,
     /// have no u_bend, and agree with the full model within the registered bound (σ 1e-4,
     /// K 1e-2 relative at κ̃ = 1e-6; docs/claims.md).
     #[test]
     fn the_limit_rows_stand_for_the_full_model_within_the_bound() {
-        let net = network();
-        let p = protocol(1e-6);
-        let full = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
-        let limited = run_sweep_with_limit(&net, &p, MIN_FROM).unwrap();
+        let (full, limited) = full_and_limited(1e-6);
         assert_eq!(full.len(), limited.len());
         let n_limit = limited
             .iter()
@@ -149,10 +145,7 @@ mod tests {
     /// for κ̃ ≤ 1e-6 only.
     #[test]
     fn the_limit_misses_the_full_model_at_a_large_kappa() {
-        let net = network();
-        let p = protocol(1e-2);
-        let full = run_sweep(&net, &p, &mut |_, _| {}).unwrap();
-        let limited = run_sweep_with_limit(&net, &p, MIN_FROM).unwrap();
+        let (full, limited) = full_and_limited(1e-2);
         let worst = full
             .iter()
             .zip(&limited)

@@ -68,6 +68,18 @@ pub fn finite_difference_stiffness(start: (f64, f64), points: &[(f64, f64)]) -> 
         .collect()
 }
 
+/// Sets every row's `stiffness_fd` from σ over its recorded neighbours, `start` (γ, σ) the
+/// relaxed state before the first row.
+pub fn set_stiffness_fd(rows: &mut [SweepRow], start: (f64, f64)) {
+    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.gamma, r.sigma)).collect();
+    for (r, k) in rows
+        .iter_mut()
+        .zip(finite_difference_stiffness(start, &points))
+    {
+        r.stiffness_fd = k;
+    }
+}
+
 /// The rows with the protocol columns kappa, mode, eps0, direction and step. The column
 /// `inserted` is added only when the protocol has a `record_refine` or `window` rule, so that
 /// the tables of sweeps without them are those of before the rules existed.
